@@ -1,0 +1,37 @@
+"""wooedtw: Weight-Optimized Open-End Dynamic Time Warping for human motion.
+
+Align an input movement (joint rotations as unit quaternions) with a reference movement,
+offline or one frame at a time, and measure how well segments line up.
+
+Main entry points
+-----------------
+local_cost
+    Weighted quaternion distance matrix M(i, j) = sum_d w_d (1 - |q_i,d . r_j,d|).
+align
+    Offline DTW, Open-End DTW, with path-length weighting and/or a diagonal penalty.
+OnlineAligner
+    The same alignment one input frame at a time, O(m K) per frame.
+alignment_quality
+    Share of path pairs whose segment labels agree (1 - the paper's error).
+BatchEvaluator
+    Summed alignment error of many pairs for a batch of weight vectors (CMA-ES).
+"""
+
+from .alignment import Alignment, align, local_cost
+from .batch import BatchEvaluator, prefix_length
+from .labels import alignment_quality, transfer_labels, warp, warp_indices
+from .online import OnlineAligner
+
+__all__ = [
+    "Alignment",
+    "BatchEvaluator",
+    "OnlineAligner",
+    "align",
+    "alignment_quality",
+    "local_cost",
+    "prefix_length",
+    "transfer_labels",
+    "warp",
+    "warp_indices",
+]
+__version__ = "0.1.0"

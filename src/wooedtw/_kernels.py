@@ -1,0 +1,239 @@
+"""Numba kernels of the alignment recursions (float64, exact; one row at a time).
+
+Layout chosen for the hot loop: the reference is stored joint-major, ``(K, 4, m)``, so the
+cost row is K x 4 contiguous sweeps over the reference frames, which LLVM vectorises.
+The query frame arrives pre-multiplied by the joint weights (``w_d q_d``), so the weight
+costs nothing per cell: ``M(j) = sum_d w_d - sum_d |(w_d q_d) . r_d,j|`` (weights >= 0).
+
+The batch kernel (`align` over all rows) and the online kernel (`OnlineAligner.push`) call
+the same row functions, so online results equal batch results bit for bit.
+
+Step codes stored per cell: 0 diagonal (i-1, j-1), 1 left (i, j-1), 2 up (i-1, j).
+Ties are broken in that order, as dtw-python's ``symmetric1`` does.
+
+Path-length weighting compares ratios ``D / L`` by cross-multiplication
+(``a / la < b / lb  <=>  a * lb < b * la``, L > 0) to keep divisions off the serial
+dependency chain of the row.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+DIAG, LEFT, UP = 0, 1, 2
+
+
+@njit(cache=True)
+def cost_row(qw, wsum, ref, out):
+    """Local cost of one weighted query frame ``qw`` (K, 4) to every reference frame."""
+    k_joints = ref.shape[0]
+    m = ref.shape[2]
+    for j in range(m):
+        out[j] = 0.0
+    for d in range(k_joints):
+        a = qw[d, 0]
+        b = qw[d, 1]
+        c = qw[d, 2]
+        e = qw[d, 3]
+        r0 = ref[d, 0]
+        r1 = ref[d, 1]
+        r2 = ref[d, 2]
+        r3 = ref[d, 3]
+        for j in range(m):
+            out[j] += abs(a * r0[j] + b * r1[j] + c * r2[j] + e * r3[j])
+    for j in range(m):
+        # Rounding can push |q.r| a hair above 1: costs stay non-negative.
+        out[j] = max(wsum - out[j], 0.0)
+
+
+@njit(cache=True)
+def weigh_frame(frame, weights, out):
+    """Normalise one frame (K, 4) and scale each joint by its weight into ``out``.
+
+    Returns 0, or -1 if the frame holds NaN/inf, or -2 for a zero-length quaternion
+    (validation inside the kernel keeps `OnlineAligner.push` cheap).
+    """
+    for d in range(frame.shape[0]):
+        s = 0.0
+        for c in range(4):
+            v = frame[d, c]
+            if not np.isfinite(v):
+                return -1
+            s += v * v
+        norm = np.sqrt(s)
+        if norm < 1e-8:
+            return -2
+        f = weights[d] / norm
+        for c in range(4):
+            out[d, c] = frame[d, c] * f
+    return 0
+
+
+@njit(cache=True)
+def dp_row(cost, d_prev, l_prev, d_cur, l_cur, step, first, diag_w, plw, best_c, best_l, is_diag):
+    """Fill one row of the accumulated cost D, path length L and step code.
+
+    ``best_c``, ``best_l``, ``is_diag`` are scratch rows: the better of the two candidates
+    from the previous row is chosen in a first, vectorisable pass, so only the comparison
+    with the left neighbour stays on the serial chain.
+    """
+    m = cost.shape[0]
+    if first:
+        d_cur[0] = cost[0]
+        l_cur[0] = 1.0
+        step[0] = DIAG
+        for j in range(1, m):
+            d_cur[j] = d_cur[j - 1] + cost[j]
+            l_cur[j] = j + 1.0
+            step[j] = LEFT
+        return
+    d_cur[0] = d_prev[0] + cost[0]
+    l_cur[0] = l_prev[0] + 1.0
+    step[0] = UP
+    if plw:
+        for j in range(1, m):
+            cd = d_prev[j - 1] + diag_w * cost[j]
+            ld = l_prev[j - 1] + 1.0
+            cu = d_prev[j] + cost[j]
+            lu = l_prev[j] + 1.0
+            take_d = cd * lu <= cu * ld
+            best_c[j] = cd if take_d else cu
+            best_l[j] = ld if take_d else lu
+            is_diag[j] = 1.0 if take_d else 0.0
+        dc = d_cur[0]
+        lc = l_cur[0]
+        for j in range(1, m):
+            cl = dc + cost[j]
+            ll = lc + 1.0
+            a = cl * best_l[j]
+            b = best_c[j] * ll
+            diag = is_diag[j] > 0.5
+            take_l = (a < b) if diag else (a <= b)
+            dc = cl if take_l else best_c[j]
+            lc = ll if take_l else best_l[j]
+            d_cur[j] = dc
+            l_cur[j] = lc
+            step[j] = LEFT if take_l else (DIAG if diag else UP)
+    else:
+        for j in range(1, m):
+            cd = d_prev[j - 1] + diag_w * cost[j]
+            cu = d_prev[j] + cost[j]
+            take_d = cd <= cu
+            best_c[j] = cd if take_d else cu
+            is_diag[j] = 1.0 if take_d else 0.0
+        dc = d_cur[0]
+        for j in range(1, m):
+            cl = dc + cost[j]
+            diag = is_diag[j] > 0.5
+            take_l = (cl < best_c[j]) if diag else (cl <= best_c[j])
+            dc = cl if take_l else best_c[j]
+            d_cur[j] = dc
+            step[j] = LEFT if take_l else (DIAG if diag else UP)
+
+
+@njit(cache=True)
+def open_end(d_row, l_row, plw):
+    """Reference frame with the smallest D (or D / L): the first one on ties."""
+    best = 0
+    if plw:
+        for j in range(1, d_row.shape[0]):
+            if d_row[j] * l_row[best] < d_row[best] * l_row[j]:
+                best = j
+    else:
+        for j in range(1, d_row.shape[0]):
+            if d_row[j] < d_row[best]:
+                best = j
+    return best
+
+
+@njit(cache=True)
+def backtrace_steps(step, i, j):
+    """Follow the stored forward choices from (i, j) back to (0, 0)."""
+    path = np.empty((i + j + 1, 2), dtype=np.int64)
+    p = 0
+    while True:
+        path[p, 0] = i
+        path[p, 1] = j
+        p += 1
+        if i == 0 and j == 0:
+            break
+        s = step[i, j]
+        if s == DIAG:
+            i -= 1
+            j -= 1
+        elif s == LEFT:
+            j -= 1
+        else:
+            i -= 1
+    return path[:p][::-1].copy()
+
+
+@njit(cache=True)
+def backtrace_ratio(d, length, i, j):
+    """The paper's backtrace: step to the predecessor with the smallest D / L."""
+    path = np.empty((i + j + 1, 2), dtype=np.int64)
+    p = 0
+    while True:
+        path[p, 0] = i
+        path[p, 1] = j
+        p += 1
+        if i == 0 and j == 0:
+            break
+        if i == 0:
+            j -= 1
+        elif j == 0:
+            i -= 1
+        else:
+            bi, bj = i - 1, j - 1
+            if d[i, j - 1] * length[bi, bj] < d[bi, bj] * length[i, j - 1]:
+                bi, bj = i, j - 1
+            if d[i - 1, j] * length[bi, bj] < d[bi, bj] * length[i - 1, j]:
+                bi, bj = i - 1, j
+            i, j = bi, bj
+    return path[:p][::-1].copy()
+
+
+@njit(cache=True)
+def forward(query, weights, wsum, ref, d, length, step, diag_w, plw, scratch, qw):
+    """Rows 0 .. n-1 of D, L and step for a whole (checked) query."""
+    for i in range(query.shape[0]):
+        weigh_frame(query[i], weights, qw)
+        cost_row(qw, wsum, ref, scratch[0])
+        dp_row(
+            scratch[0],
+            d[i - 1] if i > 0 else d[0],
+            length[i - 1] if i > 0 else length[0],
+            d[i],
+            length[i],
+            step[i],
+            i == 0,
+            diag_w,
+            plw,
+            scratch[1],
+            scratch[2],
+            scratch[3],
+        )
+
+
+@njit(cache=True)
+def cost_matrix(query, weights, wsum, ref, out, qw):
+    for i in range(query.shape[0]):
+        weigh_frame(query[i], weights, qw)
+        cost_row(qw, wsum, ref, out[i])
+
+
+@njit(cache=True)
+def push(frame, weights, wsum, ref, d, length, step, i, diag_w, plw, scratch, qw):
+    """Append query row ``i``: O(m K) work whatever ``i`` is. Returns the open-end
+    estimate for this frame, or a negative code from `weigh_frame` for bad input."""
+    status = weigh_frame(frame, weights, qw)
+    if status < 0:
+        return status
+    cost_row(qw, wsum, ref, scratch[0])
+    prev = i - 1 if i > 0 else 0
+    dp_row(
+        scratch[0], d[prev], length[prev], d[i], length[i], step[i], i == 0,
+        diag_w, plw, scratch[1], scratch[2], scratch[3],
+    )
+    return open_end(d[i], length[i], plw)

@@ -1,0 +1,160 @@
+"""Offline DTW, Open-End DTW, path-length weighting and diagonal penalty: `align`."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import _kernels as K
+from ._checks import as_diagonal_weight, as_rotations, as_weights, same_joints
+
+BACKTRACES = ("ratio", "steps")
+
+
+@dataclass(frozen=True)
+class Alignment:
+    """The result of `align`.
+
+    Attributes
+    ----------
+    path : ndarray of int64, shape (P, 2)
+        Pairs (query frame, reference frame) from (0, 0) to (n - 1, end), monotone and
+        contiguous in both coordinates.
+    end : int
+        Reference frame matched to the last query frame (Omega of open-end DTW).
+    cost : float
+        Accumulated cost D at the end cell, not divided by the path length.
+    length : int
+        Path length L at the end cell as counted by the recursion (for path-length
+        weighting the length of the forward-optimal path; otherwise ``len(path)``).
+    """
+
+    path: np.ndarray
+    end: int
+    cost: float
+    length: int
+
+    @property
+    def normalized_cost(self) -> float:
+        """``cost / length``, the quantity path-length weighting minimises."""
+        return self.cost / self.length
+
+
+def reference_layout(reference: np.ndarray) -> np.ndarray:
+    """Joint-major copy (K, 4, m) of a checked reference (m, K, 4) for the row kernel."""
+    return np.ascontiguousarray(reference.transpose(1, 2, 0))
+
+
+def check_backtrace(backtrace: str) -> str:
+    if backtrace not in BACKTRACES:
+        raise ValueError(f"backtrace: must be one of {BACKTRACES}, got {backtrace!r}")
+    return backtrace
+
+
+def trace(d, length, step, i, j, path_weighting, backtrace) -> np.ndarray:
+    """Backtrace from cell (i, j) with the rule selected by the arguments."""
+    if path_weighting and backtrace == "ratio":
+        return K.backtrace_ratio(d, length, i, j)
+    return K.backtrace_steps(step, i, j)
+
+
+def align(
+    query,
+    reference,
+    weights=None,
+    *,
+    open_end: bool = True,
+    path_weighting: bool = False,
+    diagonal_weight: float = 1.0,
+    backtrace: str = "ratio",
+) -> Alignment:
+    """Align a query movement (or a prefix of it) to a reference movement.
+
+    Parameters
+    ----------
+    query : array_like, shape (n, K, 4)
+        Joint rotations of the input as quaternions (w, x, y, z). Non-unit quaternions are
+        normalised; NaN, inf and zero-length quaternions raise ValueError.
+    reference : array_like, shape (m, K, 4)
+        Joint rotations of the reference movement, same joints as `query`.
+    weights : array_like, shape (K,), optional
+        Non-negative joint weights w_d of the local cost
+        ``M(i, j) = sum_d w_d (1 - |q_i,d . r_j,d|)``; uniform (all ones) by default.
+    open_end : bool, default True
+        Open-End DTW (Tormene et al. 2009): the query may correspond to a prefix of the
+        reference and the path ends at ``argmin_j D(n-1, j)`` (or ``D / L`` with path-length
+        weighting). ``False`` gives offline DTW ending at (n - 1, m - 1).
+    path_weighting : bool, default False
+        WOOE-DTW's recursion: of the predecessors (k, l) take the one with the smallest
+        ``(D(k, l) + M(i, j)) / (L(k, l) + 1)``; L counts the cells of the chosen path.
+    diagonal_weight : float, default 1.0
+        Factor on the local cost of a diagonal step (Dixon 2005 uses 2). ``D(0, 0) = M(0, 0)``
+        whatever the factor, as in dtw-python.
+    backtrace : {"ratio", "steps"}, default "ratio"
+        Only with `path_weighting`. ``"ratio"`` is the paper's rule: from each cell step to
+        the predecessor with the smallest ``D / L``, which need not retrace the forward choices
+        that produced L. ``"steps"`` follows the stored forward choices, so the returned path
+        is the one whose length L and cost D the recursion computed. Without path weighting
+        both are the forward choices (as in dtw-python).
+
+    Returns
+    -------
+    Alignment
+        The warping path, its end frame, cost and length.
+
+    Notes
+    -----
+    Steps are (1, 1), (1, 0), (0, 1); ties go to the diagonal, then the reference step
+    (i, j-1), then the query step (i-1, j), as dtw-python's ``symmetric1``.
+
+    Examples
+    --------
+    >>> import numpy as np, wooedtw
+    >>> ref = np.zeros((5, 2, 4)); ref[..., 0] = 1.0
+    >>> wooedtw.align(ref[:3], ref).end
+    0
+    """
+    # The query is normalised frame by frame inside the kernel, exactly as
+    # OnlineAligner.push does, so that online and batch results agree bit for bit.
+    q = as_rotations(query, "query", normalise=False)
+    r = as_rotations(reference, "reference")
+    same_joints(q, r)
+    w = as_weights(weights, r.shape[1])
+    diag_w = as_diagonal_weight(diagonal_weight)
+    check_backtrace(backtrace)
+    n, m = q.shape[0], r.shape[0]
+    d = np.empty((n, m))
+    length = np.empty((n, m))
+    step = np.empty((n, m), dtype=np.uint8)
+    K.forward(q, w, float(w.sum()), reference_layout(r), d, length, step, diag_w,
+              bool(path_weighting), np.empty((4, m)), np.empty(q.shape[1:]))
+    end = K.open_end(d[n - 1], length[n - 1], bool(path_weighting)) if open_end else m - 1
+    path = trace(d, length, step, n - 1, end, path_weighting, backtrace)
+    total = int(length[n - 1, end]) if path_weighting else len(path)
+    return Alignment(path=path, end=int(end), cost=float(d[n - 1, end]), length=total)
+
+
+def local_cost(query, reference, weights=None) -> np.ndarray:
+    """Local cost matrix ``M(i, j) = sum_d w_d (1 - |q_i,d . r_j,d|)``.
+
+    Parameters
+    ----------
+    query : array_like, shape (n, K, 4)
+        Quaternions (w, x, y, z); normalised, NaN/inf/zero-length rejected.
+    reference : array_like, shape (m, K, 4)
+    weights : array_like, shape (K,), optional
+        Non-negative joint weights, uniform by default.
+
+    Returns
+    -------
+    ndarray of float64, shape (n, m)
+        Invariant to the sign of every quaternion; 0 where the frames agree.
+    """
+    q = as_rotations(query, "query", normalise=False)
+    r = as_rotations(reference, "reference")
+    same_joints(q, r)
+    w = as_weights(weights, r.shape[1])
+    out = np.empty((q.shape[0], r.shape[0]))
+    K.cost_matrix(q, w, float(w.sum()), reference_layout(r), out, np.empty(q.shape[1:]))
+    return out

@@ -1,0 +1,142 @@
+"""`OnlineAligner`: WOOE-DTW one input frame at a time, for live use."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from . import _kernels as K
+from ._checks import as_diagonal_weight, as_rotations, as_weights
+from .alignment import Alignment, check_backtrace, reference_layout, trace
+
+_ERRORS = {-1: "contains NaN or inf", -2: "has a zero-length quaternion"}
+
+
+class OnlineAligner:
+    """Align a growing input to a fixed reference, one frame per `push`.
+
+    Each `push` computes only the new row of the local cost M, the accumulated cost D and
+    the path length L: O(m K) work, independent of how many frames came before. The
+    estimate it returns (reference frame matching the newest input frame) and `path` equal
+    ``align(frames so far, reference, ..., open_end=True)`` exactly, for every prefix.
+
+    Parameters
+    ----------
+    reference : array_like, shape (m, K, 4)
+        Reference movement as unit quaternions (w, x, y, z); normalised on entry.
+    weights : array_like, shape (K,), optional
+        Non-negative joint weights (uniform by default).
+    path_weighting : bool, default True
+        WOOE-DTW's path-length weighted recursion (see `align`).
+    diagonal_weight : float, default 1.0
+        Factor on the local cost of diagonal steps.
+    backtrace : {"ratio", "steps"}, default "ratio"
+        Backtrace rule of `path` (see `align`).
+    reference_segments : array_like, shape (m,), optional
+        Segment label per reference frame; enables `segment` (online segmentation).
+
+    Examples
+    --------
+    >>> import numpy as np, wooedtw
+    >>> ref = np.zeros((50, 3, 4)); ref[..., 0] = 1.0
+    >>> al = wooedtw.OnlineAligner(ref)
+    >>> al.push(ref[0])
+    0
+    """
+
+    def __init__(self, reference, weights=None, *, path_weighting=True, diagonal_weight=1.0,
+                 backtrace="ratio", reference_segments=None):
+        r = as_rotations(reference, "reference")
+        self._ref = reference_layout(r)
+        self.n_joints = r.shape[1]
+        self.n_reference = r.shape[0]
+        self.weights = as_weights(weights, self.n_joints)
+        self._wsum = float(self.weights.sum())
+        self.path_weighting = bool(path_weighting)
+        self.diagonal_weight = as_diagonal_weight(diagonal_weight)
+        self.backtrace = check_backtrace(backtrace)
+        self.reference_segments = (
+            None if reference_segments is None else np.asarray(reference_segments)
+        )
+        if self.reference_segments is not None and self.reference_segments.shape != (
+            self.n_reference,
+        ):
+            raise ValueError(
+                f"reference_segments: expected {self.n_reference} labels, "
+                f"got shape {self.reference_segments.shape}"
+            )
+        self._scratch = np.empty((4, self.n_reference))
+        self._qw = np.empty((self.n_joints, 4))
+        self.reset()
+
+    def reset(self, capacity: int = 256) -> None:
+        """Forget all pushed frames (start a new repetition)."""
+        m = self.n_reference
+        self._d = np.empty((capacity, m))
+        self._l = np.empty((capacity, m))
+        self._step = np.empty((capacity, m), dtype=np.uint8)
+        self._est = np.empty(capacity, dtype=np.int64)
+        self.n_frames = 0
+
+    def _grow(self) -> None:
+        cap = 2 * self._d.shape[0]
+        for name in ("_d", "_l", "_step", "_est"):
+            old = getattr(self, name)
+            new = np.empty((cap,) + old.shape[1:], dtype=old.dtype)
+            new[: self.n_frames] = old[: self.n_frames]
+            setattr(self, name, new)
+
+    def push(self, frame) -> int:
+        """Add one input frame (K, 4) and return the reference frame matching it now."""
+        f = np.asarray(frame, dtype=np.float64)
+        if f.shape != (self.n_joints, 4):
+            raise ValueError(f"frame: expected shape ({self.n_joints}, 4), got {f.shape}")
+        i = self.n_frames
+        if i == self._d.shape[0]:
+            self._grow()
+        j = K.push(f, self.weights, self._wsum, self._ref, self._d, self._l, self._step, i,
+                   self.diagonal_weight, self.path_weighting, self._scratch, self._qw)
+        if j < 0:
+            raise ValueError(f"frame: {_ERRORS[j]}")
+        self._est[i] = j
+        self.n_frames = i + 1
+        return j
+
+    def _need_frames(self) -> None:
+        if self.n_frames == 0:
+            raise ValueError("no frames pushed yet")
+
+    @property
+    def estimates(self) -> np.ndarray:
+        """Estimate returned by each `push` so far (the online alignment), shape (n,)."""
+        return self._est[: self.n_frames].copy()
+
+    @property
+    def end(self) -> int:
+        """Reference frame matched to the newest input frame."""
+        self._need_frames()
+        return int(self._est[self.n_frames - 1])
+
+    @property
+    def progress(self) -> float:
+        """How far through the reference the input is, in [0, 1]."""
+        return self.end / max(self.n_reference - 1, 1)
+
+    def segment(self):
+        """Reference segment label of the newest input frame (online segmentation)."""
+        if self.reference_segments is None:
+            raise ValueError("reference_segments: not given to OnlineAligner")
+        return self.reference_segments[self.end]
+
+    def path(self) -> np.ndarray:
+        """Full warping path of the frames so far, (P, 2), as `align` returns it."""
+        self._need_frames()
+        i = self.n_frames - 1
+        return trace(self._d, self._l, self._step, i, self.end, self.path_weighting,
+                     self.backtrace)
+
+    def alignment(self) -> Alignment:
+        """Path, end, cost and length of the frames so far, as `align` returns them."""
+        path = self.path()
+        i, j = self.n_frames - 1, self.end
+        total = int(self._l[i, j]) if self.path_weighting else len(path)
+        return Alignment(path=path, end=j, cost=float(self._d[i, j]), length=total)

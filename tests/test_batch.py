@@ -1,0 +1,73 @@
+import numpy as np
+import pytest
+from conftest import smooth_motion
+
+import wooedtw
+
+
+def _pairs(rng, count=4, k=5):
+    pairs = []
+    ref = smooth_motion(rng, 45, k)
+    rseg = np.repeat(np.arange(5), 9)
+    for _ in range(count):
+        n = int(rng.integers(20, 60))
+        q = smooth_motion(rng, n, k, rng.uniform(0.7, 1.3))
+        qseg = np.minimum(np.arange(n) * 5 // n, 4)
+        pairs.append((q, ref, qseg, rseg))
+    return pairs
+
+
+FRACTIONS = [0.05, 0.2, 0.5, 0.8, 1.0]
+MODES = [
+    dict(path_weighting=True),
+    dict(path_weighting=True, backtrace="steps"),
+    dict(path_weighting=False),
+    dict(path_weighting=False, diagonal_weight=2.0),
+    dict(path_weighting=False, open_end=False),
+]
+
+
+def _expected(pairs, w, mode):
+    out = np.empty((len(pairs), len(FRACTIONS)))
+    for p, (q, r, qs, rs) in enumerate(pairs):
+        for f, frac in enumerate(FRACTIONS):
+            n = wooedtw.prefix_length(len(q), frac)
+            a = wooedtw.align(q[:n], r, w, **mode)
+            out[p, f] = wooedtw.alignment_quality(a.path, qs, rs)
+    return out
+
+
+@pytest.mark.parametrize("mode", MODES, ids=str)
+def test_batch_float64_equals_align(rng, mode):
+    pairs = _pairs(rng)
+    weights = rng.uniform(0.2, 2.0, size=(7, 5))
+    ev = wooedtw.BatchEvaluator(pairs, FRACTIONS, dtype=np.float64, **mode)
+    got = ev.quality(weights)
+    assert got.shape == (7, len(pairs), len(FRACTIONS))
+    for b, w in enumerate(weights):
+        np.testing.assert_allclose(got[b], _expected(pairs, w, mode), atol=1e-12)
+    np.testing.assert_allclose(ev.error(weights), (1 - got).sum(axis=(1, 2)))
+
+
+def test_batch_float32_is_close_to_float64(rng):
+    pairs = _pairs(rng, count=6)
+    weights = rng.uniform(0.5, 1.5, size=(12, 5))
+    e64 = wooedtw.BatchEvaluator(pairs, FRACTIONS, dtype=np.float64).quality(weights)
+    e32 = wooedtw.BatchEvaluator(pairs, FRACTIONS).quality(weights)
+    # rounding may flip a near-tie somewhere, never much of an alignment
+    assert np.abs(e32 - e64).max() < 0.05
+    assert np.abs(e32 - e64).mean() < 0.002
+
+
+def test_batch_rejects_bad_input(rng):
+    pairs = _pairs(rng, count=1)
+    with pytest.raises(ValueError, match="pairs: is empty"):
+        wooedtw.BatchEvaluator([], FRACTIONS)
+    with pytest.raises(ValueError, match=r"pairs\[0\] query_segments: expected"):
+        q, r, qs, rs = pairs[0]
+        wooedtw.BatchEvaluator([(q, r, qs[:-1], rs)], FRACTIONS)
+    ev = wooedtw.BatchEvaluator(pairs, FRACTIONS)
+    with pytest.raises(ValueError, match=r"weights: expected shape \(batch, 5\)"):
+        ev.quality(np.ones((2, 4)))
+    with pytest.raises(ValueError, match="weights: must be finite and non-negative"):
+        ev.quality(-np.ones((2, 5)))
