@@ -26,7 +26,8 @@ def as_rotations(x, name: str, *, ndim: int = 3, normalise: bool = True) -> np.n
         raise ValueError(f"{name}: is empty (shape {a.shape})")
     if not np.isfinite(a).all():
         bad = np.argwhere(~np.isfinite(a))[0]
-        raise ValueError(f"{name}: contains NaN or inf (first at index {tuple(int(v) for v in bad)})")
+        where = tuple(int(v) for v in bad)
+        raise ValueError(f"{name}: contains NaN or inf (first at index {where})")
     norm = np.sqrt(np.einsum("...c,...c->...", a, a))
     if (norm < MIN_NORM).any():
         bad = np.argwhere(norm < MIN_NORM)[0]

@@ -21,7 +21,10 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from ._fma import fma
+
 DIAG, LEFT, UP = 0, 1, 2
+_TINY = 5e-324  # smallest positive subnormal float64
 
 
 @njit(cache=True)
@@ -41,7 +44,7 @@ def cost_row(qw, wsum, ref, out):
         r2 = ref[d, 2]
         r3 = ref[d, 3]
         for j in range(m):
-            out[j] += abs(a * r0[j] + b * r1[j] + c * r2[j] + e * r3[j])
+            out[j] += abs(fma(e, r3[j], fma(c, r2[j], fma(b, r1[j], a * r0[j]))))
     for j in range(m):
         # Rounding can push |q.r| a hair above 1: costs stay non-negative.
         out[j] = max(wsum - out[j], 0.0)
@@ -70,13 +73,38 @@ def weigh_frame(frame, weights, out):
     return 0
 
 
+@njit(fastmath={"nnan", "ninf", "nsz", "reassoc"})
+def _min(x):
+    # min is exact, so the reassociation that lets it vectorise changes nothing
+    v = x[0]
+    for j in range(1, x.shape[0]):
+        v = min(v, x[j])
+    return v
+
+
 @njit(cache=True)
-def dp_row(cost, d_prev, l_prev, d_cur, l_cur, step, first, diag_w, plw, best_c, best_l, is_diag):
+def ratio_argmin(d_row, l_row, tmp):
+    """First reference frame with the smallest D / L (the open-end choice with path-length
+    weighting); ``tmp`` is scratch."""
+    for j in range(d_row.shape[0]):
+        tmp[j] = d_row[j] / l_row[j]
+    v = _min(tmp)
+    for j in range(tmp.shape[0]):
+        if tmp[j] == v:
+            return j
+    return 0
+
+
+@njit(cache=True)
+def dp_row(cost, d_prev, l_prev, d_cur, l_cur, step, first, diag_w, plw, best_c, best_l,
+           tie):
     """Fill one row of the accumulated cost D, path length L and step code.
 
-    ``best_c``, ``best_l``, ``is_diag`` are scratch rows: the better of the two candidates
-    from the previous row is chosen in a first, vectorisable pass, so only the comparison
-    with the left neighbour stays on the serial chain.
+    Returns the open-end choice of the row: the reference frame with the smallest D (or
+    D / L with path weighting), the first on ties. ``best_c``, ``best_l``, ``tie`` are scratch:
+    the better of the two candidates from the previous row is chosen in a first,
+    vectorisable pass, so only the comparison with the left neighbour (and the running
+    open-end minimum, which overlaps it) stays on the serial chain.
     """
     m = cost.shape[0]
     if first:
@@ -87,10 +115,18 @@ def dp_row(cost, d_prev, l_prev, d_cur, l_cur, step, first, diag_w, plw, best_c,
             d_cur[j] = d_cur[j - 1] + cost[j]
             l_cur[j] = j + 1.0
             step[j] = LEFT
-        return
-    d_cur[0] = d_prev[0] + cost[0]
-    l_cur[0] = l_prev[0] + 1.0
-    step[0] = UP
+    else:
+        d_cur[0] = d_prev[0] + cost[0]
+        l_cur[0] = l_prev[0] + 1.0
+        step[0] = UP
+    dc = d_cur[0]
+    lc = l_cur[0]
+    bd = dc
+    best = 0
+    if first:
+        if plw:
+            return ratio_argmin(d_cur, l_cur, tie)
+        return 0  # D grows along the first row: the first frame is the first minimum
     if plw:
         for j in range(1, m):
             cd = d_prev[j - 1] + diag_w * cost[j]
@@ -100,50 +136,43 @@ def dp_row(cost, d_prev, l_prev, d_cur, l_cur, step, first, diag_w, plw, best_c,
             take_d = cd * lu <= cu * ld
             best_c[j] = cd if take_d else cu
             best_l[j] = ld if take_d else lu
-            is_diag[j] = 1.0 if take_d else 0.0
-        dc = d_cur[0]
-        lc = l_cur[0]
+            step[j] = DIAG if take_d else UP
+            # The left step wins a tie against up, not against the diagonal. As the sign
+            # of a rounded difference is exact, "a <= b" is "a - b < smallest subnormal".
+            tie[j] = 0.0 if take_d else _TINY
         for j in range(1, m):
             cl = dc + cost[j]
             ll = lc + 1.0
-            a = cl * best_l[j]
-            b = best_c[j] * ll
-            diag = is_diag[j] > 0.5
-            take_l = (a < b) if diag else (a <= b)
-            dc = cl if take_l else best_c[j]
-            lc = ll if take_l else best_l[j]
+            cp = best_c[j]
+            lp = best_l[j]
+            # cl / ll against cp / lp, cross-multiplied
+            take_l = cl * lp - cp * ll < tie[j]
+            dc = cl if take_l else cp
+            lc = ll if take_l else lp
             d_cur[j] = dc
             l_cur[j] = lc
-            step[j] = LEFT if take_l else (DIAG if diag else UP)
+            step[j] = LEFT if take_l else step[j]
+        # a running D / L minimum would be a second serial chain: use a vectorised pass
+        return ratio_argmin(d_cur, l_cur, tie)
     else:
         for j in range(1, m):
             cd = d_prev[j - 1] + diag_w * cost[j]
             cu = d_prev[j] + cost[j]
             take_d = cd <= cu
             best_c[j] = cd if take_d else cu
-            is_diag[j] = 1.0 if take_d else 0.0
-        dc = d_cur[0]
+            step[j] = DIAG if take_d else UP
         for j in range(1, m):
             cl = dc + cost[j]
-            diag = is_diag[j] > 0.5
-            take_l = (cl < best_c[j]) if diag else (cl <= best_c[j])
-            dc = cl if take_l else best_c[j]
+            cp = best_c[j]
+            # On a tie D is the same either way: only the step code needs the tie rule,
+            # and it stays off the serial chain.
+            dc = cl if cl < cp else cp
             d_cur[j] = dc
-            step[j] = LEFT if take_l else (DIAG if diag else UP)
-
-
-@njit(cache=True)
-def open_end(d_row, l_row, plw):
-    """Reference frame with the smallest D (or D / L): the first one on ties."""
-    best = 0
-    if plw:
-        for j in range(1, d_row.shape[0]):
-            if d_row[j] * l_row[best] < d_row[best] * l_row[j]:
-                best = j
-    else:
-        for j in range(1, d_row.shape[0]):
-            if d_row[j] < d_row[best]:
-                best = j
+            sj = step[j]
+            step[j] = LEFT if (cl < cp) | ((cl == cp) & (sj == UP)) else sj
+            better = dc < bd
+            best = j if better else best
+            bd = dc if better else bd
     return best
 
 
@@ -196,24 +225,16 @@ def backtrace_ratio(d, length, i, j):
 
 @njit(cache=True)
 def forward(query, weights, wsum, ref, d, length, step, diag_w, plw, scratch, qw):
-    """Rows 0 .. n-1 of D, L and step for a whole (checked) query."""
+    """Rows 0 .. n-1 of D, L and step for a whole (checked) query; returns the open-end
+    choice of the last row."""
+    best = 0
     for i in range(query.shape[0]):
         weigh_frame(query[i], weights, qw)
         cost_row(qw, wsum, ref, scratch[0])
-        dp_row(
-            scratch[0],
-            d[i - 1] if i > 0 else d[0],
-            length[i - 1] if i > 0 else length[0],
-            d[i],
-            length[i],
-            step[i],
-            i == 0,
-            diag_w,
-            plw,
-            scratch[1],
-            scratch[2],
-            scratch[3],
-        )
+        prev = i - 1 if i > 0 else 0
+        best = dp_row(scratch[0], d[prev], length[prev], d[i], length[i], step[i], i == 0,
+                      diag_w, plw, scratch[1], scratch[2], scratch[3])
+    return best
 
 
 @njit(cache=True)
@@ -232,8 +253,5 @@ def push(frame, weights, wsum, ref, d, length, step, i, diag_w, plw, scratch, qw
         return status
     cost_row(qw, wsum, ref, scratch[0])
     prev = i - 1 if i > 0 else 0
-    dp_row(
-        scratch[0], d[prev], length[prev], d[i], length[i], step[i], i == 0,
-        diag_w, plw, scratch[1], scratch[2], scratch[3],
-    )
-    return open_end(d[i], length[i], plw)
+    return dp_row(scratch[0], d[prev], length[prev], d[i], length[i], step[i], i == 0,
+                  diag_w, plw, scratch[1], scratch[2], scratch[3])

@@ -127,9 +127,9 @@ def align(
     d = np.empty((n, m))
     length = np.empty((n, m))
     step = np.empty((n, m), dtype=np.uint8)
-    K.forward(q, w, float(w.sum()), reference_layout(r), d, length, step, diag_w,
-              bool(path_weighting), np.empty((4, m)), np.empty(q.shape[1:]))
-    end = K.open_end(d[n - 1], length[n - 1], bool(path_weighting)) if open_end else m - 1
+    last_best = K.forward(q, w, float(w.sum()), reference_layout(r), d, length, step, diag_w,
+                          bool(path_weighting), np.empty((4, m)), np.empty(q.shape[1:]))
+    end = last_best if open_end else m - 1
     path = trace(d, length, step, n - 1, end, path_weighting, backtrace)
     total = int(length[n - 1, end]) if path_weighting else len(path)
     return Alignment(path=path, end=int(end), cost=float(d[n - 1, end]), length=total)

@@ -18,6 +18,8 @@ from numba import njit
 from ._checks import as_diagonal_weight, as_labels, as_rotations, same_joints
 from .alignment import check_backtrace, reference_layout
 
+LANES = 16  # weight vectors per kernel call: two 8-wide float32 (four float64) vectors
+
 
 def prefix_length(n_frames: int, fraction: float, minimum: int = 3) -> int:
     """Number of input frames observed at `fraction` of an `n_frames` input.
@@ -30,143 +32,179 @@ def prefix_length(n_frames: int, fraction: float, minimum: int = 3) -> int:
 
 
 @njit(cache=True)
-def _pair_quality(q, ref, qlab, rlab, w, wsum, rows, diag_w, plw, ratio, open_end, choice,
-                  out):
-    n = q.shape[0]
-    k_joints = q.shape[1]
-    m = ref.shape[2]
-    nb = w.shape[1]
-    zero = wsum[0] - wsum[0]
-    one = zero + diag_w / diag_w
-    absdot = np.empty((k_joints, m), dtype=ref.dtype)
-    d_prev = np.empty((m, nb), dtype=ref.dtype)
-    d_cur = np.empty((m, nb), dtype=ref.dtype)
-    l_prev = np.empty((m, nb), dtype=ref.dtype)
-    l_cur = np.empty((m, nb), dtype=ref.dtype)
-    cost = np.empty(nb, dtype=ref.dtype)
-    n_frac = rows.shape[0]
-    ends = np.zeros((n_frac, nb), dtype=np.int64)
-    for i in range(n):
-        for d in range(k_joints):
-            a = q[i, d, 0]
-            b = q[i, d, 1]
-            c = q[i, d, 2]
-            e = q[i, d, 3]
-            for j in range(m):
-                absdot[d, j] = abs(a * ref[d, 0, j] + b * ref[d, 1, j] + c * ref[d, 2, j]
-                                   + e * ref[d, 3, j])
-        for j in range(m):
-            for t in range(nb):
-                cost[t] = wsum[t]
-            for d in range(k_joints):
-                a = absdot[d, j]
-                for t in range(nb):
-                    cost[t] -= w[d, t] * a
-            if i == 0:
-                for t in range(nb):
-                    mc = max(cost[t], zero)
-                    if j == 0:
-                        d_cur[j, t] = mc
-                        l_cur[j, t] = one
-                    else:
-                        d_cur[j, t] = d_cur[j - 1, t] + mc
-                        l_cur[j, t] = l_cur[j - 1, t] + one
-                    choice[i, j, t] = 1
-            elif j == 0:
-                for t in range(nb):
-                    d_cur[j, t] = d_prev[j, t] + max(cost[t], zero)
-                    l_cur[j, t] = l_prev[j, t] + one
-                    choice[i, j, t] = 2
-            elif plw:
-                for t in range(nb):
-                    mc = max(cost[t], zero)
-                    dd = d_prev[j - 1, t]
-                    ldd = l_prev[j - 1, t]
-                    dl = d_cur[j - 1, t]
-                    lld = l_cur[j - 1, t]
-                    du = d_prev[j, t]
-                    lud = l_prev[j, t]
-                    # forward: smallest (D + M) / (L + 1); ties diag, left, up
-                    bc = dd + diag_w * mc
-                    bl = ldd + one
-                    fs = 0
-                    cl = dl + mc
-                    ll = lld + one
-                    tl = cl * bl < bc * ll
-                    bc = cl if tl else bc
-                    bl = ll if tl else bl
-                    fs = 1 if tl else fs
-                    cu = du + mc
-                    lu = lud + one
-                    tu = cu * bl < bc * lu
-                    d_cur[j, t] = cu if tu else bc
-                    l_cur[j, t] = lu if tu else bl
-                    fs = 2 if tu else fs
-                    if ratio:
-                        # the paper's backtrace: smallest D / L among the predecessors
-                        rs = 0
-                        rd = dd
-                        rl = ldd
-                        tl = dl * rl < rd * lld
-                        rd = dl if tl else rd
-                        rl = lld if tl else rl
-                        rs = 1 if tl else rs
-                        tu = du * rl < rd * lud
-                        rs = 2 if tu else rs
-                        choice[i, j, t] = rs
-                    else:
-                        choice[i, j, t] = fs
-            else:
-                for t in range(nb):
-                    mc = max(cost[t], zero)
-                    bc = d_prev[j - 1, t] + diag_w * mc
-                    fs = 0
-                    cl = d_cur[j - 1, t] + mc
-                    tl = cl < bc
-                    bc = cl if tl else bc
-                    fs = 1 if tl else fs
-                    cu = d_prev[j, t] + mc
-                    tu = cu < bc
-                    d_cur[j, t] = cu if tu else bc
-                    choice[i, j, t] = 2 if tu else fs
-        for f in range(n_frac):
-            if rows[f] != i:
-                continue
-            for t in range(nb):
-                best = m - 1
-                if open_end:
-                    best = 0
-                    for j in range(1, m):
-                        if plw:
-                            better = d_cur[j, t] * l_cur[best, t] < d_cur[best, t] * l_cur[j, t]
-                        else:
-                            better = d_cur[j, t] < d_cur[best, t]
-                        if better:
-                            best = j
-                ends[f, t] = best
-        d_prev, d_cur = d_cur, d_prev
-        l_prev, l_cur = l_cur, l_prev
-    for f in range(n_frac):
-        for t in range(nb):
+def _absdot(q, i, ref, out):
+    """|q_i,d . r_d,j| for every joint d and reference frame j (weight independent)."""
+    for d in range(q.shape[1]):
+        a = q[i, d, 0]
+        b = q[i, d, 1]
+        c = q[i, d, 2]
+        e = q[i, d, 3]
+        for j in range(ref.shape[2]):
+            out[d, j] = abs(a * ref[d, 0, j] + b * ref[d, 1, j] + c * ref[d, 2, j]
+                            + e * ref[d, 3, j])
+
+
+# Rows of the per-pair state array ``s`` (m, 8, LANES): D and L of the even and odd query
+# rows, the local cost of the current row, and the choice code of the current row.
+# Keeping everything the lane loops touch in one array lets LLVM prove that a store of one
+# lane cannot alias a load of the next, so the 16 lanes become SIMD vectors (measured:
+# about 8x faster than lanes spread over several arrays). Other arrays are written only in
+# separate loops (`_store_codes`) or read in `_lane_costs` before the lane loops.
+_COST, _CODE = 4, 5
+
+
+@njit(cache=True)
+def _lane_costs(absdot_t, w, wsum, zero, prod, s):
+    """Local cost of every cell of the row for every lane into ``s[:, _COST]``: one small
+    matrix product (BLAS), ``wsum - |q.r| @ w``."""
+    np.dot(absdot_t, w, prod)
+    for j in range(prod.shape[0]):
+        for t in range(LANES):
+            s[j, _COST, t] = max(wsum[t] - prod[j, t], zero)
+
+
+@njit(cache=True, inline="always")
+def _dp_lanes(s, m, pd, pl, cd, cl, diag_w, one, zero, tiny, plw, ratio, i, choice):
+    """One query row (i >= 1) of the recursion for all lanes: previous row in (pd, pl),
+    current row into (cd, cl)."""
+    for t in range(LANES):
+        s[0, cd, t] = s[0, pd, t] + s[0, _COST, t]
+        s[0, cl, t] = s[0, pl, t] + one
+        s[0, _CODE, t] = one + one
+    for j in range(1, m):
+        if plw:
+            for t in range(LANES):
+                mc = s[j, _COST, t]
+                dd = s[j - 1, pd, t]
+                ld = s[j - 1, pl, t]
+                du = s[j, pd, t]
+                lu = s[j, pl, t]
+                dl = s[j - 1, cd, t]
+                ll = s[j - 1, cl, t]
+                # forward: smallest (D + M) / (L + 1), ties diag, left, up
+                c_d = dd + diag_w * mc
+                l_d = ld + one
+                c_u = du + mc
+                l_u = lu + one
+                take_d = c_d * l_u <= c_u * l_d
+                bc = c_d if take_d else c_u
+                bl = l_d if take_d else l_u
+                c_l = dl + mc
+                l_l = ll + one
+                take_l = c_l * bl - bc * l_l < (zero if take_d else tiny)
+                s[j, cd, t] = c_l if take_l else bc
+                s[j, cl, t] = l_l if take_l else bl
+                fs = one if take_l else (zero if take_d else one + one)
+                # the paper's backtrace: smallest D / L among the predecessors
+                t_l = dl * ld < dd * ll
+                rd = dl if t_l else dd
+                rl = ll if t_l else ld
+                t_u = du * rl < rd * lu
+                rs = one + one if t_u else (one if t_l else zero)
+                s[j, _CODE, t] = rs if ratio else fs
+        else:
+            for t in range(LANES):
+                mc = s[j, _COST, t]
+                c_d = s[j - 1, pd, t] + diag_w * mc
+                c_u = s[j, pd, t] + mc
+                take_d = c_d <= c_u
+                bc = c_d if take_d else c_u
+                c_l = s[j - 1, cd, t] + mc
+                take_l = (c_l < bc) | ((c_l == bc) & ~take_d)
+                s[j, cd, t] = min(c_l, bc)
+                s[j, _CODE, t] = one if take_l else (zero if take_d else one + one)
+    _store_codes(s, i, choice)
+
+
+@njit(cache=True)
+def _store_codes(s, i, choice):
+    for j in range(1, s.shape[0]):
+        for t in range(LANES):
+            choice[i, j, t] = np.uint8(s[j, _CODE, t])
+
+
+@njit(cache=True)
+def _open_ends(s, cd, cl, plw, open_end, f, ends):
+    m = s.shape[0]
+    for t in range(LANES):
+        ends[f, t] = 0 if open_end else m - 1
+    if not open_end:
+        return
+    for t in range(LANES):
+        best = s[0, cd, t] / s[0, cl, t] if plw else s[0, cd, t]
+        for j in range(1, m):
+            r = s[j, cd, t] / s[j, cl, t] if plw else s[j, cd, t]
+            if r < best:
+                best = r
+                ends[f, t] = j
+
+
+@njit(cache=True)
+def _trace_quality(choice, rows, ends, qlab, rlab, n_lanes, out):
+    """Share of agreeing labels along the backtrace from each fraction's end cell."""
+    for f in range(rows.shape[0]):
+        for t in range(n_lanes):
             i = rows[f]
             j = ends[f, t]
             agree = 0
             total = 0
             while True:
                 total += 1
-                if qlab[i] == rlab[j]:
-                    agree += 1
+                agree += qlab[i] == rlab[j]
                 if i == 0 and j == 0:
                     break
-                s = choice[i, j, t]
-                if s == 0:
-                    i -= 1
+                code = choice[i, j, t]
+                if code != 2:
                     j -= 1
-                elif s == 1:
-                    j -= 1
-                else:
+                if code != 1:
                     i -= 1
             out[t, f] = agree / total
+
+
+@njit(cache=True)
+def _pair_quality(q, ref, qlab, rlab, w, wsum, rows, diag_w, tiny, plw, ratio, open_end,
+                  n_lanes, choice, out):
+    """Quality at each fraction for one pair and up to 16 weight vectors (lanes of ``w``).
+
+    Choice codes per cell and lane: 0 diagonal, 1 left, 2 up, as in `_kernels`; with
+    ``ratio`` they record the paper's backtrace (smallest D / L predecessor), otherwise the
+    forward choice.
+    """
+    n = q.shape[0]
+    m = ref.shape[2]
+    zero = wsum[0] - wsum[0]
+    one = diag_w / diag_w
+    absdot = np.empty((q.shape[1], m), dtype=ref.dtype)
+    prod = np.empty((m, LANES), dtype=ref.dtype)
+    s = np.empty((m, 8, LANES), dtype=ref.dtype)
+    ends = np.zeros((rows.shape[0], LANES), dtype=np.int64)
+    for i in range(n):
+        _absdot(q, i, ref, absdot)
+        _lane_costs(absdot.T, w, wsum, zero, prod, s)
+        even = i % 2 == 0
+        if i == 0:
+            for t in range(LANES):
+                s[0, 0, t] = s[0, _COST, t]
+                s[0, 1, t] = one
+                choice[0, 0, t] = 0
+            for j in range(1, m):
+                for t in range(LANES):
+                    s[j, 0, t] = s[j - 1, 0, t] + s[j, _COST, t]
+                    s[j, 1, t] = s[j - 1, 1, t] + one
+                    choice[0, j, t] = 1
+        elif even:
+            _dp_lanes(s, m, 2, 3, 0, 1, diag_w, one, zero, tiny, plw, ratio, i, choice)
+        else:
+            _dp_lanes(s, m, 0, 1, 2, 3, diag_w, one, zero, tiny, plw, ratio, i, choice)
+        for t in range(LANES):
+            choice[i, 0, t] = 2
+        for f in range(rows.shape[0]):
+            if rows[f] == i:
+                if even:
+                    _open_ends(s, 0, 1, plw, open_end, f, ends)
+                else:
+                    _open_ends(s, 2, 3, plw, open_end, f, ends)
+    _trace_quality(choice, rows, ends, qlab, rlab, n_lanes, out)
 
 
 class BatchEvaluator:
@@ -251,17 +289,22 @@ class BatchEvaluator:
             )
         if not np.isfinite(w).all() or (w < 0).any():
             raise ValueError("weights: must be finite and non-negative")
-        nb = w.shape[0]
-        wt = np.ascontiguousarray(w.T, dtype=self.dtype)
-        wsum = w.sum(axis=1).astype(self.dtype)
-        choice = np.empty((self._max_n, self._max_m, nb), dtype=np.uint8)
-        out = np.empty((nb, self.n_pairs, self.fractions.size))
-        res = np.empty((nb, self.fractions.size))
+        choice = np.empty((self._max_n, self._max_m, LANES), dtype=np.uint8)
+        out = np.empty((w.shape[0], self.n_pairs, self.fractions.size))
+        res = np.empty((LANES, self.fractions.size))
         dw = self.dtype.type(self.diagonal_weight)
-        for p, (q, r, ql, rl, rows) in enumerate(self._pairs):
-            _pair_quality(q, r, ql, rl, wt, wsum, rows, dw, self.path_weighting, self.ratio,
-                          self.open_end, choice, res)
-            out[:, p, :] = res
+        tiny = np.finfo(self.dtype).smallest_subnormal
+        for start in range(0, w.shape[0], LANES):
+            block = w[start:start + LANES]
+            nb = block.shape[0]
+            # padded lanes carry zero weights and are dropped
+            wt = np.zeros((self.n_joints, LANES), dtype=self.dtype)
+            wt[:, :nb] = block.T
+            wsum = wt.sum(axis=0, dtype=np.float64).astype(self.dtype)
+            for p, (q, r, ql, rl, rows) in enumerate(self._pairs):
+                _pair_quality(q, r, ql, rl, wt, wsum, rows, dw, tiny, self.path_weighting,
+                              self.ratio, self.open_end, nb, choice, res)
+                out[start:start + nb, p, :] = res[:nb]
         return out
 
     def error(self, weights) -> np.ndarray:

@@ -1,0 +1,155 @@
+"""`wooedtw bench`: speed of the online aligner and the batch evaluator, side by side with
+the peer pipeline a user would write (NumPy cost matrix + dtw-python open-end DTW).
+
+Every figure is a median over repeated runs in the same process, after compilation, so that
+the ratios compare like with like on the same machine at the same moment.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from .alignment import local_cost
+from .batch import BatchEvaluator, prefix_length
+from .labels import alignment_quality
+from .online import OnlineAligner
+
+
+def smooth_motion(rng: np.random.Generator, n: int, k: int, speed: float = 1.0) -> np.ndarray:
+    """A smooth random movement (n, k, 4): each joint turns about a fixed axis with a sine
+    angle. Timing data only; the realistic squat generator is `wooedtw.synth`."""
+    axes = rng.normal(size=(k, 3))
+    axes /= np.linalg.norm(axes, axis=1, keepdims=True)
+    t = np.linspace(0, np.pi * speed, n)[:, None]
+    angle = rng.uniform(0.2, 1.5, size=k) * np.sin(t + rng.uniform(0, np.pi, size=k))
+    q = np.empty((n, k, 4))
+    q[..., 0] = np.cos(angle / 2)
+    q[..., 1:] = np.sin(angle / 2)[..., None] * axes
+    return q
+
+
+def _segments(n: int, parts: int = 5) -> np.ndarray:
+    return np.minimum(np.arange(n) * parts // n, parts - 1)
+
+
+def _median_time(fn, repeats: int) -> float:
+    times = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t0)
+    return float(np.median(times))
+
+
+def _peer():
+    try:
+        import dtw
+    except ImportError:  # the peer is a dev dependency
+        return None
+    pattern = dtw.StepPattern(dtw.symmetric1.mx, hint="N")
+
+    def open_end(cost):
+        res = dtw.dtw(cost, step_pattern=pattern, open_end=True)
+        return np.column_stack([res.index1, res.index2])
+
+    return open_end
+
+
+def bench_online(m=600, k=19, n=600, repeats=5, seed=1):
+    """Per-frame update and backtrace times of `OnlineAligner` (path-length weighting)."""
+    rng = np.random.default_rng(seed)
+    ref = smooth_motion(rng, m, k)
+    query = smooth_motion(rng, n, k, 1.1)
+    al = OnlineAligner(ref, path_weighting=True)
+    for f in query[:5]:  # compile outside the measured loop
+        al.push(f)
+    al.path()
+    push = []
+    for _ in range(repeats):
+        al.reset(capacity=n)
+        for f in query:
+            t0 = time.perf_counter()
+            al.push(f)
+            push.append(time.perf_counter() - t0)
+    rows = [("online update per frame (median)", float(np.median(push)))]
+    for frac in (0.2, 0.6, 1.0):
+        al.reset(capacity=n)
+        for f in query[: prefix_length(n, frac)]:
+            al.push(f)
+        rows.append((f"backtrace at {frac:.0%} of the input", _median_time(al.path, 200)))
+    rows.append(("update + backtrace at 100%", rows[0][1] + rows[-1][1]))
+    peer = _peer()
+    if peer is not None:
+        cost = local_cost(query, ref)
+        t_peer = _median_time(lambda: peer(cost), 15)
+        t_peer_full = _median_time(lambda: peer(local_cost(query, ref)), 15)
+        rows.append(("dtw-python open-end, 600-frame prefix (cost given)", t_peer))
+        rows.append(("dtw-python open-end incl. cost matrix", t_peer_full))
+        rows.append(("ratio dtw-python (cost given) / update", t_peer / rows[0][1]))
+    return rows
+
+
+def bench_batch(pairs=8, n=500, k=19, batch=12, fractions=20, repeats=3, seed=2):
+    """Batch evaluator (one CMA-ES generation) against the peer pipeline."""
+    rng = np.random.default_rng(seed)
+    ref = smooth_motion(rng, n, k)
+    data = []
+    for _ in range(pairs):
+        q = smooth_motion(rng, n, k, rng.uniform(0.8, 1.2))
+        data.append((q, ref, _segments(n), _segments(n)))
+    fr = np.arange(1, fractions + 1) / fractions
+    weights = rng.uniform(0.9, 1.1, size=(batch, k))
+    ev = BatchEvaluator(data, fr)
+    ev.error(weights)  # compile
+    t = _median_time(lambda: ev.error(weights), repeats)
+    per_pair_weight = t / (pairs * batch)
+    rows = [
+        ("batch evaluator per cell and weight vector", t / (ev.n_cells * batch)),
+        ("batch evaluator per (pair, weight vector), all fractions", per_pair_weight),
+    ]
+    peer = _peer()
+    if peer is not None:
+        q, r, qs, rs = data[0]
+        w = weights[0]
+
+        def pipeline():
+            # what a user would write: NumPy cost matrix, one open-end DTW per fraction
+            dots = np.abs(np.einsum("ikc,jkc->ijk", q, r))
+            cost = ((1.0 - dots) * w).sum(axis=2)
+            for f in fr:
+                rows_f = prefix_length(n, f)
+                alignment_quality(peer(cost[:rows_f]), qs, rs)
+
+        t_peer = _median_time(pipeline, repeats)
+        rows.append(("peer pipeline per (pair, weight vector)", t_peer))
+        rows.append(("ratio peer / batch evaluator", t_peer / per_pair_weight))
+    return rows
+
+
+def _fmt(name: str, value: float) -> str:
+    if name.startswith("ratio"):
+        return f"{name:<58} {value:>12.0f} x"
+    if value < 1e-6:
+        return f"{name:<58} {value * 1e9:>12.2f} ns"
+    if value < 1e-3:
+        return f"{name:<58} {value * 1e6:>12.2f} us"
+    return f"{name:<58} {value * 1e3:>12.2f} ms"
+
+
+def run(quick: bool = False) -> list[tuple[str, float]]:
+    """Run both benchmarks and return (name, seconds or ratio) rows."""
+    if quick:
+        rows = bench_online(m=200, n=200, repeats=2) + bench_batch(pairs=2, n=150, repeats=1)
+    else:
+        rows = bench_online() + bench_batch()
+    return rows
+
+
+def main(quick: bool = False) -> int:
+    print("wooedtw bench: reference 600 frames x 19 joints, path-length weighting"
+          if not quick else "wooedtw bench --quick: small sizes, for a smoke test")
+    for name, value in run(quick):
+        print(_fmt(name, value), flush=True)
+    return 0
