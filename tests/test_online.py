@@ -96,3 +96,17 @@ def test_online_segmentation_transfers_reference_labels(rng):
         seen.append(al.segment())
     np.testing.assert_array_equal(seen, labels[:35])
     assert al.progress == pytest.approx(34 / 39)
+
+
+def test_float32_online_is_close_to_exact(rng):
+    q, r = smooth_motion(rng, 120, 19, 1.1), smooth_motion(rng, 100, 19)
+    exact = wooedtw.OnlineAligner(r)
+    fast = wooedtw.OnlineAligner(r, dtype=np.float32)
+    e64 = np.array([exact.push(f) for f in q])
+    e32 = np.array([fast.push(f) for f in q])
+    assert np.mean(e64 == e32) > 0.95
+    assert np.abs(e64 - e32).max() <= 3
+    a, b = exact.alignment(), fast.alignment()
+    assert b.cost == pytest.approx(a.cost, rel=1e-4)
+    with pytest.raises(ValueError, match="dtype: must be float32 or float64"):
+        wooedtw.OnlineAligner(r, dtype=np.int32)

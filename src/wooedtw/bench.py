@@ -62,31 +62,38 @@ def bench_online(m=600, k=19, n=600, repeats=5, seed=1):
     rng = np.random.default_rng(seed)
     ref = smooth_motion(rng, m, k)
     query = smooth_motion(rng, n, k, 1.1)
-    al = OnlineAligner(ref, path_weighting=True)
-    for f in query[:5]:  # compile outside the measured loop
-        al.push(f)
-    al.path()
-    push = []
-    for _ in range(repeats):
-        al.reset(capacity=n)
-        for f in query:
-            t0 = time.perf_counter()
+    def per_frame(al):
+        for f in query[:5]:  # compile outside the measured loop
             al.push(f)
-            push.append(time.perf_counter() - t0)
-    rows = [("online update per frame (median)", float(np.median(push)))]
+        al.path()
+        times = []
+        for _ in range(repeats):
+            al.reset(capacity=n)
+            for f in query:
+                t0 = time.perf_counter()
+                al.push(f)
+                times.append(time.perf_counter() - t0)
+        return float(np.median(times))
+
+    fast = per_frame(OnlineAligner(ref, path_weighting=True, dtype=np.float32))
+    al = OnlineAligner(ref, path_weighting=True)
+    push = [per_frame(al)]
+    rows = [("online update per frame (median)", push[0]),
+            ("online update per frame, dtype=float32 (median)", fast)]
     for frac in (0.2, 0.6, 1.0):
         al.reset(capacity=n)
         for f in query[: prefix_length(n, frac)]:
             al.push(f)
         rows.append((f"backtrace at {frac:.0%} of the input", _median_time(al.path, 200)))
     rows.append(("update + backtrace at 100%", rows[0][1] + rows[-1][1]))
+    prefix = f"{n}-frame input against the {m}-frame reference"
     peer = _peer()
     if peer is not None:
         cost = local_cost(query, ref)
         t_peer = _median_time(lambda: peer(cost), 15)
         t_peer_full = _median_time(lambda: peer(local_cost(query, ref)), 15)
-        rows.append(("dtw-python open-end, 600-frame prefix (cost given)", t_peer))
-        rows.append(("dtw-python open-end incl. cost matrix", t_peer_full))
+        rows.append((f"dtw-python open-end, {prefix} (cost given)", t_peer))
+        rows.append(("dtw-python open-end incl. NumPy cost matrix", t_peer_full))
         rows.append(("ratio dtw-python (cost given) / update", t_peer / rows[0][1]))
     return rows
 
@@ -130,12 +137,12 @@ def bench_batch(pairs=8, n=500, k=19, batch=12, fractions=20, repeats=3, seed=2)
 
 def _fmt(name: str, value: float) -> str:
     if name.startswith("ratio"):
-        return f"{name:<58} {value:>12.0f} x"
+        return f"{name:<66} {value:>10.0f} x"
     if value < 1e-6:
-        return f"{name:<58} {value * 1e9:>12.2f} ns"
+        return f"{name:<66} {value * 1e9:>10.2f} ns"
     if value < 1e-3:
-        return f"{name:<58} {value * 1e6:>12.2f} us"
-    return f"{name:<58} {value * 1e3:>12.2f} ms"
+        return f"{name:<66} {value * 1e6:>10.2f} us"
+    return f"{name:<66} {value * 1e3:>10.2f} ms"
 
 
 def run(quick: bool = False) -> list[tuple[str, float]]:

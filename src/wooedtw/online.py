@@ -33,6 +33,12 @@ class OnlineAligner:
         Backtrace rule of `path` (see `align`).
     reference_segments : array_like, shape (m,), optional
         Segment label per reference frame; enables `segment` (online segmentation).
+    dtype : {numpy.float64, numpy.float32}, default float64
+        Precision of the local cost. float64 equals `align` bit for bit; float32 stores the
+        reference in single precision, which halves the memory swept per frame (the kernel
+        alone runs about 30 % faster; measured through `push` the gain is lost in noise so
+        far), at a cost error of about 1e-7 per joint (D and L stay float64). Where that
+        rounding decides a near-tie the path can differ from `align`.
 
     Examples
     --------
@@ -44,9 +50,12 @@ class OnlineAligner:
     """
 
     def __init__(self, reference, weights=None, *, path_weighting=True, diagonal_weight=1.0,
-                 backtrace="ratio", reference_segments=None):
+                 backtrace="ratio", reference_segments=None, dtype=np.float64):
         r = as_rotations(reference, "reference")
-        self._ref = reference_layout(r)
+        self.dtype = np.dtype(dtype)
+        if self.dtype not in (np.float32, np.float64):
+            raise ValueError(f"dtype: must be float32 or float64, got {self.dtype}")
+        self._ref = reference_layout(r).astype(self.dtype)
         self.n_joints = r.shape[1]
         self.n_reference = r.shape[0]
         self.weights = as_weights(weights, self.n_joints)
@@ -65,7 +74,7 @@ class OnlineAligner:
                 f"got shape {self.reference_segments.shape}"
             )
         self._scratch = np.empty((4, self.n_reference))
-        self._qw = np.empty((self.n_joints, 4))
+        self._qw = np.empty((self.n_joints, 4), dtype=self.dtype)
         self.reset()
 
     def reset(self, capacity: int = 256) -> None:
