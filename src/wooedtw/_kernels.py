@@ -11,9 +11,10 @@ the same row functions, so online results equal batch results bit for bit.
 Step codes stored per cell: 0 diagonal (i-1, j-1), 1 left (i, j-1), 2 up (i-1, j).
 Ties are broken in that order, as dtw-python's ``symmetric1`` does.
 
-Path-length weighting compares ratios ``D / L`` by cross-multiplication
-(``a / la < b / lb  <=>  a * lb < b * la``, L > 0) to keep divisions off the serial
-dependency chain of the row.
+Path-length weighting compares the candidates of the recursion and of the paper's backtrace
+by cross-multiplication (``a / la < b / lb  <=>  a * lb < b * la``, L > 0) to keep divisions
+off the serial dependency chain of the row; the open-end choice divides, in a separate
+vectorised pass, as the paper's ``argmin D / L`` reads.
 """
 
 from __future__ import annotations
@@ -101,10 +102,10 @@ def dp_row(cost, d_prev, l_prev, d_cur, l_cur, step, first, diag_w, plw, best_c,
     """Fill one row of the accumulated cost D, path length L and step code.
 
     Returns the open-end choice of the row: the reference frame with the smallest D (or
-    D / L with path weighting), the first on ties. ``best_c``, ``best_l``, ``tie`` are scratch:
-    the better of the two candidates from the previous row is chosen in a first,
-    vectorisable pass, so only the comparison with the left neighbour (and the running
-    open-end minimum, which overlaps it) stays on the serial chain.
+    D / L with path weighting), the first on ties. ``best_c``, ``best_l``, ``tie`` are
+    scratch: the better of the two candidates from the previous row is chosen in a first,
+    vectorisable pass, so only the comparison with the left neighbour stays on the serial
+    chain; the D / L minimum is a third, vectorised pass (`ratio_argmin`).
     """
     m = cost.shape[0]
     if first:
