@@ -12,9 +12,8 @@ Step codes stored per cell: 0 diagonal (i-1, j-1), 1 left (i, j-1), 2 up (i-1, j
 Ties are broken in that order, as dtw-python's ``symmetric1`` does.
 
 Path-length weighting compares the candidates of the recursion and of the paper's backtrace
-by cross-multiplication (``a / la < b / lb  <=>  a * lb < b * la``, L > 0) to keep divisions
-off the serial dependency chain of the row; the open-end choice divides, in a separate
-vectorised pass, as the paper's ``argmin D / L`` reads.
+and the open-end choice by cross-multiplication (``a / la < b / lb  <=>  a * lb < b * la``,
+L > 0), which keeps divisions off the serial dependency chains.
 """
 
 from __future__ import annotations
@@ -29,12 +28,16 @@ _TINY = 5e-324  # smallest positive subnormal float64
 
 
 @njit(cache=True)
-def cost_row(qw, wsum, ref, out):
-    """Local cost of one weighted query frame ``qw`` (K, 4) to every reference frame."""
+def cost_row(qw, wsum, ref, acc, out):
+    """Local cost of one weighted query frame ``qw`` (K, 4) to every reference frame.
+
+    ``acc`` accumulates in the reference's precision (``acc`` may be ``out`` for float64);
+    ``out`` receives the float64 cost.
+    """
     k_joints = ref.shape[0]
     m = ref.shape[2]
     for j in range(m):
-        out[j] = 0.0
+        acc[j] = 0.0
     for d in range(k_joints):
         a = qw[d, 0]
         b = qw[d, 1]
@@ -45,10 +48,10 @@ def cost_row(qw, wsum, ref, out):
         r2 = ref[d, 2]
         r3 = ref[d, 3]
         for j in range(m):
-            out[j] += abs(fma(e, r3[j], fma(c, r2[j], fma(b, r1[j], a * r0[j]))))
+            acc[j] += abs(fma(e, r3[j], fma(c, r2[j], fma(b, r1[j], a * r0[j]))))
     for j in range(m):
         # Rounding can push |q.r| a hair above 1: costs stay non-negative.
-        out[j] = max(wsum - out[j], 0.0)
+        out[j] = max(wsum - acc[j], 0.0)
 
 
 @njit(cache=True)
@@ -74,26 +77,39 @@ def weigh_frame(frame, weights, out):
     return 0
 
 
-@njit(fastmath={"nnan", "ninf", "nsz", "reassoc"})
-def _min(x):
-    # min is exact, so the reassociation that lets it vectorise changes nothing
-    v = x[0]
-    for j in range(1, x.shape[0]):
-        v = min(v, x[j])
-    return v
+@njit(cache=True, inline="always")
+def _less(d, length, a, b):
+    """D / L of cell a is below that of cell b (cross-multiplied), or equal with a < b."""
+    x = d[a] * length[b]
+    y = d[b] * length[a]
+    return (x < y) | ((x == y) & (a < b))
 
 
 @njit(cache=True)
-def ratio_argmin(d_row, l_row, tmp):
-    """First reference frame with the smallest D / L (the open-end choice with path-length
-    weighting); ``tmp`` is scratch."""
-    for j in range(d_row.shape[0]):
-        tmp[j] = d_row[j] / l_row[j]
-    v = _min(tmp)
-    for j in range(tmp.shape[0]):
-        if tmp[j] == v:
-            return j
-    return 0
+def ratio_argmin(d_row, l_row):
+    """First reference frame with the smallest D / L: the open-end choice with path-length
+    weighting. Four interleaved running minima keep the compare-select chains short; the
+    first frame wins ties, as a plain scan would give."""
+    m = d_row.shape[0]
+    b0 = 0
+    b1 = min(1, m - 1)
+    b2 = min(2, m - 1)
+    b3 = min(3, m - 1)
+    k = 4
+    while k + 4 <= m:
+        b0 = k if _less(d_row, l_row, k, b0) else b0
+        b1 = k + 1 if _less(d_row, l_row, k + 1, b1) else b1
+        b2 = k + 2 if _less(d_row, l_row, k + 2, b2) else b2
+        b3 = k + 3 if _less(d_row, l_row, k + 3, b3) else b3
+        k += 4
+    while k < m:
+        b0 = k if _less(d_row, l_row, k, b0) else b0
+        k += 1
+    best = b0
+    best = b1 if _less(d_row, l_row, b1, best) else best
+    best = b2 if _less(d_row, l_row, b2, best) else best
+    best = b3 if _less(d_row, l_row, b3, best) else best
+    return best
 
 
 @njit(cache=True)
@@ -105,7 +121,7 @@ def dp_row(cost, d_prev, l_prev, d_cur, l_cur, step, first, diag_w, plw, best_c,
     D / L with path weighting), the first on ties. ``best_c``, ``best_l``, ``tie`` are
     scratch: the better of the two candidates from the previous row is chosen in a first,
     vectorisable pass, so only the comparison with the left neighbour stays on the serial
-    chain; the D / L minimum is a third, vectorised pass (`ratio_argmin`).
+    chain; the D / L minimum is a third pass (`ratio_argmin`).
     """
     m = cost.shape[0]
     if first:
@@ -126,7 +142,7 @@ def dp_row(cost, d_prev, l_prev, d_cur, l_cur, step, first, diag_w, plw, best_c,
     best = 0
     if first:
         if plw:
-            return ratio_argmin(d_cur, l_cur, tie)
+            return ratio_argmin(d_cur, l_cur)
         return 0  # D grows along the first row: the first frame is the first minimum
     if plw:
         for j in range(1, m):
@@ -153,8 +169,8 @@ def dp_row(cost, d_prev, l_prev, d_cur, l_cur, step, first, diag_w, plw, best_c,
             d_cur[j] = dc
             l_cur[j] = lc
             step[j] = LEFT if take_l else step[j]
-        # a running D / L minimum would be a second serial chain: use a vectorised pass
-        return ratio_argmin(d_cur, l_cur, tie)
+        # a running D / L minimum here would be a second serial chain: a pass of its own
+        return ratio_argmin(d_cur, l_cur)
     else:
         for j in range(1, m):
             cd = d_prev[j - 1] + diag_w * cost[j]
@@ -231,7 +247,7 @@ def forward(query, weights, wsum, ref, d, length, step, diag_w, plw, scratch, qw
     best = 0
     for i in range(query.shape[0]):
         weigh_frame(query[i], weights, qw)
-        cost_row(qw, wsum, ref, scratch[0])
+        cost_row(qw, wsum, ref, scratch[0], scratch[0])
         prev = i - 1 if i > 0 else 0
         best = dp_row(scratch[0], d[prev], length[prev], d[i], length[i], step[i], i == 0,
                       diag_w, plw, scratch[1], scratch[2], scratch[3])
@@ -242,17 +258,18 @@ def forward(query, weights, wsum, ref, d, length, step, diag_w, plw, scratch, qw
 def cost_matrix(query, weights, wsum, ref, out, qw):
     for i in range(query.shape[0]):
         weigh_frame(query[i], weights, qw)
-        cost_row(qw, wsum, ref, out[i])
+        cost_row(qw, wsum, ref, out[i], out[i])
 
 
 @njit(cache=True)
-def push(frame, weights, wsum, ref, d, length, step, i, diag_w, plw, scratch, qw):
+def push(frame, weights, wsum, ref, d, length, step, i, diag_w, plw, scratch, qw, acc):
     """Append query row ``i``: O(m K) work whatever ``i`` is. Returns the open-end
-    estimate for this frame, or a negative code from `weigh_frame` for bad input."""
+    estimate for this frame, or a negative code from `weigh_frame` for bad input.
+    ``qw`` and ``acc`` are scratch in the reference's precision."""
     status = weigh_frame(frame, weights, qw)
     if status < 0:
         return status
-    cost_row(qw, wsum, ref, scratch[0])
+    cost_row(qw, wsum, ref, acc, scratch[0])
     prev = i - 1 if i > 0 else 0
     return dp_row(scratch[0], d[prev], length[prev], d[i], length[i], step[i], i == 0,
                   diag_w, plw, scratch[1], scratch[2], scratch[3])

@@ -131,11 +131,15 @@ def _open_ends(s, cd, cl, plw, open_end, f, ends):
     if not open_end:
         return
     for t in range(LANES):
-        best = s[0, cd, t] / s[0, cl, t] if plw else s[0, cd, t]
+        bd = s[0, cd, t]
+        bl = s[0, cl, t]
         for j in range(1, m):
-            r = s[j, cd, t] / s[j, cl, t] if plw else s[j, cd, t]
-            if r < best:
-                best = r
+            dj = s[j, cd, t]
+            lj = s[j, cl, t]
+            # D / L cross-multiplied, as in the scalar kernel; the first frame wins ties
+            if (dj * bl < bd * lj) if plw else (dj < bd):
+                bd = dj
+                bl = lj
                 ends[f, t] = j
 
 
