@@ -1,30 +1,138 @@
-"""Command line: ``wooedtw <command>``."""
+"""Command line: ``wooedtw <command>``. Bad input: one line on stderr, exit code 2."""
 
 from __future__ import annotations
 
 import argparse
+import json
 import sys
+from pathlib import Path
+
+
+def _kv(text: str) -> tuple[str, object]:
+    if "=" not in text:
+        raise argparse.ArgumentTypeError(f"expected key=value, got {text!r}")
+    key, value = text.split("=", 1)
+    try:
+        return key, json.loads(value)
+    except json.JSONDecodeError:
+        return key, value
+
+
+def _progress(label: str):
+    def show(done: int, total: int) -> None:
+        if done == total or done % 10 == 0:
+            print(f"{label}: {done}/{total}", file=sys.stderr, flush=True)
+    return show
 
 
 def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="wooedtw", description=__doc__)
     sub = p.add_subparsers(dest="command", required=True)
+
     b = sub.add_parser("bench", help="time the online aligner and batch evaluator vs peers")
     b.add_argument("--quick", action="store_true", help="small sizes (smoke test)")
+
+    s = sub.add_parser("synth", help="generate the synthetic squat data set")
+    s.add_argument("out", type=Path, help="data set folder to write")
+    s.add_argument("--set", dest="settings", type=_kv, action="append", default=[],
+                   metavar="KEY=VALUE", help="a SquatConfig setting (JSON value)")
+
+    g = sub.add_parser("ingest", help="read real recordings into a data set")
+    g.add_argument("--format", required=True, choices=["ui-prmd", "bvh", "table"])
+    g.add_argument("source", type=Path, help="UI-PRMD folder, BVH folder or table file")
+    g.add_argument("out", type=Path, help="data set folder to write")
+    g.add_argument("--movement", default="m01", help="UI-PRMD movement (m01, m03, m05)")
+    g.add_argument("--joints", nargs="+", help="joints to keep, by name, in this order")
+    g.add_argument("--action", help="motor action name (bvh, table)")
+    g.add_argument("--segments", nargs="+", help="ordered segment names (bvh, table)")
+    g.add_argument("--frame-rate", type=float, help="frames per second (ui-prmd, table)")
+    g.add_argument("--max-gap", type=int, default=30, help="longest gap filled (frames)")
+
+    f = sub.add_parser("folds", help="subject-grouped k-fold split of a data set")
+    f.add_argument("dataset", type=Path)
+    f.add_argument("out", type=Path, help="CSV to write (recording, subject, fold)")
+    f.add_argument("--folds", type=int, default=5)
+    f.add_argument("--seed", type=int, default=1)
+
+    i = sub.add_parser("info", help="recordings, subjects, frames, segment shares")
+    i.add_argument("dataset", type=Path)
+    i.add_argument("--ranges", action="store_true", help="also per-joint motion ranges")
     return p
+
+
+def _synth(args) -> int:
+    from .recording import save
+    from .synth import SquatConfig, generate
+
+    cfg = SquatConfig.from_dict(dict(args.settings))
+    ds = generate(cfg, progress=_progress("synth"))
+    save(ds, args.out)
+    print(f"wrote {args.out}: {len(ds)} recordings of {len(ds.subjects)} subjects")
+    return 0
+
+
+def _ingest(args) -> int:
+    from . import ingest
+    from .recording import save
+    from .skeleton import SQUAT_SEGMENTS
+
+    segments = tuple(args.segments) if args.segments else SQUAT_SEGMENTS
+    if args.format == "ui-prmd":
+        kw = dict(movement=args.movement, max_gap=args.max_gap, segment_names=segments)
+        if args.joints:
+            kw["joints"] = tuple(args.joints)
+        if args.frame_rate:
+            kw["frame_rate"] = args.frame_rate
+        ds = ingest.read_uiprmd(args.source, ingest.UIPRMDOptions(**kw),
+                                progress=_progress("ingest"))
+    elif args.format == "bvh":
+        ds = ingest.read_bvh_folder(args.source, args.action or "action", segments,
+                                    joints=args.joints)
+    else:
+        if not args.frame_rate:
+            raise ValueError("--frame-rate: required for --format table")
+        ds = ingest.read_table(args.source, args.action or "action", segments,
+                               args.frame_rate, args.max_gap)
+    save(ds, args.out)
+    print(f"wrote {args.out}: {len(ds)} recordings of {len(ds.subjects)} subjects")
+    return 0
+
+
+def _folds(args) -> int:
+    from .folds import make_folds
+    from .recording import atomic_write_csv, load
+
+    table = make_folds(load(args.dataset), args.folds, args.seed)
+    atomic_write_csv(args.out, table)
+    print(f"wrote {args.out}: {table['fold'].value_counts().sort_index().tolist()} "
+          "test recordings per fold")
+    return 0
+
+
+def _info(args) -> int:
+    from .info import joint_ranges, summary
+    from .recording import load
+
+    ds = load(args.dataset)
+    for key, value in summary(ds).items():
+        print(f"{key:<40} {value}")
+    if args.ranges:
+        print(joint_ranges(ds).to_string(index=False, float_format="%.1f"))
+    return 0
 
 
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
+    commands = {"synth": _synth, "ingest": _ingest, "folds": _folds, "info": _info}
     try:
         if args.command == "bench":
             from .bench import main as bench
 
             return bench(quick=args.quick)
+        return commands[args.command](args)
     except ValueError as exc:  # bad input: one line, exit code 2, no traceback
         print(f"error: {exc}", file=sys.stderr)
         return 2
-    return 1
 
 
 if __name__ == "__main__":

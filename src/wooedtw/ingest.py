@@ -1,0 +1,356 @@
+"""Real recordings in: UI-PRMD (Vicon), BVH with a segment sidecar, and plain tables.
+
+Every reader returns a `Dataset` and raises ValueError naming the file and the problem.
+"""
+
+from __future__ import annotations
+
+import gzip
+import re
+import zlib
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from .recording import Dataset, Recording, segments_from_starts
+from .rotations import euler_to_wxyz, fill_gaps, relative_to_first
+from .skeleton import SQUAT_SEGMENTS
+
+# ---------------------------------------------------------------------------------------
+# UI-PRMD
+
+#: The 39 Vicon segments of the angle files, in column order (dataset paper, Table 2).
+UIPRMD_SEGMENTS: tuple[str, ...] = (
+    "Head", "Left head", "Right head", "Left neck", "Right neck", "Left clavicle",
+    "Right clavicle", "Thorax", "Left thorax", "Right thorax", "Pelvis", "Left pelvis",
+    "Right pelvis", "Left hip", "Right hip", "Left femur", "Right femur", "Left knee",
+    "Right knee", "Left tibia", "Right tibia", "Left ankle", "Right ankle", "Left foot",
+    "Right foot", "Left toe", "Right toe", "Left shoulder", "Right shoulder", "Left elbow",
+    "Right elbow", "Left radius", "Right radius", "Left wrist", "Right wrist",
+    "Left upperhand", "Right upperhand", "Left hand", "Right hand",
+)
+#: A default selection of 19 segments: no exact mirror copies (the angle files repeat
+#: several triples, e.g. 'Left head'/'Right head'), no constant ones (the elbows).
+UIPRMD_19: tuple[str, ...] = (
+    "Pelvis", "Head", "Left neck", "Left clavicle", "Right clavicle", "Thorax",
+    "Right thorax", "Left femur", "Right femur", "Left knee", "Right knee", "Left tibia",
+    "Right tibia", "Left foot", "Right foot", "Left radius", "Right radius", "Left wrist",
+    "Right wrist",
+)
+#: Plug-in Gait markers of the position files whose height gives the pelvis height.
+UIPRMD_PELVIS_MARKERS = (23, 24, 25, 26)  # LASI, RASI, LPSI, RPSI
+UIPRMD_ACTIONS = {"m01": "deep squat", "m03": "inline lunge", "m05": "sit to stand"}
+_NAME = re.compile(r"^(m\d\d)_(s\d\d)_(e\d\d)_angles\.txt(\.gz)?$")
+
+
+@dataclass(frozen=True)
+class PhaseThresholds:
+    """Segments from the vertical pelvis trajectory.
+
+    With ``drop = (standing - height) / (standing - lowest)`` (0 standing, 1 at the
+    bottom; standing = median height over the first `baseline_s` seconds): preparation until
+    drop first reaches `leave`; going down until it first reaches `bottom`; is down until it
+    last exceeds `bottom`; going up until it last exceeds `leave`; wrap-up after.
+    """
+
+    leave: float = 0.1
+    bottom: float = 0.9
+    baseline_s: float = 0.3
+    smooth_frames: int = 5
+
+    def check(self) -> None:
+        if not 0 < self.leave < self.bottom < 1:
+            raise ValueError(f"thresholds: need 0 < leave < bottom < 1, got leave="
+                             f"{self.leave}, bottom={self.bottom}")
+
+
+def phases_from_height(height: np.ndarray, frame_rate: float, thresholds: PhaseThresholds,
+                       where: str) -> np.ndarray:
+    """Five segment indices per frame from a vertical trajectory (NaN = missing)."""
+    thresholds.check()
+    h = pd.Series(height).interpolate(limit_direction="both").to_numpy()
+    if not np.isfinite(h).all():
+        raise ValueError(f"{where}: no usable pelvis height")
+    if thresholds.smooth_frames > 1:
+        h = pd.Series(h).rolling(thresholds.smooth_frames, center=True,
+                                 min_periods=1).mean().to_numpy()
+    n_base = max(1, int(round(thresholds.baseline_s * frame_rate)))
+    standing = float(np.median(h[:n_base]))
+    low = float(h.min())
+    if standing - low <= 0:
+        raise ValueError(f"{where}: the pelvis never drops below its starting height")
+    drop = (standing - h) / (standing - low)
+    above_leave = np.flatnonzero(drop >= thresholds.leave)
+    above_bottom = np.flatnonzero(drop >= thresholds.bottom)
+    starts = [0, above_leave[0], above_bottom[0], above_bottom[-1] + 1, above_leave[-1] + 1]
+    n = len(h)
+    # degenerate timings (e.g. no wrap-up): keep every segment at least one frame long
+    for k in range(1, 5):
+        starts[k] = min(max(starts[k], starts[k - 1] + 1), n - 5 + k)
+    return segments_from_starts(starts, n, where)
+
+
+def _read_table(path: Path, columns: int) -> np.ndarray:
+    try:
+        opener = gzip.open if path.suffix == ".gz" else open
+        with opener(path, "rt") as fh:
+            text = fh.read()
+    except FileNotFoundError:
+        raise ValueError(f"{path}: missing") from None
+    except (OSError, EOFError, zlib.error) as exc:
+        raise ValueError(f"{path}: unreadable ({exc})") from None
+    rows = []
+    for lineno, line in enumerate(text.splitlines(), start=1):
+        if not line.strip():
+            continue
+        parts = line.split(",")
+        if len(parts) != columns:
+            raise ValueError(f"{path}: row {lineno} has {len(parts)} values, expected "
+                             f"{columns}")
+        try:
+            rows.append([float(p) for p in parts])
+        except ValueError:
+            bad = next(p for p in parts if not _is_float(p))
+            raise ValueError(f"{path}: row {lineno}: {bad.strip()!r} is not a number") from None
+    if not rows:
+        raise ValueError(f"{path}: no frames")
+    return np.asarray(rows)
+
+
+def _is_float(text: str) -> bool:
+    try:
+        float(text)
+        return True
+    except ValueError:
+        return False
+
+
+@dataclass(frozen=True)
+class UIPRMDOptions:
+    """How UI-PRMD files become a data set (every field is a config key).
+
+    Angles: Vicon joint angles in degrees, each triple (Y, X, Z) applied as intrinsic
+    rotations in that order ("YXZ" Cardan, as Vicon documents for joint angles); the root
+    (first selected segment) is expressed relative to its first frame. All-zero angle rows
+    (seen at the start of some files) count as missing: leading and trailing ones are
+    trimmed, inner runs up to `max_gap` frames are interpolated.
+    """
+
+    movement: str = "m01"
+    joints: tuple[str, ...] = UIPRMD_19
+    euler: str = "YXZ"
+    frame_rate: float = 100.0
+    max_gap: int = 30
+    thresholds: PhaseThresholds = field(default_factory=PhaseThresholds)
+    segment_names: tuple[str, ...] = SQUAT_SEGMENTS
+
+
+def read_uiprmd(folder: str | Path, options: UIPRMDOptions | None = None,
+                progress: Callable[[int, int], None] | None = None) -> Dataset:
+    """Read the Vicon recordings of one movement from a UI-PRMD folder.
+
+    `folder` holds ``vicon/angles`` and ``vicon/positions`` (or is the ``vicon`` folder).
+    Subjects and repetitions come from the file names (``mMM_sSS_eEE_angles.txt.gz``).
+    """
+    opt = options or UIPRMDOptions()
+    root = Path(folder)
+    vicon = root / "vicon" if (root / "vicon").is_dir() else root
+    angle_dir = vicon / "angles"
+    if not angle_dir.is_dir():
+        raise ValueError(f"{angle_dir}: missing (expected the UI-PRMD vicon/angles folder)")
+    unknown = [j for j in opt.joints if j not in UIPRMD_SEGMENTS]
+    if unknown:
+        raise ValueError(f"joints: unknown UI-PRMD segment names {unknown}")
+    if len(opt.segment_names) != 5:
+        raise ValueError("segment_names: the pelvis rule labels exactly 5 segments")
+    cols = [UIPRMD_SEGMENTS.index(j) for j in opt.joints]
+    files = sorted(p for p in angle_dir.iterdir()
+                   if (m := _NAME.match(p.name)) and m.group(1) == opt.movement)
+    if not files:
+        raise ValueError(f"{angle_dir}: no files of movement {opt.movement}")
+    recs = []
+    for count, path in enumerate(files, start=1):
+        mv, subject, rep, _ = _NAME.match(path.name).groups()
+        angles = _read_table(path, 117).reshape(-1, 39, 3)[:, cols]
+        pos_path = vicon / "positions" / path.name.replace("_angles", "_positions")
+        pos = _read_table(pos_path, 117).reshape(-1, 39, 3)
+        if len(pos) != len(angles):
+            raise ValueError(f"{pos_path}: {len(pos)} frames, angles have {len(angles)}")
+        valid = np.abs(angles).sum(axis=(1, 2)) > 0
+        if not valid.any():
+            raise ValueError(f"{path}: every frame is zero")
+        first, last = np.flatnonzero(valid)[[0, -1]]
+        angles, pos, valid = angles[first:last + 1], pos[first:last + 1], valid[first:last + 1]
+        q = euler_to_wxyz(angles, opt.euler)
+        q[~valid] = np.nan
+        q, _ = fill_gaps(q, opt.max_gap, str(path))
+        q[:, 0] = relative_to_first(q[:, 0])
+        z = pos[:, UIPRMD_PELVIS_MARKERS, 2]
+        z[z == 0] = np.nan  # zero-filled markers are missing
+        with np.errstate(all="ignore"):
+            height = np.nanmean(z, axis=1)
+        seg = phases_from_height(height, opt.frame_rate, opt.thresholds, str(pos_path))
+        recs.append(Recording(f"{mv}_{subject}_{rep}", q, seg, subject, opt.frame_rate,
+                              path.name))
+        if progress is not None:
+            progress(count, len(files))
+    action = UIPRMD_ACTIONS.get(opt.movement, opt.movement)
+    return Dataset(action, tuple(opt.joints), tuple(opt.segment_names), tuple(recs))
+
+
+# ---------------------------------------------------------------------------------------
+# BVH
+
+
+def read_bvh(path: str | Path, joint_map: dict[str, str] | None = None,
+             joints: Sequence[str] | None = None) -> tuple[np.ndarray, float, tuple[str, ...]]:
+    """Local joint rotations of a BVH file as quaternions.
+
+    Returns ``(rotations (T, K, 4), frame_rate, joint_names)``. Each joint's rotation
+    channels are applied in the order the file lists them, as intrinsic rotations (the BVH
+    convention); the root is expressed relative to its first frame. `joint_map` renames the
+    file's joints to the motor action's skeleton; `joints` selects and orders them (by
+    their new names).
+    """
+    from bvh import Bvh
+
+    path = Path(path)
+    try:
+        text = path.read_text()
+        doc = Bvh(text)
+        names = doc.get_joints_names()
+        n = doc.nframes
+        frame_time = doc.frame_time
+    except FileNotFoundError:
+        raise ValueError(f"{path}: missing") from None
+    except (LookupError, ValueError, IndexError, AttributeError) as exc:
+        raise ValueError(f"{path}: not a readable BVH file ({exc})") from None
+    if n == 0 or not frame_time > 0:
+        raise ValueError(f"{path}: no frames or no frame time")
+    motion = np.asarray([[float(v) for v in f] for f in doc.frames])
+    mapping = joint_map or {}
+    new_names = [mapping.get(nm, nm) for nm in names]
+    order = list(range(len(names))) if joints is None else []
+    if joints is not None:
+        for j in joints:
+            if j not in new_names:
+                raise ValueError(f"{path}: no joint {j!r} (joints: {new_names})")
+            order.append(new_names.index(j))
+    out = np.empty((n, len(order), 4))
+    for k, idx in enumerate(order):
+        name = names[idx]
+        channels = doc.joint_channels(name)
+        rot = [c for c in channels if c.lower().endswith("rotation")]
+        if len(rot) != 3:
+            raise ValueError(f"{path}: joint {name!r} has rotation channels {rot}, need 3")
+        seq = "".join(c[0].upper() for c in rot)
+        cols = [doc.get_joint_channels_index(name) + channels.index(c) for c in rot]
+        out[:, k] = euler_to_wxyz(motion[:, cols], seq)
+    root = order.index(0) if 0 in order else None
+    if root is not None:
+        out[:, root] = relative_to_first(out[:, root])
+    return out, 1.0 / frame_time, tuple(new_names[i] for i in order)
+
+
+def read_segment_starts(path: str | Path, segment_names: Sequence[str], n_frames: int,
+                        ) -> np.ndarray:
+    """Per-frame segment indices from a sidecar CSV with columns ``segment,start`` (the
+    first frame of each segment, in order)."""
+    path = Path(path)
+    try:
+        table = pd.read_csv(path)
+    except FileNotFoundError:
+        raise ValueError(f"{path}: missing") from None
+    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
+        raise ValueError(f"{path}: unreadable CSV ({exc})") from None
+    if list(table.columns) != ["segment", "start"]:
+        raise ValueError(f"{path}: columns must be 'segment,start', got {list(table.columns)}")
+    names = [str(s) for s in table["segment"]]
+    if names != list(segment_names):
+        raise ValueError(f"{path}: segments {names}, expected {list(segment_names)}")
+    starts = pd.to_numeric(table["start"], errors="coerce")
+    if starts.isna().any():
+        raise ValueError(f"{path}: segment starts must be whole frame numbers")
+    return segments_from_starts(starts.astype(int).tolist(), n_frames, str(path))
+
+
+def read_bvh_folder(folder: str | Path, action: str, segment_names: Sequence[str],
+                    joints: Sequence[str] | None = None,
+                    joint_map: dict[str, str] | None = None,
+                    subject_pattern: str = r"^(?P<subject>[^_]+)_") -> Dataset:
+    """Every ``*.bvh`` in `folder` with its ``<name>.segments.csv`` sidecar."""
+    folder = Path(folder)
+    files = sorted(folder.glob("*.bvh"))
+    if not files:
+        raise ValueError(f"{folder}: no .bvh files")
+    pattern = re.compile(subject_pattern)
+    recs, names = [], None
+    for path in files:
+        q, rate, jn = read_bvh(path, joint_map, joints)
+        if names is not None and jn != names:
+            raise ValueError(f"{path}: joints {list(jn)} differ from earlier files")
+        names = jn
+        seg = read_segment_starts(path.with_suffix(".segments.csv"), segment_names, len(q))
+        m = pattern.search(path.stem)
+        if not m:
+            raise ValueError(f"{path}: subject_pattern {subject_pattern!r} does not match")
+        recs.append(Recording(path.stem, q, seg, m.group("subject"), rate, path.name))
+    return Dataset(action, names, tuple(segment_names), tuple(recs))
+
+
+# ---------------------------------------------------------------------------------------
+# Plain tables
+
+
+def read_table(path: str | Path, action: str, segment_names: Sequence[str],
+               frame_rate: float, max_gap: int = 30) -> Dataset:
+    """A long table (CSV or Parquet) with columns ``recording, subject, frame, joint, w,
+    x, y, z, segment``: one row per recording, frame and joint; `segment` is the segment
+    name of the frame. Missing quaternions (empty cells) are interpolated up to `max_gap`."""
+    path = Path(path)
+    try:
+        t = pd.read_parquet(path) if path.suffix == ".parquet" else pd.read_csv(path)
+    except FileNotFoundError:
+        raise ValueError(f"{path}: missing") from None
+    except ImportError:
+        raise ValueError(f"{path}: reading Parquet needs pyarrow (pip install "
+                         "'wooedtw[parquet]')") from None
+    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
+        raise ValueError(f"{path}: unreadable table ({exc})") from None
+    need = ["recording", "subject", "frame", "joint", "w", "x", "y", "z", "segment"]
+    missing = [c for c in need if c not in t.columns]
+    if missing:
+        raise ValueError(f"{path}: missing columns {missing}")
+    for c in "wxyz":
+        if not pd.api.types.is_numeric_dtype(t[c]):
+            bad = t.loc[pd.to_numeric(t[c], errors="coerce").isna() & t[c].notna(), c]
+            raise ValueError(f"{path}: column {c!r} holds non-numbers, e.g. {bad.iloc[0]!r}")
+    joint_names = tuple(dict.fromkeys(t["joint"].astype(str)))
+    recs = []
+    for rid, g in t.groupby("recording", sort=True):
+        g = g.sort_values(["frame", "joint"])
+        frames = np.sort(g["frame"].unique())
+        if not np.array_equal(frames, np.arange(frames.size)):
+            raise ValueError(f"{path}: recording {rid}: frames must run 0..N-1 without holes")
+        wide = g.pivot(index="frame", columns="joint", values=list("wxyz"))
+        try:
+            q = np.stack([wide[c][list(joint_names)].to_numpy() for c in "wxyz"], axis=-1)
+        except KeyError as exc:
+            raise ValueError(f"{path}: recording {rid}: joint {exc} missing") from None
+        q, _ = fill_gaps(q, max_gap, f"{path}: recording {rid}")
+        q /= np.linalg.norm(q, axis=-1, keepdims=True)
+        unknown = sorted(set(g["segment"].astype(str)) - set(segment_names))
+        if unknown:
+            raise ValueError(f"{path}: recording {rid}: unknown segments {unknown}")
+        per_frame = g.groupby("frame")["segment"]
+        if (per_frame.nunique() > 1).any():
+            frame = int((per_frame.nunique() > 1).idxmax())
+            raise ValueError(f"{path}: recording {rid}: frame {frame} has several segments")
+        labels = per_frame.first().astype(str)
+        seg = np.array([list(segment_names).index(s) for s in labels])
+        recs.append(Recording(str(rid), q, seg, str(g["subject"].iloc[0]), frame_rate,
+                              path.name))
+    return Dataset(action, joint_names, tuple(segment_names), tuple(recs))

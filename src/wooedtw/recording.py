@@ -1,0 +1,261 @@
+"""Canonical recordings and data sets, and their on-disk format.
+
+A **recording** is one repetition of a motor action: joint rotations as unit quaternions
+(T, K, 4), a segment label per frame, subject, frame rate, joint names and provenance. A
+**data set** is the recordings of one motor action sharing skeleton and segment vocabulary.
+
+On disk (format version 1) a data set is a folder::
+
+    dataset.json        {"format": "wooedtw-dataset", "version": 1, "action": ...,
+                         "joint_names": [...], "segment_names": [...], "frame_rate": ...}
+    manifest.csv        recording, subject, frames, frame_rate, source (one row each)
+    recordings/<recording>.npz   rotations (T, K, 4) float64, segments (T,) int16
+
+Segments are stored as indices into ``segment_names``. Every file is written to a temporary
+name and renamed into place, and a whole data set is written into a temporary folder that is
+renamed at the end, so an interrupted run leaves no half-written data set behind.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import tempfile
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+FORMAT = "wooedtw-dataset"
+VERSION = 1
+MANIFEST_COLUMNS = ["recording", "subject", "frames", "frame_rate", "source"]
+
+
+@dataclass(frozen=True)
+class Recording:
+    """One repetition of a motor action.
+
+    Attributes
+    ----------
+    id : str
+        Unique name within its data set (used as file name).
+    rotations : ndarray, shape (T, K, 4)
+        Unit quaternions (w, x, y, z); the root relative to its pose at the start of the
+        action, every other joint relative to its parent.
+    segments : ndarray of int, shape (T,)
+        Index into `segment_names` for every frame.
+    subject : str
+    frame_rate : float
+        Frames per second.
+    source : str
+        Where it came from (file name, generator and seed, ...).
+    truth : ndarray of float, shape (T,), optional
+        For synthetic data: the reference-time (in [0, 1], progress through the action) of
+        every frame, so a matched reference frame can be checked directly.
+    """
+
+    id: str
+    rotations: np.ndarray
+    segments: np.ndarray
+    subject: str
+    frame_rate: float
+    source: str = ""
+    truth: np.ndarray | None = field(default=None, compare=False)
+
+    @property
+    def n_frames(self) -> int:
+        return int(self.rotations.shape[0])
+
+
+@dataclass(frozen=True)
+class Dataset:
+    """The recordings of one motor action, sharing skeleton and segment vocabulary."""
+
+    action: str
+    joint_names: tuple[str, ...]
+    segment_names: tuple[str, ...]
+    recordings: tuple[Recording, ...]
+
+    def __post_init__(self):
+        validate(self)
+
+    def __len__(self) -> int:
+        return len(self.recordings)
+
+    def __iter__(self):
+        return iter(self.recordings)
+
+    def __getitem__(self, key: str) -> Recording:
+        for r in self.recordings:
+            if r.id == key:
+                return r
+        raise KeyError(key)
+
+    @property
+    def subjects(self) -> list[str]:
+        return sorted({r.subject for r in self.recordings})
+
+    def subset(self, ids: Iterable[str]) -> Dataset:
+        keep = set(ids)
+        return Dataset(self.action, self.joint_names, self.segment_names,
+                       tuple(r for r in self.recordings if r.id in keep))
+
+    def manifest(self) -> pd.DataFrame:
+        return pd.DataFrame(
+            [(r.id, r.subject, r.n_frames, r.frame_rate, r.source) for r in self.recordings],
+            columns=MANIFEST_COLUMNS,
+        )
+
+
+def validate(ds: Dataset, where: str = "dataset") -> None:
+    """Raise ValueError naming the recording and the problem."""
+    k = len(ds.joint_names)
+    n_seg = len(ds.segment_names)
+    if k == 0:
+        raise ValueError(f"{where}: no joints")
+    if n_seg == 0:
+        raise ValueError(f"{where}: no segment names")
+    seen = set()
+    for r in ds.recordings:
+        name = f"{where}: recording {r.id!r}"
+        if r.id in seen:
+            raise ValueError(f"{name}: duplicate recording id")
+        seen.add(r.id)
+        rot = r.rotations
+        if rot.ndim != 3 or rot.shape[1:] != (k, 4):
+            raise ValueError(f"{name}: rotations have shape {rot.shape}, expected (T, {k}, 4)")
+        if rot.shape[0] == 0:
+            raise ValueError(f"{name}: has no frames")
+        if not np.isfinite(rot).all():
+            raise ValueError(f"{name}: rotations contain NaN or inf")
+        if np.abs(np.linalg.norm(rot, axis=-1) - 1).max() > 1e-6:
+            raise ValueError(f"{name}: rotations are not unit quaternions")
+        seg = np.asarray(r.segments)
+        if seg.shape != (rot.shape[0],):
+            raise ValueError(f"{name}: {seg.shape} segment labels for {rot.shape[0]} frames")
+        if seg.size and (seg.min() < 0 or seg.max() >= n_seg):
+            raise ValueError(f"{name}: segment index outside 0..{n_seg - 1}")
+        if not r.frame_rate > 0:
+            raise ValueError(f"{name}: frame rate must be positive, got {r.frame_rate}")
+
+
+def _atomic_write(path: Path, write) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    os.close(fd)
+    try:
+        write(tmp)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def atomic_write_text(path: str | os.PathLike, text: str) -> None:
+    """Write `text` to `path` via a temporary file and a rename."""
+    _atomic_write(Path(path), lambda tmp: Path(tmp).write_text(text))
+
+
+def atomic_write_csv(path: str | os.PathLike, frame: pd.DataFrame) -> None:
+    """Write a table to CSV via a temporary file and a rename."""
+    _atomic_write(Path(path), lambda tmp: frame.to_csv(tmp, index=False))
+
+
+def save(ds: Dataset, folder: str | os.PathLike) -> Path:
+    """Write a data set to `folder` atomically (replacing an existing one)."""
+    folder = Path(folder)
+    folder.parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(dir=folder.parent, prefix=f".{folder.name}.", suffix=".tmp"))
+    try:
+        (tmp / "recordings").mkdir()
+        for r in ds.recordings:
+            arrays = dict(rotations=np.asarray(r.rotations, dtype=np.float64),
+                          segments=np.asarray(r.segments, dtype=np.int16))
+            if r.truth is not None:
+                arrays["truth"] = np.asarray(r.truth, dtype=np.float64)
+            np.savez_compressed(tmp / "recordings" / f"{r.id}.npz", **arrays)
+        meta = dict(format=FORMAT, version=VERSION, action=ds.action,
+                    joint_names=list(ds.joint_names), segment_names=list(ds.segment_names))
+        (tmp / "dataset.json").write_text(json.dumps(meta, indent=2) + "\n")
+        ds.manifest().to_csv(tmp / "manifest.csv", index=False)
+        if folder.exists():
+            old = folder.with_name(f".{folder.name}.old")
+            shutil.rmtree(old, ignore_errors=True)
+            os.replace(folder, old)
+            os.replace(tmp, folder)
+            shutil.rmtree(old, ignore_errors=True)
+        else:
+            os.replace(tmp, folder)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    return folder
+
+
+def load(folder: str | os.PathLike) -> Dataset:
+    """Read and validate a data set written by `save`; ValueError names file and problem."""
+    folder = Path(folder)
+    meta_path = folder / "dataset.json"
+    if not meta_path.is_file():
+        raise ValueError(f"{meta_path}: missing (not a wooedtw data set folder)")
+    try:
+        meta = json.loads(meta_path.read_text())
+    except json.JSONDecodeError as exc:
+        raise ValueError(f"{meta_path}: not valid JSON ({exc.msg}, line {exc.lineno})") from None
+    if meta.get("format") != FORMAT:
+        raise ValueError(f"{meta_path}: format is {meta.get('format')!r}, expected {FORMAT!r}")
+    if meta.get("version") != VERSION:
+        raise ValueError(f"{meta_path}: version {meta.get('version')!r}, this reads {VERSION}")
+    for key in ("action", "joint_names", "segment_names"):
+        if key not in meta:
+            raise ValueError(f"{meta_path}: missing key {key!r}")
+    man_path = folder / "manifest.csv"
+    try:
+        man = pd.read_csv(man_path, dtype={"recording": str, "subject": str, "source": str},
+                          keep_default_na=False)
+    except FileNotFoundError:
+        raise ValueError(f"{man_path}: missing") from None
+    missing = [c for c in MANIFEST_COLUMNS if c not in man.columns]
+    if missing:
+        raise ValueError(f"{man_path}: missing columns {missing}")
+    recs = []
+    for row in man.itertuples(index=False):
+        path = folder / "recordings" / f"{row.recording}.npz"
+        try:
+            with np.load(path) as z:
+                rot = z["rotations"]
+                seg = z["segments"].astype(np.int64)
+                truth = z["truth"] if "truth" in z.files else None
+        except FileNotFoundError:
+            raise ValueError(f"{path}: missing (listed in {man_path.name})") from None
+        except (KeyError, ValueError, OSError) as exc:
+            raise ValueError(f"{path}: unreadable recording ({exc})") from None
+        if rot.shape[0] != row.frames:
+            raise ValueError(f"{path}: {rot.shape[0]} frames, manifest says {row.frames}")
+        recs.append(Recording(str(row.recording), rot, seg, str(row.subject),
+                              float(row.frame_rate), str(row.source), truth))
+    try:
+        return Dataset(str(meta["action"]), tuple(meta["joint_names"]),
+                       tuple(meta["segment_names"]), tuple(recs))
+    except ValueError as exc:
+        raise ValueError(f"{folder}: {exc}") from None
+
+
+def segments_from_starts(starts: Sequence[int], n_frames: int, where: str) -> np.ndarray:
+    """Per-frame segment indices from the first frame of each segment (the paper's
+    annotation form). Segment k runs from ``starts[k]`` to ``starts[k+1] - 1``."""
+    s = [int(v) for v in starts]
+    if not s or s[0] != 0:
+        raise ValueError(f"{where}: the first segment must start at frame 0, got {s[:1]}")
+    if any(b <= a for a, b in zip(s, s[1:], strict=False)):
+        raise ValueError(f"{where}: segment starts out of order: {s}")
+    if s[-1] >= n_frames:
+        raise ValueError(f"{where}: segment start {s[-1]} is past the end ({n_frames} frames)")
+    seg = np.zeros(n_frames, dtype=np.int64)
+    for k, start in enumerate(s):
+        seg[start:] = k
+    return seg

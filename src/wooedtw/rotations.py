@@ -1,0 +1,69 @@
+"""Quaternion helpers on top of scipy's rotations (scalar-first (w, x, y, z) here)."""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.spatial.transform import Rotation, Slerp
+
+
+def to_wxyz(rot: Rotation) -> np.ndarray:
+    """scipy rotations (scalar last) -> array (..., 4) scalar first."""
+    q = rot.as_quat()
+    return np.concatenate([q[..., 3:], q[..., :3]], axis=-1)
+
+
+def from_wxyz(q: np.ndarray) -> Rotation:
+    q = np.asarray(q, dtype=float)
+    return Rotation.from_quat(np.concatenate([q[..., 1:], q[..., :1]], axis=-1))
+
+
+def euler_to_wxyz(angles_deg: np.ndarray, seq: str) -> np.ndarray:
+    """Euler angles (..., 3) in degrees, axes `seq` (scipy: upper case intrinsic, lower
+    case extrinsic) -> unit quaternions (..., 4) (w, x, y, z)."""
+    a = np.asarray(angles_deg, dtype=float)
+    flat = a.reshape(-1, 3)
+    q = to_wxyz(Rotation.from_euler(seq, flat, degrees=True))
+    return q.reshape(a.shape[:-1] + (4,))
+
+
+def relative_to_first(q: np.ndarray) -> np.ndarray:
+    """Rotations (T, 4) expressed relative to the first frame: q_0^-1 q_t."""
+    r = from_wxyz(q)
+    return to_wxyz(r[0].inv() * r)
+
+
+def angle_deg(q: np.ndarray) -> np.ndarray:
+    """Rotation angle in degrees of unit quaternions (..., 4), sign invariant."""
+    w = np.clip(np.abs(np.asarray(q)[..., 0]), 0.0, 1.0)
+    return np.degrees(2.0 * np.arccos(w))
+
+
+def fill_gaps(rotations: np.ndarray, max_gap: int, where: str) -> tuple[np.ndarray, int]:
+    """Fill runs of missing (NaN) frames per joint by spherical interpolation.
+
+    Runs longer than `max_gap` frames, and runs touching the first or last frame, raise
+    ValueError naming `where`, the joint and the frames. Returns the filled copy and the
+    number of frames filled.
+    """
+    out = np.array(rotations, dtype=float)
+    filled = 0
+    missing = ~np.isfinite(out).all(axis=-1)
+    n = out.shape[0]
+    for k in np.flatnonzero(missing.any(axis=0)):
+        miss = missing[:, k]
+        edges = np.diff(np.concatenate([[0], miss.astype(np.int8), [0]]))
+        for start, stop in zip(np.flatnonzero(edges == 1), np.flatnonzero(edges == -1),
+                               strict=True):
+            length = stop - start
+            if start == 0 or stop == n:
+                raise ValueError(f"{where}: joint {k} has {length} missing frames at the "
+                                 f"{'start' if start == 0 else 'end'} (frames {start}-"
+                                 f"{stop - 1}); cannot interpolate")
+            if length > max_gap:
+                raise ValueError(f"{where}: joint {k} misses frames {start}-{stop - 1} "
+                                 f"({length} > max_gap {max_gap})")
+            ends = from_wxyz(out[[start - 1, stop], k])
+            slerp = Slerp([start - 1, stop], ends)
+            out[start:stop, k] = to_wxyz(slerp(np.arange(start, stop)))
+            filled += length
+    return out, filled

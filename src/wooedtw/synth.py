@@ -1,0 +1,284 @@
+"""A realistic synthetic squat data set: the default of the reproduction and of many tests.
+
+The paper's recordings (95 squats of 49 subjects, OptiTrack, 19 joints, 120 Hz) are not
+public. This generator produces data on which the paper's phenomena can honestly appear:
+
+- the five segments, labelled per frame from the generator's own timeline;
+- per-subject style (depth, tempo, stance width, toe-out, trunk lean, arm style: arms
+  forward, crossed or on the hips) and per-repetition variation of timing and depth;
+- pauses (hesitations) inside going down and going up, the timing changes that plain DTW's
+  preference for short paths gets wrong;
+- non-functional, high-variance motion of head and hands (the trap for variance-based
+  weights) and a little postural sway everywhere;
+- sensor noise, quaternion sign flips and short occlusion gaps (NaN) in the raw output,
+  which `generate` fills by spherical interpolation as ingestion does;
+- the true time warp: every frame's position on a common action clock (`Recording.truth`,
+  segment index plus progress through the segment, divided by the number of segments).
+
+Everything is deterministic from `SquatConfig.seed`. Joint angle ranges were checked
+against the UI-PRMD deep squats (see `docs` in the README, section "Synthetic squats").
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, fields
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from .recording import Dataset, Recording
+from .rotations import fill_gaps, relative_to_first, to_wxyz
+from .skeleton import JOINTS, SQUAT_SEGMENTS
+
+ARM_STYLES = ("forward", "crossed", "hips")
+
+
+@dataclass(frozen=True)
+class SquatConfig:
+    """Every knob of the generator; the defaults give the paper's scale.
+
+    Durations are in seconds at tempo 1, angles in degrees, ranges are (low, high) of a
+    uniform draw.
+    """
+
+    n_subjects: int = 49  #: subjects
+    n_recordings: int = 95  #: recordings; every subject has at least one
+    frame_rate: float = 120.0  #: frames per second
+    seed: int = 20260517  #: seeds every random choice
+    preparation_s: tuple[float, float] = (0.4, 1.0)  #: standing before the descent
+    down_s: tuple[float, float] = (0.9, 1.4)  #: descent
+    bottom_s: tuple[float, float] = (0.1, 0.6)  #: hold at the bottom
+    up_s: tuple[float, float] = (0.8, 1.3)  #: ascent
+    wrapup_s: tuple[float, float] = (0.3, 0.8)  #: standing after the ascent
+    tempo: tuple[float, float] = (0.75, 1.35)  #: subject factor on all durations
+    rep_jitter: float = 0.12  #: relative sd of each duration per repetition
+    depth: tuple[float, float] = (0.7, 1.0)  #: subject's share of the full squat depth
+    depth_jitter: float = 0.04  #: relative sd of depth per repetition
+    knee_deg: float = 145.0  #: knee flexion at full depth
+    hip_deg: float = 125.0  #: hip flexion (thigh vs pelvis) at full depth
+    pelvis_tilt_deg: float = 35.0  #: forward tilt of the pelvis at full depth
+    ankle_deg: float = 30.0  #: ankle dorsiflexion at full depth
+    spine_deg: float = 18.0  #: spine and chest flexion at full depth (each)
+    lean: tuple[float, float] = (0.7, 1.3)  #: subject factor on trunk lean
+    stance_deg: tuple[float, float] = (4.0, 18.0)  #: hip abduction (stance width)
+    toe_out_deg: tuple[float, float] = (0.0, 20.0)  #: hip external rotation
+    pause_probability: float = 0.5  #: chance of a pause in each of descent and ascent
+    pause_s: tuple[float, float] = (0.15, 0.6)  #: pause length
+    nuisance_deg: float = 25.0  #: amplitude of head and hand motion unrelated to the squat
+    sway_deg: float = 1.5  #: postural sway of every joint
+    noise_deg: float = 0.7  #: sensor noise (sd of a random rotation per joint and frame)
+    sign_flip_probability: float = 0.3  #: chance that a joint's stream flips sign in places
+    gap_probability: float = 0.25  #: chance of an occlusion gap in a recording
+    gap_frames: tuple[int, int] = (3, 12)  #: gap length
+    max_gap: int = 30  #: longest gap that is filled
+
+    @classmethod
+    def from_dict(cls, values: dict) -> SquatConfig:
+        """Build from a config mapping; unknown keys raise ValueError naming the key."""
+        known = {f.name for f in fields(cls)}
+        for key in values:
+            if key not in known:
+                raise ValueError(f"synth.{key}: unknown setting (known: {sorted(known)})")
+        conv = {k: tuple(v) if isinstance(v, list) else v for k, v in values.items()}
+        cfg = cls(**conv)
+        cfg.check()
+        return cfg
+
+    def check(self) -> None:
+        if self.n_subjects < 1:
+            raise ValueError(f"synth.n_subjects: must be >= 1, got {self.n_subjects}")
+        if self.n_recordings < self.n_subjects:
+            raise ValueError(f"synth.n_recordings: {self.n_recordings} is fewer than "
+                             f"n_subjects {self.n_subjects}")
+        if not self.frame_rate > 0:
+            raise ValueError(f"synth.frame_rate: must be positive, got {self.frame_rate}")
+        if self.seed in (0, None):
+            raise ValueError("synth.seed: must be a non-zero integer")
+        for f in fields(self):
+            v = getattr(self, f.name)
+            if isinstance(v, tuple) and (len(v) != 2 or v[0] > v[1]):
+                raise ValueError(f"synth.{f.name}: expected [low, high], got {list(v)}")
+
+    def as_dict(self) -> dict:
+        return {k: list(v) if isinstance(v, tuple) else v for k, v in asdict(self).items()}
+
+
+def _minjerk(u):
+    u = np.clip(u, 0.0, 1.0)
+    return u**3 * (10 - 15 * u + 6 * u**2)
+
+
+def _warp_with_pause(u, pause_at, pause_len):
+    """Progress through a segment (0..1 over its time u) that stands still for `pause_len`
+    (share of the segment) from `pause_at` on."""
+    if pause_len <= 0:
+        return u
+    move = 1.0 - pause_len
+    return np.where(u < pause_at * move, u / move,
+                    np.where(u < pause_at * move + pause_len, pause_at,
+                             (u - pause_len) / move))
+
+
+def _smooth_noise(rng, t, amplitude, n_waves=3, freq=(0.2, 1.2)):
+    """Smooth random signal: a sum of sines with random frequency and phase."""
+    out = np.zeros_like(t)
+    for _ in range(n_waves):
+        f = rng.uniform(*freq)
+        out += np.sin(2 * np.pi * f * t + rng.uniform(0, 2 * np.pi)) * rng.uniform(0.3, 1.0)
+    return amplitude * out / n_waves
+
+
+@dataclass(frozen=True)
+class _Subject:
+    tempo: float
+    depth: float
+    lean: float
+    stance: float
+    toe_out: float
+    arms: str
+
+
+def _draw_subject(rng, cfg: SquatConfig) -> _Subject:
+    return _Subject(
+        tempo=rng.uniform(*cfg.tempo), depth=rng.uniform(*cfg.depth),
+        lean=rng.uniform(*cfg.lean), stance=rng.uniform(*cfg.stance_deg),
+        toe_out=rng.uniform(*cfg.toe_out_deg), arms=ARM_STYLES[rng.integers(len(ARM_STYLES))],
+    )
+
+
+def _timeline(rng, cfg: SquatConfig, subj: _Subject):
+    """Per frame: segment index, squat depth share s in [0, 1], and the action clock."""
+    ranges = (cfg.preparation_s, cfg.down_s, cfg.bottom_s, cfg.up_s, cfg.wrapup_s)
+    segs, depth_s, clock = [], [], []
+    for k, (lo, hi) in enumerate(ranges):
+        dur = rng.uniform(lo, hi) * subj.tempo * max(0.5, 1 + cfg.rep_jitter * rng.normal())
+        pause = 0.0
+        if k in (1, 3) and rng.random() < cfg.pause_probability:
+            p_len = rng.uniform(*cfg.pause_s) * subj.tempo
+            pause = p_len / (dur + p_len)
+            dur += p_len
+        n = max(2, int(round(dur * cfg.frame_rate)))
+        u = (np.arange(n) + 0.5) / n
+        w = _warp_with_pause(u, rng.uniform(0.25, 0.75), pause)
+        if k == 0:
+            s = np.zeros(n)
+        elif k == 1:
+            s = _minjerk(w)
+        elif k == 2:
+            s = 1.0 - 0.03 * np.sin(np.pi * u) ** 2
+        elif k == 3:
+            s = 1.0 - _minjerk(w)
+        else:
+            s = np.zeros(n)
+        segs.append(np.full(n, k))
+        depth_s.append(s)
+        clock.append((k + w) / len(ranges))
+    return np.concatenate(segs), np.concatenate(depth_s), np.concatenate(clock)
+
+
+def _rot(flex=0.0, abd=0.0, twist=0.0):
+    """Local joint rotation: flexion about x, then abduction about z, twist about y."""
+    return Rotation.from_euler("XZY", np.column_stack(np.broadcast_arrays(flex, abd, twist)),
+                               degrees=True)
+
+
+def _joint_rotations(rng, cfg: SquatConfig, subj: _Subject, s, depth, t):
+    """(T, 19, 4) clean local rotations for a depth-share trajectory `s`."""
+    sway = {j: [_smooth_noise(rng, t, cfg.sway_deg) for _ in range(3)] for j in JOINTS}
+    d = depth * s
+    lean = subj.lean
+    # arms: how far raised (forward style raises them with the descent)
+    raise_arm = np.clip(s / 0.3, 0, 1)
+    ang: dict[str, tuple] = {
+        "hips": (cfg.pelvis_tilt_deg * lean * d, 0.0, 0.0),
+        "spine": (cfg.spine_deg * lean * d, 0.0, 0.0),
+        "chest": (cfg.spine_deg * lean * d, 0.0, 0.0),
+        "neck": (-0.5 * cfg.spine_deg * lean * d, 0.0, 0.0),
+        "head": (_smooth_noise(rng, t, cfg.nuisance_deg), 0.0,
+                 _smooth_noise(rng, t, cfg.nuisance_deg)),
+        "l_thigh": (cfg.hip_deg * d, subj.stance + 4 * d, -subj.toe_out),
+        "r_thigh": (cfg.hip_deg * d, -subj.stance - 4 * d, subj.toe_out),
+        "l_shin": (-cfg.knee_deg * d, 0.0, 0.0),
+        "r_shin": (-cfg.knee_deg * d, 0.0, 0.0),
+        "l_foot": (cfg.ankle_deg * d - 0.3 * cfg.ankle_deg * d, 0.0, 0.0),
+        "r_foot": (cfg.ankle_deg * d - 0.3 * cfg.ankle_deg * d, 0.0, 0.0),
+    }
+    for side, sign in (("l", 1.0), ("r", -1.0)):
+        if subj.arms == "forward":
+            shoulder, upper, fore = (0.0, 0.0, 0.0), (-85.0 * raise_arm, 0.0, 0.0), (
+                -10.0 * raise_arm, 0.0, 0.0)
+        elif subj.arms == "crossed":
+            shoulder, upper, fore = (0.0, 0.0, 0.0), (-90.0, sign * -35.0, 0.0), (
+                -110.0, 0.0, sign * 20.0)
+        else:  # hands on the hips
+            shoulder, upper, fore = (0.0, 0.0, 0.0), (0.0, sign * 35.0, sign * 20.0), (
+                -100.0, 0.0, 0.0)
+        ang[f"{side}_shoulder"] = shoulder
+        ang[f"{side}_upper_arm"] = upper
+        ang[f"{side}_forearm"] = fore
+        ang[f"{side}_hand"] = (_smooth_noise(rng, t, cfg.nuisance_deg),
+                               _smooth_noise(rng, t, 0.5 * cfg.nuisance_deg),
+                               _smooth_noise(rng, t, cfg.nuisance_deg))
+    out = np.empty((len(t), len(JOINTS), 4))
+    for k, name in enumerate(JOINTS):
+        flex, abd, twist = (np.broadcast_to(np.asarray(a, float), t.shape) for a in ang[name])
+        sw = sway[name]
+        out[:, k] = to_wxyz(_rot(flex + sw[0], abd + sw[1], twist + sw[2]))
+    return out
+
+
+def _corrupt(rng, cfg: SquatConfig, q):
+    """Sensor noise, sign flips and occlusion gaps, as a capture system delivers them."""
+    n, k, _ = q.shape
+    noise = Rotation.from_rotvec(rng.normal(scale=np.radians(cfg.noise_deg), size=(n * k, 3)))
+    clean = Rotation.from_quat(np.concatenate([q[..., 1:], q[..., :1]], axis=-1).reshape(-1, 4))
+    q = to_wxyz(clean * noise).reshape(n, k, 4)
+    for j in range(k):
+        if rng.random() < cfg.sign_flip_probability:
+            for _ in range(rng.integers(1, 4)):
+                a = rng.integers(0, n)
+                q[a:a + rng.integers(5, max(6, n // 3)), j] *= -1
+    if rng.random() < cfg.gap_probability:
+        j = rng.integers(k)
+        length = rng.integers(cfg.gap_frames[0], cfg.gap_frames[1] + 1)
+        a = rng.integers(1, max(2, n - length - 1))
+        q[a:a + length, j] = np.nan
+    return q
+
+
+def generate_raw(cfg: SquatConfig | None = None):
+    """Yield (recording id, subject, rotations with NaN gaps, segments, truth)."""
+    cfg = cfg or SquatConfig()
+    cfg.check()
+    rng = np.random.default_rng(cfg.seed)
+    subjects = [_draw_subject(rng, cfg) for _ in range(cfg.n_subjects)]
+    reps = np.ones(cfg.n_subjects, dtype=int)
+    extra = cfg.n_recordings - cfg.n_subjects
+    while extra > 0:
+        take = rng.choice(cfg.n_subjects, size=min(extra, cfg.n_subjects), replace=False)
+        reps[take] += 1
+        extra -= take.size
+    for si, subj in enumerate(subjects):
+        for rep in range(reps[si]):
+            seg, s, clock = _timeline(rng, cfg, subj)
+            t = np.arange(seg.size) / cfg.frame_rate
+            depth = subj.depth * max(0.3, 1 + cfg.depth_jitter * rng.normal())
+            q = _joint_rotations(rng, cfg, subj, s, min(depth, 1.0), t)
+            yield f"s{si + 1:02d}_r{rep + 1:02d}", f"s{si + 1:02d}", _corrupt(rng, cfg, q), \
+                seg, clock
+
+
+def generate(cfg: SquatConfig | None = None, progress=None) -> Dataset:
+    """The synthetic squat data set, gaps filled, ready for the study."""
+    cfg = cfg or SquatConfig()
+    recs = []
+    for rid, subject, q, seg, clock in generate_raw(cfg):
+        filled, _ = fill_gaps(q, cfg.max_gap, rid)
+        filled /= np.linalg.norm(filled, axis=-1, keepdims=True)
+        # the root relative to its (measured) pose at the start, as ingestion does
+        filled[:, 0] = relative_to_first(filled[:, 0])
+        recs.append(Recording(rid, filled, seg, subject, cfg.frame_rate,
+                              f"wooedtw.synth seed={cfg.seed}", clock))
+        if progress is not None:
+            progress(len(recs), cfg.n_recordings)
+    return Dataset("squat", JOINTS, SQUAT_SEGMENTS, tuple(recs))
