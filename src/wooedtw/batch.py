@@ -44,23 +44,13 @@ def _absdot(q, i, ref, out):
                             + e * ref[d, 3, j])
 
 
-# Rows of the per-pair state array ``s`` (m, 8, LANES): D and L of the even and odd query
-# rows, the local cost of the current row, and the choice code of the current row.
-# Keeping everything the lane loops touch in one array lets LLVM prove that a store of one
-# lane cannot alias a load of the next, so the 16 lanes become SIMD vectors (measured:
-# about 8x faster than lanes spread over several arrays). Other arrays are written only in
-# separate loops (`_store_codes`) or read in `_lane_costs` before the lane loops.
+# Planes of the per-pair state array ``s`` (6, m, LANES): D and L of the even and odd
+# query rows, minus the local cost of the current row, and its choice codes. Keeping all
+# that the lane loops touch in one array lets LLVM prove that a store of one lane cannot
+# alias a load of the next (their offsets differ modulo a plane row), so the 16 lanes
+# become SIMD vectors (measured: about 8x faster than lanes spread over several arrays);
+# each plane is contiguous, so BLAS writes the costs and one flat loop reads the codes.
 _COST, _CODE = 4, 5
-
-
-@njit(cache=True)
-def _lane_costs(absdot_t, w, wsum, zero, prod, s):
-    """Local cost of every cell of the row for every lane into ``s[:, _COST]``: one small
-    matrix product (BLAS), ``wsum - |q.r| @ w``."""
-    np.dot(absdot_t, w, prod)
-    for j in range(prod.shape[0]):
-        for t in range(LANES):
-            s[j, _COST, t] = max(wsum[t] - prod[j, t], zero)
 
 
 @njit(cache=True, inline="always")
@@ -68,19 +58,19 @@ def _dp_lanes(s, m, pd, pl, cd, cl, diag_w, one, zero, tiny, plw, ratio, i, choi
     """One query row (i >= 1) of the recursion for all lanes: previous row in (pd, pl),
     current row into (cd, cl)."""
     for t in range(LANES):
-        s[0, cd, t] = s[0, pd, t] + s[0, _COST, t]
-        s[0, cl, t] = s[0, pl, t] + one
-        s[0, _CODE, t] = one + one
+        s[cd, 0, t] = s[pd, 0, t] + max(-s[_COST, 0, t], zero)
+        s[cl, 0, t] = s[pl, 0, t] + one
+        s[_CODE, 0, t] = one + one
     for j in range(1, m):
         if plw:
             for t in range(LANES):
-                mc = s[j, _COST, t]
-                dd = s[j - 1, pd, t]
-                ld = s[j - 1, pl, t]
-                du = s[j, pd, t]
-                lu = s[j, pl, t]
-                dl = s[j - 1, cd, t]
-                ll = s[j - 1, cl, t]
+                mc = max(-s[_COST, j, t], zero)
+                dd = s[pd, j - 1, t]
+                ld = s[pl, j - 1, t]
+                du = s[pd, j, t]
+                lu = s[pl, j, t]
+                dl = s[cd, j - 1, t]
+                ll = s[cl, j - 1, t]
                 # forward: smallest (D + M) / (L + 1), ties diag, left, up
                 c_d = dd + diag_w * mc
                 l_d = ld + one
@@ -92,8 +82,8 @@ def _dp_lanes(s, m, pd, pl, cd, cl, diag_w, one, zero, tiny, plw, ratio, i, choi
                 c_l = dl + mc
                 l_l = ll + one
                 take_l = c_l * bl - bc * l_l < (zero if take_d else tiny)
-                s[j, cd, t] = c_l if take_l else bc
-                s[j, cl, t] = l_l if take_l else bl
+                s[cd, j, t] = c_l if take_l else bc
+                s[cl, j, t] = l_l if take_l else bl
                 fs = one if take_l else (zero if take_d else one + one)
                 # the paper's backtrace: smallest D / L among the predecessors
                 t_l = dl * ld < dd * ll
@@ -101,41 +91,42 @@ def _dp_lanes(s, m, pd, pl, cd, cl, diag_w, one, zero, tiny, plw, ratio, i, choi
                 rl = ll if t_l else ld
                 t_u = du * rl < rd * lu
                 rs = one + one if t_u else (one if t_l else zero)
-                s[j, _CODE, t] = rs if ratio else fs
+                s[_CODE, j, t] = rs if ratio else fs
         else:
             for t in range(LANES):
-                mc = s[j, _COST, t]
-                c_d = s[j - 1, pd, t] + diag_w * mc
-                c_u = s[j, pd, t] + mc
+                mc = max(-s[_COST, j, t], zero)
+                c_d = s[pd, j - 1, t] + diag_w * mc
+                c_u = s[pd, j, t] + mc
                 take_d = c_d <= c_u
                 bc = c_d if take_d else c_u
-                c_l = s[j - 1, cd, t] + mc
+                c_l = s[cd, j - 1, t] + mc
                 take_l = (c_l < bc) | ((c_l == bc) & ~take_d)
-                s[j, cd, t] = min(c_l, bc)
-                s[j, _CODE, t] = one if take_l else (zero if take_d else one + one)
+                s[cd, j, t] = min(c_l, bc)
+                s[_CODE, j, t] = one if take_l else (zero if take_d else one + one)
     _store_codes(s, i, choice)
 
 
 @njit(cache=True)
 def _store_codes(s, i, choice):
-    for j in range(1, s.shape[0]):
-        for t in range(LANES):
-            choice[i, j, t] = np.uint8(s[j, _CODE, t])
+    codes = s[_CODE].reshape(-1)
+    row = choice[i].reshape(-1)
+    for k in range(codes.shape[0]):
+        row[k] = np.uint8(codes[k])
 
 
 @njit(cache=True)
 def _open_ends(s, cd, cl, plw, open_end, f, ends):
-    m = s.shape[0]
+    m = s.shape[1]
     for t in range(LANES):
         ends[f, t] = 0 if open_end else m - 1
     if not open_end:
         return
     for t in range(LANES):
-        bd = s[0, cd, t]
-        bl = s[0, cl, t]
+        bd = s[cd, 0, t]
+        bl = s[cl, 0, t]
         for j in range(1, m):
-            dj = s[j, cd, t]
-            lj = s[j, cl, t]
+            dj = s[cd, j, t]
+            lj = s[cl, j, t]
             # D / L cross-multiplied, as in the scalar kernel; the first frame wins ties
             if (dj * bl < bd * lj) if plw else (dj < bd):
                 bd = dj
@@ -178,23 +169,28 @@ def _pair_quality(q, ref, qlab, rlab, w, wsum, rows, diag_w, tiny, plw, ratio, o
     m = ref.shape[2]
     zero = wsum[0] - wsum[0]
     one = diag_w / diag_w
-    absdot = np.empty((q.shape[1], m), dtype=ref.dtype)
-    prod = np.empty((m, LANES), dtype=ref.dtype)
-    s = np.empty((m, 8, LANES), dtype=ref.dtype)
+    k_joints = q.shape[1]
+    absdot = np.ones((k_joints + 1, m), dtype=ref.dtype)  # the last row stays ones
+    w_ext = np.empty((k_joints + 1, LANES), dtype=ref.dtype)
+    w_ext[:k_joints] = w
+    w_ext[k_joints] = -wsum
+    s = np.empty((6, m, LANES), dtype=ref.dtype)
     ends = np.zeros((rows.shape[0], LANES), dtype=np.int64)
     for i in range(n):
         _absdot(q, i, ref, absdot)
-        _lane_costs(absdot.T, w, wsum, zero, prod, s)
+        # minus the local cost of every cell of the row for every lane, straight into the
+        # cost plane: sum_d w_dt |q.r|_dj - wsum_t, one BLAS product
+        np.dot(absdot.T, w_ext, s[_COST])
         even = i % 2 == 0
         if i == 0:
             for t in range(LANES):
-                s[0, 0, t] = s[0, _COST, t]
-                s[0, 1, t] = one
+                s[0, 0, t] = max(-s[_COST, 0, t], zero)
+                s[1, 0, t] = one
                 choice[0, 0, t] = 0
             for j in range(1, m):
                 for t in range(LANES):
-                    s[j, 0, t] = s[j - 1, 0, t] + s[j, _COST, t]
-                    s[j, 1, t] = s[j - 1, 1, t] + one
+                    s[0, j, t] = s[0, j - 1, t] + max(-s[_COST, j, t], zero)
+                    s[1, j, t] = s[1, j - 1, t] + one
                     choice[0, j, t] = 1
         elif even:
             _dp_lanes(s, m, 2, 3, 0, 1, diag_w, one, zero, tiny, plw, ratio, i, choice)
