@@ -8,7 +8,8 @@ costs nothing per cell: ``M(j) = sum_d w_d - sum_d |(w_d q_d) . r_d,j|`` (weight
 The batch kernel (`align` over all rows) and the online kernel (`OnlineAligner.push`) call
 the same row functions, so online results equal batch results bit for bit.
 
-Step codes stored per cell: 0 diagonal (i-1, j-1), 1 left (i, j-1), 2 up (i-1, j).
+Step codes stored per cell: 0 diagonal (i-1, j-1), 1 left (i, j-1), 2 up (i-1, j); bits
+0-1 hold the forward choice, bits 2-3 (path weighting only) the paper's backtrace step.
 Ties are broken in that order, as dtw-python's ``symmetric1`` does.
 
 Path-length weighting compares the candidates of the recursion and of the paper's backtrace
@@ -142,6 +143,8 @@ def dp_row(cost, d_prev, l_prev, d_cur, l_cur, step, first, diag_w, plw, best_c,
     best = 0
     if first:
         if plw:
+            for j in range(1, m):
+                step[j] |= LEFT << 2
             return ratio_argmin(d_cur, l_cur)
         return 0  # D grows along the first row: the first frame is the first minimum
     if plw:
@@ -169,6 +172,21 @@ def dp_row(cost, d_prev, l_prev, d_cur, l_cur, step, first, diag_w, plw, best_c,
             d_cur[j] = dc
             l_cur[j] = lc
             step[j] = LEFT if take_l else step[j]
+        # The paper's backtrace step from each cell (smallest D / L predecessor), stored in
+        # bits 2-3 so that a backtrace reads one byte per step instead of D and L of three
+        # cells (which, cold in cache after many pushes, cost ~100 ns a step).
+        step[0] |= UP << 2
+        for j in range(1, m):
+            code = DIAG
+            rd = d_prev[j - 1]
+            rl = l_prev[j - 1]
+            if d_cur[j - 1] * rl < rd * l_cur[j - 1]:
+                code = LEFT
+                rd = d_cur[j - 1]
+                rl = l_cur[j - 1]
+            if d_prev[j] * rl < rd * l_prev[j]:
+                code = UP
+            step[j] |= code << 2
         # a running D / L minimum here would be a second serial chain: a pass of its own
         return ratio_argmin(d_cur, l_cur)
     else:
@@ -204,7 +222,7 @@ def backtrace_steps(step, i, j):
         p += 1
         if i == 0 and j == 0:
             break
-        s = step[i, j]
+        s = step[i, j] & 3
         if s == DIAG:
             i -= 1
             j -= 1
@@ -216,8 +234,9 @@ def backtrace_steps(step, i, j):
 
 
 @njit(cache=True)
-def backtrace_ratio(d, length, i, j):
-    """The paper's backtrace: step to the predecessor with the smallest D / L."""
+def backtrace_ratio(step, i, j):
+    """The paper's backtrace: step to the predecessor with the smallest D / L (the codes
+    `dp_row` stored in bits 2-3 with path weighting)."""
     path = np.empty((i + j + 1, 2), dtype=np.int64)
     p = 0
     while True:
@@ -226,17 +245,14 @@ def backtrace_ratio(d, length, i, j):
         p += 1
         if i == 0 and j == 0:
             break
-        if i == 0:
-            j -= 1
-        elif j == 0:
+        s = step[i, j] >> 2
+        if s == DIAG:
             i -= 1
+            j -= 1
+        elif s == LEFT:
+            j -= 1
         else:
-            bi, bj = i - 1, j - 1
-            if d[i, j - 1] * length[bi, bj] < d[bi, bj] * length[i, j - 1]:
-                bi, bj = i, j - 1
-            if d[i - 1, j] * length[bi, bj] < d[bi, bj] * length[i - 1, j]:
-                bi, bj = i - 1, j
-            i, j = bi, bj
+            i -= 1
     return path[:p][::-1].copy()
 
 

@@ -55,7 +55,7 @@ def check_backtrace(backtrace: str) -> str:
 def trace(d, length, step, i, j, path_weighting, backtrace) -> np.ndarray:
     """Backtrace from cell (i, j) with the rule selected by the arguments."""
     if path_weighting and backtrace == "ratio":
-        return K.backtrace_ratio(d, length, i, j)
+        return K.backtrace_ratio(step, i, j)
     return K.backtrace_steps(step, i, j)
 
 

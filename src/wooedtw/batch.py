@@ -135,7 +135,7 @@ def _open_ends(s, cd, cl, plw, open_end, f, ends):
 
 
 @njit(cache=True)
-def _trace_quality(choice, rows, ends, qlab, rlab, n_lanes, out):
+def _trace_quality(choice, rows, ends, qlab, rlab, n_lanes, out, ends_out):
     """Share of agreeing labels along the backtrace from each fraction's end cell."""
     for f in range(rows.shape[0]):
         for t in range(n_lanes):
@@ -154,11 +154,12 @@ def _trace_quality(choice, rows, ends, qlab, rlab, n_lanes, out):
                 if code != 1:
                     i -= 1
             out[t, f] = agree / total
+            ends_out[t, f] = ends[f, t]
 
 
 @njit(cache=True)
 def _pair_quality(q, ref, qlab, rlab, w, wsum, rows, diag_w, tiny, plw, ratio, open_end,
-                  n_lanes, choice, out):
+                  n_lanes, choice, out, ends_out):
     """Quality at each fraction for one pair and up to 16 weight vectors (lanes of ``w``).
 
     Choice codes per cell and lane: 0 diagonal, 1 left, 2 up, as in `_kernels`; with
@@ -204,7 +205,7 @@ def _pair_quality(q, ref, qlab, rlab, w, wsum, rows, diag_w, tiny, plw, ratio, o
                     _open_ends(s, 0, 1, plw, open_end, f, ends)
                 else:
                     _open_ends(s, 2, 3, plw, open_end, f, ends)
-    _trace_quality(choice, rows, ends, qlab, rlab, n_lanes, out)
+    _trace_quality(choice, rows, ends, qlab, rlab, n_lanes, out, ends_out)
 
 
 class BatchEvaluator:
@@ -280,6 +281,11 @@ class BatchEvaluator:
 
     def quality(self, weights) -> np.ndarray:
         """Alignment quality, shape (B, pairs, fractions), for weights of shape (B, K)."""
+        return self.evaluate(weights)[0]
+
+    def evaluate(self, weights) -> tuple[np.ndarray, np.ndarray]:
+        """Quality and end frame (reference frame matched to the last observed frame), each
+        of shape (B, pairs, fractions), for weights of shape (B, K)."""
         w = np.asarray(weights, dtype=np.float64)
         if w.ndim == 1:
             w = w[None, :]
@@ -291,7 +297,9 @@ class BatchEvaluator:
             raise ValueError("weights: must be finite and non-negative")
         choice = np.empty((self._max_n, self._max_m, LANES), dtype=np.uint8)
         out = np.empty((w.shape[0], self.n_pairs, self.fractions.size))
+        ends = np.empty((w.shape[0], self.n_pairs, self.fractions.size), dtype=np.int64)
         res = np.empty((LANES, self.fractions.size))
+        res_ends = np.empty((LANES, self.fractions.size), dtype=np.int64)
         dw = self.dtype.type(self.diagonal_weight)
         tiny = np.finfo(self.dtype).smallest_subnormal
         for start in range(0, w.shape[0], LANES):
@@ -303,9 +311,10 @@ class BatchEvaluator:
             wsum = wt.sum(axis=0, dtype=np.float64).astype(self.dtype)
             for p, (q, r, ql, rl, rows) in enumerate(self._pairs):
                 _pair_quality(q, r, ql, rl, wt, wsum, rows, dw, tiny, self.path_weighting,
-                              self.ratio, self.open_end, nb, choice, res)
+                              self.ratio, self.open_end, nb, choice, res, res_ends)
                 out[start:start + nb, p, :] = res[:nb]
-        return out
+                ends[start:start + nb, p, :] = res_ends[:nb]
+        return out, ends
 
     def error(self, weights) -> np.ndarray:
         """Summed alignment error ``sum(1 - quality)`` over pairs and fractions, shape (B,)."""

@@ -14,6 +14,7 @@ import numpy as np
 from .alignment import local_cost
 from .batch import BatchEvaluator, prefix_length
 from .labels import alignment_quality
+from .latency import measure
 from .online import OnlineAligner
 
 
@@ -62,6 +63,7 @@ def bench_online(m=600, k=19, n=600, repeats=5, seed=1):
     rng = np.random.default_rng(seed)
     ref = smooth_motion(rng, m, k)
     query = smooth_motion(rng, n, k, 1.1)
+
     def per_frame(al):
         for f in query[:5]:  # compile outside the measured loop
             al.push(f)
@@ -80,11 +82,12 @@ def bench_online(m=600, k=19, n=600, repeats=5, seed=1):
     push = [per_frame(al)]
     rows = [("online update per frame (median)", push[0]),
             ("online update per frame, dtype=float32 (median)", fast)]
+    # backtraces right after the push that reached the fraction, as a live user would call
+    # them (D, L and step codes are then no longer in the core's caches)
+    lat = measure(ref, [query], repeats=4 * repeats, reference_frames=())
+    back = lat[lat["measure"] == "backtrace"].set_index("fraction")["median_us"]
     for frac in (0.2, 0.6, 1.0):
-        al.reset(capacity=n)
-        for f in query[: prefix_length(n, frac)]:
-            al.push(f)
-        rows.append((f"backtrace at {frac:.0%} of the input", _median_time(al.path, 200)))
+        rows.append((f"backtrace at {frac:.0%} of the input", back[frac] * 1e-6))
     rows.append(("update + backtrace at 100%", rows[0][1] + rows[-1][1]))
     prefix = f"{n}-frame input against the {m}-frame reference"
     peer = _peer()

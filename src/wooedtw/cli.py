@@ -54,6 +54,46 @@ def _parser() -> argparse.ArgumentParser:
     f.add_argument("--folds", type=int, default=5)
     f.add_argument("--seed", type=int, default=1)
 
+    def fold_args(sp):
+        sp.add_argument("dataset", type=Path)
+        sp.add_argument("folds", type=Path, help="folds CSV from 'wooedtw folds'")
+        sp.add_argument("--fold", type=int, required=True)
+
+    r = sub.add_parser("reference", help="choose the reference recording of a fold")
+    fold_args(r)
+    r.add_argument("out", type=Path, help="JSON to write")
+    r.add_argument("--choice", default="medoid", help="'medoid' or a recording id")
+
+    w = sub.add_parser("weights", help="joint weights of a fold: variance or CMA-ES")
+    fold_args(w)
+    w.add_argument("out", type=Path, help="JSON to write")
+    w.add_argument("--method", required=True, choices=["variance", "cma"])
+    w.add_argument("--reference", type=Path, help="reference JSON (cma)")
+    w.add_argument("--history", type=Path, help="CSV of the fitness per iteration (cma)")
+    w.add_argument("--set", dest="settings", type=_kv, action="append", default=[],
+                   metavar="KEY=VALUE", help="a CMAConfig setting (JSON value)")
+
+    sc = sub.add_parser("score", help="quality of every method on a fold's test recordings")
+    fold_args(sc)
+    sc.add_argument("out", type=Path, help="CSV to write")
+    sc.add_argument("--reference", type=Path, required=True)
+    sc.add_argument("--variance", type=Path, required=True, help="variance weights JSON")
+    sc.add_argument("--cma", type=Path, required=True, help="CMA-ES weights JSON")
+    sc.add_argument("--fractions", type=float, nargs="+")
+    sc.add_argument("--diagonal-weight", type=float, default=2.0)
+    sc.add_argument("--methods", nargs="+")
+
+    a = sub.add_parser("aggregate", help="mean and spread over folds of score tables")
+    a.add_argument("scores", type=Path, nargs="+")
+    a.add_argument("out", type=Path)
+
+    lt = sub.add_parser("latency", help="per-frame update and backtrace times")
+    fold_args(lt)
+    lt.add_argument("out", type=Path, help="CSV to write")
+    lt.add_argument("--reference", type=Path, required=True)
+    lt.add_argument("--weights", type=Path, help="weights JSON (default uniform)")
+    lt.add_argument("--repeats", type=int, default=3)
+
     i = sub.add_parser("info", help="recordings, subjects, frames, segment shares")
     i.add_argument("dataset", type=Path)
     i.add_argument("--ranges", action="store_true", help="also per-joint motion ranges")
@@ -109,6 +149,137 @@ def _folds(args) -> int:
     return 0
 
 
+def _read_json(path: Path, what: str) -> dict:
+    try:
+        return json.loads(Path(path).read_text())
+    except FileNotFoundError:
+        raise ValueError(f"{path}: missing ({what})") from None
+    except json.JSONDecodeError as exc:
+        raise ValueError(f"{path}: not valid JSON ({exc.msg})") from None
+
+
+def _read_weights(path: Path, ds) -> list[float]:
+    doc = _read_json(path, "weights")
+    if doc.get("joint_names") != list(ds.joint_names):
+        raise ValueError(f"{path}: joint names differ from the data set's")
+    return doc["weights"]
+
+
+def _read_folds(path: Path, ds):
+    import pandas as pd
+
+    from .folds import check_folds
+
+    try:
+        table = pd.read_csv(path, dtype={"recording": str, "subject": str})
+    except FileNotFoundError:
+        raise ValueError(f"{path}: missing (folds table)") from None
+    check_folds(table, ds, str(path))
+    return table
+
+
+def _write_json(path: Path, doc: dict) -> None:
+    from .recording import atomic_write_text
+
+    atomic_write_text(path, json.dumps(doc, indent=2) + "\n")
+
+
+def _reference(args) -> int:
+    from .recording import load
+    from .scoring import choose_reference, say, training_ids
+
+    ds = load(args.dataset)
+    folds = _read_folds(args.folds, ds)
+    rid, cost = choose_reference(ds, training_ids(folds, args.fold), args.choice, say)
+    _write_json(args.out, {"fold": args.fold, "reference": rid, "choice": args.choice,
+                           "summed_dtw_cost": None if cost != cost else cost})
+    print(f"fold {args.fold}: reference {rid}")
+    return 0
+
+
+def _weights(args) -> int:
+    from .recording import atomic_write_csv, load
+    from .scoring import training_ids
+    from .weights import CMAConfig, optimise_weights, variance_weights
+
+    ds = load(args.dataset)
+    folds = _read_folds(args.folds, ds)
+    train = [ds[r] for r in training_ids(folds, args.fold)]
+    doc = {"fold": args.fold, "method": args.method, "joint_names": list(ds.joint_names)}
+    if args.method == "variance":
+        doc["weights"] = variance_weights(train).tolist()
+    else:
+        import pandas as pd
+
+        if args.reference is None:
+            raise ValueError("--reference: required for --method cma")
+        ref = ds[_read_json(args.reference, "reference")["reference"]]
+        cfg = CMAConfig.from_dict(dict(args.settings))
+        pairs = [(r.rotations, ref.rotations, r.segments, ref.segments)
+                 for r in train if r.id != ref.id]
+        res = optimise_weights(pairs, cfg, progress=lambda m: print(
+            f"fold {args.fold} {m}", file=sys.stderr, flush=True))
+        doc.update(weights=res.weights.tolist(), fitness=res.fitness,
+                   initial_fitness=res.initial_fitness, reference=ref.id,
+                   settings=cfg.as_dict())
+        if args.history is not None:
+            atomic_write_csv(args.history, pd.DataFrame(res.history).assign(fold=args.fold))
+    _write_json(args.out, doc)
+    print(f"fold {args.fold}: {args.method} weights written to {args.out}")
+    return 0
+
+
+def _score(args) -> int:
+    from .recording import atomic_write_csv, load
+    from .scoring import FRACTIONS, score_fold
+
+    ds = load(args.dataset)
+    folds = _read_folds(args.folds, ds)
+    ref = _read_json(args.reference, "reference")["reference"]
+    weights = {"variance": _read_weights(args.variance, ds),
+               "cma": _read_weights(args.cma, ds)}
+    table = score_fold(ds, folds, args.fold, ref, weights,
+                       fractions=args.fractions or FRACTIONS,
+                       diagonal_weight=args.diagonal_weight, methods=args.methods)
+    atomic_write_csv(args.out, table)
+    print(f"fold {args.fold}: {len(table)} scores written to {args.out}")
+    return 0
+
+
+def _aggregate(args) -> int:
+    import pandas as pd
+
+    from .recording import atomic_write_csv
+    from .scoring import aggregate
+
+    frames = []
+    for p in args.scores:
+        try:
+            frames.append(pd.read_csv(p))
+        except FileNotFoundError:
+            raise ValueError(f"{p}: missing (score table)") from None
+    table = aggregate(pd.concat(frames, ignore_index=True))
+    atomic_write_csv(args.out, table)
+    print(table.to_string(index=False, float_format="%.3f"))
+    return 0
+
+
+def _latency(args) -> int:
+    from .latency import measure
+    from .recording import atomic_write_csv, load
+    from .scoring import test_ids
+
+    ds = load(args.dataset)
+    folds = _read_folds(args.folds, ds)
+    ref = ds[_read_json(args.reference, "reference")["reference"]]
+    w = _read_weights(args.weights, ds) if args.weights else None
+    queries = [ds[r].rotations for r in test_ids(folds, args.fold)]
+    table = measure(ref.rotations, queries, w, repeats=args.repeats)
+    atomic_write_csv(args.out, table.assign(fold=args.fold))
+    print(table.to_string(index=False, float_format="%.2f"))
+    return 0
+
+
 def _info(args) -> int:
     from .info import joint_ranges, summary
     from .recording import load
@@ -123,7 +294,9 @@ def _info(args) -> int:
 
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
-    commands = {"synth": _synth, "ingest": _ingest, "folds": _folds, "info": _info}
+    commands = {"synth": _synth, "ingest": _ingest, "folds": _folds, "info": _info,
+                "reference": _reference, "weights": _weights, "score": _score,
+                "aggregate": _aggregate, "latency": _latency}
     try:
         if args.command == "bench":
             from .bench import main as bench

@@ -1,0 +1,158 @@
+"""The evaluation protocol: fold reference, the six methods, scores and their aggregate."""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+
+from .alignment import align
+from .batch import BatchEvaluator
+from .recording import Dataset
+
+#: The fractions of the input observed at which every method is scored.
+FRACTIONS: tuple[float, ...] = tuple(np.round(np.arange(1, 21) / 20, 2))
+
+
+@dataclass(frozen=True)
+class Method:
+    """One aligner of the comparison."""
+
+    name: str
+    open_end: bool
+    path_weighting: bool
+    weights: str  #: "uniform", "variance" or "cma"
+    diagonal: bool = False  #: use the configured diagonal penalty
+    complete_only: bool = False  #: scored on the complete input only (offline DTW)
+
+
+#: The paper's six methods, with the names every output uses.
+METHODS: dict[str, Method] = {
+    m.name: m
+    for m in (
+        Method("dtw", open_end=False, path_weighting=False, weights="uniform",
+               complete_only=True),
+        Method("oe", open_end=True, path_weighting=False, weights="uniform"),
+        Method("oe-diagonal", open_end=True, path_weighting=False, weights="uniform",
+               diagonal=True),
+        Method("oe-plw", open_end=True, path_weighting=True, weights="uniform"),
+        Method("oe-plw-variance", open_end=True, path_weighting=True, weights="variance"),
+        Method("wooe", open_end=True, path_weighting=True, weights="cma"),
+    )
+}
+
+
+def training_ids(folds: pd.DataFrame, fold: int) -> list[str]:
+    ids = folds.loc[folds["fold"] != fold, "recording"].tolist()
+    if not ids:
+        raise ValueError(f"fold {fold}: no training recordings")
+    return ids
+
+
+def test_ids(folds: pd.DataFrame, fold: int) -> list[str]:
+    ids = folds.loc[folds["fold"] == fold, "recording"].tolist()
+    if not ids:
+        raise ValueError(f"fold {fold}: no test recordings (folds: "
+                         f"{sorted(folds['fold'].unique())})")
+    return ids
+
+
+def choose_reference(ds: Dataset, candidates: Sequence[str], choice: str = "medoid",
+                     progress: Callable[[str], None] | None = None) -> tuple[str, float]:
+    """The fold's reference recording.
+
+    ``"medoid"``: the candidate with the smallest summed offline-DTW cost (uniform weights)
+    to the other candidates. Any other value is taken as an explicit recording id, which
+    must be among the candidates (the training part of the fold).
+
+    Returns ``(recording id, summed cost)`` (the cost is NaN for an explicit choice).
+    """
+    if choice != "medoid":
+        if choice not in candidates:
+            raise ValueError(f"reference: {choice!r} is not a training recording of the fold")
+        return choice, float("nan")
+    recs = [ds[c] for c in candidates]
+    n = len(recs)
+    cost = np.zeros((n, n))
+    for a in range(n):
+        for b in range(a + 1, n):
+            # symmetric steps: the DTW cost does not depend on which one is the query
+            cost[a, b] = cost[b, a] = align(recs[a].rotations, recs[b].rotations,
+                                            open_end=False).cost
+        if progress is not None and (a + 1) % 10 == 0:
+            progress(f"reference: {a + 1}/{n} recordings")
+    total = cost.sum(axis=1)
+    best = int(np.argmin(total))
+    return recs[best].id, float(total[best])
+
+
+def _true_end(ref_truth, q_truth, last):
+    return int(np.argmin(np.abs(ref_truth - q_truth[last])))
+
+
+def score_fold(ds: Dataset, folds: pd.DataFrame, fold: int, reference: str,
+               weights: Mapping[str, np.ndarray], *, fractions: Sequence[float] = FRACTIONS,
+               diagonal_weight: float = 2.0, methods: Sequence[str] | None = None,
+               ) -> pd.DataFrame:
+    """Quality of every method on the fold's test recordings at every fraction.
+
+    Parameters
+    ----------
+    weights : mapping
+        Joint weights by kind, ``{"variance": ..., "cma": ...}`` (uniform is implied).
+
+    Returns
+    -------
+    DataFrame with one row per (method, fold, recording, fraction): ``quality``, ``end``
+    (reference frame matched to the last observed frame) and, for data with a known time
+    warp, ``end_error`` (frames, estimate minus truth).
+    """
+    names = list(methods or METHODS)
+    unknown = [m for m in names if m not in METHODS]
+    if unknown:
+        raise ValueError(f"methods: unknown {unknown} (known: {list(METHODS)})")
+    ref = ds[reference]
+    tests = [ds[r] for r in test_ids(folds, fold)]
+    k = len(ds.joint_names)
+    kinds = {"uniform": np.ones(k), **{n: np.asarray(w, float) for n, w in weights.items()}}
+    rows = []
+    for name in names:
+        m = METHODS[name]
+        if m.weights not in kinds:
+            raise ValueError(f"weights: method {name} needs {m.weights!r} weights")
+        fr = [1.0] if m.complete_only else list(fractions)
+        ev = BatchEvaluator([(r.rotations, ref.rotations, r.segments, ref.segments)
+                             for r in tests], fr, path_weighting=m.path_weighting,
+                            diagonal_weight=diagonal_weight if m.diagonal else 1.0,
+                            open_end=m.open_end, dtype=np.float64)
+        quality, ends = ev.evaluate(kinds[m.weights][None, :])
+        for p, r in enumerate(tests):
+            for f, frac in enumerate(fr):
+                last = ev._pairs[p][4][f]
+                row = {"method": name, "fold": fold, "recording": r.id, "fraction": frac,
+                       "quality": quality[0, p, f], "end": int(ends[0, p, f])}
+                if r.truth is not None and ref.truth is not None:
+                    row["end_error"] = int(ends[0, p, f]) - _true_end(ref.truth, r.truth,
+                                                                      last)
+                rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def aggregate(scores: pd.DataFrame) -> pd.DataFrame:
+    """Per (method, fraction): mean and std over folds of the fold means, the number of
+    folds, and the mean over all recordings."""
+    fold_means = scores.groupby(["method", "fraction", "fold"])["quality"].mean()
+    agg = fold_means.groupby(["method", "fraction"]).agg(["mean", "std", "count"])
+    agg = agg.rename(columns={"count": "n"}).reset_index()
+    agg["mean_recordings"] = scores.groupby(["method", "fraction"])["quality"].mean().values
+    order = {n: i for i, n in enumerate(METHODS)}
+    agg = agg.sort_values(["method", "fraction"], key=lambda c: c.map(order) if c.name ==
+                          "method" else c)
+    return agg.reset_index(drop=True)
+
+
+def say(msg: str) -> None:
+    print(msg, file=sys.stderr, flush=True)
