@@ -18,13 +18,6 @@ def _kv(text: str) -> tuple[str, object]:
         return key, value
 
 
-def _progress(label: str):
-    def show(done: int, total: int) -> None:
-        if done == total or done % 10 == 0:
-            print(f"{label}: {done}/{total}", file=sys.stderr, flush=True)
-    return show
-
-
 def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="wooedtw", description=__doc__)
     sub = p.add_subparsers(dest="command", required=True)
@@ -104,6 +97,8 @@ def _synth(args) -> int:
     from .recording import save
     from .synth import SquatConfig, generate
 
+    from .study import _progress
+
     cfg = SquatConfig.from_dict(dict(args.settings))
     ds = generate(cfg, progress=_progress("synth"))
     save(ds, args.out)
@@ -115,6 +110,7 @@ def _ingest(args) -> int:
     from . import ingest
     from .recording import save
     from .skeleton import SQUAT_SEGMENTS
+    from .study import _progress
 
     segments = tuple(args.segments) if args.segments else SQUAT_SEGMENTS
     if args.format == "ui-prmd":
@@ -139,143 +135,58 @@ def _ingest(args) -> int:
 
 
 def _folds(args) -> int:
-    from .folds import make_folds
-    from .recording import atomic_write_csv, load
+    from .study import make_folds
 
-    table = make_folds(load(args.dataset), args.folds, args.seed)
-    atomic_write_csv(args.out, table)
+    table = make_folds(args.dataset, args.out, args.folds, args.seed)
     print(f"wrote {args.out}: {table['fold'].value_counts().sort_index().tolist()} "
           "test recordings per fold")
     return 0
 
 
-def _read_json(path: Path, what: str) -> dict:
-    try:
-        return json.loads(Path(path).read_text())
-    except FileNotFoundError:
-        raise ValueError(f"{path}: missing ({what})") from None
-    except json.JSONDecodeError as exc:
-        raise ValueError(f"{path}: not valid JSON ({exc.msg})") from None
-
-
-def _read_weights(path: Path, ds) -> list[float]:
-    doc = _read_json(path, "weights")
-    if doc.get("joint_names") != list(ds.joint_names):
-        raise ValueError(f"{path}: joint names differ from the data set's")
-    return doc["weights"]
-
-
-def _read_folds(path: Path, ds):
-    import pandas as pd
-
-    from .folds import check_folds
-
-    try:
-        table = pd.read_csv(path, dtype={"recording": str, "subject": str})
-    except FileNotFoundError:
-        raise ValueError(f"{path}: missing (folds table)") from None
-    check_folds(table, ds, str(path))
-    return table
-
-
-def _write_json(path: Path, doc: dict) -> None:
-    from .recording import atomic_write_text
-
-    atomic_write_text(path, json.dumps(doc, indent=2) + "\n")
-
-
 def _reference(args) -> int:
-    from .recording import load
-    from .scoring import choose_reference, say, training_ids
+    from .study import choose_reference
 
-    ds = load(args.dataset)
-    folds = _read_folds(args.folds, ds)
-    rid, cost = choose_reference(ds, training_ids(folds, args.fold), args.choice, say)
-    _write_json(args.out, {"fold": args.fold, "reference": rid, "choice": args.choice,
-                           "summed_dtw_cost": None if cost != cost else cost})
+    rid = choose_reference(args.dataset, args.folds, args.fold, args.out, args.choice)
     print(f"fold {args.fold}: reference {rid}")
     return 0
 
 
 def _weights(args) -> int:
-    from .recording import atomic_write_csv, load
-    from .scoring import training_ids
-    from .weights import CMAConfig, optimise_weights, variance_weights
+    from . import study
 
-    ds = load(args.dataset)
-    folds = _read_folds(args.folds, ds)
-    train = [ds[r] for r in training_ids(folds, args.fold)]
-    doc = {"fold": args.fold, "method": args.method, "joint_names": list(ds.joint_names)}
     if args.method == "variance":
-        doc["weights"] = variance_weights(train).tolist()
+        study.variance_weights(args.dataset, args.folds, args.fold, args.out)
     else:
-        import pandas as pd
-
         if args.reference is None:
             raise ValueError("--reference: required for --method cma")
-        ref = ds[_read_json(args.reference, "reference")["reference"]]
-        cfg = CMAConfig.from_dict(dict(args.settings))
-        pairs = [(r.rotations, ref.rotations, r.segments, ref.segments)
-                 for r in train if r.id != ref.id]
-        res = optimise_weights(pairs, cfg, progress=lambda m: print(
-            f"fold {args.fold} {m}", file=sys.stderr, flush=True))
-        doc.update(weights=res.weights.tolist(), fitness=res.fitness,
-                   initial_fitness=res.initial_fitness, reference=ref.id,
-                   settings=cfg.as_dict())
-        if args.history is not None:
-            atomic_write_csv(args.history, pd.DataFrame(res.history).assign(fold=args.fold))
-    _write_json(args.out, doc)
+        study.cma_weights(args.dataset, args.folds, args.fold, args.reference, args.out,
+                          args.history, dict(args.settings))
     print(f"fold {args.fold}: {args.method} weights written to {args.out}")
     return 0
 
 
 def _score(args) -> int:
-    from .recording import atomic_write_csv, load
-    from .scoring import FRACTIONS, score_fold
+    from .study import score
 
-    ds = load(args.dataset)
-    folds = _read_folds(args.folds, ds)
-    ref = _read_json(args.reference, "reference")["reference"]
-    weights = {"variance": _read_weights(args.variance, ds),
-               "cma": _read_weights(args.cma, ds)}
-    table = score_fold(ds, folds, args.fold, ref, weights,
-                       fractions=args.fractions or FRACTIONS,
-                       diagonal_weight=args.diagonal_weight, methods=args.methods)
-    atomic_write_csv(args.out, table)
+    table = score(args.dataset, args.folds, args.fold, args.reference, args.variance,
+                  args.cma, args.out, args.fractions, args.diagonal_weight, args.methods)
     print(f"fold {args.fold}: {len(table)} scores written to {args.out}")
     return 0
 
 
 def _aggregate(args) -> int:
-    import pandas as pd
+    from .study import aggregate
 
-    from .recording import atomic_write_csv
-    from .scoring import aggregate
-
-    frames = []
-    for p in args.scores:
-        try:
-            frames.append(pd.read_csv(p))
-        except FileNotFoundError:
-            raise ValueError(f"{p}: missing (score table)") from None
-    table = aggregate(pd.concat(frames, ignore_index=True))
-    atomic_write_csv(args.out, table)
+    table = aggregate(args.scores, args.out)
     print(table.to_string(index=False, float_format="%.3f"))
     return 0
 
 
 def _latency(args) -> int:
-    from .latency import measure
-    from .recording import atomic_write_csv, load
-    from .scoring import test_ids
+    from .study import latency
 
-    ds = load(args.dataset)
-    folds = _read_folds(args.folds, ds)
-    ref = ds[_read_json(args.reference, "reference")["reference"]]
-    w = _read_weights(args.weights, ds) if args.weights else None
-    queries = [ds[r].rotations for r in test_ids(folds, args.fold)]
-    table = measure(ref.rotations, queries, w, repeats=args.repeats)
-    atomic_write_csv(args.out, table.assign(fold=args.fold))
+    table = latency(args.dataset, args.folds, args.fold, args.reference, args.out,
+                    args.weights, args.repeats)
     print(table.to_string(index=False, float_format="%.2f"))
     return 0
 

@@ -1,0 +1,203 @@
+"""The study's stages as functions of files: what the workflow rules and the CLI call.
+
+Each stage reads its inputs, makes one call into the library and writes its outputs
+atomically; a bad input raises ValueError naming the file and the problem.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from .recording import Dataset, atomic_write_csv, atomic_write_text, load, save
+
+
+def say(msg: str) -> None:
+    print(msg, file=sys.stderr, flush=True)
+
+
+def _progress(label: str):
+    def show(done: int, total: int) -> None:
+        if done == total or done % 10 == 0:
+            say(f"{label}: {done}/{total}")
+    return show
+
+
+def read_json(path, what: str) -> dict:
+    try:
+        return json.loads(Path(path).read_text())
+    except FileNotFoundError:
+        raise ValueError(f"{path}: missing ({what})") from None
+    except json.JSONDecodeError as exc:
+        raise ValueError(f"{path}: not valid JSON ({exc.msg})") from None
+
+
+def write_json(path, doc: dict) -> None:
+    atomic_write_text(path, json.dumps(doc, indent=2) + "\n")
+
+
+def read_weights(path, ds: Dataset) -> np.ndarray:
+    doc = read_json(path, "weights")
+    if doc.get("joint_names") != list(ds.joint_names):
+        raise ValueError(f"{path}: joint names differ from the data set's")
+    return np.asarray(doc["weights"], dtype=float)
+
+
+def read_folds(path, ds: Dataset) -> pd.DataFrame:
+    from .folds import check_folds
+
+    try:
+        table = pd.read_csv(path, dtype={"recording": str, "subject": str})
+    except FileNotFoundError:
+        raise ValueError(f"{path}: missing (folds table)") from None
+    check_folds(table, ds, str(path))
+    return table
+
+
+# --------------------------------------------------------------------------- stages
+
+
+def make_dataset(source: Mapping, out) -> Dataset:
+    """Generate or ingest the recordings of one motor action, as `source` describes:
+    ``{"source": "synthetic", "synth": {...}}``, ``{"source": "ui-prmd", "path": ...,
+    "movement": "m01", "joints": [...], "thresholds": {...}, ...}``, ``{"source": "bvh",
+    "path": ..., "segments": [...], "joints": [...], "joint_map": {...}}`` or
+    ``{"source": "table", "path": ..., "segments": [...], "frame_rate": ...}``."""
+    from . import ingest, synth
+    from .skeleton import SQUAT_SEGMENTS
+
+    kind = source.get("source")
+    name = source.get("name", "action")
+    segments = tuple(source.get("segments", SQUAT_SEGMENTS))
+    if kind == "synthetic":
+        ds = synth.generate(synth.SquatConfig.from_dict(dict(source.get("synth", {}))),
+                            progress=_progress("synth"))
+    elif kind == "ui-prmd":
+        kw = {"movement": source.get("movement", "m01"), "segment_names": segments}
+        for key in ("euler", "frame_rate", "max_gap"):
+            if key in source:
+                kw[key] = source[key]
+        if "joints" in source:
+            kw["joints"] = tuple(source["joints"])
+        if "thresholds" in source:
+            kw["thresholds"] = ingest.PhaseThresholds(**source["thresholds"])
+        ds = ingest.read_uiprmd(source["path"], ingest.UIPRMDOptions(**kw),
+                                progress=_progress("ingest"))
+        ds = Dataset(name, ds.joint_names, ds.segment_names, ds.recordings)
+    elif kind == "bvh":
+        ds = ingest.read_bvh_folder(source["path"], name, segments,
+                                    joints=source.get("joints"),
+                                    joint_map=source.get("joint_map"))
+    elif kind == "table":
+        ds = ingest.read_table(source["path"], name, segments, float(source["frame_rate"]),
+                               int(source.get("max_gap", 30)))
+    else:
+        raise ValueError(f"source: unknown kind {kind!r} (synthetic, ui-prmd, bvh, table)")
+    save(ds, out)
+    return ds
+
+
+def make_folds(dataset, out, n_folds: int = 5, seed: int = 1) -> pd.DataFrame:
+    from .folds import make_folds as split
+
+    table = split(load(dataset), n_folds, seed)
+    atomic_write_csv(out, table)
+    return table
+
+
+def choose_reference(dataset, folds, fold: int, out, choice: str = "medoid") -> str:
+    from .scoring import choose_reference as choose
+    from .scoring import training_ids
+
+    ds = load(dataset)
+    table = read_folds(folds, ds)
+    rid, cost = choose(ds, training_ids(table, fold), choice, say)
+    write_json(out, {"fold": fold, "reference": rid, "choice": choice,
+                     "summed_dtw_cost": None if np.isnan(cost) else cost})
+    return rid
+
+
+def variance_weights(dataset, folds, fold: int, out) -> np.ndarray:
+    from .scoring import training_ids
+    from .weights import variance_weights as compute
+
+    ds = load(dataset)
+    train = [ds[r] for r in training_ids(read_folds(folds, ds), fold)]
+    w = compute(train)
+    write_json(out, {"fold": fold, "method": "variance", "joint_names": list(ds.joint_names),
+                     "weights": w.tolist()})
+    return w
+
+
+def cma_weights(dataset, folds, fold: int, reference, out, history=None,
+                settings: Mapping | None = None) -> np.ndarray:
+    from .scoring import training_ids
+    from .weights import CMAConfig, optimise_weights
+
+    ds = load(dataset)
+    train = [ds[r] for r in training_ids(read_folds(folds, ds), fold)]
+    ref = ds[read_json(reference, "reference")["reference"]]
+    cfg = CMAConfig.from_dict(dict(settings or {}))
+    pairs = [(r.rotations, ref.rotations, r.segments, ref.segments)
+             for r in train if r.id != ref.id]
+    res = optimise_weights(pairs, cfg, progress=lambda m: say(f"fold {fold} {m}"))
+    if history is not None:
+        atomic_write_csv(history, pd.DataFrame(res.history).assign(fold=fold))
+    write_json(out, {"fold": fold, "method": "cma", "joint_names": list(ds.joint_names),
+                     "weights": res.weights.tolist(), "fitness": res.fitness,
+                     "initial_fitness": res.initial_fitness, "reference": ref.id,
+                     "settings": cfg.as_dict()})
+    return res.weights
+
+
+def score(dataset, folds, fold: int, reference, variance, cma, out,
+          fractions: Sequence[float] | None = None, diagonal_weight: float = 2.0,
+          methods: Sequence[str] | None = None) -> pd.DataFrame:
+    from .scoring import FRACTIONS, score_fold
+
+    ds = load(dataset)
+    table = score_fold(ds, read_folds(folds, ds), fold,
+                       read_json(reference, "reference")["reference"],
+                       {"variance": read_weights(variance, ds), "cma": read_weights(cma, ds)},
+                       fractions=fractions or FRACTIONS, diagonal_weight=diagonal_weight,
+                       methods=methods)
+    atomic_write_csv(out, table)
+    return table
+
+
+def aggregate(scores: Sequence, out, combined=None) -> pd.DataFrame:
+    from .scoring import aggregate as agg
+
+    frames = []
+    for p in scores:
+        try:
+            frames.append(pd.read_csv(p))
+        except FileNotFoundError:
+            raise ValueError(f"{p}: missing (score table)") from None
+    allscores = pd.concat(frames, ignore_index=True)
+    table = agg(allscores)
+    if combined is not None:
+        atomic_write_csv(combined, allscores)
+    atomic_write_csv(out, table)
+    return table
+
+
+def latency(dataset, folds, fold: int, reference, out, weights=None, repeats: int = 3,
+            reference_frames: Sequence[int] = (100, 200, 400, 600, 800, 1000)) -> pd.DataFrame:
+    from .latency import measure
+    from .scoring import test_ids
+
+    ds = load(dataset)
+    table_f = read_folds(folds, ds)
+    ref = ds[read_json(reference, "reference")["reference"]]
+    w = read_weights(weights, ds) if weights else None
+    queries = [ds[r].rotations for r in test_ids(table_f, fold)]
+    table = measure(ref.rotations, queries, w, repeats=repeats,
+                    reference_frames=reference_frames).assign(fold=fold)
+    atomic_write_csv(out, table)
+    return table
