@@ -95,9 +95,8 @@ def _parser() -> argparse.ArgumentParser:
 
 def _synth(args) -> int:
     from .recording import save
-    from .synth import SquatConfig, generate
-
     from .study import _progress
+    from .synth import SquatConfig, generate
 
     cfg = SquatConfig.from_dict(dict(args.settings))
     ds = generate(cfg, progress=_progress("synth"))
