@@ -1,25 +1,26 @@
-# wooedtw benchmark workflow: table of contents.
-# Until the full study lands (data -> folds -> weights -> scores -> figures -> report),
-# the main job is the speed benchmark of the alignment core.
-import sys
+# wooedtw: the Weight-Optimized Open-End DTW benchmark study.
+# Per motor action: data -> folds -> per fold: reference, variance and CMA-ES weights,
+# scores of the six methods -> aggregate, latency, figures; `snakemake --report` wraps up.
+from snakemake.utils import min_version, validate
+
+min_version("8.0")
 
 
 configfile: "config/config.yaml"
 
 
+validate(config, "workflow/schemas/config.schema.yaml")
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/data.smk"
+include: "workflow/rules/weights.smk"
+include: "workflow/rules/scores.smk"
+include: "workflow/rules/figures.smk"
+include: "workflow/rules/publish.smk"
+
+
 rule all:
     input:
-        "results/bench.txt",
-
-
-rule bench:
-    output:
-        "results/bench.txt",
-    log:
-        "logs/bench.log",
-    params:
-        python=sys.executable,
-        quick="--quick" if config.get("bench", {}).get("quick", False) else "",
-    shell:
-        "{params.python} -m wooedtw bench {params.quick} > {output}.tmp 2> {log}"
-        " && mv {output}.tmp {output}"
+        expand("results/{action}/summary.csv", action=ACTIONS),
+        expand("results/{action}/figures/{figure}.png", action=ACTIONS, figure=FIGURES),

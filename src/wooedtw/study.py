@@ -201,3 +201,69 @@ def latency(dataset, folds, fold: int, reference, out, weights=None, repeats: in
                     reference_frames=reference_frames).assign(fold=fold)
     atomic_write_csv(out, table)
     return table
+
+
+def figures(dataset, folds, scores, cma: Sequence, variance: Sequence, histories: Sequence,
+            latency_csv, reference, outdir, example_fraction: float = 1.0) -> list[Path]:
+    """All figures of one motor action into `outdir` (PNG + CSV each); returns the PNGs."""
+    from . import figures as fig
+    from .alignment import align, local_cost
+    from .batch import prefix_length
+    from .scoring import test_ids
+
+    out = Path(outdir)
+    ds = load(dataset)
+    table = pd.read_csv(scores)
+    pngs = []
+    for name, (methods, title) in fig.COMPARISONS.items():
+        fig.quality_curves(table, methods, f"{ds.action}: {title}", out / f"{name}.png",
+                           out / f"{name}.csv")
+        pngs.append(out / f"{name}.png")
+    rows = []
+    for kind, files in (("cma", cma), ("variance", variance)):
+        for path in files:
+            doc = read_json(path, "weights")
+            rows += [(kind, doc["fold"], j, w) for j, w in zip(doc["joint_names"],
+                                                               doc["weights"], strict=True)]
+    fig.joint_weights(pd.DataFrame(rows, columns=["method", "fold", "joint", "weight"]),
+                      out / "joint_weights.png", out / "joint_weights.csv")
+    pngs.append(out / "joint_weights.png")
+    hist = pd.concat([pd.read_csv(h) for h in histories], ignore_index=True)
+    fig.convergence(hist, out / "cma_convergence.png", out / "cma_convergence.csv")
+    pngs.append(out / "cma_convergence.png")
+    fig.latency(pd.read_csv(latency_csv), out / "latency.png", out / "latency.csv")
+    pngs.append(out / "latency.png")
+    # the paper's Fig. 3: one test recording of the reference's fold
+    ref_doc = read_json(reference, "reference")
+    fold = int(ref_doc["fold"])
+    ref = ds[ref_doc["reference"]]
+    q = ds[test_ids(read_folds(folds, ds), fold)[0]]
+    n = prefix_length(q.n_frames, example_fraction)
+    w = np.asarray(read_json(cma[fold], "weights")["weights"])
+    paths = {"oe": align(q.rotations[:n], ref.rotations).path,
+             "wooe": align(q.rotations[:n], ref.rotations, w, path_weighting=True).path,
+             "dtw": align(q.rotations[:n], ref.rotations, open_end=False).path}
+    fig.example_alignment(local_cost(q.rotations[:n], ref.rotations), paths,
+                          f"{q.id} against reference {ref.id}", out / "fig3_example.png",
+                          out / "fig3_example.csv")
+    pngs.append(out / "fig3_example.png")
+    return pngs
+
+
+class log_to:
+    """Route stderr (progress lines, warnings) to a rule's log file while a stage runs."""
+
+    def __init__(self, path):
+        self.path = Path(path)
+
+    def __enter__(self):
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        self._file = self.path.open("w")
+        self._old = sys.stderr
+        sys.stderr = self._file
+        return self
+
+    def __exit__(self, *exc):
+        sys.stderr = self._old
+        self._file.close()
+        return False

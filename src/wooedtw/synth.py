@@ -64,7 +64,8 @@ class SquatConfig:
     toe_out_deg: tuple[float, float] = (0.0, 20.0)  #: hip external rotation
     pause_probability: float = 0.5  #: chance of a pause in each of descent and ascent
     pause_s: tuple[float, float] = (0.15, 0.6)  #: pause length
-    nuisance_deg: float = 25.0  #: amplitude of head and hand motion unrelated to the squat
+    head_deg: float = 30.0  #: amplitude of head motion unrelated to the squat
+    hand_deg: float = 70.0  #: amplitude of hand (wrist) motion unrelated to the squat
     sway_deg: float = 1.5  #: postural sway of every joint
     noise_deg: float = 0.7  #: sensor noise (sd of a random rotation per joint and frame)
     sign_flip_probability: float = 0.3  #: chance that a joint's stream flips sign in places
@@ -125,7 +126,7 @@ def _smooth_noise(rng, t, amplitude, n_waves=3, freq=(0.2, 1.2)):
     for _ in range(n_waves):
         f = rng.uniform(*freq)
         out += np.sin(2 * np.pi * f * t + rng.uniform(0, 2 * np.pi)) * rng.uniform(0.3, 1.0)
-    return amplitude * out / n_waves
+    return amplitude * out / n_waves * 1.5  # about +-amplitude at the extremes
 
 
 @dataclass(frozen=True)
@@ -194,8 +195,7 @@ def _joint_rotations(rng, cfg: SquatConfig, subj: _Subject, s, depth, t):
         "spine": (cfg.spine_deg * lean * d, 0.0, 0.0),
         "chest": (cfg.spine_deg * lean * d, 0.0, 0.0),
         "neck": (-0.5 * cfg.spine_deg * lean * d, 0.0, 0.0),
-        "head": (_smooth_noise(rng, t, cfg.nuisance_deg), 0.0,
-                 _smooth_noise(rng, t, cfg.nuisance_deg)),
+        "head": (_smooth_noise(rng, t, cfg.head_deg), 0.0, _smooth_noise(rng, t, cfg.head_deg)),
         "l_thigh": (cfg.hip_deg * d, subj.stance + 4 * d, -subj.toe_out),
         "r_thigh": (cfg.hip_deg * d, -subj.stance - 4 * d, subj.toe_out),
         "l_shin": (-cfg.knee_deg * d, 0.0, 0.0),
@@ -216,9 +216,9 @@ def _joint_rotations(rng, cfg: SquatConfig, subj: _Subject, s, depth, t):
         ang[f"{side}_shoulder"] = shoulder
         ang[f"{side}_upper_arm"] = upper
         ang[f"{side}_forearm"] = fore
-        ang[f"{side}_hand"] = (_smooth_noise(rng, t, cfg.nuisance_deg),
-                               _smooth_noise(rng, t, 0.5 * cfg.nuisance_deg),
-                               _smooth_noise(rng, t, cfg.nuisance_deg))
+        ang[f"{side}_hand"] = (_smooth_noise(rng, t, cfg.hand_deg),
+                               _smooth_noise(rng, t, 0.5 * cfg.hand_deg),
+                               _smooth_noise(rng, t, cfg.hand_deg))
     out = np.empty((len(t), len(JOINTS), 4))
     for k, name in enumerate(JOINTS):
         flex, abd, twist = (np.broadcast_to(np.asarray(a, float), t.shape) for a in ang[name])

@@ -1,0 +1,31 @@
+# The study on the real UI-PRMD recordings (Vicon): deep squat, inline lunge, sit to stand.
+# Set the data folder on the command line if it is elsewhere:
+#   snakemake --cores 2 --configfile config/ui-prmd.yaml \
+#     --config uiprmd_path=/path/to/ui-prmd
+uiprmd_path: ../shared/data/ui-prmd
+actions:
+  m01:
+    source: ui-prmd
+    movement: m01
+  m03:
+    source: ui-prmd
+    movement: m03
+  m05:
+    source: ui-prmd
+    movement: m05
+folds:
+  n: 5
+  seed: 1
+reference: medoid
+cma:
+  iterations: 300
+  seed: 1
+scoring:
+  fractions: [0.05, 0.10, 0.15, 0.20, 0.25, 0.30, 0.35, 0.40, 0.45, 0.50, 0.55, 0.60, 0.65, 0.70, 0.75, 0.80, 0.85, 0.90, 0.95, 1.00]
+  diagonal_weight: 2.0
+latency:
+  fold: 0
+  repeats: 3
+  reference_frames: [100, 200, 400, 600]
+figures:
+  example_fraction: 1.0

@@ -1,0 +1,128 @@
+"""The study's figures: seaborn PNGs, each written next to the CSV of the numbers behind it."""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from collections.abc import Sequence
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+import seaborn as sns  # noqa: E402
+
+from .recording import atomic_write_csv  # noqa: E402
+
+#: The paper's comparisons: figure name -> (methods, title).
+COMPARISONS = {
+    "fig2_dtw_vs_oe": (("dtw", "oe"), "Offline DTW vs Open-End DTW"),
+    "fig4_oe_variants": (("oe", "oe-plw", "oe-diagonal"),
+                         "OE-DTW, with path-length weighting, with diagonal penalty"),
+    "fig5_weights": (("oe-plw", "oe-plw-variance", "wooe"),
+                     "Path-length weighting: uniform, variance and optimised weights"),
+}
+
+
+def _save(fig, png: Path) -> None:
+    png.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=png.parent, prefix=f".{png.name}.", suffix=".png")
+    os.close(fd)
+    try:
+        fig.savefig(tmp, dpi=130, bbox_inches="tight")
+        os.replace(tmp, png)
+    finally:
+        plt.close(fig)
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+
+
+def quality_curves(scores: pd.DataFrame, methods: Sequence[str], title: str, png,
+                   csv) -> pd.DataFrame:
+    """Quality vs fraction observed: mean over folds with a band of +- one std over folds.
+    Offline DTW, scored on the complete input only, is drawn as a horizontal line."""
+    sns.set_theme(style="whitegrid")
+    fold_means = (scores[scores.method.isin(methods)]
+                  .groupby(["method", "fraction", "fold"], as_index=False)["quality"].mean())
+    table = (fold_means.groupby(["method", "fraction"])["quality"]
+             .agg(["mean", "std", "count"]).reset_index())
+    fig, ax = plt.subplots(figsize=(6.4, 4.2))
+    palette = dict(zip(methods, sns.color_palette("colorblind", len(methods)), strict=True))
+    for m in methods:
+        t = table[table.method == m]
+        if t.empty:
+            continue
+        std = t["std"].fillna(0).to_numpy()
+        if len(t) == 1:  # complete input only
+            ax.axhline(t["mean"].iloc[0], color=palette[m], ls="--", label=f"{m} (complete)")
+            continue
+        ax.plot(t.fraction, t["mean"], marker="o", ms=3, color=palette[m], label=m)
+        ax.fill_between(t.fraction, t["mean"] - std, t["mean"] + std, color=palette[m],
+                        alpha=0.2)
+    ax.set(xlabel="fraction of the input observed", ylabel="alignment quality",
+           title=title, ylim=(0, 1.02), xlim=(0, 1.02))
+    ax.legend(loc="lower right", fontsize=8)
+    _save(fig, Path(png))
+    atomic_write_csv(csv, table.rename(columns={"count": "n_folds"}))
+    return table
+
+
+def example_alignment(cost: np.ndarray, paths: dict[str, np.ndarray], title: str, png,
+                      csv) -> None:
+    """Cost matrix with the warping paths of several methods (the paper's Fig. 3)."""
+    sns.set_theme(style="white")
+    fig, ax = plt.subplots(figsize=(5.6, 5))
+    im = ax.imshow(cost.T, origin="lower", aspect="auto", cmap="mako_r")
+    fig.colorbar(im, ax=ax, label="local cost M")
+    colors = sns.color_palette("bright", len(paths))
+    rows = []
+    for (name, path), color in zip(paths.items(), colors, strict=True):
+        ax.plot(path[:, 0], path[:, 1], color=color, lw=1.6, label=name)
+        rows += [(name, int(i), int(j)) for i, j in path]
+    ax.set(xlabel="input frame", ylabel="reference frame", title=title)
+    ax.legend(loc="upper left", fontsize=8)
+    _save(fig, Path(png))
+    atomic_write_csv(csv, pd.DataFrame(rows, columns=["method", "query_frame",
+                                                      "reference_frame"]))
+
+
+def joint_weights(table: pd.DataFrame, png, csv) -> None:
+    """Weights per joint (rows: method, fold, joint, weight), CMA-ES and variance."""
+    sns.set_theme(style="whitegrid")
+    fig, ax = plt.subplots(figsize=(8, 4))
+    sns.barplot(data=table, x="joint", y="weight", hue="method", errorbar="sd", ax=ax)
+    ax.tick_params(axis="x", rotation=70)
+    ax.set(title="Joint weights per joint (mean and sd over folds)")
+    _save(fig, Path(png))
+    atomic_write_csv(csv, table)
+
+
+def convergence(history: pd.DataFrame, png, csv) -> None:
+    """CMA-ES: best fitness so far per iteration and fold."""
+    sns.set_theme(style="whitegrid")
+    fig, ax = plt.subplots(figsize=(6.4, 4))
+    sns.lineplot(data=history, x="iteration", y="best_so_far", hue="fold",
+                 palette="colorblind", ax=ax)
+    ax.set(ylabel="summed alignment error (training)", title="CMA-ES convergence")
+    _save(fig, Path(png))
+    atomic_write_csv(csv, history)
+
+
+def latency(table: pd.DataFrame, png, csv) -> None:
+    """Update and backtrace time vs fraction observed, and update time vs reference length."""
+    sns.set_theme(style="whitegrid")
+    fig, (a, b) = plt.subplots(1, 2, figsize=(9, 3.6))
+    ref_len = table.loc[table.measure == "backtrace", "reference_frames"].iloc[0]
+    at = table[table.reference_frames == ref_len]
+    sns.barplot(data=at, x="fraction", y="median_us", hue="measure", ax=a)
+    a.set(xlabel="fraction of the input observed", ylabel="median time (us)",
+          title=f"per frame, reference of {ref_len} frames")
+    upd = table[(table.measure == "update") & (table.fraction == 1.0)]
+    sns.lineplot(data=upd, x="reference_frames", y="median_us", marker="o", ax=b)
+    b.set(xlabel="reference frames", ylabel="median update time (us)",
+          title="update vs reference length")
+    _save(fig, Path(png))
+    atomic_write_csv(csv, table)

@@ -1,0 +1,88 @@
+"""The Snakemake workflow end to end on the tiny config, in temporary folders."""
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pandas as pd
+import pytest
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+TINY = ROOT / "config" / "tiny.yaml"
+METHODS = {"dtw", "oe", "oe-diagonal", "oe-plw", "oe-plw-variance", "wooe"}
+
+
+def snakemake(workdir, *args, configfile=TINY):
+    cmd = [sys.executable, "-m", "snakemake", "--snakefile", str(ROOT / "Snakefile"),
+           "--directory", str(workdir), "--cores", "2", "--configfile", str(configfile),
+           *args]
+    return subprocess.run(cmd, capture_output=True, text=True, timeout=900)
+
+
+@pytest.fixture(scope="module")
+def tiny_run(tmp_path_factory):
+    work = tmp_path_factory.mktemp("tiny")
+    res = snakemake(work)
+    assert res.returncode == 0, res.stderr[-3000:]
+    return work
+
+
+def test_outputs_have_the_protocol(tiny_run):
+    res = tiny_run / "results" / "squat"
+    summary = pd.read_csv(res / "summary.csv")
+    assert set(summary.method) == METHODS
+    fractions = yaml.safe_load(TINY.read_text())["scoring"]["fractions"]
+    assert sorted(summary[summary.method == "oe"].fraction) == fractions
+    assert summary[summary.method == "dtw"].fraction.tolist() == [1.0]
+    assert summary["mean"].between(0, 1).all() and (summary["n"] == 3).all()
+    scores = pd.read_csv(res / "scores.csv")
+    folds = pd.read_csv(res / "folds.csv")
+    # every recording is scored exactly in its own test fold
+    merged = scores.merge(folds, on="recording", suffixes=("", "_split"))
+    assert (merged.fold == merged.fold_split).all()
+    assert set(scores.recording) == set(folds.recording)
+    for name in ("fig2_dtw_vs_oe", "fig3_example", "fig4_oe_variants", "fig5_weights",
+                 "joint_weights", "cma_convergence", "latency"):
+        png = res / "figures" / f"{name}.png"
+        assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+        assert len(pd.read_csv(res / "figures" / f"{name}.csv")) > 0
+    lat = pd.read_csv(res / "latency.csv")
+    assert set(lat.measure) == {"update", "backtrace"} and (lat.median_us > 0).all()
+
+
+def test_same_config_same_tables_and_resume(tiny_run, tmp_path):
+    # a second run that stops after the folds and is then resumed
+    res = snakemake(tmp_path, "--until", "folds")
+    assert res.returncode == 0, res.stderr[-2000:]
+    assert not (tmp_path / "results" / "squat" / "summary.csv").exists()
+    res = snakemake(tmp_path)
+    assert res.returncode == 0, res.stderr[-2000:]
+    for table in ("scores.csv", "summary.csv", "folds.csv"):
+        a = (tiny_run / "results" / "squat" / table).read_text()
+        b = (tmp_path / "results" / "squat" / table).read_text()
+        assert a == b, table
+
+
+def test_bad_config_stops_before_any_job(tmp_path):
+    cfg = yaml.safe_load(TINY.read_text())
+    cfg["cma"]["itrations"] = 3
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(yaml.safe_dump(cfg))
+    res = snakemake(tmp_path, configfile=bad)
+    assert res.returncode != 0
+    assert "itrations" in res.stderr + res.stdout
+    assert not (tmp_path / "results").exists()
+    cfg["cma"].pop("itrations")
+    cfg["cma"]["seed"] = 0
+    bad.write_text(yaml.safe_dump(cfg))
+    res = snakemake(tmp_path, configfile=bad)
+    assert res.returncode != 0 and "seed" in res.stderr + res.stdout
+
+
+def test_slurm_profile_dry_run(tmp_path):
+    pytest.importorskip("snakemake_executor_plugin_slurm")
+    res = snakemake(tmp_path, "-n", "--workflow-profile",
+                    str(ROOT / "workflow" / "profiles" / "slurm"))
+    assert res.returncode == 0, res.stderr[-2000:]
+    assert "optimise_weights" in res.stdout

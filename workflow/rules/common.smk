@@ -1,0 +1,48 @@
+# Names, wildcard constraints and input functions shared by the rules.
+import sys
+from pathlib import Path
+
+ACTIONS = list(config["actions"])
+FOLDS = list(range(config["folds"]["n"]))
+FIGURES = [
+    "fig2_dtw_vs_oe",
+    "fig3_example",
+    "fig4_oe_variants",
+    "fig5_weights",
+    "joint_weights",
+    "cma_convergence",
+    "latency",
+]
+
+if config["latency"].get("fold", 0) >= config["folds"]["n"]:
+    raise ValueError(
+        f"latency.fold: {config['latency']['fold']} is not a fold (folds.n = "
+        f"{config['folds']['n']})"
+    )
+
+
+wildcard_constraints:
+    action="|".join(ACTIONS),
+    fold=r"\d+",
+
+
+def source_of(wildcards):
+    """The data source of an action, with the UI-PRMD path filled in."""
+    src = dict(config["actions"][wildcards.action], name=wildcards.action)
+    if src["source"] == "ui-prmd" and not src.get("path"):
+        src["path"] = config["uiprmd_path"]
+    return src
+
+
+def cma_settings(wildcards):
+    cma = dict(config["cma"])
+    if not cma.get("fractions"):
+        cma["fractions"] = config["scoring"]["fractions"]
+    return cma
+
+
+def per_fold(pattern):
+    def files(wildcards):
+        return expand(pattern, action=wildcards.action, fold=FOLDS)
+
+    return files

@@ -1,0 +1,33 @@
+rule dataset:
+    output:
+        dataset=directory("results/{action}/dataset"),
+    log:
+        "logs/dataset/{action}.log",
+    conda:
+        "../envs/wooedtw.yaml"
+    resources:
+        runtime=10,
+        mem_mb=2000,
+    params:
+        source=source_of,
+    script:
+        "../scripts/dataset.py"
+
+
+rule folds:
+    input:
+        dataset="results/{action}/dataset",
+    output:
+        folds="results/{action}/folds.csv",
+    log:
+        "logs/folds/{action}.log",
+    conda:
+        "../envs/wooedtw.yaml"
+    resources:
+        runtime=5,
+        mem_mb=1000,
+    params:
+        n=config["folds"]["n"],
+        seed=config["folds"]["seed"],
+    script:
+        "../scripts/folds.py"

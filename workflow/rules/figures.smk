@@ -1,0 +1,32 @@
+rule figures:
+    input:
+        dataset="results/{action}/dataset",
+        folds="results/{action}/folds.csv",
+        scores="results/{action}/scores.csv",
+        cma=per_fold("results/{action}/fold-{fold}/weights-cma.json"),
+        variance=per_fold("results/{action}/fold-{fold}/weights-variance.json"),
+        histories=per_fold("results/{action}/fold-{fold}/cma-history.csv"),
+        latency="results/{action}/latency.csv",
+        reference="results/{action}/fold-0/reference.json",
+    output:
+        [
+            report(
+                f"results/{{action}}/figures/{name}.png",
+                caption=f"../report/{name}.rst",
+                category="{action}",
+                labels={"figure": name},
+            )
+            for name in FIGURES
+        ],
+    log:
+        "logs/figures/{action}.log",
+    conda:
+        "../envs/wooedtw.yaml"
+    resources:
+        runtime=10,
+        mem_mb=2000,
+    params:
+        example_fraction=config["figures"]["example_fraction"],
+        outdir=lambda wildcards: f"results/{wildcards.action}/figures",
+    script:
+        "../scripts/figures.py"

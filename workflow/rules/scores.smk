@@ -1,0 +1,66 @@
+rule score:
+    input:
+        dataset="results/{action}/dataset",
+        folds="results/{action}/folds.csv",
+        reference="results/{action}/fold-{fold}/reference.json",
+        variance="results/{action}/fold-{fold}/weights-variance.json",
+        cma="results/{action}/fold-{fold}/weights-cma.json",
+    output:
+        scores="results/{action}/fold-{fold}/scores.csv",
+    log:
+        "logs/score/{action}/fold-{fold}.log",
+    conda:
+        "../envs/wooedtw.yaml"
+    resources:
+        runtime=10,
+        mem_mb=2000,
+    params:
+        fractions=config["scoring"]["fractions"],
+        diagonal_weight=config["scoring"]["diagonal_weight"],
+    script:
+        "../scripts/score.py"
+
+
+rule aggregate:
+    input:
+        scores=per_fold("results/{action}/fold-{fold}/scores.csv"),
+    output:
+        summary=report(
+            "results/{action}/summary.csv",
+            caption="../report/summary.rst",
+            category="{action}",
+            labels={"table": "summary"},
+        ),
+        scores="results/{action}/scores.csv",
+    log:
+        "logs/aggregate/{action}.log",
+    conda:
+        "../envs/wooedtw.yaml"
+    resources:
+        runtime=5,
+        mem_mb=1000,
+    script:
+        "../scripts/aggregate.py"
+
+
+rule latency:
+    input:
+        dataset="results/{action}/dataset",
+        folds="results/{action}/folds.csv",
+        reference=f"results/{{action}}/fold-{config['latency']['fold']}/reference.json",
+        weights=f"results/{{action}}/fold-{config['latency']['fold']}/weights-cma.json",
+    output:
+        latency="results/{action}/latency.csv",
+    log:
+        "logs/latency/{action}.log",
+    conda:
+        "../envs/wooedtw.yaml"
+    resources:
+        runtime=10,
+        mem_mb=1000,
+    params:
+        fold=config["latency"]["fold"],
+        repeats=config["latency"]["repeats"],
+        reference_frames=config["latency"]["reference_frames"],
+    script:
+        "../scripts/latency.py"

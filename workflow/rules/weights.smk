@@ -1,0 +1,56 @@
+rule reference:
+    input:
+        dataset="results/{action}/dataset",
+        folds="results/{action}/folds.csv",
+    output:
+        reference="results/{action}/fold-{fold}/reference.json",
+    log:
+        "logs/reference/{action}/fold-{fold}.log",
+    conda:
+        "../envs/wooedtw.yaml"
+    resources:
+        runtime=10,
+        mem_mb=2000,
+    params:
+        choice=config["reference"],
+    script:
+        "../scripts/reference.py"
+
+
+rule variance_weights:
+    input:
+        dataset="results/{action}/dataset",
+        folds="results/{action}/folds.csv",
+    output:
+        weights="results/{action}/fold-{fold}/weights-variance.json",
+    log:
+        "logs/variance_weights/{action}/fold-{fold}.log",
+    conda:
+        "../envs/wooedtw.yaml"
+    resources:
+        runtime=5,
+        mem_mb=1000,
+    script:
+        "../scripts/variance_weights.py"
+
+
+rule optimise_weights:
+    input:
+        dataset="results/{action}/dataset",
+        folds="results/{action}/folds.csv",
+        reference="results/{action}/fold-{fold}/reference.json",
+    output:
+        weights="results/{action}/fold-{fold}/weights-cma.json",
+        history="results/{action}/fold-{fold}/cma-history.csv",
+    log:
+        "logs/optimise_weights/{action}/fold-{fold}.log",
+    conda:
+        "../envs/wooedtw.yaml"
+    threads: 1
+    resources:
+        runtime=30,
+        mem_mb=3000,
+    params:
+        cma=cma_settings,
+    script:
+        "../scripts/optimise_weights.py"

@@ -1,0 +1,12 @@
+"""Rule aggregate: mean and spread over folds, and all scores in one table."""
+
+from typing import TYPE_CHECKING
+
+from wooedtw import study
+
+if TYPE_CHECKING:  # injected by Snakemake at run time
+    from snakemake.script import snakemake
+
+with study.log_to(snakemake.log[0]):
+    study.aggregate(snakemake.input.scores, snakemake.output.summary,
+                    snakemake.output.scores)
