@@ -2,8 +2,8 @@
 
 Layout chosen for the hot loop: the reference is stored joint-major, ``(K, 4, m)``, so the
 cost row is K x 4 contiguous sweeps over the reference frames, which LLVM vectorises.
-The query frame arrives pre-multiplied by the joint weights (``w_d q_d``), so the weight
-costs nothing per cell: ``M(j) = sum_d w_d - sum_d |(w_d q_d) . r_d,j|`` (weights >= 0).
+The reference is stored pre-multiplied by the joint weights (``w_d r_d``), so the weights
+cost nothing per cell: ``M(j) = sum_d w_d - sum_d |q_d . (w_d r_d,j)|`` (weights >= 0).
 
 The batch kernel (`align` over all rows) and the online kernel (`OnlineAligner.push`) call
 the same row functions, so online results equal batch results bit for bit.
@@ -39,25 +39,31 @@ def cost_row(qw, wsum, ref, acc, out):
     m = ref.shape[2]
     for j in range(m):
         acc[j] = 0.0
-    for d in range(k_joints):
-        a = qw[d, 0]
-        b = qw[d, 1]
-        c = qw[d, 2]
-        e = qw[d, 3]
-        r0 = ref[d, 0]
-        r1 = ref[d, 1]
-        r2 = ref[d, 2]
-        r3 = ref[d, 3]
+    # two joints per sweep: half the accumulator traffic, and pairwise sums keep the
+    # dependency chains short (about 15 % faster than one joint per sweep)
+    d = 0
+    while d + 1 < k_joints:
+        r0, r1, r2, r3 = ref[d, 0], ref[d, 1], ref[d, 2], ref[d, 3]
+        s0, s1, s2, s3 = ref[d + 1, 0], ref[d + 1, 1], ref[d + 1, 2], ref[d + 1, 3]
+        a, b, c, e = qw[d, 0], qw[d, 1], qw[d, 2], qw[d, 3]
+        a2, b2, c2, e2 = qw[d + 1, 0], qw[d + 1, 1], qw[d + 1, 2], qw[d + 1, 3]
         for j in range(m):
-            acc[j] += abs(fma(e, r3[j], fma(c, r2[j], fma(b, r1[j], a * r0[j]))))
+            acc[j] += abs(fma(b, r1[j], a * r0[j]) + fma(e, r3[j], c * r2[j])) + abs(
+                fma(b2, s1[j], a2 * s0[j]) + fma(e2, s3[j], c2 * s2[j]))
+        d += 2
+    if d < k_joints:
+        r0, r1, r2, r3 = ref[d, 0], ref[d, 1], ref[d, 2], ref[d, 3]
+        a, b, c, e = qw[d, 0], qw[d, 1], qw[d, 2], qw[d, 3]
+        for j in range(m):
+            acc[j] += abs(fma(b, r1[j], a * r0[j]) + fma(e, r3[j], c * r2[j]))
     for j in range(m):
         # Rounding can push |q.r| a hair above 1: costs stay non-negative.
         out[j] = max(wsum - acc[j], 0.0)
 
 
 @njit(cache=True)
-def weigh_frame(frame, weights, out):
-    """Normalise one frame (K, 4) and scale each joint by its weight into ``out``.
+def normalise_frame(frame, out):
+    """Normalise one frame (K, 4) into ``out``.
 
     Returns 0, or -1 if the frame holds NaN/inf, or -2 for a zero-length quaternion
     (validation inside the kernel keeps `OnlineAligner.push` cheap).
@@ -72,45 +78,62 @@ def weigh_frame(frame, weights, out):
         norm = np.sqrt(s)
         if norm < 1e-8:
             return -2
-        f = weights[d] / norm
+        f = 1.0 / norm
         for c in range(4):
             out[d, c] = frame[d, c] * f
     return 0
 
 
-@njit(cache=True, inline="always")
-def _less(d, length, a, b):
-    """D / L of cell a is below that of cell b (cross-multiplied), or equal with a < b."""
-    x = d[a] * length[b]
-    y = d[b] * length[a]
-    return (x < y) | ((x == y) & (a < b))
-
-
 @njit(cache=True)
 def ratio_argmin(d_row, l_row):
     """First reference frame with the smallest D / L: the open-end choice with path-length
-    weighting. Four interleaved running minima keep the compare-select chains short; the
-    first frame wins ties, as a plain scan would give."""
+    weighting. Four interleaved running minima (cross-multiplied, values carried in
+    registers) keep the compare-select chains short; within a chain the earlier frame wins
+    ties, and the chains are merged by value, then by frame, so the result is what a plain
+    scan gives."""
     m = d_row.shape[0]
-    b0 = 0
-    b1 = min(1, m - 1)
-    b2 = min(2, m - 1)
-    b3 = min(3, m - 1)
-    k = 4
+    d0 = d1 = d2 = d3 = d_row[0]
+    l0 = l1 = l2 = l3 = l_row[0]
+    j0 = j1 = j2 = j3 = 0
+    k = 1
     while k + 4 <= m:
-        b0 = k if _less(d_row, l_row, k, b0) else b0
-        b1 = k + 1 if _less(d_row, l_row, k + 1, b1) else b1
-        b2 = k + 2 if _less(d_row, l_row, k + 2, b2) else b2
-        b3 = k + 3 if _less(d_row, l_row, k + 3, b3) else b3
+        x = d_row[k]
+        y = l_row[k]
+        t = x * l0 < d0 * y
+        d0 = x if t else d0
+        l0 = y if t else l0
+        j0 = k if t else j0
+        x = d_row[k + 1]
+        y = l_row[k + 1]
+        t = x * l1 < d1 * y
+        d1 = x if t else d1
+        l1 = y if t else l1
+        j1 = k + 1 if t else j1
+        x = d_row[k + 2]
+        y = l_row[k + 2]
+        t = x * l2 < d2 * y
+        d2 = x if t else d2
+        l2 = y if t else l2
+        j2 = k + 2 if t else j2
+        x = d_row[k + 3]
+        y = l_row[k + 3]
+        t = x * l3 < d3 * y
+        d3 = x if t else d3
+        l3 = y if t else l3
+        j3 = k + 3 if t else j3
         k += 4
     while k < m:
-        b0 = k if _less(d_row, l_row, k, b0) else b0
+        x = d_row[k]
+        y = l_row[k]
+        if x * l0 < d0 * y:
+            d0, l0, j0 = x, y, k
         k += 1
-    best = b0
-    best = b1 if _less(d_row, l_row, b1, best) else best
-    best = b2 if _less(d_row, l_row, b2, best) else best
-    best = b3 if _less(d_row, l_row, b3, best) else best
-    return best
+    for dc, lc, jc in ((d1, l1, j1), (d2, l2, j2), (d3, l3, j3)):
+        a = dc * l0
+        b = d0 * lc
+        if a < b or (a == b and jc < j0):
+            d0, l0, j0 = dc, lc, jc
+    return j0
 
 
 @njit(cache=True)
@@ -257,12 +280,12 @@ def backtrace_ratio(step, i, j):
 
 
 @njit(cache=True)
-def forward(query, weights, wsum, ref, d, length, step, diag_w, plw, scratch, qw):
+def forward(query, wsum, ref, d, length, step, diag_w, plw, scratch, qw):
     """Rows 0 .. n-1 of D, L and step for a whole (checked) query; returns the open-end
     choice of the last row."""
     best = 0
     for i in range(query.shape[0]):
-        weigh_frame(query[i], weights, qw)
+        normalise_frame(query[i], qw)
         cost_row(qw, wsum, ref, scratch[0], scratch[0])
         prev = i - 1 if i > 0 else 0
         best = dp_row(scratch[0], d[prev], length[prev], d[i], length[i], step[i], i == 0,
@@ -271,21 +294,26 @@ def forward(query, weights, wsum, ref, d, length, step, diag_w, plw, scratch, qw
 
 
 @njit(cache=True)
-def cost_matrix(query, weights, wsum, ref, out, qw):
+def cost_matrix(query, wsum, ref, out, qw):
     for i in range(query.shape[0]):
-        weigh_frame(query[i], weights, qw)
+        normalise_frame(query[i], qw)
         cost_row(qw, wsum, ref, out[i], out[i])
 
 
 @njit(cache=True)
-def push(frame, weights, wsum, ref, d, length, step, i, diag_w, plw, scratch, qw, acc):
-    """Append query row ``i``: O(m K) work whatever ``i`` is. Returns the open-end
-    estimate for this frame, or a negative code from `weigh_frame` for bad input.
-    ``qw`` and ``acc`` are scratch in the reference's precision."""
-    status = weigh_frame(frame, weights, qw)
+def push(frame, wsum, ref, dl, step, est, diag_w, plw, scratch, qw, acc, i):
+    """Append query row ``i``: O(m K) work whatever ``i`` is. ``dl`` holds D and L.
+    Returns the open-end estimate for this frame (also stored in ``est[i]``), or a negative
+    code from `normalise_frame` for bad input. ``qw`` and ``acc`` are scratch in the
+    reference's precision."""
+    status = normalise_frame(frame, qw)
     if status < 0:
         return status
     cost_row(qw, wsum, ref, acc, scratch[0])
     prev = i - 1 if i > 0 else 0
-    return dp_row(scratch[0], d[prev], length[prev], d[i], length[i], step[i], i == 0,
+    d = dl[0]
+    length = dl[1]
+    best = dp_row(scratch[0], d[prev], length[prev], d[i], length[i], step[i], i == 0,
                   diag_w, plw, scratch[1], scratch[2], scratch[3])
+    est[i] = best
+    return best

@@ -41,9 +41,13 @@ class Alignment:
         return self.cost / self.length
 
 
-def reference_layout(reference: np.ndarray) -> np.ndarray:
-    """Joint-major copy (K, 4, m) of a checked reference (m, K, 4) for the row kernel."""
-    return np.ascontiguousarray(reference.transpose(1, 2, 0))
+def reference_layout(reference: np.ndarray, weights: np.ndarray | None = None) -> np.ndarray:
+    """Joint-major copy (K, 4, m) of a checked reference (m, K, 4) for the row kernel,
+    each joint scaled by its weight when `weights` is given."""
+    layout = reference.transpose(1, 2, 0)
+    if weights is not None:
+        layout = layout * weights[:, None, None]
+    return np.ascontiguousarray(layout)
 
 
 def check_backtrace(backtrace: str) -> str:
@@ -127,7 +131,7 @@ def align(
     d = np.empty((n, m))
     length = np.empty((n, m))
     step = np.empty((n, m), dtype=np.uint8)
-    last_best = K.forward(q, w, float(w.sum()), reference_layout(r), d, length, step, diag_w,
+    last_best = K.forward(q, float(w.sum()), reference_layout(r, w), d, length, step, diag_w,
                           bool(path_weighting), np.empty((4, m)), np.empty(q.shape[1:]))
     end = last_best if open_end else m - 1
     path = trace(d, length, step, n - 1, end, path_weighting, backtrace)
@@ -156,5 +160,5 @@ def local_cost(query, reference, weights=None) -> np.ndarray:
     same_joints(q, r)
     w = as_weights(weights, r.shape[1])
     out = np.empty((q.shape[0], r.shape[0]))
-    K.cost_matrix(q, w, float(w.sum()), reference_layout(r), out, np.empty(q.shape[1:]))
+    K.cost_matrix(q, float(w.sum()), reference_layout(r, w), out, np.empty(q.shape[1:]))
     return out

@@ -55,10 +55,10 @@ class OnlineAligner:
         self.dtype = np.dtype(dtype)
         if self.dtype not in (np.float32, np.float64):
             raise ValueError(f"dtype: must be float32 or float64, got {self.dtype}")
-        self._ref = reference_layout(r).astype(self.dtype)
         self.n_joints = r.shape[1]
         self.n_reference = r.shape[0]
         self.weights = as_weights(weights, self.n_joints)
+        self._ref = reference_layout(r, self.weights).astype(self.dtype)
         self._wsum = float(self.weights.sum())
         self.path_weighting = bool(path_weighting)
         self.diagonal_weight = as_diagonal_weight(diagonal_weight)
@@ -73,6 +73,7 @@ class OnlineAligner:
                 f"reference_segments: expected {self.n_reference} labels, "
                 f"got shape {self.reference_segments.shape}"
             )
+        self._frame_shape = (self.n_joints, 4)
         self._scratch = np.empty((4, self.n_reference))
         self._qw = np.empty((self.n_joints, 4), dtype=self.dtype)
         # float64 accumulates straight into the cost row; float32 in a row of its own
@@ -94,32 +95,38 @@ class OnlineAligner:
 
     def _allocate(self, capacity: int) -> None:
         m = self.n_reference
-        old = {name: getattr(self, name, None) for name in ("_d", "_l", "_step", "_est")}
-        shapes = {"_d": (capacity, m), "_l": (capacity, m), "_step": (capacity, m),
-                  "_est": (capacity,)}
-        for name, shape in shapes.items():
-            dtype = np.uint8 if name == "_step" else (np.int64 if name == "_est" else float)
+        old = {name: getattr(self, name, None) for name in ("_dl", "_step", "_est")}
+        shapes = {"_dl": ((2, capacity, m), np.float64), "_step": ((capacity, m), np.uint8),
+                  "_est": ((capacity,), np.int64)}
+        for name, (shape, dtype) in shapes.items():
             # filled, not just allocated: touching every page now keeps first-touch page
             # faults (microseconds each) out of `push`
             new = np.empty(shape, dtype=dtype)
             new.fill(0)
             if old[name] is not None and self.n_frames:
-                new[: self.n_frames] = old[name][: self.n_frames]
+                n = self.n_frames
+                if name == "_dl":
+                    new[:, :n] = old[name][:, :n]
+                else:
+                    new[:n] = old[name][:n]
             setattr(self, name, new)
+        self._d, self._l = self._dl[0], self._dl[1]  # D and L, for the backtraces
+        self._bound = (self._wsum, self._ref, self._dl, self._step, self._est,
+                       self.diagonal_weight, self.path_weighting, self._scratch, self._qw,
+                       self._acc)
 
     def push(self, frame) -> int:
         """Add one input frame (K, 4) and return the reference frame matching it now."""
         f = np.asarray(frame, dtype=np.float64)
-        if f.shape != (self.n_joints, 4):
+        if f.shape != self._frame_shape:
             raise ValueError(f"frame: expected shape ({self.n_joints}, 4), got {f.shape}")
         i = self.n_frames
         if i == self._d.shape[0]:
             self._allocate(2 * i)
-        j = K.push(f, self.weights, self._wsum, self._ref, self._d, self._l, self._step, i,
-                   self.diagonal_weight, self.path_weighting, self._scratch, self._qw, self._acc)
+        # the kernel records the estimate itself; arguments are bound once per buffer
+        j = K.push(f, *self._bound, i)
         if j < 0:
             raise ValueError(f"frame: {_ERRORS[j]}")
-        self._est[i] = j
         self.n_frames = i + 1
         return j
 
