@@ -87,6 +87,14 @@ def _parser() -> argparse.ArgumentParser:
     lt.add_argument("--weights", type=Path, help="weights JSON (default uniform)")
     lt.add_argument("--repeats", type=int, default=3)
 
+    rg = sub.add_parser("regress", help="fail if quality fell below a baseline summary")
+    rg.add_argument("current", type=Path, help="summary.csv of this run")
+    rg.add_argument("baseline", type=Path, help="committed baseline summary.csv")
+    rg.add_argument("--tolerance", type=float, default=0.02,
+                    help="largest allowed drop of a mean quality (default 0.02)")
+    rg.add_argument("--accept", action="store_true",
+                    help="make the current summary the new baseline instead of checking")
+
     i = sub.add_parser("info", help="recordings, subjects, frames, segment shares")
     i.add_argument("dataset", type=Path)
     i.add_argument("--ranges", action="store_true", help="also per-joint motion ranges")
@@ -190,6 +198,18 @@ def _latency(args) -> int:
     return 0
 
 
+def _regress(args) -> int:
+    from .regress import accept, check
+
+    if args.accept:
+        accept(args.current, args.baseline)
+        print(f"accepted {args.current} as the new baseline {args.baseline}")
+        return 0
+    passed, report = check(args.current, args.baseline, args.tolerance)
+    print(report)
+    return 0 if passed else 1
+
+
 def _info(args) -> int:
     from .info import joint_ranges, summary
     from .recording import load
@@ -206,7 +226,7 @@ def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     commands = {"synth": _synth, "ingest": _ingest, "folds": _folds, "info": _info,
                 "reference": _reference, "weights": _weights, "score": _score,
-                "aggregate": _aggregate, "latency": _latency}
+                "aggregate": _aggregate, "latency": _latency, "regress": _regress}
     try:
         if args.command == "bench":
             from .bench import main as bench
