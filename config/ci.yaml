@@ -2,7 +2,7 @@
 # iterations. Its summary is compared with tests/baselines/ci-squat.csv by
 # `wooedtw regress` in .ci/run; see the README, "Quality regression in CI".
 actions:
-  squat:
+  - name: squat
     source: synthetic
     synth:
       n_subjects: 24

@@ -1,8 +1,8 @@
 # The paper-scale synthetic squat study (the embedded default: no download).
 # Every key is explained in config/README.md and validated against
 # workflow/schemas/config.schema.yaml before any job runs.
-actions:
-  squat:
+actions:  # a list: a --configfile with its own list replaces this one
+  - name: squat
     source: synthetic
     synth: {}  # SquatConfig overrides; {} = 95 recordings of 49 subjects at 120 Hz
 folds:

@@ -1,6 +1,6 @@
 # A tiny smoke run (seconds): few synthetic recordings, few CMA-ES iterations.
 actions:
-  squat:
+  - name: squat
     source: synthetic
     synth:
       n_subjects: 6

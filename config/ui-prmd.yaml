@@ -3,16 +3,19 @@
 #   snakemake --cores 2 --configfile config/ui-prmd.yaml \
 #     --config uiprmd_path=/path/to/ui-prmd
 uiprmd_path: ../shared/data/ui-prmd
+publish_dir: reports/ui-prmd
 actions:
-  m01:
+  - name: m01
     source: ui-prmd
     movement: m01
-  m03:
+  - name: m03
     source: ui-prmd
     movement: m03
-  m05:
+    segments: [preparation, stepping down, lunge hold, rising, wrap-up]
+  - name: m05
     source: ui-prmd
     movement: m05
+    segments: [standing, sitting down, seated, standing up, standing again]
 folds:
   n: 5
   seed: 1

@@ -1,4 +1,5 @@
 import gzip
+import os
 import shutil
 from pathlib import Path
 
@@ -14,7 +15,8 @@ from wooedtw.folds import check_folds, make_folds
 from wooedtw.recording import Dataset, Recording, load, save, segments_from_starts
 from wooedtw.rotations import fill_gaps, to_wxyz
 
-UIPRMD = Path(__file__).resolve().parents[2] / "shared" / "data" / "ui-prmd"
+UIPRMD = Path(os.environ.get("WOOEDTW_UIPRMD",
+                           Path(__file__).resolve().parents[2] / "shared" / "data" / "ui-prmd"))
 needs_uiprmd = pytest.mark.skipif(not (UIPRMD / "vicon").is_dir(),
                                   reason=f"UI-PRMD data not found at {UIPRMD}")
 SMALL = synth.SquatConfig(n_subjects=6, n_recordings=10)
@@ -300,3 +302,21 @@ def test_quality_ignores_sign_flips_in_data(small):
     a = wooedtw.align(r.rotations, ref.rotations, path_weighting=True)
     b = wooedtw.align(flipped, ref.rotations, path_weighting=True)
     np.testing.assert_array_equal(a.path, b.path)
+
+
+@needs_uiprmd
+def test_real_deep_squat_study_matches_its_baseline(tmp_path):
+    """A reduced study on the real UI-PRMD deep squats (3 folds, 20 CMA-ES iterations,
+    3 fractions) against its committed baseline: a change that degrades real-data
+    alignment fails here. Renew on purpose with ``wooedtw regress --accept``."""
+    from wooedtw.regress import check
+    from wooedtw.study import run_in_memory
+
+    baseline = Path(__file__).parent / "baselines" / "uiprmd-m01-reduced.csv"
+    ds = ingest.read_uiprmd(UIPRMD)
+    _, summary = run_in_memory(ds, n_folds=3, seed=1, cma={"iterations": 20, "seed": 1},
+                               fractions=[0.2, 0.6, 1.0])
+    current = tmp_path / "summary.csv"
+    summary.to_csv(current, index=False)
+    passed, report = check(current, baseline, tolerance=0.01)
+    assert passed, report

@@ -118,3 +118,23 @@ def test_study_commands_end_to_end(tmp_path, capsys):
                 "--variance", str(d / "var.json"), "--cma", str(d / "cma.json")]) == 2
     assert "nope.json: missing" in capsys.readouterr().err
     assert not (d / "x.csv").exists()
+
+
+def test_paired_tests_effect_size_and_direction():
+    rng = np.random.default_rng(3)
+    rows = []
+    for r in range(30):
+        base = rng.uniform(0.5, 0.9)
+        for f in (0.5, 1.0):
+            rows += [("oe", 0, f"r{r}", f, base), ("wooe", 0, f"r{r}", f, base + 0.05),
+                     ("oe-plw", 0, f"r{r}", f, base - 0.01 * (r % 2)),
+                     ("dtw", 0, f"r{r}", 1.0, base + 0.1)]
+    scores = pd.DataFrame(rows, columns=["method", "fold", "recording", "fraction",
+                                         "quality"]).drop_duplicates()
+    t = scoring.paired_tests(scores).set_index("method")
+    assert t.loc["wooe", "rank_biserial"] == pytest.approx(1.0)
+    assert t.loc["wooe", "p_value"] < 1e-5 and t.loc["wooe", "mean_diff"] == pytest.approx(0.05)
+    assert t.loc["oe-plw", "rank_biserial"] == pytest.approx(-1.0)  # worse or equal always
+    assert t.loc["dtw", "fractions"] == "1.0" and t.loc["dtw", "n"] == 30
+    with pytest.raises(ValueError, match="no scores of 'nope'"):
+        scoring.paired_tests(scores, [("nope", "oe")])

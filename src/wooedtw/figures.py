@@ -95,7 +95,8 @@ def joint_weights(table: pd.DataFrame, png, csv) -> None:
     fig, ax = plt.subplots(figsize=(8, 4))
     sns.barplot(data=table, x="joint", y="weight", hue="method", errorbar="sd", ax=ax)
     ax.tick_params(axis="x", rotation=70)
-    ax.set(title="Joint weights per joint (mean and sd over folds)")
+    ax.set(title="Joint weights, each fold's vector divided by its mean (mean, sd over folds)",
+           ylabel="relative weight")
     _save(fig, Path(png))
     atomic_write_csv(csv, table)
 

@@ -161,6 +161,8 @@ def read_uiprmd(folder: str | Path, options: UIPRMDOptions | None = None,
     angle_dir = vicon / "angles"
     if not angle_dir.is_dir():
         raise ValueError(f"{angle_dir}: missing (expected the UI-PRMD vicon/angles folder)")
+    if not opt.joints:
+        raise ValueError("joints: the selection is empty")
     unknown = [j for j in opt.joints if j not in UIPRMD_SEGMENTS]
     if unknown:
         raise ValueError(f"joints: unknown UI-PRMD segment names {unknown}")

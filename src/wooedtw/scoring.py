@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import sys
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 
@@ -154,5 +153,47 @@ def aggregate(scores: pd.DataFrame) -> pd.DataFrame:
     return agg.reset_index(drop=True)
 
 
-def say(msg: str) -> None:
-    print(msg, file=sys.stderr, flush=True)
+def paired_tests(scores: pd.DataFrame, comparisons: Sequence[tuple[str, str]] | None = None,
+                 ) -> pd.DataFrame:
+    """Paired Wilcoxon signed-rank tests between methods, per test recording.
+
+    Each recording contributes its quality averaged over the fractions (for comparisons
+    with ``dtw``, which sees the complete input only: its quality at fraction 1.0 against
+    the other method's at 1.0). Default comparisons: every method against ``oe``, and
+    ``wooe`` against ``oe-plw-variance``.
+
+    Returns one row per comparison: ``n`` recordings, mean and median difference
+    (method minus baseline), the Wilcoxon statistic and two-sided p value (scipy), and the
+    matched-pairs rank-biserial correlation (+1: the method is better on every
+    recording, -1: worse on every one).
+    """
+    from scipy.stats import rankdata, wilcoxon
+
+    present = [m for m in METHODS if m in set(scores["method"])]
+    if comparisons is None:
+        comparisons = [(m, "oe") for m in present if m != "oe"]
+        if "wooe" in present and "oe-plw-variance" in present:
+            comparisons.append(("wooe", "oe-plw-variance"))
+    mean_q = scores.groupby(["method", "recording"])["quality"].mean().unstack(0)
+    full_q = scores[np.isclose(scores["fraction"], 1.0)].pivot_table(
+        index="recording", columns="method", values="quality")
+    rows = []
+    for method, base in comparisons:
+        table = full_q if "dtw" in (method, base) else mean_q
+        if method not in table or base not in table:
+            raise ValueError(f"paired_tests: no scores of {method!r} or {base!r}")
+        pair = table[[method, base]].dropna()
+        diff = (pair[method] - pair[base]).to_numpy()
+        nonzero = diff[diff != 0]
+        if nonzero.size:
+            ranks = rankdata(np.abs(nonzero))
+            rbc = (ranks[nonzero > 0].sum() - ranks[nonzero < 0].sum()) / ranks.sum()
+            stat, p = wilcoxon(diff, zero_method="wilcox")
+        else:
+            rbc, stat, p = 0.0, float("nan"), 1.0
+        rows.append({"method": method, "baseline": base,
+                     "fractions": "1.0" if table is full_q else "mean over fractions",
+                     "n": len(diff), "mean_diff": float(diff.mean()),
+                     "median_diff": float(np.median(diff)), "wilcoxon_W": float(stat),
+                     "p_value": float(p), "rank_biserial": float(rbc)})
+    return pd.DataFrame(rows)

@@ -82,7 +82,7 @@ def make_dataset(source: Mapping, out) -> Dataset:
         for key in ("euler", "frame_rate", "max_gap"):
             if key in source:
                 kw[key] = source[key]
-        if "joints" in source:
+        if source.get("joints"):  # the schema's default [] means "the reader's selection"
             kw["joints"] = tuple(source["joints"])
         if "thresholds" in source:
             kw["thresholds"] = ingest.PhaseThresholds(**source["thresholds"])
@@ -91,7 +91,7 @@ def make_dataset(source: Mapping, out) -> Dataset:
         ds = Dataset(name, ds.joint_names, ds.segment_names, ds.recordings)
     elif kind == "bvh":
         ds = ingest.read_bvh_folder(source["path"], name, segments,
-                                    joints=source.get("joints"),
+                                    joints=source.get("joints") or None,
                                     joint_map=source.get("joint_map"))
     elif kind == "table":
         ds = ingest.read_table(source["path"], name, segments, float(source["frame_rate"]),
@@ -170,8 +170,11 @@ def score(dataset, folds, fold: int, reference, variance, cma, out,
     return table
 
 
-def aggregate(scores: Sequence, out, combined=None) -> pd.DataFrame:
+def aggregate(scores: Sequence, out, combined=None, paired=None) -> pd.DataFrame:
+    """Summary over folds into `out`; optionally all scores in one table (`combined`) and
+    the paired Wilcoxon tests per recording (`paired`)."""
     from .scoring import aggregate as agg
+    from .scoring import paired_tests
 
     frames = []
     for p in scores:
@@ -183,6 +186,8 @@ def aggregate(scores: Sequence, out, combined=None) -> pd.DataFrame:
     table = agg(allscores)
     if combined is not None:
         atomic_write_csv(combined, allscores)
+    if paired is not None:
+        atomic_write_csv(paired, paired_tests(allscores))
     atomic_write_csv(out, table)
     return table
 
@@ -225,8 +230,12 @@ def figures(dataset, folds, scores, cma: Sequence, variance: Sequence, histories
             doc = read_json(path, "weights")
             rows += [(kind, doc["fold"], j, w) for j, w in zip(doc["joint_names"],
                                                                doc["weights"], strict=True)]
-    fig.joint_weights(pd.DataFrame(rows, columns=["method", "fold", "joint", "weight"]),
-                      out / "joint_weights.png", out / "joint_weights.csv")
+    weights = pd.DataFrame(rows, columns=["method", "fold", "joint", "raw_weight"])
+    # only relative weights matter to the alignment (scaling all of them scales every
+    # cost alike), so each fold's vector is shown divided by its mean
+    weights["weight"] = weights["raw_weight"] / weights.groupby(
+        ["method", "fold"])["raw_weight"].transform("mean")
+    fig.joint_weights(weights, out / "joint_weights.png", out / "joint_weights.csv")
     pngs.append(out / "joint_weights.png")
     hist = pd.concat([pd.read_csv(h) for h in histories], ignore_index=True)
     fig.convergence(hist, out / "cma_convergence.png", out / "cma_convergence.csv")
@@ -267,3 +276,38 @@ class log_to:
         sys.stderr = self._old
         self._file.close()
         return False
+
+
+def run_in_memory(ds: Dataset, n_folds: int = 5, seed: int = 1,
+                  cma: Mapping | None = None, fractions: Sequence[float] | None = None,
+                  diagonal_weight: float = 2.0, reference: str = "medoid",
+                  ) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """The whole protocol for one data set without files: (scores, summary).
+
+    The same steps as the workflow (folds, medoid reference, variance and CMA-ES weights,
+    the six methods) for a quick study from Python or a test.
+    """
+    from .folds import make_folds as split
+    from .scoring import FRACTIONS, aggregate, choose_reference, score_fold, training_ids
+    from .weights import CMAConfig, optimise_weights
+    from .weights import variance_weights as variance
+
+    fractions = list(fractions or FRACTIONS)
+    cfg = dict(cma or {})
+    cfg.setdefault("fractions", fractions)
+    cfg = CMAConfig.from_dict(cfg)
+    folds = split(ds, n_folds, seed)
+    tables = []
+    for fold in range(n_folds):
+        train = training_ids(folds, fold)
+        rid, _ = choose_reference(ds, train, reference)
+        ref = ds[rid]
+        recs = [ds[r] for r in train]
+        pairs = [(r.rotations, ref.rotations, r.segments, ref.segments)
+                 for r in recs if r.id != rid]
+        w = {"variance": variance(recs),
+             "cma": optimise_weights(pairs, cfg, progress=lambda m: None).weights}
+        tables.append(score_fold(ds, folds, fold, rid, w, fractions=fractions,
+                                 diagonal_weight=diagonal_weight))
+    scores = pd.concat(tables, ignore_index=True)
+    return scores, aggregate(scores)

@@ -21,25 +21,29 @@ against the UI-PRMD deep squats (see `docs` in the README, section "Synthetic sq
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, fields
+from dataclasses import dataclass, fields
+from typing import ClassVar
 
 import numpy as np
 from scipy.spatial.transform import Rotation
 
 from .recording import Dataset, Recording
 from .rotations import fill_gaps, relative_to_first, to_wxyz
+from .settings import Settings
 from .skeleton import JOINTS, SQUAT_SEGMENTS
 
 ARM_STYLES = ("forward", "crossed", "hips")
 
 
 @dataclass(frozen=True)
-class SquatConfig:
+class SquatConfig(Settings):
     """Every knob of the generator; the defaults give the paper's scale.
 
     Durations are in seconds at tempo 1, angles in degrees, ranges are (low, high) of a
     uniform draw.
     """
+
+    section: ClassVar[str] = "synth"
 
     n_subjects: int = 49  #: subjects
     n_recordings: int = 95  #: recordings; every subject has at least one
@@ -73,18 +77,6 @@ class SquatConfig:
     gap_frames: tuple[int, int] = (3, 12)  #: gap length
     max_gap: int = 30  #: longest gap that is filled
 
-    @classmethod
-    def from_dict(cls, values: dict) -> SquatConfig:
-        """Build from a config mapping; unknown keys raise ValueError naming the key."""
-        known = {f.name for f in fields(cls)}
-        for key in values:
-            if key not in known:
-                raise ValueError(f"synth.{key}: unknown setting (known: {sorted(known)})")
-        conv = {k: tuple(v) if isinstance(v, list) else v for k, v in values.items()}
-        cfg = cls(**conv)
-        cfg.check()
-        return cfg
-
     def check(self) -> None:
         if self.n_subjects < 1:
             raise ValueError(f"synth.n_subjects: must be >= 1, got {self.n_subjects}")
@@ -100,8 +92,6 @@ class SquatConfig:
             if isinstance(v, tuple) and (len(v) != 2 or v[0] > v[1]):
                 raise ValueError(f"synth.{f.name}: expected [low, high], got {list(v)}")
 
-    def as_dict(self) -> dict:
-        return {k: list(v) if isinstance(v, tuple) else v for k, v in asdict(self).items()}
 
 
 def _minjerk(u):

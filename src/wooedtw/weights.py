@@ -4,13 +4,15 @@ from __future__ import annotations
 
 import sys
 from collections.abc import Callable, Sequence
-from dataclasses import asdict, dataclass, field, fields
+from dataclasses import dataclass, field
+from typing import ClassVar
 
 import numpy as np
 
 from .batch import BatchEvaluator
 from .recording import Recording
 from .rotations import from_wxyz
+from .settings import Settings
 
 
 def variance_weights(recordings: Sequence[Recording]) -> np.ndarray:
@@ -34,8 +36,10 @@ def variance_weights(recordings: Sequence[Recording]) -> np.ndarray:
 
 
 @dataclass(frozen=True)
-class CMAConfig:
+class CMAConfig(Settings):
     """The paper's CMA-ES settings (every field is a config key)."""
+
+    section: ClassVar[str] = "cma"
 
     iterations: int = 300  #: generations
     popsize: int = 12  #: offspring per generation
@@ -45,17 +49,6 @@ class CMAConfig:
     seed: int = 1  #: pycma seed (0 would mean "from the clock": refused)
     fractions: tuple[float, ...] = tuple(np.round(np.arange(1, 21) / 20, 2))  #: prefixes
     dtype: str = "float32"  #: precision of the batch evaluator
-
-    @classmethod
-    def from_dict(cls, values: dict) -> CMAConfig:
-        known = {f.name for f in fields(cls)}
-        for key in values:
-            if key not in known:
-                raise ValueError(f"cma.{key}: unknown setting (known: {sorted(known)})")
-        conv = {k: tuple(v) if isinstance(v, list) else v for k, v in values.items()}
-        cfg = cls(**conv)
-        cfg.check()
-        return cfg
 
     def check(self) -> None:
         if not isinstance(self.seed, int) or self.seed <= 0:
@@ -67,8 +60,6 @@ class CMAConfig:
         if self.dtype not in ("float32", "float64"):
             raise ValueError(f"cma.dtype: float32 or float64, got {self.dtype!r}")
 
-    def as_dict(self) -> dict:
-        return {k: list(v) if isinstance(v, tuple) else v for k, v in asdict(self).items()}
 
 
 @dataclass

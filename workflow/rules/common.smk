@@ -2,7 +2,10 @@
 import sys
 from pathlib import Path
 
-ACTIONS = list(config["actions"])
+ACTIONS = [a["name"] for a in config["actions"]]
+ACTION_CONFIG = {a["name"]: a for a in config["actions"]}
+if len(ACTION_CONFIG) != len(ACTIONS):
+    raise ValueError(f"actions: names must be unique, got {ACTIONS}")
 FOLDS = list(range(config["folds"]["n"]))
 FIGURES = [
     "fig2_dtw_vs_oe",
@@ -28,7 +31,7 @@ wildcard_constraints:
 
 def source_of(wildcards):
     """The data source of an action, with the UI-PRMD path filled in."""
-    src = dict(config["actions"][wildcards.action], name=wildcards.action)
+    src = dict(ACTION_CONFIG[wildcards.action])
     if src["source"] == "ui-prmd" and not src.get("path"):
         src["path"] = config["uiprmd_path"]
     return src

@@ -1,16 +1,19 @@
 # `snakemake --cores 1 publish`: copy the tables and figures that the README shows into
-# reports/<action>/ (committed), after a run.
+# <publish_dir>/<action>/ (committed), after a run.
+PUBLISH = config["publish_dir"]
 
 
 rule publish_action:
     input:
         summary="results/{action}/summary.csv",
         latency="results/{action}/latency.csv",
+        paired="results/{action}/paired_tests.csv",
         figures=expand("results/{{action}}/figures/{figure}.png", figure=FIGURES),
     output:
-        summary="reports/{action}/summary.csv",
-        latency="reports/{action}/latency.csv",
-        figures=directory("reports/{action}/figures"),
+        summary=f"{PUBLISH}/{{action}}/summary.csv",
+        latency=f"{PUBLISH}/{{action}}/latency.csv",
+        paired=f"{PUBLISH}/{{action}}/paired_tests.csv",
+        figures=directory(f"{PUBLISH}/{{action}}/figures"),
     log:
         "logs/publish/{action}.log",
     conda:
@@ -19,10 +22,11 @@ rule publish_action:
         src=lambda wildcards: f"results/{wildcards.action}/figures",
     shell:
         "(cp {input.summary} {output.summary} && cp {input.latency} {output.latency}"
+        " && cp {input.paired} {output.paired}"
         " && mkdir -p {output.figures} && cp {params.src}/*.png {params.src}/*.csv"
         " {output.figures}/) 2> {log}"
 
 
 rule publish:
     input:
-        expand("reports/{action}/summary.csv", action=ACTIONS),
+        expand(f"{PUBLISH}/{{action}}/summary.csv", action=ACTIONS),

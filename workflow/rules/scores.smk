@@ -32,6 +32,12 @@ rule aggregate:
             labels={"table": "summary"},
         ),
         scores="results/{action}/scores.csv",
+        paired=report(
+            "results/{action}/paired_tests.csv",
+            caption="../report/paired_tests.rst",
+            category="{action}",
+            labels={"table": "paired tests"},
+        ),
     log:
         "logs/aggregate/{action}.log",
     conda:

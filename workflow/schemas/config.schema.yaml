@@ -3,21 +3,29 @@ description: Configuration of the wooedtw benchmark study (see config/README.md)
 type: object
 additionalProperties: false
 properties:
+  publish_dir:
+    type: string
+    description: Folder that 'snakemake publish' copies each action's tables and figures into.
+    default: reports
   uiprmd_path:
     type: string
     description: Folder of the UI-PRMD data; used by ui-prmd actions without a path.
     default: ../shared/data/ui-prmd
   actions:
-    type: object
-    description: Motor actions to study, by name; each with its own data, folds, weights, figures and tables.
-    minProperties: 1
-    default: {squat: {source: synthetic}}
-    propertyNames: {pattern: "^[A-Za-z0-9_-]+$"}
-    additionalProperties:
+    type: array
+    description: Motor actions to study, each with its own data, folds, weights, figures and tables (results/<name>/). A list, so that a --configfile with its own list replaces the default one.
+    minItems: 1
+    default: [{name: squat, source: synthetic}]
+    items:
       type: object
       additionalProperties: false
-      required: [source]
+      required: [name, source]
       properties:
+        name:
+          type: string
+          pattern: "^[A-Za-z0-9_-]+$"
+          description: Name of the action (folder under results/).
+          default: squat
         source:
           type: string
           enum: [synthetic, ui-prmd, bvh, table]
