@@ -45,7 +45,7 @@ def check(current, baseline, tolerance: float = 0.02) -> tuple[bool, str]:
     if bad.empty:
         return True, (f"quality regression check passed: {len(table)} (method, fraction) "
                       f"values within {tolerance:.3f} of {baseline} (largest drop "
-                      f"{-min(worst, 0):.4f})")
+                      f"{max(0.0, -worst):.4f})")
     lines = [f"quality regression: {len(bad)} of {len(table)} (method, fraction) values fell "
              f"by more than {tolerance:.3f} against {baseline}",
              bad.to_string(index=False, float_format="%.4f")]
