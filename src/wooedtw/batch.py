@@ -279,6 +279,10 @@ class BatchEvaluator:
     def n_pairs(self) -> int:
         return len(self._pairs)
 
+    def last_frame(self, pair: int, fraction: int) -> int:
+        """Index of the last query frame observed for `pair` at fraction number `fraction`."""
+        return int(self._pairs[pair][4][fraction])
+
     def quality(self, weights) -> np.ndarray:
         """Alignment quality, shape (B, pairs, fractions), for weights of shape (B, K)."""
         return self.evaluate(weights)[0]

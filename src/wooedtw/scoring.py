@@ -130,7 +130,7 @@ def score_fold(ds: Dataset, folds: pd.DataFrame, fold: int, reference: str,
         quality, ends = ev.evaluate(kinds[m.weights][None, :])
         for p, r in enumerate(tests):
             for f, frac in enumerate(fr):
-                last = ev._pairs[p][4][f]
+                last = ev.last_frame(p, f)
                 row = {"method": name, "fold": fold, "recording": r.id, "fraction": frac,
                        "quality": quality[0, p, f], "end": int(ends[0, p, f])}
                 if r.truth is not None and ref.truth is not None:
