@@ -199,16 +199,16 @@ def dp_row(cost, d_prev, l_prev, d_cur, l_cur, step, first, diag_w, plw, best_c,
         # bits 2-3 so that a backtrace reads one byte per step instead of D and L of three
         # cells (which, cold in cache after many pushes, cost ~100 ns a step).
         step[0] |= UP << 2
-        for j in range(1, m):
-            code = DIAG
-            rd = d_prev[j - 1]
-            rl = l_prev[j - 1]
-            if d_cur[j - 1] * rl < rd * l_cur[j - 1]:
-                code = LEFT
-                rd = d_cur[j - 1]
-                rl = l_cur[j - 1]
-            if d_prev[j] * rl < rd * l_prev[j]:
-                code = UP
+        for j in range(1, m):  # branch-free, so that it vectorises
+            dd = d_prev[j - 1]
+            ld = l_prev[j - 1]
+            dl = d_cur[j - 1]
+            ll = l_cur[j - 1]
+            t_l = dl * ld < dd * ll
+            rd = dl if t_l else dd
+            rl = ll if t_l else ld
+            t_u = d_prev[j] * rl < rd * l_prev[j]
+            code = UP if t_u else (LEFT if t_l else DIAG)
             step[j] |= code << 2
         # a running D / L minimum here would be a second serial chain: a pass of its own
         return ratio_argmin(d_cur, l_cur)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import numba
 import numpy as np
 
 from . import _kernels as K
@@ -74,6 +75,7 @@ class OnlineAligner:
                 f"got shape {self.reference_segments.shape}"
             )
         self._frame_shape = (self.n_joints, 4)
+        self._kernel = self._compiled_push
         self._scratch = np.empty((4, self.n_reference))
         self._qw = np.empty((self.n_joints, 4), dtype=self.dtype)
         # float64 accumulates straight into the cost row; float32 in a row of its own
@@ -117,17 +119,28 @@ class OnlineAligner:
 
     def push(self, frame) -> int:
         """Add one input frame (K, 4) and return the reference frame matching it now."""
-        f = np.asarray(frame, dtype=np.float64)
+        f = np.ascontiguousarray(frame, dtype=np.float64)
         if f.shape != self._frame_shape:
             raise ValueError(f"frame: expected shape ({self.n_joints}, 4), got {f.shape}")
         i = self.n_frames
         if i == self._d.shape[0]:
             self._allocate(2 * i)
         # the kernel records the estimate itself; arguments are bound once per buffer
-        j = K.push(f, *self._bound, i)
+        j = self._kernel(f, *self._bound, i)
         if j < 0:
             raise ValueError(f"frame: {_ERRORS[j]}")
         self.n_frames = i + 1
+        return j
+
+    def _compiled_push(self, f, *args):
+        """First push: compile (or load) the kernel through numba's dispatcher, then call
+        the compiled entry point for our argument types directly. The arguments' types
+        never change (the frame is always C-contiguous float64 (K, 4)), so the
+        dispatcher's per-call type resolution (about 0.5 us of 12 arguments) is skipped."""
+        j = K.push(f, *args)
+        sig = tuple(numba.typeof(a) for a in (f, *args))
+        compiled = K.push.overloads.get(sig)
+        self._kernel = compiled.entry_point if compiled is not None else K.push
         return j
 
     def _need_frames(self) -> None:
