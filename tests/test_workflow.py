@@ -86,3 +86,31 @@ def test_slurm_profile_dry_run(tmp_path):
                     str(ROOT / "workflow" / "profiles" / "slurm"))
     assert res.returncode == 0, res.stderr[-2000:]
     assert "optimise_weights" in res.stdout
+
+
+def test_killed_mid_run_resumes_to_the_same_tables(tiny_run, tmp_path):
+    """SIGKILL the whole run once the first CMA-ES result is written, then start again."""
+    import os
+    import signal
+    import time
+
+    cmd = [sys.executable, "-m", "snakemake", "--snakefile", str(ROOT / "Snakefile"),
+           "--directory", str(tmp_path), "--cores", "2", "--configfile", str(TINY)]
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            start_new_session=True)
+    target = tmp_path / "results" / "squat" / "fold-0" / "weights-cma.json"
+    deadline = time.monotonic() + 300
+    while not target.exists() and proc.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert proc.poll() is None, "the run finished before it could be killed"
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+    assert not (tmp_path / "results" / "squat" / "summary.csv").exists()
+    # a killed Snakemake leaves its lock behind; outputs are written atomically
+    assert snakemake(tmp_path, "--unlock").returncode == 0
+    res = snakemake(tmp_path, "--rerun-incomplete")
+    assert res.returncode == 0, res.stderr[-2000:]
+    for table in ("scores.csv", "summary.csv"):
+        a = (tiny_run / "results" / "squat" / table).read_text()
+        b = (tmp_path / "results" / "squat" / table).read_text()
+        assert a == b, table
