@@ -71,3 +71,24 @@ def test_batch_rejects_bad_input(rng):
         ev.quality(np.ones((2, 4)))
     with pytest.raises(ValueError, match="weights: must be finite and non-negative"):
         ev.quality(-np.ones((2, 5)))
+
+
+def test_sym2_end_matches_dtw_python(rng):
+    """symmetric2 (diagonal weight 2) with the open end chosen by D / (n + j), as
+    dtw-python's open_end does for normalisable patterns."""
+    import dtw
+
+    pairs = _pairs(rng, count=3)
+    ev = wooedtw.BatchEvaluator(pairs, FRACTIONS, path_weighting=False, diagonal_weight=2.0,
+                                end="n+m", dtype=np.float64)
+    got, ends = ev.evaluate(np.ones((1, 5)))
+    for p, (q, r, qs, rs) in enumerate(pairs):
+        for f, frac in enumerate(FRACTIONS):
+            n = wooedtw.prefix_length(len(q), frac)
+            res = dtw.dtw(wooedtw.local_cost(q[:n], r), step_pattern=dtw.symmetric2,
+                          open_end=True)
+            path = np.column_stack([res.index1, res.index2])
+            assert ends[0, p, f] == res.jmin
+            assert got[0, p, f] == pytest.approx(wooedtw.alignment_quality(path, qs, rs))
+    with pytest.raises(ValueError, match="end: 'ratio'"):
+        wooedtw.BatchEvaluator(pairs, FRACTIONS, path_weighting=False, end="ratio")

@@ -114,21 +114,32 @@ def _store_codes(s, i, choice):
         row[k] = np.uint8(codes[k])
 
 
+#: open-end choices: smallest D, smallest D / L, smallest D / (n + j) (n query frames so
+#: far, j + 1 reference frames: dtw-python's normalisation of symmetric2, "N+M")
+END_MODES = {"raw": 0, "ratio": 1, "n+m": 2}
+
+
 @njit(cache=True)
-def _open_ends(s, cd, cl, plw, open_end, f, ends):
+def _open_ends(s, cd, cl, end_mode, open_end, f, ends, i):
     m = s.shape[1]
     for t in range(LANES):
         ends[f, t] = 0 if open_end else m - 1
     if not open_end:
         return
+    one = s[cl, 0, 0] / s[cl, 0, 0]
     for t in range(LANES):
         bd = s[cd, 0, t]
-        bl = s[cl, 0, t]
+        bl = s[cl, 0, t] if end_mode == 1 else (i + 1) * one + one
         for j in range(1, m):
             dj = s[cd, j, t]
-            lj = s[cl, j, t]
-            # D / L cross-multiplied, as in the scalar kernel; the first frame wins ties
-            if (dj * bl < bd * lj) if plw else (dj < bd):
+            if end_mode == 0:
+                better = dj < bd
+                lj = bl
+            else:
+                # D / L or D / (n + j), cross-multiplied; the first frame wins ties
+                lj = s[cl, j, t] if end_mode == 1 else (i + j + 2) * one
+                better = dj * bl < bd * lj
+            if better:
                 bd = dj
                 bl = lj
                 ends[f, t] = j
@@ -159,7 +170,7 @@ def _trace_quality(choice, rows, ends, qlab, rlab, n_lanes, out, ends_out):
 
 @njit(cache=True)
 def _pair_quality(q, ref, qlab, rlab, w, wsum, rows, diag_w, tiny, plw, ratio, open_end,
-                  n_lanes, choice, out, ends_out):
+                  end_mode, n_lanes, choice, out, ends_out):
     """Quality at each fraction for one pair and up to 16 weight vectors (lanes of ``w``).
 
     Choice codes per cell and lane: 0 diagonal, 1 left, 2 up, as in `_kernels`; with
@@ -202,9 +213,9 @@ def _pair_quality(q, ref, qlab, rlab, w, wsum, rows, diag_w, tiny, plw, ratio, o
         for f in range(rows.shape[0]):
             if rows[f] == i:
                 if even:
-                    _open_ends(s, 0, 1, plw, open_end, f, ends)
+                    _open_ends(s, 0, 1, end_mode, open_end, f, ends, i)
                 else:
-                    _open_ends(s, 2, 3, plw, open_end, f, ends)
+                    _open_ends(s, 2, 3, end_mode, open_end, f, ends, i)
     _trace_quality(choice, rows, ends, qlab, rlab, n_lanes, out, ends_out)
 
 
@@ -220,6 +231,9 @@ class BatchEvaluator:
         `prefix_length` frames, aligned open-end from the same pass.
     path_weighting, diagonal_weight, backtrace, open_end
         The recursion, as in `align`.
+    end : {"raw", "ratio", "n+m"}, optional
+        The open-end choice: smallest D, D / L, or D / (n + j) (dtw-python's normalisation
+        of ``symmetric2``). Default: "ratio" with path weighting, else "raw", as `align`.
     dtype : {numpy.float32, numpy.float64}, default float32
         Precision of the kernel. float64 matches `align` except at exact ties.
 
@@ -230,7 +244,8 @@ class BatchEvaluator:
     """
 
     def __init__(self, pairs: Sequence, fractions: Sequence[float], *, path_weighting=True,
-                 diagonal_weight=1.0, backtrace="ratio", open_end=True, dtype=np.float32):
+                 diagonal_weight=1.0, backtrace="ratio", open_end=True, dtype=np.float32,
+                 end=None):
         if len(pairs) == 0:
             raise ValueError("pairs: is empty")
         self.dtype = np.dtype(dtype)
@@ -243,6 +258,13 @@ class BatchEvaluator:
         self.diagonal_weight = as_diagonal_weight(diagonal_weight)
         self.ratio = check_backtrace(backtrace) == "ratio"
         self.open_end = bool(open_end)
+        end = end or ("ratio" if self.path_weighting else "raw")
+        if end not in END_MODES:
+            raise ValueError(f"end: must be one of {list(END_MODES)}, got {end!r}")
+        if end == "ratio" and not self.path_weighting:
+            raise ValueError("end: 'ratio' (D / L) needs path_weighting (L is not tracked)")
+        self.end = end
+        self.end_mode = END_MODES[end]
         self._pairs = []
         n_joints = None
         for p, pair in enumerate(pairs):
@@ -315,7 +337,8 @@ class BatchEvaluator:
             wsum = wt.sum(axis=0, dtype=np.float64).astype(self.dtype)
             for p, (q, r, ql, rl, rows) in enumerate(self._pairs):
                 _pair_quality(q, r, ql, rl, wt, wsum, rows, dw, tiny, self.path_weighting,
-                              self.ratio, self.open_end, nb, choice, res, res_ends)
+                              self.ratio, self.open_end, self.end_mode, nb, choice, res,
+                              res_ends)
                 out[start:start + nb, p, :] = res[:nb]
                 ends[start:start + nb, p, :] = res_ends[:nb]
         return out, ends
