@@ -127,3 +127,71 @@ def latency(table: pd.DataFrame, png, csv) -> None:
           title="update vs reference length")
     _save(fig, Path(png))
     atomic_write_csv(csv, table)
+
+
+def ablation_grid(scores: pd.DataFrame, grid: dict, png, csv) -> pd.DataFrame:
+    """Quality of every (recursion, weights) cell of the ablation grid: averaged over the
+    fractions, and at 20 / 60 / 100 % observed; mean and std over folds."""
+    rows = []
+    for name, m in grid.items():
+        t = scores[scores.method == name]
+        if t.empty or m.complete_only:
+            continue
+        kind = "cma" if m.weights.startswith("cma") else m.weights
+        for label, part in (("mean over fractions", t),
+                            *((f"{f:.0%} observed", t[np.isclose(t.fraction, f)])
+                              for f in (0.2, 0.6, 1.0))):
+            if part.empty:  # a fraction this study did not score
+                continue
+            per_fold = part.groupby("fold")["quality"].mean()
+            rows.append((label, m.recursion, kind, name, per_fold.mean(), per_fold.std(),
+                         per_fold.size))
+    table = pd.DataFrame(rows, columns=["panel", "recursion", "weights", "method", "mean",
+                                        "std", "n_folds"])
+    sns.set_theme(style="white")
+    panels = list(dict.fromkeys(table.panel))
+    fig, axes = plt.subplots(1, len(panels), figsize=(4.2 * len(panels), 3.8))
+    for ax, panel in zip(np.atleast_1d(axes), panels, strict=True):
+        t = table[table.panel == panel]
+        mean = t.pivot(index="recursion", columns="weights", values="mean")
+        std = t.pivot(index="recursion", columns="weights", values="std")
+        order_r = [r for r in ("plain", "diagonal", "plw", "plw-nm", "sym2") if r in mean.index]
+        order_w = [w for w in ("uniform", "variance", "cma") if w in mean.columns]
+        mean, std = mean.loc[order_r, order_w], std.loc[order_r, order_w]
+        labels = mean.map(lambda v: "" if np.isnan(v) else f"{v:.3f}") + std.map(
+            lambda v: "" if np.isnan(v) else f"\n±{v:.3f}")
+        sns.heatmap(mean, annot=labels, fmt="", cmap="crest", vmin=table["mean"].min(),
+                    vmax=table["mean"].max(), cbar=False, ax=ax, annot_kws={"fontsize": 8})
+        ax.set(title=panel, xlabel="joint weights", ylabel="recursion")
+    fig.suptitle("Ablation: alignment quality (mean ± std over folds)")
+    _save(fig, Path(png))
+    atomic_write_csv(csv, table)
+    return table
+
+
+def end_errors(scores: pd.DataFrame, methods: Sequence[str], png, csv) -> pd.DataFrame:
+    """Error of the online estimate (matched reference frame of the newest input frame)
+    against the generator's true time warp, in % of the reference, by fraction observed."""
+    sns.set_theme(style="whitegrid")
+    fig, ax = plt.subplots(figsize=(6.4, 4.2))
+    if "end_error" not in scores.columns or scores["end_error"].isna().all():
+        table = pd.DataFrame(columns=["method", "fraction", "mean_abs_error_pct",
+                                      "mean_error_pct", "n"])
+        ax.text(0.5, 0.5, "no ground-truth time warp in this data set", ha="center",
+                va="center", transform=ax.transAxes)
+    else:
+        t = scores[scores.method.isin(methods)].copy()
+        t["error_pct"] = 100 * t["end_error"] / t["reference_frames"]
+        t["abs_error_pct"] = t["error_pct"].abs()
+        table = (t.groupby(["method", "fraction"])
+                 .agg(mean_abs_error_pct=("abs_error_pct", "mean"),
+                      mean_error_pct=("error_pct", "mean"), n=("error_pct", "size"))
+                 .reset_index())
+        sns.lineplot(data=table, x="fraction", y="mean_abs_error_pct", hue="method",
+                     marker="o", ax=ax)
+    ax.set(xlabel="fraction of the input observed",
+           ylabel="|estimated - true| end frame (% of reference)",
+           title="Online estimate against the true time warp")
+    _save(fig, Path(png))
+    atomic_write_csv(csv, table)
+    return table

@@ -16,15 +16,37 @@ from .recording import Dataset
 FRACTIONS: tuple[float, ...] = tuple(np.round(np.arange(1, 21) / 20, 2))
 
 
+#: The recursions of the comparison: keyword arguments of `BatchEvaluator` (and of
+#: `weights.optimise_weights`). "diagonal" takes the configured penalty; "sym2" is
+#: dtw-python's symmetric2 (diagonal weight 2) with its open end, D / (n + j).
+RECURSIONS: dict[str, dict] = {
+    "plain": {"path_weighting": False, "end": "raw"},
+    "diagonal": {"path_weighting": False, "end": "raw"},
+    "plw": {"path_weighting": True, "end": "ratio"},
+    "sym2": {"path_weighting": False, "diagonal_weight": 2.0, "end": "n+m"},
+    # path-length weighted recursion, open end chosen by D / (n + j) instead of D / L
+    "plw-nm": {"path_weighting": True, "end": "n+m"},
+}
+
+
+def recursion_kwargs(recursion: str, diagonal_weight: float = 2.0) -> dict:
+    """`BatchEvaluator` keyword arguments of a recursion."""
+    if recursion not in RECURSIONS:
+        raise ValueError(f"recursion: unknown {recursion!r} (known: {list(RECURSIONS)})")
+    kw = dict(RECURSIONS[recursion])
+    if recursion == "diagonal":
+        kw["diagonal_weight"] = diagonal_weight
+    return kw
+
+
 @dataclass(frozen=True)
 class Method:
     """One aligner of the comparison."""
 
     name: str
-    open_end: bool
-    path_weighting: bool
-    weights: str  #: "uniform", "variance" or "cma"
-    diagonal: bool = False  #: use the configured diagonal penalty
+    recursion: str  #: a key of RECURSIONS
+    weights: str  #: "uniform", "variance", or "cma-<recursion>" (CMA-ES for that recursion)
+    open_end: bool = True
     complete_only: bool = False  #: scored on the complete input only (offline DTW)
 
 
@@ -32,16 +54,33 @@ class Method:
 METHODS: dict[str, Method] = {
     m.name: m
     for m in (
-        Method("dtw", open_end=False, path_weighting=False, weights="uniform",
-               complete_only=True),
-        Method("oe", open_end=True, path_weighting=False, weights="uniform"),
-        Method("oe-diagonal", open_end=True, path_weighting=False, weights="uniform",
-               diagonal=True),
-        Method("oe-plw", open_end=True, path_weighting=True, weights="uniform"),
-        Method("oe-plw-variance", open_end=True, path_weighting=True, weights="variance"),
-        Method("wooe", open_end=True, path_weighting=True, weights="cma"),
+        Method("dtw", "plain", "uniform", open_end=False, complete_only=True),
+        Method("oe", "plain", "uniform"),
+        Method("oe-diagonal", "diagonal", "uniform"),
+        Method("oe-plw", "plw", "uniform"),
+        Method("oe-plw-variance", "plw", "variance"),
+        Method("wooe", "plw", "cma-plw"),
     )
 }
+
+#: The ablation grid: weights {uniform, variance, CMA-ES optimised for the recursion} x
+#: recursion {plain, diagonal penalty, path-length weighting, symmetric2}, plus WOOE-DTW
+#: with the open end chosen by D / (n + j) (a remedy for the long-detour weakness of D / L).
+GRID: dict[str, Method] = {
+    **METHODS,
+    **{m.name: m for m in (
+        Method("oe-variance", "plain", "variance"),
+        Method("oe-cma", "plain", "cma-plain"),
+        Method("oe-diagonal-variance", "diagonal", "variance"),
+        Method("oe-diagonal-cma", "diagonal", "cma-diagonal"),
+        Method("sym2", "sym2", "uniform"),
+        Method("sym2-variance", "sym2", "variance"),
+        Method("sym2-cma", "sym2", "cma-sym2"),
+        Method("wooe-nm", "plw-nm", "cma-plw"),
+    )},
+}
+#: The recursions whose CMA-ES weights the grid needs besides the paper's ("plw").
+GRID_CMA = ("plain", "diagonal", "sym2")
 
 
 def training_ids(folds: pd.DataFrame, fold: int) -> list[str]:
@@ -101,7 +140,11 @@ def score_fold(ds: Dataset, folds: pd.DataFrame, fold: int, reference: str,
     Parameters
     ----------
     weights : mapping
-        Joint weights by kind, ``{"variance": ..., "cma": ...}`` (uniform is implied).
+        Joint weights by kind, ``{"variance": ..., "cma": ...}`` (uniform is implied;
+        "cma" are the paper's, optimised for path weighting; the grid's other CMA-ES weights
+        are "cma-plain", "cma-diagonal", "cma-sym2").
+    methods : sequence of str, optional
+        Names from `METHODS` (default, the paper's six) or `GRID`.
 
     Returns
     -------
@@ -110,29 +153,31 @@ def score_fold(ds: Dataset, folds: pd.DataFrame, fold: int, reference: str,
     warp, ``end_error`` (frames, estimate minus truth).
     """
     names = list(methods or METHODS)
-    unknown = [m for m in names if m not in METHODS]
+    unknown = [m for m in names if m not in GRID]
     if unknown:
-        raise ValueError(f"methods: unknown {unknown} (known: {list(METHODS)})")
+        raise ValueError(f"methods: unknown {unknown} (known: {list(GRID)})")
     ref = ds[reference]
     tests = [ds[r] for r in test_ids(folds, fold)]
     k = len(ds.joint_names)
     kinds = {"uniform": np.ones(k), **{n: np.asarray(w, float) for n, w in weights.items()}}
+    if "cma" in kinds and "cma-plw" not in kinds:
+        kinds["cma-plw"] = kinds["cma"]  # the paper's CMA-ES weights are for path weighting
     rows = []
     for name in names:
-        m = METHODS[name]
+        m = GRID[name]
         if m.weights not in kinds:
             raise ValueError(f"weights: method {name} needs {m.weights!r} weights")
         fr = [1.0] if m.complete_only else list(fractions)
         ev = BatchEvaluator([(r.rotations, ref.rotations, r.segments, ref.segments)
-                             for r in tests], fr, path_weighting=m.path_weighting,
-                            diagonal_weight=diagonal_weight if m.diagonal else 1.0,
-                            open_end=m.open_end, dtype=np.float64)
+                             for r in tests], fr, open_end=m.open_end, dtype=np.float64,
+                            **recursion_kwargs(m.recursion, diagonal_weight))
         quality, ends = ev.evaluate(kinds[m.weights][None, :])
         for p, r in enumerate(tests):
             for f, frac in enumerate(fr):
                 last = ev.last_frame(p, f)
                 row = {"method": name, "fold": fold, "recording": r.id, "fraction": frac,
-                       "quality": quality[0, p, f], "end": int(ends[0, p, f])}
+                       "quality": quality[0, p, f], "end": int(ends[0, p, f]),
+                       "reference_frames": ref.n_frames}
                 if r.truth is not None and ref.truth is not None:
                     row["end_error"] = int(ends[0, p, f]) - _true_end(ref.truth, r.truth,
                                                                       last)
@@ -147,7 +192,7 @@ def aggregate(scores: pd.DataFrame) -> pd.DataFrame:
     agg = fold_means.groupby(["method", "fraction"]).agg(["mean", "std", "count"])
     agg = agg.rename(columns={"count": "n"}).reset_index()
     agg["mean_recordings"] = scores.groupby(["method", "fraction"])["quality"].mean().values
-    order = {n: i for i, n in enumerate(METHODS)}
+    order = {n: i for i, n in enumerate(GRID)}
     agg = agg.sort_values(["method", "fraction"], key=lambda c: c.map(order) if c.name ==
                           "method" else c)
     return agg.reset_index(drop=True)
@@ -169,7 +214,7 @@ def paired_tests(scores: pd.DataFrame, comparisons: Sequence[tuple[str, str]] | 
     """
     from scipy.stats import rankdata, wilcoxon
 
-    present = [m for m in METHODS if m in set(scores["method"])]
+    present = [m for m in GRID if m in set(scores["method"])]
     if comparisons is None:
         comparisons = [(m, "oe") for m in present if m != "oe"]
         if "wooe" in present and "oe-plw-variance" in present:

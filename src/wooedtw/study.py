@@ -135,8 +135,10 @@ def variance_weights(dataset, folds, fold: int, out) -> np.ndarray:
 
 
 def cma_weights(dataset, folds, fold: int, reference, out, history=None,
-                settings: Mapping | None = None) -> np.ndarray:
-    from .scoring import training_ids
+                settings: Mapping | None = None, recursion: str = "plw",
+                diagonal_weight: float = 2.0) -> np.ndarray:
+    """CMA-ES weights of a fold, optimised for `recursion` (the paper: "plw")."""
+    from .scoring import recursion_kwargs, training_ids
     from .weights import CMAConfig, optimise_weights
 
     ds = load(dataset)
@@ -145,25 +147,31 @@ def cma_weights(dataset, folds, fold: int, reference, out, history=None,
     cfg = CMAConfig.from_dict(dict(settings or {}))
     pairs = [(r.rotations, ref.rotations, r.segments, ref.segments)
              for r in train if r.id != ref.id]
-    res = optimise_weights(pairs, cfg, progress=lambda m: say(f"fold {fold} {m}"))
+    res = optimise_weights(pairs, cfg, progress=lambda m: say(f"fold {fold} {m}"),
+                           **recursion_kwargs(recursion, diagonal_weight))
     if history is not None:
         atomic_write_csv(history, pd.DataFrame(res.history).assign(fold=fold))
     write_json(out, {"fold": fold, "method": "cma", "joint_names": list(ds.joint_names),
                      "weights": res.weights.tolist(), "fitness": res.fitness,
                      "initial_fitness": res.initial_fitness, "reference": ref.id,
-                     "settings": cfg.as_dict()})
+                     "recursion": recursion, "settings": cfg.as_dict()})
     return res.weights
 
 
 def score(dataset, folds, fold: int, reference, variance, cma, out,
           fractions: Sequence[float] | None = None, diagonal_weight: float = 2.0,
-          methods: Sequence[str] | None = None) -> pd.DataFrame:
+          methods: Sequence[str] | None = None, cma_variants: Mapping | None = None,
+          ) -> pd.DataFrame:
+    """Score a fold; `cma_variants` maps a recursion ("plain", ...) to its CMA-ES weights
+    file, for the ablation grid (`methods` then names grid methods)."""
     from .scoring import FRACTIONS, score_fold
 
     ds = load(dataset)
+    weights = {"variance": read_weights(variance, ds), "cma": read_weights(cma, ds)}
+    for recursion, path in (cma_variants or {}).items():
+        weights[f"cma-{recursion}"] = read_weights(path, ds)
     table = score_fold(ds, read_folds(folds, ds), fold,
-                       read_json(reference, "reference")["reference"],
-                       {"variance": read_weights(variance, ds), "cma": read_weights(cma, ds)},
+                       read_json(reference, "reference")["reference"], weights,
                        fractions=fractions or FRACTIONS, diagonal_weight=diagonal_weight,
                        methods=methods)
     atomic_write_csv(out, table)
@@ -242,6 +250,16 @@ def figures(dataset, folds, scores, cma: Sequence, variance: Sequence, histories
     pngs.append(out / "cma_convergence.png")
     fig.latency(pd.read_csv(latency_csv), out / "latency.png", out / "latency.csv")
     pngs.append(out / "latency.png")
+    from .scoring import GRID
+
+    if set(table.method) - set(fig.COMPARISONS["fig2_dtw_vs_oe"][0]) - {
+            m for ms, _ in fig.COMPARISONS.values() for m in ms}:
+        fig.ablation_grid(table, GRID, out / "ablation.png", out / "ablation.csv")
+        pngs.append(out / "ablation.png")
+    present = [m for m in ("oe", "oe-plw", "wooe", "wooe-nm", "sym2-cma", "oe-cma")
+               if m in set(table.method)]
+    fig.end_errors(table, present, out / "end_error.png", out / "end_error.csv")
+    pngs.append(out / "end_error.png")
     # the paper's Fig. 3: one test recording of the reference's fold
     ref_doc = read_json(reference, "reference")
     fold = int(ref_doc["fold"])

@@ -72,6 +72,7 @@ class CMAResult:
 
 def optimise_weights(pairs: Sequence, cfg: CMAConfig | None = None, *,
                      path_weighting: bool = True, diagonal_weight: float = 1.0,
+                     end: str | None = None,
                      progress: Callable[[str], None] | None = None) -> CMAResult:
     """Optimise joint weights with CMA-ES to minimise the summed alignment error.
 
@@ -81,7 +82,8 @@ def optimise_weights(pairs: Sequence, cfg: CMAConfig | None = None, *,
         The training recordings against the fold's reference.
     cfg : CMAConfig
         pycma settings; the fitness is the summed ``1 - quality`` over pairs and
-        `cfg.fractions`, open-end with the given recursion (the paper: path weighting).
+        `cfg.fractions`, open-end with the given recursion (the paper: path weighting;
+        `end` as in `BatchEvaluator`).
 
     Notes
     -----
@@ -96,7 +98,7 @@ def optimise_weights(pairs: Sequence, cfg: CMAConfig | None = None, *,
     cfg = cfg or CMAConfig()
     cfg.check()
     ev = BatchEvaluator(pairs, cfg.fractions, path_weighting=path_weighting,
-                        diagonal_weight=diagonal_weight, dtype=np.dtype(cfg.dtype))
+                        diagonal_weight=diagonal_weight, end=end, dtype=np.dtype(cfg.dtype))
     k = ev.n_joints
     x0 = np.full(k, float(cfg.x0))
     initial = float(ev.error(x0[None, :])[0])

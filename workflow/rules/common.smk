@@ -15,7 +15,13 @@ FIGURES = [
     "joint_weights",
     "cma_convergence",
     "latency",
+    "end_error",
 ]
+ABLATION = config["ablation"]
+# the grid's recursions that need CMA-ES weights of their own (the paper's are "plw")
+GRID_CMA = ["plain", "diagonal", "sym2"] if ABLATION else []
+if ABLATION:
+    FIGURES.append("ablation")
 
 if config["latency"].get("fold", 0) >= config["folds"]["n"]:
     raise ValueError(
@@ -27,6 +33,7 @@ if config["latency"].get("fold", 0) >= config["folds"]["n"]:
 wildcard_constraints:
     action="|".join(ACTIONS),
     fold=r"\d+",
+    recursion="plain|diagonal|sym2",
 
 
 def source_of(wildcards):
@@ -49,3 +56,18 @@ def per_fold(pattern):
         return expand(pattern, action=wildcards.action, fold=FOLDS)
 
     return files
+
+
+def grid_weights(wildcards):
+    """CMA-ES weights of the ablation grid's other recursions (none without ablation)."""
+    return {
+        f"cma_{r}": f"results/{wildcards.action}/fold-{wildcards.fold}/weights-cma-{r}.json"
+        for r in GRID_CMA
+    }
+
+
+def methods():
+    """Method names to score: the paper's six, or the whole ablation grid."""
+    from wooedtw.scoring import GRID, METHODS
+
+    return list(GRID if ABLATION else METHODS)

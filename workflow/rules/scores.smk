@@ -1,5 +1,6 @@
 rule score:
     input:
+        unpack(grid_weights),
         dataset="results/{action}/dataset",
         folds="results/{action}/folds.csv",
         reference="results/{action}/fold-{fold}/reference.json",
@@ -17,6 +18,8 @@ rule score:
     params:
         fractions=config["scoring"]["fractions"],
         diagonal_weight=config["scoring"]["diagonal_weight"],
+        methods=methods(),
+        grid_cma=GRID_CMA,
     script:
         "../scripts/score.py"
 

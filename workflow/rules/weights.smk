@@ -52,5 +52,19 @@ rule optimise_weights:
         mem_mb=3000,
     params:
         cma=cma_settings,
+        recursion="plw",
+        diagonal_weight=config["scoring"]["diagonal_weight"],
     script:
         "../scripts/optimise_weights.py"
+
+
+use rule optimise_weights as optimise_weights_grid with:
+    output:
+        weights="results/{action}/fold-{fold}/weights-cma-{recursion}.json",
+        history="results/{action}/fold-{fold}/cma-{recursion}-history.csv",
+    log:
+        "logs/optimise_weights/{action}/fold-{fold}-{recursion}.log",
+    params:
+        cma=cma_settings,
+        recursion=lambda wildcards: wildcards.recursion,
+        diagonal_weight=config["scoring"]["diagonal_weight"],

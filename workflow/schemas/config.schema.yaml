@@ -93,6 +93,10 @@ properties:
     properties:
       n: {type: integer, minimum: 2, default: 5, description: Number of folds.}
       seed: {type: integer, minimum: 1, default: 1, description: Seed of the subject shuffle.}
+  ablation:
+    type: boolean
+    description: Score the whole ablation grid (weights uniform / variance / CMA-ES optimised for each recursion x recursion plain / diagonal penalty / path-length weighting / symmetric2, and WOOE-DTW with the open end by D / (n + j)) instead of the paper's six methods; adds CMA-ES runs for three more recursions.
+    default: false
   reference:
     type: string
     description: Reference per fold - 'medoid' (smallest summed offline-DTW cost to the other training recordings) or a recording id.

@@ -11,4 +11,5 @@ with study.log_to(snakemake.log[0]):
     study.cma_weights(snakemake.input.dataset, snakemake.input.folds,
                       int(snakemake.wildcards.fold), snakemake.input.reference,
                       snakemake.output.weights, snakemake.output.history,
-                      snakemake.params.cma)
+                      snakemake.params.cma, snakemake.params.recursion,
+                      snakemake.params.diagonal_weight)

@@ -11,4 +11,6 @@ with study.log_to(snakemake.log[0]):
     study.score(snakemake.input.dataset, snakemake.input.folds,
                 int(snakemake.wildcards.fold), snakemake.input.reference,
                 snakemake.input.variance, snakemake.input.cma, snakemake.output.scores,
-                snakemake.params.fractions, snakemake.params.diagonal_weight)
+                snakemake.params.fractions, snakemake.params.diagonal_weight,
+                snakemake.params.methods,
+                {r: snakemake.input[f"cma_{r}"] for r in snakemake.params.grid_cma})
