@@ -138,3 +138,28 @@ def test_paired_tests_effect_size_and_direction():
     assert t.loc["dtw", "fractions"] == "1.0" and t.loc["dtw", "n"] == 30
     with pytest.raises(ValueError, match="no scores of 'nope'"):
         scoring.paired_tests(scores, [("nope", "oe")])
+
+
+def test_ablation_grid_methods(small):
+    import naive
+
+    grid = scoring.GRID
+    assert len(grid) == 14 and set(scoring.METHODS) <= set(grid)  # 6 + 8
+    # the paper's six keep their meaning
+    assert grid["wooe"].recursion == "plw" and grid["wooe"].weights == "cma-plw"
+    assert grid["oe-plw"].weights == "uniform" and grid["dtw"].open_end is False
+    folds = make_folds(small, 3, seed=2)
+    ref = scoring.training_ids(folds, 0)[0]
+    k = len(small.joint_names)
+    w = {"variance": np.linspace(0.1, 1, k), "cma": np.linspace(1, 2, k),
+         **{f"cma-{r}": np.linspace(2, 1, k) for r in scoring.GRID_CMA}}
+    table = scoring.score_fold(small, folds, 0, ref, w, fractions=(0.5, 1.0),
+                               methods=list(grid))
+    assert set(table.method) == set(grid)
+    # wooe-nm: the path-length weighted recursion, open end by D / (n + j)
+    row = table[(table.method == "wooe-nm") & (table.fraction == 0.5)].iloc[0]
+    q, r = small[row.recording], small[ref]
+    n = wooedtw.prefix_length(q.n_frames, 0.5)
+    cost = wooedtw.local_cost(q.rotations[:n], r.rotations, w["cma"])
+    D, _, _ = naive.accumulate(cost, path_weighting=True)
+    assert row.end == int(np.argmin(D[-1] / (n + np.arange(1, r.n_frames + 1))))

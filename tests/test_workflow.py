@@ -114,3 +114,21 @@ def test_killed_mid_run_resumes_to_the_same_tables(tiny_run, tmp_path):
         a = (tiny_run / "results" / "squat" / table).read_text()
         b = (tmp_path / "results" / "squat" / table).read_text()
         assert a == b, table
+
+
+def test_ablation_grid_run(tmp_path):
+    cfg = tmp_path / "ablation.yaml"
+    cfg.write_text("ablation: true\n")
+    cmd = [sys.executable, "-m", "snakemake", "--snakefile", str(ROOT / "Snakefile"),
+           "--directory", str(tmp_path), "--cores", "2", "--configfile", str(TINY), str(cfg)]
+    res = subprocess.run(cmd, capture_output=True, text=True, timeout=900)
+    assert res.returncode == 0, res.stderr[-3000:]
+    out = tmp_path / "results" / "squat"
+    from wooedtw.scoring import GRID
+
+    assert set(pd.read_csv(out / "summary.csv").method) == set(GRID)
+    grid = pd.read_csv(out / "figures" / "ablation.csv")
+    assert set(grid.recursion) == {"plain", "diagonal", "plw", "plw-nm", "sym2"}
+    assert (out / "fold-0" / "weights-cma-sym2.json").exists()
+    errors = pd.read_csv(out / "figures" / "end_error.csv")
+    assert (errors.mean_abs_error_pct >= 0).all() and len(errors) > 0
