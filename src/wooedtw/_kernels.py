@@ -235,17 +235,19 @@ def dp_row(cost, d_prev, l_prev, d_cur, l_cur, step, first, diag_w, plw, best_c,
 
 
 @njit(cache=True)
-def backtrace_steps(step, i, j):
-    """Follow the stored forward choices from (i, j) back to (0, 0)."""
-    path = np.empty((i + j + 1, 2), dtype=np.int64)
-    p = 0
+def backtrace_into(step, i, j, shift, path):
+    """Follow the codes in bits ``shift`` .. ``shift + 1`` from (i, j) back to (0, 0),
+    writing the path from its end backwards into ``path`` (at least i + j + 1 rows);
+    returns the row where the path starts. Filling a caller's buffer from the back spares
+    a reversal, a copy and the boxing of a new array (together about 2 us)."""
+    p = i + j
     while True:
         path[p, 0] = i
         path[p, 1] = j
-        p += 1
         if i == 0 and j == 0:
             break
-        s = step[i, j] & 3
+        p -= 1
+        s = (step[i, j] >> shift) & 3
         if s == DIAG:
             i -= 1
             j -= 1
@@ -253,30 +255,12 @@ def backtrace_steps(step, i, j):
             j -= 1
         else:
             i -= 1
-    return path[:p][::-1].copy()
+    return p
 
 
-@njit(cache=True)
-def backtrace_ratio(step, i, j):
-    """The paper's backtrace: step to the predecessor with the smallest D / L (the codes
-    `dp_row` stored in bits 2-3 with path weighting)."""
-    path = np.empty((i + j + 1, 2), dtype=np.int64)
-    p = 0
-    while True:
-        path[p, 0] = i
-        path[p, 1] = j
-        p += 1
-        if i == 0 and j == 0:
-            break
-        s = step[i, j] >> 2
-        if s == DIAG:
-            i -= 1
-            j -= 1
-        elif s == LEFT:
-            j -= 1
-        else:
-            i -= 1
-    return path[:p][::-1].copy()
+#: bit offset of the codes each backtrace rule follows: the forward choices ("steps") or
+#: the paper's smallest-D / L predecessor ("ratio", stored with path weighting)
+SHIFT = {"steps": 0, "ratio": 2}
 
 
 @njit(cache=True)
@@ -302,7 +286,8 @@ def cost_matrix(query, wsum, ref, out, qw):
 
 @njit(cache=True)
 def push(frame, wsum, ref, dl, step, est, diag_w, plw, scratch, qw, acc, i):
-    """Append query row ``i``: O(m K) work whatever ``i`` is. ``dl`` holds D and L.
+    """Append query row ``i``: O(m K) work whatever ``i`` is. ``dl`` (2, 2, m) holds D
+    and L of the newest two rows, row ``i`` in slot ``i % 2``.
     Returns the open-end estimate for this frame (also stored in ``est[i]``), or a negative
     code from `normalise_frame` for bad input. ``qw`` and ``acc`` are scratch in the
     reference's precision."""
@@ -310,10 +295,11 @@ def push(frame, wsum, ref, dl, step, est, diag_w, plw, scratch, qw, acc, i):
     if status < 0:
         return status
     cost_row(qw, wsum, ref, acc, scratch[0])
-    prev = i - 1 if i > 0 else 0
+    cur = i & 1
+    prev = cur ^ 1
     d = dl[0]
     length = dl[1]
-    best = dp_row(scratch[0], d[prev], length[prev], d[i], length[i], step[i], i == 0,
+    best = dp_row(scratch[0], d[prev], length[prev], d[cur], length[cur], step[i], i == 0,
                   diag_w, plw, scratch[1], scratch[2], scratch[3])
     est[i] = best
     return best

@@ -56,11 +56,15 @@ def check_backtrace(backtrace: str) -> str:
     return backtrace
 
 
-def trace(d, length, step, i, j, path_weighting, backtrace) -> np.ndarray:
+def trace_shift(path_weighting: bool, backtrace: str) -> int:
+    """Bit offset of the step codes that the chosen backtrace rule follows."""
+    return K.SHIFT["ratio" if path_weighting and backtrace == "ratio" else "steps"]
+
+
+def trace(step, i, j, path_weighting, backtrace) -> np.ndarray:
     """Backtrace from cell (i, j) with the rule selected by the arguments."""
-    if path_weighting and backtrace == "ratio":
-        return K.backtrace_ratio(step, i, j)
-    return K.backtrace_steps(step, i, j)
+    path = np.empty((i + j + 1, 2), dtype=np.int64)
+    return path[K.backtrace_into(step, i, j, trace_shift(path_weighting, backtrace), path):]
 
 
 def align(
@@ -134,7 +138,7 @@ def align(
     last_best = K.forward(q, float(w.sum()), reference_layout(r, w), d, length, step, diag_w,
                           bool(path_weighting), np.empty((4, m)), np.empty(q.shape[1:]))
     end = last_best if open_end else m - 1
-    path = trace(d, length, step, n - 1, end, path_weighting, backtrace)
+    path = trace(step, n - 1, end, path_weighting, backtrace)
     total = int(length[n - 1, end]) if path_weighting else len(path)
     return Alignment(path=path, end=int(end), cost=float(d[n - 1, end]), length=total)
 

@@ -7,9 +7,19 @@ import numpy as np
 
 from . import _kernels as K
 from ._checks import as_diagonal_weight, as_rotations, as_weights
-from .alignment import Alignment, check_backtrace, reference_layout, trace
+from .alignment import Alignment, check_backtrace, reference_layout, trace_shift
 
 _ERRORS = {-1: "contains NaN or inf", -2: "has a zero-length quaternion"}
+
+
+def _entry_point(dispatcher, args):
+    """The compiled entry point of `dispatcher` for the types of `args`.
+
+    The aligner calls its kernels with arguments whose types never change (the frame is
+    always C-contiguous float64 (K, 4)), so calling the entry point directly skips the
+    dispatcher's per-call type resolution (about 0.5 us for 12 arguments)."""
+    compiled = dispatcher.overloads.get(tuple(numba.typeof(a) for a in args))
+    return compiled.entry_point if compiled is not None else dispatcher
 
 
 class OnlineAligner:
@@ -64,6 +74,7 @@ class OnlineAligner:
         self.path_weighting = bool(path_weighting)
         self.diagonal_weight = as_diagonal_weight(diagonal_weight)
         self.backtrace = check_backtrace(backtrace)
+        self._shift = trace_shift(self.path_weighting, self.backtrace)
         self.reference_segments = (
             None if reference_segments is None else np.asarray(reference_segments)
         )
@@ -76,6 +87,7 @@ class OnlineAligner:
             )
         self._frame_shape = (self.n_joints, 4)
         self._kernel = self._compiled_push
+        self._trace = self._compiled_trace
         self._scratch = np.empty((4, self.n_reference))
         self._qw = np.empty((self.n_joints, 4), dtype=self.dtype)
         # float64 accumulates straight into the cost row; float32 in a row of its own
@@ -92,13 +104,18 @@ class OnlineAligner:
         live loop does not pay for fresh memory; they grow by doubling when needed.
         """
         self.n_frames = 0
-        if getattr(self, "_d", None) is None or self._d.shape[0] < capacity:
+        if getattr(self, "_est", None) is None or self._est.shape[0] < capacity:
             self._allocate(capacity)
 
     def _allocate(self, capacity: int) -> None:
         m = self.n_reference
-        old = {name: getattr(self, name, None) for name in ("_dl", "_step", "_est")}
-        shapes = {"_dl": ((2, capacity, m), np.float64), "_step": ((capacity, m), np.uint8),
+        if getattr(self, "_dl", None) is None:
+            # D and L of the newest two rows only (row i in slot i % 2): the recursion reads
+            # one row back and the backtrace reads the step codes, so older rows of D and L
+            # would only stream through the caches and evict the reference and the codes
+            self._dl = np.zeros((2, 2, m))
+        old = {name: getattr(self, name, None) for name in ("_step", "_est")}
+        shapes = {"_step": ((capacity, m), np.uint8),
                   "_est": ((capacity,), np.int64)}
         for name, (shape, dtype) in shapes.items():
             # filled, not just allocated: touching every page now keeps first-touch page
@@ -106,13 +123,8 @@ class OnlineAligner:
             new = np.empty(shape, dtype=dtype)
             new.fill(0)
             if old[name] is not None and self.n_frames:
-                n = self.n_frames
-                if name == "_dl":
-                    new[:, :n] = old[name][:, :n]
-                else:
-                    new[:n] = old[name][:n]
+                new[: self.n_frames] = old[name][: self.n_frames]
             setattr(self, name, new)
-        self._d, self._l = self._dl[0], self._dl[1]  # D and L, for the backtraces
         self._bound = (self._wsum, self._ref, self._dl, self._step, self._est,
                        self.diagonal_weight, self.path_weighting, self._scratch, self._qw,
                        self._acc)
@@ -123,7 +135,7 @@ class OnlineAligner:
         if f.shape != self._frame_shape:
             raise ValueError(f"frame: expected shape ({self.n_joints}, 4), got {f.shape}")
         i = self.n_frames
-        if i == self._d.shape[0]:
+        if i == self._est.shape[0]:
             self._allocate(2 * i)
         # the kernel records the estimate itself; arguments are bound once per buffer
         j = self._kernel(f, *self._bound, i)
@@ -133,14 +145,15 @@ class OnlineAligner:
         return j
 
     def _compiled_push(self, f, *args):
-        """First push: compile (or load) the kernel through numba's dispatcher, then call
-        the compiled entry point for our argument types directly. The arguments' types
-        never change (the frame is always C-contiguous float64 (K, 4)), so the
-        dispatcher's per-call type resolution (about 0.5 us of 12 arguments) is skipped."""
+        """First push: compile (or load) the kernel, then call its compiled entry point
+        directly (see `_entry_point`)."""
         j = K.push(f, *args)
-        sig = tuple(numba.typeof(a) for a in (f, *args))
-        compiled = K.push.overloads.get(sig)
-        self._kernel = compiled.entry_point if compiled is not None else K.push
+        self._kernel = _entry_point(K.push, (f, *args))
+        return j
+
+    def _compiled_trace(self, *args):
+        j = K.backtrace_into(*args)
+        self._trace = _entry_point(K.backtrace_into, args)
         return j
 
     def _need_frames(self) -> None:
@@ -171,14 +184,16 @@ class OnlineAligner:
 
     def path(self) -> np.ndarray:
         """Full warping path of the frames so far, (P, 2), as `align` returns it."""
-        self._need_frames()
         i = self.n_frames - 1
-        return trace(self._d, self._l, self._step, i, self.end, self.path_weighting,
-                     self.backtrace)
+        if i < 0:
+            raise ValueError("no frames pushed yet")
+        j = int(self._est[i])
+        path = np.empty((i + j + 1, 2), dtype=np.int64)
+        return path[self._trace(self._step, i, j, self._shift, path):]
 
     def alignment(self) -> Alignment:
         """Path, end, cost and length of the frames so far, as `align` returns them."""
         path = self.path()
         i, j = self.n_frames - 1, self.end
-        total = int(self._l[i, j]) if self.path_weighting else len(path)
-        return Alignment(path=path, end=j, cost=float(self._d[i, j]), length=total)
+        total = int(self._dl[1, i % 2, j]) if self.path_weighting else len(path)
+        return Alignment(path=path, end=j, cost=float(self._dl[0, i % 2, j]), length=total)
