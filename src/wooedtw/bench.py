@@ -10,6 +10,7 @@ from __future__ import annotations
 import time
 
 import numpy as np
+from numba import njit
 
 from .alignment import local_cost
 from .batch import BatchEvaluator, prefix_length
@@ -29,6 +30,23 @@ def smooth_motion(rng: np.random.Generator, n: int, k: int, speed: float = 1.0) 
     q[..., 0] = np.cos(angle / 2)
     q[..., 1:] = np.sin(angle / 2)[..., None] * axes
     return q
+
+
+@njit(cache=True)
+def _multiply_chain(n):
+    x = 1.0
+    for _ in range(n):
+        x = x * 1.0000001  # each multiply waits for the last: latency, not throughput
+    return x
+
+
+def machine_clock(n: int = 20_000_000) -> float:
+    """Estimated core clock in Hz: the time of a dependent float64 multiply, which takes
+    3 cycles on current x86-64 cores (AMD Zen, Intel since Skylake). Printed with the
+    benchmark so that figures from different machines can be compared."""
+    _multiply_chain(10)
+    t = _median_time(lambda: _multiply_chain(n), 3)
+    return 3 * n / t
 
 
 def _segments(n: int, parts: int = 5) -> np.ndarray:
@@ -141,6 +159,8 @@ def bench_batch(pairs=8, n=500, k=19, batch=12, fractions=20, repeats=3, seed=2)
 def _fmt(name: str, value: float) -> str:
     if name.startswith("ratio"):
         return f"{name:<66} {value:>10.0f} x"
+    if name.startswith("machine"):
+        return f"{name:<66} {value * 1e-9:>10.2f} GHz"
     if value < 1e-6:
         return f"{name:<66} {value * 1e9:>10.2f} ns"
     if value < 1e-3:
@@ -150,10 +170,11 @@ def _fmt(name: str, value: float) -> str:
 
 def run(quick: bool = False) -> list[tuple[str, float]]:
     """Run both benchmarks and return (name, seconds or ratio) rows."""
+    rows = [("machine clock (dependent float64 multiply = 3 cycles)", machine_clock())]
     if quick:
-        rows = bench_online(m=200, n=200, repeats=2) + bench_batch(pairs=2, n=150, repeats=1)
+        rows += bench_online(m=200, n=200, repeats=2) + bench_batch(pairs=2, n=150, repeats=1)
     else:
-        rows = bench_online() + bench_batch()
+        rows += bench_online() + bench_batch()
     return rows
 
 
