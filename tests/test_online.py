@@ -37,6 +37,13 @@ def test_online_grows_and_resets(rng):
     al.reset()
     assert al.n_frames == 0
     assert al.push(q[0]) == wooedtw.align(q[:1], r, path_weighting=True).end
+    # a second repetition after reset: the two-row D / L buffers hold the last run's rows
+    for f in q[100:140]:
+        al.push(f)
+    b = wooedtw.align(np.concatenate([q[:1], q[100:140]]), r, path_weighting=True)
+    c = al.alignment()
+    np.testing.assert_array_equal(c.path, b.path)
+    assert (c.end, c.cost, c.length) == (b.end, b.cost, b.length)
 
 
 @settings(max_examples=40, deadline=None)
