@@ -1,8 +1,17 @@
+from fractions import Fraction
+
 import numpy as np
 import pytest
 from conftest import smooth_motion
+from numba import njit
 
 import wooedtw
+from wooedtw._lanes import LANES, weighted_lanes
+
+
+@njit
+def _weighted_lanes(a, w, out):
+    weighted_lanes(a, w, out)
 
 
 def _pairs(rng, count=4, k=5):
@@ -92,3 +101,27 @@ def test_sym2_end_matches_dtw_python(rng):
             assert got[0, p, f] == pytest.approx(wooedtw.alignment_quality(path, qs, rs))
     with pytest.raises(ValueError, match="end: 'ratio'"):
         wooedtw.BatchEvaluator(pairs, FRACTIONS, path_weighting=False, end="ratio")
+
+
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+@pytest.mark.parametrize("m", [1, 3, 4, 5, 37])  # whole blocks of frames and the rest
+def test_weighted_lanes_equals_plain_sum(rng, dtype, m):
+    k = 20
+    a = rng.uniform(0, 1, (k, m)).astype(dtype)
+    w = rng.uniform(-2, 2, (k, LANES)).astype(dtype)
+    out = np.full((m, LANES), np.nan, dtype=dtype)
+    _weighted_lanes(a, w, out)
+    # the same sum in the same order with one rounding per term, in exact arithmetic
+    # (Fraction; float() of a Fraction rounds correctly), frame by frame
+    for j in range(m):
+        for t in range(LANES):
+            acc = 0.0
+            for d in range(k):
+                acc = float(Fraction(float(a[d, j])) * Fraction(float(w[d, t])) + Fraction(acc))
+                acc = float(dtype(acc))
+            if dtype == np.float64:
+                assert out[j, t] == acc
+            else:  # float32 rounding through float64: a double rounding may differ by 1 ulp
+                assert abs(out[j, t] - acc) <= 4 * np.spacing(np.float32(abs(acc)))
+    exact = a.astype(np.float64).T @ w.astype(np.float64)
+    np.testing.assert_allclose(out, exact, rtol=0, atol=k * np.finfo(dtype).eps * 8)

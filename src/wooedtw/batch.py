@@ -16,9 +16,8 @@ import numpy as np
 from numba import njit
 
 from ._checks import as_diagonal_weight, as_labels, as_rotations, same_joints
+from ._lanes import LANES, weighted_lanes  # LANES: two 8-wide float32 (four float64) vectors
 from .alignment import check_backtrace, reference_layout
-
-LANES = 16  # weight vectors per kernel call: two 8-wide float32 (four float64) vectors
 
 
 def prefix_length(n_frames: int, fraction: float, minimum: int = 3) -> int:
@@ -49,7 +48,8 @@ def _absdot(q, i, ref, out):
 # that the lane loops touch in one array lets LLVM prove that a store of one lane cannot
 # alias a load of the next (their offsets differ modulo a plane row), so the 16 lanes
 # become SIMD vectors (measured: about 8x faster than lanes spread over several arrays);
-# each plane is contiguous, so BLAS writes the costs and one flat loop reads the codes.
+# each plane is contiguous, so `weighted_lanes` writes the costs and one flat loop reads
+# the codes.
 _COST, _CODE = 4, 5
 
 
@@ -191,8 +191,8 @@ def _pair_quality(q, ref, qlab, rlab, w, wsum, rows, diag_w, tiny, plw, ratio, o
     for i in range(n):
         _absdot(q, i, ref, absdot)
         # minus the local cost of every cell of the row for every lane, straight into the
-        # cost plane: sum_d w_dt |q.r|_dj - wsum_t, one BLAS product
-        np.dot(absdot.T, w_ext, s[_COST])
+        # cost plane: sum_d w_dt |q.r|_dj - wsum_t (the last row of absdot is ones)
+        weighted_lanes(absdot, w_ext, s[_COST])
         even = i % 2 == 0
         if i == 0:
             for t in range(LANES):
