@@ -29,6 +29,8 @@ class OnlineAligner:
     the path length L: O(m K) work, independent of how many frames came before. The
     estimate it returns (reference frame matching the newest input frame) and `path` equal
     ``align(frames so far, reference, ..., open_end=True)`` exactly, for every prefix.
+    Memory grows by m bytes (one step code per reference frame) and 8 bytes per pushed
+    frame; D and L are kept for the newest two rows only.
 
     Parameters
     ----------
