@@ -97,3 +97,98 @@ def weighted_lanes(typingctx, a, w, out):
         return context.get_dummy_value()
 
     return sig, codegen
+
+
+@intrinsic
+def ratio_row(typingctx, s, pd, pl, cd, cl, diag_w, tiny):
+    """Row i >= 1 of WOOE-DTW's recursion with the paper's backtrace codes for all lanes,
+    frames 1 .. m-1 (frame 0 is the caller's): the same IEEE operations in the same order
+    as the numba loop it replaces in `batch._dp_lanes`, so the results are identical, but
+    with the left neighbour's D and L carried in registers and nothing spilled.
+
+    ``s`` is the (6, m, LANES) state array: planes ``pd``, ``pl`` (previous row's D, L),
+    ``cd``, ``cl`` (this row's), 4 minus the local cost, 5 the codes (as floats).
+    """
+    if not (isinstance(s, types.Array) and s.ndim == 3 and s.layout == "C"
+            and isinstance(s.dtype, types.Float) and diag_w == s.dtype
+            and tiny == s.dtype and all(isinstance(t, types.Integer)
+                                        for t in (pd, pl, cd, cl))):
+        return None
+    dtype = s.dtype
+    sig = types.void(s, pd, pl, cd, cl, diag_w, tiny)
+
+    def codegen(context, builder, signature, args):
+        fty = context.get_value_type(dtype)
+        width = _VECTOR_BYTES * 8 // dtype.bitwidth
+        n_vec = LANES // width
+        vty = ir.VectorType(fty, width)
+        i32, i64 = ir.IntType(32), ir.IntType(64)
+        arr = context.make_array(signature.args[0])(context, builder, args[0])
+        m = builder.extract_value(arr.shape, 1)
+        planes = [context.cast(builder, v, t, types.int64)
+                  for v, t in zip(args[1:5], signature.args[1:5], strict=True)]
+        p_d, p_l, c_d_plane, c_l_plane = planes
+        undef = ir.Constant(vty, ir.Undefined)
+        splat = ir.Constant(ir.VectorType(i32, width), [0] * width)
+
+        def broadcast(x):
+            return builder.shuffle_vector(
+                builder.insert_element(undef, x, ir.Constant(i32, 0)), undef, splat)
+
+        def vconst(x):
+            return ir.Constant(vty, [ir.Constant(fty, x)] * width)
+
+        zero, one, two = vconst(0.0), vconst(1.0), vconst(2.0)
+        dw, tn = broadcast(args[5]), broadcast(args[6])
+
+        def ptr(plane, j, v):
+            off = builder.add(builder.mul(builder.add(builder.mul(plane, m), j),
+                                          ir.Constant(i64, LANES)), ir.Constant(i64, v * width))
+            return builder.bitcast(builder.gep(arr.data, [off]), vty.as_pointer())
+
+        def load(plane, j, v):
+            return builder.load(ptr(plane, j, v), align=4)
+
+        cost_plane, code_plane = ir.Constant(i64, 4), ir.Constant(i64, 5)
+        j0 = ir.Constant(i64, 0)
+        # the left neighbour's D and L, carried from frame to frame (promoted to registers)
+        left = [(cgutils.alloca_once_value(builder, load(c_d_plane, j0, v)),
+                 cgutils.alloca_once_value(builder, load(c_l_plane, j0, v)))
+                for v in range(n_vec)]
+        b = builder
+        with cgutils.for_range(builder, b.sub(m, ir.Constant(i64, 1))) as loop:
+            j = b.add(loop.index, ir.Constant(i64, 1))
+            jm = loop.index
+            for v in range(n_vec):
+                neg = b.fneg(load(cost_plane, j, v))
+                mc = b.select(b.fcmp_ordered(">", zero, neg), zero, neg)  # max(-cost, 0)
+                dd, ld = load(p_d, jm, v), load(p_l, jm, v)
+                du, lu = load(p_d, j, v), load(p_l, j, v)
+                dl, ll = b.load(left[v][0]), b.load(left[v][1])
+                cdg = b.fadd(dd, b.fmul(dw, mc))
+                ldg = b.fadd(ld, one)
+                cup = b.fadd(du, mc)
+                lup = b.fadd(lu, one)
+                take_d = b.fcmp_ordered("<=", b.fmul(cdg, lup), b.fmul(cup, ldg))
+                bc = b.select(take_d, cdg, cup)
+                bl = b.select(take_d, ldg, lup)
+                clf = b.fadd(dl, mc)
+                llf = b.fadd(ll, one)
+                x = b.fsub(b.fmul(clf, bl), b.fmul(bc, llf))
+                take_l = b.fcmp_ordered("<", x, b.select(take_d, zero, tn))
+                d_new = b.select(take_l, clf, bc)
+                l_new = b.select(take_l, llf, bl)
+                b.store(d_new, ptr(c_d_plane, j, v), align=4)
+                b.store(l_new, ptr(c_l_plane, j, v), align=4)
+                # the paper's backtrace: smallest D / L among the predecessors
+                t_l = b.fcmp_ordered("<", b.fmul(dl, ld), b.fmul(dd, ll))
+                rd = b.select(t_l, dl, dd)
+                rl = b.select(t_l, ll, ld)
+                t_u = b.fcmp_ordered("<", b.fmul(du, rl), b.fmul(rd, lu))
+                code = b.select(t_u, two, b.select(t_l, one, zero))
+                b.store(code, ptr(code_plane, j, v), align=4)
+                b.store(d_new, left[v][0])
+                b.store(l_new, left[v][1])
+        return context.get_dummy_value()
+
+    return sig, codegen

@@ -16,7 +16,7 @@ import numpy as np
 from numba import njit
 
 from ._checks import as_diagonal_weight, as_labels, as_rotations, same_joints
-from ._lanes import LANES, weighted_lanes  # LANES: two 8-wide float32 (four float64) vectors
+from ._lanes import LANES, ratio_row, weighted_lanes  # LANES: 2 x 8 float32, 4 x 4 float64
 from .alignment import check_backtrace, reference_layout
 
 
@@ -61,6 +61,13 @@ def _dp_lanes(s, m, pd, pl, cd, cl, diag_w, one, zero, tiny, plw, ratio, i, choi
         s[cd, 0, t] = s[pd, 0, t] + max(-s[_COST, 0, t], zero)
         s[cl, 0, t] = s[pl, 0, t] + one
         s[_CODE, 0, t] = one + one
+    if plw and ratio:
+        # WOOE-DTW's fitness (path weighting with the paper's backtrace codes) as vector
+        # code that carries the left neighbour in registers; the forward recursion is the
+        # loop below's, operation for operation (`_lanes.ratio_row`)
+        ratio_row(s, pd, pl, cd, cl, diag_w, tiny)
+        _store_codes(s, i, choice)
+        return
     for j in range(1, m):
         if plw:
             for t in range(LANES):
@@ -84,14 +91,7 @@ def _dp_lanes(s, m, pd, pl, cd, cl, diag_w, one, zero, tiny, plw, ratio, i, choi
                 take_l = c_l * bl - bc * l_l < (zero if take_d else tiny)
                 s[cd, j, t] = c_l if take_l else bc
                 s[cl, j, t] = l_l if take_l else bl
-                fs = one if take_l else (zero if take_d else one + one)
-                # the paper's backtrace: smallest D / L among the predecessors
-                t_l = dl * ld < dd * ll
-                rd = dl if t_l else dd
-                rl = ll if t_l else ld
-                t_u = du * rl < rd * lu
-                rs = one + one if t_u else (one if t_l else zero)
-                s[_CODE, j, t] = rs if ratio else fs
+                s[_CODE, j, t] = one if take_l else (zero if take_d else one + one)
         else:
             for t in range(LANES):
                 mc = max(-s[_COST, j, t], zero)
