@@ -16,7 +16,7 @@ import numpy as np
 from numba import njit
 
 from ._checks import as_diagonal_weight, as_labels, as_rotations, same_joints
-from ._lanes import LANES, ratio_row, weighted_lanes  # LANES: 2 x 8 float32, 4 x 4 float64
+from ._lanes import LANES, forward_row, ratio_row, weighted_lanes  # 2 x 8 f32, 4 x 4 f64
 from .alignment import check_backtrace, reference_layout
 
 
@@ -61,48 +61,25 @@ def _dp_lanes(s, m, pd, pl, cd, cl, diag_w, one, zero, tiny, plw, ratio, i, choi
         s[cd, 0, t] = s[pd, 0, t] + max(-s[_COST, 0, t], zero)
         s[cl, 0, t] = s[pl, 0, t] + one
         s[_CODE, 0, t] = one + one
-    if plw and ratio:
-        # WOOE-DTW's fitness (path weighting with the paper's backtrace codes) as vector
-        # code that carries the left neighbour in registers; the forward recursion is the
-        # loop below's, operation for operation (`_lanes.ratio_row`)
-        ratio_row(s, pd, pl, cd, cl, diag_w, tiny)
+    if plw:
+        # path-length weighting as vector code that carries the left neighbour in registers
+        if ratio:
+            ratio_row(s, pd, pl, cd, cl, diag_w, tiny)
+        else:
+            forward_row(s, pd, pl, cd, cl, diag_w, tiny)
         _store_codes(s, i, choice)
         return
     for j in range(1, m):
-        if plw:
-            for t in range(LANES):
-                mc = max(-s[_COST, j, t], zero)
-                dd = s[pd, j - 1, t]
-                ld = s[pl, j - 1, t]
-                du = s[pd, j, t]
-                lu = s[pl, j, t]
-                dl = s[cd, j - 1, t]
-                ll = s[cl, j - 1, t]
-                # forward: smallest (D + M) / (L + 1), ties diag, left, up
-                c_d = dd + diag_w * mc
-                l_d = ld + one
-                c_u = du + mc
-                l_u = lu + one
-                take_d = c_d * l_u <= c_u * l_d
-                bc = c_d if take_d else c_u
-                bl = l_d if take_d else l_u
-                c_l = dl + mc
-                l_l = ll + one
-                take_l = c_l * bl - bc * l_l < (zero if take_d else tiny)
-                s[cd, j, t] = c_l if take_l else bc
-                s[cl, j, t] = l_l if take_l else bl
-                s[_CODE, j, t] = one if take_l else (zero if take_d else one + one)
-        else:
-            for t in range(LANES):
-                mc = max(-s[_COST, j, t], zero)
-                c_d = s[pd, j - 1, t] + diag_w * mc
-                c_u = s[pd, j, t] + mc
-                take_d = c_d <= c_u
-                bc = c_d if take_d else c_u
-                c_l = s[cd, j - 1, t] + mc
-                take_l = (c_l < bc) | ((c_l == bc) & ~take_d)
-                s[cd, j, t] = min(c_l, bc)
-                s[_CODE, j, t] = one if take_l else (zero if take_d else one + one)
+        for t in range(LANES):
+            mc = max(-s[_COST, j, t], zero)
+            c_d = s[pd, j - 1, t] + diag_w * mc
+            c_u = s[pd, j, t] + mc
+            take_d = c_d <= c_u
+            bc = c_d if take_d else c_u
+            c_l = s[cd, j - 1, t] + mc
+            take_l = (c_l < bc) | ((c_l == bc) & ~take_d)
+            s[cd, j, t] = min(c_l, bc)
+            s[_CODE, j, t] = one if take_l else (zero if take_d else one + one)
     _store_codes(s, i, choice)
 
 
