@@ -61,10 +61,11 @@ def trace_shift(path_weighting: bool, backtrace: str) -> int:
     return K.SHIFT["ratio" if path_weighting and backtrace == "ratio" else "steps"]
 
 
-def trace(step, i, j, path_weighting, backtrace) -> np.ndarray:
-    """Backtrace from cell (i, j) with the rule selected by the arguments."""
+def trace(step, i, j, shift, kernel=K.backtrace_into) -> np.ndarray:
+    """Backtrace from cell (i, j) following the codes at bit ``shift`` (`trace_shift`);
+    ``kernel`` may be the compiled entry point of `_kernels.backtrace_into`."""
     path = np.empty((i + j + 1, 2), dtype=np.int64)
-    return path[K.backtrace_into(step, i, j, trace_shift(path_weighting, backtrace), path):]
+    return path[kernel(step, i, j, shift, path):]
 
 
 def align(
@@ -138,7 +139,7 @@ def align(
     last_best = K.forward(q, float(w.sum()), reference_layout(r, w), d, length, step, diag_w,
                           bool(path_weighting), np.empty((4, m)), np.empty(q.shape[1:]))
     end = last_best if open_end else m - 1
-    path = trace(step, n - 1, end, path_weighting, backtrace)
+    path = trace(step, n - 1, end, trace_shift(path_weighting, backtrace))
     total = int(length[n - 1, end]) if path_weighting else len(path)
     return Alignment(path=path, end=int(end), cost=float(d[n - 1, end]), length=total)
 

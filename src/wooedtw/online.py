@@ -7,7 +7,7 @@ import numpy as np
 
 from . import _kernels as K
 from ._checks import as_diagonal_weight, as_rotations, as_weights
-from .alignment import Alignment, check_backtrace, reference_layout, trace_shift
+from .alignment import Alignment, check_backtrace, reference_layout, trace, trace_shift
 
 _ERRORS = {-1: "contains NaN or inf", -2: "has a zero-length quaternion"}
 
@@ -91,6 +91,10 @@ class OnlineAligner:
         self._kernel = self._compiled_push
         self._trace = self._compiled_trace
         self._scratch = np.empty((4, self.n_reference))
+        # D and L of the newest two rows only (row i in slot i % 2): the recursion reads one
+        # row back and the backtrace reads the step codes, so older rows of D and L would
+        # only stream through the caches and evict the reference and the codes
+        self._dl = np.zeros((2, 2, self.n_reference))
         self._qw = np.empty((self.n_joints, 4), dtype=self.dtype)
         # float64 accumulates straight into the cost row; float32 in a row of its own
         self._acc = (
@@ -111,11 +115,6 @@ class OnlineAligner:
 
     def _allocate(self, capacity: int) -> None:
         m = self.n_reference
-        if getattr(self, "_dl", None) is None:
-            # D and L of the newest two rows only (row i in slot i % 2): the recursion reads
-            # one row back and the backtrace reads the step codes, so older rows of D and L
-            # would only stream through the caches and evict the reference and the codes
-            self._dl = np.zeros((2, 2, m))
         old = {name: getattr(self, name, None) for name in ("_step", "_est")}
         shapes = {"_step": ((capacity, m), np.uint8),
                   "_est": ((capacity,), np.int64)}
@@ -186,16 +185,13 @@ class OnlineAligner:
 
     def path(self) -> np.ndarray:
         """Full warping path of the frames so far, (P, 2), as `align` returns it."""
+        self._need_frames()
         i = self.n_frames - 1
-        if i < 0:
-            raise ValueError("no frames pushed yet")
-        j = int(self._est[i])
-        path = np.empty((i + j + 1, 2), dtype=np.int64)
-        return path[self._trace(self._step, i, j, self._shift, path):]
+        return trace(self._step, i, int(self._est[i]), self._shift, self._trace)
 
     def alignment(self) -> Alignment:
         """Path, end, cost and length of the frames so far, as `align` returns them."""
         path = self.path()
-        i, j = self.n_frames - 1, self.end
-        total = int(self._dl[1, i % 2, j]) if self.path_weighting else len(path)
-        return Alignment(path=path, end=j, cost=float(self._dl[0, i % 2, j]), length=total)
+        slot, j = (self.n_frames - 1) % 2, self.end
+        total = int(self._dl[1, slot, j]) if self.path_weighting else len(path)
+        return Alignment(path=path, end=j, cost=float(self._dl[0, slot, j]), length=total)
