@@ -6,12 +6,12 @@ from conftest import smooth_motion
 from numba import njit
 
 import wooedtw
-from wooedtw._lanes import LANES, weighted_lanes
+from wooedtw._lanes import LANES, weighted_costs
 
 
 @njit
-def _weighted_lanes(a, w, out):
-    weighted_lanes(a, w, out)
+def _weighted_costs(a, w, out):
+    weighted_costs(a, w, out)
 
 
 def _pairs(rng, count=4, k=5):
@@ -30,6 +30,8 @@ FRACTIONS = [0.05, 0.2, 0.5, 0.8, 1.0]
 MODES = [
     dict(path_weighting=True),
     dict(path_weighting=True, backtrace="steps"),
+    dict(path_weighting=True, diagonal_weight=2.0),
+    dict(path_weighting=True, backtrace="steps", diagonal_weight=2.0),
     dict(path_weighting=False),
     dict(path_weighting=False, diagonal_weight=2.0),
     dict(path_weighting=False, open_end=False),
@@ -38,12 +40,14 @@ MODES = [
 
 def _expected(pairs, w, mode):
     out = np.empty((len(pairs), len(FRACTIONS)))
+    ends = np.empty((len(pairs), len(FRACTIONS)), dtype=int)
     for p, (q, r, qs, rs) in enumerate(pairs):
         for f, frac in enumerate(FRACTIONS):
             n = wooedtw.prefix_length(len(q), frac)
             a = wooedtw.align(q[:n], r, w, **mode)
             out[p, f] = wooedtw.alignment_quality(a.path, qs, rs)
-    return out
+            ends[p, f] = a.end
+    return out, ends
 
 
 @pytest.mark.parametrize("mode", MODES, ids=str)
@@ -51,11 +55,38 @@ def test_batch_float64_equals_align(rng, mode):
     pairs = _pairs(rng)
     weights = rng.uniform(0.2, 2.0, size=(7, 5))
     ev = wooedtw.BatchEvaluator(pairs, FRACTIONS, dtype=np.float64, **mode)
-    got = ev.quality(weights)
-    assert got.shape == (7, len(pairs), len(FRACTIONS))
+    got, ends = ev.evaluate(weights)
+    assert got.shape == ends.shape == (7, len(pairs), len(FRACTIONS))
     for b, w in enumerate(weights):
-        np.testing.assert_allclose(got[b], _expected(pairs, w, mode), atol=1e-12)
+        quality, end = _expected(pairs, w, mode)
+        np.testing.assert_allclose(got[b], quality, atol=1e-12)
+        np.testing.assert_array_equal(ends[b], end)
     np.testing.assert_allclose(ev.error(weights), (1 - got).sum(axis=(1, 2)))
+
+
+@pytest.mark.parametrize("mode", MODES[:3], ids=str)
+@pytest.mark.parametrize("shape", [(1, 30), (30, 1), (1, 1), (90, 4), (4, 90)])
+def test_batch_equals_align_on_extreme_shapes(rng, mode, shape):
+    n, m = shape
+    q, r = smooth_motion(rng, n, 5), smooth_motion(rng, m, 5)
+    qs, rs = np.arange(n) * 3 // n, np.arange(m) * 3 // m
+    weights = rng.uniform(0.2, 2.0, size=(3, 5))
+    got, ends = wooedtw.BatchEvaluator([(q, r, qs, rs)], FRACTIONS, dtype=np.float64,
+                                       **mode).evaluate(weights)
+    for b, w in enumerate(weights):
+        quality, end = _expected([(q, r, qs, rs)], w, mode)
+        np.testing.assert_allclose(got[b], quality, atol=1e-12)
+        np.testing.assert_array_equal(ends[b], end)
+
+
+def test_batch_float32_refuses_pairs_too_long_to_count(rng):
+    q, r = smooth_motion(rng, 3000, 2), smooth_motion(rng, 1096, 2)
+    pair = (q, r, np.zeros(3000, int), np.zeros(1096, int))
+    with pytest.raises(ValueError, match=r"pairs\[0\]: 3000 query plus 1096 reference frames "
+                       "exceed the 4095 the float32 evaluator counts exactly"):
+        wooedtw.BatchEvaluator([pair], FRACTIONS)
+    wooedtw.BatchEvaluator([(q[:-1], r, pair[2][:-1], pair[3])], FRACTIONS)  # 4095 is fine
+    wooedtw.BatchEvaluator([pair], FRACTIONS, dtype=np.float64)
 
 
 def test_batch_float32_is_close_to_float64(rng):
@@ -105,12 +136,12 @@ def test_sym2_end_matches_dtw_python(rng):
 
 @pytest.mark.parametrize("dtype", [np.float32, np.float64])
 @pytest.mark.parametrize("m", [1, 3, 4, 5, 37])  # whole blocks of frames and the rest
-def test_weighted_lanes_equals_plain_sum(rng, dtype, m):
+def test_weighted_costs_equal_plain_sum_clamped(rng, dtype, m):
     k = 20
     a = rng.uniform(0, 1, (k, m)).astype(dtype)
     w = rng.uniform(-2, 2, (k, LANES)).astype(dtype)
     out = np.full((m, LANES), np.nan, dtype=dtype)
-    _weighted_lanes(a, w, out)
+    _weighted_costs(a, w, out)
     # the same sum in the same order with one rounding per term, in exact arithmetic
     # (Fraction; float() of a Fraction rounds correctly), frame by frame
     for j in range(m):
@@ -119,9 +150,11 @@ def test_weighted_lanes_equals_plain_sum(rng, dtype, m):
             for d in range(k):
                 acc = float(Fraction(float(a[d, j])) * Fraction(float(w[d, t])) + Fraction(acc))
                 acc = float(dtype(acc))
+            acc = max(acc, 0.0)  # costs clamped at zero
             if dtype == np.float64:
                 assert out[j, t] == acc
             else:  # float32 rounding through float64: a double rounding may differ by 1 ulp
                 assert abs(out[j, t] - acc) <= 4 * np.spacing(np.float32(abs(acc)))
-    exact = a.astype(np.float64).T @ w.astype(np.float64)
+    exact = np.maximum(a.astype(np.float64).T @ w.astype(np.float64), 0)
+    assert (exact == 0).any() and (exact > 0).any()  # both sides of the clamp tested
     np.testing.assert_allclose(out, exact, rtol=0, atol=k * np.finfo(dtype).eps * 8)

@@ -1,14 +1,21 @@
-"""Weighted sums for the 16 weight-vector lanes of the batch evaluator, as LLVM vector code.
+"""The batch evaluator's row kernels for its 12 weight-vector lanes, as LLVM vector code.
 
 Each query row needs ``out[j, t] = sum_d a[d, j] w[d, t]`` for every reference frame j and
-lane t: a (m x K) by (K x 16) matrix product with K about 20. BLAS is slow on so thin a
+lane t: a (m x K) by (K x 12) matrix product with K about 20. BLAS is slow on so thin a
 product (OpenBLAS sgemm reaches about 12 GFLOP/s here, with packing overheads per call),
-and numba's loops keep the 16 accumulators of a frame in memory. This intrinsic emits the
+and numba's loops keep the accumulators of a frame in memory. `weighted_costs` emits the
 register-blocked kernel directly: for a block of frames it holds the accumulators of all
 lanes in vector registers and streams the joints through them, one fused multiply-add per
 term. The sum runs over d in order with one rounding per term, so its result does not
 depend on the CPU or on a BLAS build (OpenBLAS picks its kernels, and with them the
 rounding, per CPU): the fitness of a weight vector is the same on every machine.
+
+`ratio_row` and its siblings are WOOE-DTW's recursion over one row for all lanes, with
+the left neighbour carried in registers.
+
+12 lanes, the paper's 12 offspring per CMA-ES generation, are one 8-wide and one 4-wide
+float32 vector (three 4-wide for float64): no lane is idle, where 16 lanes left a quarter
+of the arithmetic unused.
 """
 
 from __future__ import annotations
@@ -18,7 +25,7 @@ from numba import types
 from numba.core import cgutils
 from numba.extending import intrinsic
 
-LANES = 16  # weight vectors per kernel call
+LANES = 12  # weight vectors per kernel call: one CMA-ES generation of the paper
 _VECTOR_BYTES = 32  # one AVX2 register; wider machines run the same code, narrower split it
 _ACCUMULATORS = 8  # vector accumulators per block of frames: half the 16 AVX2 registers
 
@@ -28,28 +35,40 @@ def _is_c_matrix(t) -> bool:
 
 
 class _Vectors:
-    """The AVX2-sized vector type of one float dtype and the IR pieces both kernels use."""
+    """The vector pieces covering the LANES lanes of one float dtype, and the IR helpers
+    both kernels use.
+
+    Lanes are split into AVX2-sized vectors and one narrower vector for the rest (12
+    float32 lanes: 8 + 4; 12 float64 lanes: 4 + 4 + 4), so no arithmetic is spent on lanes
+    that do not exist: a non-power-of-two LLVM vector would be widened to 16 lanes.
+    """
 
     def __init__(self, context, builder, dtype):
         self.builder = builder
         self.fty = context.get_value_type(dtype)
-        self.width = _VECTOR_BYTES * 8 // dtype.bitwidth
-        self.n_vec = LANES // self.width  # vectors per frame: 2 for float32, 4 for float64
-        self.vty = ir.VectorType(self.fty, self.width)
-        self._undef = ir.Constant(self.vty, ir.Undefined)
-        self._splat = ir.Constant(ir.VectorType(ir.IntType(32), self.width), [0] * self.width)
+        full = _VECTOR_BYTES * 8 // dtype.bitwidth
+        self.pieces = []  # (first lane, vector type)
+        lane = 0
+        while lane < LANES:
+            width = full
+            while width > LANES - lane:
+                width //= 2
+            self.pieces.append((lane, ir.VectorType(self.fty, width)))
+            lane += width
 
-    def const(self, x):
-        return ir.Constant(self.vty, [ir.Constant(self.fty, x)] * self.width)
+    def const(self, vty, x):
+        return ir.Constant(vty, [ir.Constant(self.fty, x)] * vty.count)
 
-    def broadcast(self, x):
+    def broadcast(self, vty, x):
         b = self.builder
-        return b.shuffle_vector(b.insert_element(self._undef, x, ir.Constant(ir.IntType(32), 0)),
-                                self._undef, self._splat)
+        undef = ir.Constant(vty, ir.Undefined)
+        splat = ir.Constant(ir.VectorType(ir.IntType(32), vty.count), [0] * vty.count)
+        return b.shuffle_vector(b.insert_element(undef, x, ir.Constant(ir.IntType(32), 0)),
+                                undef, splat)
 
-    def at(self, ptr, offset):
-        """Pointer to the vector at element ``offset`` of ``ptr``."""
-        return self.builder.bitcast(self.builder.gep(ptr, [offset]), self.vty.as_pointer())
+    def at(self, vty, ptr, offset):
+        """Pointer to the vector of type ``vty`` at element ``offset`` of ``ptr``."""
+        return self.builder.bitcast(self.builder.gep(ptr, [offset]), vty.as_pointer())
 
 
 def _i64(v):
@@ -57,8 +76,11 @@ def _i64(v):
 
 
 @intrinsic
-def weighted_lanes(typingctx, a, w, out):
-    """``out[j, t] = sum_d a[d, j] * w[d, t]`` for a (K, m), w (K, LANES), out (m, LANES).
+def weighted_costs(typingctx, a, w, out):
+    """``out[j, t] = max(sum_d a[d, j] * w[d, t], 0)`` for a (K, m), w (K, LANES), out
+    (m, LANES): the local costs of one query row for all lanes, when ``a`` holds
+    |q.r| per joint and a last row of ones, and ``w`` minus the weights and their sum. The
+    clamp keeps a cost that rounding made slightly negative at zero, as `local_cost` does.
 
     All three C-contiguous of one float type; the caller guarantees the shapes (checked
     by `BatchEvaluator`, which owns the buffers).
@@ -71,37 +93,40 @@ def weighted_lanes(typingctx, a, w, out):
 
     def codegen(context, builder, signature, args):
         vec = _Vectors(context, builder, dtype)
-        width, n_vec = vec.width, vec.n_vec
-        per_block = _ACCUMULATORS // n_vec  # frames per block
+        pieces = vec.pieces
+        per_block = max(1, _ACCUMULATORS // len(pieces))  # frames per block
         a_arr, w_arr, o_arr = (context.make_array(t)(context, builder, v)
                                for t, v in zip(signature.args, args, strict=True))
         k = builder.extract_value(a_arr.shape, 0)
         m = builder.extract_value(a_arr.shape, 1)
-        fma = cgutils.get_or_insert_function(
-            builder.module, ir.FunctionType(vec.vty, [vec.vty] * 3),
-            f"llvm.fma.v{width}f{dtype.bitwidth}")
-        zero = vec.const(0.0)
+        fma = {vty.count: cgutils.get_or_insert_function(
+            builder.module, ir.FunctionType(vty, [vty] * 3),
+            f"llvm.fma.v{vty.count}f{dtype.bitwidth}") for _, vty in pieces}
 
         def block(j0, frames):
             # allocas: LLVM promotes them to registers (mem2reg), as the asm shows
-            accs = [cgutils.alloca_once_value(builder, zero) for _ in range(frames * n_vec)]
+            accs = [[cgutils.alloca_once_value(builder, vec.const(vty, 0.0))
+                     for _, vty in pieces] for _ in range(frames)]
             with cgutils.for_range(builder, k) as loop:
                 d = loop.index
                 row = builder.mul(d, _i64(LANES))
-                wv = [builder.load(vec.at(w_arr.data, builder.add(row, _i64(v * width))),
-                                   align=4) for v in range(n_vec)]
+                wv = [builder.load(vec.at(vty, w_arr.data, builder.add(row, _i64(lane))),
+                                   align=4) for lane, vty in pieces]
                 base = builder.add(builder.mul(d, m), j0)
                 for u in range(frames):
                     x = builder.load(builder.gep(a_arr.data, [builder.add(base, _i64(u))]))
-                    xv = vec.broadcast(x)
-                    for v in range(n_vec):
-                        acc = accs[u * n_vec + v]
-                        builder.store(builder.call(fma, [xv, wv[v], builder.load(acc)]), acc)
+                    for (_, vty), w_v, acc in zip(pieces, wv, accs[u], strict=True):
+                        xv = vec.broadcast(vty, x)
+                        builder.store(builder.call(fma[vty.count], [xv, w_v, builder.load(acc)]),
+                                      acc)
             for u in range(frames):
                 row = builder.mul(builder.add(j0, _i64(u)), _i64(LANES))
-                for v in range(n_vec):
-                    builder.store(builder.load(accs[u * n_vec + v]),
-                                  vec.at(o_arr.data, builder.add(row, _i64(v * width))),
+                for (lane, vty), acc in zip(pieces, accs[u], strict=True):
+                    x = builder.load(acc)
+                    zero = vec.const(vty, 0.0)
+                    x = builder.select(builder.fcmp_ordered(">", zero, x), zero, x)
+                    builder.store(x,
+                                  vec.at(vty, o_arr.data, builder.add(row, _i64(lane))),
                                   align=4)
 
         blocks = builder.sdiv(m, _i64(per_block))
@@ -115,53 +140,59 @@ def weighted_lanes(typingctx, a, w, out):
     return sig, codegen
 
 
-def _plw_row(ratio_codes: bool):
-    """The row kernel of the path-length weighted recursion, storing the paper's backtrace
-    codes (``ratio_codes``) or the forward choices."""
+def _plw_row(ratio_codes: bool, unit_diagonal: bool):
+    """The row kernel of the path-length weighted recursion, following the paper's
+    backtrace (``ratio_codes``) or the forward choices; ``unit_diagonal`` drops the
+    multiplication by a diagonal weight of 1 (exact either way)."""
 
     @intrinsic
-    def row(typingctx, s, pd, pl, cd, cl, diag_w, tiny):
+    def row(typingctx, s, pd, pl, pv, cd, cl, cv, inc, diag_w, tiny):
+        planes = (pd, pl, pv, cd, cl, cv)
         if not (isinstance(s, types.Array) and s.ndim == 3 and s.layout == "C"
                 and isinstance(s.dtype, types.Float) and diag_w == s.dtype
-                and tiny == s.dtype and all(isinstance(t, types.Integer)
-                                            for t in (pd, pl, cd, cl))):
+                and tiny == s.dtype and isinstance(inc, types.Array) and inc.ndim == 1
+                and inc.dtype == s.dtype and all(isinstance(t, types.Integer) for t in planes)):
             return None
         dtype = s.dtype
-        sig = types.void(s, pd, pl, cd, cl, diag_w, tiny)
+        sig = types.void(s, *planes, inc, diag_w, tiny)
 
         def codegen(context, builder, signature, args):
             b = builder
             vec = _Vectors(context, builder, dtype)
             arr = context.make_array(signature.args[0])(context, builder, args[0])
+            inc_arr = context.make_array(signature.args[7])(context, builder, args[7])
             m = b.extract_value(arr.shape, 1)
-            p_d, p_l, c_d, c_l = (context.cast(b, v, t, types.int64)
-                                  for v, t in zip(args[1:5], signature.args[1:5], strict=True))
-            zero, one, two = vec.const(0.0), vec.const(1.0), vec.const(2.0)
-            dw, tn = vec.broadcast(args[5]), vec.broadcast(args[6])
+            p_d, p_l, p_v, c_d, c_l, c_v = (
+                context.cast(b, v, t, types.int64)
+                for v, t in zip(args[1:7], signature.args[1:7], strict=True))
+            dw_x, tn_x = args[8], args[9]
 
-            def ptr(plane, j, v):
-                off = b.add(b.mul(b.add(b.mul(plane, m), j), _i64(LANES)), _i64(v * vec.width))
-                return vec.at(arr.data, off)
+            def ptr(vty, plane, j, lane):
+                off = b.add(b.mul(b.add(b.mul(plane, m), j), _i64(LANES)), _i64(lane))
+                return vec.at(vty, arr.data, off)
 
-            def load(plane, j, v):
-                return b.load(ptr(plane, j, v), align=4)
+            def load(vty, plane, j, lane):
+                return b.load(ptr(vty, plane, j, lane), align=4)
 
-            cost_plane, code_plane = _i64(4), _i64(5)
-            # the left neighbour's D and L, carried from frame to frame (in registers)
-            left = [(cgutils.alloca_once_value(b, load(c_d, _i64(0), v)),
-                     cgutils.alloca_once_value(b, load(c_l, _i64(0), v)))
-                    for v in range(vec.n_vec)]
+            cost_plane = _i64(COST)
+            # the left neighbour's D, L and V, carried from frame to frame (in registers)
+            carry = [tuple(cgutils.alloca_once_value(b, load(vty, plane, _i64(0), lane))
+                           for plane in (c_d, c_l, c_v)) for lane, vty in vec.pieces]
             with cgutils.for_range(b, b.sub(m, _i64(1))) as loop:
                 jm = loop.index
                 j = b.add(jm, _i64(1))
-                for v in range(vec.n_vec):
-                    neg = b.fneg(load(cost_plane, j, v))
-                    mc = b.select(b.fcmp_ordered(">", zero, neg), zero, neg)  # max(-cost, 0)
-                    dd, ld = load(p_d, jm, v), load(p_l, jm, v)
-                    du, lu = load(p_d, j, v), load(p_l, j, v)
-                    dl, ll = b.load(left[v][0]), b.load(left[v][1])
+                step = b.load(b.gep(inc_arr.data, [j]))
+                for (lane, vty), (left_d, left_l, left_v) in zip(
+                        vec.pieces, carry, strict=True):
+                    zero, one = vec.const(vty, 0.0), vec.const(vty, 1.0)
+                    tn = vec.broadcast(vty, tn_x)
+                    mc = load(vty, cost_plane, j, lane)
+                    dd, ld = load(vty, p_d, jm, lane), load(vty, p_l, jm, lane)
+                    du, lu = load(vty, p_d, j, lane), load(vty, p_l, j, lane)
+                    dl, ll, vl = b.load(left_d), b.load(left_l), b.load(left_v)
                     # forward: smallest (D + M) / (L + 1), ties diag, left, up
-                    cdg = b.fadd(dd, b.fmul(dw, mc))
+                    cdg = b.fadd(dd, mc if unit_diagonal
+                                 else b.fmul(vec.broadcast(vty, dw_x), mc))
                     ldg = b.fadd(ld, one)
                     cup = b.fadd(du, mc)
                     lup = b.fadd(lu, one)
@@ -174,19 +205,22 @@ def _plw_row(ratio_codes: bool):
                     take_l = b.fcmp_ordered("<", x, b.select(take_d, zero, tn))
                     d_new = b.select(take_l, clf, bc)
                     l_new = b.select(take_l, llf, bl)
-                    b.store(d_new, ptr(c_d, j, v), align=4)
-                    b.store(l_new, ptr(c_l, j, v), align=4)
+                    b.store(d_new, ptr(vty, c_d, j, lane), align=4)
+                    b.store(l_new, ptr(vty, c_l, j, lane), align=4)
+                    vd, vu = load(vty, p_v, jm, lane), load(vty, p_v, j, lane)
                     if ratio_codes:  # the paper's backtrace: smallest D / L predecessor
                         t_l = b.fcmp_ordered("<", b.fmul(dl, ld), b.fmul(dd, ll))
                         rd = b.select(t_l, dl, dd)
                         rl = b.select(t_l, ll, ld)
                         t_u = b.fcmp_ordered("<", b.fmul(du, rl), b.fmul(rd, lu))
-                        code = b.select(t_u, two, b.select(t_l, one, zero))
+                        v_prev = b.select(t_u, vu, b.select(t_l, vl, vd))
                     else:
-                        code = b.select(take_l, one, b.select(take_d, zero, two))
-                    b.store(code, ptr(code_plane, j, v), align=4)
-                    b.store(d_new, left[v][0])
-                    b.store(l_new, left[v][1])
+                        v_prev = b.select(take_l, vl, b.select(take_d, vd, vu))
+                    v_new = b.fadd(v_prev, vec.broadcast(vty, step))
+                    b.store(v_new, ptr(vty, c_v, j, lane), align=4)
+                    b.store(d_new, left_d)
+                    b.store(l_new, left_l)
+                    b.store(v_new, left_v)
             return context.get_dummy_value()
 
         return sig, codegen
@@ -195,11 +229,18 @@ def _plw_row(ratio_codes: bool):
 
 
 #: Row i >= 1 of the path-length weighted recursion for all lanes, frames 1 .. m-1 (frame 0
-#: is the caller's), with the left neighbour's D and L carried in registers. ``s`` is the
-#: (6, m, LANES) state array: planes ``pd``, ``pl`` (previous row's D, L), ``cd``, ``cl``
-#: (this row's), 4 minus the local cost, 5 the codes (as floats). The comparisons are those
-#: of `_kernels.dp_row` (cross-multiplied, the same tie rules), so the float64 evaluator
-#: agrees with `align` (tested). ``ratio_row`` stores the paper's backtrace codes,
-#: ``forward_row`` the forward choices.
-ratio_row = _plw_row(True)
-forward_row = _plw_row(False)
+#: is the caller's). ``s`` is the (7, m, LANES) state array: planes ``pd``, ``pl``, ``pv``
+#: (previous row's D, L and V), ``cd``, ``cl``, ``cv`` (this row's) and `COST`, the local
+#: costs of this row. V counts the cells of the backtrace from a cell and those among them
+#: whose labels agree, as ``count * base + agreeing``: each cell adds ``inc[j]`` (``base``
+#: plus 1 where the labels of the two frames agree) to the V of the predecessor the
+#: backtrace steps to, so a prefix's alignment quality is read off its end cell with no
+#: backtrace and no stored choices. The comparisons are those of `_kernels.dp_row` and
+#: `_kernels.backtrace_into` (cross-multiplied, the same tie rules), so the float64
+#: evaluator agrees with `align` (tested). ``ratio_row*`` follow the paper's backtrace,
+#: ``forward_row*`` the forward choices; ``*_unit`` are for a diagonal weight of 1.
+COST = 6
+ratio_row = _plw_row(True, False)
+ratio_row_unit = _plw_row(True, True)
+forward_row = _plw_row(False, False)
+forward_row_unit = _plw_row(False, True)

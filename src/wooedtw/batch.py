@@ -2,10 +2,12 @@
 
 This is the fitness of the CMA-ES weight optimisation: one call scores one generation.
 The kernel runs the recursion once per (pair, weight vector) with the weight vectors in
-the innermost, vectorised loop, reads every prefix fraction from that single pass (a
-prefix's open-end alignment is a backtrace from its own row) and stores one byte per cell
-and weight vector for the backtraces. It computes in float32 by default; `align` is the
-exact float64 reference (the tests bound the difference).
+the innermost, vectorised loop (`_lanes.LANES` of them: the paper's 12 offspring) and
+reads every prefix fraction from that single pass: each cell also carries the length of
+the backtrace from it and how many of its cells have agreeing labels, so a prefix's
+open-end alignment quality is read off its end cell, with no stored choices and no
+backtrace. It computes in float32 by default; `align` is the exact float64 reference
+(the tests bound the difference).
 """
 
 from __future__ import annotations
@@ -16,7 +18,15 @@ import numpy as np
 from numba import njit
 
 from ._checks import as_diagonal_weight, as_labels, as_rotations, same_joints
-from ._lanes import LANES, forward_row, ratio_row, weighted_lanes  # 2 x 8 f32, 4 x 4 f64
+from ._lanes import (
+    COST,
+    LANES,
+    forward_row,
+    forward_row_unit,
+    ratio_row,
+    ratio_row_unit,
+    weighted_costs,
+)
 from .alignment import check_backtrace, reference_layout
 
 
@@ -43,35 +53,39 @@ def _absdot(q, i, ref, out):
                             + e * ref[d, 3, j])
 
 
-# Planes of the per-pair state array ``s`` (6, m, LANES): D and L of the even and odd
-# query rows, minus the local cost of the current row, and its choice codes. Keeping all
-# that the lane loops touch in one array lets LLVM prove that a store of one lane cannot
-# alias a load of the next (their offsets differ modulo a plane row), so the 16 lanes
-# become SIMD vectors (measured: about 8x faster than lanes spread over several arrays);
-# each plane is contiguous, so `weighted_lanes` writes the costs and one flat loop reads
-# the codes.
-_COST, _CODE = 4, 5
+# Planes of the per-pair state array ``s`` (7, m, LANES): D, L and V (see `ratio_row`) of
+# the even query rows, of the odd ones, and the local costs of the current row (`COST`).
+# Keeping all that the lane loops touch in one array lets LLVM prove that a store of one
+# lane cannot alias a load of the next (their offsets differ modulo a plane row), so the
+# lanes become SIMD vectors (measured: about 8x faster than lanes spread over several
+# arrays); each plane is contiguous, so `weighted_costs` writes the costs straight in.
+_EVEN, _ODD = 0, 3
 
 
 @njit(cache=True, inline="always")
-def _dp_lanes(s, m, pd, pl, cd, cl, diag_w, one, zero, tiny, plw, ratio, i, choice):
-    """One query row (i >= 1) of the recursion for all lanes: previous row in (pd, pl),
-    current row into (cd, cl)."""
-    for t in range(LANES):
-        s[cd, 0, t] = s[pd, 0, t] + max(-s[_COST, 0, t], zero)
+def _dp_lanes(s, m, p, c, inc, diag_w, one, tiny, plw, ratio):
+    """One query row (i >= 1) of the recursion for all lanes: the previous row's D, L, V
+    in planes p, p + 1, p + 2, the current row's into c, c + 1, c + 2."""
+    pd, pl, pv = p, p + 1, p + 2
+    cd, cl, cv = c, c + 1, c + 2
+    for t in range(LANES):  # frame 0 has the cell above only
+        s[cd, 0, t] = s[pd, 0, t] + s[COST, 0, t]
         s[cl, 0, t] = s[pl, 0, t] + one
-        s[_CODE, 0, t] = one + one
+        s[cv, 0, t] = s[pv, 0, t] + inc[0]
     if plw:
         # path-length weighting as vector code that carries the left neighbour in registers
-        if ratio:
-            ratio_row(s, pd, pl, cd, cl, diag_w, tiny)
+        if ratio and diag_w == one:
+            ratio_row_unit(s, pd, pl, pv, cd, cl, cv, inc, diag_w, tiny)
+        elif ratio:
+            ratio_row(s, pd, pl, pv, cd, cl, cv, inc, diag_w, tiny)
+        elif diag_w == one:
+            forward_row_unit(s, pd, pl, pv, cd, cl, cv, inc, diag_w, tiny)
         else:
-            forward_row(s, pd, pl, cd, cl, diag_w, tiny)
-        _store_codes(s, i, choice)
+            forward_row(s, pd, pl, pv, cd, cl, cv, inc, diag_w, tiny)
         return
     for j in range(1, m):
         for t in range(LANES):
-            mc = max(-s[_COST, j, t], zero)
+            mc = s[COST, j, t]
             c_d = s[pd, j - 1, t] + diag_w * mc
             c_u = s[pd, j, t] + mc
             take_d = c_d <= c_u
@@ -79,16 +93,8 @@ def _dp_lanes(s, m, pd, pl, cd, cl, diag_w, one, zero, tiny, plw, ratio, i, choi
             c_l = s[cd, j - 1, t] + mc
             take_l = (c_l < bc) | ((c_l == bc) & ~take_d)
             s[cd, j, t] = min(c_l, bc)
-            s[_CODE, j, t] = one if take_l else (zero if take_d else one + one)
-    _store_codes(s, i, choice)
-
-
-@njit(cache=True)
-def _store_codes(s, i, choice):
-    codes = s[_CODE].reshape(-1)
-    row = choice[i].reshape(-1)
-    for k in range(codes.shape[0]):
-        row[k] = np.uint8(codes[k])
+            v = s[cv, j - 1, t] if take_l else (s[pv, j - 1, t] if take_d else s[pv, j, t])
+            s[cv, j, t] = v + inc[j]
 
 
 #: open-end choices: smallest D, smallest D / L, smallest D / (n + j) (n query frames so
@@ -97,103 +103,83 @@ END_MODES = {"raw": 0, "ratio": 1, "n+m": 2}
 
 
 @njit(cache=True)
-def _open_ends(s, cd, cl, end_mode, open_end, f, ends, i):
+def _read_quality(s, c, end_mode, open_end, i, base, n_lanes, f, best, out, ends_out):
+    """The end frame of each lane's open-end alignment of rows 0 .. i (current planes from
+    c) and its quality, read off the end cell's V. ``best`` is (3, LANES) scratch."""
     m = s.shape[1]
-    for t in range(LANES):
-        ends[f, t] = 0 if open_end else m - 1
-    if not open_end:
-        return
-    one = s[cl, 0, 0] / s[cl, 0, 0]
-    for t in range(LANES):
-        bd = s[cd, 0, t]
-        bl = s[cl, 0, t] if end_mode == 1 else (i + 1) * one + one
-        for j in range(1, m):
-            dj = s[cd, j, t]
-            if end_mode == 0:
-                better = dj < bd
-                lj = bl
-            else:
-                # D / L or D / (n + j), cross-multiplied; the first frame wins ties
-                lj = s[cl, j, t] if end_mode == 1 else (i + j + 2) * one
-                better = dj * bl < bd * lj
-            if better:
-                bd = dj
-                bl = lj
-                ends[f, t] = j
-
-
-@njit(cache=True)
-def _trace_quality(choice, rows, ends, qlab, rlab, n_lanes, out, ends_out):
-    """Share of agreeing labels along the backtrace from each fraction's end cell."""
-    for f in range(rows.shape[0]):
-        for t in range(n_lanes):
-            i = rows[f]
-            j = ends[f, t]
-            agree = 0
-            total = 0
-            while True:
-                total += 1
-                agree += qlab[i] == rlab[j]
-                if i == 0 and j == 0:
-                    break
-                code = choice[i, j, t]
-                if code != 2:
-                    j -= 1
-                if code != 1:
-                    i -= 1
-            out[t, f] = agree / total
-            ends_out[t, f] = ends[f, t]
+    cd, cl, cv = c, c + 1, c + 2
+    for t in range(LANES):  # frame 0
+        best[0, t] = s[cd, 0, t]
+        best[1, t] = s[cl, 0, t] if end_mode == 1 else i + 2.0
+        best[2, t] = 0 if open_end else m - 1
+    if open_end:
+        for j in range(1, m):  # lanes innermost: one vector compare per frame
+            ln = i + j + 2.0
+            for t in range(LANES):
+                dj = s[cd, j, t]
+                lj = s[cl, j, t] if end_mode == 1 else ln
+                # D, D / L or D / (n + j), cross-multiplied; the first frame wins ties
+                better = dj < best[0, t] if end_mode == 0 else dj * best[1, t] < best[0, t] * lj
+                best[0, t] = dj if better else best[0, t]
+                best[1, t] = lj if better else best[1, t]
+                best[2, t] = j if better else best[2, t]
+    for t in range(n_lanes):
+        end = np.int64(best[2, t])
+        v = np.int64(s[cv, end, t])  # exact: V < base ** 2 fits the float's mantissa
+        count = v // base
+        out[t, f] = (v - count * base) / count
+        ends_out[t, f] = end
 
 
 @njit(cache=True)
 def _pair_quality(q, ref, qlab, rlab, w, wsum, rows, diag_w, tiny, plw, ratio, open_end,
-                  end_mode, n_lanes, choice, out, ends_out):
-    """Quality at each fraction for one pair and up to 16 weight vectors (lanes of ``w``).
+                  end_mode, base, n_lanes, out, ends_out):
+    """Quality and end frame at each fraction for one pair and up to LANES weight vectors
+    (lanes of ``w``), from one pass over the pair's cells.
 
-    Choice codes per cell and lane: 0 diagonal, 1 left, 2 up, as in `_kernels`; with
-    ``ratio`` they record the paper's backtrace (smallest D / L predecessor), otherwise the
-    forward choice.
+    V follows the paper's backtrace (smallest D / L predecessor) with ``ratio``, otherwise
+    the forward choice, as `align`'s backtrace does.
     """
     n = q.shape[0]
     m = ref.shape[2]
-    zero = wsum[0] - wsum[0]
     one = diag_w / diag_w
     k_joints = q.shape[1]
     absdot = np.ones((k_joints + 1, m), dtype=ref.dtype)  # the last row stays ones
     w_ext = np.empty((k_joints + 1, LANES), dtype=ref.dtype)
-    w_ext[:k_joints] = w
-    w_ext[k_joints] = -wsum
-    s = np.empty((6, m, LANES), dtype=ref.dtype)
-    ends = np.zeros((rows.shape[0], LANES), dtype=np.int64)
+    w_ext[:k_joints] = -w
+    w_ext[k_joints] = wsum
+    s = np.empty((7, m, LANES), dtype=ref.dtype)
+    inc = np.empty(m, dtype=ref.dtype)
+    best = np.empty((3, LANES))  # float64: the products below are exact for float32
     for i in range(n):
         _absdot(q, i, ref, absdot)
-        # minus the local cost of every cell of the row for every lane, straight into the
-        # cost plane: sum_d w_dt |q.r|_dj - wsum_t (the last row of absdot is ones)
-        weighted_lanes(absdot, w_ext, s[_COST])
-        even = i % 2 == 0
+        # the local cost of every cell of the row for every lane, straight into the cost
+        # plane: wsum_t - sum_d w_dt |q.r|_dj (the last row of absdot is ones)
+        weighted_costs(absdot, w_ext, s[COST])
+        for j in range(m):
+            inc[j] = base + (qlab[i] == rlab[j])
+        c = _EVEN if i % 2 == 0 else _ODD
         if i == 0:
             for t in range(LANES):
-                s[0, 0, t] = max(-s[_COST, 0, t], zero)
+                s[0, 0, t] = s[COST, 0, t]
                 s[1, 0, t] = one
-                choice[0, 0, t] = 0
+                s[2, 0, t] = inc[0]
             for j in range(1, m):
                 for t in range(LANES):
-                    s[0, j, t] = s[0, j - 1, t] + max(-s[_COST, j, t], zero)
+                    s[0, j, t] = s[0, j - 1, t] + s[COST, j, t]
                     s[1, j, t] = s[1, j - 1, t] + one
-                    choice[0, j, t] = 1
-        elif even:
-            _dp_lanes(s, m, 2, 3, 0, 1, diag_w, one, zero, tiny, plw, ratio, i, choice)
+                    s[2, j, t] = s[2, j - 1, t] + inc[j]
         else:
-            _dp_lanes(s, m, 0, 1, 2, 3, diag_w, one, zero, tiny, plw, ratio, i, choice)
-        for t in range(LANES):
-            choice[i, 0, t] = 2
+            _dp_lanes(s, m, _ODD - c, c, inc, diag_w, one, tiny, plw, ratio)
         for f in range(rows.shape[0]):
             if rows[f] == i:
-                if even:
-                    _open_ends(s, 0, 1, end_mode, open_end, f, ends, i)
-                else:
-                    _open_ends(s, 2, 3, end_mode, open_end, f, ends, i)
-    _trace_quality(choice, rows, ends, qlab, rlab, n_lanes, out, ends_out)
+                _read_quality(s, c, end_mode, open_end, i, base, n_lanes, f, best, out,
+                              ends_out)
+
+
+def _longest(dtype) -> int:
+    """Most query plus reference frames a pair may have in the evaluator of `dtype`."""
+    return (1 << (np.finfo(dtype).nmant + 1) // 2) - 1
 
 
 class BatchEvaluator:
@@ -271,8 +257,18 @@ class BatchEvaluator:
             ))
         self.n_joints = n_joints
         self.n_cells = sum(q.shape[0] * r.shape[2] for q, r, *_ in self._pairs)
-        self._max_n = max(q.shape[0] for q, *_ in self._pairs)
-        self._max_m = max(r.shape[2] for _, r, *_ in self._pairs)
+        # V (see `_lanes.ratio_row`) holds a path's cell count and agreeing cells in one
+        # float as count * base + agreeing, exact while base ** 2 fits the float's mantissa
+        limit = _longest(self.dtype)
+        for p, (q, r, *_) in enumerate(self._pairs):
+            if q.shape[0] + r.shape[2] > limit:
+                raise ValueError(
+                    f"pairs[{p}]: {q.shape[0]} query plus {r.shape[2]} reference frames exceed "
+                    f"the {limit} the {self.dtype} evaluator counts exactly: use "
+                    "dtype=numpy.float64"
+                )
+        longest = max(q.shape[0] + r.shape[2] for q, r, *_ in self._pairs)
+        self._base = 1 << longest.bit_length()
 
     @property
     def n_pairs(self) -> int:
@@ -298,7 +294,6 @@ class BatchEvaluator:
             )
         if not np.isfinite(w).all() or (w < 0).any():
             raise ValueError("weights: must be finite and non-negative")
-        choice = np.empty((self._max_n, self._max_m, LANES), dtype=np.uint8)
         out = np.empty((w.shape[0], self.n_pairs, self.fractions.size))
         ends = np.empty((w.shape[0], self.n_pairs, self.fractions.size), dtype=np.int64)
         res = np.empty((LANES, self.fractions.size))
@@ -314,7 +309,7 @@ class BatchEvaluator:
             wsum = wt.sum(axis=0, dtype=np.float64).astype(self.dtype)
             for p, (q, r, ql, rl, rows) in enumerate(self._pairs):
                 _pair_quality(q, r, ql, rl, wt, wsum, rows, dw, tiny, self.path_weighting,
-                              self.ratio, self.open_end, self.end_mode, nb, choice, res,
+                              self.ratio, self.open_end, self.end_mode, self._base, nb, res,
                               res_ends)
                 out[start:start + nb, p, :] = res[:nb]
                 ends[start:start + nb, p, :] = res_ends[:nb]
