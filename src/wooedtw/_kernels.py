@@ -235,11 +235,13 @@ def dp_row(cost, d_prev, l_prev, d_cur, l_cur, step, first, diag_w, plw, best_c,
 
 
 @njit(cache=True)
-def backtrace_into(step, i, j, shift, path):
-    """Follow the codes in bits ``shift`` .. ``shift + 1`` from (i, j) back to (0, 0),
-    writing the path from its end backwards into ``path`` (at least i + j + 1 rows);
-    returns the row where the path starts. Filling a caller's buffer from the back spares
-    a reversal, a copy and the boxing of a new array (together about 2 us)."""
+def backtrace(step, i, j, shift):
+    """The path from (0, 0) to (i, j), (P, 2), following the codes in bits ``shift`` ..
+    ``shift + 1`` back from (i, j). It is written from its end backwards into a buffer
+    of the longest possible length, which spares a reversal and a copy, and allocated
+    here rather than by the caller, which spares a call into NumPy (together about 3 us
+    from Python)."""
+    path = np.empty((i + j + 1, 2), dtype=np.int64)
     p = i + j
     while True:
         path[p, 0] = i
@@ -255,7 +257,7 @@ def backtrace_into(step, i, j, shift, path):
             j -= 1
         else:
             i -= 1
-    return p
+    return path[p:]
 
 
 #: bit offset of the codes each backtrace rule follows: the forward choices ("steps") or
@@ -285,21 +287,23 @@ def cost_matrix(query, wsum, ref, out, qw):
 
 
 @njit(cache=True)
-def push(frame, wsum, ref, dl, step, est, diag_w, plw, scratch, qw, acc, i):
-    """Append query row ``i``: O(m K) work whatever ``i`` is. ``dl`` (2, 2, m) holds D
-    and L of the newest two rows, row ``i`` in slot ``i % 2``.
+def push(frame, ref, rows, work, step, est, wsum, diag_w, plw, i):
+    """Append query row ``i``: O(m K) work whatever ``i`` is. ``rows`` (8, m) holds D
+    (rows 0, 1) and L (rows 2, 3) of the newest two query rows, row ``i`` in slot
+    ``i % 2``, then four rows of scratch; ``work`` (4 K + m), in the reference's
+    precision, holds the normalised frame and the cost accumulator. (Few arguments: each
+    array costs about 70 ns to pass from Python.)
     Returns the open-end estimate for this frame (also stored in ``est[i]``), or a negative
-    code from `normalise_frame` for bad input. ``qw`` and ``acc`` are scratch in the
-    reference's precision."""
+    code from `normalise_frame` for bad input."""
+    k4 = 4 * ref.shape[0]
+    qw = work[:k4].reshape(ref.shape[0], 4)
     status = normalise_frame(frame, qw)
     if status < 0:
         return status
-    cost_row(qw, wsum, ref, acc, scratch[0])
+    cost_row(qw, wsum, ref, work[k4:], rows[4])
     cur = i & 1
     prev = cur ^ 1
-    d = dl[0]
-    length = dl[1]
-    best = dp_row(scratch[0], d[prev], length[prev], d[cur], length[cur], step[i], i == 0,
-                  diag_w, plw, scratch[1], scratch[2], scratch[3])
+    best = dp_row(rows[4], rows[prev], rows[2 + prev], rows[cur], rows[2 + cur], step[i],
+                  i == 0, diag_w, plw, rows[5], rows[6], rows[7])
     est[i] = best
     return best

@@ -61,11 +61,9 @@ def trace_shift(path_weighting: bool, backtrace: str) -> int:
     return K.SHIFT["ratio" if path_weighting and backtrace == "ratio" else "steps"]
 
 
-def trace(step, i, j, shift, kernel=K.backtrace_into) -> np.ndarray:
-    """Backtrace from cell (i, j) following the codes at bit ``shift`` (`trace_shift`);
-    ``kernel`` may be the compiled entry point of `_kernels.backtrace_into`."""
-    path = np.empty((i + j + 1, 2), dtype=np.int64)
-    return path[kernel(step, i, j, shift, path):]
+def trace(step, i, j, shift) -> np.ndarray:
+    """Backtrace from cell (i, j) following the codes at bit ``shift`` (`trace_shift`)."""
+    return K.backtrace(step, i, j, shift)
 
 
 def align(

@@ -7,7 +7,7 @@ import numpy as np
 
 from . import _kernels as K
 from ._checks import as_diagonal_weight, as_rotations, as_weights
-from .alignment import Alignment, check_backtrace, reference_layout, trace, trace_shift
+from .alignment import Alignment, check_backtrace, reference_layout, trace_shift
 
 _ERRORS = {-1: "contains NaN or inf", -2: "has a zero-length quaternion"}
 
@@ -90,17 +90,12 @@ class OnlineAligner:
         self._frame_shape = (self.n_joints, 4)
         self._kernel = self._compiled_push
         self._trace = self._compiled_trace
-        self._scratch = np.empty((4, self.n_reference))
-        # D and L of the newest two rows only (row i in slot i % 2): the recursion reads one
-        # row back and the backtrace reads the step codes, so older rows of D and L would
-        # only stream through the caches and evict the reference and the codes
-        self._dl = np.zeros((2, 2, self.n_reference))
-        self._qw = np.empty((self.n_joints, 4), dtype=self.dtype)
-        # float64 accumulates straight into the cost row; float32 in a row of its own
-        self._acc = (
-            self._scratch[0] if self.dtype == np.float64
-            else np.empty(self.n_reference, dtype=self.dtype)
-        )
+        # D and L of the newest two rows only (row i in slot i % 2), then scratch: the
+        # recursion reads one row back and the backtrace reads the step codes, so older rows
+        # of D and L would only stream through the caches and evict the reference and codes
+        self._rows = np.zeros((8, self.n_reference))
+        self._dl = self._rows[:4].reshape(2, 2, self.n_reference)
+        self._work = np.empty(4 * self.n_joints + self.n_reference, dtype=self.dtype)
         self.reset()
 
     def reset(self, capacity: int = 256) -> None:
@@ -110,7 +105,7 @@ class OnlineAligner:
         live loop does not pay for fresh memory; they grow by doubling when needed.
         """
         self.n_frames = 0
-        if getattr(self, "_est", None) is None or self._est.shape[0] < capacity:
+        if getattr(self, "_capacity", 0) < capacity:
             self._allocate(capacity)
 
     def _allocate(self, capacity: int) -> None:
@@ -126,9 +121,9 @@ class OnlineAligner:
             if old[name] is not None and self.n_frames:
                 new[: self.n_frames] = old[name][: self.n_frames]
             setattr(self, name, new)
-        self._bound = (self._wsum, self._ref, self._dl, self._step, self._est,
-                       self.diagonal_weight, self.path_weighting, self._scratch, self._qw,
-                       self._acc)
+        self._capacity = capacity
+        self._bound = (self._ref, self._rows, self._work, self._step, self._est, self._wsum,
+                       self.diagonal_weight, self.path_weighting)
 
     def push(self, frame) -> int:
         """Add one input frame (K, 4) and return the reference frame matching it now."""
@@ -136,13 +131,14 @@ class OnlineAligner:
         if f.shape != self._frame_shape:
             raise ValueError(f"frame: expected shape ({self.n_joints}, 4), got {f.shape}")
         i = self.n_frames
-        if i == self._est.shape[0]:
+        if i == self._capacity:
             self._allocate(2 * i)
         # the kernel records the estimate itself; arguments are bound once per buffer
         j = self._kernel(f, *self._bound, i)
         if j < 0:
             raise ValueError(f"frame: {_ERRORS[j]}")
         self.n_frames = i + 1
+        self._end = j
         return j
 
     def _compiled_push(self, f, *args):
@@ -153,9 +149,9 @@ class OnlineAligner:
         return j
 
     def _compiled_trace(self, *args):
-        j = K.backtrace_into(*args)
-        self._trace = _entry_point(K.backtrace_into, args)
-        return j
+        path = K.backtrace(*args)
+        self._trace = _entry_point(K.backtrace, args)
+        return path
 
     def _need_frames(self) -> None:
         if self.n_frames == 0:
@@ -170,7 +166,7 @@ class OnlineAligner:
     def end(self) -> int:
         """Reference frame matched to the newest input frame."""
         self._need_frames()
-        return int(self._est[self.n_frames - 1])
+        return self._end
 
     @property
     def progress(self) -> float:
@@ -186,8 +182,7 @@ class OnlineAligner:
     def path(self) -> np.ndarray:
         """Full warping path of the frames so far, (P, 2), as `align` returns it."""
         self._need_frames()
-        i = self.n_frames - 1
-        return trace(self._step, i, int(self._est[i]), self._shift, self._trace)
+        return self._trace(self._step, self.n_frames - 1, self._end, self._shift)
 
     def alignment(self) -> Alignment:
         """Path, end, cost and length of the frames so far, as `align` returns them."""
