@@ -137,9 +137,9 @@ def test_sym2_end_matches_dtw_python(rng):
 @pytest.mark.parametrize("dtype", [np.float32, np.float64])
 @pytest.mark.parametrize("m", [1, 3, 4, 5, 37])  # whole blocks of frames and the rest
 def test_weighted_costs_equal_plain_sum_clamped(rng, dtype, m):
-    k = 20
+    k = 19
     a = rng.uniform(0, 1, (k, m)).astype(dtype)
-    w = rng.uniform(-2, 2, (k, LANES)).astype(dtype)
+    w = rng.uniform(-2, 2, (k + 1, LANES)).astype(dtype)  # the last row is added last
     out = np.full((m, LANES), np.nan, dtype=dtype)
     _weighted_costs(a, w, out)
     # the same sum in the same order with one rounding per term, in exact arithmetic
@@ -150,11 +150,12 @@ def test_weighted_costs_equal_plain_sum_clamped(rng, dtype, m):
             for d in range(k):
                 acc = float(Fraction(float(a[d, j])) * Fraction(float(w[d, t])) + Fraction(acc))
                 acc = float(dtype(acc))
+            acc = float(dtype(float(Fraction(acc) + Fraction(float(w[k, t])))))
             acc = max(acc, 0.0)  # costs clamped at zero
             if dtype == np.float64:
                 assert out[j, t] == acc
             else:  # float32 rounding through float64: a double rounding may differ by 1 ulp
                 assert abs(out[j, t] - acc) <= 4 * np.spacing(np.float32(abs(acc)))
-    exact = np.maximum(a.astype(np.float64).T @ w.astype(np.float64), 0)
+    exact = np.maximum(a.astype(np.float64).T @ w[:k].astype(np.float64) + w[k], 0)
     assert (exact == 0).any() and (exact > 0).any()  # both sides of the clamp tested
     np.testing.assert_allclose(out, exact, rtol=0, atol=k * np.finfo(dtype).eps * 8)

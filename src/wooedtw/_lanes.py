@@ -77,10 +77,13 @@ def _i64(v):
 
 @intrinsic
 def weighted_costs(typingctx, a, w, out):
-    """``out[j, t] = max(sum_d a[d, j] * w[d, t], 0)`` for a (K, m), w (K, LANES), out
-    (m, LANES): the local costs of one query row for all lanes, when ``a`` holds
-    |q.r| per joint and a last row of ones, and ``w`` minus the weights and their sum. The
-    clamp keeps a cost that rounding made slightly negative at zero, as `local_cost` does.
+    """``out[j, t] = max(sum_d a[d, j] * w[d, t] + w[K, t], 0)`` for a (K, m),
+    w (K + 1, LANES), out (m, LANES): the local costs of one query row for all lanes, when
+    ``a`` holds |q.r| per joint and ``w`` minus the weights, then their sum. The sum runs
+    over d in order, one rounding per term, the last row of ``w`` added last (an addition
+    rather than a multiply-add by one: the same result, off the two pipes that multiply
+    on some CPUs). The clamp keeps a cost that rounding made slightly negative at zero, as
+    `local_cost` does.
 
     All three C-contiguous of one float type; the caller guarantees the shapes (checked
     by `BatchEvaluator`, which owns the buffers).
@@ -119,10 +122,13 @@ def weighted_costs(typingctx, a, w, out):
                         xv = vec.broadcast(vty, x)
                         builder.store(builder.call(fma[vty.count], [xv, w_v, builder.load(acc)]),
                                       acc)
+            last = builder.mul(k, _i64(LANES))
+            offset = [builder.load(vec.at(vty, w_arr.data, builder.add(last, _i64(lane))),
+                                   align=4) for lane, vty in pieces]
             for u in range(frames):
                 row = builder.mul(builder.add(j0, _i64(u)), _i64(LANES))
-                for (lane, vty), acc in zip(pieces, accs[u], strict=True):
-                    x = builder.load(acc)
+                for (lane, vty), acc, off in zip(pieces, accs[u], offset, strict=True):
+                    x = builder.fadd(builder.load(acc), off)
                     zero = vec.const(vty, 0.0)
                     x = builder.select(builder.fcmp_ordered(">", zero, x), zero, x)
                     builder.store(x,
@@ -236,7 +242,7 @@ def _plw_row(ratio_codes: bool, unit_diagonal: bool):
 #: plus 1 where the labels of the two frames agree) to the V of the predecessor the
 #: backtrace steps to, so a prefix's alignment quality is read off its end cell with no
 #: backtrace and no stored choices. The comparisons are those of `_kernels.dp_row` and
-#: `_kernels.backtrace_into` (cross-multiplied, the same tie rules), so the float64
+#: `_kernels.backtrace` (cross-multiplied, the same tie rules), so the float64
 #: evaluator agrees with `align` (tested). ``ratio_row*`` follow the paper's backtrace,
 #: ``forward_row*`` the forward choices; ``*_unit`` are for a diagonal weight of 1.
 COST = 6

@@ -144,7 +144,7 @@ def _pair_quality(q, ref, qlab, rlab, w, wsum, rows, diag_w, tiny, plw, ratio, o
     m = ref.shape[2]
     one = diag_w / diag_w
     k_joints = q.shape[1]
-    absdot = np.ones((k_joints + 1, m), dtype=ref.dtype)  # the last row stays ones
+    absdot = np.empty((k_joints, m), dtype=ref.dtype)
     w_ext = np.empty((k_joints + 1, LANES), dtype=ref.dtype)
     w_ext[:k_joints] = -w
     w_ext[k_joints] = wsum
@@ -154,7 +154,7 @@ def _pair_quality(q, ref, qlab, rlab, w, wsum, rows, diag_w, tiny, plw, ratio, o
     for i in range(n):
         _absdot(q, i, ref, absdot)
         # the local cost of every cell of the row for every lane, straight into the cost
-        # plane: wsum_t - sum_d w_dt |q.r|_dj (the last row of absdot is ones)
+        # plane: wsum_t - sum_d w_dt |q.r|_dj
         weighted_costs(absdot, w_ext, s[COST])
         for j in range(m):
             inc[j] = base + (qlab[i] == rlab[j])
