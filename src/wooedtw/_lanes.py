@@ -146,10 +146,39 @@ def weighted_costs(typingctx, a, w, out):
     return sig, codegen
 
 
-def _plw_row(ratio_codes: bool, unit_diagonal: bool):
-    """The row kernel of the path-length weighted recursion, following the paper's
-    backtrace (``ratio_codes``) or the forward choices; ``unit_diagonal`` drops the
-    multiplication by a diagonal weight of 1 (exact either way)."""
+def _plw_cell(b, vec, vty, kind, mc, cdg, cup, dd, du, dl, vd, vu, vl, ld, lu, ll, tn):
+    """One cell of the path-length weighted recursion for one vector of lanes: the V of
+    the predecessor the backtrace steps to, and the cell's D and L."""
+    zero, one = vec.const(vty, 0.0), vec.const(vty, 1.0)
+    # forward: smallest (D + M) / (L + 1), ties diag, left, up
+    ldg = b.fadd(ld, one)
+    lup = b.fadd(lu, one)
+    take_d = b.fcmp_ordered("<=", b.fmul(cdg, lup), b.fmul(cup, ldg))
+    bc = b.select(take_d, cdg, cup)
+    bl = b.select(take_d, ldg, lup)
+    clf = b.fadd(dl, mc)
+    llf = b.fadd(ll, one)
+    x = b.fsub(b.fmul(clf, bl), b.fmul(bc, llf))
+    take_l = b.fcmp_ordered("<", x, b.select(take_d, zero, tn))
+    d_new = b.select(take_l, clf, bc)
+    l_new = b.select(take_l, llf, bl)
+    if kind == "ratio":  # the paper's backtrace: smallest D / L predecessor
+        t_l = b.fcmp_ordered("<", b.fmul(dl, ld), b.fmul(dd, ll))
+        rd = b.select(t_l, dl, dd)
+        rl = b.select(t_l, ll, ld)
+        t_u = b.fcmp_ordered("<", b.fmul(du, rl), b.fmul(rd, lu))
+        v_prev = b.select(t_u, vu, b.select(t_l, vl, vd))
+    else:
+        v_prev = b.select(take_l, vl, b.select(take_d, vd, vu))
+    return v_prev, d_new, l_new
+
+
+def _row(kind: str, unit_diagonal: bool):
+    """The row kernel of one recursion: ``"ratio"`` (path-length weighting, V follows the
+    paper's backtrace), ``"forward"`` (path-length weighting, V follows the forward
+    choices) or ``"plain"`` (OE-DTW's smallest D, with a diagonal weight; L not kept);
+    ``unit_diagonal`` drops the multiplication by a diagonal weight of 1 (exact either
+    way)."""
 
     @intrinsic
     def row(typingctx, s, pd, pl, pv, cd, cl, cv, inc, diag_w, tiny):
@@ -190,42 +219,34 @@ def _plw_row(ratio_codes: bool, unit_diagonal: bool):
                 step = b.load(b.gep(inc_arr.data, [j]))
                 for (lane, vty), (left_d, left_l, left_v) in zip(
                         vec.pieces, carry, strict=True):
-                    zero, one = vec.const(vty, 0.0), vec.const(vty, 1.0)
-                    tn = vec.broadcast(vty, tn_x)
                     mc = load(vty, cost_plane, j, lane)
-                    dd, ld = load(vty, p_d, jm, lane), load(vty, p_l, jm, lane)
-                    du, lu = load(vty, p_d, j, lane), load(vty, p_l, j, lane)
-                    dl, ll, vl = b.load(left_d), b.load(left_l), b.load(left_v)
-                    # forward: smallest (D + M) / (L + 1), ties diag, left, up
+                    dd, du = load(vty, p_d, jm, lane), load(vty, p_d, j, lane)
+                    dl, vl = b.load(left_d), b.load(left_v)
                     cdg = b.fadd(dd, mc if unit_diagonal
                                  else b.fmul(vec.broadcast(vty, dw_x), mc))
-                    ldg = b.fadd(ld, one)
                     cup = b.fadd(du, mc)
-                    lup = b.fadd(lu, one)
-                    take_d = b.fcmp_ordered("<=", b.fmul(cdg, lup), b.fmul(cup, ldg))
-                    bc = b.select(take_d, cdg, cup)
-                    bl = b.select(take_d, ldg, lup)
-                    clf = b.fadd(dl, mc)
-                    llf = b.fadd(ll, one)
-                    x = b.fsub(b.fmul(clf, bl), b.fmul(bc, llf))
-                    take_l = b.fcmp_ordered("<", x, b.select(take_d, zero, tn))
-                    d_new = b.select(take_l, clf, bc)
-                    l_new = b.select(take_l, llf, bl)
-                    b.store(d_new, ptr(vty, c_d, j, lane), align=4)
-                    b.store(l_new, ptr(vty, c_l, j, lane), align=4)
                     vd, vu = load(vty, p_v, jm, lane), load(vty, p_v, j, lane)
-                    if ratio_codes:  # the paper's backtrace: smallest D / L predecessor
-                        t_l = b.fcmp_ordered("<", b.fmul(dl, ld), b.fmul(dd, ll))
-                        rd = b.select(t_l, dl, dd)
-                        rl = b.select(t_l, ll, ld)
-                        t_u = b.fcmp_ordered("<", b.fmul(du, rl), b.fmul(rd, lu))
-                        v_prev = b.select(t_u, vu, b.select(t_l, vl, vd))
-                    else:
+                    if kind == "plain":
+                        # smallest D; ties diagonal, left, up (as `_kernels.dp_row`)
+                        take_d = b.fcmp_ordered("<=", cdg, cup)
+                        bc = b.select(take_d, cdg, cup)
+                        clf = b.fadd(dl, mc)
+                        take_l = b.or_(b.fcmp_ordered("<", clf, bc),
+                                       b.and_(b.fcmp_ordered("==", clf, bc), b.not_(take_d)))
+                        d_new = b.select(take_l, clf, bc)
+                        b.store(d_new, ptr(vty, c_d, j, lane), align=4)
                         v_prev = b.select(take_l, vl, b.select(take_d, vd, vu))
+                    else:
+                        v_prev, d_new, l_new = _plw_cell(
+                            b, vec, vty, kind, mc, cdg, cup, dd, du, dl, vd, vu, vl,
+                            load(vty, p_l, jm, lane), load(vty, p_l, j, lane),
+                            b.load(left_l), vec.broadcast(vty, tn_x))
+                        b.store(d_new, ptr(vty, c_d, j, lane), align=4)
+                        b.store(l_new, ptr(vty, c_l, j, lane), align=4)
+                        b.store(l_new, left_l)
                     v_new = b.fadd(v_prev, vec.broadcast(vty, step))
                     b.store(v_new, ptr(vty, c_v, j, lane), align=4)
                     b.store(d_new, left_d)
-                    b.store(l_new, left_l)
                     b.store(v_new, left_v)
             return context.get_dummy_value()
 
@@ -234,19 +255,22 @@ def _plw_row(ratio_codes: bool, unit_diagonal: bool):
     return row
 
 
-#: Row i >= 1 of the path-length weighted recursion for all lanes, frames 1 .. m-1 (frame 0
-#: is the caller's). ``s`` is the (7, m, LANES) state array: planes ``pd``, ``pl``, ``pv``
-#: (previous row's D, L and V), ``cd``, ``cl``, ``cv`` (this row's) and `COST`, the local
-#: costs of this row. V counts the cells of the backtrace from a cell and those among them
-#: whose labels agree, as ``count * base + agreeing``: each cell adds ``inc[j]`` (``base``
-#: plus 1 where the labels of the two frames agree) to the V of the predecessor the
-#: backtrace steps to, so a prefix's alignment quality is read off its end cell with no
-#: backtrace and no stored choices. The comparisons are those of `_kernels.dp_row` and
-#: `_kernels.backtrace` (cross-multiplied, the same tie rules), so the float64
-#: evaluator agrees with `align` (tested). ``ratio_row*`` follow the paper's backtrace,
-#: ``forward_row*`` the forward choices; ``*_unit`` are for a diagonal weight of 1.
+#: Row i >= 1 of a recursion for all lanes, frames 1 .. m-1 (frame 0 is the caller's).
+#: ``s`` is the (7, m, LANES) state array: planes ``pd``, ``pl``, ``pv`` (previous row's
+#: D, L and V), ``cd``, ``cl``, ``cv`` (this row's) and `COST`, the local costs of this
+#: row. V counts the cells of the backtrace from a cell and those among them whose labels
+#: agree, as ``count * base + agreeing``: each cell adds ``inc[j]`` (``base`` plus 1 where
+#: the labels of the two frames agree) to the V of the predecessor the backtrace steps to,
+#: so a prefix's alignment quality is read off its end cell with no backtrace and no
+#: stored choices. The comparisons are those of `_kernels.dp_row` and `_kernels.backtrace`
+#: (cross-multiplied, the same tie rules), so the float64 evaluator agrees with `align`
+#: (tested). ``ratio_row*`` follow the paper's backtrace with path-length weighting,
+#: ``forward_row*`` the forward choices, ``plain_row*`` are OE-DTW (smallest D, L not
+#: kept); ``*_unit`` are for a diagonal weight of 1.
 COST = 6
-ratio_row = _plw_row(True, False)
-ratio_row_unit = _plw_row(True, True)
-forward_row = _plw_row(False, False)
-forward_row_unit = _plw_row(False, True)
+ratio_row = _row("ratio", False)
+ratio_row_unit = _row("ratio", True)
+forward_row = _row("forward", False)
+forward_row_unit = _row("forward", True)
+plain_row = _row("plain", False)
+plain_row_unit = _row("plain", True)

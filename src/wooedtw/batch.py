@@ -23,6 +23,8 @@ from ._lanes import (
     LANES,
     forward_row,
     forward_row_unit,
+    plain_row,
+    plain_row_unit,
     ratio_row,
     ratio_row_unit,
     weighted_costs,
@@ -72,29 +74,22 @@ def _dp_lanes(s, m, p, c, inc, diag_w, one, tiny, plw, ratio):
         s[cd, 0, t] = s[pd, 0, t] + s[COST, 0, t]
         s[cl, 0, t] = s[pl, 0, t] + one
         s[cv, 0, t] = s[pv, 0, t] + inc[0]
-    if plw:
-        # path-length weighting as vector code that carries the left neighbour in registers
-        if ratio and diag_w == one:
+    # vector code that carries the left neighbour in registers
+    unit = diag_w == one
+    if plw and ratio:
+        if unit:
             ratio_row_unit(s, pd, pl, pv, cd, cl, cv, inc, diag_w, tiny)
-        elif ratio:
+        else:
             ratio_row(s, pd, pl, pv, cd, cl, cv, inc, diag_w, tiny)
-        elif diag_w == one:
+    elif plw:
+        if unit:
             forward_row_unit(s, pd, pl, pv, cd, cl, cv, inc, diag_w, tiny)
         else:
             forward_row(s, pd, pl, pv, cd, cl, cv, inc, diag_w, tiny)
-        return
-    for j in range(1, m):
-        for t in range(LANES):
-            mc = s[COST, j, t]
-            c_d = s[pd, j - 1, t] + diag_w * mc
-            c_u = s[pd, j, t] + mc
-            take_d = c_d <= c_u
-            bc = c_d if take_d else c_u
-            c_l = s[cd, j - 1, t] + mc
-            take_l = (c_l < bc) | ((c_l == bc) & ~take_d)
-            s[cd, j, t] = min(c_l, bc)
-            v = s[cv, j - 1, t] if take_l else (s[pv, j - 1, t] if take_d else s[pv, j, t])
-            s[cv, j, t] = v + inc[j]
+    elif unit:
+        plain_row_unit(s, pd, pl, pv, cd, cl, cv, inc, diag_w, tiny)
+    else:
+        plain_row(s, pd, pl, pv, cd, cl, cv, inc, diag_w, tiny)
 
 
 #: open-end choices: smallest D, smallest D / L, smallest D / (n + j) (n query frames so
