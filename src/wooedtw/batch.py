@@ -193,7 +193,9 @@ class BatchEvaluator:
         The open-end choice: smallest D, D / L, or D / (n + j) (dtw-python's normalisation
         of ``symmetric2``). Default: "ratio" with path weighting, else "raw", as `align`.
     dtype : {numpy.float32, numpy.float64}, default float32
-        Precision of the kernel. float64 matches `align` except at exact ties.
+        Precision of the kernel. float64 matches `align` except at exact ties. float32
+        takes pairs of up to 4095 query plus reference frames (the path counts each cell
+        carries stay exact in its mantissa); longer pairs raise ValueError.
 
     Examples
     --------
