@@ -61,11 +61,6 @@ def trace_shift(path_weighting: bool, backtrace: str) -> int:
     return K.SHIFT["ratio" if path_weighting and backtrace == "ratio" else "steps"]
 
 
-def trace(step, i, j, shift) -> np.ndarray:
-    """Backtrace from cell (i, j) following the codes at bit ``shift`` (`trace_shift`)."""
-    return K.backtrace(step, i, j, shift)
-
-
 def align(
     query,
     reference,
@@ -137,7 +132,7 @@ def align(
     last_best = K.forward(q, float(w.sum()), reference_layout(r, w), d, length, step, diag_w,
                           bool(path_weighting), np.empty((4, m)), np.empty(q.shape[1:]))
     end = last_best if open_end else m - 1
-    path = trace(step, n - 1, end, trace_shift(path_weighting, backtrace))
+    path = K.backtrace(step, n - 1, end, trace_shift(path_weighting, backtrace))
     total = int(length[n - 1, end]) if path_weighting else len(path)
     return Alignment(path=path, end=int(end), cost=float(d[n - 1, end]), length=total)
 
