@@ -1,3 +1,6 @@
+import os
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -13,3 +16,10 @@ def random_rotations(rng, n, k):
 @pytest.fixture
 def rng():
     return np.random.default_rng(12345)
+
+
+#: UI-PRMD recordings, read in place (never copied into the repository).
+UIPRMD = Path(os.environ.get("WOOEDTW_UIPRMD",
+                           Path(__file__).resolve().parents[2] / "shared" / "data" / "ui-prmd"))
+needs_uiprmd = pytest.mark.skipif(not (UIPRMD / "vicon").is_dir(),
+                                  reason=f"UI-PRMD data not found at {UIPRMD}")

@@ -1,11 +1,11 @@
 import gzip
-import os
 import shutil
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import pytest
+from conftest import UIPRMD, needs_uiprmd
 from scipy.spatial.transform import Rotation
 
 import wooedtw
@@ -15,10 +15,6 @@ from wooedtw.folds import check_folds, make_folds
 from wooedtw.recording import Dataset, Recording, load, save, segments_from_starts
 from wooedtw.rotations import fill_gaps, to_wxyz
 
-UIPRMD = Path(os.environ.get("WOOEDTW_UIPRMD",
-                           Path(__file__).resolve().parents[2] / "shared" / "data" / "ui-prmd"))
-needs_uiprmd = pytest.mark.skipif(not (UIPRMD / "vicon").is_dir(),
-                                  reason=f"UI-PRMD data not found at {UIPRMD}")
 SMALL = synth.SquatConfig(n_subjects=6, n_recordings=10)
 
 

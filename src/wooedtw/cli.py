@@ -34,12 +34,17 @@ def _parser() -> argparse.ArgumentParser:
     g.add_argument("--format", required=True, choices=["ui-prmd", "bvh", "table"])
     g.add_argument("source", type=Path, help="UI-PRMD folder, BVH folder or table file")
     g.add_argument("out", type=Path, help="data set folder to write")
-    g.add_argument("--movement", default="m01", help="UI-PRMD movement (m01, m03, m05)")
+    g.add_argument("--movement", default="m01", help="UI-PRMD movement (m01 ... m10)")
     g.add_argument("--joints", nargs="+", help="joints to keep, by name, in this order")
     g.add_argument("--action", help="motor action name (bvh, table)")
     g.add_argument("--segments", nargs="+", help="ordered segment names (bvh, table)")
     g.add_argument("--frame-rate", type=float, help="frames per second (ui-prmd, table)")
     g.add_argument("--max-gap", type=int, default=30, help="longest gap filled (frames)")
+    g.add_argument("--signal", type=_kv, action="append", default=[], metavar="KEY=VALUE",
+                   help="segment signal setting (ui-prmd), e.g. markers='[\"RANK\"]', "
+                        "side=either, preset=pelvis; default: the pelvis preset")
+    g.add_argument("--min-share", type=float, default=1.0,
+                   help="share of recordings that must be segmented (ui-prmd; default 1)")
 
     f = sub.add_parser("folds", help="subject-grouped k-fold split of a data set")
     f.add_argument("dataset", type=Path)
@@ -98,6 +103,11 @@ def _parser() -> argparse.ArgumentParser:
     i = sub.add_parser("info", help="recordings, subjects, frames, segment shares")
     i.add_argument("dataset", type=Path)
     i.add_argument("--ranges", action="store_true", help="also per-joint motion ranges")
+    i.add_argument("--segments", type=Path, metavar="PNG",
+                   help="draw the segment signal of a sample of recordings with its segments "
+                        "(and write the numbers to the same name with .csv)")
+    i.add_argument("--sample", type=int, default=12, help="recordings drawn (--segments)")
+    i.add_argument("--seed", type=int, default=1, help="seed of the sample (--segments)")
     return p
 
 
@@ -117,17 +127,19 @@ def _ingest(args) -> int:
     from . import ingest
     from .recording import save
     from .skeleton import SQUAT_SEGMENTS
-    from .study import _progress
+    from .study import _progress, say
 
     segments = tuple(args.segments) if args.segments else SQUAT_SEGMENTS
     if args.format == "ui-prmd":
-        kw = dict(movement=args.movement, max_gap=args.max_gap, segment_names=segments)
+        kw = dict(movement=args.movement, max_gap=args.max_gap, segment_names=segments,
+                  signal=ingest.SegmentSignal.from_dict(dict(args.signal)),
+                  min_share=args.min_share)
         if args.joints:
             kw["joints"] = tuple(args.joints)
         if args.frame_rate:
             kw["frame_rate"] = args.frame_rate
         ds = ingest.read_uiprmd(args.source, ingest.UIPRMDOptions(**kw),
-                                progress=_progress("ingest"))
+                                progress=_progress("ingest"), report=say)
     elif args.format == "bvh":
         ds = ingest.read_bvh_folder(args.source, args.action or "action", segments,
                                     joints=args.joints)
@@ -219,6 +231,14 @@ def _info(args) -> int:
         print(f"{key:<40} {value}")
     if args.ranges:
         print(joint_ranges(ds).to_string(index=False, float_format="%.1f"))
+    if args.segments:
+        from .figures import segment_signals
+
+        if args.sample < 1:
+            raise ValueError(f"--sample: must be at least 1, got {args.sample}")
+        segment_signals(ds, args.segments, args.segments.with_suffix(".csv"), args.sample,
+                        args.seed)
+        print(f"wrote {args.segments} and {args.segments.with_suffix('.csv')}")
     return 0
 
 

@@ -195,3 +195,66 @@ def end_errors(scores: pd.DataFrame, methods: Sequence[str], png, csv) -> pd.Dat
     _save(fig, Path(png))
     atomic_write_csv(csv, table)
     return table
+
+
+def sample_recordings(ds, n: int, seed: int = 1) -> list:
+    """`n` recordings spread over the subjects (one per subject, then a second, ...),
+    chosen reproducibly from `seed`; the left-out ones are not in `ds`."""
+    rng = np.random.default_rng(seed)
+    by_subject = {s: [r for r in ds if r.subject == s] for s in ds.subjects}
+    for recs in by_subject.values():
+        rng.shuffle(recs)
+    order = [s for s in rng.permutation(ds.subjects)]
+    picked, depth = [], 0
+    while len(picked) < min(n, len(ds)):
+        for s in order:
+            if depth < len(by_subject[s]) and len(picked) < n:
+                picked.append(by_subject[s][depth])
+        depth += 1
+    return sorted(picked, key=lambda r: r.id)
+
+
+def segment_signals(ds, png, csv, n: int = 12, seed: int = 1) -> pd.DataFrame:
+    """For a sample of recordings: the segmenting signal over time, each segment shaded,
+    so a person can see at a glance whether the labels describe the movement.
+
+    Raises ValueError if the data set holds no segment signal (its segments came with the
+    data, e.g. a BVH sidecar or the synthetic generator's timeline)."""
+    recs = sample_recordings(ds, n, seed)
+    if not recs or any(r.signal is None for r in recs):
+        raise ValueError(f"{ds.action}: holds no segment signal (its segments came with the "
+                         "data, not from a signal)")
+    rows = []
+    for r in recs:
+        t = np.arange(r.n_frames) / r.frame_rate
+        rows.append(pd.DataFrame({"recording": r.id, "subject": r.subject,
+                                  "signal_label": r.signal_label, "frame": np.arange(r.n_frames),
+                                  "time_s": t, "signal": r.signal,
+                                  "segment": np.asarray(ds.segment_names)[r.segments]}))
+    table = pd.concat(rows, ignore_index=True)
+    sns.set_theme(style="whitegrid")
+    cols = min(4, len(recs))
+    nrows = -(-len(recs) // cols)
+    fig, axes = plt.subplots(nrows, cols, figsize=(3.4 * cols, 2.4 * nrows), squeeze=False)
+    colours = sns.color_palette("colorblind", len(ds.segment_names))
+    for ax, r in zip(axes.flat, recs, strict=False):
+        t = np.arange(r.n_frames) / r.frame_rate
+        bounds = np.flatnonzero(np.diff(r.segments)) + 1
+        edges = np.concatenate([[0], bounds, [r.n_frames]])
+        for a, b in zip(edges[:-1], edges[1:], strict=True):
+            ax.axvspan(t[a], t[b - 1] + 1 / r.frame_rate, color=colours[r.segments[a]],
+                       alpha=0.35, lw=0)
+        ax.plot(t, r.signal, color="black", lw=1.2)
+        ax.set_title(f"{r.id}\n{r.signal_label}", fontsize=8)
+        ax.tick_params(labelsize=7)
+    for ax in axes.flat[len(recs):]:
+        ax.set_axis_off()
+    handles = [plt.Rectangle((0, 0), 1, 1, color=c, alpha=0.35) for c in colours]
+    fig.legend(handles, ds.segment_names, loc="lower center", ncol=len(colours),
+               fontsize=8, frameon=False, bbox_to_anchor=(0.5, -0.02))
+    fig.suptitle(f"{ds.action}: segments from {ds.signal or 'the segment signal'} "
+                 f"(time in s)", fontsize=10)
+    fig.tight_layout(rect=(0, 0.04, 1, 1))
+    _save(fig, Path(png))
+    atomic_write_csv(csv, table)
+    return table

@@ -17,7 +17,20 @@ import pandas as pd
 
 from .recording import Dataset, Recording, segments_from_starts
 from .rotations import euler_to_wxyz, fill_gaps, relative_to_first
+from .segmenting import (
+    PLUGIN_GAIT_MARKERS,
+    PhaseThresholds,
+    SegmentationError,
+    SegmentSignal,
+    choose_direction,
+    excursion,
+    phases_from_signal,
+)
 from .skeleton import SQUAT_SEGMENTS
+
+__all__ = ["PLUGIN_GAIT_MARKERS", "PhaseThresholds", "SegmentSignal", "UIPRMD_19",
+           "UIPRMD_SEGMENTS", "UIPRMDOptions", "read_bvh", "read_bvh_folder", "read_table",
+           "read_uiprmd", "uiprmd_folder"]
 
 # ---------------------------------------------------------------------------------------
 # UI-PRMD
@@ -40,57 +53,19 @@ UIPRMD_19: tuple[str, ...] = (
     "Right tibia", "Left foot", "Right foot", "Left radius", "Right radius", "Left wrist",
     "Right wrist",
 )
-#: Plug-in Gait markers of the position files whose height gives the pelvis height.
-UIPRMD_PELVIS_MARKERS = (23, 24, 25, 26)  # LASI, RASI, LPSI, RPSI
-UIPRMD_ACTIONS = {"m01": "deep squat", "m03": "inline lunge", "m05": "sit to stand"}
-_NAME = re.compile(r"^(m\d\d)_(s\d\d)_(e\d\d)_angles\.txt(\.gz)?$")
-
-
-@dataclass(frozen=True)
-class PhaseThresholds:
-    """Segments from the vertical pelvis trajectory.
-
-    With ``drop = (standing - height) / (standing - lowest)`` (0 standing, 1 at the
-    bottom; standing = median height over the first `baseline_s` seconds): preparation until
-    drop first reaches `leave`; going down until it first reaches `bottom`; is down until it
-    last exceeds `bottom`; going up until it last exceeds `leave`; wrap-up after.
-    """
-
-    leave: float = 0.1
-    bottom: float = 0.9
-    baseline_s: float = 0.3
-    smooth_frames: int = 5
-
-    def check(self) -> None:
-        if not 0 < self.leave < self.bottom < 1:
-            raise ValueError(f"thresholds: need 0 < leave < bottom < 1, got leave="
-                             f"{self.leave}, bottom={self.bottom}")
+UIPRMD_ACTIONS = {"m01": "deep squat", "m02": "hurdle step", "m03": "inline lunge",
+                  "m04": "side lunge", "m05": "sit to stand",
+                  "m06": "standing active straight leg raise",
+                  "m07": "standing shoulder abduction", "m08": "standing shoulder extension",
+                  "m09": "standing shoulder internal-external rotation",
+                  "m10": "standing shoulder scaption"}
+_NAME = re.compile(r"^(m\d\d)_(s\d\d)_(e\d\d)_angles(_inc)?\.txt(\.gz)?$")
 
 
 def phases_from_height(height: np.ndarray, frame_rate: float, thresholds: PhaseThresholds,
                        where: str) -> np.ndarray:
-    """Five segment indices per frame from a vertical trajectory (NaN = missing)."""
-    thresholds.check()
-    h = pd.Series(height).interpolate(limit_direction="both").to_numpy()
-    if not np.isfinite(h).all():
-        raise ValueError(f"{where}: no usable pelvis height")
-    if thresholds.smooth_frames > 1:
-        h = pd.Series(h).rolling(thresholds.smooth_frames, center=True,
-                                 min_periods=1).mean().to_numpy()
-    n_base = max(1, int(round(thresholds.baseline_s * frame_rate)))
-    standing = float(np.median(h[:n_base]))
-    low = float(h.min())
-    if standing - low <= 0:
-        raise ValueError(f"{where}: the pelvis never drops below its starting height")
-    drop = (standing - h) / (standing - low)
-    above_leave = np.flatnonzero(drop >= thresholds.leave)
-    above_bottom = np.flatnonzero(drop >= thresholds.bottom)
-    starts = [0, above_leave[0], above_bottom[0], above_bottom[-1] + 1, above_leave[-1] + 1]
-    n = len(h)
-    # degenerate timings (e.g. no wrap-up): keep every segment at least one frame long
-    for k in range(1, 5):
-        starts[k] = min(max(starts[k], starts[k - 1] + 1), n - 5 + k)
-    return segments_from_starts(starts, n, where)
+    """Five segment indices per frame from a dropping height (the pelvis rule)."""
+    return phases_from_signal(height, frame_rate, thresholds, where, "drop")
 
 
 def _read_table(path: Path, columns: int) -> np.ndarray:
@@ -137,6 +112,11 @@ class UIPRMDOptions:
     (first selected segment) is expressed relative to its first frame. All-zero angle rows
     (seen at the start of some files) count as missing: leading and trailing ones are
     trimmed, inner runs up to `max_gap` frames are interpolated.
+
+    Segments: from `signal` (default: the pelvis height) by the event rule `thresholds`.
+    A recording whose signal gives no segments is refused; `min_share` is the share of
+    recordings that must be segmented for the data set to be made without them (1.0:
+    every one), and `report` (of `read_uiprmd`) hears of each one left out.
     """
 
     movement: str = "m01"
@@ -146,61 +126,183 @@ class UIPRMDOptions:
     max_gap: int = 30
     thresholds: PhaseThresholds = field(default_factory=PhaseThresholds)
     segment_names: tuple[str, ...] = SQUAT_SEGMENTS
+    signal: SegmentSignal = field(default_factory=lambda: SegmentSignal.preset("pelvis"))
+    min_share: float = 1.0
+    name: str = ""
+
+
+def _child(folder: Path, name: str) -> Path | None:
+    """`folder/name`, the name matched without regard to case (the data set's own folders
+    are 'Segmented Movements/Vicon/Angles', ours 'vicon/angles')."""
+    exact = folder / name
+    if exact.is_dir():
+        return exact
+    if folder.is_dir():
+        for p in folder.iterdir():
+            if p.is_dir() and p.name.lower() == name.lower():
+                return p
+    return None
+
+
+def uiprmd_folder(root: str | Path, sensor: str = "vicon", incorrect: bool = False) -> Path:
+    """The folder holding one sensor's ``angles`` and ``positions`` folders.
+
+    `root` may be laid out as UI-PRMD comes (``Segmented Movements/Vicon/Angles``,
+    ``Incorrect Segmented Movements/Vicon/Angles``; `root` may also be the ``Segmented
+    Movements`` folder itself) or in lower case (``vicon/angles``, ``incorrect/vicon/...``),
+    or be the sensor folder.
+    """
+    root = Path(root)
+    tops = (["Incorrect Segmented Movements", "incorrect"] if incorrect
+            else ["Segmented Movements", "."])
+    for top in tops:
+        base = root if top == "." else _child(root, top)
+        sensor_dir = base and _child(base, sensor)
+        if sensor_dir and _child(sensor_dir, "angles"):
+            return sensor_dir
+    if not incorrect and _child(root, "angles"):
+        return root
+    what = "Incorrect Segmented Movements" if incorrect else "Segmented Movements"
+    raise ValueError(f"{root}: no UI-PRMD {sensor} angles folder (expected '{what}/"
+                     f"{sensor.title()}/Angles' or '{'incorrect/' if incorrect else ''}"
+                     f"{sensor}/angles' below it)")
+
+
+def _position_file(pos_dir: Path, angle_file: Path) -> Path:
+    stem = angle_file.name.replace("_angles", "_positions")
+    for name in (stem, stem[:-3] if stem.endswith(".gz") else stem + ".gz"):
+        if (pos_dir / name).is_file():
+            return pos_dir / name
+    return pos_dir / stem  # missing: _read_table names it
 
 
 def read_uiprmd(folder: str | Path, options: UIPRMDOptions | None = None,
-                progress: Callable[[int, int], None] | None = None) -> Dataset:
+                progress: Callable[[int, int], None] | None = None,
+                report: Callable[[str], None] | None = None) -> Dataset:
     """Read the Vicon recordings of one movement from a UI-PRMD folder.
 
-    `folder` holds ``vicon/angles`` and ``vicon/positions`` (or is the ``vicon`` folder).
-    Subjects and repetitions come from the file names (``mMM_sSS_eEE_angles.txt.gz``).
+    Parameters
+    ----------
+    folder : path
+        A UI-PRMD folder in either layout (see `uiprmd_folder`); files
+        ``mMM_sSS_eEE_angles.txt`` or ``.txt.gz`` give subjects and repetitions.
+    options : UIPRMDOptions
+    progress : callable(done, total), optional
+    report : callable(str), optional
+        Told of every recording left out under `options.min_share`, one line each.
+
+    Raises
+    ------
+    ValueError
+        A file is missing or malformed, a name is unknown, or more recordings than
+        `min_share` allows cannot be segmented: one line naming the action, a recording,
+        the range its signal moved and the share of recordings affected.
     """
     opt = options or UIPRMDOptions()
-    root = Path(folder)
-    vicon = root / "vicon" if (root / "vicon").is_dir() else root
-    angle_dir = vicon / "angles"
-    if not angle_dir.is_dir():
-        raise ValueError(f"{angle_dir}: missing (expected the UI-PRMD vicon/angles folder)")
+    vicon = uiprmd_folder(folder)
+    angle_dir = _child(vicon, "angles")
+    pos_dir = _child(vicon, "positions") or vicon / "positions"
+    action = opt.name or opt.movement
     if not opt.joints:
         raise ValueError("joints: the selection is empty")
     unknown = [j for j in opt.joints if j not in UIPRMD_SEGMENTS]
     if unknown:
         raise ValueError(f"joints: unknown UI-PRMD segment names {unknown}")
     if len(opt.segment_names) != 5:
-        raise ValueError("segment_names: the pelvis rule labels exactly 5 segments")
+        raise ValueError("segment_names: the segment rule labels exactly 5 segments")
+    if not 0 < opt.min_share <= 1:
+        raise ValueError(f"min_share: must be in (0, 1], got {opt.min_share}")
+    opt.thresholds.check()
+    sig = opt.signal
+    sig.check()
+    sig.check_names(PLUGIN_GAIT_MARKERS, UIPRMD_SEGMENTS)
+    sides = [sig, sig.mirrored()] if sig.side == "either" else [sig]
     cols = [UIPRMD_SEGMENTS.index(j) for j in opt.joints]
     files = sorted(p for p in angle_dir.iterdir()
                    if (m := _NAME.match(p.name)) and m.group(1) == opt.movement)
     if not files:
         raise ValueError(f"{angle_dir}: no files of movement {opt.movement}")
-    recs = []
+    read = []
     for count, path in enumerate(files, start=1):
-        mv, subject, rep, _ = _NAME.match(path.name).groups()
-        angles = _read_table(path, 117).reshape(-1, 39, 3)[:, cols]
-        pos_path = vicon / "positions" / path.name.replace("_angles", "_positions")
+        mv, subject, rep, _, _ = _NAME.match(path.name).groups()
+        raw = _read_table(path, 117).reshape(-1, 39, 3)
+        pos_path = _position_file(pos_dir, path)
         pos = _read_table(pos_path, 117).reshape(-1, 39, 3)
-        if len(pos) != len(angles):
-            raise ValueError(f"{pos_path}: {len(pos)} frames, angles have {len(angles)}")
-        valid = np.abs(angles).sum(axis=(1, 2)) > 0
+        if len(pos) != len(raw):
+            raise ValueError(f"{pos_path}: {len(pos)} frames, angles have {len(raw)}")
+        valid = np.abs(raw[:, cols]).sum(axis=(1, 2)) > 0
         if not valid.any():
             raise ValueError(f"{path}: every frame is zero")
         first, last = np.flatnonzero(valid)[[0, -1]]
-        angles, pos, valid = angles[first:last + 1], pos[first:last + 1], valid[first:last + 1]
-        q = euler_to_wxyz(angles, opt.euler)
+        raw, pos, valid = raw[first:last + 1], pos[first:last + 1], valid[first:last + 1]
+        q = euler_to_wxyz(raw[:, cols], opt.euler)
         q[~valid] = np.nan
         q, _ = fill_gaps(q, opt.max_gap, str(path))
         q[:, 0] = relative_to_first(q[:, 0])
-        z = pos[:, UIPRMD_PELVIS_MARKERS, 2]
-        z[z == 0] = np.nan  # zero-filled markers are missing
-        with np.errstate(all="ignore"):
-            height = np.nanmean(z, axis=1)
-        seg = phases_from_height(height, opt.frame_rate, opt.thresholds, str(pos_path))
-        recs.append(Recording(f"{mv}_{subject}_{rep}", q, seg, subject, opt.frame_rate,
-                              path.name))
+        signals = [s.extract(raw, pos, UIPRMD_SEGMENTS) for s in sides]
+        read.append((f"{mv}_{subject}_{rep}", subject, path, pos_path, q, signals))
         if progress is not None:
             progress(count, len(files))
-    action = UIPRMD_ACTIONS.get(opt.movement, opt.movement)
-    return Dataset(action, tuple(opt.joints), tuple(opt.segment_names), tuple(recs))
+    direction = sig.direction
+    if direction == "auto":  # one direction for the whole data set, never per recording
+        direction = choose_direction([_livelier(s, opt) for *_, s in read], opt.frame_rate,
+                                     opt.thresholds)
+    recs, refused = [], []
+    for rid, subject, path, pos_path, q, signals in read:
+        k = 0
+        if len(signals) == 2:  # side 'either': the side that moves further
+            moved = [np.nan_to_num(excursion(s, opt.frame_rate, opt.thresholds, direction),
+                                   nan=-np.inf) for s in signals]
+            k = int(moved[1] > moved[0])
+        source = pos_path if sides[k].kind != "angle" else path
+        try:
+            seg = phases_from_signal(signals[k], opt.frame_rate, opt.thresholds,
+                                     str(source), direction, sig.smallest_range, sig.unit)
+        except SegmentationError as exc:
+            refused.append((rid, exc))
+            continue
+        recs.append(Recording(rid, q, seg, subject, opt.frame_rate, path.name,
+                              signal=signals[k],
+                              signal_label=f"{sides[k].describe()} ({sig.unit})"))
+    excluded = _refusals(action, sig, direction, refused, len(read), opt.min_share, report)
+    label = f"{sig.describe()}{' or its mirror' if len(sides) == 2 else ''}, {direction}s"
+    return Dataset(UIPRMD_ACTIONS.get(opt.movement, opt.movement), tuple(opt.joints),
+                   tuple(opt.segment_names), tuple(recs), signal=label, excluded=excluded)
+
+
+def _livelier(signals, opt):
+    """Of a recording's signals (one per side), the one that moves more either way."""
+    def moved(x):
+        return np.nan_to_num(excursion(x, opt.frame_rate, opt.thresholds, "rise")
+                             + excursion(x, opt.frame_rate, opt.thresholds, "drop"),
+                             nan=-np.inf)
+
+    return max(signals, key=moved)
+
+
+def _refusals(action, sig, direction, refused, total, min_share, report):
+    """Stop, in one line, if more recordings were refused than `min_share` allows; else
+    report each one left out and return them as (recording, reason) pairs."""
+    if not refused:
+        return ()
+    share = len(refused) / total
+    if 1 - share < min_share - 1e-12:
+        rid, exc = refused[0]
+        moved = [e.excursion for _, e in refused if np.isfinite(e.excursion)]
+        found = (f"; the refused ones move {min(moved):.1f}-{max(moved):.1f} {sig.unit}"
+                 if moved else "")
+        raise ValueError(
+            f"{action}: {len(refused)} of {total} recordings ({share:.0%}) cannot be segmented "
+            f"by {sig.describe()} ({direction}), e.g. {rid}: {exc.reason}{found}; choose a "
+            f"signal that moves (docs/adding-a-motor-action.md) or allow leaving a few out "
+            f"with min_share (now {min_share:g})")
+    for rid, exc in refused:
+        if report is not None:
+            report(f"{action}: left out {rid}: {exc.reason}")
+    if report is not None:
+        report(f"{action}: left out {len(refused)} of {total} recordings ({share:.0%}; "
+               f"min_share {min_share:g})")
+    return tuple((rid, exc.reason) for rid, exc in refused)
 
 
 # ---------------------------------------------------------------------------------------

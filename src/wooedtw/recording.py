@@ -7,9 +7,11 @@ A **recording** is one repetition of a motor action: joint rotations as unit qua
 On disk (format version 1) a data set is a folder::
 
     dataset.json        {"format": "wooedtw-dataset", "version": 1, "action": ...,
-                         "joint_names": [...], "segment_names": [...], "frame_rate": ...}
+                         "joint_names": [...], "segment_names": [...],
+                         "segment_signal": "...", "excluded": [[recording, reason], ...]}
     manifest.csv        recording, subject, frames, frame_rate, source (one row each)
-    recordings/<recording>.npz   rotations (T, K, 4) float64, segments (T,) int16
+    recordings/<recording>.npz   rotations (T, K, 4) float64, segments (T,) int16,
+                                 optional truth (T,), signal (T,) and signal_label
 
 Segments are stored as indices into ``segment_names``. Every file is written to a temporary
 name and renamed into place, and a whole data set is written into a temporary folder that is
@@ -23,7 +25,7 @@ import os
 import shutil
 import tempfile
 from collections.abc import Iterable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -55,6 +57,9 @@ class Recording:
     truth : ndarray of float, shape (T,), optional
         For synthetic data: the reference-time (in [0, 1], progress through the action) of
         every frame, so a matched reference frame can be checked directly.
+    signal : ndarray of float, shape (T,), optional
+        The signal the segments were cut from (e.g. a marker height), NaN where missing;
+        `signal_label` names it with its unit, e.g. 'RANK z (mm)'.
     """
 
     id: str
@@ -64,6 +69,8 @@ class Recording:
     frame_rate: float
     source: str = ""
     truth: np.ndarray | None = field(default=None, compare=False)
+    signal: np.ndarray | None = field(default=None, compare=False)
+    signal_label: str = field(default="", compare=False)
 
     @property
     def n_frames(self) -> int:
@@ -72,12 +79,18 @@ class Recording:
 
 @dataclass(frozen=True)
 class Dataset:
-    """The recordings of one motor action, sharing skeleton and segment vocabulary."""
+    """The recordings of one motor action, sharing skeleton and segment vocabulary.
+
+    `signal` says what the segments were cut from (empty where they came with the data);
+    `excluded` lists (recording, reason) of recordings left out because their signal gave
+    no segments."""
 
     action: str
     joint_names: tuple[str, ...]
     segment_names: tuple[str, ...]
     recordings: tuple[Recording, ...]
+    signal: str = ""
+    excluded: tuple[tuple[str, str], ...] = ()
 
     def __post_init__(self):
         validate(self)
@@ -100,8 +113,10 @@ class Dataset:
 
     def subset(self, ids: Iterable[str]) -> Dataset:
         keep = set(ids)
-        return Dataset(self.action, self.joint_names, self.segment_names,
-                       tuple(r for r in self.recordings if r.id in keep))
+        return replace(self, recordings=tuple(r for r in self.recordings if r.id in keep))
+
+    def renamed(self, action: str) -> Dataset:
+        return replace(self, action=action)
 
     def manifest(self) -> pd.DataFrame:
         return pd.DataFrame(
@@ -177,9 +192,16 @@ def save(ds: Dataset, folder: str | os.PathLike) -> Path:
                           segments=np.asarray(r.segments, dtype=np.int16))
             if r.truth is not None:
                 arrays["truth"] = np.asarray(r.truth, dtype=np.float64)
+            if r.signal is not None:
+                arrays["signal"] = np.asarray(r.signal, dtype=np.float64)
+                arrays["signal_label"] = np.asarray(r.signal_label)
             np.savez_compressed(tmp / "recordings" / f"{r.id}.npz", **arrays)
         meta = dict(format=FORMAT, version=VERSION, action=ds.action,
                     joint_names=list(ds.joint_names), segment_names=list(ds.segment_names))
+        if ds.signal:
+            meta["segment_signal"] = ds.signal
+        if ds.excluded:
+            meta["excluded"] = [list(e) for e in ds.excluded]
         (tmp / "dataset.json").write_text(json.dumps(meta, indent=2) + "\n")
         ds.manifest().to_csv(tmp / "manifest.csv", index=False)
         if folder.exists():
@@ -230,17 +252,24 @@ def load(folder: str | os.PathLike) -> Dataset:
                 rot = z["rotations"]
                 seg = z["segments"].astype(np.int64)
                 truth = z["truth"] if "truth" in z.files else None
+                signal = z["signal"] if "signal" in z.files else None
+                label = str(z["signal_label"]) if "signal_label" in z.files else ""
         except FileNotFoundError:
             raise ValueError(f"{path}: missing (listed in {man_path.name})") from None
         except (KeyError, ValueError, OSError) as exc:
             raise ValueError(f"{path}: unreadable recording ({exc})") from None
         if rot.shape[0] != row.frames:
             raise ValueError(f"{path}: {rot.shape[0]} frames, manifest says {row.frames}")
+        if signal is not None and signal.shape != (rot.shape[0],):
+            raise ValueError(f"{path}: signal has shape {signal.shape}, expected "
+                             f"({rot.shape[0]},)")
         recs.append(Recording(str(row.recording), rot, seg, str(row.subject),
-                              float(row.frame_rate), str(row.source), truth))
+                              float(row.frame_rate), str(row.source), truth, signal, label))
     try:
         return Dataset(str(meta["action"]), tuple(meta["joint_names"]),
-                       tuple(meta["segment_names"]), tuple(recs))
+                       tuple(meta["segment_names"]), tuple(recs),
+                       str(meta.get("segment_signal", "")),
+                       tuple((str(a), str(b)) for a, b in meta.get("excluded", [])))
     except ValueError as exc:
         raise ValueError(f"{folder}: {exc}") from None
 

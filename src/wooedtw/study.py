@@ -78,17 +78,19 @@ def make_dataset(source: Mapping, out) -> Dataset:
         ds = synth.generate(synth.SquatConfig.from_dict(dict(source.get("synth", {}))),
                             progress=_progress("synth"))
     elif kind == "ui-prmd":
-        kw = {"movement": source.get("movement", "m01"), "segment_names": segments}
-        for key in ("euler", "frame_rate", "max_gap"):
+        kw = {"movement": source.get("movement", "m01"), "segment_names": segments,
+              "name": name}
+        for key in ("euler", "frame_rate", "max_gap", "min_share"):
             if key in source:
                 kw[key] = source[key]
         if source.get("joints"):  # the schema's default [] means "the reader's selection"
             kw["joints"] = tuple(source["joints"])
         if "thresholds" in source:
             kw["thresholds"] = ingest.PhaseThresholds(**source["thresholds"])
+        kw["signal"] = ingest.SegmentSignal.from_dict(source.get("signal"))
         ds = ingest.read_uiprmd(source["path"], ingest.UIPRMDOptions(**kw),
-                                progress=_progress("ingest"))
-        ds = Dataset(name, ds.joint_names, ds.segment_names, ds.recordings)
+                                progress=_progress("ingest"), report=say)
+        ds = ds.renamed(name)
     elif kind == "bvh":
         ds = ingest.read_bvh_folder(source["path"], name, segments,
                                     joints=source.get("joints") or None,
@@ -216,6 +218,15 @@ def latency(dataset, folds, fold: int, reference, out, weights=None, repeats: in
     return table
 
 
+def segment_figure(dataset, png, csv, sample: int = 12, seed: int = 1) -> Path:
+    """The segment-signal figure of a data set (PNG + CSV): a sample of recordings, each
+    signal with its segments shaded."""
+    from . import figures as fig
+
+    fig.segment_signals(load(dataset), png, csv, sample, seed)
+    return Path(png)
+
+
 def figures(dataset, folds, scores, cma: Sequence, variance: Sequence, histories: Sequence,
             latency_csv, reference, outdir, example_fraction: float = 1.0) -> list[Path]:
     """All figures of one motor action into `outdir` (PNG + CSV each); returns the PNGs."""
@@ -278,7 +289,8 @@ def figures(dataset, folds, scores, cma: Sequence, variance: Sequence, histories
 
 
 class log_to:
-    """Route stderr (progress lines, warnings) to a rule's log file while a stage runs."""
+    """Route stderr (progress lines, warnings) to a rule's log file while a stage runs; a
+    stage stopped by bad input (ValueError) leaves its one-line reason there too."""
 
     def __init__(self, path):
         self.path = Path(path)
@@ -290,7 +302,9 @@ class log_to:
         sys.stderr = self._file
         return self
 
-    def __exit__(self, *exc):
+    def __exit__(self, kind, exc, tb):
+        if kind is not None and issubclass(kind, ValueError):
+            print(f"error: {exc}", file=self._file, flush=True)
         sys.stderr = self._old
         self._file.close()
         return False
