@@ -1,5 +1,5 @@
 # wooedtw: the Weight-Optimized Open-End DTW benchmark study.
-# Per motor action: data -> folds -> per fold: reference, variance and CMA-ES weights,
+# Per motor action: data (and, where segments come from a signal, its figure) -> folds -> per fold: reference, variance and CMA-ES weights,
 # scores of the six methods -> aggregate, latency, figures; `snakemake --report` wraps up.
 from snakemake.utils import min_version, validate
 
@@ -24,3 +24,4 @@ rule all:
     input:
         expand("results/{action}/summary.csv", action=ACTIONS),
         expand("results/{action}/figures/{figure}.png", action=ACTIONS, figure=FIGURES),
+        expand("results/{action}/figures/segments.png", action=SIGNAL_ACTIONS),

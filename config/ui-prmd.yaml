@@ -1,4 +1,6 @@
-# The study on the real UI-PRMD recordings (Vicon): deep squat, inline lunge, sit to stand.
+# The study on the real UI-PRMD recordings (Vicon): deep squat, inline lunge, sit to stand
+# (segments from the pelvis height), standing straight leg raise (the raised leg's ankle
+# height) and standing shoulder abduction (the raised arm's shoulder abduction angle).
 # Set the data folder on the command line if it is elsewhere:
 #   snakemake --cores 2 --configfile config/ui-prmd.yaml \
 #     --config uiprmd_path=/path/to/ui-prmd
@@ -16,6 +18,16 @@ actions:
     source: ui-prmd
     movement: m05
     segments: [standing, sitting down, seated, standing up, standing again]
+  - name: m06
+    source: ui-prmd
+    movement: m06
+    segments: [standing, raising, raised, lowering, standing again]
+    signal: {markers: [RANK], axis: z, direction: rise, side: either}
+  - name: m07
+    source: ui-prmd
+    movement: m07
+    segments: [arm down, raising, arm up, lowering, arm down again]
+    signal: {angle: Right shoulder, component: X, direction: rise, side: either}
 folds:
   n: 5
   seed: 1

@@ -17,6 +17,23 @@ FIGURES = [
     "latency",
     "end_error",
 ]
+# actions whose segments are cut from a signal get the segment-signal figure too
+SIGNAL_ACTIONS = [a for a in ACTIONS if ACTION_CONFIG[a]["source"] == "ui-prmd"]
+
+
+def _check_signals():
+    """A signal the schema cannot judge (e.g. both markers and an angle) stops the run
+    before any job, naming the action."""
+    from wooedtw.segmenting import SegmentSignal
+
+    for name in SIGNAL_ACTIONS:
+        try:
+            SegmentSignal.from_dict(ACTION_CONFIG[name].get("signal"))
+        except ValueError as exc:
+            raise ValueError(f"actions: {name}: {exc}") from None
+
+
+_check_signals()
 ABLATION = config["ablation"]
 # the grid's recursions that need CMA-ES weights of their own (the paper's are "plw")
 GRID_CMA = ["plain", "diagonal", "sym2"] if ABLATION else []
@@ -42,6 +59,13 @@ def source_of(wildcards):
     if src["source"] == "ui-prmd" and not src.get("path"):
         src["path"] = config["uiprmd_path"]
     return src
+
+
+def segment_figure(wildcards):
+    """The segment-signal figure of an action whose segments come from a signal."""
+    if wildcards.action in SIGNAL_ACTIONS:
+        return [f"results/{wildcards.action}/figures/segments.png"]
+    return []
 
 
 def cma_settings(wildcards):

@@ -30,3 +30,29 @@ rule figures:
         outdir=lambda wildcards: f"results/{wildcards.action}/figures",
     script:
         "../scripts/figures.py"
+
+
+rule segment_figure:
+    input:
+        dataset="results/{action}/dataset",
+    output:
+        png=report(
+            "results/{action}/figures/segments.png",
+            caption="../report/segments.rst",
+            category="{action}",
+            labels={"figure": "segments"},
+        ),
+        csv="results/{action}/figures/segments.csv",
+    log:
+        "logs/segment_figure/{action}.log",
+    wildcard_constraints:
+        action="|".join(SIGNAL_ACTIONS) or "(?!)",
+    conda:
+        "../envs/wooedtw.yaml"
+    resources:
+        runtime=5,
+        mem_mb=1000,
+    params:
+        sample=config["figures"]["segment_sample"],
+    script:
+        "../scripts/segment_figure.py"

@@ -9,6 +9,7 @@ rule publish_action:
         latency="results/{action}/latency.csv",
         paired="results/{action}/paired_tests.csv",
         figures=expand("results/{{action}}/figures/{figure}.png", figure=FIGURES),
+        segments=segment_figure,
     output:
         summary=f"{PUBLISH}/{{action}}/summary.csv",
         latency=f"{PUBLISH}/{{action}}/latency.csv",

@@ -42,7 +42,7 @@ properties:
         movement:
           type: string
           pattern: "^m[0-9][0-9]$"
-          description: UI-PRMD movement code (m01 deep squat, m03 inline lunge, m05 sit to stand).
+          description: UI-PRMD movement code (m01 deep squat, m03 inline lunge, m05 sit to stand, m06 standing active straight leg raise, m07 standing shoulder abduction, ...).
           default: m01
         joints:
           type: array
@@ -75,16 +75,37 @@ properties:
           minimum: 0
           description: Longest run of missing frames that is interpolated.
           default: 30
+        signal:
+          type: object
+          additionalProperties: false
+          description: The signal whose excursion from rest gives the segments (ui-prmd; wooedtw.segmenting.SegmentSignal). Empty - the pelvis preset (mean height of LASI, RASI, LPSI, RPSI, dropping). Name exactly one of markers, distance or angle.
+          default: {}
+          properties:
+            preset: {type: string, enum: [pelvis], description: Start from a named signal; the other keys override it.}
+            markers: {type: array, items: {type: string}, minItems: 1, description: Plug-in Gait markers whose mean position along axis is the signal (mm).}
+            axis: {type: string, enum: [x, y, z], description: Axis of the markers (z is vertical). Default z.}
+            distance: {type: array, items: {type: string}, minItems: 2, maxItems: 2, description: Two markers whose distance is the signal (mm).}
+            angle: {type: string, description: A segment of the angle files (e.g. Right shoulder) whose component is the signal (degrees).}
+            component: {type: string, enum: [Y, X, Z], description: "Which angle of the segment's (Y, X, Z) triple. Default Y."}
+            direction: {type: string, enum: [drop, rise, auto], description: How the signal leaves rest; auto - the direction in which the median recording moves further (one for the whole data set). Default auto, drop for the pelvis preset.}
+            side: {type: string, enum: [fixed, either], description: either - per recording, whichever of the signal and its left/right mirror moves further (movements done with either limb). Default fixed.}
+            min_range: {type: number, minimum: 0, description: Smallest excursion from rest that counts as movement, in the signal's units; below it a recording is refused. Default 30 mm for markers, 10 degrees for angles.}
+        min_share:
+          type: number
+          exclusiveMinimum: 0
+          maximum: 1
+          description: Share of recordings that must be segmented (ui-prmd). 1 - any recording whose signal gives no segments stops ingestion; below 1 - up to that share is left out, each one reported in the log and in dataset.json.
+          default: 1.0
         thresholds:
           type: object
           additionalProperties: false
-          description: Segments from the pelvis height (ui-prmd).
+          description: The event rule on the segment signal's excursion from rest (ui-prmd).
           default: {}
           properties:
-            leave: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.1, description: Height-drop share that ends the preparation.}
-            bottom: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.9, description: Height-drop share that starts 'is down'.}
-            baseline_s: {type: number, exclusiveMinimum: 0, default: 0.3, description: Seconds at the start that give the standing height.}
-            smooth_frames: {type: integer, minimum: 1, default: 5, description: Moving-average window of the height.}
+            leave: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.1, description: Share of the excursion that ends the first segment (leaving rest) and starts the last (back at rest).}
+            bottom: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.9, description: Share of the excursion that starts and ends the middle segment (at the extreme).}
+            baseline_s: {type: number, exclusiveMinimum: 0, default: 0.3, description: Seconds at the start whose median is the rest value.}
+            smooth_frames: {type: integer, minimum: 1, default: 5, description: Moving-average window of the signal.}
   folds:
     type: object
     additionalProperties: false
@@ -152,3 +173,4 @@ properties:
     default: {}
     properties:
       example_fraction: {type: number, exclusiveMinimum: 0, maximum: 1, default: 1.0, description: Fraction observed in the example alignment (Fig. 3).}
+      segment_sample: {type: integer, minimum: 1, default: 12, description: Recordings drawn in the segment-signal figure (actions whose segments come from a signal).}
