@@ -117,3 +117,19 @@ def test_float32_online_is_close_to_exact(rng):
     assert b.cost == pytest.approx(a.cost, rel=1e-4)
     with pytest.raises(ValueError, match="dtype: must be float32 or float64"):
         wooedtw.OnlineAligner(r, dtype=np.int32)
+
+
+def test_a_new_aligner_starts_with_the_compiled_entry_points(rng):
+    """A new instance per repetition costs what a reset one does: it finds the kernels'
+    entry points resolved by an earlier instance of the same precision."""
+    ref, q = smooth_motion(rng, 40, 3), smooth_motion(rng, 30, 3)
+    first = wooedtw.OnlineAligner(ref)
+    for f in q:
+        first.push(f)
+    first.path()
+    second = wooedtw.OnlineAligner(ref)
+    assert second._kernel is first._kernel and second._trace is first._trace
+    for f in q:
+        second.push(f)
+    np.testing.assert_array_equal(second.path(),
+                                  wooedtw.align(q, ref, path_weighting=True).path)

@@ -12,14 +12,23 @@ from .alignment import Alignment, check_backtrace, reference_layout, trace_shift
 _ERRORS = {-1: "contains NaN or inf", -2: "has a zero-length quaternion"}
 
 
-def _entry_point(dispatcher, args):
+#: Compiled entry points by (kernel, precision): the argument types depend on nothing else,
+#: so a new aligner finds them here instead of resolving them again on its first calls.
+_ENTRY_POINTS: dict = {}
+
+
+def _entry_point(dispatcher, args, key=None):
     """The compiled entry point of `dispatcher` for the types of `args`.
 
     The aligner calls its kernels with arguments whose types never change (the frame is
     always C-contiguous float64 (K, 4)), so calling the entry point directly skips the
     dispatcher's per-call type resolution (about 0.5 us for 12 arguments)."""
     compiled = dispatcher.overloads.get(tuple(numba.typeof(a) for a in args))
-    return compiled.entry_point if compiled is not None else dispatcher
+    if compiled is None:
+        return dispatcher
+    if key is not None:
+        _ENTRY_POINTS[key] = compiled.entry_point
+    return compiled.entry_point
 
 
 class OnlineAligner:
@@ -88,8 +97,8 @@ class OnlineAligner:
                 f"got shape {self.reference_segments.shape}"
             )
         self._frame_shape = (self.n_joints, 4)
-        self._kernel = self._compiled_push
-        self._trace = self._compiled_trace
+        self._kernel = _ENTRY_POINTS.get(("push", self.dtype.str), self._compiled_push)
+        self._trace = _ENTRY_POINTS.get(("backtrace",), self._compiled_trace)
         # D and L of the newest two rows only (row i in slot i % 2), then scratch: the
         # recursion reads one row back and the backtrace reads the step codes, so older rows
         # of D and L would only stream through the caches and evict the reference and codes
@@ -145,12 +154,12 @@ class OnlineAligner:
         """First push: compile (or load) the kernel, then call its compiled entry point
         directly (see `_entry_point`)."""
         j = K.push(f, *args)
-        self._kernel = _entry_point(K.push, (f, *args))
+        self._kernel = _entry_point(K.push, (f, *args), ("push", self.dtype.str))
         return j
 
     def _compiled_trace(self, *args):
         path = K.backtrace(*args)
-        self._trace = _entry_point(K.backtrace, args)
+        self._trace = _entry_point(K.backtrace, args, ("backtrace",))
         return path
 
     def _need_frames(self) -> None:
