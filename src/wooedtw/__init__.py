@@ -15,16 +15,21 @@ alignment_quality
     Share of path pairs whose segment labels agree (1 - the paper's error).
 BatchEvaluator
     Summed alignment error of many pairs for a batch of weight vectors (CMA-ES).
+Monitor
+    Find, follow and tell apart repetitions of several actions in a live stream
+    (`wooedtw.live`).
 """
 
 from .alignment import Alignment, align, local_cost
 from .batch import BatchEvaluator, prefix_length
 from .labels import alignment_quality, transfer_labels, warp, warp_indices
+from .live import Monitor
 from .online import OnlineAligner
 
 __all__ = [
     "Alignment",
     "BatchEvaluator",
+    "Monitor",
     "OnlineAligner",
     "align",
     "alignment_quality",

@@ -1,0 +1,166 @@
+"""numba kernels of the live layer: subsequence DTW with a free start (SPRING) and the
+rest-relative frame transform.
+
+SPRING (Sakurai, Faloutsos, Yamamuro 2007) aligns a template of m frames with every
+stretch of a stream that ends at the newest frame t, in O(m K) per frame: for template
+frame j, D(t, j) is the smallest accumulated cost of a path that starts at any stream frame
+s <= t on template frame 0 and ends at (t, j):
+
+    D(t, 0) = M(t, 0)                       (a path may start at every frame)
+    D(t, j) = M(t, j) + min(D(t-1, j-1), D(t-1, j), D(t, j-1))
+
+with ties to the diagonal, then (t-1, j), then (t, j-1). L(t, j) counts the path's cells
+and S(t, j) is its start frame. D(t, m-1) / L(t, m-1) is the mean local cost of the best
+complete match ending at t.
+
+numba's cache does not notice edits to `_kernels.cost_row`, which these kernels inline:
+after editing it, touch this file too (see the README's Layout section).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from .._kernels import cost_row
+
+
+@njit(cache=True)
+def spring_step(frame, wsum, ref, acc, cost, d, length, start, t):
+    """Advance one template's SPRING state (`d`, `length`, `start`, each (m,)) by stream
+    frame `t`; `frame` (K, 4) is a unit-quaternion frame, `ref` the weighted joint-major
+    template (K, 4, m). Before the first frame, `d` must be +inf everywhere."""
+    cost_row(frame, wsum, ref, acc, cost)
+    m = cost.shape[0]
+    diag_d, diag_l, diag_s = d[0], length[0], start[0]  # (t-1, 0)
+    left_d = cost[0]
+    left_l = 1
+    left_s = t
+    d[0], length[0], start[0] = left_d, left_l, left_s
+    for j in range(1, m):
+        up_d, up_l, up_s = d[j], length[j], start[j]  # (t-1, j)
+        best_d, best_l, best_s = diag_d, diag_l, diag_s
+        if up_d < best_d:
+            best_d, best_l, best_s = up_d, up_l, up_s
+        if left_d < best_d:
+            best_d, best_l, best_s = left_d, left_l, left_s
+        left_d = best_d + cost[j]
+        left_l = best_l + 1
+        left_s = best_s
+        diag_d, diag_l, diag_s = up_d, up_l, up_s
+        d[j], length[j], start[j] = left_d, left_l, left_s
+
+
+@njit(cache=True)
+def best_progress(d, length, start, first_j, limit, after):
+    """The template frame j >= `first_j` whose path has the smallest mean cost
+    ``d / length`` among those starting after stream frame `after`, and that mean; (-1,
+    inf) if none is below `limit`."""
+    best_j = -1
+    best = limit
+    for j in range(first_j, d.shape[0]):
+        if start[j] > after and length[j] > 0:
+            v = d[j] / length[j]
+            if v < best:
+                best = v
+                best_j = j
+    return best_j, best
+
+
+@njit(cache=True)
+def relative_frame(rest_conj, frame, out):
+    """``out[k] = rest[k]^-1 * frame[k]`` for unit quaternions (w, x, y, z) per joint, with
+    `rest_conj` the conjugate of the rest pose (K, 4). Returns 0, or -1 if a quaternion
+    of `frame` is NaN, inf or has zero length (a missing joint)."""
+    for k in range(frame.shape[0]):
+        w, x, y, z = frame[k, 0], frame[k, 1], frame[k, 2], frame[k, 3]
+        n = w * w + x * x + y * y + z * z
+        if not (n > 1e-12 and n < np.inf):
+            return -1
+        n = 1.0 / np.sqrt(n)
+        w, x, y, z = w * n, x * n, y * n, z * n
+        a, b, c, e = rest_conj[k, 0], rest_conj[k, 1], rest_conj[k, 2], rest_conj[k, 3]
+        out[k, 0] = a * w - b * x - c * y - e * z
+        out[k, 1] = a * x + b * w + c * z - e * y
+        out[k, 2] = a * y - b * z + c * w + e * x
+        out[k, 3] = a * z + b * y - c * x + e * w
+    return 0
+
+
+@njit(cache=True)
+def step_all(frame, refs, wsums, offsets, still, acc, d, length, start, t, first_j, after,
+             best_j, best_cost, end_cost):
+    """Advance the SPRING states of every template variant by stream frame `t`.
+
+    Variant v owns columns ``offsets[v]:offsets[v + 1]`` of the weighted joint-major
+    templates `refs` (K, 4, M) and of the states `d`, `length`, `start` (M,); `acc` (M,) is
+    scratch. `still[j]` is what a person standing at rest would cost against template
+    frames 0..j. For each variant, `best_j[v]` / `best_cost[v]` receive the template frame
+    >= `first_j[v]` whose path (starting after stream frame `after`) has the smallest
+    relative cost ``D(t, j) / still[j]``, and that ratio (-1 / inf if none); `end_cost[v]`
+    the relative cost of the complete match ending at t (inf if it starts too early)."""
+    k_joints = refs.shape[0]
+    n = refs.shape[2]
+    for j in range(n):
+        acc[j] = 0.0
+    for kk in range(k_joints):  # joint by joint: contiguous, vectorised sweeps
+        w, x, y, z = frame[kk, 0], frame[kk, 1], frame[kk, 2], frame[kk, 3]
+        r0, r1, r2, r3 = refs[kk, 0], refs[kk, 1], refs[kk, 2], refs[kk, 3]
+        for j in range(n):
+            acc[j] += abs(w * r0[j] + x * r1[j] + y * r2[j] + z * r3[j])
+    for v in range(offsets.shape[0] - 1):
+        a = offsets[v]
+        b = offsets[v + 1]
+        wsum = wsums[v]
+        diag_d, diag_l, diag_s = d[a], length[a], start[a]  # (t-1, first frame)
+        # a path may start at every frame
+        left_d, left_l, left_s = max(wsum - acc[a], 0.0), 1, t
+        d[a], length[a], start[a] = left_d, left_l, left_s
+        bj = -1
+        bc = np.inf
+        if first_j[v] == 0 and left_s > after:
+            bj, bc = 0, left_d / still[a]
+        for j in range(a + 1, b):
+            up_d, up_l, up_s = d[j], length[j], start[j]  # (t-1, j)
+            # selects, not branches: which predecessor wins is data-dependent and a
+            # mispredicted branch costs more than the whole cell
+            up = up_d < diag_d
+            best_d = up_d if up else diag_d
+            best_l = up_l if up else diag_l
+            best_s = up_s if up else diag_s
+            left = left_d < best_d
+            best_d = left_d if left else best_d
+            best_l = left_l if left else best_l
+            best_s = left_s if left else best_s
+            left_d = best_d + max(wsum - acc[j], 0.0)
+            left_l = best_l + 1
+            left_s = best_s
+            diag_d, diag_l, diag_s = up_d, up_l, up_s
+            d[j], length[j], start[j] = left_d, left_l, left_s
+            # against standing still, not per path cell: a long cheap stretch at rest
+            # must not dilute a stream frame that sprints through the movement
+            mean = left_d / still[j]
+            better = (j - a >= first_j[v]) & (left_s > after) & (mean < bc)
+            bc = mean if better else bc
+            bj = (j - a) if better else bj
+        best_j[v] = bj
+        best_cost[v] = bc
+        end_cost[v] = left_d / still[b - 1] if left_s > after else np.inf
+
+
+@njit(cache=True)
+def largest_turn(prev, frame):
+    """Largest rotation angle (degrees) of any joint between two frames (K, 4), sign
+    invariant; the frames need not be normalised."""
+    worst = 0.0
+    for k in range(frame.shape[0]):
+        dot = 0.0
+        na = 0.0
+        nb = 0.0
+        for c in range(4):
+            dot += prev[k, c] * frame[k, c]
+            na += prev[k, c] * prev[k, c]
+            nb += frame[k, c] * frame[k, c]
+        cosine = min(abs(dot) / np.sqrt(na * nb), 1.0)
+        worst = max(worst, 2.0 * np.degrees(np.arccos(cosine)))
+    return worst

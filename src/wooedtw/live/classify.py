@@ -1,0 +1,87 @@
+"""Which action a detected repetition is: a classifier on its absolute poses.
+
+The detector compares rotations relative to the person's rest pose, which removes how the
+arms are held throughout an exercise (overhead in UI-PRMD's deep squat, not in its sit to
+stand): the cue that tells such actions apart. The classifier sees the absolute rotations
+of the whole repetition: per joint, the sign-aligned mean quaternion and the largest
+rotation away from the first frame. A scikit-learn logistic regression on standardised
+features, fit on training subjects' repetitions; its coefficients travel in the templates
+file, so a monitor needs no pickled model.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+def features(frames: np.ndarray) -> np.ndarray:
+    """Features (K * 5,) of one repetition (T, K, 4): mean quaternion per joint (sign-aligned
+    to the first frame, normalised; w made non-negative) and the largest angle (radians)
+    from the first frame."""
+    q = np.asarray(frames, dtype=np.float64)
+    q = q / np.linalg.norm(q, axis=-1, keepdims=True)
+    dots = np.einsum("tkc,kc->tk", q, q[0])
+    sign = np.where(dots < 0, -1.0, 1.0)
+    mean = (q * sign[..., None]).mean(axis=0)
+    mean /= np.linalg.norm(mean, axis=-1, keepdims=True)
+    mean *= np.where(mean[:, :1] < 0, -1.0, 1.0)
+    peak = 2 * np.arccos(np.clip(np.abs(dots), 0, 1)).max(axis=0)
+    return np.concatenate([mean.ravel(), peak])
+
+
+@dataclass(frozen=True)
+class ActionClassifier:
+    """Multinomial logistic regression on standardised `features` (inference in numpy)."""
+
+    classes: tuple[str, ...]
+    mean: np.ndarray
+    scale: np.ndarray
+    coef: np.ndarray
+    intercept: np.ndarray
+
+    @classmethod
+    def fit(cls, repetitions: dict[str, list[np.ndarray]], c: float = 1.0,
+            seed: int = 1) -> ActionClassifier:
+        """From each action's training repetitions (frames (T, K, 4) each)."""
+        from sklearn.linear_model import LogisticRegression
+        from sklearn.preprocessing import StandardScaler
+
+        names = tuple(repetitions)
+        if len(names) < 2:
+            raise ValueError("classifier: needs repetitions of at least two actions")
+        # whole repetitions and their first halves: the monitor also asks half-way through
+        x = np.array([features(f[:n]) for a in names for f in repetitions[a]
+                      for n in (len(f), max(2, len(f) // 2))])
+        y = np.array([i for i, a in enumerate(names) for _ in repetitions[a] for _ in (0, 1)])
+        scaler = StandardScaler().fit(x)
+        model = LogisticRegression(C=c, max_iter=2000, random_state=seed).fit(
+            scaler.transform(x), y)
+        coef, intercept = model.coef_, model.intercept_
+        if len(names) == 2:  # binary: sklearn keeps one row; make it two
+            coef = np.vstack([-coef[0] / 2, coef[0] / 2])
+            intercept = np.array([-intercept[0] / 2, intercept[0] / 2])
+        scale = np.where(scaler.scale_ > 0, scaler.scale_, 1.0)
+        return cls(names, scaler.mean_, scale, coef, intercept)
+
+    def probabilities(self, frames: np.ndarray) -> dict[str, float]:
+        z = (features(frames) - self.mean) / self.scale
+        logits = self.coef @ z + self.intercept
+        p = np.exp(logits - logits.max())
+        p /= p.sum()
+        return dict(zip(self.classes, p.tolist(), strict=True))
+
+    def predict(self, frames: np.ndarray) -> str:
+        p = self.probabilities(frames)
+        return max(p, key=p.get)
+
+    def as_dict(self) -> dict:
+        return {"classes": list(self.classes), "mean": self.mean.tolist(),
+                "scale": self.scale.tolist(), "coef": self.coef.tolist(),
+                "intercept": self.intercept.tolist()}
+
+    @classmethod
+    def from_dict(cls, d: dict) -> ActionClassifier:
+        return cls(tuple(d["classes"]), np.asarray(d["mean"]), np.asarray(d["scale"]),
+                   np.asarray(d["coef"]), np.asarray(d["intercept"]))

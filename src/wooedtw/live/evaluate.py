@@ -1,0 +1,233 @@
+"""The live-sessions study: sessions of test subjects, monitors built from training
+subjects only, every figure of `metrics` per subject, per fold and pooled.
+
+Protocol, per test subject s:
+
+- **templates**: for each action, the reference and CMA-ES weights of the study fold in
+  which s was a test subject (the existing per-action rules), so no template saw s;
+- **classifier**: fit on the repetitions of every subject that shares none of s's test
+  folds;
+- **thresholds**: `onset_factor` is chosen from `grid` by the best pooled F1 on the
+  sessions of those training subjects, fed to the same monitor;
+- **session**: `make_session` of s, from s's own repetitions.
+
+The fold of a subject, for the per-fold tables, is its fold in the first action.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from ..recording import Dataset, atomic_write_csv, load
+from . import metrics
+from .classify import ActionClassifier
+from .monitor import Monitor, MonitorConfig, SpringMonitor
+from .sessions import SessionConfig, make_session
+from .templates import Template, make_template
+
+DEFAULT_GRID = (0.4, 0.5, 0.6)
+#: thresholds of plain SPRING, on the relative cost of a complete match
+SPRING_GRID = (0.3, 0.4, 0.5, 0.6)
+
+
+def _read(path) -> dict:
+    try:
+        return json.loads(Path(path).read_text())
+    except FileNotFoundError:
+        raise ValueError(f"{path}: missing (run the study for this action first)") from None
+
+
+def study_templates(results: Path, datasets: Mapping[str, Dataset],
+                    folds: Mapping[str, pd.DataFrame], mirror: Sequence[str],
+                    path_weighting: bool = False) -> dict[tuple[str, int], Template]:
+    """Every (action, fold) template of a finished study under `results/<action>/`."""
+    out = {}
+    for action, ds in datasets.items():
+        table = folds[action]
+        for fold in sorted(table.fold.unique()):
+            ref = _read(results / action / f"fold-{fold}" / "reference.json")["reference"]
+            w = _read(results / action / f"fold-{fold}" / "weights-cma.json")["weights"]
+            train = table[table.fold != fold].recording.tolist()
+            out[action, int(fold)] = make_template(ds, ref, w, train[::2],
+                                                   mirror=action in mirror,
+                                                   path_weighting=path_weighting,
+                                                   action=action)
+    return out
+
+
+def _held_out(subject: str, folds: Mapping[str, pd.DataFrame]) -> set[str]:
+    """Subjects sharing any test fold with `subject`."""
+    held = set()
+    for table in folds.values():
+        for f in table[table.subject == subject].fold.unique():
+            held |= set(table[table.fold == f].subject)
+    return held
+
+
+def session_study(datasets: Mapping[str, Dataset], folds: Mapping[str, pd.DataFrame],
+                  templates: Mapping[tuple[str, int], Template],
+                  session_cfg: SessionConfig | None = None,
+                  monitor_cfg: MonitorConfig | None = None,
+                  grid: Sequence[float] = DEFAULT_GRID,
+                  progress: Callable[[str], None] | None = None,
+                  design: type = Monitor) -> dict[str, pd.DataFrame]:
+    """Run the protocol of the module docstring.
+
+    Returns
+    -------
+    dict of DataFrame
+        ``subjects`` (one row per test subject: every figure, the monitor's and the
+        ceiling's label agreement, us per frame, the chosen onset_factor), ``matches`` (one
+        row per matched repetition, with delays), ``folds`` (means per fold) and
+        ``summary`` (pooled and mean figures).
+    """
+    session_cfg = session_cfg or SessionConfig()
+    monitor_cfg = monitor_cfg or MonitorConfig()
+    actions = list(datasets)
+    subjects = sorted({r.subject for ds in datasets.values() for r in ds})
+    sessions = {}
+
+    def session_of(s, wanted):
+        """Subject s's session of the actions in `wanted` that s did."""
+        have = tuple(a for a in wanted if s in set(folds[a].subject))
+        if (s, have) not in sessions:
+            sessions[s, have] = make_session({a: datasets[a] for a in have}, s, session_cfg)
+        return sessions[s, have]
+
+    rows, matches = [], []
+    for s in subjects:
+        mine = [templates[a, int(folds[a][folds[a].subject == s].fold.iloc[0])]
+                for a in actions if s in set(folds[a].subject)]
+        held = _held_out(s, folds)
+        train_subjects = [x for x in subjects if x not in held]
+        clf = None
+        if len(mine) > 1:
+            clf = ActionClassifier.fit({t.action: [r.rotations for r in datasets[t.action]
+                                                   if r.subject not in held] for t in mine})
+        best_f1, chosen = -1.0, grid[0]
+        for factor in grid:  # thresholds from training subjects' sessions only
+            cfg = replace(monitor_cfg, onset_factor=factor)
+            tot = np.zeros(3)
+            for x in train_subjects:
+                sess = session_of(x, [t.action for t in mine])
+                if set(sess.actions) != {t.action for t in mine}:
+                    continue  # a training subject who lacks one of these actions
+                mon = design(mine, cfg, clf)
+                _, _, ev, _ = metrics.run(mon, sess)
+                m, _ = metrics.match(sess, ev)
+                tot += (len(m), len(ev), len(sess.recordings))
+            f1 = 2 * tot[0] / (tot[1] + tot[2]) if tot[1] + tot[2] else 0.0
+            if f1 > best_f1:
+                best_f1, chosen = f1, factor
+        sess = session_of(s, actions)
+        mon = design(mine, replace(monitor_cfg, onset_factor=chosen), clf)
+        action, segment, events, us = metrics.run(mon, sess)
+        row = metrics.score(sess, action, segment, events)
+        ca, cs = metrics.ceiling(mine, sess)
+        row.update(fold=int(folds[actions[0]][folds[actions[0]].subject == s].fold.iloc[0])
+                   if s in set(folds[actions[0]].subject) else -1,
+                   templates=len(mine), us_per_frame=us, onset_factor=chosen,
+                   training_f1=best_f1,
+                   ceiling_agreement=float(np.mean((ca == sess.action) & (
+                       (cs == sess.segment) | (sess.action < 0)))))
+        rows.append(row)
+        m, _ = metrics.match(sess, events)
+        matches.append(m.assign(subject=s))
+        if progress is not None:
+            progress(f"sessions: {s} F1 {row['f1']:.3f} (onset_factor {chosen})")
+    table = pd.DataFrame(rows)
+    per_fold = table.groupby("fold").agg(
+        repetitions=("repetitions", "sum"), detections=("detections", "sum"),
+        matched=("matched", "sum"), false_alarms=("false_alarms", "sum"),
+        idle_min=("idle_min", "sum"), action_accuracy=("action_accuracy", "mean"),
+        label_agreement=("label_agreement", "mean"),
+        ceiling_agreement=("ceiling_agreement", "mean")).reset_index()
+    per_fold["precision"] = per_fold.matched / per_fold.detections
+    per_fold["recall"] = per_fold.matched / per_fold.repetitions
+    per_fold["f1"] = 2 * per_fold.matched / (per_fold.detections + per_fold.repetitions)
+    per_fold["false_alarms_per_idle_min"] = per_fold.false_alarms / per_fold.idle_min
+    all_matches = pd.concat(matches, ignore_index=True)
+    tot = table[["repetitions", "detections", "matched", "false_alarms", "idle_min"]].sum()
+    summary = pd.DataFrame([{
+        "subjects": len(table), "repetitions": int(tot.repetitions),
+        "precision": tot.matched / tot.detections, "recall": tot.matched / tot.repetitions,
+        "f1": 2 * tot.matched / (tot.detections + tot.repetitions),
+        "false_alarms_per_idle_min": tot.false_alarms / tot.idle_min,
+        "action_accuracy": float((all_matches.action == all_matches.detected_action).mean()),
+        "onset_delay_ms_median": float(all_matches.onset_delay_ms.median()),
+        "first_delay_ms_median": float(all_matches.first_delay_ms.median()),
+        "end_delay_ms_median": float(all_matches.end_delay_ms.median()),
+        "label_agreement": float(table.label_agreement.mean()),
+        "ceiling_agreement": float(table.ceiling_agreement.mean()),
+        "us_per_frame_median": float(table.us_per_frame.median())}])
+    return {"subjects": table, "matches": all_matches, "folds": per_fold,
+            "summary": summary}
+
+
+def frame_time(templates: Sequence[Template], session, repeats: int = 3) -> float:
+    """Median microseconds per frame of a monitor with these templates on a session."""
+    times = []
+    for _ in range(repeats):
+        mon = Monitor(templates)
+        t0 = time.perf_counter()
+        for f in session.frames:
+            mon.push(f)
+        times.append((time.perf_counter() - t0) / session.n_frames * 1e6)
+    return float(np.median(times))
+
+
+def run_files(results, actions: Sequence[str], out, mirror: Sequence[str] = (),
+              session_settings: Mapping | None = None,
+              monitor_settings: Mapping | None = None, grid=DEFAULT_GRID,
+              progress=None) -> dict[str, pd.DataFrame]:
+    """`session_study` on a finished study's files (``results/<action>/dataset``,
+    ``folds.csv``, ``fold-k/reference.json``, ``fold-k/weights-cma.json``); tables into
+    `out` (subjects.csv, matches.csv, folds.csv, summary.csv, timing.csv) and figures into
+    `out/figures` (the first subject's session timeline, the delay distributions), each
+    with its CSV."""
+    results, out = Path(results), Path(out)
+    datasets = {a: load(results / a / "dataset").renamed(a) for a in actions}
+    folds = {a: pd.read_csv(results / a / "folds.csv", dtype={"subject": str}) for a in actions}
+    tmpl = study_templates(results, datasets, folds, mirror)
+    scfg = SessionConfig.from_dict(dict(session_settings or {}))
+    mcfg = MonitorConfig.from_dict(dict(monitor_settings or {}))
+    tables = session_study(datasets, folds, tmpl, scfg, mcfg, grid, progress)
+    spring = session_study(datasets, folds, tmpl, scfg, mcfg, SPRING_GRID, progress,
+                           SpringMonitor)
+    tables["summary"] = pd.concat([tables["summary"].assign(design="detect and follow"),
+                                   spring["summary"].assign(design="SPRING only")],
+                                  ignore_index=True)
+    tables["spring_subjects"] = spring["subjects"]
+    subject = tables["subjects"].subject.iloc[0]
+    sess = make_session({a: datasets[a] for a in actions
+                         if subject in set(folds[a].subject)}, subject)
+    mine = [tmpl[a, int(folds[a][folds[a].subject == subject].fold.iloc[0])] for a in actions
+            if subject in set(folds[a].subject)]
+    tables["timing"] = pd.DataFrame([
+        {"templates": len(mine), "variants": sum(len(t.variants()) for t in mine),
+         "us_per_frame": frame_time(mine, sess)},
+        {"templates": 1, "variants": len(mine[0].variants()),
+         "us_per_frame": frame_time(mine[:1], sess)}])
+    for name, table in tables.items():
+        atomic_write_csv(out / f"{name}.csv", table)
+    from .. import figures as fig
+
+    clf = ActionClassifier.fit({t.action: [r.rotations for r in datasets[t.action]
+                                           if r.subject not in _held_out(subject, folds)]
+                                for t in mine}) if len(mine) > 1 else None
+    chosen = float(tables["subjects"].onset_factor.iloc[0])
+    mon = Monitor(mine, replace(MonitorConfig.from_dict(dict(monitor_settings or {})),
+                                onset_factor=chosen), clf)
+    action, segment, events, _ = metrics.run(mon, sess)
+    fig.session_timeline(sess, action, segment, events, out / "figures" / "timeline.png",
+                         out / "figures" / "timeline.csv", metrics.ceiling(mine, sess))
+    fig.delays(tables["matches"], out / "figures" / "delays.png",
+               out / "figures" / "delays.csv")
+    return tables

@@ -1,0 +1,119 @@
+"""How well a monitor does on a session with known truth.
+
+- **Detection**: a detected repetition matches a true one one-to-one when their frame
+  intervals overlap with IoU >= 0.5 (best IoU first); precision, recall, F1; false alarms
+  (unmatched detections) per minute of idle.
+- **Action accuracy** on matched repetitions.
+- **Delays** in ms: onset = frame the monitor said a repetition began minus the true
+  movement onset (the first frame of the repetition's second segment: its first segment is
+  rest, which no causal monitor can tell from idle) and, for the record, minus the true
+  first frame; end = frame the monitor reported the end minus the true last frame.
+- **Label agreement**: share of session frames whose label (idle, or action and segment)
+  the monitor gave right, live (what it said at that frame); for the true-start ceiling, the
+  same aligner told each repetition's true first and last frame.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+import pandas as pd
+
+from ..online import OnlineAligner
+from .sessions import IDLE, Session
+from .templates import relative, rest_pose
+
+
+def run(monitor, session: Session) -> tuple[np.ndarray, np.ndarray, list, float]:
+    """Feed a session through a (reset) monitor: live labels (action index into the
+    session's actions or IDLE, segment index or IDLE), the events, and microseconds per
+    frame."""
+    monitor.reset()
+    names = {t.action: i for i, t in enumerate(monitor.templates)}
+    seg_index = [{n: k for k, n in enumerate(t.segment_names)} for t in monitor.templates]
+    to_session = {t.action: (session.actions.index(t.action) if t.action in session.actions
+                             else -2) for t in monitor.templates}
+    action = np.full(session.n_frames, IDLE)
+    segment = np.full(session.n_frames, IDLE)
+    t0 = time.perf_counter()
+    outs = [monitor.push(f) for f in session.frames]
+    us = (time.perf_counter() - t0) / session.n_frames * 1e6
+    for o in outs:
+        if o.state == "active":
+            action[o.frame] = to_session[o.action]
+            segment[o.frame] = seg_index[names[o.action]][o.segment]
+    return action, segment, list(monitor.events), us
+
+
+def ceiling(templates, session: Session) -> tuple[np.ndarray, np.ndarray]:
+    """Live labels of the same aligner told every repetition's true first and last frame
+    (and its action; of a template's two sides, the one that fits better)."""
+    by_action = {t.action: t for t in templates}
+    action = np.full(session.n_frames, IDLE)
+    segment = np.full(session.n_frames, IDLE)
+    for row in session.intervals().itertuples():
+        t = by_action[row.action]
+        frames = session.frames[row.first:row.last + 1]
+        rel = relative(rest_pose(frames[: max(2, int(0.25 * session.frame_rate))]), frames)
+        best = None
+        for _, ref, _, w in t.variants():
+            al = OnlineAligner(ref, w, path_weighting=t.path_weighting)
+            est = np.array([al.push(f) for f in rel])
+            a = al.alignment()
+            if best is None or a.cost < best[0]:
+                best = (a.cost, est)
+        action[row.first:row.last + 1] = session.actions.index(row.action)
+        segment[row.first:row.last + 1] = np.asarray(t.segments)[best[1]]
+    return action, segment
+
+
+def _iou(a0, a1, b0, b1) -> float:
+    inter = max(0, min(a1, b1) - max(a0, b0) + 1)
+    return inter / ((a1 - a0 + 1) + (b1 - b0 + 1) - inter)
+
+
+def match(session: Session, events) -> tuple[pd.DataFrame, int]:
+    """One-to-one matches (IoU >= 0.5, best first) of events to true repetitions: a table
+    of matched pairs and the number of unmatched events (false alarms)."""
+    truth = session.intervals()
+    pairs = sorted(((_iou(e.first, e.last, r.first, r.last), i, k)
+                    for i, e in enumerate(events) for k, r in enumerate(truth.itertuples())),
+                   reverse=True)
+    used_e, used_t, rows = set(), set(), []
+    for iou, i, k in pairs:
+        if iou < 0.5 or i in used_e or k in used_t:
+            continue
+        used_e.add(i)
+        used_t.add(k)
+        e, r = events[i], truth.iloc[k]
+        onset = int(np.flatnonzero((session.repetition == r.repetition)
+                                   & (session.segment != session.segment[r["first"]]))[0])
+        rows.append({"repetition": int(r.repetition), "action": r.action,
+                     "detected_action": e.action, "side": e.side, "iou": iou,
+                     "onset_delay_ms": (e.detected - onset) / session.frame_rate * 1e3,
+                     "first_delay_ms": (e.detected - r["first"]) / session.frame_rate * 1e3,
+                     "end_delay_ms": (e.reported - r["last"]) / session.frame_rate * 1e3})
+    return pd.DataFrame(rows), len(events) - len(used_e)
+
+
+def score(session: Session, action, segment, events) -> dict:
+    """Every figure of the module docstring for one session."""
+    matched, false_alarms = match(session, events)
+    n_true = len(session.recordings)
+    tp = len(matched)
+    precision = tp / len(events) if events else 0.0
+    recall = tp / n_true if n_true else 0.0
+    f1 = 2 * precision * recall / (precision + recall) if tp else 0.0
+    idle_min = np.sum(session.action == IDLE) / session.frame_rate / 60
+    agree = np.mean((action == session.action) & ((segment == session.segment)
+                                                  | (session.action == IDLE)))
+    return {"subject": session.subject, "repetitions": n_true, "detections": len(events),
+            "matched": tp, "precision": precision, "recall": recall, "f1": f1,
+            "false_alarms": false_alarms, "idle_min": idle_min,
+            "false_alarms_per_idle_min": false_alarms / idle_min if idle_min else np.nan,
+            "action_accuracy": float((matched.action == matched.detected_action).mean())
+            if tp else np.nan,
+            "onset_delay_ms": float(matched.onset_delay_ms.median()) if tp else np.nan,
+            "end_delay_ms": float(matched.end_delay_ms.median()) if tp else np.nan,
+            "label_agreement": float(agree)}

@@ -1,0 +1,512 @@
+"""`Monitor`: find, follow and tell apart repetitions in a continuous stream, live.
+
+Design (detect with SPRING, follow with the paper's aligner):
+
+1. **Rest.** The first `calibration_s` seconds of the stream are taken as the person at
+   rest, and again every `still_s` seconds held still outside a repetition; every frame is
+   expressed relative to the latest rest pose, and each template relative to its own (see
+   `templates`), so static differences between people and between exercises (how the hands
+   are held) leave the cost.
+2. **Detect.** Every template, and its mirror image where `Template.mirror`, keeps a
+   subsequence DTW state with a free start at every frame (SPRING, `_spring`). A repetition
+   has begun when some variant has a path, started after the previous repetition ended,
+   that has reached the template frame where the movement is `onset` of its way from rest,
+   at a relative cost below `onset_factor`: its cost over what standing still would cost
+   against the same template frames, so a pose held still (ratio about 1) never starts a
+   repetition. The lowest ratio among the variants that qualify decides action and side.
+3. **Follow.** From the detected start, minus the template's rest phase, an `OnlineAligner`
+   (the template's recursion and weights) replays the buffered frames and then takes one
+   frame per push: its estimate gives the reference frame, segment and progress of every
+   frame. While it follows, a variant whose path from the same start fits clearly better
+   (`switch_ratio`) takes over; with an `ActionClassifier` (`classify`), the classifier
+   alone changes the action, once half-way and at the end (early in a movement a squat
+   and a sit-to-stand look alike, and the rest-relative costs do not see how the arms are
+   held throughout).
+4. **End.** The repetition ends when the estimate has stayed in the template's last
+   segment for `settle_s`; it is abandoned (no event) if no variant matches any more
+   (every relative cost above `abort_factor`) or it lasts longer than `max_length` times
+   the template. One event per repetition, whatever the number of templates or starts.
+
+A frame with a NaN or zero-length quaternion (occlusion) is counted as missing: the monitor
+holds its state and says so.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..alignment import reference_layout
+from ..online import OnlineAligner
+from ..settings import Settings
+from . import _spring
+from .templates import Template, relative, rest_pose
+
+
+@dataclass(frozen=True)
+class MonitorConfig(Settings):
+    """Thresholds of the monitor (every field is a config key of ``monitor``).
+
+    Attributes
+    ----------
+    calibration_s : float
+        Seconds at the start of the stream taken as the person's rest pose.
+    onset : float
+        How far a match must reach into the template before the repetition counts as
+        begun: the first template frame whose distance from the template's rest pose is
+        this share of its largest (the movement is under way).
+    onset_factor : float
+        Largest relative cost of that match: its accumulated cost over what a person
+        standing still at rest would cost against the same template frames (0 a perfect
+        match, 1 no better than not moving).
+    switch_ratio : float
+        While following, another variant takes over if its relative cost from the same
+        start is below this share of the followed one's.
+    abort_factor : float
+        A followed repetition whose relative cost rises above this is abandoned without an
+        event.
+    settle_s : float
+        Seconds the estimate must stay in the last segment before the repetition ends.
+    max_length : float
+        A repetition longer than this many times its template is abandoned.
+    still_s, still_deg_s : float
+        While no repetition is followed, every `still_s` seconds in which no joint turns
+        faster than `still_deg_s` degrees per second make the mean pose of those seconds
+        the new rest pose (people change how they stand between exercises).
+    """
+
+    section = "monitor"
+    calibration_s: float = 1.0
+    onset: float = 0.3
+    onset_factor: float = 0.5
+    switch_ratio: float = 0.8
+    abort_factor: float = 0.9
+    settle_s: float = 0.15
+    max_length: float = 3.0
+    still_s: float = 0.25
+    still_deg_s: float = 30.0
+
+    def check(self) -> None:
+        if self.calibration_s <= 0 or self.settle_s < 0:
+            raise ValueError("monitor: calibration_s must be > 0 and settle_s >= 0")
+        if not 0 <= self.onset <= 1:
+            raise ValueError(f"monitor.onset: must be in [0, 1], got {self.onset}")
+        if not 0 < self.switch_ratio <= 1:
+            raise ValueError("monitor.switch_ratio: must be in (0, 1]")
+        if self.onset_factor <= 0 or self.abort_factor <= 0 or self.max_length <= 1:
+            raise ValueError("monitor: onset_factor, abort_factor must be > 0, max_length > 1")
+
+
+@dataclass
+class Repetition:
+    """A repetition-end event: everything an app needs to give feedback.
+
+    Attributes
+    ----------
+    action, side : str
+        Template action, and 'as recorded' or 'mirrored'.
+    first, last : int
+        First and last stream frame of the repetition.
+    detected, reported : int
+        Stream frames at which the monitor said it began and that it ended.
+    cost : float
+        Mean local cost along the alignment; `cost_ratio` divides it by the template's
+        cost scale (about 1 for a typical training repetition).
+    duration_s, tempo : float
+        Length in seconds, and that length over the reference's.
+    segment_frames : dict
+        Stream frames spent in each segment (by the alignment) against the reference's.
+    """
+
+    action: str
+    side: str
+    first: int
+    last: int
+    detected: int
+    reported: int
+    cost: float
+    cost_ratio: float
+    duration_s: float
+    tempo: float
+    segment_frames: dict = field(default_factory=dict)
+    reference_id: str = ""
+
+    def as_dict(self) -> dict:
+        return {"event": "repetition", **{k: _plain(v) for k, v in self.__dict__.items()}}
+
+
+@dataclass
+class FrameResult:
+    """What the monitor says of one frame: `state` is 'calibrating', 'idle', 'active' or
+    'missing'; while active, the action, side, matching reference frame, its segment and
+    the progress through the reference; `event` is set on the frame a repetition ends."""
+
+    frame: int
+    state: str
+    action: str | None = None
+    side: str | None = None
+    reference_frame: int | None = None
+    segment: str | None = None
+    progress: float | None = None
+    event: Repetition | None = None
+
+    def as_dict(self) -> dict:
+        return {k: _plain(v) for k, v in self.__dict__.items()
+                if k != "event" and v is not None}
+
+
+def _plain(v):
+    """numpy scalars as Python numbers (for JSON)."""
+    return v.item() if isinstance(v, np.generic) else v
+
+
+class Monitor:
+    """Find, follow and tell apart repetitions of several motor actions in one stream.
+
+    Parameters
+    ----------
+    templates : sequence of Template
+        One per action (same joints and frame rate).
+    config : MonitorConfig, optional
+
+    Examples
+    --------
+    >>> mon = Monitor(templates)                      # doctest: +SKIP
+    >>> for frame in stream:                          # (K, 4) quaternions each
+    ...     out = mon.push(frame)
+    ...     if out.event: print(out.event.action, out.event.first, out.event.last)
+    """
+
+    def __init__(self, templates, config: MonitorConfig | None = None, classifier=None):
+        self.templates = list(templates)
+        self.classifier = classifier
+        if classifier is not None and set(classifier.classes) - {t.action for t in templates}:
+            raise ValueError(f"classifier: knows actions {list(classifier.classes)}, the "
+                             f"templates {[t.action for t in templates]}")
+        if not self.templates:
+            raise ValueError("templates: need at least one")
+        self.config = config or MonitorConfig()
+        self.config.check()
+        t0 = self.templates[0]
+        for t in self.templates:
+            if t.joint_names != t0.joint_names:
+                raise ValueError(f"templates: {t.action!r} has other joints than "
+                                 f"{t0.action!r}")
+            if t.frame_rate != t0.frame_rate:
+                raise ValueError(f"templates: {t.action!r} has another frame rate")
+        self.joint_names = t0.joint_names
+        self.n_joints = len(self.joint_names)
+        self.frame_rate = t0.frame_rate
+        self.variants = []  # (template index, side, rest-relative reference, weights)
+        for ti, t in enumerate(self.templates):
+            for side, ref, _, w in t.variants():
+                self.variants.append((ti, side, ref, w))
+        lengths = [v[2].shape[0] for v in self.variants]
+        self._offsets = np.concatenate([[0], np.cumsum(lengths)]).astype(np.int64)
+        # the detector weighs each joint by how far it moves in the template (mean 1): the
+        # joints that carry the movement, not the ones that only add person-to-person noise;
+        # ratios against standing still then compare across templates, which CMA-ES
+        # weights (chosen for one action's segments) do not
+        self._det_w = [detector_weights(ref) for _, _, ref, _ in self.variants]
+        self._refs = np.ascontiguousarray(np.concatenate(
+            [reference_layout(ref, w) for (_, _, ref, _), w in zip(self.variants, self._det_w,
+                                                                   strict=True)], axis=2))
+        self._wsums = np.array([w.sum() for w in self._det_w])
+        # how far each template frame is from the template's rest (a motionless person's
+        # cost there), and its running sum: the yardstick of a match
+        first_j, still = [], []
+        for (_, _, ref, _), w in zip(self.variants, self._det_w, strict=True):
+            dev = np.maximum(w.sum() - np.abs(ref[:, :, 0]) @ w, 0.0)
+            first_j.append(int(np.argmax(dev >= self.config.onset * dev.max())))
+            still.append(np.maximum(np.cumsum(dev), 1e-9))
+        self._first_j = np.array(first_j, dtype=np.int64)
+        self._still_cost = np.concatenate(still)
+        self._prep = np.array([int(np.sum(np.asarray(self.templates[ti].segments) ==
+                                          self.templates[ti].segments[0]))
+                               for ti, *_ in self.variants], dtype=np.int64)
+        self._aligners = [OnlineAligner(ref, w, path_weighting=self.templates[ti].path_weighting)
+                          for ti, _, ref, w in self.variants]
+        buf = int(self.config.max_length * max(lengths)) + int(
+            self.config.calibration_s * self.frame_rate) + 8
+        self._buffer = np.zeros((buf, self.n_joints, 4))
+        self._absolute = np.zeros((buf, self.n_joints, 4))  # as received, for the classifier
+        self._best_j = np.empty(len(self.variants), dtype=np.int64)
+        self._best_cost = np.empty(len(self.variants))
+        self._end_cost = np.empty(len(self.variants))
+        self._rel = np.empty((self.n_joints, 4))
+        self._scratch = np.empty((self.n_joints, 4))
+        self._still_n = max(2, int(round(self.config.still_s * self.frame_rate)))
+        self._raw = np.zeros((self._still_n, self.n_joints, 4))
+        self._acc = np.empty(self._offsets[-1])
+        self.reset()
+
+    def reset(self) -> None:
+        """Start a new stream (a new person or session): calibrate again."""
+        self.n_frames = 0
+        self.missing = 0
+        self._calib = []
+        self._rest_conj = None
+        self._d = np.full(self._offsets[-1], np.inf)
+        self._len = np.zeros(self._offsets[-1], dtype=np.int64)
+        self._start = np.zeros(self._offsets[-1], dtype=np.int64)
+        self._after = -1  # paths must start after this frame (the last repetition's end)
+        self._active = None  # variant index being followed
+        self._prev = None
+        self._still = 0
+        self.events: list[Repetition] = []
+
+    # -- per frame ------------------------------------------------------------------------
+
+    def push(self, frame) -> FrameResult:
+        """Take the next stream frame (K, 4) and say what it is."""
+        t = self.n_frames
+        self.n_frames = t + 1
+        f = np.asarray(frame, dtype=np.float64)
+        if f.shape != (self.n_joints, 4):
+            return self._missing(t)
+        if self._rest_conj is None:
+            norm = np.linalg.norm(f, axis=-1, keepdims=True)
+            if not (np.isfinite(f).all() and (norm > 1e-6).all()):
+                return self._missing(t)
+            self._calib.append(f / norm)
+            if len(self._calib) >= self.config.calibration_s * self.frame_rate:
+                rest = rest_pose(np.stack(self._calib))
+                self._rest_conj = rest * np.array([1.0, -1.0, -1.0, -1.0])
+                self._after = t
+            return FrameResult(t, "calibrating")
+        if _spring.relative_frame(self._rest_conj, f, self._scratch) < 0:  # occluded joint
+            return self._missing(t)
+        rel = self._rel
+        rel[:] = self._scratch
+        if self._active is None:
+            self._learn_rest(f)
+        self._absolute[t % len(self._absolute)] = f
+        self._buffer[t % len(self._buffer)] = rel
+        _spring.step_all(rel, self._refs, self._wsums, self._offsets, self._still_cost,
+                         self._acc, self._d, self._len, self._start, t, self._first_j,
+                         self._after, self._best_j, self._best_cost, self._end_cost)
+        if self._active is None:
+            return self._detect(t)
+        return self._follow(t, rel)
+
+    def _missing(self, t: int) -> FrameResult:
+        """Hold the state; the buffers keep the last good pose for this frame, so a replay
+        never sees a hole."""
+        self.missing += 1
+        n = len(self._buffer)
+        self._buffer[t % n] = self._buffer[(t - 1) % n]
+        self._absolute[t % n] = self._absolute[(t - 1) % n]
+        return FrameResult(t, "missing")
+
+    def _learn_rest(self, f: np.ndarray) -> None:
+        """Count frames held still; each `still_s` of them renews the rest pose."""
+        prev, self._prev = self._prev, f
+        fast = prev is None or _spring.largest_turn(prev, f) * self.frame_rate > \
+            self.config.still_deg_s
+        self._still = 0 if fast else self._still + 1
+        self._raw[self._still % self._still_n] = f
+        if self._still and self._still % self._still_n == 0:
+            rest = rest_pose(self._raw / np.linalg.norm(self._raw, axis=-1, keepdims=True))
+            self._rest_conj = rest * np.array([1.0, -1.0, -1.0, -1.0])
+
+    def _detect(self, t: int) -> FrameResult:
+        best, best_ratio = -1, np.inf
+        for v in range(len(self.variants)):
+            if self._best_j[v] < 0:
+                continue
+            ratio = self._best_cost[v]
+            if ratio <= self.config.onset_factor and ratio < best_ratio:
+                best, best_ratio = v, ratio
+        if best < 0:
+            return FrameResult(t, "idle")
+        a = self._offsets[best]
+        s = int(self._start[a + self._best_j[best]])
+        n = len(self._buffer)
+        self._begin(best, max(self._after + 1, s - self._prep[best], t - n + 1), t, t)
+        return self._result(t)
+
+    def _begin(self, v: int, first: int, t: int, detected: int) -> None:
+        """Follow variant `v` from stream frame `first`: replay the buffered frames."""
+        self._active = v
+        self._first = first
+        self._detected = detected
+        self._settled = 0
+        self._asked = False
+        al = self._aligners[v]
+        al.reset()
+        n = len(self._buffer)
+        for i in range(first, t + 1):
+            al.push(self._buffer[i % n])
+
+    def _follow(self, t: int, rel: np.ndarray) -> FrameResult:
+        v = self._active
+        al = self._aligners[v]
+        al.push(rel)
+        cfg = self.config
+        # a variant that fits clearly better from (about) the same start takes over
+        here = self._best_cost[v] if self._best_j[v] >= 0 else np.inf
+        for u in range(len(self.variants)):
+            same = self.variants[u][0] == self.variants[v][0]
+            if self.classifier is not None and not same:
+                continue  # with a classifier, it alone changes the action
+            if u != v and self._best_j[u] >= 0 and self._best_cost[u] < cfg.switch_ratio * here:
+                self._begin(u, self._first, t, self._detected)
+                v, al = u, self._aligners[u]
+                break
+        tmpl = self.templates[self.variants[v][0]]
+        if self.classifier is not None and not self._asked and al.end >= tmpl.n_frames // 2:
+            self._asked = True  # half-way: the classifier may correct the action once
+            u = self._variant_of(self.classifier.predict(self._recent(self._first, t)), v)
+            if u != v:
+                self._begin(u, self._first, t, self._detected)
+                self._asked = True
+                v, al = u, self._aligners[u]
+                tmpl = self.templates[self.variants[v][0]]
+        # abandon on the detector's view of this match (no backtrace per frame)
+        if self._best_cost.min() > cfg.abort_factor or (
+                t - self._first > cfg.max_length * tmpl.n_frames):
+            self._stop(t)
+            return FrameResult(t, "idle")
+        res = self._result(t)
+        if tmpl.segments[al.end] == tmpl.segments[-1]:
+            self._settled += 1
+            if self._settled >= cfg.settle_s * self.frame_rate:
+                a = al.alignment()
+                res.event = self._event(t, a, a.cost / max(a.length, 1))
+                self._stop(t)
+        else:
+            self._settled = 0
+        return res
+
+    def _recent(self, first: int, t: int) -> np.ndarray:
+        n = len(self._absolute)
+        return self._absolute[np.arange(max(first, t - n + 1), t + 1) % n]
+
+    def _variant_of(self, action: str, current: int) -> int:
+        """The variant of `action` that fits best now (the current one if it is one)."""
+        if self.templates[self.variants[current][0]].action == action:
+            return current
+        mine = [u for u, (ti, *_) in enumerate(self.variants)
+                if self.templates[ti].action == action]
+        return min(mine, key=lambda u: self._best_cost[u])
+
+    def _stop(self, t: int) -> None:
+        self._active = None
+        self._prev = None
+        self._still = 0
+        self._after = t
+        self._d[:] = np.inf  # no path may reach back into this repetition
+
+    def _result(self, t: int) -> FrameResult:
+        v = self._active
+        ti, side, _, _ = self.variants[v]
+        tmpl = self.templates[ti]
+        j = self._aligners[v].end
+        return FrameResult(t, "active", tmpl.action, side, j,
+                           tmpl.segment_names[tmpl.segments[j]], j / max(tmpl.n_frames - 1, 1))
+
+    def _event(self, t: int, a, mean: float) -> Repetition:
+        v = self._active
+        # the whole movement is in now: the classifier (or, without one, the best complete
+        # match of all variants) decides the action
+        if self.classifier is not None:
+            best = self._variant_of(self.classifier.predict(self._recent(self._first, t)), v)
+        else:
+            best = int(np.argmin(self._end_cost)) if np.isfinite(self._end_cost).any() else v
+            best = best if self._end_cost[best] < self._end_cost[v] else v
+        if best != v:
+            v = best
+            al = self._aligners[v]
+            al.reset()
+            n = len(self._buffer)
+            for i in range(max(self._first, t - n + 1), t + 1):
+                al.push(self._buffer[i % n])
+            a = al.alignment()
+            mean = a.cost / max(a.length, 1)
+        ti, side, _, _ = self.variants[v]
+        tmpl = self.templates[ti]
+        seg = np.asarray(tmpl.segments)
+        labels = seg[a.path[:, 1]]
+        spent = {}
+        for k, name in enumerate(tmpl.segment_names):
+            frames = np.unique(a.path[labels == k, 0]).size
+            spent[name] = {"input": int(frames), "reference": int(np.sum(seg == k))}
+        n = t - self._first + 1
+        ev = Repetition(tmpl.action, side, self._first, t, self._detected, t, float(mean),
+                        float(mean / tmpl.cost_scale), n / self.frame_rate,
+                        n / tmpl.n_frames, spent, tmpl.reference_id)
+        self.events.append(ev)
+        return ev
+
+
+def detector_weights(reference_rel: np.ndarray) -> np.ndarray:
+    """Per joint, the largest local cost of the rest-relative template against its rest,
+    ``max_j (1 - |w_j|)``, scaled to mean 1 (a joint that never moves gets a small floor)."""
+    peak = (1.0 - np.abs(reference_rel[:, :, 0])).max(axis=0)
+    peak = np.maximum(peak, 0.02 * peak.max())
+    return peak / peak.mean()
+
+
+def best_match_cost(template: Template, recording) -> float:
+    """Mean local cost of a recording's best subsequence match to a template (its best
+    variant), each relative to its own rest pose: what a typical repetition costs."""
+    seg = np.asarray(recording.segments)
+    rest = rest_pose(recording.rotations[seg == seg[0]])
+    rel = relative(rest, recording.rotations)
+    best = np.inf
+    for _, ref, _, w in template.variants():
+        refs = reference_layout(ref, w)
+        m = ref.shape[0]
+        ones = np.arange(1.0, m + 1)  # per template frame: the mean local cost
+        d = np.full(m, np.inf)
+        acc = np.empty(m)
+        length = np.zeros(m, dtype=np.int64)
+        start = np.zeros(m, dtype=np.int64)
+        bj = np.empty(1, dtype=np.int64)
+        bc = np.empty(1)
+        for t in range(len(rel)):
+            _spring.step_all(np.ascontiguousarray(rel[t]), refs, np.array([w.sum()]),
+                             np.array([0, m]), ones, acc, d, length, start, t,
+                             np.array([m - 1]), -1, bj, bc, np.empty(1))
+            best = min(best, bc[0])
+    return float(best)
+
+
+class SpringMonitor(Monitor):
+    """The alternative of plain SPRING (Sakurai et al. 2007): a repetition is reported when
+    a variant's complete match (the whole template, from a free start) has a relative cost
+    below `onset_factor` and has not improved for `settle_s`; the action is the
+    classifier's (or the best match's). It knows a repetition only once it is over, so it
+    says 'idle' for every frame: the live labels are what following adds."""
+
+    def push(self, frame) -> FrameResult:
+        res = super().push(frame)
+        return res if res.state in ("missing", "calibrating") else FrameResult(res.frame,
+                                                                              "idle",
+                                                                              event=res.event)
+
+    def reset(self) -> None:
+        super().reset()
+        self._cand = None  # (ratio, variant, start, end)
+
+    def _detect(self, t: int) -> FrameResult:
+        v = int(np.argmin(self._end_cost))
+        ratio = self._end_cost[v]
+        if ratio <= self.config.onset_factor and (self._cand is None or ratio < self._cand[0]):
+            self._cand = (ratio, v, int(self._start[self._offsets[v + 1] - 1]), t)
+        if self._cand is None or t - self._cand[3] < self.config.settle_s * self.frame_rate:
+            return FrameResult(t, "idle")
+        ratio, v, first, last = self._cand
+        self._cand = None
+        if self.classifier is not None:
+            v = self._variant_of(self.classifier.predict(self._recent(first, last)), v)
+        ti, side, _, _ = self.variants[v]
+        tmpl = self.templates[ti]
+        n = last - first + 1
+        ev = Repetition(tmpl.action, side, first, last, t, t, float(ratio), float(ratio),
+                        n / self.frame_rate, n / tmpl.n_frames, {}, tmpl.reference_id)
+        self.events.append(ev)
+        self._after = last
+        self._d[:] = np.inf
+        return FrameResult(t, "idle", event=ev)

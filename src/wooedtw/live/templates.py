@@ -1,0 +1,220 @@
+"""Templates: what a monitor knows of one motor action, and the file that holds them.
+
+A template is one reference repetition with everything needed to find, follow and judge
+that action in a stream: its rotations and rest pose, joint weights, per-frame segments
+and their names, the recursion of the follower, whether the mirrored execution counts
+too, and the cost scale of training repetitions (thresholds are multiples of it).
+
+Costs are computed on rotations **relative to a rest pose** (the reference's own standing
+frames for the template, the person's first idle second for a stream), so that how a
+person happens to hold the hands while standing cancels out of the cost.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Sequence
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+
+import numpy as np
+
+from ..recording import Dataset, atomic_write_text
+
+FORMAT = "wooedtw-templates"
+VERSION = 1
+#: Quaternion signs of a joint's mirror image: UI-PRMD's mirror copies are (Y, X, Z) ->
+#: (Y, -X, -Z) in YXZ joint angles, which is (w, x, y, z) -> (w, -x, y, -z).
+MIRROR_SIGNS = np.array([1.0, -1.0, 1.0, -1.0])
+
+
+def rest_pose(frames: np.ndarray) -> np.ndarray:
+    """Mean rotation (K, 4) of frames (T, K, 4): sign-aligned to the first, averaged,
+    normalised (a good mean for rotations that stay close together, as at rest)."""
+    q = np.asarray(frames, dtype=np.float64)
+    sign = np.sign(np.einsum("tkc,kc->tk", q, q[0]))
+    sign[sign == 0] = 1
+    mean = (q * sign[..., None]).mean(axis=0)
+    return mean / np.linalg.norm(mean, axis=-1, keepdims=True)
+
+
+def relative(rest: np.ndarray, frames: np.ndarray) -> np.ndarray:
+    """``rest^-1 * q`` per joint for frames (..., K, 4)."""
+    r = np.asarray(rest) * np.array([1.0, -1.0, -1.0, -1.0])
+    q = np.asarray(frames)
+    a, b, c, e = (r[..., i] for i in range(4))
+    w, x, y, z = (q[..., i] for i in range(4))
+    return np.stack([a * w - b * x - c * y - e * z, a * x + b * w + c * z - e * y,
+                     a * y - b * z + c * w + e * x, a * z + b * y - c * x + e * w], axis=-1)
+
+
+def mirror_order(joint_names: Sequence[str]) -> np.ndarray:
+    """For each joint, the index of its mirror (Left <-> Right, l_ <-> r_); itself if the
+    selection has no mirror (midline joints, or one side kept of an exact mirror copy)."""
+    names = list(joint_names)
+    out = []
+    for n in names:
+        other = None
+        for a, b in (("Left ", "Right "), ("Right ", "Left "), ("l_", "r_"), ("r_", "l_")):
+            if n.startswith(a):
+                other = b + n[len(a):]
+        out.append(names.index(other) if other in names else names.index(n))
+    return np.array(out)
+
+
+def mirrored(frames: np.ndarray, joint_names: Sequence[str]) -> np.ndarray:
+    """The same movement done with the other side: joints swapped with their mirror and
+    each rotation reflected (`MIRROR_SIGNS`)."""
+    return np.asarray(frames)[..., mirror_order(joint_names), :] * MIRROR_SIGNS
+
+
+@dataclass(frozen=True)
+class Template:
+    """One motor action as a monitor knows it (see the module docstring).
+
+    Attributes
+    ----------
+    action : str
+    reference : ndarray, shape (m, K, 4)
+        The reference repetition (unit quaternions), as recorded.
+    segments : ndarray of int, shape (m,)
+    segment_names : tuple of str
+    joint_names : tuple of str
+    weights : ndarray, shape (K,)
+    frame_rate : float
+    reference_id : str
+    path_weighting : bool
+        Recursion of the follower (plain OE-DTW if False).
+    mirror : bool
+        Also recognise the mirrored execution (other leg or arm leading).
+    cost_scale : float
+        Median over training repetitions of the mean local cost of their best match.
+    """
+
+    action: str
+    reference: np.ndarray
+    segments: np.ndarray
+    segment_names: tuple[str, ...]
+    joint_names: tuple[str, ...]
+    weights: np.ndarray
+    frame_rate: float
+    reference_id: str = ""
+    path_weighting: bool = False
+    mirror: bool = False
+    cost_scale: float = 1.0
+    rest: np.ndarray = field(default=None, repr=False)
+
+    def __post_init__(self):
+        if self.rest is None:
+            first = np.flatnonzero(np.asarray(self.segments) == self.segments[0])
+            object.__setattr__(self, "rest", rest_pose(self.reference[first]))
+
+    @property
+    def n_frames(self) -> int:
+        return int(self.reference.shape[0])
+
+    def variants(self) -> list[tuple[str, np.ndarray, np.ndarray, np.ndarray]]:
+        """(side, rest-relative reference, rest, weights) as recorded and, with
+        `mirror`, mirrored."""
+        out = [("as recorded", relative(self.rest, self.reference), self.rest, self.weights)]
+        if self.mirror:
+            order = mirror_order(self.joint_names)
+            ref = mirrored(self.reference, self.joint_names)
+            rest = mirrored(self.rest, self.joint_names)
+            out.append(("mirrored", relative(rest, ref), rest, self.weights[order]))
+        return out
+
+    def as_dict(self) -> dict:
+        return {"action": self.action, "reference_id": self.reference_id,
+                "segment_names": list(self.segment_names),
+                "frame_rate": self.frame_rate, "path_weighting": self.path_weighting,
+                "mirror": self.mirror, "cost_scale": self.cost_scale,
+                "weights": self.weights.tolist(), "segments": np.asarray(
+                    self.segments).astype(int).tolist(),
+                "rest": self.rest.tolist(), "reference": self.reference.tolist()}
+
+    @classmethod
+    def from_dict(cls, d: dict, joint_names: Sequence[str], where: str) -> Template:
+        try:
+            ref = np.asarray(d["reference"], dtype=np.float64)
+            k = len(joint_names)
+            if ref.ndim != 3 or ref.shape[1:] != (k, 4):
+                raise ValueError(f"reference has shape {ref.shape}, expected (m, {k}, 4)")
+            t = cls(str(d["action"]), ref, np.asarray(d["segments"], dtype=np.int64),
+                    tuple(d["segment_names"]), tuple(joint_names),
+                    np.asarray(d["weights"], dtype=np.float64), float(d["frame_rate"]),
+                    str(d.get("reference_id", "")), bool(d["path_weighting"]),
+                    bool(d["mirror"]), float(d["cost_scale"]),
+                    np.asarray(d["rest"], dtype=np.float64))
+        except (KeyError, TypeError) as exc:
+            raise ValueError(f"{where}: template is missing or has a bad {exc}") from None
+        except ValueError as exc:
+            raise ValueError(f"{where}: template {d.get('action')!r}: {exc}") from None
+        if t.segments.shape != (ref.shape[0],) or t.weights.shape != (k,):
+            raise ValueError(f"{where}: template {t.action!r}: segments or weights do not "
+                             "fit the reference")
+        return t
+
+
+def save_templates(templates: Sequence[Template], path, classifier=None) -> Path:
+    """Write templates (and optionally the `ActionClassifier` that tells their actions
+    apart) to one JSON file, atomically; they must share joints."""
+    if not templates:
+        raise ValueError("templates: none to write")
+    joints = templates[0].joint_names
+    for t in templates:
+        if t.joint_names != joints:
+            raise ValueError(f"templates: {t.action!r} has other joints than "
+                             f"{templates[0].action!r}")
+    doc = {"format": FORMAT, "version": VERSION, "joint_names": list(joints),
+           "quaternion": "w, x, y, z per joint, joints in joint_names order",
+           "templates": [t.as_dict() for t in templates]}
+    if classifier is not None:
+        doc["classifier"] = classifier.as_dict()
+    atomic_write_text(path, json.dumps(doc) + "\n")
+    return Path(path)
+
+
+def load_templates(path):
+    """Read a templates file: (templates, classifier or None); ValueError names the file
+    and the problem."""
+    from .classify import ActionClassifier
+
+    path = Path(path)
+    try:
+        doc = json.loads(path.read_text())
+    except FileNotFoundError:
+        raise ValueError(f"{path}: missing") from None
+    except json.JSONDecodeError as exc:
+        raise ValueError(f"{path}: not valid JSON ({exc.msg}, line {exc.lineno})") from None
+    if not isinstance(doc, dict) or doc.get("format") != FORMAT:
+        raise ValueError(f"{path}: not a wooedtw templates file (format "
+                         f"{doc.get('format') if isinstance(doc, dict) else None!r})")
+    if doc.get("version") != VERSION:
+        raise ValueError(f"{path}: templates format version {doc.get('version')!r}, this "
+                         f"reads version {VERSION}")
+    joints = tuple(doc.get("joint_names") or ())
+    if not joints or not doc.get("templates"):
+        raise ValueError(f"{path}: no joint names or no templates")
+    templates = [Template.from_dict(d, joints, str(path)) for d in doc["templates"]]
+    try:
+        clf = ActionClassifier.from_dict(doc["classifier"]) if doc.get("classifier") else None
+    except (KeyError, TypeError, ValueError) as exc:
+        raise ValueError(f"{path}: bad classifier ({exc})") from None
+    return templates, clf
+
+
+def make_template(ds: Dataset, reference_id: str, weights, training_ids: Sequence[str], *,
+                  path_weighting: bool = False, mirror: bool = False,
+                  action: str | None = None) -> Template:
+    """A template from a study's reference and weights; its cost scale from the training
+    repetitions (each relative to its own rest pose, best subsequence match)."""
+    from .monitor import best_match_cost
+
+    ref = ds[reference_id]
+    t = Template(action or ds.action, ref.rotations, np.asarray(ref.segments),
+                 tuple(ds.segment_names), tuple(ds.joint_names),
+                 np.asarray(weights, dtype=np.float64), ref.frame_rate, reference_id,
+                 path_weighting, mirror)
+    costs = [best_match_cost(t, ds[rid]) for rid in training_ids if rid != reference_id]
+    return replace(t, cost_scale=float(np.median(costs)) if costs else 1.0)

@@ -1,0 +1,52 @@
+"""Templates of a finished study, for `wooedtw templates`."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+
+import pandas as pd
+
+from ..recording import load
+from .classify import ActionClassifier
+from .evaluate import _read
+from .templates import Template, make_template
+
+
+def templates_of_study(results, actions: Sequence[str], fold: str = "0",
+                       mirror: Sequence[str] = (), iterations: int = 300,
+                       ) -> tuple[list[Template], ActionClassifier | None]:
+    """One template per action, from fold `fold`'s reference and CMA-ES weights (trained
+    on that fold's training subjects), or with ``fold='all'`` from every subject (medoid
+    reference and CMA-ES weights computed here); plus the classifier of the same subjects
+    (None for one action)."""
+    from ..scoring import choose_reference
+    from ..weights import CMAConfig, optimise_weights
+
+    results = Path(results)
+    templates, train_reps = [], {}
+    for action in actions:
+        ds = load(results / action / "dataset").renamed(action)
+        if fold == "all":
+            ids = [r.id for r in ds]
+            ref, _ = choose_reference(ds, ids)
+            r = ds[ref]
+            pairs = [(x.rotations, r.rotations, x.segments, r.segments) for x in ds
+                     if x.id != ref]
+            weights = optimise_weights(pairs, CMAConfig(iterations=iterations)).weights
+        else:
+            try:
+                k = int(fold)
+            except ValueError:
+                raise ValueError(f"--fold: {fold!r} is not a fold number or 'all'") from None
+            table = pd.read_csv(results / action / "folds.csv", dtype={"subject": str})
+            if k not in set(table.fold):
+                raise ValueError(f"--fold: {action} has no fold {k}")
+            ids = table[table.fold != k].recording.tolist()
+            ref = _read(results / action / f"fold-{k}" / "reference.json")["reference"]
+            weights = _read(results / action / f"fold-{k}" / "weights-cma.json")["weights"]
+        templates.append(make_template(ds, ref, weights, ids[::2], mirror=action in mirror,
+                                       action=action))
+        train_reps[action] = [ds[i].rotations for i in ids]
+    clf = ActionClassifier.fit(train_reps) if len(actions) > 1 else None
+    return templates, clf

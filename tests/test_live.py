@@ -1,0 +1,270 @@
+"""The live layer: subsequence DTW against a plain definition, sessions and their truth,
+templates on disk, the monitor on a stream, and `wooedtw monitor` in a pipe."""
+
+import json
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+from conftest import random_rotations, smooth_motion
+
+import wooedtw
+from wooedtw import synth
+from wooedtw.alignment import reference_layout
+from wooedtw.cli import main as cli
+from wooedtw.live import (
+    Monitor,
+    SessionConfig,
+    _spring,
+    load_templates,
+    make_session,
+    make_template,
+    metrics,
+    save_templates,
+)
+from wooedtw.live.classify import ActionClassifier
+from wooedtw.live.templates import mirrored, relative
+from wooedtw.recording import save
+from wooedtw.rotations import euler_to_wxyz
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def spring_costs(stream, template):
+    """D(t, m-1) of SPRING for every t, by the kernel (uniform weights)."""
+    m, k = template.shape[:2]
+    refs = reference_layout(template, np.ones(k))
+    d = np.full(m, np.inf)
+    length = np.zeros(m, dtype=np.int64)
+    start = np.zeros(m, dtype=np.int64)
+    out, starts = [], []
+    for t, f in enumerate(stream):
+        end = np.empty(1)
+        _spring.step_all(np.ascontiguousarray(f), refs, np.array([float(k)]),
+                         np.array([0, m]), np.ones(m), np.empty(m), d, length, start, t,
+                         np.array([m - 1]), -1, np.empty(1, dtype=np.int64), np.empty(1),
+                         end)
+        out.append(end[0])
+        starts.append(start[m - 1])
+    return np.array(out), np.array(starts)
+
+
+@pytest.mark.parametrize(("n", "m"), [(25, 8), (12, 12), (6, 15), (1, 4)])
+def test_spring_is_the_best_dtw_over_all_starts(rng, n, m):
+    """D(t, m-1) = min over starts s <= t of the offline DTW cost of stream[s..t] against
+    the template, and the start the kernel reports attains it."""
+    stream = smooth_motion(rng, n, 3)
+    template = smooth_motion(rng, m, 3)
+    got, starts = spring_costs(stream, template)
+    for t in range(n):
+        costs = [wooedtw.align(stream[s:t + 1], template, open_end=False).cost
+                 for s in range(t + 1)]
+        assert got[t] == pytest.approx(min(costs), rel=1e-12, abs=1e-12)
+        assert costs[starts[t]] == pytest.approx(min(costs), rel=1e-12, abs=1e-12)
+
+
+def test_relative_frame_matches_numpy(rng):
+    rest, f = random_rotations(rng, 1, 7)[0], random_rotations(rng, 1, 7)[0]
+    out = np.empty((7, 4))
+    assert _spring.relative_frame(rest * [1, -1, -1, -1], f * 3.0, out) == 0  # unnormalised
+    np.testing.assert_allclose(out, relative(rest, f), atol=1e-12)
+    f[2] = np.nan
+    assert _spring.relative_frame(rest * [1, -1, -1, -1], f, out) == -1
+
+
+def test_mirror_is_uiprmds_mirror_copy_and_an_involution(rng):
+    names = ("Pelvis", "Left femur", "Right femur", "Thorax")
+    angles = rng.uniform(-80, 80, size=(5, 4, 3))
+    q = euler_to_wxyz(angles, "YXZ")
+    m = mirrored(q, names)
+    # the right femur's mirror image is the left femur with (Y, X, Z) -> (Y, -X, -Z)
+    expect = euler_to_wxyz(angles[:, 1] * [1, -1, -1], "YXZ")
+    np.testing.assert_allclose(np.abs(np.einsum("tc,tc->t", m[:, 2], expect)), 1, atol=1e-12)
+    np.testing.assert_allclose(mirrored(m, names), q, atol=1e-15)
+
+
+@pytest.fixture(scope="module")
+def squats():
+    ds = synth.generate(synth.SquatConfig(n_subjects=6, n_recordings=18, seed=3))
+    return ds.renamed("squat")
+
+
+@pytest.fixture(scope="module")
+def squat_template(squats):
+    train = [r.id for r in squats if r.subject != squats.subjects[0]]
+    return make_template(squats, train[0], np.ones(len(squats.joint_names)), train[1:6])
+
+
+def test_session_truth_and_determinism(squats):
+    cfg = SessionConfig(seed=4, sets_per_action=2, reps_per_set=(2, 3))
+    s = make_session({"squat": squats}, squats.subjects[0], cfg)
+    again = make_session({"squat": squats}, squats.subjects[0], cfg)
+    np.testing.assert_array_equal(s.frames, again.frames)
+    iv = s.intervals()
+    assert 4 <= len(iv) <= 6 and (iv["first"].diff().dropna() > 0).all()
+    for row in iv.itertuples():  # a repetition's frames are its recording's, unchanged
+        r = squats[row.recording]
+        np.testing.assert_allclose(s.frames[row.first:row.last + 1], r.rotations, atol=1e-12)
+        np.testing.assert_array_equal(s.segment[row.first:row.last + 1], r.segments)
+    idle = s.action < 0
+    assert set(s.idle_kind[idle]) == {"still", "restless", "transition"}
+    assert set(s.idle_kind[~idle]) == {""}
+    np.testing.assert_allclose(np.linalg.norm(s.frames, axis=-1), 1, atol=1e-9)
+    # no jumps: consecutive frames stay close everywhere, joins included
+    step = np.abs(np.einsum("tkc,tkc->tk", s.frames[1:], s.frames[:-1]))
+    assert step.min() > 0.97
+    with pytest.raises(ValueError, match="subject 'nobody': no recordings"):
+        make_session({"squat": squats}, "nobody", cfg)
+
+
+def test_monitor_finds_each_repetition_once(squats, squat_template):
+    s = make_session({"squat": squats}, squats.subjects[0], SessionConfig(seed=2))
+    mon = Monitor([squat_template])
+    action, segment, events, _ = metrics.run(mon, s)
+    row = metrics.score(s, action, segment, events)
+    assert row["recall"] >= 0.8 and row["precision"] >= 0.8, row
+    firsts = [e.first for e in events]
+    assert firsts == sorted(firsts)
+    assert all(a.last < b.first for a, b in zip(events, events[1:], strict=False))
+    for e in events:
+        assert e.action == "squat" and e.cost_ratio > 0 and set(e.segment_frames) == set(
+            squats.segment_names)
+
+
+def test_a_pose_held_still_is_no_repetition(squats, squat_template):
+    r = squats.recordings[0]
+    mon = Monitor([squat_template])
+    still = np.repeat(r.rotations[:1], 3000, axis=0)  # 25 s standing still
+    assert {mon.push(f).state for f in still} == {"calibrating", "idle"}
+    # going down for real, then holding the bottom for 12 s: no repetition is reported
+    bottom = int(np.flatnonzero(r.segments == 2)[0]) + 5
+    down = np.concatenate([r.rotations[:bottom], np.repeat(r.rotations[bottom:bottom + 1],
+                                                           1500, axis=0)])
+    for f in down:
+        mon.push(f)
+    assert not mon.events
+
+
+def test_missing_frames_are_counted_not_fatal(squats, squat_template):
+    s = make_session({"squat": squats}, squats.subjects[0], SessionConfig(seed=2))
+    frames = s.frames.copy()
+    frames[400] = np.nan
+    frames[900, 3] = 0.0  # a zero-length quaternion (occlusion)
+    mon = Monitor([squat_template])
+    out = [mon.push(f) for f in frames]
+    out.append(mon.push(np.ones((2, 4))))  # wrong shape
+    assert out[400].state == out[900].state == out[-1].state == "missing"
+    assert mon.missing == 3 and out[401].state != "missing"
+
+
+def test_templates_file_roundtrip_and_errors(tmp_path, squats, squat_template):
+    other = squats.subset([r.id for r in squats.recordings[:8]]).renamed("other")
+    t2 = make_template(other, other.recordings[1].id, np.ones(19), [], mirror=True)
+    clf = ActionClassifier.fit({"squat": [r.rotations for r in squats.recordings[8:]],
+                                "other": [r.rotations for r in other]})
+    path = save_templates([squat_template, t2], tmp_path / "t.json", clf)
+    back, clf2 = load_templates(path)
+    assert [t.action for t in back] == ["squat", "other"] and back[1].mirror
+    np.testing.assert_array_equal(back[0].reference, squat_template.reference)
+    np.testing.assert_array_equal(back[0].rest, squat_template.rest)
+    assert clf2.predict(squats.recordings[9].rotations) == clf.predict(
+        squats.recordings[9].rotations)
+    doc = json.loads(path.read_text())
+    doc["version"] = 99
+    (tmp_path / "v.json").write_text(json.dumps(doc))
+    with pytest.raises(ValueError, match="templates format version 99, this reads version 1"):
+        load_templates(tmp_path / "v.json")
+    (tmp_path / "x.json").write_text("{}")
+    with pytest.raises(ValueError, match="not a wooedtw templates file"):
+        load_templates(tmp_path / "x.json")
+
+
+@pytest.fixture(scope="module")
+def stream_files(tmp_path_factory, squats, squat_template):
+    work = tmp_path_factory.mktemp("stream")
+    save_templates([squat_template], work / "t.json")
+    save(squats, work / "ds")
+    assert cli(["sessions", str(work / "ds"), str(work / "s"), "--subject",
+                squats.subjects[0], "--set", "seed=2"]) == 0
+    return work
+
+
+def test_monitor_in_a_pipe_answers_while_input_arrives(stream_files):
+    """A subprocess fed through a pipe: its events come back before the input ends."""
+    lines = (stream_files / "s" / "frames.csv").read_text().splitlines()
+    reps = (stream_files / "s" / "repetitions.csv").read_text().splitlines()[1:]
+    first_end = int(reps[0].split(",")[-1])
+    proc = subprocess.Popen([sys.executable, "-m", "wooedtw", "monitor",
+                             str(stream_files / "t.json")], stdin=subprocess.PIPE,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            bufsize=1)
+    upto = first_end + 200  # the first repetition and a little idle after it
+
+    def feed():  # a capture program writing frames as they come (from its own thread)
+        for line in lines[:upto]:
+            proc.stdin.write(line + "\n")
+            proc.stdin.flush()
+
+    writer = threading.Thread(target=feed, daemon=True)
+    try:
+        writer.start()
+        event, seen, deadline = None, 0, time.monotonic() + 120
+        while event is None and time.monotonic() < deadline:
+            line = proc.stdout.readline()
+            assert line, f"the monitor stopped: {proc.stderr.read()[-1500:]}"
+            out = json.loads(line)
+            seen += 1
+            if out.get("event") == "repetition":
+                event = out
+        assert event is not None and seen <= upto + 1
+        assert event["action"] == "squat" and event["last"] < upto
+        writer.join(timeout=60)
+        assert proc.poll() is None  # still running: the input has not ended
+        proc.stdin.write("not,a,frame\n")
+        proc.stdin.close()
+        rest = [json.loads(x) for x in proc.stdout.read().splitlines()]
+        assert rest[-1]["state"] == "missing"
+        assert rest[-1]["error"] == f"line {upto + 1}: not comma-separated numbers"
+        assert proc.wait(timeout=60) == 0
+    finally:
+        proc.kill()
+
+
+def test_monitor_cli_strict_and_bad_templates(stream_files, tmp_path, capsys):
+    bad = tmp_path / "bad.csv"
+    good = (stream_files / "s" / "frames.csv").read_text().splitlines()[:3]
+    bad.write_text("\n".join(good + ["1,2,3"]) + "\n")
+    capsys.readouterr()
+    assert cli(["monitor", str(stream_files / "t.json"), str(bad), "--strict"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err == ["error: line 4: 3 values, expected 76 (19 joints x 4)"]
+    (tmp_path / "t.json").write_text(json.dumps({"format": "wooedtw-templates",
+                                                 "version": 2}))
+    assert cli(["monitor", str(tmp_path / "t.json"), str(bad)]) == 2
+    assert "version 2" in capsys.readouterr().err
+
+
+def test_classifier_tells_actions_apart(squats, rng):
+    """Two made-up actions: the squats and the same squats with the arms turned by 40 deg
+    throughout; the classifier sees what the rest-relative detector cannot."""
+    from scipy.spatial.transform import Rotation
+
+    from wooedtw.rotations import from_wxyz, to_wxyz
+
+    arms = [k for k, j in enumerate(squats.joint_names) if "arm" in j or "hand" in j]
+    turn = Rotation.from_euler("x", 40, degrees=True)
+
+    def raised(q):
+        q = q.copy()
+        for k in arms:
+            q[:, k] = to_wxyz(from_wxyz(q[:, k]) * turn)
+        return q
+
+    reps = [r.rotations for r in squats]
+    clf = ActionClassifier.fit({"down": reps[:12], "up": [raised(q) for q in reps[:12]]})
+    assert [clf.predict(q) for q in reps[12:]] == ["down"] * 6
+    assert [clf.predict(raised(q)) for q in reps[12:]] == ["up"] * 6
