@@ -156,6 +156,44 @@ def bench_batch(pairs=8, n=500, k=19, batch=12, fractions=20, repeats=3, seed=2)
     return rows
 
 
+def bench_monitor(m=250, k=19, reps=6, repeats=3, seed=3):
+    """`live.Monitor` per frame on a stream of repetitions and idle, with 1 and with 3
+    templates (the second one also mirrored), as in the UI-PRMD sessions."""
+    from .live import Monitor, Template
+
+    rng = np.random.default_rng(seed)
+    names = tuple(f"Left j{i}" if i % 3 == 1 else f"Right j{i - 1}" if i % 3 == 2 else
+                  f"j{i}" for i in range(k))
+    templates = []
+    for a in range(3):
+        ref = smooth_motion(rng, m, k)
+        ref[: m // 5] = ref[0]  # at rest before the movement, as recordings are
+        ref[-m // 5:] = ref[-1]
+        templates.append(Template(f"action{a}", ref, _segments(m), tuple("abcde"), names,
+                                  np.ones(k), 100.0, mirror=a == 1))
+    rest = np.repeat(templates[0].reference[:1], 150, axis=0)
+    stream = np.concatenate([rest] + [np.concatenate([templates[i % 3].reference, rest])
+                                      for i in range(reps)])
+
+    def per_frame(ts):
+        mon = Monitor(ts)
+        for f in stream[:200]:  # compile outside the measured loop
+            mon.push(f)
+        times = []
+        for _ in range(repeats):
+            mon.reset()
+            t0 = time.perf_counter()
+            for f in stream:
+                mon.push(f)
+            times.append((time.perf_counter() - t0) / len(stream))
+        return float(np.median(times))
+
+    return [(f"monitor per frame, 1 template of {m} frames (mean over a stream)",
+             per_frame(templates[:1])),
+            (f"monitor per frame, 3 templates of {m} frames, one mirrored",
+             per_frame(templates))]
+
+
 def _fmt(name: str, value: float) -> str:
     if name.startswith("ratio"):
         return f"{name:<66} {value:>10.0f} x"
@@ -173,8 +211,9 @@ def run(quick: bool = False) -> list[tuple[str, float]]:
     rows = [("machine clock (dependent float64 multiply = 3 cycles)", machine_clock())]
     if quick:
         rows += bench_online(m=200, n=200, repeats=2) + bench_batch(pairs=2, n=150, repeats=1)
+        rows += bench_monitor(m=100, reps=3, repeats=1)
     else:
-        rows += bench_online() + bench_batch()
+        rows += bench_online() + bench_batch() + bench_monitor()
     return rows
 
 

@@ -100,6 +100,40 @@ def _parser() -> argparse.ArgumentParser:
     rg.add_argument("--accept", action="store_true",
                     help="make the current summary the new baseline instead of checking")
 
+    ss = sub.add_parser("sessions", help="a continuous session of one subject, with truth")
+    ss.add_argument("datasets", type=Path, nargs="+", help="data set folders, one per action")
+    ss.add_argument("out", type=Path, help="folder to write (frames.csv, truth.csv, "
+                                           "repetitions.csv)")
+    ss.add_argument("--subject", required=True)
+    ss.add_argument("--set", dest="settings", type=_kv, action="append", default=[],
+                    metavar="KEY=VALUE", help="a SessionConfig setting (JSON value)")
+
+    tp = sub.add_parser("templates", help="templates of a finished study, for live use")
+    tp.add_argument("results", type=Path, help="the study's results folder (results/)")
+    tp.add_argument("actions", nargs="+", help="actions (folders under results/)")
+    tp.add_argument("out", type=Path, help="templates JSON to write")
+    tp.add_argument("--fold", default="0",
+                    help="fold whose reference and CMA-ES weights to take, or 'all' for a "
+                         "reference and weights from every subject (runs CMA-ES)")
+    tp.add_argument("--mirror", nargs="*", default=[],
+                    help="actions whose mirrored execution counts too (other leg or arm)")
+    tp.add_argument("--iterations", type=int, default=300, help="CMA-ES iterations (all)")
+
+    mo = sub.add_parser("monitor", help="follow a live stream: JSON lines per frame and event")
+    mo.add_argument("templates", type=Path, help="templates JSON from 'wooedtw templates'")
+    mo.add_argument("input", nargs="?", type=Path,
+                    help="frames file (default: standard input), one frame per line")
+    mo.add_argument("--strict", action="store_true",
+                    help="stop with exit code 2 at a bad line instead of marking it missing")
+    mo.add_argument("--set", dest="settings", type=_kv, action="append", default=[],
+                    metavar="KEY=VALUE", help="a MonitorConfig setting (JSON value)")
+
+    lv = sub.add_parser("live", help="the live-sessions study on a finished study's results")
+    lv.add_argument("results", type=Path)
+    lv.add_argument("actions", nargs="+")
+    lv.add_argument("--out", type=Path, required=True, help="folder for the tables")
+    lv.add_argument("--mirror", nargs="*", default=[])
+
     i = sub.add_parser("info", help="recordings, subjects, frames, segment shares")
     i.add_argument("dataset", type=Path)
     i.add_argument("--ranges", action="store_true", help="also per-joint motion ranges")
@@ -242,11 +276,72 @@ def _info(args) -> int:
     return 0
 
 
+def _sessions(args) -> int:
+    from .live.sessions import SessionConfig, make_session
+    from .recording import atomic_write_csv, atomic_write_text, load
+
+    datasets = {}
+    for path in args.datasets:
+        ds = load(path)
+        datasets[ds.action if ds.action not in datasets else path.name] = ds
+    sess = make_session(datasets, args.subject, SessionConfig.from_dict(dict(args.settings)))
+    args.out.mkdir(parents=True, exist_ok=True)
+    flat = sess.frames.reshape(sess.n_frames, -1)
+    atomic_write_text(args.out / "frames.csv",
+                      "".join(",".join(f"{v:.7f}" for v in row) + "\n" for row in flat))
+    atomic_write_csv(args.out / "truth.csv", sess.truth_table())
+    atomic_write_csv(args.out / "repetitions.csv", sess.intervals())
+    print(f"wrote {args.out}: {sess.n_frames} frames at {sess.frame_rate:g} Hz, "
+          f"{len(sess.recordings)} repetitions of {', '.join(sess.actions)}")
+    return 0
+
+
+def _templates(args) -> int:
+    from .live.templates import save_templates
+    from .live.tools import templates_of_study
+
+    templates, clf = templates_of_study(args.results, args.actions, args.fold, args.mirror,
+                                        args.iterations)
+    save_templates(templates, args.out, clf)
+    print(f"wrote {args.out}: {', '.join(t.action for t in templates)} "
+          f"({'fold ' + args.fold if args.fold != 'all' else 'all subjects'})")
+    return 0
+
+
+def _monitor(args) -> int:
+    from .live.monitor import Monitor, MonitorConfig
+    from .live.stream import run_stream
+    from .live.templates import load_templates
+
+    templates, clf = load_templates(args.templates)
+    mon = Monitor(templates, MonitorConfig.from_dict(dict(args.settings)), clf)
+    if args.input is None:
+        run_stream(mon, sys.stdin, strict=args.strict)
+    else:
+        try:
+            with args.input.open() as fh:
+                run_stream(mon, fh, strict=args.strict)
+        except FileNotFoundError:
+            raise ValueError(f"{args.input}: missing") from None
+    return 0
+
+
+def _live(args) -> int:
+    from .live.evaluate import run_files
+    from .study import say
+
+    tables = run_files(args.results, args.actions, args.out, args.mirror, progress=say)
+    print(tables["summary"].T.to_string(header=False))
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     commands = {"synth": _synth, "ingest": _ingest, "folds": _folds, "info": _info,
                 "reference": _reference, "weights": _weights, "score": _score,
-                "aggregate": _aggregate, "latency": _latency, "regress": _regress}
+                "aggregate": _aggregate, "latency": _latency, "regress": _regress,
+                "sessions": _sessions, "templates": _templates, "monitor": _monitor,
+                "live": _live}
     try:
         if args.command == "bench":
             from .bench import main as bench
@@ -256,6 +351,8 @@ def main(argv: list[str] | None = None) -> int:
     except ValueError as exc:  # bad input: one line, exit code 2, no traceback
         print(f"error: {exc}", file=sys.stderr)
         return 2
+    except BrokenPipeError:  # the reader of a pipe went away: not an error of ours
+        return 0
 
 
 if __name__ == "__main__":

@@ -258,3 +258,69 @@ def segment_signals(ds, png, csv, n: int = 12, seed: int = 1) -> pd.DataFrame:
     _save(fig, Path(png))
     atomic_write_csv(csv, table)
     return table
+
+
+def session_timeline(session, action, segment, events, png, csv, ceiling=None) -> pd.DataFrame:
+    """A session's truth above, the monitor's live labels below (and the true-start
+    ceiling's between, if given): one colour per action, shade per segment, grey idle;
+    the reported repetitions as brackets."""
+    names = list(session.actions)
+    rows = {"frame": np.arange(session.n_frames), "time_s": np.arange(session.n_frames)
+            / session.frame_rate, "truth_action": session.action,
+            "truth_segment": session.segment, "live_action": action, "live_segment": segment}
+    lanes = [("truth", session.action, session.segment)]
+    if ceiling is not None:
+        rows["ceiling_action"], rows["ceiling_segment"] = ceiling
+        lanes.append(("true-start ceiling", *ceiling))
+    lanes.append(("monitor, live", action, segment))
+    table = pd.DataFrame(rows)
+    sns.set_theme(style="white")
+    base = sns.color_palette("colorblind", len(names))
+    fig, ax = plt.subplots(figsize=(13, 1.0 + 0.55 * len(lanes)))
+    t = table.time_s.to_numpy()
+    dt = 1 / session.frame_rate
+    for y, (_, act, seg) in enumerate(reversed(lanes)):
+        change = np.flatnonzero(np.diff(act * 100 + seg)) + 1
+        for a, b in zip(np.concatenate([[0], change]), np.concatenate([change,
+                                                                      [len(act)]]),
+                        strict=True):
+            if act[a] < 0:
+                colour, alpha = (0.85, 0.85, 0.85), 1.0
+            else:
+                colour, alpha = base[act[a]], 0.35 + 0.13 * max(seg[a], 0)
+            ax.broken_barh([(t[a], t[b - 1] - t[a] + dt)], (y - 0.4, 0.8),
+                           facecolors=colour, alpha=min(alpha, 1.0), lw=0)
+    for e in events:
+        ax.plot([t[e.first], t[min(e.last, len(t) - 1)]], [-0.5, -0.5], color="black", lw=2)
+    ax.set_yticks(range(len(lanes)), [n for n, *_ in reversed(lanes)])
+    ax.set_xlabel("time (s)")
+    ax.set_ylim(-0.8, len(lanes) - 0.5)
+    handles = [plt.Rectangle((0, 0), 1, 1, color=c, alpha=0.7) for c in base] + [
+        plt.Rectangle((0, 0), 1, 1, color=(0.85, 0.85, 0.85))]
+    ax.legend(handles, names + ["idle"], ncol=len(names) + 1, loc="upper right",
+              bbox_to_anchor=(1, 1.35), frameon=False, fontsize=8)
+    ax.set_title(f"session of {session.subject}: truth, and what the monitor said at each "
+                 "frame (darker = later segment; bars: reported repetitions)", fontsize=9,
+                 loc="left")
+    _save(fig, Path(png))
+    atomic_write_csv(csv, table)
+    return table
+
+
+def delays(matches: pd.DataFrame, png, csv) -> None:
+    """Distributions of onset and end delays (ms) of matched repetitions, per action."""
+    sns.set_theme(style="whitegrid")
+    long = matches.melt(id_vars=["action"], value_vars=["onset_delay_ms", "first_delay_ms",
+                                                        "end_delay_ms"],
+                        var_name="delay", value_name="ms")
+    long["delay"] = long.delay.map({"onset_delay_ms": "onset vs movement onset",
+                                    "first_delay_ms": "onset vs first frame",
+                                    "end_delay_ms": "end vs last frame"})
+    fig, ax = plt.subplots(figsize=(7, 3.6))
+    sns.boxplot(long, x="delay", y="ms", hue="action", ax=ax, fliersize=2)
+    ax.axhline(300, color="grey", ls="--", lw=1)
+    ax.axhline(0, color="black", lw=0.8)
+    ax.set_xlabel("")
+    ax.set_ylabel("ms after the true frame (dashed: 300 ms)")
+    _save(fig, Path(png))
+    atomic_write_csv(csv, matches)
