@@ -8,7 +8,8 @@ Protocol, per test subject s:
 - **classifier**: fit on the repetitions of every subject that shares none of s's test
   folds;
 - **thresholds**: `onset_factor` is chosen from `grid` by the best pooled F1 on the
-  sessions of those training subjects, fed to the same monitor;
+  sessions of those training subjects (at most `max_train` of them), fed to the same
+  monitor;
 - **session**: `make_session` of s, from s's own repetitions.
 
 The fold of a subject, for the per-fold tables, is its fold in the first action.
@@ -77,7 +78,7 @@ def session_study(datasets: Mapping[str, Dataset], folds: Mapping[str, pd.DataFr
                   monitor_cfg: MonitorConfig | None = None,
                   grid: Sequence[float] = DEFAULT_GRID,
                   progress: Callable[[str], None] | None = None,
-                  design: type = Monitor) -> dict[str, pd.DataFrame]:
+                  design: type = Monitor, max_train: int = 10) -> dict[str, pd.DataFrame]:
     """Run the protocol of the module docstring.
 
     Returns
@@ -107,6 +108,9 @@ def session_study(datasets: Mapping[str, Dataset], folds: Mapping[str, pd.DataFr
                 for a in actions if s in set(folds[a].subject)]
         held = _held_out(s, folds)
         train_subjects = [x for x in subjects if x not in held]
+        # thresholds from at most `max_train` of them, spread deterministically
+        step = max(1, len(train_subjects) // max_train)
+        train_subjects = train_subjects[::step][:max_train]
         clf = None
         if len(mine) > 1:
             clf = ActionClassifier.fit({t.action: [r.rotations for r in datasets[t.action]

@@ -74,6 +74,11 @@ class MonitorConfig(Settings):
         While no repetition is followed, every `still_s` seconds in which no joint turns
         faster than `still_deg_s` degrees per second make the mean pose of those seconds
         the new rest pose (people change how they stand between exercises).
+    detector : {'movement', 'weighted'}
+        Joint weights of the detector: how far each joint moves in the template
+        ('movement'), or that times the template's own (CMA-ES) weights ('weighted'), for
+        data whose templates carry large non-functional motion (the synthetic squats' head
+        and hands); on UI-PRMD 'movement' detects better (docs/live.md).
     """
 
     section = "monitor"
@@ -86,6 +91,7 @@ class MonitorConfig(Settings):
     max_length: float = 3.0
     still_s: float = 0.25
     still_deg_s: float = 30.0
+    detector: str = "movement"
 
     def check(self) -> None:
         if self.calibration_s <= 0 or self.settle_s < 0:
@@ -94,6 +100,8 @@ class MonitorConfig(Settings):
             raise ValueError(f"monitor.onset: must be in [0, 1], got {self.onset}")
         if not 0 < self.switch_ratio <= 1:
             raise ValueError("monitor.switch_ratio: must be in (0, 1]")
+        if self.detector not in ("movement", "weighted"):
+            raise ValueError(f"monitor.detector: {self.detector!r} is not movement or weighted")
         if self.onset_factor <= 0 or self.abort_factor <= 0 or self.max_length <= 1:
             raise ValueError("monitor: onset_factor, abort_factor must be > 0, max_length > 1")
 
@@ -208,7 +216,9 @@ class Monitor:
         # joints that carry the movement, not the ones that only add person-to-person noise;
         # ratios against standing still then compare across templates, which CMA-ES
         # weights (chosen for one action's segments) do not
-        self._det_w = [detector_weights(ref) for _, _, ref, _ in self.variants]
+        weighted = self.config.detector == "weighted"
+        self._det_w = [detector_weights(ref, w if weighted else np.ones_like(w))
+                       for _, _, ref, w in self.variants]
         self._refs = np.ascontiguousarray(np.concatenate(
             [reference_layout(ref, w) for (_, _, ref, _), w in zip(self.variants, self._det_w,
                                                                    strict=True)], axis=2))
@@ -440,12 +450,14 @@ class Monitor:
         return ev
 
 
-def detector_weights(reference_rel: np.ndarray) -> np.ndarray:
+def detector_weights(reference_rel: np.ndarray, weights: np.ndarray) -> np.ndarray:
     """Per joint, the largest local cost of the rest-relative template against its rest,
-    ``max_j (1 - |w_j|)``, scaled to mean 1 (a joint that never moves gets a small floor)."""
+    ``max_j (1 - |w_j|)``, times the template's own joint weight (which keeps joints with
+    large non-functional motion, such as hands, out), scaled to mean 1; a joint that never
+    moves gets a small floor."""
     peak = (1.0 - np.abs(reference_rel[:, :, 0])).max(axis=0)
-    peak = np.maximum(peak, 0.02 * peak.max())
-    return peak / peak.mean()
+    peak = np.maximum(peak, 0.02 * peak.max()) * np.maximum(weights, 0.0)
+    return peak / peak.mean() if peak.mean() > 0 else np.ones_like(peak)
 
 
 def best_match_cost(template: Template, recording) -> float:
