@@ -18,6 +18,7 @@ include: "workflow/rules/weights.smk"
 include: "workflow/rules/scores.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/publish.smk"
+include: "workflow/rules/live.smk"
 
 
 rule all:
@@ -25,3 +26,4 @@ rule all:
         expand("results/{action}/summary.csv", action=ACTIONS),
         expand("results/{action}/figures/{figure}.png", action=ACTIONS, figure=FIGURES),
         expand("results/{action}/figures/segments.png", action=SIGNAL_ACTIONS),
+        [f"results/{LIVE}/summary.csv"] if SESSIONS else [],

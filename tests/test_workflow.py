@@ -132,3 +132,25 @@ def test_ablation_grid_run(tmp_path):
     assert (out / "fold-0" / "weights-cma-sym2.json").exists()
     errors = pd.read_csv(out / "figures" / "end_error.csv")
     assert (errors.mean_abs_error_pct >= 0).all() and len(errors) > 0
+
+
+def test_sessions_study_run(tmp_path):
+    """The live-sessions rule end to end on the tiny synthetic study: both designs are
+    scored on every test subject, with the figures and their CSVs."""
+    cfg = yaml.safe_load(TINY.read_text())
+    cfg["sessions"] = {"enabled": True, "monitor": {"detector": "weighted"},
+                       "session": {"sets_per_action": 1}}
+    path = tmp_path / "sessions.yaml"
+    path.write_text(yaml.safe_dump(cfg))
+    res = snakemake(tmp_path, configfile=path)
+    assert res.returncode == 0, res.stderr[-3000:]
+    live = tmp_path / "results" / "live"
+    summary = pd.read_csv(live / "summary.csv")
+    assert list(summary.design) == ["detect and follow", "SPRING only"]
+    assert (summary.subjects == 6).all() and (summary.repetitions > 0).all()
+    for col in ("precision", "recall", "f1", "label_agreement", "ceiling_agreement"):
+        assert summary[col].between(0, 1).all(), col
+    subjects = pd.read_csv(live / "subjects.csv")
+    assert set(subjects.onset_factor) <= {0.4, 0.5, 0.6} and len(subjects) == 6
+    assert (live / "figures" / "timeline.png").stat().st_size > 10_000
+    assert len(pd.read_csv(live / "figures" / "timeline.csv")) > 1000

@@ -35,6 +35,13 @@ def _check_signals():
 
 _check_signals()
 ABLATION = config["ablation"]
+SESSIONS = config["sessions"]["enabled"]
+LIVE = config["sessions"]["name"]
+LIVE_ACTIONS = config["sessions"]["actions"] or ACTIONS
+if set(LIVE_ACTIONS) - set(ACTIONS):
+    raise ValueError(
+        f"sessions.actions: {sorted(set(LIVE_ACTIONS) - set(ACTIONS))} are not actions"
+    )
 # the grid's recursions that need CMA-ES weights of their own (the paper's are "plw")
 GRID_CMA = ["plain", "diagonal", "sym2"] if ABLATION else []
 if ABLATION:
@@ -66,6 +73,18 @@ def segment_figure(wildcards):
     if wildcards.action in SIGNAL_ACTIONS:
         return [f"results/{wildcards.action}/figures/segments.png"]
     return []
+
+
+def live_inputs(wildcards):
+    """What the sessions study reads of every action's finished study."""
+    files = {}
+    for a in LIVE_ACTIONS:
+        files[f"{a}_dataset"] = f"results/{a}/dataset"
+        files[f"{a}_folds"] = f"results/{a}/folds.csv"
+        for k in FOLDS:
+            files[f"{a}_reference_{k}"] = f"results/{a}/fold-{k}/reference.json"
+            files[f"{a}_weights_{k}"] = f"results/{a}/fold-{k}/weights-cma.json"
+    return files
 
 
 def cma_settings(wildcards):

@@ -106,6 +106,18 @@ properties:
             bottom: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.9, description: Share of the excursion that starts and ends the middle segment (at the extreme).}
             baseline_s: {type: number, exclusiveMinimum: 0, default: 0.3, description: Seconds at the start whose median is the rest value.}
             smooth_frames: {type: integer, minimum: 1, default: 5, description: Moving-average window of the signal.}
+  sessions:
+    type: object
+    additionalProperties: false
+    description: The live-sessions study (docs/live.md) on top of the per-action study - continuous sessions of each test subject, monitors from training subjects only.
+    default: {}
+    properties:
+      enabled: {type: boolean, default: false, description: Run the sessions study.}
+      name: {type: string, pattern: "^[A-Za-z0-9_-]+$", default: live, description: "Folder of its results (results/<name>/, published to <publish_dir>/<name>/)."}
+      actions: {type: array, items: {type: string}, default: [], description: Actions strung into the sessions (default - all).}
+      mirror: {type: array, items: {type: string}, default: [], description: Actions whose mirrored execution (other leg or arm) the monitor also recognises.}
+      session: {type: object, default: {}, description: wooedtw.live.SessionConfig settings (seed, sets_per_action, reps_per_set, idle lengths, restless_share, ...).}
+      monitor: {type: object, default: {}, description: wooedtw.live.MonitorConfig settings (onset, calibration_s, settle_s, ...); onset_factor is chosen on training subjects.}
   folds:
     type: object
     additionalProperties: false

@@ -1,0 +1,53 @@
+# The live-sessions study (config sessions.enabled): sessions of every test subject,
+# monitors from training subjects only; see docs/live.md.
+
+
+rule live:
+    input:
+        unpack(live_inputs),
+    output:
+        summary=f"results/{LIVE}/summary.csv",
+        subjects=f"results/{LIVE}/subjects.csv",
+        matches=f"results/{LIVE}/matches.csv",
+        folds=f"results/{LIVE}/folds.csv",
+        timing=f"results/{LIVE}/timing.csv",
+        timeline=report(
+            f"results/{LIVE}/figures/timeline.png",
+            caption="../report/live_timeline.rst",
+            category="live sessions",
+        ),
+        delays=report(
+            f"results/{LIVE}/figures/delays.png",
+            caption="../report/live_delays.rst",
+            category="live sessions",
+        ),
+    log:
+        f"logs/{LIVE}.log",
+    conda:
+        "../envs/wooedtw.yaml"
+    threads: 1
+    resources:
+        runtime=30,
+        mem_mb=4000,
+    params:
+        actions=LIVE_ACTIONS,
+        mirror=config["sessions"]["mirror"],
+        session=config["sessions"]["session"],
+        out=lambda wildcards, output: str(Path(output.summary).parent),
+        monitor=config["sessions"]["monitor"],
+    script:
+        "../scripts/live.py"
+
+
+rule publish_live:
+    input:
+        summary=f"results/{LIVE}/summary.csv",
+    output:
+        directory(f"{PUBLISH}/{LIVE}"),
+    log:
+        f"logs/publish/{LIVE}.log",
+    conda:
+        "../envs/wooedtw.yaml"
+    shell:
+        f"(mkdir -p {{output}} && cp results/{LIVE}/*.csv {{output}}/ && cp -r"
+        f" results/{LIVE}/figures {{output}}/) 2> {{log}}"
