@@ -10,61 +10,16 @@ s <= t on template frame 0 and ends at (t, j):
     D(t, j) = M(t, j) + min(D(t-1, j-1), D(t-1, j), D(t, j-1))
 
 with ties to the diagonal, then (t-1, j), then (t, j-1). L(t, j) counts the path's cells
-and S(t, j) is its start frame. D(t, m-1) / L(t, m-1) is the mean local cost of the best
-complete match ending at t.
+and S(t, j) is its start frame. The monitor judges a path by its relative cost: D(t, j)
+over what a person standing still at rest would cost against template frames 0..j.
 
-numba's cache does not notice edits to `_kernels.cost_row`, which these kernels inline:
-after editing it, touch this file too (see the README's Layout section).
+The kernels here call nothing from other files, so numba's cache stays valid on its own.
 """
 
 from __future__ import annotations
 
 import numpy as np
 from numba import njit
-
-from .._kernels import cost_row
-
-
-@njit(cache=True)
-def spring_step(frame, wsum, ref, acc, cost, d, length, start, t):
-    """Advance one template's SPRING state (`d`, `length`, `start`, each (m,)) by stream
-    frame `t`; `frame` (K, 4) is a unit-quaternion frame, `ref` the weighted joint-major
-    template (K, 4, m). Before the first frame, `d` must be +inf everywhere."""
-    cost_row(frame, wsum, ref, acc, cost)
-    m = cost.shape[0]
-    diag_d, diag_l, diag_s = d[0], length[0], start[0]  # (t-1, 0)
-    left_d = cost[0]
-    left_l = 1
-    left_s = t
-    d[0], length[0], start[0] = left_d, left_l, left_s
-    for j in range(1, m):
-        up_d, up_l, up_s = d[j], length[j], start[j]  # (t-1, j)
-        best_d, best_l, best_s = diag_d, diag_l, diag_s
-        if up_d < best_d:
-            best_d, best_l, best_s = up_d, up_l, up_s
-        if left_d < best_d:
-            best_d, best_l, best_s = left_d, left_l, left_s
-        left_d = best_d + cost[j]
-        left_l = best_l + 1
-        left_s = best_s
-        diag_d, diag_l, diag_s = up_d, up_l, up_s
-        d[j], length[j], start[j] = left_d, left_l, left_s
-
-
-@njit(cache=True)
-def best_progress(d, length, start, first_j, limit, after):
-    """The template frame j >= `first_j` whose path has the smallest mean cost
-    ``d / length`` among those starting after stream frame `after`, and that mean; (-1,
-    inf) if none is below `limit`."""
-    best_j = -1
-    best = limit
-    for j in range(first_j, d.shape[0]):
-        if start[j] > after and length[j] > 0:
-            v = d[j] / length[j]
-            if v < best:
-                best = v
-                best_j = j
-    return best_j, best
 
 
 @njit(cache=True)
