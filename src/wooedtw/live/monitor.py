@@ -41,7 +41,7 @@ from ..alignment import reference_layout
 from ..online import OnlineAligner
 from ..settings import Settings
 from . import _spring
-from .templates import Template, relative, rest_pose
+from .templates import CONJUGATE, Template, relative, rest_pose
 
 
 @dataclass(frozen=True)
@@ -282,7 +282,7 @@ class Monitor:
             self._calib.append(f / norm)
             if len(self._calib) >= self.config.calibration_s * self.frame_rate:
                 rest = rest_pose(np.stack(self._calib))
-                self._rest_conj = rest * np.array([1.0, -1.0, -1.0, -1.0])
+                self._rest_conj = rest * CONJUGATE
                 self._after = t
             return FrameResult(t, "calibrating")
         if _spring.relative_frame(self._rest_conj, f, self._scratch) < 0:  # occluded joint
@@ -318,7 +318,7 @@ class Monitor:
         self._raw[self._still % self._still_n] = f
         if self._still and self._still % self._still_n == 0:
             rest = rest_pose(self._raw / np.linalg.norm(self._raw, axis=-1, keepdims=True))
-            self._rest_conj = rest * np.array([1.0, -1.0, -1.0, -1.0])
+            self._rest_conj = rest * CONJUGATE
 
     def _detect(self, t: int) -> FrameResult:
         best, best_ratio = -1, np.inf
@@ -343,11 +343,16 @@ class Monitor:
         self._detected = detected
         self._settled = 0
         self._asked = False
+        self._replay(v, first, t)
+
+    def _replay(self, v: int, first: int, t: int):
+        """Variant `v`'s aligner, reset and fed the buffered frames first..t."""
         al = self._aligners[v]
         al.reset()
         n = len(self._buffer)
-        for i in range(first, t + 1):
+        for i in range(max(first, t - n + 1), t + 1):
             al.push(self._buffer[i % n])
+        return al
 
     def _follow(self, t: int, rel: np.ndarray) -> FrameResult:
         v = self._active
@@ -427,12 +432,7 @@ class Monitor:
             best = best if self._end_cost[best] < self._end_cost[v] else v
         if best != v:
             v = best
-            al = self._aligners[v]
-            al.reset()
-            n = len(self._buffer)
-            for i in range(max(self._first, t - n + 1), t + 1):
-                al.push(self._buffer[i % n])
-            a = al.alignment()
+            a = self._replay(v, self._first, t).alignment()
             mean = a.cost / max(a.length, 1)
         ti, side, _, _ = self.variants[v]
         tmpl = self.templates[ti]
@@ -477,10 +477,11 @@ def best_match_cost(template: Template, recording) -> float:
         start = np.zeros(m, dtype=np.int64)
         bj = np.empty(1, dtype=np.int64)
         bc = np.empty(1)
+        wsum, offsets, first_j, end = np.array([w.sum()]), np.array([0, m]), np.array(
+            [m - 1]), np.empty(1)
         for t in range(len(rel)):
-            _spring.step_all(np.ascontiguousarray(rel[t]), refs, np.array([w.sum()]),
-                             np.array([0, m]), ones, acc, d, length, start, t,
-                             np.array([m - 1]), -1, bj, bc, np.empty(1))
+            _spring.step_all(np.ascontiguousarray(rel[t]), refs, wsum, offsets, ones, acc, d,
+                             length, start, t, first_j, -1, bj, bc, end)
             best = min(best, bc[0])
     return float(best)
 

@@ -26,6 +26,8 @@ VERSION = 1
 #: Quaternion signs of a joint's mirror image: UI-PRMD's mirror copies are (Y, X, Z) ->
 #: (Y, -X, -Z) in YXZ joint angles, which is (w, x, y, z) -> (w, -x, y, -z).
 MIRROR_SIGNS = np.array([1.0, -1.0, 1.0, -1.0])
+#: Multiplying a unit quaternion (w, x, y, z) by this gives its conjugate, the inverse.
+CONJUGATE = np.array([1.0, -1.0, -1.0, -1.0])
 
 
 def rest_pose(frames: np.ndarray) -> np.ndarray:
@@ -40,7 +42,7 @@ def rest_pose(frames: np.ndarray) -> np.ndarray:
 
 def relative(rest: np.ndarray, frames: np.ndarray) -> np.ndarray:
     """``rest^-1 * q`` per joint for frames (..., K, 4)."""
-    r = np.asarray(rest) * np.array([1.0, -1.0, -1.0, -1.0])
+    r = np.asarray(rest) * CONJUGATE
     q = np.asarray(frames)
     a, b, c, e = (r[..., i] for i in range(4))
     w, x, y, z = (q[..., i] for i in range(4))
