@@ -45,22 +45,40 @@ def _read(path) -> dict:
         raise ValueError(f"{path}: missing (run the study for this action first)") from None
 
 
+def fold_template(results: Path, action: str, ds: Dataset, table: pd.DataFrame, fold: int,
+                  mirror: bool = False, path_weighting: bool = False
+                  ) -> tuple[Template, list[str]]:
+    """The template of one study fold (its reference and CMA-ES weights, trained on the
+    fold's training subjects) and those training recordings."""
+    ref = _read(results / action / f"fold-{fold}" / "reference.json")["reference"]
+    w = _read(results / action / f"fold-{fold}" / "weights-cma.json")["weights"]
+    train = table[table.fold != fold].recording.tolist()
+    return make_template(ds, ref, w, train[::2], mirror=mirror,
+                         path_weighting=path_weighting, action=action), train
+
+
 def study_templates(results: Path, datasets: Mapping[str, Dataset],
                     folds: Mapping[str, pd.DataFrame], mirror: Sequence[str],
                     path_weighting: bool = False) -> dict[tuple[str, int], Template]:
     """Every (action, fold) template of a finished study under `results/<action>/`."""
-    out = {}
-    for action, ds in datasets.items():
-        table = folds[action]
-        for fold in sorted(table.fold.unique()):
-            ref = _read(results / action / f"fold-{fold}" / "reference.json")["reference"]
-            w = _read(results / action / f"fold-{fold}" / "weights-cma.json")["weights"]
-            train = table[table.fold != fold].recording.tolist()
-            out[action, int(fold)] = make_template(ds, ref, w, train[::2],
-                                                   mirror=action in mirror,
-                                                   path_weighting=path_weighting,
-                                                   action=action)
-    return out
+    return {(action, int(fold)): fold_template(results, action, ds, folds[action], int(fold),
+                                               action in mirror, path_weighting)[0]
+            for action, ds in datasets.items() for fold in sorted(folds[action].fold.unique())}
+
+
+def _subject_templates(subject, actions, folds, templates) -> list[Template]:
+    """Each action's template from the fold in which `subject` was a test subject."""
+    return [templates[a, int(folds[a][folds[a].subject == subject].fold.iloc[0])]
+            for a in actions if subject in set(folds[a].subject)]
+
+
+def _subject_classifier(subject, mine, datasets, folds) -> ActionClassifier | None:
+    """The action classifier of subjects sharing none of `subject`'s test folds."""
+    if len(mine) < 2:
+        return None
+    held = _held_out(subject, folds)
+    return ActionClassifier.fit({t.action: [r.rotations for r in datasets[t.action]
+                                            if r.subject not in held] for t in mine})
 
 
 def _held_out(subject: str, folds: Mapping[str, pd.DataFrame]) -> set[str]:
@@ -104,17 +122,13 @@ def session_study(datasets: Mapping[str, Dataset], folds: Mapping[str, pd.DataFr
 
     rows, matches = [], []
     for s in subjects:
-        mine = [templates[a, int(folds[a][folds[a].subject == s].fold.iloc[0])]
-                for a in actions if s in set(folds[a].subject)]
+        mine = _subject_templates(s, actions, folds, templates)
         held = _held_out(s, folds)
         train_subjects = [x for x in subjects if x not in held]
         # thresholds from at most `max_train` of them, spread deterministically
         step = max(1, len(train_subjects) // max_train)
         train_subjects = train_subjects[::step][:max_train]
-        clf = None
-        if len(mine) > 1:
-            clf = ActionClassifier.fit({t.action: [r.rotations for r in datasets[t.action]
-                                                   if r.subject not in held] for t in mine})
+        clf = _subject_classifier(s, mine, datasets, folds)
         best_f1, chosen = -1.0, grid[0]
         for factor in grid:  # thresholds from training subjects' sessions only
             cfg = replace(monitor_cfg, onset_factor=factor)
@@ -211,9 +225,8 @@ def run_files(results, actions: Sequence[str], out, mirror: Sequence[str] = (),
     tables["spring_subjects"] = spring["subjects"]
     subject = tables["subjects"].subject.iloc[0]
     sess = make_session({a: datasets[a] for a in actions
-                         if subject in set(folds[a].subject)}, subject)
-    mine = [tmpl[a, int(folds[a][folds[a].subject == subject].fold.iloc[0])] for a in actions
-            if subject in set(folds[a].subject)]
+                         if subject in set(folds[a].subject)}, subject, scfg)
+    mine = _subject_templates(subject, actions, folds, tmpl)
     tables["timing"] = pd.DataFrame([
         {"templates": len(mine), "variants": sum(len(t.variants()) for t in mine),
          "us_per_frame": frame_time(mine, sess)},
@@ -223,12 +236,9 @@ def run_files(results, actions: Sequence[str], out, mirror: Sequence[str] = (),
         atomic_write_csv(out / f"{name}.csv", table)
     from .. import figures as fig
 
-    clf = ActionClassifier.fit({t.action: [r.rotations for r in datasets[t.action]
-                                           if r.subject not in _held_out(subject, folds)]
-                                for t in mine}) if len(mine) > 1 else None
     chosen = float(tables["subjects"].onset_factor.iloc[0])
-    mon = Monitor(mine, replace(MonitorConfig.from_dict(dict(monitor_settings or {})),
-                                onset_factor=chosen), clf)
+    mon = Monitor(mine, replace(mcfg, onset_factor=chosen),
+                  _subject_classifier(subject, mine, datasets, folds))
     action, segment, events, _ = metrics.run(mon, sess)
     fig.session_timeline(sess, action, segment, events, out / "figures" / "timeline.png",
                          out / "figures" / "timeline.csv", metrics.ceiling(mine, sess))

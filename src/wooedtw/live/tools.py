@@ -9,7 +9,7 @@ import pandas as pd
 
 from ..recording import load
 from .classify import ActionClassifier
-from .evaluate import _read
+from .evaluate import fold_template
 from .templates import Template, make_template
 
 
@@ -34,6 +34,8 @@ def templates_of_study(results, actions: Sequence[str], fold: str = "0",
             pairs = [(x.rotations, r.rotations, x.segments, r.segments) for x in ds
                      if x.id != ref]
             weights = optimise_weights(pairs, CMAConfig(iterations=iterations)).weights
+            template = make_template(ds, ref, weights, ids[::2], mirror=action in mirror,
+                                     action=action)
         else:
             try:
                 k = int(fold)
@@ -42,11 +44,8 @@ def templates_of_study(results, actions: Sequence[str], fold: str = "0",
             table = pd.read_csv(results / action / "folds.csv", dtype={"subject": str})
             if k not in set(table.fold):
                 raise ValueError(f"--fold: {action} has no fold {k}")
-            ids = table[table.fold != k].recording.tolist()
-            ref = _read(results / action / f"fold-{k}" / "reference.json")["reference"]
-            weights = _read(results / action / f"fold-{k}" / "weights-cma.json")["weights"]
-        templates.append(make_template(ds, ref, weights, ids[::2], mirror=action in mirror,
-                                       action=action))
+            template, ids = fold_template(results, action, ds, table, k, action in mirror)
+        templates.append(template)
         train_reps[action] = [ds[i].rotations for i in ids]
     clf = ActionClassifier.fit(train_reps) if len(actions) > 1 else None
     return templates, clf
