@@ -82,12 +82,13 @@ class SegmentationError(ValueError):
 
 
 _MARKER = re.compile(r"^[LR][A-Z0-9]+$")
+_SIDES = (("Left ", "Right "), ("Right ", "Left "), ("l_", "r_"), ("r_", "l_"))
 
 
-def _mirror(name: str) -> str | None:
-    """The other side's name of a marker (LTOE <-> RTOE) or angle segment (Left <-> Right);
-    None for a name without a side (C7, Thorax)."""
-    for a, b in (("Left ", "Right "), ("Right ", "Left ")):
+def mirror_name(name: str) -> str | None:
+    """The other side's name of an angle segment or joint (Left <-> Right, l_ <-> r_) or of
+    a marker (LTOE <-> RTOE); None for a name without a side (C7, Thorax)."""
+    for a, b in _SIDES:
         if name.startswith(a):
             return b + name[len(a):]
     if _MARKER.match(name):
@@ -228,10 +229,10 @@ class SegmentSignal:
     def mirrored(self) -> SegmentSignal:
         """The same signal on the other side of the body (names without a side stay)."""
         def swap(names):
-            return tuple(_mirror(n) or n for n in names)
+            return tuple(mirror_name(n) or n for n in names)
 
         return replace(self, markers=swap(self.markers), distance=swap(self.distance),
-                       angle=(_mirror(self.angle) or self.angle) if self.angle else "")
+                       angle=(mirror_name(self.angle) or self.angle) if self.angle else "")
 
     def extract(self, angles: np.ndarray, positions: np.ndarray,
                 angle_names=None, marker_names=PLUGIN_GAIT_MARKERS) -> np.ndarray:
@@ -277,6 +278,11 @@ def _smoothed(signal: np.ndarray, thresholds: PhaseThresholds) -> np.ndarray | N
     return h
 
 
+def _rest(h: np.ndarray, frame_rate: float, thresholds: PhaseThresholds) -> float:
+    """The rest value: median of the first `baseline_s` seconds (at least one frame)."""
+    return float(np.median(h[:max(1, int(round(thresholds.baseline_s * frame_rate)))]))
+
+
 def excursion(signal: np.ndarray, frame_rate: float, thresholds: PhaseThresholds,
               direction: str) -> float:
     """How far `signal` moves from its rest at the start in `direction` ('drop' or 'rise'),
@@ -284,8 +290,7 @@ def excursion(signal: np.ndarray, frame_rate: float, thresholds: PhaseThresholds
     h = _smoothed(-signal if direction == "rise" else signal, thresholds)
     if h is None:
         return float("nan")
-    n_base = max(1, int(round(thresholds.baseline_s * frame_rate)))
-    return float(np.median(h[:n_base])) - float(h.min())
+    return _rest(h, frame_rate, thresholds) - float(h.min())
 
 
 def phases_from_signal(signal: np.ndarray, frame_rate: float, thresholds: PhaseThresholds,
@@ -307,8 +312,7 @@ def phases_from_signal(signal: np.ndarray, frame_rate: float, thresholds: PhaseT
     h = _smoothed(-signal if direction == "rise" else signal, thresholds)
     if h is None:
         raise SegmentationError(where, "no usable frame of the segment signal")
-    n_base = max(1, int(round(thresholds.baseline_s * frame_rate)))
-    standing = float(np.median(h[:n_base]))
+    standing = _rest(h, frame_rate, thresholds)
     low = float(h.min())
     moved = standing - low
     verb = "rises" if direction == "rise" else "drops"

@@ -20,6 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from ..recording import Dataset, atomic_write_text
+from ..segmenting import mirror_name
 
 FORMAT = "wooedtw-templates"
 VERSION = 1
@@ -54,14 +55,8 @@ def mirror_order(joint_names: Sequence[str]) -> np.ndarray:
     """For each joint, the index of its mirror (Left <-> Right, l_ <-> r_); itself if the
     selection has no mirror (midline joints, or one side kept of an exact mirror copy)."""
     names = list(joint_names)
-    out = []
-    for n in names:
-        other = None
-        for a, b in (("Left ", "Right "), ("Right ", "Left "), ("l_", "r_"), ("r_", "l_")):
-            if n.startswith(a):
-                other = b + n[len(a):]
-        out.append(names.index(other) if other in names else names.index(n))
-    return np.array(out)
+    return np.array([names.index(mirror_name(n)) if mirror_name(n) in names else k
+                     for k, n in enumerate(names)])
 
 
 def mirrored(frames: np.ndarray, joint_names: Sequence[str]) -> np.ndarray:
