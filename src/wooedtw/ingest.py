@@ -16,7 +16,7 @@ import numpy as np
 import pandas as pd
 
 from .recording import Dataset, Recording, segments_from_starts
-from .rotations import euler_to_wxyz, fill_gaps, relative_to_first
+from .rotations import euler_to_wxyz, fill_gaps, fill_missing, relative_to_first
 from .segmenting import (
     PLUGIN_GAIT_MARKERS,
     PhaseThresholds,
@@ -111,7 +111,15 @@ class UIPRMDOptions:
     rotations in that order ("YXZ" Cardan, as Vicon documents for joint angles); the root
     (first selected segment) is expressed relative to its first frame. All-zero angle rows
     (seen at the start of some files) count as missing: leading and trailing ones are
-    trimmed, inner runs up to `max_gap` frames are interpolated.
+    trimmed, inner runs up to `max_gap` frames are interpolated. A single segment's triple
+    of exact zeros is missing too (some files hold a joint zero-filled over long
+    stretches): runs up to `max_gap` are interpolated, longer ones and ones at either end
+    held at the nearest valid rotation and marked in `Recording.missing`.
+
+    Correctness: ``correct`` reads the correct executions, ``incorrect`` UI-PRMD's
+    incorrect ones (``Incorrect Segmented Movements`` or ``incorrect/``; ids end in
+    ``_inc``), ``both`` the two into one data set; each recording says which in
+    `Recording.correct`.
 
     Segments: from `signal` (default: the pelvis height) by the event rule `thresholds`.
     A recording whose signal gives no segments is refused; `min_share` is the share of
@@ -129,6 +137,10 @@ class UIPRMDOptions:
     signal: SegmentSignal = field(default_factory=lambda: SegmentSignal.preset("pelvis"))
     min_share: float = 1.0
     name: str = ""
+    correctness: str = "correct"
+
+
+CORRECTNESS = ("correct", "incorrect", "both")
 
 
 def _child(folder: Path, name: str) -> Path | None:
@@ -199,9 +211,10 @@ def read_uiprmd(folder: str | Path, options: UIPRMDOptions | None = None,
         the range its signal moved and the share of recordings affected.
     """
     opt = options or UIPRMDOptions()
-    vicon = uiprmd_folder(folder)
-    angle_dir = _child(vicon, "angles")
-    pos_dir = _child(vicon, "positions") or vicon / "positions"
+    if opt.correctness not in CORRECTNESS:
+        raise ValueError(f"correctness: must be one of {', '.join(CORRECTNESS)}, got "
+                         f"{opt.correctness!r}")
+    kinds = [False, True] if opt.correctness == "both" else [opt.correctness == "incorrect"]
     action = opt.name or opt.movement
     if not opt.joints:
         raise ValueError("joints: the selection is empty")
@@ -218,37 +231,38 @@ def read_uiprmd(folder: str | Path, options: UIPRMDOptions | None = None,
     sig.check_names(PLUGIN_GAIT_MARKERS, UIPRMD_SEGMENTS)
     sides = [sig, sig.mirrored()] if sig.side == "either" else [sig]
     cols = [UIPRMD_SEGMENTS.index(j) for j in opt.joints]
-    files = sorted(p for p in angle_dir.iterdir()
-                   if (m := _NAME.match(p.name)) and m.group(1) == opt.movement)
-    if not files:
-        raise ValueError(f"{angle_dir}: no files of movement {opt.movement}")
+    files = []
+    for inc in kinds:
+        sensor = uiprmd_folder(folder, incorrect=inc)
+        angle_dir = _child(sensor, "angles")
+        pos_dir = _child(sensor, "positions") or sensor / "positions"
+        found = sorted(p for p in angle_dir.iterdir()
+                       if (m := _NAME.match(p.name)) and m.group(1) == opt.movement
+                       and bool(m.group(4)) == inc)
+        if not found:
+            raise ValueError(f"{angle_dir}: no {'incorrect ' if inc else ''}files of "
+                             f"movement {opt.movement}")
+        files += [(p, pos_dir, inc) for p in found]
     read = []
-    for count, path in enumerate(files, start=1):
+    for count, (path, pos_dir, inc) in enumerate(files, start=1):
         mv, subject, rep, _, _ = _NAME.match(path.name).groups()
         raw = _read_table(path, 117).reshape(-1, 39, 3)
         pos_path = _position_file(pos_dir, path)
         pos = _read_table(pos_path, 117).reshape(-1, 39, 3)
         if len(pos) != len(raw):
             raise ValueError(f"{pos_path}: {len(pos)} frames, angles have {len(raw)}")
-        valid = np.abs(raw[:, cols]).sum(axis=(1, 2)) > 0
-        if not valid.any():
-            raise ValueError(f"{path}: every frame is zero")
-        first, last = np.flatnonzero(valid)[[0, -1]]
-        raw, pos, valid = raw[first:last + 1], pos[first:last + 1], valid[first:last + 1]
-        q = euler_to_wxyz(raw[:, cols], opt.euler)
-        q[~valid] = np.nan
-        q, _ = fill_gaps(q, opt.max_gap, str(path))
-        q[:, 0] = relative_to_first(q[:, 0])
+        q, held, raw, pos = _uiprmd_rotations(raw, pos, cols, opt, path)
         signals = [s.extract(raw, pos, UIPRMD_SEGMENTS) for s in sides]
-        read.append((f"{mv}_{subject}_{rep}", subject, path, pos_path, q, signals))
+        rid = f"{mv}_{subject}_{rep}{'_inc' if inc else ''}"
+        read.append((rid, subject, path, pos_path, q, signals, held, not inc))
         if progress is not None:
             progress(count, len(files))
     direction = sig.direction
     if direction == "auto":  # one direction for the whole data set, never per recording
-        direction = choose_direction([_livelier(s, opt) for *_, s in read], opt.frame_rate,
+        direction = choose_direction([_livelier(r[5], opt) for r in read], opt.frame_rate,
                                      opt.thresholds)
     recs, refused = [], []
-    for rid, subject, path, pos_path, q, signals in read:
+    for rid, subject, path, pos_path, q, signals, held, correct in read:
         k = 0
         if len(signals) == 2:  # side 'either': the side that moves further
             moved = [np.nan_to_num(excursion(s, opt.frame_rate, opt.thresholds, direction),
@@ -263,11 +277,34 @@ def read_uiprmd(folder: str | Path, options: UIPRMDOptions | None = None,
             continue
         recs.append(Recording(rid, q, seg, subject, opt.frame_rate, path.name,
                               signal=signals[k],
-                              signal_label=f"{sides[k].describe()} ({sig.unit})"))
+                              signal_label=f"{sides[k].describe()} ({sig.unit})",
+                              correct=correct, missing=held if held.any() else None))
     excluded = _refusals(action, sig, direction, refused, len(read), opt.min_share, report)
     label = f"{sig.describe()}{' or its mirror' if len(sides) == 2 else ''}, {direction}s"
     return Dataset(UIPRMD_ACTIONS.get(opt.movement, opt.movement), tuple(opt.joints),
                    tuple(opt.segment_names), tuple(recs), signal=label, excluded=excluded)
+
+
+def _uiprmd_rotations(raw, pos, cols, opt: UIPRMDOptions, path):
+    """Quaternions of the selected segments, the mask of held (unmeasured) frames, and the
+    raw angles and positions trimmed to the frames with any angle."""
+    zero = (raw[:, cols] == 0).all(axis=2)  # (T, K): a zero-filled triple is missing
+    valid = ~zero.all(axis=1)
+    if not valid.any():
+        raise ValueError(f"{path}: every frame is zero")
+    first, last = np.flatnonzero(valid)[[0, -1]]
+    keep = slice(first, last + 1)
+    raw, pos, valid, zero = raw[keep], pos[keep], valid[keep], zero[keep]
+    edges = np.diff(np.concatenate([[0], (~valid).astype(np.int8), [0]]))
+    for a, b in zip(np.flatnonzero(edges == 1), np.flatnonzero(edges == -1), strict=True):
+        if b - a > opt.max_gap:  # a whole stretch of frames lost: not a dropout to bridge
+            raise ValueError(f"{path}: frames {a + first}-{b + first - 1} are all zero "
+                             f"({b - a} > max_gap {opt.max_gap})")
+    q = euler_to_wxyz(raw[:, cols], opt.euler)
+    q[zero] = np.nan
+    q, held = fill_missing(q, opt.max_gap)
+    q[:, 0] = relative_to_first(q[:, 0])
+    return q, held, raw, pos
 
 
 def _livelier(signals, opt):

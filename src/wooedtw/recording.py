@@ -11,7 +11,10 @@ On disk (format version 1) a data set is a folder::
                          "segment_signal": "...", "excluded": [[recording, reason], ...]}
     manifest.csv        recording, subject, frames, frame_rate, source (one row each)
     recordings/<recording>.npz   rotations (T, K, 4) float64, segments (T,) int16,
-                                 optional truth (T,), signal (T,) and signal_label
+                                 optional truth (T,), signal (T,) and signal_label,
+                                 missing (T, K) bool
+    (manifest.csv has a column ``correct`` (true / false) where the data say whether each
+    repetition was done right, e.g. UI-PRMD's correct and incorrect executions)
 
 Segments are stored as indices into ``segment_names``. Every file is written to a temporary
 name and renamed into place, and a whole data set is written into a temporary folder that is
@@ -60,6 +63,11 @@ class Recording:
     signal : ndarray of float, shape (T,), optional
         The signal the segments were cut from (e.g. a marker height), NaN where missing;
         `signal_label` names it with its unit, e.g. 'RANK z (mm)'.
+    correct : bool, optional
+        Whether the repetition was done right (None where the data do not say).
+    missing : ndarray of bool, shape (T, K), optional
+        Frames of a joint that carry no measurement (a long dropout held at the nearest
+        valid rotation, `rotations.fill_missing`); a cost should leave them out.
     """
 
     id: str
@@ -71,6 +79,8 @@ class Recording:
     truth: np.ndarray | None = field(default=None, compare=False)
     signal: np.ndarray | None = field(default=None, compare=False)
     signal_label: str = field(default="", compare=False)
+    correct: bool | None = None
+    missing: np.ndarray | None = field(default=None, compare=False)
 
     @property
     def n_frames(self) -> int:
@@ -118,11 +128,20 @@ class Dataset:
     def renamed(self, action: str) -> Dataset:
         return replace(self, action=action)
 
+    @property
+    def labelled(self) -> bool:
+        """Whether every recording says if it was done right (`Recording.correct`)."""
+        return bool(self.recordings) and all(r.correct is not None for r in self.recordings)
+
     def manifest(self) -> pd.DataFrame:
-        return pd.DataFrame(
+        table = pd.DataFrame(
             [(r.id, r.subject, r.n_frames, r.frame_rate, r.source) for r in self.recordings],
             columns=MANIFEST_COLUMNS,
         )
+        if any(r.correct is not None for r in self.recordings):
+            table["correct"] = ["" if r.correct is None else str(r.correct).lower()
+                                for r in self.recordings]
+        return table
 
 
 def validate(ds: Dataset, where: str = "dataset") -> None:
@@ -155,6 +174,9 @@ def validate(ds: Dataset, where: str = "dataset") -> None:
             raise ValueError(f"{name}: segment index outside 0..{n_seg - 1}")
         if not r.frame_rate > 0:
             raise ValueError(f"{name}: frame rate must be positive, got {r.frame_rate}")
+        if r.missing is not None and np.shape(r.missing) != rot.shape[:2]:
+            raise ValueError(f"{name}: missing mask has shape {np.shape(r.missing)}, "
+                             f"expected {rot.shape[:2]}")
 
 
 def _atomic_write(path: Path, write) -> None:
@@ -195,6 +217,8 @@ def save(ds: Dataset, folder: str | os.PathLike) -> Path:
             if r.signal is not None:
                 arrays["signal"] = np.asarray(r.signal, dtype=np.float64)
                 arrays["signal_label"] = np.asarray(r.signal_label)
+            if r.missing is not None and np.any(r.missing):
+                arrays["missing"] = np.asarray(r.missing, dtype=bool)
             np.savez_compressed(tmp / "recordings" / f"{r.id}.npz", **arrays)
         meta = dict(format=FORMAT, version=VERSION, action=ds.action,
                     joint_names=list(ds.joint_names), segment_names=list(ds.segment_names))
@@ -254,6 +278,7 @@ def load(folder: str | os.PathLike) -> Dataset:
                 truth = z["truth"] if "truth" in z.files else None
                 signal = z["signal"] if "signal" in z.files else None
                 label = str(z["signal_label"]) if "signal_label" in z.files else ""
+                held = z["missing"].astype(bool) if "missing" in z.files else None
         except FileNotFoundError:
             raise ValueError(f"{path}: missing (listed in {man_path.name})") from None
         except (KeyError, ValueError, OSError) as exc:
@@ -263,8 +288,10 @@ def load(folder: str | os.PathLike) -> Dataset:
         if signal is not None and signal.shape != (rot.shape[0],):
             raise ValueError(f"{path}: signal has shape {signal.shape}, expected "
                              f"({rot.shape[0]},)")
+        correct = _correct(getattr(row, "correct", ""), man_path, row.recording)
         recs.append(Recording(str(row.recording), rot, seg, str(row.subject),
-                              float(row.frame_rate), str(row.source), truth, signal, label))
+                              float(row.frame_rate), str(row.source), truth, signal, label,
+                              correct, held))
     try:
         return Dataset(str(meta["action"]), tuple(meta["joint_names"]),
                        tuple(meta["segment_names"]), tuple(recs),
@@ -272,6 +299,16 @@ def load(folder: str | os.PathLike) -> Dataset:
                        tuple((str(a), str(b)) for a, b in meta.get("excluded", [])))
     except ValueError as exc:
         raise ValueError(f"{folder}: {exc}") from None
+
+
+def _correct(value, where, recording) -> bool | None:
+    text = str(value).strip().lower()
+    if text in ("", "nan", "none"):
+        return None
+    if text not in ("true", "false"):
+        raise ValueError(f"{where}: recording {recording}: correct must be true or false, "
+                         f"got {value!r}")
+    return text == "true"
 
 
 def segments_from_starts(starts: Sequence[int], n_frames: int, where: str) -> np.ndarray:

@@ -67,3 +67,36 @@ def fill_gaps(rotations: np.ndarray, max_gap: int, where: str) -> tuple[np.ndarr
             out[start:stop, k] = to_wxyz(slerp(np.arange(start, stop)))
             filled += length
     return out, filled
+
+
+def fill_missing(rotations: np.ndarray, max_gap: int) -> tuple[np.ndarray, np.ndarray]:
+    """Fill one joint's missing (NaN) frames without giving up on the recording.
+
+    Inner runs up to `max_gap` frames are interpolated spherically; longer runs and runs
+    touching the first or last frame are held at the nearest valid rotation, and a joint
+    never seen is held at the identity. Returns the filled copy and the mask (T, K) of the
+    held frames: they carry no measurement, and a cost should leave them out.
+    """
+    out = np.array(rotations, dtype=float)
+    missing = ~np.isfinite(out).all(axis=-1)
+    held = np.zeros(missing.shape, dtype=bool)
+    n = out.shape[0]
+    for k in np.flatnonzero(missing.any(axis=0)):
+        miss = missing[:, k]
+        if miss.all():
+            out[:, k] = (1.0, 0.0, 0.0, 0.0)
+            held[:, k] = True
+            continue
+        edges = np.diff(np.concatenate([[0], miss.astype(np.int8), [0]]))
+        for start, stop in zip(np.flatnonzero(edges == 1), np.flatnonzero(edges == -1),
+                               strict=True):
+            if start == 0 or stop == n or stop - start > max_gap:
+                held[start:stop, k] = True
+                continue
+            ends = from_wxyz(out[[start - 1, stop], k])
+            out[start:stop, k] = to_wxyz(Slerp([start - 1, stop], ends)(
+                np.arange(start, stop)))
+        valid = np.flatnonzero(~held[:, k])
+        for t in np.flatnonzero(held[:, k]):  # the nearest valid frame, earlier on ties
+            out[t, k] = out[valid[np.argmin(np.abs(valid - t))], k]
+    return out, held

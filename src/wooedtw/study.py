@@ -76,11 +76,12 @@ def make_dataset(source: Mapping, out) -> Dataset:
     segments = tuple(source.get("segments", SQUAT_SEGMENTS))
     if kind == "synthetic":
         ds = synth.generate(synth.SquatConfig.from_dict(dict(source.get("synth", {}))),
-                            progress=_progress("synth"))
+                            progress=_progress("synth"),
+                            correctness=source.get("correctness", "correct"))
     elif kind == "ui-prmd":
         kw = {"movement": source.get("movement", "m01"), "segment_names": segments,
               "name": name}
-        for key in ("euler", "frame_rate", "max_gap", "min_share"):
+        for key in ("euler", "frame_rate", "max_gap", "min_share", "correctness"):
             if key in source:
                 kw[key] = source[key]
         if source.get("joints"):  # the schema's default [] means "the reader's selection"

@@ -15,6 +15,12 @@ public. This generator produces data on which the paper's phenomena can honestly
 - the true time warp: every frame's position on a common action clock (`Recording.truth`,
   segment index plus progress through the segment, divided by the number of segments).
 
+**Incorrect squats** (`generate(cfg, correctness="incorrect")`): the same subjects, each
+doing `incorrect_reps` repetitions with one fault each, taken in turn from the enabled
+ones (`FAULTS`; a fault whose severity range is (0, 0) is off): too shallow, knees caving
+in (valgus), heels lifting, trunk falling forward. Their random draws come from a stream
+of their own, so the correct recordings are the same with or without them.
+
 Everything is deterministic from `SquatConfig.seed`. Joint angle ranges were checked
 against the UI-PRMD deep squats (see `docs` in the README, section "Synthetic squats").
 """
@@ -33,6 +39,13 @@ from .settings import Settings
 from .skeleton import JOINTS, SQUAT_SEGMENTS
 
 ARM_STYLES = ("forward", "crossed", "hips")
+#: The faults of incorrect squats: name -> (SquatConfig severity field, joints it shows in).
+FAULTS: dict[str, tuple[str, tuple[str, ...]]] = {
+    "shallow": ("shallow_share", ("l_thigh", "r_thigh", "l_shin", "r_shin", "hips")),
+    "knee_valgus": ("valgus_deg", ("l_thigh", "r_thigh", "l_shin", "r_shin")),
+    "heel_lift": ("heel_lift_deg", ("l_foot", "r_foot", "l_shin", "r_shin")),
+    "trunk_forward": ("trunk_forward_deg", ("hips", "spine", "chest")),
+}
 
 
 @dataclass(frozen=True)
@@ -76,6 +89,11 @@ class SquatConfig(Settings):
     gap_probability: float = 0.25  #: chance of an occlusion gap in a recording
     gap_frames: tuple[int, int] = (3, 12)  #: gap length
     max_gap: int = 30  #: longest gap that is filled
+    incorrect_reps: int = 2  #: incorrect repetitions per subject (correctness incorrect)
+    shallow_share: tuple[float, float] = (0.35, 0.6)  #: too shallow: share of own depth
+    valgus_deg: tuple[float, float] = (15.0, 30.0)  #: knees cave in: thigh adduction at depth
+    heel_lift_deg: tuple[float, float] = (20.0, 35.0)  #: heels lift: plantarflexion at depth
+    trunk_forward_deg: tuple[float, float] = (20.0, 35.0)  #: trunk falls forward at depth
 
     def check(self) -> None:
         if self.n_subjects < 1:
@@ -91,6 +109,15 @@ class SquatConfig(Settings):
             v = getattr(self, f.name)
             if isinstance(v, tuple) and (len(v) != 2 or v[0] > v[1]):
                 raise ValueError(f"synth.{f.name}: expected [low, high], got {list(v)}")
+        if self.incorrect_reps < 0:
+            raise ValueError(f"synth.incorrect_reps: must be >= 0, got {self.incorrect_reps}")
+        if not (0 <= self.shallow_share[0] and self.shallow_share[1] <= 1):
+            raise ValueError(f"synth.shallow_share: must lie in [0, 1], got "
+                             f"{list(self.shallow_share)}")
+
+    def faults(self) -> list[str]:
+        """The enabled faults (severity range not (0, 0))."""
+        return [name for name, (knob, _) in FAULTS.items() if max(getattr(self, knob)) > 0]
 
 
 
@@ -173,8 +200,10 @@ def _rot(flex=0.0, abd=0.0, twist=0.0):
                                degrees=True)
 
 
-def _joint_rotations(rng, cfg: SquatConfig, subj: _Subject, s, depth, t):
-    """(T, 19, 4) clean local rotations for a depth-share trajectory `s`."""
+def _joint_rotations(rng, cfg: SquatConfig, subj: _Subject, s, depth, t,
+                     fault: tuple[str, float] | None = None):
+    """(T, 19, 4) clean local rotations for a depth-share trajectory `s`; `fault` is
+    (name, severity) of an incorrect squat (the severity grows with the descent)."""
     sway = {j: [_smooth_noise(rng, t, cfg.sway_deg) for _ in range(3)] for j in JOINTS}
     d = depth * s
     lean = subj.lean
@@ -209,12 +238,38 @@ def _joint_rotations(rng, cfg: SquatConfig, subj: _Subject, s, depth, t):
         ang[f"{side}_hand"] = (_smooth_noise(rng, t, cfg.hand_deg),
                                _smooth_noise(rng, t, 0.5 * cfg.hand_deg),
                                _smooth_noise(rng, t, cfg.hand_deg))
+    if fault is not None:
+        _add_fault(ang, fault, s)
     out = np.empty((len(t), len(JOINTS), 4))
     for k, name in enumerate(JOINTS):
         flex, abd, twist = (np.broadcast_to(np.asarray(a, float), t.shape) for a in ang[name])
         sw = sway[name]
         out[:, k] = to_wxyz(_rot(flex + sw[0], abd + sw[1], twist + sw[2]))
     return out
+
+
+def _add_fault(ang: dict, fault: tuple[str, float], s) -> None:
+    """Change the joint angles of a squat the way `fault` does (not 'shallow', which is a
+    smaller depth); `s` is the descent's progress (0 standing, 1 at the bottom)."""
+    name, v = fault
+
+    def add(joint, flex=0.0, abd=0.0, twist=0.0):
+        f, a, w = ang[joint]
+        ang[joint] = (np.add(f, flex * s), np.add(a, abd * s), np.add(w, twist * s))
+
+    if name == "knee_valgus":  # thighs adduct and turn in, shins follow a little
+        add("l_thigh", abd=-v, twist=0.4 * v)
+        add("r_thigh", abd=v, twist=-0.4 * v)
+        add("l_shin", abd=-0.3 * v)
+        add("r_shin", abd=0.3 * v)
+    elif name == "heel_lift":  # plantarflexion instead of dorsiflexion, knees go forward
+        for side in "lr":
+            add(f"{side}_foot", flex=-v)
+            add(f"{side}_shin", flex=-0.3 * v)
+    elif name == "trunk_forward":  # the pelvis tilts and the spine folds further
+        add("hips", flex=v)
+        add("spine", flex=0.5 * v)
+        add("chest", flex=0.3 * v)
 
 
 def _corrupt(rng, cfg: SquatConfig, q):
@@ -238,10 +293,20 @@ def _corrupt(rng, cfg: SquatConfig, q):
 
 def generate_raw(cfg: SquatConfig | None = None):
     """Yield (recording id, subject, rotations with NaN gaps, segments, truth)."""
+    for rid, subject, q, seg, clock, _ in _generate_raw(cfg, False):
+        yield rid, subject, q, seg, clock
+
+
+def _generate_raw(cfg: SquatConfig | None, incorrect: bool):
+    """(id, subject, rotations with gaps, segments, truth, fault) of the correct squats, or
+    of the incorrect ones (fault = (name, severity))."""
     cfg = cfg or SquatConfig()
     cfg.check()
     rng = np.random.default_rng(cfg.seed)
     subjects = [_draw_subject(rng, cfg) for _ in range(cfg.n_subjects)]
+    if incorrect:
+        yield from _incorrect(cfg, subjects)
+        return
     reps = np.ones(cfg.n_subjects, dtype=int)
     extra = cfg.n_recordings - cfg.n_subjects
     while extra > 0:
@@ -255,20 +320,67 @@ def generate_raw(cfg: SquatConfig | None = None):
             depth = subj.depth * max(0.3, 1 + cfg.depth_jitter * rng.normal())
             q = _joint_rotations(rng, cfg, subj, s, min(depth, 1.0), t)
             yield f"s{si + 1:02d}_r{rep + 1:02d}", f"s{si + 1:02d}", _corrupt(rng, cfg, q), \
-                seg, clock
+                seg, clock, None
 
 
-def generate(cfg: SquatConfig | None = None, progress=None) -> Dataset:
-    """The synthetic squat data set, gaps filled, ready for the study."""
+def _incorrect(cfg: SquatConfig, subjects):
+    faults = cfg.faults()
+    if not faults:
+        raise ValueError("synth: every fault's severity range is [0, 0]; no incorrect "
+                         "squats to make")
+    rng = np.random.default_rng([cfg.seed, 2])  # a stream apart from the correct squats'
+    for si, subj in enumerate(subjects):
+        first = rng.integers(len(faults))
+        for rep in range(cfg.incorrect_reps):
+            name = faults[(first + rep) % len(faults)]
+            severity = float(rng.uniform(*getattr(cfg, FAULTS[name][0])))
+            seg, s, clock = _timeline(rng, cfg, subj)
+            t = np.arange(seg.size) / cfg.frame_rate
+            depth = subj.depth * max(0.3, 1 + cfg.depth_jitter * rng.normal())
+            if name == "shallow":
+                depth *= severity
+            q = _joint_rotations(rng, cfg, subj, s, min(depth, 1.0), t,
+                                 None if name == "shallow" else (name, severity))
+            yield f"s{si + 1:02d}_i{rep + 1:02d}", f"s{si + 1:02d}", _corrupt(rng, cfg, q), \
+                seg, clock, (name, severity)
+
+
+def fault_of(recording) -> str:
+    """The fault of a synthetic incorrect squat ('' for a correct one), from its source."""
+    for part in str(recording.source).split():
+        if part.startswith("fault="):
+            return part[len("fault="):]
+    return ""
+
+
+def generate(cfg: SquatConfig | None = None, progress=None,
+             correctness: str = "correct") -> Dataset:
+    """The synthetic squat data set, gaps filled, ready for the study.
+
+    `correctness`: ``correct`` (the default data set), ``incorrect`` (the same subjects'
+    faulty squats, see the module docstring) or ``both``; every recording says which in
+    `Recording.correct` (left None for the plain default, which makes no such claim).
+    """
     cfg = cfg or SquatConfig()
+    if correctness not in ("correct", "incorrect", "both"):
+        raise ValueError(f"correctness: must be correct, incorrect or both, got "
+                         f"{correctness!r}")
+    kinds = {"correct": [False], "incorrect": [True], "both": [False, True]}[correctness]
+    total = sum(cfg.n_subjects * cfg.incorrect_reps if inc else cfg.n_recordings
+                for inc in kinds)
     recs = []
-    for rid, subject, q, seg, clock in generate_raw(cfg):
-        filled, _ = fill_gaps(q, cfg.max_gap, rid)
-        filled /= np.linalg.norm(filled, axis=-1, keepdims=True)
-        # the root relative to its (measured) pose at the start, as ingestion does
-        filled[:, 0] = relative_to_first(filled[:, 0])
-        recs.append(Recording(rid, filled, seg, subject, cfg.frame_rate,
-                              f"wooedtw.synth seed={cfg.seed}", clock))
-        if progress is not None:
-            progress(len(recs), cfg.n_recordings)
+    for inc in kinds:
+        for rid, subject, q, seg, clock, fault in _generate_raw(cfg, inc):
+            filled, _ = fill_gaps(q, cfg.max_gap, rid)
+            filled /= np.linalg.norm(filled, axis=-1, keepdims=True)
+            # the root relative to its (measured) pose at the start, as ingestion does
+            filled[:, 0] = relative_to_first(filled[:, 0])
+            source = f"wooedtw.synth seed={cfg.seed}"
+            if fault is not None:
+                source += f" fault={fault[0]} severity={fault[1]:.3g}"
+            label = None if correctness == "correct" else fault is None
+            recs.append(Recording(rid, filled, seg, subject, cfg.frame_rate, source, clock,
+                                  correct=label))
+            if progress is not None:
+                progress(len(recs), total)
     return Dataset("squat", JOINTS, SQUAT_SEGMENTS, tuple(recs))

@@ -96,6 +96,11 @@ properties:
           maximum: 1
           description: Share of recordings that must be segmented (ui-prmd). 1 - any recording whose signal gives no segments stops ingestion; below 1 - up to that share is left out, each one reported in the log and in dataset.json.
           default: 1.0
+        correctness:
+          type: string
+          enum: [correct, incorrect, both]
+          description: Which executions to read (ui-prmd - its correct files, its incorrect ones, or both into one data set; synthetic - the generator's squats, its faulty ones, or both). Every recording then says whether it was done right.
+          default: correct
         thresholds:
           type: object
           additionalProperties: false
