@@ -19,6 +19,7 @@ include: "workflow/rules/scores.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/publish.smk"
 include: "workflow/rules/live.smk"
+include: "workflow/rules/assess.smk"
 
 
 rule all:
@@ -27,3 +28,4 @@ rule all:
         expand("results/{action}/figures/{figure}.png", action=ACTIONS, figure=FIGURES),
         expand("results/{action}/figures/segments.png", action=SIGNAL_ACTIONS),
         [f"results/{LIVE}/summary.csv"] if SESSIONS else [],
+        [f"results/{ASSESSED}/summary.csv"] if ASSESS else [],

@@ -42,6 +42,13 @@ if set(LIVE_ACTIONS) - set(ACTIONS):
     raise ValueError(
         f"sessions.actions: {sorted(set(LIVE_ACTIONS) - set(ACTIONS))} are not actions"
     )
+ASSESS = config["assessment"]["enabled"]
+ASSESSED = config["assessment"]["name"]
+ASSESS_ACTIONS = config["assessment"]["actions"] or ACTIONS
+if set(ASSESS_ACTIONS) - set(ACTIONS):
+    raise ValueError(
+        f"assessment.actions: {sorted(set(ASSESS_ACTIONS) - set(ACTIONS))} are not actions"
+    )
 # the grid's recursions that need CMA-ES weights of their own (the paper's are "plw")
 GRID_CMA = ["plain", "diagonal", "sym2"] if ABLATION else []
 if ABLATION:
@@ -79,6 +86,33 @@ def live_inputs(wildcards):
     """What the sessions study reads of every action's finished study."""
     files = {}
     for a in LIVE_ACTIONS:
+        files[f"{a}_dataset"] = f"results/{a}/dataset"
+        files[f"{a}_folds"] = f"results/{a}/folds.csv"
+        for k in FOLDS:
+            files[f"{a}_reference_{k}"] = f"results/{a}/fold-{k}/reference.json"
+            files[f"{a}_weights_{k}"] = f"results/{a}/fold-{k}/weights-cma.json"
+    return files
+
+
+def incorrect_source(wildcards):
+    """The source of an action's incorrect executions: the same source, read for them."""
+    src = source_of(wildcards)
+    src["correctness"] = "incorrect"
+    if src["source"] == "ui-prmd":
+        src["min_share"] = config["assessment"]["min_share"]
+    elif src["source"] != "synthetic":
+        raise ValueError(
+            f"assessment: {wildcards.action}: source {src['source']!r} has no incorrect "
+            "executions (ui-prmd and synthetic have)"
+        )
+    return src
+
+
+def assessment_inputs(wildcards):
+    """What the assessment study reads of every assessed action's finished study."""
+    files = {}
+    for a in ASSESS_ACTIONS:
+        files[f"{a}_incorrect"] = f"results/{a}/incorrect"
         files[f"{a}_dataset"] = f"results/{a}/dataset"
         files[f"{a}_folds"] = f"results/{a}/folds.csv"
         for k in FOLDS:

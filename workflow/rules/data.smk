@@ -14,6 +14,22 @@ rule dataset:
         "../scripts/dataset.py"
 
 
+rule incorrect_dataset:
+    output:
+        dataset=directory("results/{action}/incorrect"),
+    log:
+        "logs/dataset/{action}-incorrect.log",
+    conda:
+        "../envs/wooedtw.yaml"
+    resources:
+        runtime=10,
+        mem_mb=2000,
+    params:
+        source=incorrect_source,
+    script:
+        "../scripts/dataset.py"
+
+
 rule folds:
     input:
         dataset="results/{action}/dataset",

@@ -31,3 +31,5 @@ rule publish_action:
 rule publish:
     input:
         expand(f"{PUBLISH}/{{action}}/summary.csv", action=ACTIONS),
+        [f"{PUBLISH}/{LIVE}"] if SESSIONS else [],
+        [f"{PUBLISH}/{ASSESSED}"] if ASSESS else [],

@@ -123,6 +123,19 @@ properties:
       mirror: {type: array, items: {type: string}, default: [], description: Actions whose mirrored execution (other leg or arm) the monitor also recognises.}
       session: {type: object, default: {}, description: wooedtw.live.SessionConfig settings (seed, sets_per_action, reps_per_set, idle lengths, restless_share, ...).}
       monitor: {type: object, default: {}, description: wooedtw.live.MonitorConfig settings (onset, calibration_s, settle_s, ...); onset_factor is chosen on training subjects.}
+  assessment:
+    type: object
+    additionalProperties: false
+    description: The assessment study (docs/assessment.md) on top of the per-action study - correct vs incorrect repetitions of the test subjects, assessors from training subjects only.
+    default: {}
+    properties:
+      enabled: {type: boolean, default: false, description: Run the assessment study.}
+      name: {type: string, pattern: "^[A-Za-z0-9_-]+$", default: assessment, description: "Folder of its results (results/<name>/, published to <publish_dir>/<name>/)."}
+      actions: {type: array, items: {type: string}, default: [], description: Actions assessed (default - all); each needs incorrect executions (ui-prmd - its incorrect files; synthetic - the generator's faulty squats).}
+      mirror: {type: array, items: {type: string}, default: [], description: Actions whose mirrored execution (other leg or arm) is aligned to the mirrored reference.}
+      min_share: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.9, description: Share of the incorrect recordings that must be segmented; the rest are left out and named in the log and dataset.json.}
+      axes: {type: object, default: {}, description: "Per action, words for a joint's x, y, z rotation components in feedback (default - UI-PRMD [abduction, flexion, rotation], synthetic [flexion, twist, abduction])."}
+      settings: {type: object, default: {}, description: wooedtw.assess.evaluate.AssessmentConfig settings (prefixes, personal, path_weighting, seed, feedback_sample, c_grid).}
   folds:
     type: object
     additionalProperties: false

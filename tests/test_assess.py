@@ -1,0 +1,217 @@
+"""The assessor: features of a repetition's alignment, the linear model stored as numbers,
+feedback in words, and the study's protocol on synthetic correct and faulty squats."""
+
+import json
+
+import numpy as np
+import pandas as pd
+import pytest
+from scipy.spatial.transform import Rotation
+from sklearn.metrics import balanced_accuracy_score, confusion_matrix, roc_auc_score
+
+from wooedtw import synth
+from wooedtw.assess import Assessor, FeatureMaker, LinearModel, align_repetition
+from wooedtw.assess.evaluate import (
+    AssessmentConfig,
+    assess_action,
+    balanced_threshold,
+    metrics_of,
+    summarise,
+)
+from wooedtw.assess.features import free_features, rotvec_deg
+from wooedtw.folds import make_folds
+from wooedtw.live.templates import Template, mirrored
+from wooedtw.rotations import from_wxyz, to_wxyz
+
+
+@pytest.fixture(scope="module")
+def squats():
+    cfg = synth.SquatConfig(n_subjects=10, n_recordings=30, incorrect_reps=3)
+    return synth.generate(cfg), synth.generate(cfg, correctness="incorrect")
+
+
+def _template(ds, rid, mirror=False):
+    r = ds[rid]
+    return Template(ds.action, r.rotations, np.asarray(r.segments), ds.segment_names,
+                    ds.joint_names, np.ones(len(ds.joint_names)), r.frame_rate, rid, True,
+                    mirror)
+
+
+def _bend(rec, joint, degrees, segment, names):
+    """The recording with `joint` turned `degrees` further about its x axis (the synthetic
+    skeleton's flexion axis) in the frames of `segment`."""
+    q = rec.rotations.copy()
+    k = names.index(joint)
+    on = np.asarray(rec.segments) == segment
+    extra = Rotation.from_rotvec(np.tile([np.radians(degrees), 0, 0], (on.sum(), 1)))
+    q[on, k] = to_wxyz(from_wxyz(q[on, k]) * extra)
+    return q
+
+
+def test_a_repetition_against_itself_has_no_deviation(squats):
+    ok, _ = squats
+    rid = ok.recordings[0].id
+    t = _template(ok, rid)
+    maker = FeatureMaker(t)
+    x = maker.features(align_repetition(t, ok[rid].rotations))
+    names = np.array(maker.names)
+    assert len(x) == len(names)
+    kind = np.array([n.split("|")[0] for n in names])
+    assert np.abs(x[np.isin(kind, ["dev", "dist", "rom"])]).max() < 1e-4  # degrees
+    assert np.abs(x[kind == "time"]).max() < 1e-9 and abs(x[-1]) < 1e-9
+
+
+def test_a_known_extra_bend_is_found_where_it_was_made(squats):
+    ok, _ = squats
+    ref, other = ok.recordings[0], ok.recordings[0]
+    t = _template(ok, ref.id)
+    maker = FeatureMaker(t)
+    names = list(ok.joint_names)
+    bent = _bend(other, "l_shin", 25.0, 2, names)  # shin flexion is negative here
+    x = maker.features(align_repetition(t, bent))
+    s_n, k = len(t.segment_names), len(names)
+    dev = x[: s_n * k * 3].reshape(s_n, k, 3)
+    j = names.index("l_shin")
+    # 'is down', x (flexion); a few of the segment's pairs meet frames just outside it
+    assert dev[2, j, 0] == pytest.approx(25.0, abs=3.0)
+    rest = np.delete(dev.reshape(-1), np.ravel_multi_index((2, j, 0), dev.shape))
+    assert np.abs(rest).max() < 8.0  # elsewhere small (only the path around it moves)
+    # the feedback names it, in words, against a spread of 2 degrees everywhere
+    a = Assessor(t, LinearModel(np.zeros(len(x)), np.zeros(len(x)), np.ones(len(x)),
+                                np.zeros(len(x)), 0.0),
+                 np.zeros((s_n, k, 3)), np.full((s_n, k, 3), 2.0),
+                 ("flexion", "twist", "abduction"))
+    fb = a.feedback(x, n=3)
+    assert fb[0].joint == "l_shin" and fb[0].segment == "is down" and fb[0].axis == "flexion"
+    assert fb[0].text == (f"l_shin, is down: {dev[2, j, 0]:.0f} deg less flexion than the "
+                          "reference")
+
+
+def test_held_frames_never_enter_a_joints_features(squats):
+    ok, _ = squats
+    rid = ok.recordings[0].id
+    t = _template(ok, rid)
+    maker = FeatureMaker(t)
+    names = list(ok.joint_names)
+    q = _bend(ok[rid], "r_foot", 40.0, 2, names)
+    k = names.index("r_foot")
+    held = np.zeros(q.shape[:2], dtype=bool)
+    held[np.asarray(ok[rid].segments) == 2, k] = True  # the bent part is 'unmeasured'
+    x = maker.features(align_repetition(t, q, held))
+    s_n = len(t.segment_names)
+    dev = x[: s_n * len(names) * 3].reshape(s_n, len(names), 3)
+    assert np.nanmax(np.abs(dev[:, k])) < 3.0  # the 40 degrees are never seen
+    held[np.isin(ok[rid].segments, [1, 2, 3]), k] = True
+    x = maker.features(align_repetition(t, q, held))
+    dev = x[: s_n * len(names) * 3].reshape(s_n, len(names), 3)
+    assert np.isnan(dev[2, k]).all() and np.isfinite(np.delete(dev, k, axis=1)).all()
+    mostly = np.zeros(q.shape[:2], dtype=bool)
+    mostly[:, k] = True
+    al = align_repetition(t, q, mostly)
+    assert not al.used[k]
+    x2 = maker.features(al)
+    assert np.isnan(x2[: s_n * len(names) * 3].reshape(s_n, len(names), 3)[:, k]).all()
+    assert np.isnan(free_features(q, 120.0, mostly)[3 * k: 3 * k + 3]).all()
+
+
+def test_the_mirrored_execution_is_aligned_to_the_mirrored_side(squats):
+    ok, _ = squats
+    rid = ok.recordings[0].id
+    t = _template(ok, rid, mirror=True)
+    other_side = mirrored(ok[rid].rotations, ok.joint_names)
+    al = align_repetition(t, other_side)
+    assert al.mirrored
+    x = FeatureMaker(t).features(al)
+    assert np.abs(x[: 5 * 19 * 3]).max() < 1e-4
+
+
+def test_rotvec_deg_is_sign_invariant():
+    q = to_wxyz(Rotation.from_rotvec([[0.3, -0.2, 0.1]]))
+    assert np.allclose(rotvec_deg(q), rotvec_deg(-q))
+    assert np.allclose(rotvec_deg(q), np.degrees([[0.3, -0.2, 0.1]]))
+
+
+def test_linear_model_equals_the_fitted_sklearn_pipeline_and_survives_json(rng):
+    from sklearn.impute import SimpleImputer
+    from sklearn.linear_model import LogisticRegression
+    from sklearn.pipeline import make_pipeline
+    from sklearn.preprocessing import StandardScaler
+
+    x = rng.normal(size=(80, 6))
+    y = x[:, 0] + 0.5 * rng.normal(size=80) > 0
+    x[rng.random(x.shape) < 0.1] = np.nan
+    groups = np.repeat(np.arange(8), 10)
+    m = LinearModel.fit(x, y, groups, seed=1)
+    pipe = make_pipeline(SimpleImputer(strategy="median", keep_empty_features=True),
+                         StandardScaler(), LogisticRegression(
+                             C=m.C, class_weight="balanced", max_iter=5000, random_state=1))
+    pipe.fit(x, y.astype(int))
+    assert np.allclose(m.probability(x), pipe.predict_proba(x)[:, 1], atol=1e-9)
+    back = LinearModel.from_dict(json.loads(json.dumps(m.as_dict())))
+    assert np.array_equal(back.probability(x), m.probability(x))
+    with pytest.raises(ValueError, match="correct and incorrect"):
+        LinearModel.fit(x, np.zeros(80, bool), groups)
+
+
+def test_threshold_and_metrics_agree_with_sklearn(rng):
+    score = rng.normal(size=60)
+    y = score + rng.normal(size=60) > 0.3
+    c = balanced_threshold(score, y)
+    best = max(balanced_accuracy_score(y, score >= s) for s in score)
+    assert balanced_accuracy_score(y, score >= c) == pytest.approx(best)
+    table = pd.DataFrame({"correct": ~y, "p_incorrect": 1 / (1 + np.exp(-score)),
+                          "judged_correct": score < c})
+    m = metrics_of(table)
+    tn, fp, fn, tp = confusion_matrix(y, score >= c).ravel()
+    assert (m["tp"], m["fn"], m["fp"], m["tn"]) == (tp, fn, fp, tn)
+    assert m["roc_auc"] == pytest.approx(roc_auc_score(y, score))
+    assert m["balanced_accuracy"] == pytest.approx(balanced_accuracy_score(y, score >= c))
+
+
+def test_assessment_protocol_on_synthetic_faults(squats):
+    ok, bad = squats
+    folds = make_folds(ok, 3, 1)
+    from wooedtw.scoring import choose_reference, training_ids
+
+    files = {f: (choose_reference(ok, training_ids(folds, f))[0], np.ones(19))
+             for f in range(3)}
+    cfg = AssessmentConfig(personal=(1,), c_grid=(0.1,), feedback_sample=2)
+    res = assess_action("squat", ok, bad, folds, files, cfg)
+    pred = res["predictions"]
+    fold_of = dict(zip(folds.subject, folds.fold, strict=True))
+    # every test row is of a subject of that fold, each recording once per method
+    assert (pred.subject.map(fold_of) == pred.fold).all()
+    assert not pred.duplicated(["method", "recording"]).any()
+    full = pred[pred.method == "assessor"]
+    assert len(full) == len(ok) + len(bad)
+    # the personal reference's own repetitions are held out of its test rows
+    personal = pred[pred.method == "personal-k1"]
+    assert 0 < len(personal) < len(full)
+    per_fold, summary, paired = summarise(pred.assign(action="squat"))
+    auc = summary.set_index("method").roc_auc
+    assert auc["assessor"] > 0.85 and auc["no-alignment"] > 0.5
+    assert set(paired.method) == set(summary.method) - {"assessor"}
+    # feedback on faults names the joints the fault shows in, most of the time
+    fb = res["feedback"]
+    first = fb[fb["rank"] == 1].set_index("recording")
+    hits = [first.joint[r.id] in synth.FAULTS[synth.fault_of(r)][1]
+            for r in bad if r.id in first.index]
+    assert len(hits) >= 10 and np.mean(hits) >= 0.6
+    assert set(res["curves"].recording) <= set(first.index)
+
+
+def test_assessor_json_round_trip_and_template_mismatch(squats):
+    ok, bad = squats
+    t = _template(ok, ok.recordings[0].id)
+    maker = FeatureMaker(t)
+    reps = list(ok.recordings[1:]) + list(bad)
+    x = np.array([maker.features(align_repetition(t, r.rotations)) for r in reps])
+    y = np.array([r.correct is False for r in reps])
+    a = Assessor.fit(t, x, y, [r.subject for r in reps], grid=(0.1,))
+    back = Assessor.from_dict(json.loads(json.dumps(a.as_dict())), t)
+    v1, v2 = a.assess(bad.recordings[0].rotations), back.assess(bad.recordings[0].rotations)
+    assert v1 == v2 and not v1.correct and v1.feedback
+    small = Template(t.action, t.reference[:, :5], t.segments, t.segment_names,
+                     t.joint_names[:5], t.weights[:5], t.frame_rate)
+    with pytest.raises(ValueError, match="do not fit the template"):
+        Assessor.from_dict(a.as_dict(), small, "file.json")

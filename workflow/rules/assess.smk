@@ -1,0 +1,61 @@
+# The assessment study (config assessment.enabled): correct vs incorrect repetitions of
+# every test subject, assessors from training subjects only; see docs/assessment.md.
+
+
+rule assessment:
+    input:
+        unpack(assessment_inputs),
+    output:
+        summary=f"results/{ASSESSED}/summary.csv",
+        folds=f"results/{ASSESSED}/folds.csv",
+        paired=f"results/{ASSESSED}/paired.csv",
+        predictions=f"results/{ASSESSED}/predictions.csv",
+        feedback=f"results/{ASSESSED}/feedback.csv",
+        roc=report(
+            f"results/{ASSESSED}/figures/roc.png",
+            caption="../report/assess_roc.rst",
+            category="assessment",
+        ),
+        deviation=report(
+            f"results/{ASSESSED}/figures/deviation.png",
+            caption="../report/assess_deviation.rst",
+            category="assessment",
+        ),
+        check=report(
+            f"results/{ASSESSED}/figures/feedback.png",
+            caption="../report/assess_feedback.rst",
+            category="assessment",
+        ),
+    log:
+        f"logs/{ASSESSED}.log",
+    conda:
+        "../envs/wooedtw.yaml"
+    threads: 1
+    resources:
+        runtime=30,
+        mem_mb=4000,
+    params:
+        actions=ASSESS_ACTIONS,
+        mirror=config["assessment"]["mirror"],
+        settings=config["assessment"]["settings"],
+        axes=config["assessment"]["axes"],
+        out=lambda wildcards, output: str(Path(output.summary).parent),
+    script:
+        "../scripts/assess.py"
+
+
+rule publish_assessment:
+    input:
+        summary=f"results/{ASSESSED}/summary.csv",
+    output:
+        directory(f"{PUBLISH}/{ASSESSED}"),
+    log:
+        f"logs/publish/{ASSESSED}.log",
+    conda:
+        "../envs/wooedtw.yaml"
+    params:
+        src=lambda wildcards, input: str(Path(input.summary).parent),
+    shell:
+        "(mkdir -p {output} && for t in summary folds paired feedback; do"
+        " cp {params.src}/$t.csv {output}/; done && cp -r {params.src}/figures {output}/)"
+        " 2> {log}"
