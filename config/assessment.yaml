@@ -35,3 +35,10 @@ latency:
   reference_frames: [100, 200, 400, 600]
 figures:
   example_fraction: 1.0
+# the live sessions of the same subjects, mixing correct and incorrect repetitions: the
+# monitor judges each one it finds (docs/live.md, docs/assessment.md)
+sessions:
+  enabled: true
+  name: live-assess
+  mirror: [m03]
+  assess: true

@@ -215,3 +215,55 @@ def test_assessor_json_round_trip_and_template_mismatch(squats):
                      t.joint_names[:5], t.weights[:5], t.frame_rate)
     with pytest.raises(ValueError, match="do not fit the template"):
         Assessor.from_dict(a.as_dict(), small, "file.json")
+
+
+def test_the_monitor_judges_each_repetition_it_reports(tmp_path, squats):
+    from dataclasses import replace
+
+    from wooedtw.assess.evaluate import fit_assessor
+    from wooedtw.live import Monitor, SessionConfig, make_session, make_template, metrics
+    from wooedtw.live.monitor import MonitorConfig
+    from wooedtw.live.stream import run_stream
+    from wooedtw.live.templates import load_assessors, load_templates, save_templates
+
+    ok, bad = squats
+    both = replace(ok, recordings=tuple(replace(r, correct=True) for r in ok)
+                   + bad.recordings)
+    weighted = MonitorConfig(detector="weighted")  # synthetic heads and hands roam
+    # detection is not under test here (see test_live): the first subject whose session
+    # the monitor finds repetitions in, with the person's own squat as the template; the
+    # assessor learns from the other subjects only
+    for test_subject in ok.subjects:
+        train = [s for s in ok.subjects if s != test_subject]
+        own = [r.id for r in ok if r.subject == test_subject][0]
+        tmpl = make_template(ok, own, np.ones(19), [r.id for r in ok if r.subject in train][:8])
+        sess = make_session({"squat": both}, test_subject, SessionConfig(seed=3))
+        if len(metrics.run(Monitor([tmpl], weighted), sess)[2]) >= 2:
+            break
+    assert set(sess.correct) == {True, False}  # the session mixes both
+    judge = fit_assessor(replace(tmpl, path_weighting=True), ok, bad, train,
+                         AssessmentConfig(c_grid=(0.1,)))
+    mon = Monitor([tmpl], weighted, assessors={"squat": judge})
+    _, _, events, _ = metrics.run(mon, sess)
+    assert len(events) >= 2 and all(e.verdict is not None for e in events)
+    for e in events:
+        assert set(e.verdict) == {"correct", "p_incorrect", "feedback", "mirrored"}
+        assert (e.verdict["p_incorrect"] >= 0.5) == (not e.verdict["correct"])
+    matched, _ = metrics.match(sess, events)
+    c = metrics.correctness(matched)
+    assert c["judged"] == len(matched) > 0 and 0 <= c["correctness_accuracy"] <= 1
+    # the templates file carries the assessor; `wooedtw monitor` prints the verdicts
+    path = save_templates([tmpl], tmp_path / "t.json", assessors=[judge])
+    back = load_assessors(path, load_templates(path)[0])
+    assert set(back) == {"squat"} and back["squat"].template.path_weighting
+    out = tmp_path / "out.jsonl"
+    with out.open("w") as fh:
+        lines = (",".join(f"{v:.9f}" for v in f.ravel()) for f in sess.frames)
+        run_stream(Monitor(load_templates(path)[0], weighted, assessors=back), lines, fh)
+    printed = [json.loads(x) for x in out.read_text().splitlines()]
+    reps = [x for x in printed if x.get("event") == "repetition"]
+    assert len(reps) == len(events)
+    assert [r["verdict"]["correct"] for r in reps] == [e.verdict["correct"] for e in events]
+    with pytest.raises(ValueError, match="assessors: no template for"):
+        save_templates([replace(tmpl, action="other")], tmp_path / "x.json",
+                       assessors=[judge])

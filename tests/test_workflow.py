@@ -20,6 +20,16 @@ def snakemake(workdir, *args, configfile=TINY):
     return subprocess.run(cmd, capture_output=True, text=True, timeout=900)
 
 
+def run_tiny_with(tmp_path, **sections):
+    """The workflow on the tiny config with some sections added or replaced."""
+    cfg = yaml.safe_load(TINY.read_text())
+    cfg.update(sections)
+    path = tmp_path / "config.yaml"
+    path.write_text(yaml.safe_dump(cfg))
+    res = snakemake(tmp_path, configfile=path)
+    assert res.returncode == 0, res.stderr[-3000:]
+
+
 @pytest.fixture(scope="module")
 def tiny_run(tmp_path_factory):
     work = tmp_path_factory.mktemp("tiny")
@@ -137,13 +147,8 @@ def test_ablation_grid_run(tmp_path):
 def test_sessions_study_run(tmp_path):
     """The live-sessions rule end to end on the tiny synthetic study: both designs are
     scored on every test subject, with the figures and their CSVs."""
-    cfg = yaml.safe_load(TINY.read_text())
-    cfg["sessions"] = {"enabled": True, "monitor": {"detector": "weighted"},
-                       "session": {"sets_per_action": 1}}
-    path = tmp_path / "sessions.yaml"
-    path.write_text(yaml.safe_dump(cfg))
-    res = snakemake(tmp_path, configfile=path)
-    assert res.returncode == 0, res.stderr[-3000:]
+    run_tiny_with(tmp_path, sessions={"enabled": True, "monitor": {"detector": "weighted"},
+                                      "session": {"sets_per_action": 1}})
     live = tmp_path / "results" / "live"
     summary = pd.read_csv(live / "summary.csv")
     assert list(summary.design) == ["detect and follow", "SPRING only"]
@@ -154,3 +159,35 @@ def test_sessions_study_run(tmp_path):
     assert set(subjects.onset_factor) <= {0.4, 0.5, 0.6} and len(subjects) == 6
     assert (live / "figures" / "timeline.png").stat().st_size > 10_000
     assert len(pd.read_csv(live / "figures" / "timeline.csv")) > 1000
+
+
+def test_assessment_study_run(tmp_path):
+    """The assessment rules end to end on the tiny synthetic study (faulty squats made by
+    the generator): every method scored, figures with their CSVs, sessions judged by the
+    monitor, and `wooedtw templates --assess` on the finished study."""
+    from wooedtw.cli import main as cli
+    from wooedtw.live.templates import load_assessors, load_templates
+
+    run_tiny_with(tmp_path,
+                  assessment={"enabled": True, "settings": {
+                      "c_grid": [0.1], "personal": [1], "feedback_sample": 2}},
+                  sessions={"enabled": True, "assess": True,
+                            "monitor": {"detector": "weighted"},
+                            "session": {"sets_per_action": 1}})
+    out = tmp_path / "results" / "assessment"
+    summary = pd.read_csv(out / "summary.csv")
+    assert set(summary.method) == {"assessor", "assessor-uniform", "assessor-50%",
+                                   "assessor-75%", "cost-threshold", "no-alignment",
+                                   "personal-k1"}
+    assert summary.balanced_accuracy.between(0, 1).all()
+    assert (summary[summary.method == "assessor"].n == 9 + 12).all()  # 6 subjects x 2 faulty
+    for name in ("roc", "deviation", "feedback"):
+        assert (out / "figures" / f"{name}.png").stat().st_size > 10_000
+        assert len(pd.read_csv(out / "figures" / f"{name}.csv")) > 0
+    live = pd.read_csv(tmp_path / "results" / "live" / "summary.csv")
+    assert {"correctness_accuracy", "correctness_balanced_accuracy", "judged"} <= set(live)
+    results = tmp_path / "results"
+    assert cli(["templates", str(results), "squat", str(tmp_path / "t.json"), "--fold", "1",
+                "--assess"]) == 0
+    templates, _ = load_templates(tmp_path / "t.json")
+    assert set(load_assessors(tmp_path / "t.json", templates)) == {"squat"}

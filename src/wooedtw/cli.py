@@ -118,6 +118,9 @@ def _parser() -> argparse.ArgumentParser:
     tp.add_argument("--mirror", nargs="*", default=[],
                     help="actions whose mirrored execution counts too (other leg or arm)")
     tp.add_argument("--iterations", type=int, default=300, help="CMA-ES iterations (all)")
+    tp.add_argument("--assess", action="store_true",
+                    help="also fit an assessor per action (correct / incorrect with "
+                         "feedback) on the same subjects; needs results/<action>/incorrect")
 
     mo = sub.add_parser("monitor", help="follow a live stream: JSON lines per frame and event")
     mo.add_argument("templates", type=Path, help="templates JSON from 'wooedtw templates'")
@@ -298,23 +301,28 @@ def _sessions(args) -> int:
 
 def _templates(args) -> int:
     from .live.templates import save_templates
-    from .live.tools import templates_of_study
+    from .live.tools import assessors_of_study, templates_of_study
+    from .study import say
 
     templates, clf = templates_of_study(args.results, args.actions, args.fold, args.mirror,
                                         args.iterations)
-    save_templates(templates, args.out, clf)
+    assessors = (assessors_of_study(args.results, templates, args.fold, say)
+                 if args.assess else [])
+    save_templates(templates, args.out, clf, assessors)
     print(f"wrote {args.out}: {', '.join(t.action for t in templates)} "
-          f"({'fold ' + args.fold if args.fold != 'all' else 'all subjects'})")
+          f"({'fold ' + args.fold if args.fold != 'all' else 'all subjects'}"
+          f"{', with assessors' if assessors else ''})")
     return 0
 
 
 def _monitor(args) -> int:
     from .live.monitor import Monitor, MonitorConfig
     from .live.stream import run_stream
-    from .live.templates import load_templates
+    from .live.templates import load_assessors, load_templates
 
     templates, clf = load_templates(args.templates)
-    mon = Monitor(templates, MonitorConfig.from_dict(dict(args.settings)), clf)
+    mon = Monitor(templates, MonitorConfig.from_dict(dict(args.settings)), clf,
+                  load_assessors(args.templates, templates))
     if args.input is None:
         run_stream(mon, sys.stdin, strict=args.strict)
     else:

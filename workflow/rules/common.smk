@@ -91,6 +91,8 @@ def live_inputs(wildcards):
         for k in FOLDS:
             files[f"{a}_reference_{k}"] = f"results/{a}/fold-{k}/reference.json"
             files[f"{a}_weights_{k}"] = f"results/{a}/fold-{k}/weights-cma.json"
+        if config["sessions"]["assess"]:
+            files[f"{a}_incorrect"] = f"results/{a}/incorrect"
     return files
 
 

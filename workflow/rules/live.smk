@@ -35,6 +35,7 @@ rule live:
         session=config["sessions"]["session"],
         out=lambda wildcards, output: str(Path(output.summary).parent),
         monitor=config["sessions"]["monitor"],
+        assess=config["sessions"]["assess"],
     script:
         "../scripts/live.py"
 

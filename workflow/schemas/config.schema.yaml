@@ -123,6 +123,7 @@ properties:
       mirror: {type: array, items: {type: string}, default: [], description: Actions whose mirrored execution (other leg or arm) the monitor also recognises.}
       session: {type: object, default: {}, description: wooedtw.live.SessionConfig settings (seed, sets_per_action, reps_per_set, idle lengths, restless_share, ...).}
       monitor: {type: object, default: {}, description: wooedtw.live.MonitorConfig settings (onset, calibration_s, settle_s, ...); onset_factor is chosen on training subjects.}
+      assess: {type: boolean, default: false, description: "Sessions mix correct and incorrect repetitions (results/<action>/incorrect, as for the assessment study) and the monitor judges each one; the tables gain correctness accuracy on matched repetitions."}
   assessment:
     type: object
     additionalProperties: false

@@ -10,4 +10,5 @@ if TYPE_CHECKING:  # injected by Snakemake at run time
 
 with study.log_to(snakemake.log[0]):
     run_files("results", snakemake.params.actions, snakemake.params.out, snakemake.params.mirror,
-              snakemake.params.session, snakemake.params.monitor, progress=study.say)
+              snakemake.params.session, snakemake.params.monitor, progress=study.say,
+              assess=snakemake.params.assess)

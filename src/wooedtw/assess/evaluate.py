@@ -135,6 +135,22 @@ def _rows(table: pd.DataFrame, method: str, reps: Sequence[_Rep], p: np.ndarray,
                       "judged_correct": bool(pi < threshold)})
 
 
+def fit_assessor(template: Template, correct: Dataset, incorrect: Dataset,
+                 subjects: Sequence[str], cfg: AssessmentConfig | None = None,
+                 axis_names: Sequence[str] | None = None) -> Assessor:
+    """An assessor of `template`'s action fit on the correct and incorrect repetitions of
+    `subjects` (never the template's reference itself)."""
+    cfg = cfg or AssessmentConfig()
+    keep = set(subjects)
+    reps = [r for r in _repetitions(correct, incorrect)
+            if r.subject in keep and r.id != template.reference_id]
+    maker = FeatureMaker(template)
+    x = np.array([maker.features(align_repetition(template, r.frames, r.missing))
+                  for r in reps])
+    return Assessor.fit(template, x, [not r.correct for r in reps], [r.subject for r in reps],
+                        axis_names=axis_names, seed=cfg.seed, grid=cfg.c_grid)
+
+
 def assess_action(action: str, correct: Dataset, incorrect: Dataset, folds: pd.DataFrame,
                   fold_files: Mapping[int, tuple[str, np.ndarray]],
                   cfg: AssessmentConfig | None = None, mirror: bool = False,

@@ -52,6 +52,8 @@ def roc_curves(pred: pd.DataFrame, png, csv) -> pd.DataFrame:
 def deviation_profiles(deviation: pd.DataFrame, png, csv) -> pd.DataFrame:
     """Per action: how far incorrect repetitions depart from correct executions, per joint
     and segment (mean |z| of incorrect minus that of correct test repetitions)."""
+    order = {a: (list(dict.fromkeys(g.joint)), list(dict.fromkeys(g.segment)))
+             for a, g in deviation.groupby("action", sort=False)}
     table = (deviation.groupby(["action", "joint", "segment", "correct"], sort=False)["z"]
              .mean().unstack("correct").reset_index())
     table["incorrect_minus_correct"] = table[False] - table[True]
@@ -60,14 +62,15 @@ def deviation_profiles(deviation: pd.DataFrame, png, csv) -> pd.DataFrame:
     atomic_write_csv(csv, table)
     sns.set_theme(style="white")
     actions = list(dict.fromkeys(table.action))
-    fig, axes = plt.subplots(1, len(actions), figsize=(4.2 * len(actions), 6.0),
+    fig, axes = plt.subplots(1, len(actions), figsize=(5.4 * len(actions), 6.4),
                              squeeze=False)
-    for ax, a in zip(axes[0], actions, strict=True):
+    for n, (ax, a) in enumerate(zip(axes[0], actions, strict=True)):
         t = table[table.action == a]
         grid = t.pivot(index="joint", columns="segment", values="incorrect_minus_correct")
-        grid = grid.loc[list(dict.fromkeys(t.joint)), list(dict.fromkeys(t.segment))]
-        sns.heatmap(grid, ax=ax, cmap="rocket_r", vmin=0, cbar_kws={"label": "mean |z|, "
-                    "incorrect - correct"})
+        joints, segments = order[a]
+        sns.heatmap(grid.loc[joints, segments], ax=ax, cmap="rocket_r", vmin=0,
+                    yticklabels=n == 0 or joints != order[actions[0]][0],
+                    cbar_kws={"label": "mean |z|, incorrect - correct"})
         ax.set(title=a, xlabel="", ylabel="")
         ax.tick_params(axis="x", rotation=40)
     fig.suptitle("Where incorrect executions depart from correct ones (joint x segment)")

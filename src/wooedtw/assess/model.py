@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import warnings
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -238,6 +238,8 @@ class Assessor:
 
     def as_dict(self) -> dict:
         return {"action": self.template.action, "model": self.model.as_dict(),
+                "path_weighting": self.template.path_weighting,
+                "mirror": self.template.mirror,
                 "feature_names": self.feature_names,
                 "normal_mean": self.normal_mean.tolist(),
                 "normal_sd": np.where(np.isfinite(self.normal_sd), self.normal_sd,
@@ -247,7 +249,9 @@ class Assessor:
 
     @classmethod
     def from_dict(cls, d: dict, template: Template, where: str = "assessor") -> Assessor:
-        try:
+        try:  # the assessor's own recursion and sides, on the template's reference
+            template = replace(template, path_weighting=bool(d["path_weighting"]),
+                               mirror=bool(d["mirror"]))
             maker = FeatureMaker(template)
             if list(d["feature_names"]) != maker.names:
                 raise ValueError("its features do not fit the template")

@@ -81,6 +81,10 @@ def _subject_classifier(subject, mine, datasets, folds) -> ActionClassifier | No
                                             if r.subject not in held] for t in mine})
 
 
+def _fold_of(subject: str, table: pd.DataFrame) -> int:
+    return int(table[table.subject == subject].fold.iloc[0])
+
+
 def _held_out(subject: str, folds: Mapping[str, pd.DataFrame]) -> set[str]:
     """Subjects sharing any test fold with `subject`."""
     held = set()
@@ -96,7 +100,8 @@ def session_study(datasets: Mapping[str, Dataset], folds: Mapping[str, pd.DataFr
                   monitor_cfg: MonitorConfig | None = None,
                   grid: Sequence[float] = DEFAULT_GRID,
                   progress: Callable[[str], None] | None = None,
-                  design: type = Monitor, max_train: int = 10) -> dict[str, pd.DataFrame]:
+                  design: type = Monitor, max_train: int = 10,
+                  assessors: Mapping | None = None) -> dict[str, pd.DataFrame]:
     """Run the protocol of the module docstring.
 
     Returns
@@ -145,7 +150,10 @@ def session_study(datasets: Mapping[str, Dataset], folds: Mapping[str, pd.DataFr
             if f1 > best_f1:
                 best_f1, chosen = f1, factor
         sess = session_of(s, actions)
-        mon = design(mine, replace(monitor_cfg, onset_factor=chosen), clf)
+        judges = {t.action: assessors[t.action, _fold_of(s, folds[t.action])]
+                  for t in mine if assessors and (t.action, _fold_of(s, folds[t.action]))
+                  in assessors}
+        mon = design(mine, replace(monitor_cfg, onset_factor=chosen), clf, judges)
         action, segment, events, us = metrics.run(mon, sess)
         row = metrics.score(sess, action, segment, events)
         ca, cs = metrics.ceiling(mine, sess)
@@ -184,7 +192,8 @@ def session_study(datasets: Mapping[str, Dataset], folds: Mapping[str, pd.DataFr
         "end_delay_ms_median": float(all_matches.end_delay_ms.median()),
         "label_agreement": float(table.label_agreement.mean()),
         "ceiling_agreement": float(table.ceiling_agreement.mean()),
-        "us_per_frame_median": float(table.us_per_frame.median())}])
+        "us_per_frame_median": float(table.us_per_frame.median()),
+        **metrics.correctness(all_matches)}])
     return {"subjects": table, "matches": all_matches, "folds": per_fold,
             "summary": summary}
 
@@ -201,22 +210,54 @@ def frame_time(templates: Sequence[Template], session, repeats: int = 3) -> floa
     return float(np.median(times))
 
 
+def with_incorrect(results: Path, datasets: Mapping[str, Dataset],
+                   folds: Mapping[str, pd.DataFrame], templates, progress=None):
+    """Each action's correct and incorrect repetitions in one data set, the folds table
+    extended to the incorrect ones (a subject's fold), and an assessor per (action, fold)
+    fit on that fold's training subjects (WOOE-DTW's recursion on the fold's template)."""
+    from ..assess.evaluate import fit_assessor
+
+    merged, tables, assessors = {}, {}, {}
+    for a, ok in datasets.items():
+        bad = load(results / a / "incorrect")
+        table = folds[a]
+        fold_of = dict(zip(table.subject, table.fold, strict=False))
+        extra = pd.DataFrame([{"recording": r.id, "subject": r.subject,
+                               "fold": fold_of[r.subject]} for r in bad
+                              if r.subject in fold_of])
+        tables[a] = pd.concat([table, extra], ignore_index=True)
+        good = tuple(r if r.correct is not None else replace(r, correct=True) for r in ok)
+        merged[a] = replace(ok, recordings=good + tuple(r for r in bad if r.subject in fold_of))
+        for f in sorted(table.fold.unique()):
+            train = sorted(set(table[table.fold != f].subject))
+            assessors[a, int(f)] = fit_assessor(
+                replace(templates[a, int(f)], path_weighting=True), ok, bad, train)
+            if progress is not None:
+                progress(f"sessions: {a} fold {f} assessor fit")
+    return merged, tables, assessors
+
+
 def run_files(results, actions: Sequence[str], out, mirror: Sequence[str] = (),
               session_settings: Mapping | None = None,
               monitor_settings: Mapping | None = None, grid=DEFAULT_GRID,
-              progress=None) -> dict[str, pd.DataFrame]:
+              progress=None, assess: bool = False) -> dict[str, pd.DataFrame]:
     """`session_study` on a finished study's files (``results/<action>/dataset``,
     ``folds.csv``, ``fold-k/reference.json``, ``fold-k/weights-cma.json``); tables into
     `out` (subjects.csv, matches.csv, folds.csv, summary.csv, timing.csv) and figures into
     `out/figures` (the first subject's session timeline, the delay distributions), each
-    with its CSV."""
+    with its CSV. With `assess`, sessions mix correct and incorrect repetitions
+    (``results/<action>/incorrect``) and the monitor judges each one (`with_incorrect`)."""
     results, out = Path(results), Path(out)
     datasets = {a: load(results / a / "dataset").renamed(a) for a in actions}
     folds = {a: pd.read_csv(results / a / "folds.csv", dtype={"subject": str}) for a in actions}
     tmpl = study_templates(results, datasets, folds, mirror)
+    assessors = None
+    if assess:
+        datasets, folds, assessors = with_incorrect(results, datasets, folds, tmpl, progress)
     scfg = SessionConfig.from_dict(dict(session_settings or {}))
     mcfg = MonitorConfig.from_dict(dict(monitor_settings or {}))
-    tables = session_study(datasets, folds, tmpl, scfg, mcfg, grid, progress)
+    tables = session_study(datasets, folds, tmpl, scfg, mcfg, grid, progress,
+                           assessors=assessors)
     spring = session_study(datasets, folds, tmpl, scfg, mcfg, SPRING_GRID, progress,
                            SpringMonitor)
     tables["summary"] = pd.concat([tables["summary"].assign(design="detect and follow"),

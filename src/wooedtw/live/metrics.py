@@ -8,6 +8,8 @@
   movement onset (the first frame of the repetition's second segment: its first segment is
   rest, which no causal monitor can tell from idle) and, for the record, minus the true
   first frame; end = frame the monitor reported the end minus the true last frame.
+- **Correctness** (with assessors): of matched repetitions, the share whose verdict
+  (correct or not) is right, and the balanced accuracy over correct and incorrect ones.
 - **Label agreement**: share of session frames whose label (idle, or action and segment)
   the monitor gave right, live (what it said at that frame); for the true-start ceiling, the
   same aligner told each repetition's true first and last frame.
@@ -89,8 +91,11 @@ def match(session: Session, events) -> tuple[pd.DataFrame, int]:
         e, r = events[i], truth.iloc[k]
         onset = int(np.flatnonzero((session.repetition == r.repetition)
                                    & (session.segment != session.segment[r["first"]]))[0])
+        verdict = getattr(e, "verdict", None)
         rows.append({"repetition": int(r.repetition), "action": r.action,
                      "detected_action": e.action, "side": e.side, "iou": iou,
+                     "correct": r.correct,
+                     "judged_correct": verdict["correct"] if verdict else None,
                      "onset_delay_ms": (e.detected - onset) / session.frame_rate * 1e3,
                      "first_delay_ms": (e.detected - r["first"]) / session.frame_rate * 1e3,
                      "end_delay_ms": (e.reported - r["last"]) / session.frame_rate * 1e3})
@@ -116,4 +121,22 @@ def score(session: Session, action, segment, events) -> dict:
             if tp else np.nan,
             "onset_delay_ms": float(matched.onset_delay_ms.median()) if tp else np.nan,
             "end_delay_ms": float(matched.end_delay_ms.median()) if tp else np.nan,
-            "label_agreement": float(agree)}
+            "label_agreement": float(agree), **correctness(matched)}
+
+
+def correctness(matched: pd.DataFrame) -> dict:
+    """Of matched repetitions with a truth and a verdict: how many were judged right
+    (accuracy), and the mean of the shares of correct and of incorrect ones judged right
+    (balanced accuracy); NaN where there are none."""
+    if matched.empty or "judged_correct" not in matched:
+        return {"judged": 0, "correctness_accuracy": np.nan,
+                "correctness_balanced_accuracy": np.nan}
+    m = matched[matched.correct.notna() & matched.judged_correct.notna()]
+    if m.empty:
+        return {"judged": 0, "correctness_accuracy": np.nan,
+                "correctness_balanced_accuracy": np.nan}
+    truth, said = m.correct.astype(bool), m.judged_correct.astype(bool)
+    right = truth == said
+    shares = [right[truth == v].mean() for v in (True, False) if (truth == v).any()]
+    return {"judged": len(m), "correctness_accuracy": float(right.mean()),
+            "correctness_balanced_accuracy": float(np.mean(shares))}

@@ -125,6 +125,10 @@ class Repetition:
         Length in seconds, and that length over the reference's.
     segment_frames : dict
         Stream frames spent in each segment (by the alignment) against the reference's.
+    verdict : dict, optional
+        With an assessor for the action (`wooedtw.assess`): ``correct``,
+        ``p_incorrect``, ``feedback`` (joint, segment, axis, degrees, z and a line of text
+        for each deviation that stands out) and ``mirrored``.
     """
 
     action: str
@@ -139,6 +143,7 @@ class Repetition:
     tempo: float
     segment_frames: dict = field(default_factory=dict)
     reference_id: str = ""
+    verdict: dict | None = None
 
     def as_dict(self) -> dict:
         return {"event": "repetition", **{k: _plain(v) for k, v in self.__dict__.items()}}
@@ -177,6 +182,11 @@ class Monitor:
     templates : sequence of Template
         One per action (same joints and frame rate).
     config : MonitorConfig, optional
+    classifier : ActionClassifier, optional
+        Tells the actions apart (half-way and at the end of a repetition).
+    assessors : mapping of action -> wooedtw.assess.Assessor, optional
+        Judge each repetition when it ends (`Repetition.verdict`); about 10 ms once per
+        repetition, not per frame.
 
     Examples
     --------
@@ -186,9 +196,14 @@ class Monitor:
     ...     if out.event: print(out.event.action, out.event.first, out.event.last)
     """
 
-    def __init__(self, templates, config: MonitorConfig | None = None, classifier=None):
+    def __init__(self, templates, config: MonitorConfig | None = None, classifier=None,
+                 assessors=None):
         self.templates = list(templates)
         self.classifier = classifier
+        self.assessors = dict(assessors or {})
+        if set(self.assessors) - {t.action for t in self.templates}:
+            raise ValueError(f"assessors: for actions {sorted(self.assessors)}, the "
+                             f"templates {[t.action for t in self.templates]}")
         if classifier is not None and set(classifier.classes) - {t.action for t in templates}:
             raise ValueError(f"classifier: knows actions {list(classifier.classes)}, the "
                              f"templates {[t.action for t in templates]}")
@@ -446,6 +461,9 @@ class Monitor:
         ev = Repetition(tmpl.action, side, self._first, t, self._detected, t, float(mean),
                         float(mean / tmpl.cost_scale), n / self.frame_rate,
                         n / tmpl.n_frames, spent, tmpl.reference_id)
+        if tmpl.action in self.assessors:  # the frames as received, not rest-relative
+            ev.verdict = self.assessors[tmpl.action].assess(
+                self._recent(self._first, t)).as_dict()
         self.events.append(ev)
         return ev
 

@@ -115,6 +115,9 @@ class Session:
     actions : tuple of str
     recordings : tuple of str
         Recording id of each repetition, in order.
+    correct : tuple of (bool or None)
+        Whether each repetition was done right (`Recording.correct`; None where the data
+        do not say).
     """
 
     subject: str
@@ -126,18 +129,23 @@ class Session:
     idle_kind: np.ndarray
     actions: tuple[str, ...]
     recordings: tuple[str, ...]
+    correct: tuple = ()
 
     @property
     def n_frames(self) -> int:
         return int(self.frames.shape[0])
 
     def intervals(self) -> pd.DataFrame:
-        """One row per true repetition: repetition, action, recording, first, last."""
+        """One row per true repetition: repetition, action, recording, first, last,
+        correct."""
         rows = []
+        correct = self.correct or (None,) * len(self.recordings)
         for k, rid in enumerate(self.recordings):
             idx = np.flatnonzero(self.repetition == k)
-            rows.append((k, self.actions[self.action[idx[0]]], rid, int(idx[0]), int(idx[-1])))
-        return pd.DataFrame(rows, columns=["repetition", "action", "recording", "first", "last"])
+            rows.append((k, self.actions[self.action[idx[0]]], rid, int(idx[0]), int(idx[-1]),
+                         correct[k]))
+        return pd.DataFrame(rows, columns=["repetition", "action", "recording", "first", "last",
+                                           "correct"])
 
     def truth_table(self) -> pd.DataFrame:
         """Frame-level truth: frame, action (name or 'idle'), repetition, segment index."""
@@ -264,7 +272,7 @@ def make_session(datasets: dict[str, Dataset], subject: str,
         return "restless" if rng.random() < cfg.restless_share else "still"
 
     idle(cfg.lead_s, "still", order[0])
-    recordings, rep = [], 0
+    recordings, correct, rep = [], [], 0
     for s, action in enumerate(order):
         if s > 0:
             idle(rng.uniform(*cfg.idle_between_sets_s), idle_kind(), action)
@@ -276,6 +284,7 @@ def make_session(datasets: dict[str, Dataset], subject: str,
             r = datasets[action][pools[action].pop()]
             pieces.append((r.rotations, actions.index(action), rep, r.segments, ""))
             recordings.append(r.id)
+            correct.append(r.correct)
             rep += 1
     idle(cfg.lead_s, "still", order[-1])
     # joins: interpolate from each piece's last pose to the next one's first
@@ -300,4 +309,4 @@ def make_session(datasets: dict[str, Dataset], subject: str,
     return Session(subject, frames, rate, np.concatenate(parts["action"]),
                    np.concatenate(parts["repetition"]), np.concatenate(parts["segment"]),
                    np.concatenate(parts["idle_kind"]).astype(str), actions,
-                   tuple(recordings))
+                   tuple(recordings), tuple(correct))

@@ -153,9 +153,11 @@ class Template:
         return t
 
 
-def save_templates(templates: Sequence[Template], path, classifier=None) -> Path:
+def save_templates(templates: Sequence[Template], path, classifier=None,
+                   assessors: Sequence = ()) -> Path:
     """Write templates (and optionally the `ActionClassifier` that tells their actions
-    apart) to one JSON file, atomically; they must share joints."""
+    apart, and `wooedtw.assess.Assessor`s that judge their repetitions) to one JSON file,
+    atomically; they must share joints."""
     if not templates:
         raise ValueError("templates: none to write")
     joints = templates[0].joint_names
@@ -168,6 +170,11 @@ def save_templates(templates: Sequence[Template], path, classifier=None) -> Path
            "templates": [t.as_dict() for t in templates]}
     if classifier is not None:
         doc["classifier"] = classifier.as_dict()
+    if assessors:
+        unknown = {a.template.action for a in assessors} - {t.action for t in templates}
+        if unknown:
+            raise ValueError(f"assessors: no template for {sorted(unknown)}")
+        doc["assessors"] = [a.as_dict() for a in assessors]
     atomic_write_text(path, json.dumps(doc) + "\n")
     return Path(path)
 
@@ -199,6 +206,24 @@ def load_templates(path):
     except (KeyError, TypeError, ValueError) as exc:
         raise ValueError(f"{path}: bad classifier ({exc})") from None
     return templates, clf
+
+
+def load_assessors(path, templates: Sequence[Template]) -> dict:
+    """The assessors of a templates file, by action (empty if it has none); ValueError
+    names the file and the problem."""
+    from ..assess.model import Assessor
+
+    path = Path(path)
+    load_templates(path)  # a file that is not a templates file stops here, named
+    doc = json.loads(path.read_text())
+    by_action = {t.action: t for t in templates}
+    out = {}
+    for d in doc.get("assessors") or []:
+        action = d.get("action") if isinstance(d, dict) else None
+        if action not in by_action:
+            raise ValueError(f"{path}: assessor of {action!r} has no template")
+        out[action] = Assessor.from_dict(d, by_action[action], str(path))
+    return out
 
 
 def make_template(ds: Dataset, reference_id: str, weights, training_ids: Sequence[str], *,

@@ -49,3 +49,31 @@ def templates_of_study(results, actions: Sequence[str], fold: str = "0",
         train_reps[action] = [ds[i].rotations for i in ids]
     clf = ActionClassifier.fit(train_reps) if len(actions) > 1 else None
     return templates, clf
+
+
+def assessors_of_study(results, templates: Sequence[Template], fold: str = "0",
+                       progress=None) -> list:
+    """An assessor per template whose action has incorrect executions in the study
+    (``results/<action>/incorrect``, from the assessment rules), fit on the same subjects
+    as the template (fold `fold`'s training subjects, or all); WOOE-DTW's recursion."""
+    from dataclasses import replace
+
+    from ..assess.evaluate import fit_assessor
+
+    results = Path(results)
+    out = []
+    for t in templates:
+        bad_dir = results / t.action / "incorrect"
+        if not bad_dir.is_dir():
+            raise ValueError(f"{bad_dir}: missing (run the assessment rules for "
+                             f"{t.action} first, or leave out --assess)")
+        ok = load(results / t.action / "dataset")
+        subjects = ok.subjects
+        if fold != "all":
+            table = pd.read_csv(results / t.action / "folds.csv", dtype={"subject": str})
+            subjects = sorted(set(table[table.fold != int(fold)].subject))
+        out.append(fit_assessor(replace(t, path_weighting=True), ok, load(bad_dir),
+                                subjects))
+        if progress is not None:
+            progress(f"{t.action}: assessor fit on {len(subjects)} subjects")
+    return out
