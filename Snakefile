@@ -29,3 +29,4 @@ rule all:
         expand("results/{action}/figures/segments.png", action=SIGNAL_ACTIONS),
         [f"results/{LIVE}/summary.csv"] if SESSIONS else [],
         [f"results/{ASSESSED}/summary.csv"] if ASSESS else [],
+        ([f"results/{ASSESSED}/animations"] if ASSESS and config["assessment"]["animate"] else []),

@@ -22,6 +22,7 @@ from wooedtw.assess.features import free_features, rotvec_deg
 from wooedtw.folds import make_folds
 from wooedtw.live.templates import Template, mirrored
 from wooedtw.rotations import from_wxyz, to_wxyz
+from wooedtw.skeleton import SQUAT_SKELETON
 
 
 @pytest.fixture(scope="module")
@@ -267,3 +268,31 @@ def test_the_monitor_judges_each_repetition_it_reports(tmp_path, squats):
     with pytest.raises(ValueError, match="assessors: no template for"):
         save_templates([replace(tmpl, action="other")], tmp_path / "x.json",
                        assessors=[judge])
+
+
+def test_stick_figures_keep_their_bones_and_the_gif_has_every_shown_frame(tmp_path, squats):
+    from PIL import Image
+
+    from wooedtw.assess.animate import SKELETON_ENDS, SKELETON_OFFSETS, animate, synthetic_figure
+
+    ok, bad = squats
+    rec, ref = bad.recordings[0], ok.recordings[0]
+    fig = synthetic_figure(rec.rotations, ok.joint_names)
+    side = np.linalg.norm(fig.points[:, [b for _, b, _ in fig.bones]]
+                          - fig.points[:, [a for a, _, _ in fig.bones]], axis=-1)
+    names = [n for n, _ in SQUAT_SKELETON]
+    full = np.array([np.linalg.norm(SKELETON_OFFSETS[names[b]]) if b < len(names) else
+                     np.linalg.norm(SKELETON_ENDS[j[0]]) for _, b, j in fig.bones])
+    assert (side <= full + 1e-9).all()  # a bone seen from the side: at most its length
+    legs = [k for k, (_, b, _) in enumerate(fig.bones) if b < len(names)
+            and names[b].endswith(("shin", "foot"))]
+    assert np.allclose(side[:, legs].max(axis=0), full[legs], rtol=0.02)  # in the view
+    standing = synthetic_figure(np.tile([1.0, 0, 0, 0], (1, 19, 1)), ok.joint_names)
+    head, hips = standing.points[0, 4], standing.points[0, 0]
+    assert head[1] > hips[1] + 0.5 and abs(head[0] - hips[0]) < 1e-9  # upright
+    out = animate(rec.rotations[:60], ref.rotations, np.ones(19), np.asarray(ref.segments),
+                  ok.segment_names, ok.joint_names, synthetic_figure(
+                      rec.rotations[:60], ok.joint_names), synthetic_figure(
+                      ref.rotations, ok.joint_names), tmp_path / "a.gif", frame_rate=120,
+                  fps=20)
+    assert Image.open(out).n_frames == 10  # every 6th of 60 frames

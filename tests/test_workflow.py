@@ -184,6 +184,8 @@ def test_assessment_study_run(tmp_path):
     for name in ("roc", "deviation", "feedback"):
         assert (out / "figures" / f"{name}.png").stat().st_size > 10_000
         assert len(pd.read_csv(out / "figures" / f"{name}.csv")) > 0
+    gifs = sorted((out / "animations").glob("*.gif"))
+    assert len(gifs) == 2 and all(g.stat().st_size > 10_000 for g in gifs)
     live = pd.read_csv(tmp_path / "results" / "live" / "summary.csv")
     assert {"correctness_accuracy", "correctness_balanced_accuracy", "judged"} <= set(live)
     results = tmp_path / "results"

@@ -137,6 +137,18 @@ def _parser() -> argparse.ArgumentParser:
     lv.add_argument("--out", type=Path, required=True, help="folder for the tables")
     lv.add_argument("--mirror", nargs="*", default=[])
 
+    an = sub.add_parser("animate", help="GIF: a recording beside its reference under OE-DTW "
+                                        "and WOOE-DTW, deviating joints in red")
+    an.add_argument("results", type=Path, help="the study's results folder (results/)")
+    an.add_argument("action", help="action (folder under results/)")
+    an.add_argument("recording", help="recording id (correct or incorrect)")
+    an.add_argument("out", type=Path, help="GIF to write")
+    an.add_argument("--uiprmd", type=Path, default=None,
+                    help="UI-PRMD folder (marker positions for the stick figures)")
+    an.add_argument("--deviation", type=float, default=20.0,
+                    help="degrees from the matched reference frame that turn a joint red")
+    an.add_argument("--fps", type=float, default=20.0, help="frames per second of the GIF")
+
     i = sub.add_parser("info", help="recordings, subjects, frames, segment shares")
     i.add_argument("dataset", type=Path)
     i.add_argument("--ranges", action="store_true", help="also per-joint motion ranges")
@@ -259,6 +271,15 @@ def _regress(args) -> int:
     return 0 if passed else 1
 
 
+def _animate(args) -> int:
+    from .assess.animate import animate_recording
+
+    out = animate_recording(args.results, args.action, args.recording, args.out, args.uiprmd,
+                            deviation_deg=args.deviation, fps=args.fps)
+    print(f"wrote {out}")
+    return 0
+
+
 def _info(args) -> int:
     from .info import joint_ranges, summary
     from .recording import load
@@ -349,6 +370,7 @@ def main(argv: list[str] | None = None) -> int:
                 "reference": _reference, "weights": _weights, "score": _score,
                 "aggregate": _aggregate, "latency": _latency, "regress": _regress,
                 "sessions": _sessions, "templates": _templates, "monitor": _monitor,
+                "animate": _animate,
                 "live": _live}
     try:
         if args.command == "bench":

@@ -11,6 +11,7 @@ rule assessment:
         paired=f"results/{ASSESSED}/paired.csv",
         predictions=f"results/{ASSESSED}/predictions.csv",
         feedback=f"results/{ASSESSED}/feedback.csv",
+        sample=f"results/{ASSESSED}/figures/feedback.csv",
         roc=report(
             f"results/{ASSESSED}/figures/roc.png",
             caption="../report/assess_roc.rst",
@@ -42,6 +43,27 @@ rule assessment:
         out=lambda wildcards, output: str(Path(output.summary).parent),
     script:
         "../scripts/assess.py"
+
+
+rule animations:
+    input:
+        sample=f"results/{ASSESSED}/figures/feedback.csv",
+    output:
+        directory(f"results/{ASSESSED}/animations"),
+    log:
+        f"logs/{ASSESSED}-animations.log",
+    conda:
+        "../envs/wooedtw.yaml"
+    resources:
+        runtime=20,
+        mem_mb=2000,
+    params:
+        results=lambda wildcards, input: str(Path(input.sample).parents[2]),
+        assessed=ASSESSED,
+        per_action=config["assessment"]["animate"],
+        uiprmd=config["uiprmd_path"],
+    script:
+        "../scripts/animations.py"
 
 
 rule publish_assessment:

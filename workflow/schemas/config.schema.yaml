@@ -137,6 +137,7 @@ properties:
       min_share: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.9, description: Share of the incorrect recordings that must be segmented; the rest are left out and named in the log and dataset.json.}
       axes: {type: object, default: {}, description: "Per action, words for a joint's x, y, z rotation components in feedback (default - UI-PRMD [abduction, flexion, rotation], synthetic [flexion, twist, abduction])."}
       settings: {type: object, default: {}, description: wooedtw.assess.evaluate.AssessmentConfig settings (prefixes, personal, path_weighting, seed, feedback_sample, c_grid).}
+      animate: {type: integer, minimum: 0, default: 2, description: "GIFs per action (results/<name>/animations/) of the feedback-check sample: the recording beside its reference under OE-DTW and WOOE-DTW, deviating joints in red; 0 - none."}
   folds:
     type: object
     additionalProperties: false

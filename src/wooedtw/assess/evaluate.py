@@ -366,6 +366,27 @@ def _explain(feedback, deviation, assessor: Assessor, x, reps, test, flips, fold
                              "p_incorrect": v.probability, "rank": rank, **d.as_dict()})
 
 
+def fault_hits(feedback: pd.DataFrame, incorrect: Dataset) -> pd.DataFrame:
+    """Where the faults are known (the synthetic generator's), per fault: how often the
+    first feedback line, and any of them, names a joint the fault shows in."""
+    from ..synth import FAULTS, fault_of
+
+    fault = {r.id: fault_of(r) for r in incorrect}
+    fb = feedback[feedback.recording.map(fault).fillna("").astype(bool)] \
+        if not feedback.empty else feedback
+    if fb.empty:
+        return pd.DataFrame(columns=["fault", "repetitions", "first_line_hit", "any_line_hit"])
+    fb = fb.assign(fault=fb.recording.map(fault))
+    fb = fb.assign(hit=[j in FAULTS[f][1] for j, f in zip(fb.joint, fb.fault, strict=True)])
+    rows = []
+    for f, g in fb.groupby("fault"):
+        first = g[g["rank"] == 1]
+        rows.append({"fault": f, "repetitions": g.recording.nunique(),
+                     "first_line_hit": float(first.hit.mean()),
+                     "any_line_hit": float(g.groupby("recording").hit.any().mean())})
+    return pd.DataFrame(rows)
+
+
 def summarise(pred: pd.DataFrame) -> tuple[pd.DataFrame, pd.DataFrame, pd.DataFrame]:
     """(per action, fold and method), (per action and method: mean and sd over folds and
     the pooled confusion matrix) and the paired comparisons of the assessor with every
@@ -430,11 +451,15 @@ def run_files(results, actions: Sequence[str], out, mirror: Sequence[str] = (),
         for name, table in res.items():
             tables[name].append(table.assign(action=a))
     joined = {k: pd.concat(v, ignore_index=True) for k, v in tables.items()}
+    curves = joined.pop("curves")
     joined["folds"], joined["summary"], joined["paired"] = summarise(joined["predictions"])
+    hits = [fault_hits(joined["feedback"][joined["feedback"].action == a],
+                       load(results / a / "incorrect")).assign(action=a) for a in actions]
+    joined["feedback_hits"] = pd.concat(hits, ignore_index=True)
     for name, table in joined.items():
         atomic_write_csv(out / f"{name}.csv", table)
     figs = out / "figures"
     fig.roc_curves(joined["predictions"], figs / "roc.png", figs / "roc.csv")
     fig.deviation_profiles(joined["deviation"], figs / "deviation.png", figs / "deviation.csv")
-    fig.feedback_check(joined.pop("curves"), figs / "feedback.png", figs / "feedback.csv")
+    fig.feedback_check(curves, figs / "feedback.png", figs / "feedback.csv")
     return joined

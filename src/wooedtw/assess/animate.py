@@ -1,0 +1,288 @@
+"""A repetition beside its reference, replayed under the online alignment as it unfolds.
+
+Three stick figures per frame (the paper's supplementary video, for any recording): the
+repetition, the reference frame OE-DTW matches to it now (plain recursion, uniform
+weights) and the one WOOE-DTW matches (path-length weighting, the fold's CMA-ES weights).
+Bones of joints that depart from WOOE-DTW's matched reference frame by more than
+`deviation_deg` (rest-relative rotations, joints with at least a quarter of the mean
+weight) are drawn red. Written as a GIF with Pillow (a matplotlib dependency).
+
+Stick figures come from the UI-PRMD marker positions (Plug-in Gait markers, side view) or
+from forward kinematics of the synthetic skeleton (`SKELETON_OFFSETS`). The generator turns
+the legs' flexion about -x where the trunk's is about +x (any sign serves the alignment),
+so the figure reflects the leg rotations through the sagittal plane to bend the knees
+forward, as people do.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ..live.templates import relative, rest_pose
+from ..online import OnlineAligner
+from ..rotations import from_wxyz
+from ..skeleton import SQUAT_SKELETON
+
+#: Synthetic skeleton: offset of each joint from its parent in the parent's frame (m;
+#: x to the subject's right, y up, z forward); the hips sit 1 m above the floor.
+SKELETON_OFFSETS = {
+    "hips": (0.0, 1.0, 0.0), "spine": (0.0, 0.10, 0.0), "chest": (0.0, 0.20, 0.0),
+    "neck": (0.0, 0.25, 0.0), "head": (0.0, 0.10, 0.0),
+    "l_shoulder": (-0.04, 0.20, 0.0), "l_upper_arm": (-0.15, 0.0, 0.0),
+    "l_forearm": (0.0, -0.28, 0.0), "l_hand": (0.0, -0.25, 0.0),
+    "r_shoulder": (0.04, 0.20, 0.0), "r_upper_arm": (0.15, 0.0, 0.0),
+    "r_forearm": (0.0, -0.28, 0.0), "r_hand": (0.0, -0.25, 0.0),
+    "l_thigh": (-0.10, 0.0, 0.0), "l_shin": (0.0, -0.43, 0.0), "l_foot": (0.0, -0.43, 0.0),
+    "r_thigh": (0.10, 0.0, 0.0), "r_shin": (0.0, -0.43, 0.0), "r_foot": (0.0, -0.43, 0.0),
+}
+#: End points below the leaves (head top, hand and toe tips), in the leaf's frame.
+SKELETON_ENDS = {"head": (0.0, 0.15, 0.0), "l_hand": (0.0, -0.08, 0.0),
+                 "r_hand": (0.0, -0.08, 0.0), "l_foot": (0.0, -0.06, 0.15),
+                 "r_foot": (0.0, -0.06, 0.15)}
+
+#: UI-PRMD stick figure: points as means of Plug-in Gait markers, bones between points,
+#: and the angle segments whose deviation colours each bone.
+UIPRMD_POINTS = {
+    "HEAD": ("LFHD", "RFHD", "LBHD", "RBHD"), "C7": ("C7",), "PELV": ("LASI", "RASI", "LPSI",
+                                                                     "RPSI"),
+    "LSHO": ("LSHO",), "RSHO": ("RSHO",), "LELB": ("LELB",), "RELB": ("RELB",),
+    "LWR": ("LWRA", "LWRB"), "RWR": ("RWRA", "RWRB"), "LFIN": ("LFIN",), "RFIN": ("RFIN",),
+    "LHIP": ("LASI", "LPSI"), "RHIP": ("RASI", "RPSI"), "LKNE": ("LKNE",), "RKNE": ("RKNE",),
+    "LANK": ("LANK",), "RANK": ("RANK",), "LHEE": ("LHEE",), "RHEE": ("RHEE",),
+    "LTOE": ("LTOE",), "RTOE": ("RTOE",),
+}
+UIPRMD_BONES = (
+    ("HEAD", "C7", ("Head", "Left neck")), ("C7", "PELV", ("Thorax", "Right thorax")),
+    ("C7", "LSHO", ("Left clavicle",)), ("C7", "RSHO", ("Right clavicle",)),
+    ("LSHO", "LELB", ()), ("RSHO", "RELB", ()),
+    ("LELB", "LWR", ("Left radius",)), ("RELB", "RWR", ("Right radius",)),
+    ("LWR", "LFIN", ("Left wrist",)), ("RWR", "RFIN", ("Right wrist",)),
+    ("LHIP", "RHIP", ("Pelvis",)),
+    ("LHIP", "LKNE", ("Left femur",)), ("RHIP", "RKNE", ("Right femur",)),
+    ("LKNE", "LANK", ("Left knee", "Left tibia")), ("RKNE", "RANK", ("Right knee",
+                                                                     "Right tibia")),
+    ("LANK", "LHEE", ("Left foot",)), ("RANK", "RHEE", ("Right foot",)),
+    ("LHEE", "LTOE", ("Left foot",)), ("RHEE", "RTOE", ("Right foot",)),
+    ("LANK", "LTOE", ("Left foot",)), ("RANK", "RTOE", ("Right foot",)),
+)
+
+
+@dataclass(frozen=True)
+class Figure:
+    """Stick-figure points (T, P, 2) in a side view and the bones: (point a, point b,
+    joint names whose deviation colours the bone)."""
+
+    points: np.ndarray
+    bones: tuple[tuple[int, int, tuple[str, ...]], ...]
+
+
+def synthetic_figure(rotations: np.ndarray, joint_names) -> Figure:
+    """Forward kinematics of the synthetic skeleton, seen from the side (z forward,
+    y up)."""
+    names = list(joint_names)
+    t = rotations.shape[0]
+    world, pos = {}, {}
+    legs = ("thigh", "shin", "foot")
+    for name, par in SQUAT_SKELETON:
+        r = rotations[:, names.index(name)]
+        q = from_wxyz(r * [1.0, -1.0, -1.0, 1.0] if name.endswith(legs) else r)
+        off = np.asarray(SKELETON_OFFSETS[name])
+        if par is None:
+            world[name], pos[name] = q, np.tile(off, (t, 1))
+        else:
+            world[name] = world[par] * q
+            pos[name] = pos[par] + world[par].apply(off)
+    points = [pos[n] for n, _ in SQUAT_SKELETON]
+    labels = [n for n, _ in SQUAT_SKELETON]
+    bones = []
+    for name, par in SQUAT_SKELETON:
+        if par is not None:  # the bone from the parent is turned by the parent's joint
+            bones.append((labels.index(par), labels.index(name), (par,)))
+    for leaf, off in SKELETON_ENDS.items():
+        points.append(pos[leaf] + world[leaf].apply(np.asarray(off)))
+        bones.append((labels.index(leaf), len(points) - 1, (leaf,)))
+    p = np.stack(points, axis=1)
+    return Figure(p[..., [2, 1]], tuple(bones))
+
+
+def uiprmd_figure(positions: np.ndarray, marker_names) -> Figure:
+    """The UI-PRMD stick figure from marker positions (T, 39, 3), in the sagittal plane
+    (the horizontal axis across the shoulders is left out; z is up)."""
+    names = list(marker_names)
+    pts = np.stack([positions[:, [names.index(m) for m in ms]].mean(axis=1)
+                    for ms in UIPRMD_POINTS.values()], axis=1)
+    keys = list(UIPRMD_POINTS)
+    across = np.abs(pts[0, keys.index("LSHO"), :2] - pts[0, keys.index("RSHO"), :2])
+    forward = int(np.argmin(across))  # the horizontal axis the shoulders do not span
+    bones = tuple((keys.index(a), keys.index(b), j) for a, b, j in UIPRMD_BONES)
+    return Figure(pts[..., [forward, 2]], bones)
+
+
+def uiprmd_positions(root, recording, joint_names) -> np.ndarray:
+    """The marker positions of a UI-PRMD recording, trimmed to its angle frames (the
+    reader drops leading and trailing all-zero angle rows)."""
+    from ..ingest import UIPRMD_SEGMENTS, _child, _position_file, _read_table, uiprmd_folder
+
+    incorrect = recording.id.endswith("_inc")
+    sensor = uiprmd_folder(root, incorrect=incorrect)
+    angles = _child(sensor, "angles") / recording.source
+    raw = _read_table(angles, 117).reshape(-1, 39, 3)
+    pos = _read_table(_position_file(_child(sensor, "positions") or sensor / "positions",
+                                     angles), 117).reshape(-1, 39, 3)
+    cols = [UIPRMD_SEGMENTS.index(j) for j in joint_names]
+    valid = np.flatnonzero(~(raw[:, cols] == 0).all(axis=(1, 2)))
+    pos = pos[valid[0]: valid[-1] + 1]
+    if len(pos) != recording.n_frames:
+        raise ValueError(f"{angles}: {len(pos)} position frames for {recording.n_frames} "
+                         "angle frames")
+    return np.where(pos == 0, np.nan, pos)  # zero-filled markers are missing
+
+
+def deviating(frames, reference, matched, weights, deviation_deg) -> np.ndarray:
+    """(T, K) bool: joints whose rest-relative rotation departs from the matched
+    reference frame's by more than `deviation_deg` (joints with little weight never)."""
+    q = relative(rest_pose(frames[: max(1, len(frames) // 10)]), frames)
+    r = relative(rest_pose(reference[: max(1, len(reference) // 10)]), reference)[matched]
+    d = relative(r, q)
+    angle = np.degrees(2 * np.arccos(np.clip(np.abs(d[..., 0]), 0, 1)))
+    w = np.asarray(weights, dtype=float)
+    return (angle > deviation_deg) & (w >= 0.25 * w.mean())[None, :]
+
+
+def estimates(frames, reference, weights, path_weighting: bool) -> np.ndarray:
+    """The reference frame the online aligner matches to each input frame, as it goes."""
+    al = OnlineAligner(reference, weights, path_weighting=path_weighting)
+    return np.array([al.push(f) for f in frames])
+
+
+def animate(frames, reference, weights, segments, segment_names, joint_names, fig_in: Figure,
+            fig_ref: Figure, out, *, title: str = "", frame_rate: float = 100.0,
+            fps: float = 20.0, deviation_deg: float = 20.0) -> Path:
+    """Write the three-panel GIF (see the module docstring) to `out`, atomically."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.animation import FuncAnimation, PillowWriter
+
+    oe = estimates(frames, reference, np.ones(len(joint_names)), False)
+    wooe = estimates(frames, reference, weights, True)
+    off = deviating(frames, reference, wooe, weights, deviation_deg)
+    names = list(joint_names)
+    step = max(1, int(round(frame_rate / fps)))
+    shown = np.arange(0, len(frames), step)
+    both = np.concatenate([fig_in.points.reshape(-1, 2), fig_ref.points.reshape(-1, 2)])
+    lo, hi = np.nanmin(both, axis=0), np.nanmax(both, axis=0)
+    pad = 0.08 * (hi - lo).max()
+    fig, axes = plt.subplots(1, 3, figsize=(10.5, 4.0))
+    panels = [(axes[0], fig_in, None, "this repetition"),
+              (axes[1], fig_ref, oe, "reference, OE-DTW"),
+              (axes[2], fig_ref, wooe, "reference, WOOE-DTW")]
+    lines = []
+    for ax, f, _, _ in panels:
+        ax.set(xlim=(lo[0] - pad, hi[0] + pad), ylim=(lo[1] - pad, hi[1] + pad),
+               aspect="equal", xticks=[], yticks=[])
+        lines.append([ax.plot([], [], lw=2.5, solid_capstyle="round")[0] for _ in f.bones])
+    heads = [ax.set_title("") for ax, *_ in panels]
+    fig.suptitle(title, fontsize=9)
+    fig.subplots_adjust(top=0.8)
+
+    def draw(n):
+        i = shown[n]
+        for (_, f, est, label), ls, head in zip(panels, lines, heads, strict=True):
+            k = i if est is None else est[i]
+            for (a, b, joints), line in zip(f.bones, ls, strict=True):
+                line.set_data(f.points[k, [a, b], 0], f.points[k, [a, b], 1])
+                red = est is None and any(j in names and off[i, names.index(j)]
+                                          for j in joints)
+                line.set_color("crimson" if red else "0.25")
+            seg = segment_names[segments[k]] if est is not None else ""
+            head.set_text(f"{label}\n{'frame ' + str(i) if est is None else 'reference frame '}"
+                          f"{'' if est is None else k} {seg}")
+            head.set_fontsize(8)
+        return [x for ls in lines for x in ls] + heads
+
+    anim = FuncAnimation(fig, draw, frames=len(shown), blit=False)
+    out = Path(out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=out.parent, prefix=f".{out.name}.", suffix=".gif")
+    os.close(fd)
+    try:
+        anim.save(tmp, writer=PillowWriter(fps=fps), dpi=72)
+        os.replace(tmp, out)
+    finally:
+        plt.close(fig)
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+    return out
+
+
+def animate_recording(results, action: str, recording: str, out, uiprmd=None,
+                      **kwargs) -> Path:
+    """`animate` one recording of a finished study (``results/<action>/dataset`` or
+    ``incorrect``) against the reference and CMA-ES weights of the fold in which its
+    subject was a test subject. UI-PRMD recordings need the data folder `uiprmd` for
+    their marker positions."""
+    import pandas as pd
+
+    from ..live.evaluate import _read
+    from ..recording import load
+    from ..skeleton import JOINTS
+
+    results = Path(results)
+    ok = load(results / action / "dataset")
+    sets = [ok] + ([load(results / action / "incorrect")]
+                   if (results / action / "incorrect").is_dir() else [])
+    rec = next((r for ds in sets for r in ds if r.id == recording), None)
+    if rec is None:
+        raise ValueError(f"{results / action}: no recording {recording!r}")
+    folds = pd.read_csv(results / action / "folds.csv", dtype={"subject": str})
+    mine = folds[folds.subject == rec.subject]
+    if mine.empty:
+        raise ValueError(f"{results / action}/folds.csv: subject {rec.subject} is in no fold")
+    k = int(mine.fold.iloc[0])
+    ref = ok[_read(results / action / f"fold-{k}" / "reference.json")["reference"]]
+    weights = np.asarray(_read(results / action / f"fold-{k}" / "weights-cma.json")
+                         ["weights"], dtype=float)
+    if set(ok.joint_names) <= set(JOINTS):
+        fig_in = synthetic_figure(rec.rotations, ok.joint_names)
+        fig_ref = synthetic_figure(ref.rotations, ok.joint_names)
+    else:
+        from ..segmenting import PLUGIN_GAIT_MARKERS
+
+        if uiprmd is None:
+            raise ValueError("--uiprmd: the UI-PRMD folder is needed for marker positions")
+        fig_in = uiprmd_figure(uiprmd_positions(uiprmd, rec, ok.joint_names),
+                               PLUGIN_GAIT_MARKERS)
+        fig_ref = uiprmd_figure(uiprmd_positions(uiprmd, ref, ok.joint_names),
+                                PLUGIN_GAIT_MARKERS)
+    verdict = {True: "correct", False: "incorrect", None: ""}[rec.correct]
+    title = (f"{action} {rec.id} {verdict} against fold {k}'s reference {ref.id}; red: "
+             f"joints more than {kwargs.get('deviation_deg', 20.0):g} deg from WOOE-DTW's match")
+    return animate(rec.rotations, ref.rotations, weights, np.asarray(ref.segments),
+                   ok.segment_names, ok.joint_names, fig_in, fig_ref, out, title=title,
+                   frame_rate=rec.frame_rate, **kwargs)
+
+
+def animate_sample(results, assessed, out, per_action: int = 2, uiprmd=None,
+                   progress=None) -> list[Path]:
+    """GIFs of the first `per_action` recordings per action in the assessment study's
+    feedback-check sample (``results/<assessed>/figures/feedback.csv``), into `out`."""
+    import pandas as pd
+
+    sample = pd.read_csv(Path(results) / assessed / "figures" / "feedback.csv",
+                         usecols=["action", "recording"]).drop_duplicates()
+    written = []
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    for action, g in sample.groupby("action", sort=False):
+        for rid in list(g.recording)[:per_action]:
+            written.append(animate_recording(results, action, rid, out / f"{rid}.gif", uiprmd))
+            if progress is not None:
+                progress(f"animated {action} {rid}")
+    return written
