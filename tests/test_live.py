@@ -9,6 +9,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 import pytest
 from conftest import random_rotations, smooth_motion
 
@@ -196,8 +197,8 @@ def stream_files(tmp_path_factory, squats, squat_template):
 def test_monitor_in_a_pipe_answers_while_input_arrives(stream_files):
     """A subprocess fed through a pipe: its events come back before the input ends."""
     lines = (stream_files / "s" / "frames.csv").read_text().splitlines()
-    reps = (stream_files / "s" / "repetitions.csv").read_text().splitlines()[1:]
-    first_end = int(reps[0].split(",")[-1])
+    reps = pd.read_csv(stream_files / "s" / "repetitions.csv")
+    first_end = int(reps["last"].iloc[0])
     proc = subprocess.Popen([sys.executable, "-m", "wooedtw", "monitor",
                              str(stream_files / "t.json")], stdin=subprocess.PIPE,
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,

@@ -45,6 +45,9 @@ def _parser() -> argparse.ArgumentParser:
                         "side=either, preset=pelvis; default: the pelvis preset")
     g.add_argument("--min-share", type=float, default=1.0,
                    help="share of recordings that must be segmented (ui-prmd; default 1)")
+    g.add_argument("--correctness", choices=["correct", "incorrect", "both"],
+                   default="correct",
+                   help="ui-prmd: its correct executions, its incorrect ones, or both")
 
     f = sub.add_parser("folds", help="subject-grouped k-fold split of a data set")
     f.add_argument("dataset", type=Path)
@@ -182,7 +185,7 @@ def _ingest(args) -> int:
     if args.format == "ui-prmd":
         kw = dict(movement=args.movement, max_gap=args.max_gap, segment_names=segments,
                   signal=ingest.SegmentSignal.from_dict(dict(args.signal)),
-                  min_share=args.min_share)
+                  min_share=args.min_share, correctness=args.correctness)
         if args.joints:
             kw["joints"] = tuple(args.joints)
         if args.frame_rate:

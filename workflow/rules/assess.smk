@@ -69,6 +69,7 @@ rule animations:
 rule publish_assessment:
     input:
         summary=f"results/{ASSESSED}/summary.csv",
+        animations=([f"results/{ASSESSED}/animations"] if config["assessment"]["animate"] else []),
     output:
         directory(f"{PUBLISH}/{ASSESSED}"),
     log:
@@ -78,6 +79,7 @@ rule publish_assessment:
     params:
         src=lambda wildcards, input: str(Path(input.summary).parent),
     shell:
-        "(mkdir -p {output} && for t in summary folds paired feedback; do"
-        " cp {params.src}/$t.csv {output}/; done && cp -r {params.src}/figures {output}/)"
-        " 2> {log}"
+        "(mkdir -p {output} && for t in summary folds paired within_subject feedback"
+        " feedback_hits; do"
+        " cp {params.src}/$t.csv {output}/; done && cp -r {params.src}/figures {output}/"
+        " && for a in {input.animations}; do cp -r $a {output}/; done) 2> {log}"

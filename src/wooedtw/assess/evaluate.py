@@ -422,6 +422,29 @@ def summarise(pred: pd.DataFrame) -> tuple[pd.DataFrame, pd.DataFrame, pd.DataFr
     return per_fold, summary, pd.DataFrame(paired)
 
 
+def within_subject(pred: pd.DataFrame) -> pd.DataFrame:
+    """Is the difficulty between people? Per action and method: the ROC AUC within each
+    test subject (their correct against their incorrect repetitions; mean and smallest)
+    next to the pooled one, and how many subjects' correct repetitions the method judges
+    incorrect on the whole (median probability >= 0.5)."""
+    from sklearn.metrics import roc_auc_score
+
+    rows = []
+    for (a, m), g in pred.groupby(["action", "method"], sort=False):
+        per = [roc_auc_score(~x.correct.astype(bool), x.p_incorrect)
+               for _, x in g.groupby("subject") if x.correct.nunique() == 2]
+        shifted = sum(bool(x[x.correct.astype(bool)].p_incorrect.median() >= 0.5)
+                      for _, x in g.groupby("subject") if x.correct.any())
+        y = ~g.correct.astype(bool)
+        rows.append({"action": a, "method": m, "subjects": g.subject.nunique(),
+                     "pooled_roc_auc": roc_auc_score(y, g.p_incorrect) if 0 < y.sum() < len(y)
+                     else np.nan,
+                     "within_subject_roc_auc_mean": float(np.mean(per)) if per else np.nan,
+                     "within_subject_roc_auc_min": float(np.min(per)) if per else np.nan,
+                     "subjects_whose_correct_look_incorrect": int(shifted)})
+    return pd.DataFrame(rows)
+
+
 def run_files(results, actions: Sequence[str], out, mirror: Sequence[str] = (),
               settings: Mapping | None = None, axes: Mapping[str, Sequence[str]] | None = None,
               progress=None) -> dict[str, pd.DataFrame]:
@@ -453,6 +476,7 @@ def run_files(results, actions: Sequence[str], out, mirror: Sequence[str] = (),
     joined = {k: pd.concat(v, ignore_index=True) for k, v in tables.items()}
     curves = joined.pop("curves")
     joined["folds"], joined["summary"], joined["paired"] = summarise(joined["predictions"])
+    joined["within_subject"] = within_subject(joined["predictions"])
     hits = [fault_hits(joined["feedback"][joined["feedback"].action == a],
                        load(results / a / "incorrect")).assign(action=a) for a in actions]
     joined["feedback_hits"] = pd.concat(hits, ignore_index=True)

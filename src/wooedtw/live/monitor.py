@@ -185,8 +185,8 @@ class Monitor:
     classifier : ActionClassifier, optional
         Tells the actions apart (half-way and at the end of a repetition).
     assessors : mapping of action -> wooedtw.assess.Assessor, optional
-        Judge each repetition when it ends (`Repetition.verdict`); about 10 ms once per
-        repetition, not per frame.
+        Judge each repetition when it ends (`Repetition.verdict`); 4-6 ms once per
+        repetition (on the frame it ends), not per frame.
 
     Examples
     --------
