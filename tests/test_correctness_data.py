@@ -106,3 +106,24 @@ def test_uiprmd_zero_filled_triples_are_missing_not_angles():
     assert inc["m03_s10_e01_inc"].missing[:, legs].all()
     full = ds["m03_s04_e01"]
     assert full.missing is None
+
+
+@needs_uiprmd
+def test_uiprmd_kinect_is_a_sensor_of_the_same_source():
+    ds = ingest.read_uiprmd(UIPRMD, ingest.UIPRMDOptions(movement="m01", sensor="kinect"))
+    assert len(ds) == 100 and ds.joint_names == ingest.KINECT_18
+    r = ds.recordings[0]
+    assert r.frame_rate == 30.0 and 40 <= r.n_frames <= 140
+    assert r.signal_label == "Spine base y (mm)"
+    drop = np.median([np.nanmax(x.signal) - np.nanmin(x.signal) for x in ds])
+    assert 300 < drop < 800  # a deep squat drops the pelvis by decimetres, in mm
+    # the constant triples (neck, head tip, feet) are left out; the knees flex
+    knee = ds.joint_names.index("Left knee")
+    assert np.median([angle_deg(x.rotations[:, knee]).max() for x in ds]) > 60
+    vicon = ingest.read_uiprmd(UIPRMD)
+    assert {x.id for x in vicon} == {x.id for x in ds}  # the same repetitions
+    with pytest.raises(ValueError, match="sensor: must be one of vicon, kinect"):
+        ingest.read_uiprmd(UIPRMD, ingest.UIPRMDOptions(sensor="xbox"))
+    with pytest.raises(ValueError, match="unknown UI-PRMD kinect names"):
+        ingest.read_uiprmd(UIPRMD, ingest.UIPRMDOptions(sensor="kinect",
+                                                        joints=("Pelvis",)))

@@ -45,6 +45,8 @@ def _parser() -> argparse.ArgumentParser:
                         "side=either, preset=pelvis; default: the pelvis preset")
     g.add_argument("--min-share", type=float, default=1.0,
                    help="share of recordings that must be segmented (ui-prmd; default 1)")
+    g.add_argument("--sensor", choices=["vicon", "kinect"], default="vicon",
+                   help="ui-prmd: the Vicon or the Kinect recordings")
     g.add_argument("--correctness", choices=["correct", "incorrect", "both"],
                    default="correct",
                    help="ui-prmd: its correct executions, its incorrect ones, or both")
@@ -185,7 +187,8 @@ def _ingest(args) -> int:
     if args.format == "ui-prmd":
         kw = dict(movement=args.movement, max_gap=args.max_gap, segment_names=segments,
                   signal=ingest.SegmentSignal.from_dict(dict(args.signal)),
-                  min_share=args.min_share, correctness=args.correctness)
+                  min_share=args.min_share, correctness=args.correctness,
+                  sensor=args.sensor)
         if args.joints:
             kw["joints"] = tuple(args.joints)
         if args.frame_rate:

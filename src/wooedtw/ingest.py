@@ -9,7 +9,7 @@ import gzip
 import re
 import zlib
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -28,9 +28,9 @@ from .segmenting import (
 )
 from .skeleton import SQUAT_SEGMENTS
 
-__all__ = ["PLUGIN_GAIT_MARKERS", "PhaseThresholds", "SegmentSignal", "UIPRMD_19",
-           "UIPRMD_SEGMENTS", "UIPRMDOptions", "read_bvh", "read_bvh_folder", "read_table",
-           "read_uiprmd", "uiprmd_folder"]
+__all__ = ["KINECT_18", "KINECT_JOINTS", "PLUGIN_GAIT_MARKERS", "PhaseThresholds",
+           "SegmentSignal", "UIPRMD_19", "UIPRMD_SEGMENTS", "UIPRMDOptions", "read_bvh",
+           "read_bvh_folder", "read_table", "read_uiprmd", "uiprmd_folder"]
 
 # ---------------------------------------------------------------------------------------
 # UI-PRMD
@@ -53,6 +53,28 @@ UIPRMD_19: tuple[str, ...] = (
     "Right tibia", "Left foot", "Right foot", "Left radius", "Right radius", "Left wrist",
     "Right wrist",
 )
+#: The 22 Kinect joints of UI-PRMD's Kinect files, in column order. The files carry no
+#: names; these are read off the data (see the README's UI-PRMD section): joint 0's
+#: position is absolute (cm, y up), every other joint's an offset from its parent; 1-5 go
+#: up the spine to the head, 6-9 and 10-13 are the two arms (positive and negative x),
+#: 14-17 and 18-21 the legs (the knee triples flex by 120-137 degrees in squats). Which
+#: side is the subject's left is not known from the files; the pairs are consistent.
+KINECT_JOINTS: tuple[str, ...] = (
+    "Spine base", "Spine mid", "Spine shoulder", "Neck", "Head", "Head tip",
+    "Left clavicle", "Left shoulder", "Left elbow", "Left wrist",
+    "Right clavicle", "Right shoulder", "Right elbow", "Right wrist",
+    "Left hip", "Left knee", "Left ankle", "Left foot",
+    "Right hip", "Right knee", "Right ankle", "Right foot",
+)
+#: The default Kinect selection: every joint whose angles move (Neck, Head tip and the
+#: feet hold constant triples in every file).
+KINECT_18: tuple[str, ...] = tuple(j for j in KINECT_JOINTS
+                                   if j not in ("Neck", "Head tip", "Left foot",
+                                                "Right foot"))
+#: Per sensor: angle / position columns' names, frame rate, default joints, and the
+#: factor that turns its positions into mm.
+SENSORS = {"vicon": (UIPRMD_SEGMENTS, PLUGIN_GAIT_MARKERS, 100.0, UIPRMD_19, 1.0),
+           "kinect": (KINECT_JOINTS, KINECT_JOINTS, 30.0, KINECT_18, 10.0)}
 UIPRMD_ACTIONS = {"m01": "deep squat", "m02": "hurdle step", "m03": "inline lunge",
                   "m04": "side lunge", "m05": "sit to stand",
                   "m06": "standing active straight leg raise",
@@ -138,6 +160,23 @@ class UIPRMDOptions:
     min_share: float = 1.0
     name: str = ""
     correctness: str = "correct"
+    sensor: str = "vicon"
+
+    def for_sensor(self) -> UIPRMDOptions:
+        """The options with the sensor's defaults where the Vicon ones were left: Kinect
+        joints (`KINECT_18`), 30 frames per second, and segments from the spine base's
+        height (the Kinect's own position of the pelvis, joint 0)."""
+        if self.sensor not in SENSORS:
+            raise ValueError(f"sensor: must be one of {', '.join(SENSORS)}, got "
+                             f"{self.sensor!r}")
+        if self.sensor == "vicon":
+            return self
+        _, _, rate, joints, _ = SENSORS[self.sensor]
+        return replace(
+            self, joints=joints if self.joints == UIPRMD_19 else self.joints,
+            frame_rate=rate if self.frame_rate == 100.0 else self.frame_rate,
+            signal=(SegmentSignal.preset("spine base")
+                    if self.signal == SegmentSignal.preset("pelvis") else self.signal))
 
 
 CORRECTNESS = ("correct", "incorrect", "both")
@@ -210,7 +249,8 @@ def read_uiprmd(folder: str | Path, options: UIPRMDOptions | None = None,
         `min_share` allows cannot be segmented: one line naming the action, a recording,
         the range its signal moved and the share of recordings affected.
     """
-    opt = options or UIPRMDOptions()
+    opt = (options or UIPRMDOptions()).for_sensor()
+    angle_names, marker_names, _, _, to_mm = SENSORS[opt.sensor]
     if opt.correctness not in CORRECTNESS:
         raise ValueError(f"correctness: must be one of {', '.join(CORRECTNESS)}, got "
                          f"{opt.correctness!r}")
@@ -218,9 +258,9 @@ def read_uiprmd(folder: str | Path, options: UIPRMDOptions | None = None,
     action = opt.name or opt.movement
     if not opt.joints:
         raise ValueError("joints: the selection is empty")
-    unknown = [j for j in opt.joints if j not in UIPRMD_SEGMENTS]
+    unknown = [j for j in opt.joints if j not in angle_names]
     if unknown:
-        raise ValueError(f"joints: unknown UI-PRMD segment names {unknown}")
+        raise ValueError(f"joints: unknown UI-PRMD {opt.sensor} names {unknown}")
     if len(opt.segment_names) != 5:
         raise ValueError("segment_names: the segment rule labels exactly 5 segments")
     if not 0 < opt.min_share <= 1:
@@ -228,12 +268,13 @@ def read_uiprmd(folder: str | Path, options: UIPRMDOptions | None = None,
     opt.thresholds.check()
     sig = opt.signal
     sig.check()
-    sig.check_names(PLUGIN_GAIT_MARKERS, UIPRMD_SEGMENTS)
+    sig.check_names(marker_names, angle_names)
     sides = [sig, sig.mirrored()] if sig.side == "either" else [sig]
-    cols = [UIPRMD_SEGMENTS.index(j) for j in opt.joints]
+    cols = [angle_names.index(j) for j in opt.joints]
+    width = 3 * len(angle_names)
     files = []
     for inc in kinds:
-        sensor = uiprmd_folder(folder, incorrect=inc)
+        sensor = uiprmd_folder(folder, opt.sensor, incorrect=inc)
         angle_dir = _child(sensor, "angles")
         pos_dir = _child(sensor, "positions") or sensor / "positions"
         found = sorted(p for p in angle_dir.iterdir()
@@ -246,13 +287,13 @@ def read_uiprmd(folder: str | Path, options: UIPRMDOptions | None = None,
     read = []
     for count, (path, pos_dir, inc) in enumerate(files, start=1):
         mv, subject, rep, _, _ = _NAME.match(path.name).groups()
-        raw = _read_table(path, 117).reshape(-1, 39, 3)
+        raw = _read_table(path, width).reshape(-1, len(angle_names), 3)
         pos_path = _position_file(pos_dir, path)
-        pos = _read_table(pos_path, 117).reshape(-1, 39, 3)
+        pos = _read_table(pos_path, width).reshape(-1, len(marker_names), 3) * to_mm
         if len(pos) != len(raw):
             raise ValueError(f"{pos_path}: {len(pos)} frames, angles have {len(raw)}")
         q, held, raw, pos = _uiprmd_rotations(raw, pos, cols, opt, path)
-        signals = [s.extract(raw, pos, UIPRMD_SEGMENTS) for s in sides]
+        signals = [s.extract(raw, pos, angle_names, marker_names) for s in sides]
         rid = f"{mv}_{subject}_{rep}{'_inc' if inc else ''}"
         read.append((rid, subject, path, pos_path, q, signals, held, not inc))
         if progress is not None:

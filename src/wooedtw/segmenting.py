@@ -136,9 +136,12 @@ class SegmentSignal:
 
     @classmethod
     def preset(cls, name: str) -> SegmentSignal:
-        """A named signal: 'pelvis' (mean height of LASI, RASI, LPSI, RPSI, dropping)."""
+        """A named signal: 'pelvis' (mean height of LASI, RASI, LPSI, RPSI, dropping) or
+        'spine base' (the Kinect's spine-base height, dropping)."""
         presets = {"pelvis": cls(markers=("LASI", "RASI", "LPSI", "RPSI"), axis="z",
-                                 direction="drop")}
+                                 direction="drop"),
+                   # the Kinect's joint 0 (absolute; y is up in its position files)
+                   "spine base": cls(markers=("Spine base",), axis="y", direction="drop")}
         if name not in presets:
             raise ValueError(f"signal.preset: unknown preset {name!r} (known: "
                              f"{', '.join(presets)})")

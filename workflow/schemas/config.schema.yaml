@@ -96,6 +96,11 @@ properties:
           maximum: 1
           description: Share of recordings that must be segmented (ui-prmd). 1 - any recording whose signal gives no segments stops ingestion; below 1 - up to that share is left out, each one reported in the log and in dataset.json.
           default: 1.0
+        sensor:
+          type: string
+          enum: [vicon, kinect]
+          description: UI-PRMD sensor - the Vicon optical system (100 Hz, 39 segments, Plug-in Gait markers) or the Kinect (30 Hz, 22 joints; default joints KINECT_18, segments from the spine-base height).
+          default: vicon
         correctness:
           type: string
           enum: [correct, incorrect, both]

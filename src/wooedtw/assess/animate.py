@@ -253,8 +253,13 @@ def animate_recording(results, action: str, recording: str, out, uiprmd=None,
         fig_in = synthetic_figure(rec.rotations, ok.joint_names)
         fig_ref = synthetic_figure(ref.rotations, ok.joint_names)
     else:
+        from ..ingest import UIPRMD_SEGMENTS
         from ..segmenting import PLUGIN_GAIT_MARKERS
 
+        if not set(ok.joint_names) <= set(UIPRMD_SEGMENTS):
+            raise ValueError(f"{results / action}: stick figures need the Vicon markers or "
+                             "the synthetic skeleton (the Kinect's positions are offsets "
+                             "from parents the files do not name)")
         if uiprmd is None:
             raise ValueError("--uiprmd: the UI-PRMD folder is needed for marker positions")
         fig_in = uiprmd_figure(uiprmd_positions(uiprmd, rec, ok.joint_names),
