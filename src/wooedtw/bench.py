@@ -194,7 +194,45 @@ def bench_monitor(m=250, k=19, reps=6, repeats=3, seed=3):
              per_frame(templates))]
 
 
+def bench_fastdtw(n=600, k=19, radii=(1, 10), repeats=3, seed=4):
+    """FastDTW (Salvador and Chan 2007; the `fastdtw` package, a dev dependency) against
+    the exact offline kernel on one realistic pair, and its cost error. Not a method of
+    the study: FastDTW is approximate and generally slower than the exact algorithm
+    (Wu and Keogh 2020), which these rows show for this cost."""
+    try:
+        from fastdtw import fastdtw
+    except ImportError:
+        return []
+    from .alignment import align
+    from .synth import SquatConfig, generate
+
+    # two synthetic squats of different people (pauses, sway, noise), cut to n frames
+    ds = generate(SquatConfig(n_subjects=2, n_recordings=2, seed=seed, tempo=(1.2, 1.35)))
+    query, ref = (r.rotations[:n] for r in ds.recordings)
+    n, k = min(len(query), len(ref)), query.shape[1]
+    query, ref = query[:n], ref[:n]
+    w = np.ones(k)
+    exact = align(query, ref, w, open_end=False, path_weighting=False).cost
+
+    def local(a, b):  # the study's weighted quaternion cost of two flattened frames
+        return float(w @ (1.0 - np.abs((a.reshape(k, 4) * b.reshape(k, 4)).sum(axis=1))))
+
+    x, y = query.reshape(n, -1), ref.reshape(n, -1)
+    rows = [(f"exact offline DTW, {n} x {n} x {k} (align)", _median_time(
+        lambda: align(query, ref, w, open_end=False, path_weighting=False), repeats))]
+    for r in radii:
+        t = _median_time(lambda r=r: fastdtw(x, y, radius=r, dist=local), 1)
+        cost = fastdtw(x, y, radius=r, dist=local)[0]
+        rows.append((f"fastdtw radius {r} (its Python loop, the study's cost)", t))
+        rows.append((f"ratio fastdtw radius {r} / exact", t / rows[0][1]))
+        rows.append((f"fastdtw radius {r}: cost error against exact, percent",
+                     100.0 * (cost - exact) / exact))
+    return rows
+
+
 def _fmt(name: str, value: float) -> str:
+    if name.endswith("percent"):
+        return f"{name:<66} {value:>10.3f} %"
     if name.startswith("ratio"):
         return f"{name:<66} {value:>10.0f} x"
     if name.startswith("machine"):
@@ -213,7 +251,7 @@ def run(quick: bool = False) -> list[tuple[str, float]]:
         rows += bench_online(m=200, n=200, repeats=2) + bench_batch(pairs=2, n=150, repeats=1)
         rows += bench_monitor(m=100, reps=3, repeats=1)
     else:
-        rows += bench_online() + bench_batch() + bench_monitor()
+        rows += bench_online() + bench_batch() + bench_monitor() + bench_fastdtw()
     return rows
 
 
