@@ -124,6 +124,6 @@ def test_uiprmd_kinect_is_a_sensor_of_the_same_source():
     assert {x.id for x in vicon} == {x.id for x in ds}  # the same repetitions
     with pytest.raises(ValueError, match="sensor: must be one of vicon, kinect"):
         ingest.read_uiprmd(UIPRMD, ingest.UIPRMDOptions(sensor="xbox"))
-    with pytest.raises(ValueError, match="unknown UI-PRMD kinect names"):
+    with pytest.raises(ValueError, match="unknown UI-PRMD Kinect joint names"):
         ingest.read_uiprmd(UIPRMD, ingest.UIPRMDOptions(sensor="kinect",
                                                         joints=("Pelvis",)))

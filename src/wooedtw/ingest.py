@@ -260,7 +260,8 @@ def read_uiprmd(folder: str | Path, options: UIPRMDOptions | None = None,
         raise ValueError("joints: the selection is empty")
     unknown = [j for j in opt.joints if j not in angle_names]
     if unknown:
-        raise ValueError(f"joints: unknown UI-PRMD {opt.sensor} names {unknown}")
+        what = "segment" if opt.sensor == "vicon" else "Kinect joint"
+        raise ValueError(f"joints: unknown UI-PRMD {what} names {unknown}")
     if len(opt.segment_names) != 5:
         raise ValueError("segment_names: the segment rule labels exactly 5 segments")
     if not 0 < opt.min_share <= 1:
