@@ -60,6 +60,18 @@ def test_reference_is_the_medoid(small):
         scoring.choose_reference(small, ids, "nope")
 
 
+def test_length_normalised_medoid_divides_each_pair_by_its_path(small):
+    ids = [r.id for r in small][:6]
+    rid, total = scoring.choose_reference(small, ids, "medoid-normalised")
+
+    def mean_cost(a, b):
+        al = wooedtw.align(small[a].rotations, small[b].rotations, open_end=False)
+        return al.cost / len(al.path)
+
+    sums = {a: sum(mean_cost(a, b) for b in ids if b != a) for a in ids}
+    assert rid == min(sums, key=sums.get) and total == pytest.approx(sums[rid])
+
+
 def test_scores_match_align_and_cover_the_protocol(small):
     folds = make_folds(small, 3, seed=2)
     train = scoring.training_ids(folds, 0)

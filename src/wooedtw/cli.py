@@ -65,7 +65,8 @@ def _parser() -> argparse.ArgumentParser:
     r = sub.add_parser("reference", help="choose the reference recording of a fold")
     fold_args(r)
     r.add_argument("out", type=Path, help="JSON to write")
-    r.add_argument("--choice", default="medoid", help="'medoid' or a recording id")
+    r.add_argument("--choice", default="medoid",
+                   help="'medoid', 'medoid-normalised' (by path length) or a recording id")
 
     w = sub.add_parser("weights", help="joint weights of a fold: variance or CMA-ES")
     fold_args(w)

@@ -98,17 +98,23 @@ def test_ids(folds: pd.DataFrame, fold: int) -> list[str]:
     return ids
 
 
+#: the reference choices computed from the training recordings (see `choose_reference`)
+MEDOIDS = ("medoid", "medoid-normalised")
+
+
 def choose_reference(ds: Dataset, candidates: Sequence[str], choice: str = "medoid",
                      progress: Callable[[str], None] | None = None) -> tuple[str, float]:
     """The fold's reference recording.
 
     ``"medoid"``: the candidate with the smallest summed offline-DTW cost (uniform weights)
-    to the other candidates. Any other value is taken as an explicit recording id, which
-    must be among the candidates (the training part of the fold).
+    to the other candidates. A summed cost grows with the path, so this favours short
+    recordings; ``"medoid-normalised"`` sums each pair's cost divided by its path length
+    (the mean local cost along the path) instead. Any other value is taken as an explicit
+    recording id, which must be among the candidates (the training part of the fold).
 
     Returns ``(recording id, summed cost)`` (the cost is NaN for an explicit choice).
     """
-    if choice != "medoid":
+    if choice not in MEDOIDS:
         if choice not in candidates:
             raise ValueError(f"reference: {choice!r} is not a training recording of the fold")
         return choice, float("nan")
@@ -118,8 +124,9 @@ def choose_reference(ds: Dataset, candidates: Sequence[str], choice: str = "medo
     for a in range(n):
         for b in range(a + 1, n):
             # symmetric steps: the DTW cost does not depend on which one is the query
-            cost[a, b] = cost[b, a] = align(recs[a].rotations, recs[b].rotations,
-                                            open_end=False).cost
+            al = align(recs[a].rotations, recs[b].rotations, open_end=False)
+            cost[a, b] = cost[b, a] = (al.cost if choice == "medoid" else
+                                       al.cost / len(al.path))
         if progress is not None and (a + 1) % 10 == 0:
             progress(f"reference: {a + 1}/{n} recordings")
     total = cost.sum(axis=1)

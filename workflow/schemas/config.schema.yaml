@@ -157,7 +157,7 @@ properties:
     default: false
   reference:
     type: string
-    description: Reference per fold - 'medoid' (smallest summed offline-DTW cost to the other training recordings) or a recording id.
+    description: Reference per fold - 'medoid' (smallest summed offline-DTW cost to the other training recordings), 'medoid-normalised' (each pair's cost divided by its path length, so short recordings are not favoured) or a recording id.
     default: medoid
   cma:
     type: object
