@@ -193,3 +193,23 @@ def test_assessment_study_run(tmp_path):
                 "--assess"]) == 0
     templates, _ = load_templates(tmp_path / "t.json")
     assert set(load_assessors(tmp_path / "t.json", templates)) == {"squat"}
+
+
+def test_compare_runs_pairs_recordings(tiny_run, tmp_path):
+    import shutil
+
+    from wooedtw.study import compare_runs
+
+    a = tiny_run / "results"
+    b = tmp_path / "results"
+    shutil.copytree(a / "squat", b / "squat")
+    scores = pd.read_csv(b / "squat" / "scores.csv")
+    scores.loc[scores.method == "oe", "quality"] += 0.1  # run b: oe better on every one
+    scores.to_csv(b / "squat" / "scores.csv", index=False)
+    comparison, references = compare_runs(a, b, ["squat"], ("x", "y"), tmp_path / "out")
+    row = comparison.set_index("method")
+    assert row.loc["oe", "paired_diff"] == pytest.approx(0.1)
+    assert row.loc["oe", "rank_biserial"] == 1.0
+    assert (row.drop("oe").paired_diff == 0).all() and (row.drop("oe").p_value == 1).all()
+    assert (references.reference_x == references.reference_y).all() and len(references) == 3
+    assert (tmp_path / "out" / "comparison.csv").is_file()

@@ -98,6 +98,15 @@ def _parser() -> argparse.ArgumentParser:
     lt.add_argument("--weights", type=Path, help="weights JSON (default uniform)")
     lt.add_argument("--repeats", type=int, default=3)
 
+    cp = sub.add_parser("compare", help="two finished runs side by side, paired per "
+                                        "recording (e.g. two reference choices)")
+    cp.add_argument("run_a", type=Path, help="results folder of the first run")
+    cp.add_argument("run_b", type=Path, help="results folder of the second run")
+    cp.add_argument("actions", nargs="+", help="actions (folders under both)")
+    cp.add_argument("--labels", nargs=2, default=["a", "b"], help="names of the two runs")
+    cp.add_argument("--out", type=Path, default=None,
+                    help="folder for comparison.csv and references.csv")
+
     rg = sub.add_parser("regress", help="fail if quality fell below a baseline summary")
     rg.add_argument("current", type=Path, help="summary.csv of this run")
     rg.add_argument("baseline", type=Path, help="committed baseline summary.csv")
@@ -266,6 +275,16 @@ def _latency(args) -> int:
     return 0
 
 
+def _compare(args) -> int:
+    from .study import compare_runs
+
+    comparison, references = compare_runs(args.run_a, args.run_b, args.actions, args.labels,
+                                          args.out)
+    print(comparison.round(4).to_string(index=False))
+    print(references.to_string(index=False))
+    return 0
+
+
 def _regress(args) -> int:
     from .regress import accept, check
 
@@ -376,6 +395,7 @@ def main(argv: list[str] | None = None) -> int:
     commands = {"synth": _synth, "ingest": _ingest, "folds": _folds, "info": _info,
                 "reference": _reference, "weights": _weights, "score": _score,
                 "aggregate": _aggregate, "latency": _latency, "regress": _regress,
+                "compare": _compare,
                 "sessions": _sessions, "templates": _templates, "monitor": _monitor,
                 "animate": _animate,
                 "live": _live}

@@ -344,3 +344,48 @@ def run_in_memory(ds: Dataset, n_folds: int = 5, seed: int = 1,
                                  diagonal_weight=diagonal_weight))
     scores = pd.concat(tables, ignore_index=True)
     return scores, aggregate(scores)
+
+
+def compare_runs(run_a, run_b, actions: Sequence[str], labels: Sequence[str] = ("a", "b"),
+                 out=None) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """Two finished runs of the same protocol side by side (e.g. two reference choices):
+    per action and method the quality in each (mean over recordings, then over fractions),
+    and the paired
+    Wilcoxon test per recording (`scoring.paired_tests`, run b minus run a); and per fold
+    the length of each run's reference against the training median. Written to
+    `out`/comparison.csv and `out`/references.csv when `out` is given."""
+    from .scoring import paired_tests
+
+    a_lab, b_lab = labels
+    rows, refs = [], []
+    for action in actions:
+        sa, sb = (pd.read_csv(Path(r) / action / "scores.csv") for r in (run_a, run_b))
+        both = pd.concat([sa.assign(method=sa.method + f" ({a_lab})"),
+                          sb.assign(method=sb.method + f" ({b_lab})")], ignore_index=True)
+        methods = [m for m in sa.method.unique() if m in set(sb.method)]
+        tests = paired_tests(both, [(f"{m} ({b_lab})", f"{m} ({a_lab})") for m in methods])
+        for m, t in zip(methods, tests.itertuples(), strict=True):
+            rows.append({"action": action, "method": m,
+                         f"quality_{a_lab}": sa[sa.method == m].groupby("fraction").quality
+                         .mean().mean(),
+                         f"quality_{b_lab}": sb[sb.method == m].groupby("fraction").quality
+                         .mean().mean(),
+                         "paired_diff": t.mean_diff, "p_value": t.p_value,
+                         "rank_biserial": t.rank_biserial, "n": t.n})
+        ds = load(Path(run_a) / action / "dataset")
+        lengths = {r.id: r.n_frames for r in ds}
+        folds = read_folds(Path(run_a) / action / "folds.csv", ds)
+        for k in sorted(folds.fold.unique()):
+            ra, rb = (read_json(Path(r) / action / f"fold-{k}" / "reference.json",
+                                "reference")["reference"] for r in (run_a, run_b))
+            train = folds[folds.fold != k].recording
+            refs.append({"action": action, "fold": int(k), f"reference_{a_lab}": ra,
+                         f"frames_{a_lab}": lengths[ra], f"reference_{b_lab}": rb,
+                         f"frames_{b_lab}": lengths[rb],
+                         "training_median_frames": float(np.median([lengths[r] for r in
+                                                                    train]))})
+    comparison, references = pd.DataFrame(rows), pd.DataFrame(refs)
+    if out is not None:
+        atomic_write_csv(Path(out) / "comparison.csv", comparison)
+        atomic_write_csv(Path(out) / "references.csv", references)
+    return comparison, references
