@@ -101,6 +101,12 @@ def make_dataset(source: Mapping, out) -> Dataset:
                                int(source.get("max_gap", 30)))
     else:
         raise ValueError(f"source: unknown kind {kind!r} (synthetic, ui-prmd, bvh, table)")
+    for key, settings in dict(source.get("features") or {}).items():
+        if key != "turning":
+            raise ValueError(f"features: unknown feature {key!r} (known: turning)")
+        from .features import with_turning
+
+        ds = with_turning(ds, **dict(settings or {}))
     save(ds, out)
     return ds
 

@@ -101,6 +101,19 @@ properties:
           enum: [vicon, kinect]
           description: UI-PRMD sensor - the Vicon optical system (100 Hz, 39 segments, Plug-in Gait markers) or the Kinect (30 Hz, 22 joints; default joints KINECT_18, segments from the spine-base height).
           default: vicon
+        features:
+          type: object
+          additionalProperties: false
+          description: Derived features appended to the joints (wooedtw.features) - turning, a pseudo-joint per joint with its rotation over the last lag_s seconds, angle times gain (derivative DTW on rotations; causal).
+          default: {}
+          properties:
+            turning:
+              type: object
+              additionalProperties: false
+              properties:
+                lag_s: {type: number, exclusiveMinimum: 0, default: 0.1}
+                gain: {type: number, exclusiveMinimum: 0, default: 4.0}
+                joints: {type: array, items: {type: string}, description: Joints that get a turning pseudo-joint (default - all).}
         correctness:
           type: string
           enum: [correct, incorrect, both]
