@@ -194,7 +194,7 @@ def bench_monitor(m=250, k=19, reps=6, repeats=3, seed=3):
              per_frame(templates))]
 
 
-def bench_fastdtw(n=600, k=19, radii=(1, 10), repeats=3, seed=4):
+def bench_fastdtw(n=600, radii=(1, 10), repeats=3, seed=4):
     """FastDTW (Salvador and Chan 2007; the `fastdtw` package, a dev dependency) against
     the exact offline kernel on one realistic pair, and its cost error. Not a method of
     the study: FastDTW is approximate and generally slower than the exact algorithm
@@ -208,8 +208,8 @@ def bench_fastdtw(n=600, k=19, radii=(1, 10), repeats=3, seed=4):
 
     # two synthetic squats of different people (pauses, sway, noise), cut to n frames
     ds = generate(SquatConfig(n_subjects=2, n_recordings=2, seed=seed, tempo=(1.2, 1.35)))
-    query, ref = (r.rotations[:n] for r in ds.recordings)
-    n, k = min(len(query), len(ref)), query.shape[1]
+    query, ref = (r.rotations for r in ds.recordings)
+    n, k = min(n, len(query), len(ref)), query.shape[1]
     query, ref = query[:n], ref[:n]
     w = np.ones(k)
     exact = align(query, ref, w, open_end=False, path_weighting=False).cost

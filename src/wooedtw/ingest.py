@@ -16,7 +16,7 @@ import numpy as np
 import pandas as pd
 
 from .recording import Dataset, Recording, segments_from_starts
-from .rotations import euler_to_wxyz, fill_gaps, fill_missing, relative_to_first
+from .rotations import euler_to_wxyz, fill_gaps, fill_missing, relative_to_first, runs
 from .segmenting import (
     PLUGIN_GAIT_MARKERS,
     PhaseThresholds,
@@ -327,18 +327,23 @@ def read_uiprmd(folder: str | Path, options: UIPRMDOptions | None = None,
                    tuple(opt.segment_names), tuple(recs), signal=label, excluded=excluded)
 
 
+def angle_frames(raw, cols, path) -> slice:
+    """The frames of an angle table (T, S, 3) from the first to the last with any of the
+    selected segments `cols` not zero-filled (the reader keeps these)."""
+    valid = np.flatnonzero(~(raw[:, cols] == 0).all(axis=(1, 2)))
+    if not valid.size:
+        raise ValueError(f"{path}: every frame is zero")
+    return slice(int(valid[0]), int(valid[-1]) + 1)
+
+
 def _uiprmd_rotations(raw, pos, cols, opt: UIPRMDOptions, path):
     """Quaternions of the selected segments, the mask of held (unmeasured) frames, and the
     raw angles and positions trimmed to the frames with any angle."""
+    keep = angle_frames(raw, cols, path)
+    first = keep.start
+    raw, pos = raw[keep], pos[keep]
     zero = (raw[:, cols] == 0).all(axis=2)  # (T, K): a zero-filled triple is missing
-    valid = ~zero.all(axis=1)
-    if not valid.any():
-        raise ValueError(f"{path}: every frame is zero")
-    first, last = np.flatnonzero(valid)[[0, -1]]
-    keep = slice(first, last + 1)
-    raw, pos, valid, zero = raw[keep], pos[keep], valid[keep], zero[keep]
-    edges = np.diff(np.concatenate([[0], (~valid).astype(np.int8), [0]]))
-    for a, b in zip(np.flatnonzero(edges == 1), np.flatnonzero(edges == -1), strict=True):
+    for a, b in runs(zero.all(axis=1)):
         if b - a > opt.max_gap:  # a whole stretch of frames lost: not a dropout to bridge
             raise ValueError(f"{path}: frames {a + first}-{b + first - 1} are all zero "
                              f"({b - a} > max_gap {opt.max_gap})")

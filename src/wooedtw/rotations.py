@@ -38,6 +38,13 @@ def angle_deg(q: np.ndarray) -> np.ndarray:
     return np.degrees(2.0 * np.arccos(w))
 
 
+def runs(mask: np.ndarray) -> list[tuple[int, int]]:
+    """The (start, stop) of every run of True in a 1-D mask (stop exclusive)."""
+    edges = np.diff(np.concatenate([[0], np.asarray(mask).astype(np.int8), [0]]))
+    return list(zip(np.flatnonzero(edges == 1).tolist(), np.flatnonzero(edges == -1).tolist(),
+                    strict=True))
+
+
 def fill_gaps(rotations: np.ndarray, max_gap: int, where: str) -> tuple[np.ndarray, int]:
     """Fill runs of missing (NaN) frames per joint by spherical interpolation.
 
@@ -50,10 +57,7 @@ def fill_gaps(rotations: np.ndarray, max_gap: int, where: str) -> tuple[np.ndarr
     missing = ~np.isfinite(out).all(axis=-1)
     n = out.shape[0]
     for k in np.flatnonzero(missing.any(axis=0)):
-        miss = missing[:, k]
-        edges = np.diff(np.concatenate([[0], miss.astype(np.int8), [0]]))
-        for start, stop in zip(np.flatnonzero(edges == 1), np.flatnonzero(edges == -1),
-                               strict=True):
+        for start, stop in runs(missing[:, k]):
             length = stop - start
             if start == 0 or stop == n:
                 raise ValueError(f"{where}: joint {k} has {length} missing frames at the "
@@ -87,9 +91,7 @@ def fill_missing(rotations: np.ndarray, max_gap: int) -> tuple[np.ndarray, np.nd
             out[:, k] = (1.0, 0.0, 0.0, 0.0)
             held[:, k] = True
             continue
-        edges = np.diff(np.concatenate([[0], miss.astype(np.int8), [0]]))
-        for start, stop in zip(np.flatnonzero(edges == 1), np.flatnonzero(edges == -1),
-                               strict=True):
+        for start, stop in runs(miss):
             if start == 0 or stop == n or stop - start > max_gap:
                 held[start:stop, k] = True
                 continue

@@ -23,10 +23,11 @@ from pathlib import Path
 
 import numpy as np
 
-from ..live.templates import relative, rest_pose
+from ..live.templates import relative
 from ..online import OnlineAligner
-from ..rotations import from_wxyz
+from ..rotations import angle_deg, from_wxyz
 from ..skeleton import SQUAT_SKELETON
+from .features import from_early_rest
 
 #: Synthetic skeleton: offset of each joint from its parent in the parent's frame (m;
 #: x to the subject's right, y up, z forward); the hips sit 1 m above the floor.
@@ -126,7 +127,14 @@ def uiprmd_figure(positions: np.ndarray, marker_names) -> Figure:
 def uiprmd_positions(root, recording, joint_names) -> np.ndarray:
     """The marker positions of a UI-PRMD recording, trimmed to its angle frames (the
     reader drops leading and trailing all-zero angle rows)."""
-    from ..ingest import UIPRMD_SEGMENTS, _child, _position_file, _read_table, uiprmd_folder
+    from ..ingest import (
+        UIPRMD_SEGMENTS,
+        _child,
+        _position_file,
+        _read_table,
+        angle_frames,
+        uiprmd_folder,
+    )
 
     incorrect = recording.id.endswith("_inc")
     sensor = uiprmd_folder(root, incorrect=incorrect)
@@ -134,9 +142,7 @@ def uiprmd_positions(root, recording, joint_names) -> np.ndarray:
     raw = _read_table(angles, 117).reshape(-1, 39, 3)
     pos = _read_table(_position_file(_child(sensor, "positions") or sensor / "positions",
                                      angles), 117).reshape(-1, 39, 3)
-    cols = [UIPRMD_SEGMENTS.index(j) for j in joint_names]
-    valid = np.flatnonzero(~(raw[:, cols] == 0).all(axis=(1, 2)))
-    pos = pos[valid[0]: valid[-1] + 1]
+    pos = pos[angle_frames(raw, [UIPRMD_SEGMENTS.index(j) for j in joint_names], angles)]
     if len(pos) != recording.n_frames:
         raise ValueError(f"{angles}: {len(pos)} position frames for {recording.n_frames} "
                          "angle frames")
@@ -146,10 +152,7 @@ def uiprmd_positions(root, recording, joint_names) -> np.ndarray:
 def deviating(frames, reference, matched, weights, deviation_deg) -> np.ndarray:
     """(T, K) bool: joints whose rest-relative rotation departs from the matched
     reference frame's by more than `deviation_deg` (joints with little weight never)."""
-    q = relative(rest_pose(frames[: max(1, len(frames) // 10)]), frames)
-    r = relative(rest_pose(reference[: max(1, len(reference) // 10)]), reference)[matched]
-    d = relative(r, q)
-    angle = np.degrees(2 * np.arccos(np.clip(np.abs(d[..., 0]), 0, 1)))
+    angle = angle_deg(relative(from_early_rest(reference)[matched], from_early_rest(frames)))
     w = np.asarray(weights, dtype=float)
     return (angle > deviation_deg) & (w >= 0.25 * w.mean())[None, :]
 
@@ -230,7 +233,7 @@ def animate_recording(results, action: str, recording: str, out, uiprmd=None,
     their marker positions."""
     import pandas as pd
 
-    from ..live.evaluate import _read
+    from ..live.evaluate import fold_files
     from ..recording import load
     from ..skeleton import JOINTS
 
@@ -246,9 +249,8 @@ def animate_recording(results, action: str, recording: str, out, uiprmd=None,
     if mine.empty:
         raise ValueError(f"{results / action}/folds.csv: subject {rec.subject} is in no fold")
     k = int(mine.fold.iloc[0])
-    ref = ok[_read(results / action / f"fold-{k}" / "reference.json")["reference"]]
-    weights = np.asarray(_read(results / action / f"fold-{k}" / "weights-cma.json")
-                         ["weights"], dtype=float)
+    ref_id, weights = fold_files(results, action, k)
+    ref = ok[ref_id]
     if set(ok.joint_names) <= set(JOINTS):
         fig_in = synthetic_figure(rec.rotations, ok.joint_names)
         fig_ref = synthetic_figure(ref.rotations, ok.joint_names)

@@ -36,7 +36,7 @@ import numpy as np
 import pandas as pd
 
 from ..alignment import align
-from ..live.templates import Template, relative, rest_pose
+from ..live.templates import Template
 from ..recording import Dataset, atomic_write_csv, load
 from ..settings import Settings
 from .features import (
@@ -255,9 +255,7 @@ def _curves(feedback: pd.DataFrame, reps, assessors, cfg: AssessmentConfig) -> p
         path = al.paths[1.0]
         j = t.joint_names.index(_side(line.joint, al.mirrored))
         c = list(a.axis_names).index(line.axis)
-        rest_frames = path[maker.segments[path[:, 1]] == maker.segments[0], 0]
-        q_rel = relative(rest_pose(al.frames[np.unique(rest_frames)]), al.frames)
-        mine = rotvec_deg(q_rel[:, j])[:, c]
+        mine = rotvec_deg(maker.relative_input(al.frames, path)[:, j])[:, c]
         matched = np.empty(len(al.frames), dtype=np.int64)
         matched[path[:, 0]] = path[:, 1]  # the last reference frame each input frame met
         for i in range(len(al.frames)):
@@ -453,23 +451,20 @@ def run_files(results, actions: Sequence[str], out, mirror: Sequence[str] = (),
     Tables into `out` (predictions, folds, summary, paired, feedback, deviation), figures
     into `out/figures` (ROC curves, deviation profiles, feedback check), each with its
     CSV."""
-    from ..live.evaluate import _read
+    from ..live.evaluate import fold_files
     from . import figures as fig
 
     results, out = Path(results), Path(out)
     cfg = AssessmentConfig.from_dict(dict(settings or {}))
     tables: dict[str, list] = {"predictions": [], "feedback": [], "deviation": [],
                                "skipped": [], "curves": []}
+    bad = {}
     for a in actions:
         ok = load(results / a / "dataset")
-        bad = load(results / a / "incorrect")
+        bad[a] = load(results / a / "incorrect")
         folds = pd.read_csv(results / a / "folds.csv", dtype={"subject": str})
-        files = {}
-        for f in sorted(folds.fold.unique()):
-            ref = _read(results / a / f"fold-{f}" / "reference.json")["reference"]
-            w = _read(results / a / f"fold-{f}" / "weights-cma.json")["weights"]
-            files[int(f)] = (ref, np.asarray(w, dtype=np.float64))
-        res = assess_action(a, ok, bad, folds, files, cfg, a in mirror,
+        files = {int(f): fold_files(results, a, int(f)) for f in sorted(folds.fold.unique())}
+        res = assess_action(a, ok, bad[a], folds, files, cfg, a in mirror,
                             (axes or {}).get(a), progress)
         for name, table in res.items():
             tables[name].append(table.assign(action=a))
@@ -478,7 +473,7 @@ def run_files(results, actions: Sequence[str], out, mirror: Sequence[str] = (),
     joined["folds"], joined["summary"], joined["paired"] = summarise(joined["predictions"])
     joined["within_subject"] = within_subject(joined["predictions"])
     hits = [fault_hits(joined["feedback"][joined["feedback"].action == a],
-                       load(results / a / "incorrect")).assign(action=a) for a in actions]
+                       bad[a]).assign(action=a) for a in actions]
     joined["feedback_hits"] = pd.concat(hits, ignore_index=True)
     for name, table in joined.items():
         atomic_write_csv(out / f"{name}.csv", table)

@@ -33,10 +33,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..batch import prefix_length
 from ..labels import transfer_labels
-from ..live.templates import Template, mirrored, relative, rest_pose
+from ..live.templates import Template, mirror_order, mirrored, relative, rest_pose
 from ..online import OnlineAligner
-from ..rotations import from_wxyz
+from ..rotations import angle_deg, from_wxyz
 
 #: Share of a joint's frames that may be missing before it is left out of a repetition.
 MOST_MISSING = 0.5
@@ -58,7 +59,7 @@ def default_axis_names(joint_names: Sequence[str]) -> tuple[str, str, str]:
 
 def feature_names(template: Template, axis_names: Sequence[str] = ("x", "y", "z")
                   ) -> list[str]:
-    """Names of the features `repetition_features` returns, in order."""
+    """Names of the features `FeatureMaker.features` returns, in order."""
     joints, segs = template.joint_names, template.segment_names
     names = [f"dev|{j}|{s}|{a}" for s in segs for j in joints for a in axis_names]
     names += [f"dist|{j}|{s}" for s in segs for j in joints]
@@ -101,17 +102,17 @@ def align_repetition(template: Template, frames: np.ndarray, missing: np.ndarray
     if missing is not None:
         used = np.asarray(missing).mean(axis=0) <= MOST_MISSING
     weights = np.ones(k) if uniform else np.asarray(template.weights, dtype=np.float64)
-    stops = {p: max(1, min(len(frames), int(np.floor(p * len(frames) + 0.5))))
-             for p in prefixes}
+    stops = {p: prefix_length(len(frames), p, minimum=1) for p in prefixes}
+    order = mirror_order(template.joint_names)
     best = None
     sides = [False, True] if template.mirror else [False]
     for mirror in sides:
         x = mirrored(frames, template.joint_names) if mirror else frames
-        u = used[_order(template)] if mirror else used
+        u = used[order] if mirror else used
         held = None
         if missing is not None:
             held = np.asarray(missing, dtype=bool)
-            held = held[:, _order(template)] if mirror else held
+            held = held[:, order] if mirror else held
         w = np.where(u, weights, 0.0)
         if not w.any():
             raise ValueError("repetition: every joint with weight is missing")
@@ -127,12 +128,6 @@ def align_repetition(template: Template, frames: np.ndarray, missing: np.ndarray
         if best is None or cost < best[0]:
             best = (cost, RepetitionAlignment(x, paths, costs, mirror, u, held))
     return best[1]
-
-
-def _order(template: Template) -> np.ndarray:
-    from ..live.templates import mirror_order
-
-    return mirror_order(template.joint_names)
 
 
 class FeatureMaker:
@@ -155,25 +150,30 @@ class FeatureMaker:
                          else np.full(self.ref_excursion.shape[1:], np.nan)
                          for s in range(self.n_segments)])
 
+    def relative_input(self, frames: np.ndarray, path: np.ndarray) -> np.ndarray:
+        """The input frames on `path` relative to their own rest pose: the mean of the
+        frames matched to the reference's first segment."""
+        x = frames[: path[-1, 0] + 1]
+        at_rest = path[self.segments[path[:, 1]] == self.segments[0], 0]
+        return relative(rest_pose(x[np.unique(at_rest)]), x)
+
     def features(self, aligned: RepetitionAlignment, prefix: float = 1.0) -> np.ndarray:
         """One feature vector (len(names),) of an aligned repetition's `prefix`."""
         path = aligned.paths[prefix]
         qi, rj = path[:, 0], path[:, 1]
-        x = aligned.frames[: qi[-1] + 1]
         seg_j = self.segments[rj]
-        at_rest = qi[seg_j == seg_j[0]]
-        q_rel = relative(rest_pose(x[np.unique(at_rest)]), x)
+        q_rel = self.relative_input(aligned.frames, path)
         a_q = rotvec_deg(q_rel)
         a_r = self.ref_excursion
         diff = a_q[qi] - a_r[rj]  # (P, K, 3)
         between = relative(self.ref_rel[rj], q_rel[qi])
-        angle = np.degrees(2 * np.arccos(np.clip(np.abs(between[..., 0]), 0, 1)))  # (P, K)
+        angle = angle_deg(between)  # (P, K)
         if aligned.held is not None:  # a joint's unmeasured frames say nothing about it
             off = aligned.held[qi]
             diff[off] = np.nan
             angle[off] = np.nan
-            a_q = np.where(aligned.held[: len(x), :, None], np.nan, a_q)
-        s_n, k = self.n_segments, x.shape[1]
+            a_q = np.where(aligned.held[: len(q_rel), :, None], np.nan, a_q)
+        s_n, k = self.n_segments, q_rel.shape[1]
         dev = np.full((s_n, k, 3), np.nan)
         dist = np.full((s_n, k), np.nan)
         with warnings.catch_warnings():  # all of a joint's pairs in a segment unmeasured
@@ -186,14 +186,14 @@ class FeatureMaker:
             reached = a_r[: rj[-1] + 1]
             rom = (np.nanmax(a_q, axis=0) - np.nanmin(a_q, axis=0)
                    - np.ptp(reached, axis=0))  # (K, 3)
-        labels = transfer_labels(path, self.segments, len(x))
+        labels = transfer_labels(path, self.segments, len(q_rel))
         ref_seg = self.segments[: rj[-1] + 1]
         timing = np.full(s_n + 1, np.nan)
         for s in range(s_n):
             n_ref = int((ref_seg == s).sum())
             if n_ref:
                 timing[s] = np.log((int((labels == s).sum()) + 1) / (n_ref + 1))
-        timing[s_n] = np.log(len(x) / len(ref_seg))
+        timing[s_n] = np.log(len(q_rel) / len(ref_seg))
         drop = ~aligned.used
         dev[:, drop] = np.nan
         dist[:, drop] = np.nan
@@ -202,14 +202,19 @@ class FeatureMaker:
                                [aligned.costs[prefix]]])
 
 
+def from_early_rest(frames: np.ndarray) -> np.ndarray:
+    """Rotations relative to the rest pose of the first tenth of the frames (where a
+    repetition starts, when nothing else says where its rest is)."""
+    return relative(rest_pose(frames[: max(1, len(frames) // 10)]), frames)
+
+
 def free_features(frames: np.ndarray, frame_rate: float, missing: np.ndarray | None = None
                   ) -> np.ndarray:
     """The alignment-free baseline's features: per joint and axis the range of motion of
     the rotation vector relative to the first tenth of the repetition (degrees), and the
     duration (s). Mostly missing joints give NaN."""
     frames = np.asarray(frames, dtype=np.float64)
-    rest = rest_pose(frames[: max(1, len(frames) // 10)])
-    a = rotvec_deg(relative(rest, frames))
+    a = rotvec_deg(from_early_rest(frames))
     if missing is not None:
         a = np.where(np.asarray(missing, dtype=bool)[..., None], np.nan, a)
     with warnings.catch_warnings():  # a joint never measured: NaN

@@ -45,13 +45,20 @@ def _read(path) -> dict:
         raise ValueError(f"{path}: missing (run the study for this action first)") from None
 
 
+def fold_files(results, action: str, fold: int) -> tuple[str, np.ndarray]:
+    """A finished study fold's reference recording id and CMA-ES joint weights
+    (``results/<action>/fold-<fold>/reference.json``, ``weights-cma.json``)."""
+    folder = Path(results) / action / f"fold-{fold}"
+    return (_read(folder / "reference.json")["reference"],
+            np.asarray(_read(folder / "weights-cma.json")["weights"], dtype=np.float64))
+
+
 def fold_template(results: Path, action: str, ds: Dataset, table: pd.DataFrame, fold: int,
                   mirror: bool = False, path_weighting: bool = False
                   ) -> tuple[Template, list[str]]:
     """The template of one study fold (its reference and CMA-ES weights, trained on the
     fold's training subjects) and those training recordings."""
-    ref = _read(results / action / f"fold-{fold}" / "reference.json")["reference"]
-    w = _read(results / action / f"fold-{fold}" / "weights-cma.json")["weights"]
+    ref, w = fold_files(results, action, fold)
     train = table[table.fold != fold].recording.tolist()
     return make_template(ds, ref, w, train[::2], mirror=mirror,
                          path_weighting=path_weighting, action=action), train
