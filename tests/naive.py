@@ -74,3 +74,40 @@ def align(cost, open_end=True, path_weighting=False, diagonal_weight=1.0, rule="
     end = int(np.argmin(last)) if open_end else m - 1
     path = backtrace(D, L, choice, n - 1, end, rule if path_weighting else "steps")
     return path, end, D[n - 1, end]
+
+
+def band_window(i, m, typical, speed, width):
+    """The band's reference frames for query frame i, from `wooedtw.Band`'s formula."""
+    a = m / (typical * speed)
+    b = m * speed / typical
+    w = max(width * m, b + 1)
+    lo = min(m - 1, max(0, int(np.ceil(a * i - w))))
+    hi = min(m - 1, int(np.floor(b * i + w)))
+    return lo, hi
+
+
+def align_in_band(cost, window, path_weighting=False, rule="ratio"):
+    """Open-end alignment over only the cells (i, j) with window(i)[0] <= j <= window(i)[1]:
+    (path, end, D at the end). Cells outside are never filled (D infinite)."""
+    n, m = cost.shape
+    D = np.full((n + 1, m + 1), np.inf)
+    L = np.zeros((n + 1, m + 1))
+    D[0, 0] = 0.0
+    choice = np.zeros((n, m), dtype=int)
+    for i in range(n):
+        lo, hi = window(i)
+        for j in range(lo, hi + 1):
+            best = None
+            for s, (di, dj) in enumerate(STEPS):
+                pd, pl = D[i + 1 - di, j + 1 - dj], L[i + 1 - di, j + 1 - dj]
+                if not np.isfinite(pd):
+                    continue
+                score = (pd + cost[i, j]) / (pl + 1) if path_weighting else pd + cost[i, j]
+                if best is None or score < best[0]:
+                    best = (score, pd + cost[i, j], pl + 1, s)
+            D[i + 1, j + 1], L[i + 1, j + 1], choice[i, j] = best[1], best[2], best[3]
+    D, L = D[1:, 1:], L[1:, 1:]
+    last = D[n - 1] / L[n - 1] if path_weighting else D[n - 1]
+    end = int(np.argmin(last))
+    path = backtrace(D, L, choice, n - 1, end, rule if path_weighting else "steps")
+    return path, end, D[n - 1, end]

@@ -11,6 +11,8 @@ align
     Offline DTW, Open-End DTW, with path-length weighting and/or a diagonal penalty.
 OnlineAligner
     The same alignment one input frame at a time, O(m K) per frame.
+Band
+    A window for open-end alignment from the elapsed frames and a typical tempo.
 alignment_quality
     Share of path pairs whose segment labels agree (1 - the paper's error).
 BatchEvaluator
@@ -20,7 +22,7 @@ Monitor
     (`wooedtw.live`).
 """
 
-from .alignment import Alignment, align, local_cost
+from .alignment import Alignment, Band, align, local_cost
 from .batch import BatchEvaluator, prefix_length
 from .labels import alignment_quality, transfer_labels, warp, warp_indices
 from .live import Monitor
@@ -28,6 +30,7 @@ from .online import OnlineAligner
 
 __all__ = [
     "Alignment",
+    "Band",
     "BatchEvaluator",
     "Monitor",
     "OnlineAligner",

@@ -62,6 +62,31 @@ def cost_row(qw, wsum, ref, acc, out):
 
 
 @njit(cache=True)
+def band_limits(i, m, band):
+    """First and last reference frame the band allows for query row ``i``: ``band`` is
+    (lo_slope, hi_slope, width) from `alignment.Band.kernel_args`, a negative width for no
+    band (all frames)."""
+    if band[2] < 0.0:
+        return 0, m - 1
+    lo = min(m - 1, max(0, int(np.ceil(band[0] * i - band[2]))))
+    hi = min(m - 1, int(np.floor(band[1] * i + band[2])))
+    return lo, hi
+
+
+@njit(cache=True)
+def mask_row(cost, i, band):
+    """Infinite local cost outside the band's window of row ``i``: no path enters those
+    cells (an infinite candidate never wins a comparison), so the recursion is the
+    band-limited one, exactly."""
+    m = cost.shape[0]
+    lo, hi = band_limits(i, m, band)
+    for j in range(lo):
+        cost[j] = np.inf
+    for j in range(hi + 1, m):
+        cost[j] = np.inf
+
+
+@njit(cache=True)
 def normalise_frame(frame, out):
     """Normalise one frame (K, 4) into ``out``.
 
@@ -266,13 +291,15 @@ SHIFT = {"steps": 0, "ratio": 2}
 
 
 @njit(cache=True)
-def forward(query, wsum, ref, d, length, step, diag_w, plw, scratch, qw):
+def forward(query, wsum, ref, d, length, step, diag_w, plw, scratch, qw, band):
     """Rows 0 .. n-1 of D, L and step for a whole (checked) query; returns the open-end
     choice of the last row."""
     best = 0
     for i in range(query.shape[0]):
         normalise_frame(query[i], qw)
         cost_row(qw, wsum, ref, scratch[0], scratch[0])
+        if band[2] >= 0.0:
+            mask_row(scratch[0], i, band)
         prev = i - 1 if i > 0 else 0
         best = dp_row(scratch[0], d[prev], length[prev], d[i], length[i], step[i], i == 0,
                       diag_w, plw, scratch[1], scratch[2], scratch[3])
@@ -287,7 +314,7 @@ def cost_matrix(query, wsum, ref, out, qw):
 
 
 @njit(cache=True)
-def push(frame, ref, rows, work, step, est, wsum, diag_w, plw, i):
+def push(frame, ref, rows, work, step, est, wsum, diag_w, plw, band, i):
     """Append query row ``i``: O(m K) work whatever ``i`` is. ``rows`` (8, m) holds D
     (rows 0, 1) and L (rows 2, 3) of the newest two query rows, row ``i`` in slot
     ``i % 2``, then four rows of scratch; ``work`` (4 K + m), in the reference's
@@ -301,6 +328,8 @@ def push(frame, ref, rows, work, step, est, wsum, diag_w, plw, i):
     if status < 0:
         return status
     cost_row(qw, wsum, ref, work[k4:], rows[4])
+    if band[2] >= 0.0:
+        mask_row(rows[4], i, band)
     cur = i & 1
     prev = cur ^ 1
     best = dp_row(rows[4], rows[prev], rows[2 + prev], rows[cur], rows[2 + cur], step[i],

@@ -41,6 +41,73 @@ class Alignment:
         return self.cost / self.length
 
 
+#: kernel arguments of "no band"
+NO_BAND = np.array([0.0, 0.0, -1.0])
+
+
+@dataclass(frozen=True)
+class Band:
+    """A Sakoe-Chiba-like window for open-end alignment, from elapsed time alone.
+
+    The classic band needs both lengths; online the input's length is unknown. This band
+    assumes the input runs at the reference's typical tempo within a factor `speed`: input
+    frame ``i`` (0-based) of a reference with ``m`` frames may match reference frames
+    ``lo(i) <= j <= hi(i)``, ::
+
+        a = m / (typical_frames * speed)       # slowest progress per input frame
+        b = m * speed / typical_frames         # fastest
+        w = max(width * m, b + 1)              # slack, frames (b + 1 keeps it connected)
+        lo(i) = min(m - 1, max(0, ceil(a * i - w)))
+        hi(i) = min(m - 1, floor(b * i + w))
+
+    a cone from the first cell: it depends only on ``i``, so the online recursion stays
+    O(m K) per frame and equals the offline one. Past the reference's end the last frame
+    stays allowed, so an input slower than ``speed`` allows is held at the end frames
+    rather than lost.
+
+    Parameters
+    ----------
+    typical_frames : float
+        Frames a typical execution of the movement takes (e.g. the median length of the
+        training recordings).
+    speed : float, default 1.5
+        Largest tempo ratio allowed either way (> 1).
+    width : float, default 0.05
+        Slack around the cone as a share of the reference's frames.
+    """
+
+    typical_frames: float
+    speed: float = 1.5
+    width: float = 0.05
+
+    def __post_init__(self):
+        if not self.typical_frames > 0:
+            raise ValueError(f"band: typical_frames must be > 0, got {self.typical_frames!r}")
+        if not self.speed >= 1:
+            raise ValueError(f"band: speed must be >= 1, got {self.speed!r}")
+        if not self.width >= 0:
+            raise ValueError(f"band: width must be >= 0, got {self.width!r}")
+
+    def kernel_args(self, m: int) -> np.ndarray:
+        """``(a, b, w)`` of a reference with `m` frames, as the kernels take them."""
+        b = m * self.speed / self.typical_frames
+        return np.array([m / (self.typical_frames * self.speed), b,
+                         max(self.width * m, b + 1.0)])
+
+    def limits(self, i: int, m: int) -> tuple[int, int]:
+        """``(lo(i), hi(i))``: the reference frames input frame `i` may match."""
+        lo, hi = K.band_limits(i, m, self.kernel_args(m))
+        return int(lo), int(hi)
+
+
+def band_args(band: Band | None, m: int) -> np.ndarray:
+    if band is None:
+        return NO_BAND
+    if not isinstance(band, Band):
+        raise ValueError(f"band: expected a wooedtw.Band or None, got {type(band).__name__}")
+    return band.kernel_args(m)
+
+
 def reference_layout(reference: np.ndarray, weights: np.ndarray | None = None) -> np.ndarray:
     """Joint-major copy (K, 4, m) of a checked reference (m, K, 4) for the row kernel,
     each joint scaled by its weight when `weights` is given."""
@@ -70,6 +137,7 @@ def align(
     path_weighting: bool = False,
     diagonal_weight: float = 1.0,
     backtrace: str = "ratio",
+    band: Band | None = None,
 ) -> Alignment:
     """Align a query movement (or a prefix of it) to a reference movement.
 
@@ -99,6 +167,8 @@ def align(
         that produced L. ``"steps"`` follows the stored forward choices, so the returned path
         is the one whose length L and cost D the recursion computed. Without path weighting
         both are the forward choices (as in dtw-python).
+    band : Band, optional
+        Only with `open_end`: restrict the path to the band's window (see `Band`).
 
     Returns
     -------
@@ -126,11 +196,14 @@ def align(
     diag_w = as_diagonal_weight(diagonal_weight)
     check_backtrace(backtrace)
     n, m = q.shape[0], r.shape[0]
+    if band is not None and not open_end:
+        raise ValueError("band: is for open-end alignment (open_end=True)")
     d = np.empty((n, m))
     length = np.empty((n, m))
     step = np.empty((n, m), dtype=np.uint8)
     last_best = K.forward(q, float(w.sum()), reference_layout(r, w), d, length, step, diag_w,
-                          bool(path_weighting), np.empty((4, m)), np.empty(q.shape[1:]))
+                          bool(path_weighting), np.empty((4, m)), np.empty(q.shape[1:]),
+                          band_args(band, m))
     end = last_best if open_end else m - 1
     path = K.backtrace(step, n - 1, end, trace_shift(path_weighting, backtrace))
     total = int(length[n - 1, end]) if path_weighting else len(path)

@@ -18,6 +18,7 @@ import numpy as np
 from numba import njit
 
 from ._checks import as_diagonal_weight, as_labels, as_rotations, same_joints
+from ._kernels import band_limits
 from ._lanes import (
     COST,
     LANES,
@@ -29,7 +30,7 @@ from ._lanes import (
     ratio_row_unit,
     weighted_costs,
 )
-from .alignment import check_backtrace, reference_layout
+from .alignment import Band, band_args, check_backtrace, reference_layout
 
 
 def prefix_length(n_frames: int, fraction: float, minimum: int = 3) -> int:
@@ -98,9 +99,11 @@ END_MODES = {"raw": 0, "ratio": 1, "n+m": 2}
 
 
 @njit(cache=True)
-def _read_quality(s, c, end_mode, open_end, i, base, n_lanes, f, best, out, ends_out):
+def _read_quality(s, c, end_mode, open_end, i, base, n_lanes, f, best, out, ends_out,
+                  cost_out):
     """The end frame of each lane's open-end alignment of rows 0 .. i (current planes from
-    c) and its quality, read off the end cell's V. ``best`` is (3, LANES) scratch."""
+    c), its quality, read off the end cell's V, and its D. ``best`` is (3, LANES)
+    scratch."""
     m = s.shape[1]
     cd, cl, cv = c, c + 1, c + 2
     for t in range(LANES):  # frame 0
@@ -124,11 +127,12 @@ def _read_quality(s, c, end_mode, open_end, i, base, n_lanes, f, best, out, ends
         count = v // base
         out[t, f] = (v - count * base) / count
         ends_out[t, f] = end
+        cost_out[t, f] = s[cd, end, t]
 
 
 @njit(cache=True)
 def _pair_quality(q, ref, qlab, rlab, w, wsum, rows, diag_w, tiny, plw, ratio, open_end,
-                  end_mode, base, n_lanes, out, ends_out):
+                  end_mode, base, n_lanes, band, out, ends_out, cost_out):
     """Quality and end frame at each fraction for one pair and up to LANES weight vectors
     (lanes of ``w``), from one pass over the pair's cells.
 
@@ -151,6 +155,12 @@ def _pair_quality(q, ref, qlab, rlab, w, wsum, rows, diag_w, tiny, plw, ratio, o
         # the local cost of every cell of the row for every lane, straight into the cost
         # plane: wsum_t - sum_d w_dt |q.r|_dj
         weighted_costs(absdot, w_ext, s[COST])
+        if band[2] >= 0.0:  # infinite cost outside the band, as `_kernels.mask_row`
+            lo, hi = band_limits(i, m, band)
+            for j in range(m):
+                if j < lo or j > hi:
+                    for t in range(LANES):
+                        s[COST, j, t] = np.inf
         for j in range(m):
             inc[j] = base + (qlab[i] == rlab[j])
         c = _EVEN if i % 2 == 0 else _ODD
@@ -169,7 +179,7 @@ def _pair_quality(q, ref, qlab, rlab, w, wsum, rows, diag_w, tiny, plw, ratio, o
         for f in range(rows.shape[0]):
             if rows[f] == i:
                 _read_quality(s, c, end_mode, open_end, i, base, n_lanes, f, best, out,
-                              ends_out)
+                              ends_out, cost_out)
 
 
 def _longest(dtype) -> int:
@@ -192,6 +202,9 @@ class BatchEvaluator:
     end : {"raw", "ratio", "n+m"}, optional
         The open-end choice: smallest D, D / L, or D / (n + j) (dtw-python's normalisation
         of ``symmetric2``). Default: "ratio" with path weighting, else "raw", as `align`.
+    band : Band, optional
+        Only with `open_end`: restrict every pair's paths to the band's window (`Band`,
+        with each pair's reference length), as ``align(..., band=band)``.
     dtype : {numpy.float32, numpy.float64}, default float32
         Precision of the kernel. float64 matches `align` except at exact ties. float32
         takes pairs of up to 4095 query plus reference frames (the path counts each cell
@@ -205,7 +218,7 @@ class BatchEvaluator:
 
     def __init__(self, pairs: Sequence, fractions: Sequence[float], *, path_weighting=True,
                  diagonal_weight=1.0, backtrace="ratio", open_end=True, dtype=np.float32,
-                 end=None):
+                 end=None, band: Band | None = None):
         if len(pairs) == 0:
             raise ValueError("pairs: is empty")
         self.dtype = np.dtype(dtype)
@@ -225,6 +238,9 @@ class BatchEvaluator:
             raise ValueError("end: 'ratio' (D / L) needs path_weighting (L is not tracked)")
         self.end = end
         self.end_mode = END_MODES[end]
+        if band is not None and not self.open_end:
+            raise ValueError("band: is for open-end alignment (open_end=True)")
+        self.band = band
         self._pairs = []
         n_joints = None
         for p, pair in enumerate(pairs):
@@ -251,6 +267,7 @@ class BatchEvaluator:
                 codes[: q.shape[0]].astype(np.int64),
                 codes[q.shape[0]:].astype(np.int64),
                 rows,
+                band_args(band, r.shape[0]),
             ))
         self.n_joints = n_joints
         self.n_cells = sum(q.shape[0] * r.shape[2] for q, r, *_ in self._pairs)
@@ -279,9 +296,10 @@ class BatchEvaluator:
         """Alignment quality, shape (B, pairs, fractions), for weights of shape (B, K)."""
         return self.evaluate(weights)[0]
 
-    def evaluate(self, weights) -> tuple[np.ndarray, np.ndarray]:
+    def evaluate(self, weights, costs: bool = False) -> tuple[np.ndarray, ...]:
         """Quality and end frame (reference frame matched to the last observed frame), each
-        of shape (B, pairs, fractions), for weights of shape (B, K)."""
+        of shape (B, pairs, fractions), for weights of shape (B, K); with `costs` also the
+        accumulated cost D at the end cell (in the evaluator's precision)."""
         w = np.asarray(weights, dtype=np.float64)
         if w.ndim == 1:
             w = w[None, :]
@@ -295,6 +313,8 @@ class BatchEvaluator:
         ends = np.empty((w.shape[0], self.n_pairs, self.fractions.size), dtype=np.int64)
         res = np.empty((LANES, self.fractions.size))
         res_ends = np.empty((LANES, self.fractions.size), dtype=np.int64)
+        end_cost = np.empty(out.shape)
+        res_cost = np.empty((LANES, self.fractions.size))
         dw = self.dtype.type(self.diagonal_weight)
         tiny = np.finfo(self.dtype).smallest_subnormal
         for start in range(0, w.shape[0], LANES):
@@ -304,13 +324,14 @@ class BatchEvaluator:
             wt = np.zeros((self.n_joints, LANES), dtype=self.dtype)
             wt[:, :nb] = block.T
             wsum = wt.sum(axis=0, dtype=np.float64).astype(self.dtype)
-            for p, (q, r, ql, rl, rows) in enumerate(self._pairs):
+            for p, (q, r, ql, rl, rows, band) in enumerate(self._pairs):
                 _pair_quality(q, r, ql, rl, wt, wsum, rows, dw, tiny, self.path_weighting,
-                              self.ratio, self.open_end, self.end_mode, self._base, nb, res,
-                              res_ends)
+                              self.ratio, self.open_end, self.end_mode, self._base, nb, band,
+                              res, res_ends, res_cost)
                 out[start:start + nb, p, :] = res[:nb]
                 ends[start:start + nb, p, :] = res_ends[:nb]
-        return out, ends
+                end_cost[start:start + nb, p, :] = res_cost[:nb]
+        return (out, ends, end_cost) if costs else (out, ends)
 
     def error(self, weights) -> np.ndarray:
         """Summed alignment error ``sum(1 - quality)`` over pairs and fractions, shape (B,)."""

@@ -7,7 +7,7 @@ import numpy as np
 
 from . import _kernels as K
 from ._checks import as_diagonal_weight, as_rotations, as_weights
-from .alignment import Alignment, check_backtrace, reference_layout, trace_shift
+from .alignment import Alignment, Band, band_args, check_backtrace, reference_layout, trace_shift
 
 _ERRORS = {-1: "contains NaN or inf", -2: "has a zero-length quaternion"}
 
@@ -72,7 +72,8 @@ class OnlineAligner:
     """
 
     def __init__(self, reference, weights=None, *, path_weighting=True, diagonal_weight=1.0,
-                 backtrace="ratio", reference_segments=None, dtype=np.float64):
+                 backtrace="ratio", reference_segments=None, dtype=np.float64,
+                 band: Band | None = None):
         r = as_rotations(reference, "reference")
         self.dtype = np.dtype(dtype)
         if self.dtype not in (np.float32, np.float64):
@@ -86,6 +87,8 @@ class OnlineAligner:
         self.diagonal_weight = as_diagonal_weight(diagonal_weight)
         self.backtrace = check_backtrace(backtrace)
         self._shift = trace_shift(self.path_weighting, self.backtrace)
+        self.band = band
+        self._band = band_args(band, self.n_reference)
         self.reference_segments = (
             None if reference_segments is None else np.asarray(reference_segments)
         )
@@ -132,7 +135,7 @@ class OnlineAligner:
             setattr(self, name, new)
         self._capacity = capacity
         self._bound = (self._ref, self._rows, self._work, self._step, self._est, self._wsum,
-                       self.diagonal_weight, self.path_weighting)
+                       self.diagonal_weight, self.path_weighting, self._band)
 
     def push(self, frame) -> int:
         """Add one input frame (K, 4) and return the reference frame matching it now."""
@@ -176,6 +179,19 @@ class OnlineAligner:
         """Reference frame matched to the newest input frame."""
         self._need_frames()
         return self._end
+
+    @property
+    def end_cost(self) -> float:
+        """Accumulated cost D at the end cell (the newest frame's estimate)."""
+        self._need_frames()
+        return float(self._dl[0, (self.n_frames - 1) % 2, self._end])
+
+    @property
+    def fit(self) -> float:
+        """How well the reference fits the frames so far: ``D / (n + end + 1)``, the end
+        cell's cost per input plus reference frame (dtw-python's symmetric normalisation;
+        comparable across references of different lengths and across recursions)."""
+        return self.end_cost / (self.n_frames + self._end + 1)
 
     @property
     def progress(self) -> float:
