@@ -1,4 +1,5 @@
-"""Derived per-frame features that ride on the quaternion cost: how each joint is turning.
+"""Derived per-frame features that ride on the quaternion cost: how each joint is turning,
+and a low-dimensional pose (principal components).
 
 Derivative DTW (Keogh and Pazzani 2001) compares how signals change, not only where they
 are. For joint rotations the change is a rotation too: `with_turning` appends, for every
@@ -13,7 +14,7 @@ mix of pose and turning per joint.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import replace
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -62,3 +63,84 @@ def with_turning(ds: Dataset, lag_s: float = 0.1, gain: float = 4.0,
                             missing=missing))
     return replace(ds, joint_names=tuple(ds.joint_names) + tuple(j + SUFFIX for j in names),
                    recordings=tuple(recs))
+
+
+#: name of the i-th (1-based) principal component's pseudo-joint
+PC = "pc{}"
+
+
+@dataclass(frozen=True)
+class PosePCA:
+    """A low-dimensional pose (Heloir et al. 2006): principal components of the joints'
+    rotation vectors, fit on training frames, each component's score carried as the angle
+    of a rotation about one axis so that the study's cost and kernels take it unchanged.
+
+    A score ``s`` becomes the quaternion ``(cos(a s / 2), sin(a s / 2), 0, 0)`` with one
+    scale ``a`` for all components, ``a = (pi / 2) / max |s|`` over the training frames
+    (scores beyond are clipped there). The local cost of two frames is then
+    ``sum_c w_c (1 - cos(a (s_c - t_c) / 2))``: about ``(a / 2)^2 / 2`` times the squared
+    Euclidean distance between the score vectors for small differences, saturating for
+    large ones; with uniform weights the components weigh as their variance, as in
+    Euclidean PCA space.
+    """
+
+    mean: np.ndarray  #: (3 K,) mean rotation vector of the training frames
+    axes: np.ndarray  #: (C, 3 K) principal axes
+    scale: float  #: a, radians per unit of score
+    explained: np.ndarray  #: (C,) share of the training variance of each component
+
+    @classmethod
+    def fit(cls, recordings, components: int = 8) -> PosePCA:
+        """Fit on the frames of `recordings` (the fold's training recordings)."""
+        from sklearn.decomposition import PCA
+
+        x = np.concatenate([_rotvecs(r.rotations) for r in recordings])
+        if not 1 <= components <= x.shape[1]:
+            raise ValueError(f"features.pca.components: must be in 1 .. {x.shape[1]} (3 x "
+                             f"joints), got {components}")
+        pca = PCA(n_components=components, svd_solver="full").fit(x)
+        scores = pca.transform(x)
+        return cls(pca.mean_, pca.components_, float(0.5 * np.pi / np.abs(scores).max()),
+                   pca.explained_variance_ratio_)
+
+    def transform(self, rotations: np.ndarray) -> np.ndarray:
+        """Component quaternions (T, C, 4) of joint rotations (T, K, 4)."""
+        s = (_rotvecs(rotations) - self.mean) @ self.axes.T
+        half = 0.5 * np.clip(self.scale * s, -0.5 * np.pi, 0.5 * np.pi)
+        out = np.zeros(s.shape + (4,))
+        out[..., 0] = np.cos(half)
+        out[..., 1] = np.sin(half)
+        return out
+
+    def dataset(self, ds: Dataset) -> Dataset:
+        """`ds` with every recording's joints replaced by the components."""
+        names = tuple(PC.format(c + 1) for c in range(self.axes.shape[0]))
+        recs = tuple(replace(r, rotations=self.transform(r.rotations), missing=None)
+                     for r in ds)
+        return replace(ds, joint_names=names, recordings=recs)
+
+
+def _rotvecs(rotations: np.ndarray) -> np.ndarray:
+    """Per frame the joints' rotation vectors side by side (T, 3 K); sign invariant."""
+    q = np.asarray(rotations, dtype=np.float64)
+    t, k = q.shape[:2]
+    return from_wxyz(q.reshape(-1, 4)).as_rotvec().reshape(t, 3 * k)
+
+
+#: representations a method may align on besides the joints themselves ("pose")
+REPRESENTATIONS = ("turning", "pca")
+
+
+def represent(ds: Dataset, kind: str, settings=None, train_ids=()) -> Dataset:
+    """`ds` in representation `kind`: ``"turning"`` (`with_turning`, settings ``lag_s``,
+    ``gain``) or ``"pca"`` (`PosePCA` fit on the recordings `train_ids`, setting
+    ``components``)."""
+    settings = dict(settings or {})
+    if kind == "turning":
+        return with_turning(ds, **settings)
+    if kind == "pca":
+        if not train_ids:
+            raise ValueError("features.pca: needs the training recordings to fit on")
+        return PosePCA.fit([ds[r] for r in train_ids], **settings).dataset(ds)
+    raise ValueError(f"features: unknown representation {kind!r} (known: "
+                     f"{list(REPRESENTATIONS)})")

@@ -169,6 +169,41 @@ def ablation_grid(scores: pd.DataFrame, grid: dict, png, csv) -> pd.DataFrame:
     return table
 
 
+def extensions(scores: pd.DataFrame, methods: Sequence[str], png, csv) -> pd.DataFrame:
+    """Mean quality over the fractions of the extensions next to `oe-cma` and `wooe`: mean
+    and std over folds, and the share of the per-recording differences to `oe-cma` that
+    are positive."""
+    t = scores[scores.method.isin(methods) & ~np.isclose(scores.fraction, 0) &
+               (scores.method != "dtw")]
+    per_rec = t.groupby(["method", "recording"])["quality"].mean().unstack(0)
+    rows = []
+    for name in [m for m in methods if m in per_rec]:
+        per_fold = t[t.method == name].groupby("fold")["quality"].mean()
+        diff = (per_rec[name] - per_rec["oe-cma"]).dropna() if "oe-cma" in per_rec else None
+        rows.append({"method": name, "mean": per_fold.mean(), "std": per_fold.std(),
+                     "n_folds": per_fold.size,
+                     "diff_vs_oe_cma": np.nan if diff is None else diff.mean(),
+                     "share_better_than_oe_cma": np.nan if diff is None else
+                     float((diff > 0).mean())})
+    table = pd.DataFrame(rows)
+    sns.set_theme(style="whitegrid")
+    fig, ax = plt.subplots(figsize=(6.8, 0.32 * len(table) + 1.4))
+    sns.barplot(data=table, y="method", x="mean", color="#4c72b0", ax=ax)
+    ax.errorbar(table["mean"], np.arange(len(table)), xerr=table["std"], fmt="none",
+                ecolor="black", capsize=2)
+    for base, style in (("oe-cma", "--"), ("wooe", ":")):
+        if base in set(table.method):
+            ax.axvline(float(table.loc[table.method == base, "mean"].iloc[0]), color="grey",
+                       linestyle=style, label=base)
+    lo = max(0.0, float((table["mean"] - table["std"].fillna(0)).min()) - 0.05)
+    ax.set(xlim=(lo, 1.0), xlabel="quality, mean over fractions (± std over folds)",
+           ylabel="", title="The paper's future work against the best methods")
+    ax.legend(loc="lower right", fontsize=8)
+    _save(fig, Path(png))
+    atomic_write_csv(csv, table)
+    return table
+
+
 def end_errors(scores: pd.DataFrame, methods: Sequence[str], png, csv) -> pd.DataFrame:
     """Error of the online estimate (matched reference frame of the newest input frame)
     against the generator's true time warp, in % of the reference, by fraction observed."""

@@ -48,6 +48,9 @@ class Method:
     weights: str  #: "uniform", "variance", or "cma-<recursion>" (CMA-ES for that recursion)
     open_end: bool = True
     complete_only: bool = False  #: scored on the complete input only (offline DTW)
+    features: str = "pose"  #: "pose" (the joints), "turning" or "pca" (`wooedtw.features`)
+    band: bool = False  #: restricted to the online band (`wooedtw.Band`)
+    references: int = 1  #: k > 1: the fold's k-medoids, the best fitting one per prefix
 
 
 #: The paper's six methods, with the names every output uses.
@@ -81,6 +84,35 @@ GRID: dict[str, Method] = {
 }
 #: The recursions whose CMA-ES weights the grid needs besides the paper's ("plw").
 GRID_CMA = ("plain", "diagonal", "sym2")
+
+#: The paper's future work as methods (issue 14): derivative features (each joint's
+#: turning), the online band, several references, a PCA pose; each on the best method so
+#: far (`oe-cma`) and on WOOE-DTW, and the promising combinations.
+EXTENSIONS: dict[str, Method] = {
+    m.name: m
+    for m in (
+        Method("oe-cma-turning", "plain", "cma-turning-plain", features="turning"),
+        Method("wooe-turning", "plw", "cma-turning-plw", features="turning"),
+        Method("oe-cma-band", "plain", "cma-plain", band=True),
+        Method("wooe-band", "plw", "cma-plw", band=True),
+        Method("oe-cma-k3", "plain", "cma-plain", references=3),
+        Method("oe-cma-k5", "plain", "cma-plain", references=5),
+        Method("wooe-k3", "plw", "cma-plw", references=3),
+        Method("wooe-k5", "plw", "cma-plw", references=5),
+        Method("oe-pca", "plain", "uniform", features="pca"),
+        Method("oe-pca-cma", "plain", "cma-pca-plain", features="pca"),
+        Method("oe-cma-turning-k3", "plain", "cma-turning-plain", features="turning",
+               references=3),
+        Method("wooe-turning-k3", "plw", "cma-turning-plw", features="turning",
+               references=3),
+        Method("wooe-turning-band", "plw", "cma-turning-plw", features="turning",
+               band=True),
+    )
+}
+#: CMA-ES runs the extensions need: (features, recursion)
+EXTENSION_CMA = (("turning", "plain"), ("turning", "plw"), ("pca", "plain"))
+#: every method by name: the grid, then the extensions
+ALL_METHODS: dict[str, Method] = {**GRID, **EXTENSIONS}
 
 
 def training_ids(folds: pd.DataFrame, fold: int) -> list[str]:
@@ -118,20 +150,39 @@ def choose_reference(ds: Dataset, candidates: Sequence[str], choice: str = "medo
         if choice not in candidates:
             raise ValueError(f"reference: {choice!r} is not a training recording of the fold")
         return choice, float("nan")
-    recs = [ds[c] for c in candidates]
+    cost = pairwise_costs(ds, candidates, choice == "medoid-normalised", progress)
+    total = cost.sum(axis=1)
+    best = int(np.argmin(total))
+    return candidates[best], float(total[best])
+
+
+def pairwise_costs(ds: Dataset, ids: Sequence[str], normalised: bool = False,
+                   progress: Callable[[str], None] | None = None) -> np.ndarray:
+    """Offline-DTW cost (uniform weights) between every two recordings of `ids`, (n, n);
+    divided by the path length with `normalised`."""
+    recs = [ds[c] for c in ids]
     n = len(recs)
     cost = np.zeros((n, n))
     for a in range(n):
         for b in range(a + 1, n):
             # symmetric steps: the DTW cost does not depend on which one is the query
             al = align(recs[a].rotations, recs[b].rotations, open_end=False)
-            cost[a, b] = cost[b, a] = (al.cost if choice == "medoid" else
-                                       al.cost / len(al.path))
+            cost[a, b] = cost[b, a] = al.cost / len(al.path) if normalised else al.cost
         if progress is not None and (a + 1) % 10 == 0:
             progress(f"reference: {a + 1}/{n} recordings")
-    total = cost.sum(axis=1)
-    best = int(np.argmin(total))
-    return recs[best].id, float(total[best])
+    return cost
+
+
+def choose_references(ds: Dataset, candidates: Sequence[str], ks: Sequence[int],
+                      progress: Callable[[str], None] | None = None,
+                      ) -> dict[int, list[str]]:
+    """k references per k in `ks`: the k-medoids (`references.k_medoids`) of the
+    candidates by the summed offline-DTW cost of `choose_reference`'s ``"medoid"`` (k = 1
+    is that medoid)."""
+    from .references import k_medoids
+
+    cost = pairwise_costs(ds, candidates, False, progress)
+    return {int(k): [candidates[i] for i in k_medoids(cost, int(k))] for k in ks}
 
 
 def _true_end(ref_truth, q_truth, last):
@@ -141,7 +192,9 @@ def _true_end(ref_truth, q_truth, last):
 def score_fold(ds: Dataset, folds: pd.DataFrame, fold: int, reference: str,
                weights: Mapping[str, np.ndarray], *, fractions: Sequence[float] = FRACTIONS,
                diagonal_weight: float = 2.0, methods: Sequence[str] | None = None,
-               ) -> pd.DataFrame:
+               variants: Mapping[str, Dataset] | None = None,
+               references: Mapping[int, Sequence[str]] | None = None,
+               band: Mapping | None = None) -> pd.DataFrame:
     """Quality of every method on the fold's test recordings at every fraction.
 
     Parameters
@@ -149,45 +202,82 @@ def score_fold(ds: Dataset, folds: pd.DataFrame, fold: int, reference: str,
     weights : mapping
         Joint weights by kind, ``{"variance": ..., "cma": ...}`` (uniform is implied;
         "cma" are the paper's, optimised for path weighting; the grid's other CMA-ES weights
-        are "cma-plain", "cma-diagonal", "cma-sym2").
+        are "cma-plain", "cma-diagonal", "cma-sym2"; the extensions' "cma-turning-plain",
+        "cma-turning-plw", "cma-pca-plain", of the variant's joints).
     methods : sequence of str, optional
-        Names from `METHODS` (default, the paper's six) or `GRID`.
+        Names from `METHODS` (default, the paper's six), `GRID` or `EXTENSIONS`.
+    variants : mapping, optional
+        The data set in another representation, by `Method.features` ("turning", "pca";
+        the same recordings).
+    references : mapping, optional
+        k -> the fold's k reference ids (`choose_references`), for methods with k > 1.
+    band : mapping, optional
+        ``Band`` settings (``speed``, ``width``) of the band methods; its typical length
+        is the median length of the fold's training recordings.
 
     Returns
     -------
     DataFrame with one row per (method, fold, recording, fraction): ``quality``, ``end``
-    (reference frame matched to the last observed frame) and, for data with a known time
-    warp, ``end_error`` (frames, estimate minus truth).
+    (reference frame matched to the last observed frame), ``reference_frames`` and, for
+    data with a known time warp, ``end_error`` (frames, estimate minus truth). With
+    several references these are of the reference that fits the prefix best
+    (`MultiReferenceAligner`'s choice).
     """
+    from .alignment import Band
+
     names = list(methods or METHODS)
-    unknown = [m for m in names if m not in GRID]
+    unknown = [m for m in names if m not in ALL_METHODS]
     if unknown:
-        raise ValueError(f"methods: unknown {unknown} (known: {list(GRID)})")
-    ref = ds[reference]
-    tests = [ds[r] for r in test_ids(folds, fold)]
-    k = len(ds.joint_names)
-    kinds = {"uniform": np.ones(k), **{n: np.asarray(w, float) for n, w in weights.items()}}
+        raise ValueError(f"methods: unknown {unknown} (known: {list(ALL_METHODS)})")
+    data = {"pose": ds, **dict(variants or {})}
+    tests = test_ids(folds, fold)
+    typical = float(np.median([ds[r].n_frames for r in training_ids(folds, fold)]))
+    kinds = {n: np.asarray(w, float) for n, w in weights.items()}
     if "cma" in kinds and "cma-plw" not in kinds:
         kinds["cma-plw"] = kinds["cma"]  # the paper's CMA-ES weights are for path weighting
     rows = []
     for name in names:
-        m = GRID[name]
-        if m.weights not in kinds:
+        m = ALL_METHODS[name]
+        if m.features not in data:
+            raise ValueError(f"features: method {name} needs the {m.features!r} data set")
+        view = data[m.features]
+        w = np.ones(len(view.joint_names)) if m.weights == "uniform" else kinds.get(m.weights)
+        if w is None:
             raise ValueError(f"weights: method {name} needs {m.weights!r} weights")
+        if m.references == 1:
+            ref_ids = [reference]
+        elif references is None or m.references not in references:
+            raise ValueError(f"references: method {name} needs the fold's {m.references} "
+                             "references")
+        else:
+            ref_ids = list(references[m.references])
         fr = [1.0] if m.complete_only else list(fractions)
-        ev = BatchEvaluator([(r.rotations, ref.rotations, r.segments, ref.segments)
-                             for r in tests], fr, open_end=m.open_end, dtype=np.float64,
-                            **recursion_kwargs(m.recursion, diagonal_weight))
-        quality, ends = ev.evaluate(kinds[m.weights][None, :])
-        for p, r in enumerate(tests):
+        test_recs = [view[r] for r in tests]
+        kw = recursion_kwargs(m.recursion, diagonal_weight)
+        if m.band:
+            kw["band"] = Band(typical, **dict(band or {}))
+        results = []
+        for rid in ref_ids:
+            ref = view[rid]
+            ev = BatchEvaluator([(r.rotations, ref.rotations, r.segments, ref.segments)
+                                 for r in test_recs], fr, open_end=m.open_end,
+                                dtype=np.float64, **kw)
+            quality, ends, cost = ev.evaluate(w[None, :], costs=True)
+            last = np.array([[ev.last_frame(p, f) for f in range(len(fr))]
+                             for p in range(len(test_recs))])
+            fit = cost[0] / (last + 1 + ends[0] + 1)  # as MultiReferenceAligner's fit
+            results.append((ds[rid], quality[0], ends[0], fit, last))
+        pick = np.argmin(np.stack([res[3] for res in results]), axis=0)
+        for p, r in enumerate(test_recs):
+            truth = ds[r.id].truth
             for f, frac in enumerate(fr):
-                last = ev.last_frame(p, f)
+                ref, quality, ends, _, last = results[pick[p, f]]
                 row = {"method": name, "fold": fold, "recording": r.id, "fraction": frac,
-                       "quality": quality[0, p, f], "end": int(ends[0, p, f]),
+                       "quality": quality[p, f], "end": int(ends[p, f]),
                        "reference_frames": ref.n_frames}
-                if r.truth is not None and ref.truth is not None:
-                    row["end_error"] = int(ends[0, p, f]) - _true_end(ref.truth, r.truth,
-                                                                      last)
+                if truth is not None and ref.truth is not None:
+                    row["end_error"] = int(ends[p, f]) - _true_end(ref.truth, truth,
+                                                                   last[p, f])
                 rows.append(row)
     return pd.DataFrame(rows)
 
@@ -199,7 +289,7 @@ def aggregate(scores: pd.DataFrame) -> pd.DataFrame:
     agg = fold_means.groupby(["method", "fraction"]).agg(["mean", "std", "count"])
     agg = agg.rename(columns={"count": "n"}).reset_index()
     agg["mean_recordings"] = scores.groupby(["method", "fraction"])["quality"].mean().values
-    order = {n: i for i, n in enumerate(GRID)}
+    order = {n: i for i, n in enumerate(ALL_METHODS)}
     agg = agg.sort_values(["method", "fraction"], key=lambda c: c.map(order) if c.name ==
                           "method" else c)
     return agg.reset_index(drop=True)
@@ -211,8 +301,9 @@ def paired_tests(scores: pd.DataFrame, comparisons: Sequence[tuple[str, str]] | 
 
     Each recording contributes its quality averaged over the fractions (for comparisons
     with ``dtw``, which sees the complete input only: its quality at fraction 1.0 against
-    the other method's at 1.0). Default comparisons: every method against ``oe``, and
-    ``wooe`` against ``oe-plw-variance``.
+    the other method's at 1.0). Default comparisons: every method against ``oe``,
+    ``wooe`` against ``oe-plw-variance``, and every extension against ``oe-cma`` and
+    ``wooe``.
 
     Returns one row per comparison: ``n`` recordings, mean and median difference
     (method minus baseline), the Wilcoxon statistic and two-sided p value (scipy), and the
@@ -221,11 +312,14 @@ def paired_tests(scores: pd.DataFrame, comparisons: Sequence[tuple[str, str]] | 
     """
     from scipy.stats import rankdata, wilcoxon
 
-    present = [m for m in GRID if m in set(scores["method"])]
+    present = [m for m in ALL_METHODS if m in set(scores["method"])]
     if comparisons is None:
         comparisons = [(m, "oe") for m in present if m != "oe"]
         if "wooe" in present and "oe-plw-variance" in present:
             comparisons.append(("wooe", "oe-plw-variance"))
+        # every extension against the best method so far and against WOOE-DTW
+        comparisons += [(m, base) for m in present if m in EXTENSIONS
+                        for base in ("oe-cma", "wooe") if base in present]
     mean_q = scores.groupby(["method", "recording"])["quality"].mean().unstack(0)
     full_q = scores[np.isclose(scores["fraction"], 1.0)].pivot_table(
         index="recording", columns="method", values="quality")

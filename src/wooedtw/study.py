@@ -131,6 +131,19 @@ def choose_reference(dataset, folds, fold: int, out, choice: str = "medoid") -> 
     return rid
 
 
+def choose_references(dataset, folds, fold: int, out, ks: Sequence[int] = (3, 5)) -> dict:
+    """The fold's k references for every k in `ks` (k-medoids of the training recordings
+    by offline-DTW cost; `scoring.choose_references`)."""
+    from .scoring import choose_references as choose
+    from .scoring import training_ids
+
+    ds = load(dataset)
+    refs = choose(ds, training_ids(read_folds(folds, ds), fold), ks, say)
+    write_json(out, {"fold": fold, "choice": "k-medoids",
+                     "references": {str(k): v for k, v in refs.items()}})
+    return refs
+
+
 def variance_weights(dataset, folds, fold: int, out) -> np.ndarray:
     from .scoring import training_ids
     from .weights import variance_weights as compute
@@ -145,13 +158,21 @@ def variance_weights(dataset, folds, fold: int, out) -> np.ndarray:
 
 def cma_weights(dataset, folds, fold: int, reference, out, history=None,
                 settings: Mapping | None = None, recursion: str = "plw",
-                diagonal_weight: float = 2.0) -> np.ndarray:
-    """CMA-ES weights of a fold, optimised for `recursion` (the paper: "plw")."""
+                diagonal_weight: float = 2.0, features: str | None = None,
+                feature_settings: Mapping | None = None) -> np.ndarray:
+    """CMA-ES weights of a fold, optimised for `recursion` (the paper: "plw"); with
+    `features` ("turning", "pca") for that representation of the data
+    (`features.represent`, fit on the fold's training recordings)."""
     from .scoring import recursion_kwargs, training_ids
     from .weights import CMAConfig, optimise_weights
 
     ds = load(dataset)
-    train = [ds[r] for r in training_ids(read_folds(folds, ds), fold)]
+    table = read_folds(folds, ds)
+    if features:
+        from .features import represent
+
+        ds = represent(ds, features, feature_settings, training_ids(table, fold))
+    train = [ds[r] for r in training_ids(table, fold)]
     ref = ds[read_json(reference, "reference")["reference"]]
     cfg = CMAConfig.from_dict(dict(settings or {}))
     pairs = [(r.rotations, ref.rotations, r.segments, ref.segments)
@@ -163,26 +184,39 @@ def cma_weights(dataset, folds, fold: int, reference, out, history=None,
     write_json(out, {"fold": fold, "method": "cma", "joint_names": list(ds.joint_names),
                      "weights": res.weights.tolist(), "fitness": res.fitness,
                      "initial_fitness": res.initial_fitness, "reference": ref.id,
-                     "recursion": recursion, "settings": cfg.as_dict()})
+                     "recursion": recursion, "features": features or "pose",
+                     "settings": cfg.as_dict()})
     return res.weights
 
 
 def score(dataset, folds, fold: int, reference, variance, cma, out,
           fractions: Sequence[float] | None = None, diagonal_weight: float = 2.0,
           methods: Sequence[str] | None = None, cma_variants: Mapping | None = None,
-          ) -> pd.DataFrame:
-    """Score a fold; `cma_variants` maps a recursion ("plain", ...) to its CMA-ES weights
-    file, for the ablation grid (`methods` then names grid methods)."""
-    from .scoring import FRACTIONS, score_fold
+          references=None, extensions: Mapping | None = None) -> pd.DataFrame:
+    """Score a fold; `cma_variants` maps a recursion ("plain", ...) or a representation
+    and recursion ("turning-plain", ...) to its CMA-ES weights file, for the ablation
+    grid and the extensions (`methods` then names their methods); `references` is the
+    fold's k-medoids file (`choose_references`), `extensions` the config's settings of
+    the representations (``turning``, ``pca``) and of the ``band``."""
+    from .features import REPRESENTATIONS, represent
+    from .scoring import ALL_METHODS, FRACTIONS, score_fold, training_ids
 
     ds = load(dataset)
+    table = read_folds(folds, ds)
+    ext = dict(extensions or {})
+    wanted = {ALL_METHODS[m].features for m in methods or ()} & set(REPRESENTATIONS)
+    variants = {k: represent(ds, k, ext.get(k), training_ids(table, fold)) for k in wanted}
     weights = {"variance": read_weights(variance, ds), "cma": read_weights(cma, ds)}
-    for recursion, path in (cma_variants or {}).items():
-        weights[f"cma-{recursion}"] = read_weights(path, ds)
-    table = score_fold(ds, read_folds(folds, ds), fold,
-                       read_json(reference, "reference")["reference"], weights,
-                       fractions=fractions or FRACTIONS, diagonal_weight=diagonal_weight,
-                       methods=methods)
+    for variant, path in (cma_variants or {}).items():
+        kind = variant.split("-")[0]
+        weights[f"cma-{variant}"] = read_weights(path, variants.get(kind, ds))
+    refs = None
+    if references is not None:
+        refs = {int(k): v for k, v in read_json(references, "references")["references"].items()}
+    table = score_fold(ds, table, fold, read_json(reference, "reference")["reference"],
+                       weights, fractions=fractions or FRACTIONS,
+                       diagonal_weight=diagonal_weight, methods=methods, variants=variants,
+                       references=refs, band=ext.get("band"))
     atomic_write_csv(out, table)
     return table
 
@@ -274,8 +308,14 @@ def figures(dataset, folds, scores, cma: Sequence, variance: Sequence, histories
             m for ms, _ in fig.COMPARISONS.values() for m in ms}:
         fig.ablation_grid(table, GRID, out / "ablation.png", out / "ablation.csv")
         pngs.append(out / "ablation.png")
-    present = [m for m in ("oe", "oe-plw", "wooe", "wooe-nm", "sym2-cma", "oe-cma")
-               if m in set(table.method)]
+    from .scoring import EXTENSIONS
+
+    if set(table.method) & set(EXTENSIONS):
+        shown = [m for m in ("oe-cma", "wooe", *EXTENSIONS) if m in set(table.method)]
+        fig.extensions(table, shown, out / "extensions.png", out / "extensions.csv")
+        pngs.append(out / "extensions.png")
+    present = [m for m in ("oe", "oe-plw", "wooe", "wooe-nm", "sym2-cma", "oe-cma",
+                           "oe-cma-band", "wooe-band") if m in set(table.method)]
     fig.end_errors(table, present, out / "end_error.png", out / "end_error.csv")
     pngs.append(out / "end_error.png")
     # the paper's Fig. 3: one test recording of the reference's fold

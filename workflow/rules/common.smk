@@ -53,6 +53,13 @@ if set(ASSESS_ACTIONS) - set(ACTIONS):
 GRID_CMA = ["plain", "diagonal", "sym2"] if ABLATION else []
 if ABLATION:
     FIGURES.append("ablation")
+EXTENDED = config["extensions"]["enabled"]
+if EXTENDED and not ABLATION:
+    raise ValueError("extensions: enabled needs ablation: true (they are rows of its grid)")
+# the extensions' CMA-ES runs: representation-recursion
+FEATURE_CMA = ["turning-plain", "turning-plw", "pca-plain"] if EXTENDED else []
+if EXTENDED:
+    FIGURES.append("extensions")
 
 if config["latency"].get("fold", 0) >= config["folds"]["n"]:
     raise ValueError(
@@ -65,6 +72,8 @@ wildcard_constraints:
     action="|".join(ACTIONS),
     fold=r"\d+",
     recursion="plain|diagonal|sym2",
+    features="turning|pca",
+    frecursion="plain|plw",
 
 
 def source_of(wildcards):
@@ -138,15 +147,20 @@ def per_fold(pattern):
 
 
 def grid_weights(wildcards):
-    """CMA-ES weights of the ablation grid's other recursions (none without ablation)."""
-    return {
+    """CMA-ES weights of the ablation grid's other recursions and of the extensions, and
+    the extensions' k references (none without ablation)."""
+    files = {
         f"cma_{r}": f"results/{wildcards.action}/fold-{wildcards.fold}/weights-cma-{r}.json"
-        for r in GRID_CMA
+        for r in GRID_CMA + FEATURE_CMA
     }
+    if EXTENDED:
+        files["references"] = f"results/{wildcards.action}/fold-{wildcards.fold}/references.json"
+    return files
 
 
 def methods():
-    """Method names to score: the paper's six, or the whole ablation grid."""
-    from wooedtw.scoring import GRID, METHODS
+    """Method names to score: the paper's six, or the whole ablation grid (with the
+    extensions)."""
+    from wooedtw.scoring import EXTENSIONS, GRID, METHODS
 
-    return list(GRID if ABLATION else METHODS)
+    return list(GRID if ABLATION else METHODS) + (list(EXTENSIONS) if EXTENDED else [])

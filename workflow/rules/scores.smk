@@ -19,7 +19,8 @@ rule score:
         fractions=config["scoring"]["fractions"],
         diagonal_weight=config["scoring"]["diagonal_weight"],
         methods=methods(),
-        grid_cma=GRID_CMA,
+        grid_cma=GRID_CMA + FEATURE_CMA,
+        extensions=config["extensions"] if EXTENDED else {},
     script:
         "../scripts/score.py"
 

@@ -17,6 +17,23 @@ rule reference:
         "../scripts/reference.py"
 
 
+rule references:
+    input:
+        dataset="results/{action}/dataset",
+        folds="results/{action}/folds.csv",
+    output:
+        references="results/{action}/fold-{fold}/references.json",
+    log:
+        "logs/references/{action}/fold-{fold}.log",
+    conda:
+        "../envs/wooedtw.yaml"
+    resources:
+        runtime=10,
+        mem_mb=2000,
+    script:
+        "../scripts/references.py"
+
+
 rule variance_weights:
     input:
         dataset="results/{action}/dataset",
@@ -68,3 +85,17 @@ use rule optimise_weights as optimise_weights_grid with:
         cma=cma_settings,
         recursion=lambda wildcards: wildcards.recursion,
         diagonal_weight=config["scoring"]["diagonal_weight"],
+
+
+use rule optimise_weights as optimise_weights_features with:
+    output:
+        weights="results/{action}/fold-{fold}/weights-cma-{features}-{frecursion}.json",
+        history="results/{action}/fold-{fold}/cma-{features}-{frecursion}-history.csv",
+    log:
+        "logs/optimise_weights/{action}/fold-{fold}-{features}-{frecursion}.log",
+    params:
+        cma=cma_settings,
+        recursion=lambda wildcards: wildcards.frecursion,
+        diagonal_weight=config["scoring"]["diagonal_weight"],
+        features=lambda wildcards: wildcards.features,
+        feature_settings=lambda wildcards: config["extensions"][wildcards.features],

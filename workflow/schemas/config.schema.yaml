@@ -168,6 +168,36 @@ properties:
     type: boolean
     description: Score the whole ablation grid (weights uniform / variance / CMA-ES optimised for each recursion x recursion plain / diagonal penalty / path-length weighting / symmetric2, and WOOE-DTW with the open end by D / (n + j)) instead of the paper's six methods; adds CMA-ES runs for three more recursions.
     default: false
+  extensions:
+    type: object
+    additionalProperties: false
+    description: The paper's future work as methods of the ablation grid (needs ablation - true) - derivative features (turning), the online band, several references (k-medoids, k = 3 and 5), a PCA pose; each on oe-cma and wooe. Adds CMA-ES runs for turning (plain, plw) and PCA (plain).
+    default: {enabled: false, turning: {lag_s: 0.1, gain: 4.0}, pca: {components: 8}, band: {speed: 1.5, width: 0.05}}
+    properties:
+      enabled: {type: boolean, default: false, description: Score the extensions.}
+      turning:
+        type: object
+        additionalProperties: false
+        default: {lag_s: 0.1, gain: 4.0}
+        description: The turning pseudo-joints (wooedtw.features.with_turning).
+        properties:
+          lag_s: {type: number, exclusiveMinimum: 0, default: 0.1}
+          gain: {type: number, exclusiveMinimum: 0, default: 4.0}
+      pca:
+        type: object
+        additionalProperties: false
+        default: {components: 8}
+        description: The PCA pose (wooedtw.features.PosePCA), fit per fold on the training recordings.
+        properties:
+          components: {type: integer, minimum: 1, default: 8}
+      band:
+        type: object
+        additionalProperties: false
+        default: {speed: 1.5, width: 0.05}
+        description: The online band (wooedtw.Band) - tempo ratio allowed either way and slack as a share of the reference; the typical length is the fold's median training length.
+        properties:
+          speed: {type: number, minimum: 1, default: 1.5}
+          width: {type: number, minimum: 0, default: 0.05}
   reference:
     type: string
     description: Reference per fold - 'medoid' (smallest summed offline-DTW cost to the other training recordings), 'medoid-normalised' (each pair's cost divided by its path length, so short recordings are not favoured) or a recording id.

@@ -12,4 +12,6 @@ with study.log_to(snakemake.log[0]):
                       int(snakemake.wildcards.fold), snakemake.input.reference,
                       snakemake.output.weights, snakemake.output.history,
                       snakemake.params.cma, snakemake.params.recursion,
-                      snakemake.params.diagonal_weight)
+                      snakemake.params.diagonal_weight,
+                      snakemake.params.get("features"),
+                      snakemake.params.get("feature_settings"))

@@ -13,4 +13,5 @@ with study.log_to(snakemake.log[0]):
                 snakemake.input.variance, snakemake.input.cma, snakemake.output.scores,
                 snakemake.params.fractions, snakemake.params.diagonal_weight,
                 snakemake.params.methods,
-                {r: snakemake.input[f"cma_{r}"] for r in snakemake.params.grid_cma})
+                {r: snakemake.input[f"cma_{r}"] for r in snakemake.params.grid_cma},
+                snakemake.input.get("references"), snakemake.params.extensions)
