@@ -27,6 +27,7 @@ rule all:
         expand("results/{action}/summary.csv", action=ACTIONS),
         expand("results/{action}/figures/{figure}.png", action=ACTIONS, figure=FIGURES),
         expand("results/{action}/figures/segments.png", action=SIGNAL_ACTIONS),
+        (expand("results/{action}/figures/band_tempo.png", action=ACTIONS) if EXTENDED else []),
         [f"results/{LIVE}/summary.csv"] if SESSIONS else [],
         [f"results/{ASSESSED}/summary.csv"] if ASSESS else [],
         ([f"results/{ASSESSED}/animations"] if ASSESS and config["assessment"]["animate"] else []),

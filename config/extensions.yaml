@@ -10,4 +10,4 @@ extensions:
   turning: {lag_s: 0.1, gain: 4.0}
   pca: {components: 8}
   band: {speed: 1.5, width: 0.05}
-publish_dir: reports/extensions
+publish_dir: reports/ablation

@@ -142,3 +142,23 @@ def test_extension_methods_are_named_once_and_use_known_pieces():
     assert len({(m.recursion, m.weights, m.features, m.band, m.references)
                 for m in EXTENSIONS.values()}) == len(EXTENSIONS)
     assert not set(itertools.chain(EXTENSIONS)) & set(wooedtw.scoring.GRID)
+
+
+def test_retime_keeps_the_movement_and_scales_its_length(rng):
+    from wooedtw.tempo import retime
+
+    ds = synth.generate(synth.SquatConfig(n_subjects=1, n_recordings=1))
+    rec = ds.recordings[0]
+    fast, slow = retime(rec, 2.0), retime(rec, 0.5)
+    assert fast.n_frames == round((rec.n_frames - 1) / 2) + 1
+    assert slow.n_frames == 2 * (rec.n_frames - 1) + 1
+    # every other frame of the slow copy is an original frame; the fast one is every
+    # other original frame
+    np.testing.assert_allclose(np.abs(np.einsum("tkc,tkc->tk", slow.rotations[::2],
+                                                rec.rotations)), 1.0, atol=1e-9)
+    np.testing.assert_allclose(np.abs(np.einsum("tkc,tkc->tk", fast.rotations,
+                                                rec.rotations[::2])), 1.0, atol=1e-9)
+    np.testing.assert_array_equal(fast.segments, rec.segments[::2])
+    np.testing.assert_allclose(slow.truth[::2], rec.truth)
+    with pytest.raises(ValueError, match="factor: must be > 0"):
+        retime(rec, 0)

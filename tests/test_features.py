@@ -59,3 +59,20 @@ def test_a_data_set_source_can_ask_for_turning(tmp_path):
     assert len(ds.joint_names) == 38 and ds.joint_names[-1] == "r_foot turning"
     with pytest.raises(ValueError, match="features: unknown feature 'speed'"):
         study.make_dataset({**src, "features": {"speed": {}}}, tmp_path / "x")
+
+
+def test_turning_stream_equals_the_batch_turning_frame_by_frame(rng):
+    from wooedtw.features import TurningStream
+
+    q = random_rotations(rng, 40, 3)
+    q[5:] = q[:35] * 0.3 + q[5:]  # some smooth, some large turns
+    q /= np.linalg.norm(q, axis=-1, keepdims=True)
+    batch = turning(q, 4, 4.0)
+    stream = TurningStream(4, 4.0)
+    for t in range(len(q)):
+        out = stream.push(q[t])
+        assert out.shape == (6, 4)
+        # equal up to the quaternion sign, which the cost ignores
+        dots = np.abs(np.einsum("kc,kc->k", out[3:], batch[t]))
+        np.testing.assert_allclose(dots, 1.0, atol=1e-9)
+        np.testing.assert_allclose(np.abs(out[:3]), np.abs(q[t]), atol=1e-12)

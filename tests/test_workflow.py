@@ -126,22 +126,37 @@ def test_killed_mid_run_resumes_to_the_same_tables(tiny_run, tmp_path):
         assert a == b, table
 
 
-def test_ablation_grid_run(tmp_path):
-    cfg = tmp_path / "ablation.yaml"
-    cfg.write_text("ablation: true\n")
+def test_ablation_grid_with_extensions_run(tmp_path):
     cmd = [sys.executable, "-m", "snakemake", "--snakefile", str(ROOT / "Snakefile"),
-           "--directory", str(tmp_path), "--cores", "2", "--configfile", str(TINY), str(cfg)]
+           "--directory", str(tmp_path), "--cores", "2", "--configfile", str(TINY),
+           str(ROOT / "config" / "extensions.yaml")]
     res = subprocess.run(cmd, capture_output=True, text=True, timeout=900)
     assert res.returncode == 0, res.stderr[-3000:]
     out = tmp_path / "results" / "squat"
-    from wooedtw.scoring import GRID
+    from wooedtw.scoring import EXTENSIONS, GRID
 
-    assert set(pd.read_csv(out / "summary.csv").method) == set(GRID)
+    assert set(pd.read_csv(out / "summary.csv").method) == set(GRID) | set(EXTENSIONS)
     grid = pd.read_csv(out / "figures" / "ablation.csv")
     assert set(grid.recursion) == {"plain", "diagonal", "plw", "plw-nm", "sym2"}
     assert (out / "fold-0" / "weights-cma-sym2.json").exists()
     errors = pd.read_csv(out / "figures" / "end_error.csv")
     assert (errors.mean_abs_error_pct >= 0).all() and len(errors) > 0
+    # the extensions: their own CMA-ES weights, k references, paired against oe-cma
+    turning = yaml.safe_load((out / "fold-0" / "weights-cma-turning-plw.json").read_text())
+    assert len(turning["weights"]) == 2 * 19 and turning["features"] == "turning"
+    pca = yaml.safe_load((out / "fold-0" / "weights-cma-pca-plain.json").read_text())
+    assert pca["joint_names"][0] == "pc1" and len(pca["weights"]) == 8
+    refs = yaml.safe_load((out / "fold-0" / "references.json").read_text())["references"]
+    assert [len(refs[k]) for k in ("3", "5")] == [3, 5]
+    paired = pd.read_csv(out / "paired_tests.csv")
+    for base in ("oe-cma", "wooe"):
+        assert set(paired.loc[paired.baseline == base, "method"]) >= set(EXTENSIONS)
+    ext = pd.read_csv(out / "figures" / "extensions.csv")
+    assert set(ext.method) == {"oe-cma", "wooe"} | set(EXTENSIONS)
+    assert ext.loc[ext.method == "oe-cma", "diff_vs_oe_cma"].item() == 0
+    tempo = pd.read_csv(out / "figures" / "band_tempo.csv")
+    assert set(tempo.tempo) == {0.5, 0.67, 1.0, 1.5, 2.0}
+    assert set(tempo.method) == {"oe-cma", "oe-cma-band", "wooe", "wooe-band"}
 
 
 def test_sessions_study_run(tmp_path):

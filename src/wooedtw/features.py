@@ -40,6 +40,56 @@ def turning(rotations: np.ndarray, lag: int, gain: float) -> np.ndarray:
     return to_wxyz(scaled).reshape(t, k, 4)
 
 
+class TurningStream:
+    """`turning` one frame at a time, for live use: `push` takes a frame (K, 4) and
+    returns it with its K turning pseudo-joints appended (2 K, 4), equal to the batch
+    `turning` of the frames so far (the first `lag` frames turn from the first frame).
+
+    Parameters
+    ----------
+    lag : int
+        Frames back (``round(lag_s * frame_rate)``, at least 1).
+    gain : float
+        Factor on the turning angle (capped below a half turn).
+    """
+
+    def __init__(self, lag: int, gain: float):
+        if lag < 1 or not gain > 0:
+            raise ValueError(f"turning: lag must be >= 1 frame and gain > 0, got {lag}, "
+                             f"{gain}")
+        self.lag, self.gain = int(lag), float(gain)
+        self.reset()
+
+    def reset(self) -> None:
+        """Forget the frames seen (a new stream)."""
+        self._ring: list[np.ndarray] = []
+        self._n = 0
+
+    def push(self, frame) -> np.ndarray:
+        q = np.asarray(frame, dtype=np.float64)
+        q = q / np.linalg.norm(q, axis=-1, keepdims=True)
+        if self._n < self.lag:
+            self._ring.append(q)
+            before = self._ring[0]
+        else:
+            before = self._ring[self._n % self.lag]
+            self._ring[self._n % self.lag] = q
+        self._n += 1
+        # conj(before) * q, per joint (Hamilton product, scalar first)
+        w0, v0 = before[:, 0], -before[:, 1:]
+        w1, v1 = q[:, 0], q[:, 1:]
+        w = w0 * w1 - np.einsum("kc,kc->k", v0, v1)
+        v = w0[:, None] * v1 + w1[:, None] * v0 + np.cross(v0, v1)
+        sign = np.where(w < 0, -1.0, 1.0)  # the short way round, as scipy's rotvec
+        w, v = w * sign, v * sign[:, None]
+        s = np.linalg.norm(v, axis=1)
+        angle = np.minimum(self.gain * 2.0 * np.arctan2(s, w), 0.999 * np.pi)
+        axis = v / np.maximum(s, 1e-300)[:, None]
+        extra = np.concatenate([np.cos(angle / 2)[:, None],
+                                np.sin(angle / 2)[:, None] * axis], axis=1)
+        return np.concatenate([q, extra])
+
+
 def with_turning(ds: Dataset, lag_s: float = 0.1, gain: float = 4.0,
                  joints: Sequence[str] | None = None) -> Dataset:
     """The data set with a turning pseudo-joint (`turning`) appended per joint (or per

@@ -204,6 +204,38 @@ def extensions(scores: pd.DataFrame, methods: Sequence[str], png, csv) -> pd.Dat
     return table
 
 
+def band_tempo(scores: pd.DataFrame, png, csv) -> pd.DataFrame:
+    """Quality (mean over fractions, mean and std over folds) and, with a known time
+    warp, the mean absolute end-frame error against the input's tempo, with and without
+    the online band."""
+    g = scores.groupby(["method", "tempo", "fold"])
+    per_fold = g["quality"].mean().rename("quality").to_frame()
+    has_truth = "end_error" in scores and scores["end_error"].notna().any()
+    if has_truth:
+        err = (100 * scores["end_error"].abs() / scores["reference_frames"]).groupby(
+            [scores.method, scores.tempo, scores.fold]).mean()
+        per_fold["abs_end_error_pct"] = err
+    table = per_fold.groupby(["method", "tempo"]).agg(["mean", "std"])
+    table.columns = ["_".join(c) for c in table.columns]
+    table = table.reset_index()
+    sns.set_theme(style="whitegrid")
+    panels = ["quality"] + (["abs_end_error_pct"] if has_truth else [])
+    fig, axes = plt.subplots(1, len(panels), figsize=(5.6 * len(panels), 4.0))
+    for ax, col in zip(np.atleast_1d(axes), panels, strict=True):
+        sns.lineplot(data=per_fold.reset_index(), x="tempo", y=col, hue="method",
+                     style="method", markers=True, errorbar="sd", ax=ax)
+        ax.set_xscale("log", base=2)
+        ax.set_xticks(sorted(scores.tempo.unique()))
+        ax.set_xticklabels([f"{t:g}" for t in sorted(scores.tempo.unique())])
+        ax.set(xlabel="input tempo (x the recorded one)",
+               ylabel="quality, mean over fractions" if col == "quality" else
+               "|estimated - true| end frame (% of reference)")
+    fig.suptitle("The online band on faster and slower inputs (mean ± std over folds)")
+    _save(fig, Path(png))
+    atomic_write_csv(csv, table)
+    return table
+
+
 def end_errors(scores: pd.DataFrame, methods: Sequence[str], png, csv) -> pd.DataFrame:
     """Error of the online estimate (matched reference frame of the newest input frame)
     against the generator's true time warp, in % of the reference, by fraction observed."""

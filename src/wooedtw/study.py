@@ -435,3 +435,27 @@ def compare_runs(run_a, run_b, actions: Sequence[str], labels: Sequence[str] = (
         atomic_write_csv(Path(out) / "comparison.csv", comparison)
         atomic_write_csv(Path(out) / "references.csv", references)
     return comparison, references
+
+
+def band_tempo(dataset, folds, references: Sequence, cma: Sequence, cma_plain: Sequence,
+               out, png, figure_csv, band: Mapping | None = None,
+               factors: Sequence[float] | None = None,
+               fractions: Sequence[float] | None = None) -> pd.DataFrame:
+    """The online band on inputs at other tempos (`tempo.tempo_scores`), every fold: the
+    scores into `out`, the figure (quality by tempo, with and without band) into `png`
+    with its numbers in `figure_csv`."""
+    from . import figures as fig
+    from .tempo import FACTORS, tempo_scores
+
+    ds = load(dataset)
+    table = read_folds(folds, ds)
+    parts = []
+    for k, (ref, w, wp) in enumerate(zip(references, cma, cma_plain, strict=True)):
+        say(f"band tempo: fold {k + 1}/{len(cma)}")
+        weights = {"cma": read_weights(w, ds), "cma-plain": read_weights(wp, ds)}
+        parts.append(tempo_scores(ds, table, k, read_json(ref, "reference")["reference"],
+                                  weights, band, factors or FACTORS, fractions=fractions))
+    scores = pd.concat(parts, ignore_index=True)
+    atomic_write_csv(out, scores)
+    fig.band_tempo(scores, png, figure_csv)
+    return scores

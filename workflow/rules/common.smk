@@ -91,6 +91,11 @@ def segment_figure(wildcards):
     return []
 
 
+def band_tempo_figure(wildcards):
+    """The band-on-other-tempos figure of an action, with the extensions."""
+    return [f"results/{wildcards.action}/figures/band_tempo.png"] if EXTENDED else []
+
+
 def live_inputs(wildcards):
     """What the sessions study reads of every action's finished study."""
     files = {}

@@ -10,6 +10,7 @@ rule publish_action:
         paired="results/{action}/paired_tests.csv",
         figures=expand("results/{{action}}/figures/{figure}.png", figure=FIGURES),
         segments=segment_figure,
+        band_tempo=band_tempo_figure,
     output:
         summary=f"{PUBLISH}/{{action}}/summary.csv",
         latency=f"{PUBLISH}/{{action}}/latency.csv",

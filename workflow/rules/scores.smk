@@ -74,3 +74,33 @@ rule latency:
         reference_frames=config["latency"]["reference_frames"],
     script:
         "../scripts/latency.py"
+
+
+rule band_tempo:
+    input:
+        dataset="results/{action}/dataset",
+        folds="results/{action}/folds.csv",
+        references=per_fold("results/{action}/fold-{fold}/reference.json"),
+        cma=per_fold("results/{action}/fold-{fold}/weights-cma.json"),
+        cma_plain=per_fold("results/{action}/fold-{fold}/weights-cma-plain.json"),
+    output:
+        scores="results/{action}/band_tempo.csv",
+        png=report(
+            "results/{action}/figures/band_tempo.png",
+            caption="../report/band_tempo.rst",
+            category="{action}",
+            labels={"figure": "band_tempo"},
+        ),
+        csv="results/{action}/figures/band_tempo.csv",
+    log:
+        "logs/band_tempo/{action}.log",
+    conda:
+        "../envs/wooedtw.yaml"
+    resources:
+        runtime=20,
+        mem_mb=2000,
+    params:
+        band=config["extensions"]["band"],
+        fractions=config["scoring"]["fractions"],
+    script:
+        "../scripts/band_tempo.py"
