@@ -128,6 +128,8 @@ def test_pose_pca_scores_are_sklearns_and_the_cost_grows_with_their_distance(rng
     order = np.argsort(d)
     assert np.all(np.diff(cost[i, order]) >= -1e-12)
     np.testing.assert_allclose(cost[i], 1 - np.cos(d / 2), atol=1e-9)
+    for t in (0, 7, len(q) - 1):  # one frame at a time, for live use
+        np.testing.assert_allclose(pca.project_frame(rec.rotations[t]), q[t], atol=1e-9)
     with pytest.raises(ValueError, match="components: must be in 1 .. "):
         PosePCA.fit([ds[r] for r in train], components=1000)
     with pytest.raises(ValueError, match="unknown representation"):

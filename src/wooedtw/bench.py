@@ -119,6 +119,61 @@ def bench_online(m=600, k=19, n=600, repeats=5, seed=1):
     return rows
 
 
+def bench_extensions(m=600, k=19, n=600, repeats=5, seed=5):
+    """Per-frame cost online of the paper's future work (the extension methods): plain
+    OE-DTW (`oe-cma`'s recursion) and WOOE-DTW with and without the band, with the
+    turning pseudo-joints (computed per frame, `features.TurningStream`, then 2 K joints),
+    with the PCA pose (projected per frame, 8 components) and with 3 and 5 references
+    side by side (`references.MultiReferenceAligner`)."""
+    from .alignment import Band
+    from .features import PosePCA, TurningStream
+    from .recording import Recording
+    from .references import MultiReferenceAligner
+
+    rng = np.random.default_rng(seed)
+    refs = [smooth_motion(rng, m, k) for _ in range(5)]
+    query = smooth_motion(rng, n, k, 1.1)
+    band = Band(n, 1.5, 0.05)
+
+    def per_frame(reset, push):
+        for f in query[:5]:  # compile outside the measured loop
+            push(f)
+        times = []
+        for _ in range(repeats):
+            reset()
+            for f in query:
+                t0 = time.perf_counter()
+                push(f)
+                times.append(time.perf_counter() - t0)
+        return float(np.median(times))
+
+    def aligner(ref, **kw):
+        al = OnlineAligner(ref, **kw)
+        return per_frame(lambda: al.reset(capacity=n), al.push)
+
+    rows = [("plain OE-DTW update per frame (oe-cma)", aligner(refs[0],
+                                                              path_weighting=False)),
+            ("plain OE-DTW with the band (oe-cma-band)",
+             aligner(refs[0], path_weighting=False, band=band)),
+            ("WOOE-DTW with the band (wooe-band)",
+             aligner(refs[0], path_weighting=True, band=band))]
+    stream = TurningStream(10, 4.0)
+    wide = OnlineAligner(np.concatenate([refs[0], refs[0]], axis=1), path_weighting=False)
+    rows.append(("turning per frame + plain OE-DTW on 2 K joints (oe-cma-turning)",
+                 per_frame(lambda: (stream.reset(), wide.reset(capacity=n)),
+                           lambda f: wide.push(stream.push(f)))))
+    pca = PosePCA.fit([Recording("r", refs[0], np.zeros(m, int), "s", 100.0)], 8)
+    small = OnlineAligner(pca.transform(refs[0]), path_weighting=False)
+    rows.append(("PCA projection per frame + plain OE-DTW on 8 components (oe-pca)",
+                 per_frame(lambda: small.reset(capacity=n),
+                           lambda f: small.push(pca.project_frame(f)))))
+    for kk in (3, 5):
+        multi = MultiReferenceAligner(refs[:kk], path_weighting=False)
+        rows.append((f"{kk} references side by side, plain OE-DTW (oe-cma-k{kk})",
+                     per_frame(multi.reset, multi.push)))
+    return rows
+
+
 def bench_batch(pairs=8, n=500, k=19, batch=12, fractions=20, repeats=3, seed=2):
     """Batch evaluator (one CMA-ES generation) against the peer pipeline."""
     rng = np.random.default_rng(seed)
@@ -250,8 +305,10 @@ def run(quick: bool = False) -> list[tuple[str, float]]:
     if quick:
         rows += bench_online(m=200, n=200, repeats=2) + bench_batch(pairs=2, n=150, repeats=1)
         rows += bench_monitor(m=100, reps=3, repeats=1)
+        rows += bench_extensions(m=200, n=200, repeats=1)
     else:
-        rows += bench_online() + bench_batch() + bench_monitor() + bench_fastdtw()
+        rows += bench_online() + bench_extensions() + bench_batch() + bench_monitor()
+        rows += bench_fastdtw()
     return rows
 
 

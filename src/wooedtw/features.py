@@ -17,6 +17,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass, replace
 
 import numpy as np
+from numba import njit
 
 from .recording import Dataset
 from .rotations import from_wxyz, to_wxyz
@@ -75,19 +76,54 @@ class TurningStream:
             before = self._ring[self._n % self.lag]
             self._ring[self._n % self.lag] = q
         self._n += 1
-        # conj(before) * q, per joint (Hamilton product, scalar first)
-        w0, v0 = before[:, 0], -before[:, 1:]
-        w1, v1 = q[:, 0], q[:, 1:]
-        w = w0 * w1 - np.einsum("kc,kc->k", v0, v1)
-        v = w0[:, None] * v1 + w1[:, None] * v0 + np.cross(v0, v1)
-        sign = np.where(w < 0, -1.0, 1.0)  # the short way round, as scipy's rotvec
-        w, v = w * sign, v * sign[:, None]
-        s = np.linalg.norm(v, axis=1)
-        angle = np.minimum(self.gain * 2.0 * np.arctan2(s, w), 0.999 * np.pi)
-        axis = v / np.maximum(s, 1e-300)[:, None]
-        extra = np.concatenate([np.cos(angle / 2)[:, None],
-                                np.sin(angle / 2)[:, None] * axis], axis=1)
-        return np.concatenate([q, extra])
+        out = np.empty((2 * q.shape[0], 4))
+        _turn(before, q, self.gain, out)
+        return out
+
+
+@njit(cache=True)
+def _turn(before, q, gain, out):
+    """The frame and its turning pseudo-joints into ``out`` (2 K, 4): per joint
+    ``conj(before) q`` (Hamilton product, scalar first), the short way round, its angle
+    times `gain` capped below a half turn, as `turning` computes it with scipy."""
+    k = q.shape[0]
+    for d in range(k):
+        w0, x0, y0, z0 = before[d, 0], -before[d, 1], -before[d, 2], -before[d, 3]
+        w1, x1, y1, z1 = q[d, 0], q[d, 1], q[d, 2], q[d, 3]
+        w = w0 * w1 - x0 * x1 - y0 * y1 - z0 * z1
+        x = w0 * x1 + w1 * x0 + y0 * z1 - z0 * y1
+        y = w0 * y1 + w1 * y0 + z0 * x1 - x0 * z1
+        z = w0 * z1 + w1 * z0 + x0 * y1 - y0 * x1
+        if w < 0.0:
+            w, x, y, z = -w, -x, -y, -z
+        s = np.sqrt(x * x + y * y + z * z)
+        angle = min(gain * 2.0 * np.arctan2(s, w), 0.999 * np.pi)
+        f = np.sin(0.5 * angle) / max(s, 1e-300)
+        for c in range(4):
+            out[d, c] = q[d, c]
+        out[k + d, 0] = np.cos(0.5 * angle)
+        out[k + d, 1] = x * f
+        out[k + d, 2] = y * f
+        out[k + d, 3] = z * f
+
+
+@njit(cache=True)
+def _rotvec_frame(q, out):
+    """Rotation vectors of one frame's joints (K, 4) side by side into ``out`` (3 K,), as
+    scipy's ``as_rotvec`` (the short way round)."""
+    for d in range(q.shape[0]):
+        w, x, y, z = q[d, 0], q[d, 1], q[d, 2], q[d, 3]
+        n = np.sqrt(w * w + x * x + y * y + z * z)
+        w, x, y, z = w / n, x / n, y / n, z / n
+        if w < 0.0:
+            w, x, y, z = -w, -x, -y, -z
+        s = np.sqrt(x * x + y * y + z * z)
+        angle = 2.0 * np.arctan2(s, w)
+        # angle / sin(angle / 2), with its series near 0 (as scipy)
+        f = angle / s if s > 1e-7 else 2.0 + angle * angle / 12.0
+        out[3 * d] = x * f
+        out[3 * d + 1] = y * f
+        out[3 * d + 2] = z * f
 
 
 def with_turning(ds: Dataset, lag_s: float = 0.1, gain: float = 4.0,
@@ -162,12 +198,31 @@ class PosePCA:
         out[..., 1] = np.sin(half)
         return out
 
+    def project_frame(self, frame) -> np.ndarray:
+        """`transform` of one frame (K, 4) -> (C, 4), for live use (no scipy per frame)."""
+        out = np.zeros((self.axes.shape[0], 4))
+        _project(np.asarray(frame, dtype=np.float64), self.mean, self.axes, self.scale,
+                 np.empty(self.mean.shape[0]), out)
+        return out
+
     def dataset(self, ds: Dataset) -> Dataset:
         """`ds` with every recording's joints replaced by the components."""
         names = tuple(PC.format(c + 1) for c in range(self.axes.shape[0]))
         recs = tuple(replace(r, rotations=self.transform(r.rotations), missing=None)
                      for r in ds)
         return replace(ds, joint_names=names, recordings=recs)
+
+
+@njit(cache=True)
+def _project(q, mean, axes, scale, v, out):
+    _rotvec_frame(q, v)
+    for c in range(axes.shape[0]):
+        s = 0.0
+        for i in range(v.shape[0]):
+            s += axes[c, i] * (v[i] - mean[i])
+        half = 0.5 * min(max(scale * s, -0.5 * np.pi), 0.5 * np.pi)
+        out[c, 0] = np.cos(half)
+        out[c, 1] = np.sin(half)
 
 
 def _rotvecs(rotations: np.ndarray) -> np.ndarray:
