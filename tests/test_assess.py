@@ -19,10 +19,10 @@ from wooedtw.assess.evaluate import (
     summarise,
 )
 from wooedtw.assess.features import free_features, rotvec_deg
-from wooedtw.folds import make_folds
+from wooedtw.data.rotations import from_wxyz, to_wxyz
+from wooedtw.data.skeleton import SQUAT_SKELETON
 from wooedtw.live.templates import Template, mirrored
-from wooedtw.rotations import from_wxyz, to_wxyz
-from wooedtw.skeleton import SQUAT_SKELETON
+from wooedtw.study.folds import make_folds
 
 
 @pytest.fixture(scope="module")
@@ -172,7 +172,7 @@ def test_threshold_and_metrics_agree_with_sklearn(rng):
 def test_assessment_protocol_on_synthetic_faults(squats):
     ok, bad = squats
     folds = make_folds(ok, 3, 1)
-    from wooedtw.scoring import choose_reference, training_ids
+    from wooedtw.study.scoring import choose_reference, training_ids
 
     files = {f: (choose_reference(ok, training_ids(folds, f))[0], np.ones(19))
              for f in range(3)}

@@ -6,7 +6,7 @@ from conftest import smooth_motion
 from numba import njit
 
 import wooedtw
-from wooedtw._lanes import LANES, weighted_costs
+from wooedtw.dtw._lanes import LANES, weighted_costs
 
 
 @njit

@@ -6,7 +6,7 @@ import pytest
 from conftest import UIPRMD, needs_uiprmd
 
 from wooedtw import ingest, recording, synth
-from wooedtw.rotations import angle_deg, fill_missing
+from wooedtw.data.rotations import angle_deg, fill_missing
 
 
 def test_fill_missing_interpolates_short_gaps_and_holds_long_ones():

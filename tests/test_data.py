@@ -11,9 +11,9 @@ from scipy.spatial.transform import Rotation
 import wooedtw
 from wooedtw import ingest, synth
 from wooedtw.cli import main as cli
-from wooedtw.folds import check_folds, make_folds
-from wooedtw.recording import Dataset, Recording, load, save, segments_from_starts
-from wooedtw.rotations import fill_gaps, to_wxyz
+from wooedtw.data.recording import Dataset, Recording, load, save, segments_from_starts
+from wooedtw.data.rotations import fill_gaps, to_wxyz
+from wooedtw.study.folds import check_folds, make_folds
 
 SMALL = synth.SquatConfig(n_subjects=6, n_recordings=10)
 
@@ -305,8 +305,8 @@ def test_real_deep_squat_study_matches_its_baseline(tmp_path):
     """A reduced study on the real UI-PRMD deep squats (3 folds, 20 CMA-ES iterations,
     3 fractions) against its committed baseline: a change that degrades real-data
     alignment fails here. Renew on purpose with ``wooedtw regress --accept``."""
-    from wooedtw.regress import check
-    from wooedtw.study import run_in_memory
+    from wooedtw.study.regress import check
+    from wooedtw.study.stages import run_in_memory
 
     baseline = Path(__file__).parent / "baselines" / "uiprmd-m01-reduced.csv"
     ds = ingest.read_uiprmd(UIPRMD)

@@ -10,9 +10,9 @@ from sklearn.decomposition import PCA
 
 import wooedtw
 from wooedtw import synth
-from wooedtw.features import PosePCA, represent
-from wooedtw.references import MultiReferenceAligner, k_medoids
-from wooedtw.scoring import EXTENSIONS, choose_reference, choose_references, score_fold
+from wooedtw.data.features import PosePCA, represent
+from wooedtw.dtw.references import MultiReferenceAligner, k_medoids
+from wooedtw.study.scoring import EXTENSIONS, choose_reference, choose_references, score_fold
 
 
 def _cost(rng, n=12):
@@ -111,9 +111,9 @@ def test_pose_pca_scores_are_sklearns_and_the_cost_grows_with_their_distance(rng
     view = pca.dataset(ds)
     assert view.joint_names == ("pc1", "pc2", "pc3", "pc4")
     rec = ds.recordings[-1]
-    x = np.concatenate([wooedtw.features._rotvecs(ds[r].rotations) for r in train])
+    x = np.concatenate([wooedtw.data.features._rotvecs(ds[r].rotations) for r in train])
     ref_scores = PCA(4, svd_solver="full").fit(x).transform(
-        wooedtw.features._rotvecs(rec.rotations))
+        wooedtw.data.features._rotvecs(rec.rotations))
     q = view[rec.id].rotations
     angle = 2 * np.arctan2(q[..., 1], q[..., 0])
     np.testing.assert_allclose(np.abs(angle), np.minimum(np.abs(pca.scale * ref_scores),
@@ -143,11 +143,11 @@ def test_extension_methods_are_named_once_and_use_known_pieces():
         assert ("band" in name) == m.band
     assert len({(m.recursion, m.weights, m.features, m.band, m.references)
                 for m in EXTENSIONS.values()}) == len(EXTENSIONS)
-    assert not set(itertools.chain(EXTENSIONS)) & set(wooedtw.scoring.GRID)
+    assert not set(itertools.chain(EXTENSIONS)) & set(wooedtw.study.scoring.GRID)
 
 
 def test_retime_keeps_the_movement_and_scales_its_length(rng):
-    from wooedtw.tempo import retime
+    from wooedtw.study.tempo import retime
 
     ds = synth.generate(synth.SquatConfig(n_subjects=1, n_recordings=1))
     rec = ds.recordings[0]

@@ -7,8 +7,8 @@ from conftest import random_rotations, smooth_motion
 from scipy.spatial.transform import Rotation
 
 from wooedtw import synth
-from wooedtw.features import turning, with_turning
-from wooedtw.rotations import angle_deg, from_wxyz, to_wxyz
+from wooedtw.data.features import turning, with_turning
+from wooedtw.data.rotations import angle_deg, from_wxyz, to_wxyz
 
 
 def test_turning_is_the_rotation_over_the_lag_scaled(rng):
@@ -62,7 +62,7 @@ def test_a_data_set_source_can_ask_for_turning(tmp_path):
 
 
 def test_turning_stream_equals_the_batch_turning_frame_by_frame(rng):
-    from wooedtw.features import TurningStream
+    from wooedtw.data.features import TurningStream
 
     q = random_rotations(rng, 40, 3)
     q[5:] = q[:35] * 0.3 + q[5:]  # some smooth, some large turns

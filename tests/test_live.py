@@ -15,8 +15,10 @@ from conftest import random_rotations, smooth_motion
 
 import wooedtw
 from wooedtw import synth
-from wooedtw.alignment import reference_layout
 from wooedtw.cli import main as cli
+from wooedtw.data.recording import save
+from wooedtw.data.rotations import euler_to_wxyz
+from wooedtw.dtw.alignment import reference_layout
 from wooedtw.live import (
     Monitor,
     SessionConfig,
@@ -29,8 +31,6 @@ from wooedtw.live import (
 )
 from wooedtw.live.classify import ActionClassifier
 from wooedtw.live.templates import mirrored, relative
-from wooedtw.recording import save
-from wooedtw.rotations import euler_to_wxyz
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -254,7 +254,7 @@ def test_classifier_tells_actions_apart(squats, rng):
     throughout; the classifier sees what the rest-relative detector cannot."""
     from scipy.spatial.transform import Rotation
 
-    from wooedtw.rotations import from_wxyz, to_wxyz
+    from wooedtw.data.rotations import from_wxyz, to_wxyz
 
     arms = [k for k, j in enumerate(squats.joint_names) if "arm" in j or "hand" in j]
     turn = Rotation.from_euler("x", 40, degrees=True)

@@ -7,9 +7,9 @@ import pytest
 import wooedtw
 from wooedtw import scoring, synth, weights
 from wooedtw.cli import main as cli
-from wooedtw.folds import make_folds
-from wooedtw.latency import measure
-from wooedtw.recording import Recording
+from wooedtw.data.recording import Recording
+from wooedtw.study.folds import make_folds
+from wooedtw.study.timing import measure
 
 
 @pytest.fixture(scope="module")
@@ -22,7 +22,7 @@ def test_variance_weights_follow_the_definition(rng):
     t = np.linspace(0, 2 * np.pi, 200)
     from scipy.spatial.transform import Rotation
 
-    from wooedtw.rotations import to_wxyz
+    from wooedtw.data.rotations import to_wxyz
 
     q = np.stack([to_wxyz(Rotation.from_euler("x", (a * np.sin(t))[:, None]))
                   for a in (1.0, 0.5, 0.0)], axis=1)

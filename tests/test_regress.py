@@ -4,7 +4,7 @@ import pandas as pd
 import pytest
 
 from wooedtw.cli import main as cli
-from wooedtw.regress import check, compare
+from wooedtw.study.regress import check, compare
 
 BASELINE = Path(__file__).parent / "baselines" / "ci-squat.csv"
 

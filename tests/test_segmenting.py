@@ -15,8 +15,8 @@ from conftest import UIPRMD, needs_uiprmd
 
 from wooedtw import ingest, synth
 from wooedtw.cli import main as cli
-from wooedtw.recording import load, save
-from wooedtw.segmenting import (
+from wooedtw.data.recording import load, save
+from wooedtw.data.segmenting import (
     PLUGIN_GAIT_MARKERS,
     PhaseThresholds,
     SegmentationError,

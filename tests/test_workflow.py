@@ -133,7 +133,7 @@ def test_ablation_grid_with_extensions_run(tmp_path):
     res = subprocess.run(cmd, capture_output=True, text=True, timeout=900)
     assert res.returncode == 0, res.stderr[-3000:]
     out = tmp_path / "results" / "squat"
-    from wooedtw.scoring import EXTENSIONS, GRID
+    from wooedtw.study.scoring import EXTENSIONS, GRID
 
     assert set(pd.read_csv(out / "summary.csv").method) == set(GRID) | set(EXTENSIONS)
     grid = pd.read_csv(out / "figures" / "ablation.csv")
@@ -213,7 +213,7 @@ def test_assessment_study_run(tmp_path):
 def test_compare_runs_pairs_recordings(tiny_run, tmp_path):
     import shutil
 
-    from wooedtw.study import compare_runs
+    from wooedtw.study.stages import compare_runs
 
     a = tiny_run / "results"
     b = tmp_path / "results"

@@ -22,11 +22,11 @@ Monitor
     (`wooedtw.live`).
 """
 
-from .alignment import Alignment, Band, align, local_cost
-from .batch import BatchEvaluator, prefix_length
-from .labels import alignment_quality, transfer_labels, warp, warp_indices
+from .dtw.alignment import Alignment, Band, align, local_cost
+from .dtw.batch import BatchEvaluator, prefix_length
+from .dtw.labels import alignment_quality, transfer_labels, warp, warp_indices
+from .dtw.online import OnlineAligner
 from .live import Monitor
-from .online import OnlineAligner
 
 __all__ = [
     "Alignment",

@@ -12,16 +12,16 @@ import time
 import numpy as np
 from numba import njit
 
-from .alignment import local_cost
-from .batch import BatchEvaluator, prefix_length
-from .labels import alignment_quality
-from .latency import measure
-from .online import OnlineAligner
+from .dtw.alignment import local_cost
+from .dtw.batch import BatchEvaluator, prefix_length
+from .dtw.labels import alignment_quality
+from .dtw.online import OnlineAligner
+from .study.timing import measure
 
 
 def smooth_motion(rng: np.random.Generator, n: int, k: int, speed: float = 1.0) -> np.ndarray:
     """A smooth random movement (n, k, 4): each joint turns about a fixed axis with a sine
-    angle. Timing data only; the realistic squat generator is `wooedtw.synth`."""
+    angle. Timing data only; the realistic squat generator is `wooedtw.data.synth`."""
     axes = rng.normal(size=(k, 3))
     axes /= np.linalg.norm(axes, axis=1, keepdims=True)
     t = np.linspace(0, np.pi * speed, n)[:, None]
@@ -258,8 +258,8 @@ def bench_fastdtw(n=600, radii=(1, 10), repeats=3, seed=4):
         from fastdtw import fastdtw
     except ImportError:
         return []
-    from .alignment import align
-    from .synth import SquatConfig, generate
+    from .data.synth import SquatConfig, generate
+    from .dtw.alignment import align
 
     # two synthetic squats of different people (pauses, sway, noise), cut to n frames
     ds = generate(SquatConfig(n_subjects=2, n_recordings=2, seed=seed, tempo=(1.2, 1.35)))

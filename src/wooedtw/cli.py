@@ -176,9 +176,9 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def _synth(args) -> int:
-    from .recording import save
-    from .study import _progress
-    from .synth import SquatConfig, generate
+    from .data.recording import save
+    from .data.synth import SquatConfig, generate
+    from .study.stages import _progress
 
     cfg = SquatConfig.from_dict(dict(args.settings))
     ds = generate(cfg, progress=_progress("synth"))
@@ -188,10 +188,10 @@ def _synth(args) -> int:
 
 
 def _ingest(args) -> int:
-    from . import ingest
-    from .recording import save
-    from .skeleton import SQUAT_SEGMENTS
-    from .study import _progress, say
+    from .data import ingest
+    from .data.recording import save
+    from .data.skeleton import SQUAT_SEGMENTS
+    from .study.stages import _progress, say
 
     segments = tuple(args.segments) if args.segments else SQUAT_SEGMENTS
     if args.format == "ui-prmd":
@@ -219,7 +219,7 @@ def _ingest(args) -> int:
 
 
 def _folds(args) -> int:
-    from .study import make_folds
+    from .study.stages import make_folds
 
     table = make_folds(args.dataset, args.out, args.folds, args.seed)
     print(f"wrote {args.out}: {table['fold'].value_counts().sort_index().tolist()} "
@@ -228,7 +228,7 @@ def _folds(args) -> int:
 
 
 def _reference(args) -> int:
-    from .study import choose_reference
+    from .study.stages import choose_reference
 
     rid = choose_reference(args.dataset, args.folds, args.fold, args.out, args.choice)
     print(f"fold {args.fold}: reference {rid}")
@@ -250,7 +250,7 @@ def _weights(args) -> int:
 
 
 def _score(args) -> int:
-    from .study import score
+    from .study.stages import score
 
     table = score(args.dataset, args.folds, args.fold, args.reference, args.variance,
                   args.cma, args.out, args.fractions, args.diagonal_weight, args.methods)
@@ -259,7 +259,7 @@ def _score(args) -> int:
 
 
 def _aggregate(args) -> int:
-    from .study import aggregate
+    from .study.stages import aggregate
 
     table = aggregate(args.scores, args.out)
     print(table.to_string(index=False, float_format="%.3f"))
@@ -267,7 +267,7 @@ def _aggregate(args) -> int:
 
 
 def _latency(args) -> int:
-    from .study import latency
+    from .study.stages import latency
 
     table = latency(args.dataset, args.folds, args.fold, args.reference, args.out,
                     args.weights, args.repeats)
@@ -276,7 +276,7 @@ def _latency(args) -> int:
 
 
 def _compare(args) -> int:
-    from .study import compare_runs
+    from .study.stages import compare_runs
 
     comparison, references = compare_runs(args.run_a, args.run_b, args.actions, args.labels,
                                           args.out)
@@ -286,7 +286,7 @@ def _compare(args) -> int:
 
 
 def _regress(args) -> int:
-    from .regress import accept, check
+    from .study.regress import accept, check
 
     if args.accept:
         accept(args.current, args.baseline)
@@ -307,8 +307,8 @@ def _animate(args) -> int:
 
 
 def _info(args) -> int:
-    from .info import joint_ranges, summary
-    from .recording import load
+    from .data.info import joint_ranges, summary
+    from .data.recording import load
 
     ds = load(args.dataset)
     for key, value in summary(ds).items():
@@ -316,7 +316,7 @@ def _info(args) -> int:
     if args.ranges:
         print(joint_ranges(ds).to_string(index=False, float_format="%.1f"))
     if args.segments:
-        from .figures import segment_signals
+        from .study.plots import segment_signals
 
         if args.sample < 1:
             raise ValueError(f"--sample: must be at least 1, got {args.sample}")
@@ -327,8 +327,8 @@ def _info(args) -> int:
 
 
 def _sessions(args) -> int:
+    from .data.recording import atomic_write_csv, atomic_write_text, load
     from .live.sessions import SessionConfig, make_session
-    from .recording import atomic_write_csv, atomic_write_text, load
 
     datasets = {}
     for path in args.datasets:
@@ -349,7 +349,7 @@ def _sessions(args) -> int:
 def _templates(args) -> int:
     from .live.templates import save_templates
     from .live.tools import assessors_of_study, templates_of_study
-    from .study import say
+    from .study.stages import say
 
     templates, clf = templates_of_study(args.results, args.actions, args.fold, args.mirror,
                                         args.iterations)
@@ -383,7 +383,7 @@ def _monitor(args) -> int:
 
 def _live(args) -> int:
     from .live.evaluate import run_files
-    from .study import say
+    from .study.stages import say
 
     tables = run_files(args.results, args.actions, args.out, args.mirror, progress=say)
     print(tables["summary"].T.to_string(header=False))

@@ -24,7 +24,7 @@ SIGNAL_ACTIONS = [a for a in ACTIONS if ACTION_CONFIG[a]["source"] == "ui-prmd"]
 def _check_signals():
     """A signal the schema cannot judge (e.g. both markers and an angle) stops the run
     before any job, naming the action."""
-    from wooedtw.segmenting import SegmentSignal
+    from wooedtw.data.segmenting import SegmentSignal
 
     for name in SIGNAL_ACTIONS:
         try:
@@ -166,6 +166,6 @@ def grid_weights(wildcards):
 def methods():
     """Method names to score: the paper's six, or the whole ablation grid (with the
     extensions)."""
-    from wooedtw.scoring import EXTENSIONS, GRID, METHODS
+    from wooedtw.study.scoring import EXTENSIONS, GRID, METHODS
 
     return list(GRID if ABLATION else METHODS) + (list(EXTENSIONS) if EXTENDED else [])

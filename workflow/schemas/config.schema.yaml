@@ -33,7 +33,7 @@ properties:
           default: synthetic
         synth:
           type: object
-          description: Settings of the synthetic squat generator (wooedtw.synth.SquatConfig fields).
+          description: Settings of the synthetic squat generator (wooedtw.data.synth.SquatConfig fields).
           default: {}
         path:
           type: string
@@ -78,7 +78,7 @@ properties:
         signal:
           type: object
           additionalProperties: false
-          description: The signal whose excursion from rest gives the segments (ui-prmd; wooedtw.segmenting.SegmentSignal). Empty - the pelvis preset (mean height of LASI, RASI, LPSI, RPSI, dropping). Name exactly one of markers, distance or angle.
+          description: The signal whose excursion from rest gives the segments (ui-prmd; wooedtw.data.segmenting.SegmentSignal). Empty - the pelvis preset (mean height of LASI, RASI, LPSI, RPSI, dropping). Name exactly one of markers, distance or angle.
           default: {}
           properties:
             preset: {type: string, enum: [pelvis], description: Start from a named signal; the other keys override it.}
@@ -104,7 +104,7 @@ properties:
         features:
           type: object
           additionalProperties: false
-          description: Derived features appended to the joints (wooedtw.features) - turning, a pseudo-joint per joint with its rotation over the last lag_s seconds, angle times gain (derivative DTW on rotations; causal).
+          description: Derived features appended to the joints (wooedtw.data.features) - turning, a pseudo-joint per joint with its rotation over the last lag_s seconds, angle times gain (derivative DTW on rotations; causal).
           default: {}
           properties:
             turning:
@@ -179,7 +179,7 @@ properties:
         type: object
         additionalProperties: false
         default: {lag_s: 0.1, gain: 4.0}
-        description: The turning pseudo-joints (wooedtw.features.with_turning).
+        description: The turning pseudo-joints (wooedtw.data.features.with_turning).
         properties:
           lag_s: {type: number, exclusiveMinimum: 0, default: 0.1}
           gain: {type: number, exclusiveMinimum: 0, default: 4.0}
@@ -187,7 +187,7 @@ properties:
         type: object
         additionalProperties: false
         default: {components: 8}
-        description: The PCA pose (wooedtw.features.PosePCA), fit per fold on the training recordings.
+        description: The PCA pose (wooedtw.data.features.PosePCA), fit per fold on the training recordings.
         properties:
           components: {type: integer, minimum: 1, default: 8}
       band:

@@ -23,10 +23,10 @@ from pathlib import Path
 
 import numpy as np
 
+from ..data.rotations import angle_deg, from_wxyz
+from ..data.skeleton import SQUAT_SKELETON
+from ..dtw.online import OnlineAligner
 from ..live.templates import relative
-from ..online import OnlineAligner
-from ..rotations import angle_deg, from_wxyz
-from ..skeleton import SQUAT_SKELETON
 from .features import from_early_rest
 
 #: Synthetic skeleton: offset of each joint from its parent in the parent's frame (m;
@@ -127,7 +127,7 @@ def uiprmd_figure(positions: np.ndarray, marker_names) -> Figure:
 def uiprmd_positions(root, recording, joint_names) -> np.ndarray:
     """The marker positions of a UI-PRMD recording, trimmed to its angle frames (the
     reader drops leading and trailing all-zero angle rows)."""
-    from ..ingest import (
+    from ..data.ingest import (
         UIPRMD_SEGMENTS,
         _child,
         _position_file,
@@ -233,9 +233,9 @@ def animate_recording(results, action: str, recording: str, out, uiprmd=None,
     their marker positions."""
     import pandas as pd
 
+    from ..data.recording import load
+    from ..data.skeleton import JOINTS
     from ..live.evaluate import fold_files
-    from ..recording import load
-    from ..skeleton import JOINTS
 
     results = Path(results)
     ok = load(results / action / "dataset")
@@ -255,8 +255,8 @@ def animate_recording(results, action: str, recording: str, out, uiprmd=None,
         fig_in = synthetic_figure(rec.rotations, ok.joint_names)
         fig_ref = synthetic_figure(ref.rotations, ok.joint_names)
     else:
-        from ..ingest import UIPRMD_SEGMENTS
-        from ..segmenting import PLUGIN_GAIT_MARKERS
+        from ..data.ingest import UIPRMD_SEGMENTS
+        from ..data.segmenting import PLUGIN_GAIT_MARKERS
 
         if not set(ok.joint_names) <= set(UIPRMD_SEGMENTS):
             raise ValueError(f"{results / action}: stick figures need the Vicon markers or "

@@ -35,9 +35,9 @@ from typing import ClassVar
 import numpy as np
 import pandas as pd
 
-from ..alignment import align
+from ..data.recording import Dataset, atomic_write_csv, load
+from ..dtw.alignment import align
 from ..live.templates import Template
-from ..recording import Dataset, atomic_write_csv, load
 from ..settings import Settings
 from .features import (
     FeatureMaker,
@@ -336,7 +336,7 @@ def _medoid(chosen: Sequence[_Rep], tmpl: Template) -> _Rep:
 def _labels(rep: _Rep, tmpl: Template) -> np.ndarray:
     """Segments of a personal reference: transferred from the population template along
     their offline alignment (a test subject's own labels are not used)."""
-    from ..labels import transfer_labels
+    from ..dtw.labels import transfer_labels
 
     path = align(rep.frames, tmpl.reference, tmpl.weights, open_end=False,
                  path_weighting=tmpl.path_weighting).path
@@ -367,7 +367,7 @@ def _explain(feedback, deviation, assessor: Assessor, x, reps, test, flips, fold
 def fault_hits(feedback: pd.DataFrame, incorrect: Dataset) -> pd.DataFrame:
     """Where the faults are known (the synthetic generator's), per fault: how often the
     first feedback line, and any of them, names a joint the fault shows in."""
-    from ..synth import FAULTS, fault_of
+    from ..data.synth import FAULTS, fault_of
 
     fault = {r.id: fault_of(r) for r in incorrect}
     fb = feedback[feedback.recording.map(fault).fillna("").astype(bool)] \

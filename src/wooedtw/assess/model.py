@@ -22,8 +22,8 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from ..data.segmenting import mirror_name
 from ..live.templates import Template
-from ..segmenting import mirror_name
 from .features import FeatureMaker, align_repetition, default_axis_names
 
 C_GRID = (0.01, 0.1, 1.0)

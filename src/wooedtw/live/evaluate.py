@@ -26,7 +26,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from ..recording import Dataset, atomic_write_csv, load
+from ..data.recording import Dataset, atomic_write_csv, load
 from . import metrics
 from .classify import ActionClassifier
 from .monitor import Monitor, MonitorConfig, SpringMonitor
@@ -282,7 +282,7 @@ def run_files(results, actions: Sequence[str], out, mirror: Sequence[str] = (),
          "us_per_frame": frame_time(mine[:1], sess)}])
     for name, table in tables.items():
         atomic_write_csv(out / f"{name}.csv", table)
-    from .. import figures as fig
+    from ..study import plots as fig
 
     chosen = float(tables["subjects"].onset_factor.iloc[0])
     mon = Monitor(mine, replace(mcfg, onset_factor=chosen),

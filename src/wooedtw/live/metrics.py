@@ -22,7 +22,7 @@ import time
 import numpy as np
 import pandas as pd
 
-from ..online import OnlineAligner
+from ..dtw.online import OnlineAligner
 from .sessions import IDLE, Session
 from .templates import relative, rest_pose
 

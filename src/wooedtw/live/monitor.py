@@ -37,8 +37,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..alignment import reference_layout
-from ..online import OnlineAligner
+from ..dtw.alignment import reference_layout
+from ..dtw.online import OnlineAligner
 from ..settings import Settings
 from . import _spring
 from .templates import CONJUGATE, Template, relative, rest_pose

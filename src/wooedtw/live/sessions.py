@@ -30,8 +30,8 @@ import numpy as np
 import pandas as pd
 from scipy.spatial.transform import Rotation, Slerp
 
-from ..recording import Dataset
-from ..rotations import from_wxyz, to_wxyz
+from ..data.recording import Dataset
+from ..data.rotations import from_wxyz, to_wxyz
 from ..settings import Settings
 
 IDLE = -1  # action / repetition / segment code of idle frames

@@ -19,8 +19,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..recording import Dataset, atomic_write_text
-from ..segmenting import mirror_name
+from ..data.recording import Dataset, atomic_write_text
+from ..data.segmenting import mirror_name
 
 FORMAT = "wooedtw-templates"
 VERSION = 1

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from ..recording import load
+from ..data.recording import load
 from .classify import ActionClassifier
 from .evaluate import fold_template
 from .templates import Template, make_template
@@ -20,8 +20,8 @@ def templates_of_study(results, actions: Sequence[str], fold: str = "0",
     on that fold's training subjects), or with ``fold='all'`` from every subject (medoid
     reference and CMA-ES weights computed here); plus the classifier of the same subjects
     (None for one action)."""
-    from ..scoring import choose_reference
-    from ..weights import CMAConfig, optimise_weights
+    from ..study.scoring import choose_reference
+    from ..study.weights import CMAConfig, optimise_weights
 
     results = Path(results)
     templates, train_reps = [], {}

@@ -8,9 +8,9 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from .alignment import align
-from .batch import BatchEvaluator
-from .recording import Dataset
+from ..data.recording import Dataset
+from ..dtw.alignment import align
+from ..dtw.batch import BatchEvaluator
 
 #: The fractions of the input observed at which every method is scored.
 FRACTIONS: tuple[float, ...] = tuple(np.round(np.arange(1, 21) / 20, 2))
@@ -48,7 +48,7 @@ class Method:
     weights: str  #: "uniform", "variance", or "cma-<recursion>" (CMA-ES for that recursion)
     open_end: bool = True
     complete_only: bool = False  #: scored on the complete input only (offline DTW)
-    features: str = "pose"  #: "pose" (the joints), "turning" or "pca" (`wooedtw.features`)
+    features: str = "pose"  #: "pose" (the joints), "turning" or "pca" (`wooedtw.data.features`)
     band: bool = False  #: restricted to the online band (`wooedtw.Band`)
     references: int = 1  #: k > 1: the fold's k-medoids, the best fitting one per prefix
 
@@ -179,7 +179,7 @@ def choose_references(ds: Dataset, candidates: Sequence[str], ks: Sequence[int],
     """k references per k in `ks`: the k-medoids (`references.k_medoids`) of the
     candidates by the summed offline-DTW cost of `choose_reference`'s ``"medoid"`` (k = 1
     is that medoid)."""
-    from .references import k_medoids
+    from ..dtw.references import k_medoids
 
     cost = pairwise_costs(ds, candidates, False, progress)
     return {int(k): [candidates[i] for i in k_medoids(cost, int(k))] for k in ks}
@@ -223,7 +223,7 @@ def score_fold(ds: Dataset, folds: pd.DataFrame, fold: int, reference: str,
     several references these are of the reference that fits the prefix best
     (`MultiReferenceAligner`'s choice).
     """
-    from .alignment import Band
+    from ..dtw.alignment import Band
 
     names = list(methods or METHODS)
     unknown = [m for m in names if m not in ALL_METHODS]

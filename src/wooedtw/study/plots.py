@@ -15,7 +15,7 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 import seaborn as sns  # noqa: E402
 
-from .recording import atomic_write_csv  # noqa: E402
+from ..data.recording import atomic_write_csv  # noqa: E402
 
 #: The paper's comparisons: figure name -> (methods, title).
 COMPARISONS = {

@@ -33,9 +33,9 @@ from typing import ClassVar
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from ..settings import Settings
 from .recording import Dataset, Recording
 from .rotations import fill_gaps, relative_to_first, to_wxyz
-from .settings import Settings
 from .skeleton import JOINTS, SQUAT_SEGMENTS
 
 ARM_STYLES = ("forward", "crossed", "hips")
@@ -375,7 +375,7 @@ def generate(cfg: SquatConfig | None = None, progress=None,
             filled /= np.linalg.norm(filled, axis=-1, keepdims=True)
             # the root relative to its (measured) pose at the start, as ingestion does
             filled[:, 0] = relative_to_first(filled[:, 0])
-            source = f"wooedtw.synth seed={cfg.seed}"
+            source = f"wooedtw.data.synth seed={cfg.seed}"
             if fault is not None:
                 source += f" fault={fault[0]} severity={fault[1]:.3g}"
             label = None if correctness == "correct" else fault is None

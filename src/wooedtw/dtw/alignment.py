@@ -6,8 +6,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._checks import as_diagonal_weight, as_rotations, as_weights, same_joints
 from . import _kernels as K
-from ._checks import as_diagonal_weight, as_rotations, as_weights, same_joints
 
 BACKTRACES = ("ratio", "steps")
 

@@ -5,8 +5,8 @@ from __future__ import annotations
 import numba
 import numpy as np
 
+from .._checks import as_diagonal_weight, as_rotations, as_weights
 from . import _kernels as K
-from ._checks import as_diagonal_weight, as_rotations, as_weights
 from .alignment import Alignment, Band, band_args, check_backtrace, reference_layout, trace_shift
 
 _ERRORS = {-1: "contains NaN or inf", -2: "has a zero-length quaternion"}

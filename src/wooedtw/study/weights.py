@@ -9,10 +9,10 @@ from typing import ClassVar
 
 import numpy as np
 
-from .batch import BatchEvaluator
-from .recording import Recording
-from .rotations import from_wxyz
-from .settings import Settings
+from ..data.recording import Recording
+from ..data.rotations import from_wxyz
+from ..dtw.batch import BatchEvaluator
+from ..settings import Settings
 
 
 def variance_weights(recordings: Sequence[Recording]) -> np.ndarray:

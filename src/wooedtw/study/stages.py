@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from .recording import Dataset, atomic_write_csv, atomic_write_text, load, save
+from ..data.recording import Dataset, atomic_write_csv, atomic_write_text, load, save
 
 
 def say(msg: str) -> None:
@@ -68,8 +68,8 @@ def make_dataset(source: Mapping, out) -> Dataset:
     "movement": "m01", "joints": [...], "thresholds": {...}, ...}``, ``{"source": "bvh",
     "path": ..., "segments": [...], "joints": [...], "joint_map": {...}}`` or
     ``{"source": "table", "path": ..., "segments": [...], "frame_rate": ...}``."""
-    from . import ingest, synth
-    from .skeleton import SQUAT_SEGMENTS
+    from ..data import ingest, synth
+    from ..data.skeleton import SQUAT_SEGMENTS
 
     kind = source.get("source")
     name = source.get("name", "action")
@@ -104,7 +104,7 @@ def make_dataset(source: Mapping, out) -> Dataset:
     for key, settings in dict(source.get("features") or {}).items():
         if key != "turning":
             raise ValueError(f"features: unknown feature {key!r} (known: turning)")
-        from .features import with_turning
+        from ..data.features import with_turning
 
         ds = with_turning(ds, **dict(settings or {}))
     save(ds, out)
@@ -169,7 +169,7 @@ def cma_weights(dataset, folds, fold: int, reference, out, history=None,
     ds = load(dataset)
     table = read_folds(folds, ds)
     if features:
-        from .features import represent
+        from ..data.features import represent
 
         ds = represent(ds, features, feature_settings, training_ids(table, fold))
     train = [ds[r] for r in training_ids(table, fold)]
@@ -198,7 +198,7 @@ def score(dataset, folds, fold: int, reference, variance, cma, out,
     grid and the extensions (`methods` then names their methods); `references` is the
     fold's k-medoids file (`choose_references`), `extensions` the config's settings of
     the representations (``turning``, ``pca``) and of the ``band``."""
-    from .features import REPRESENTATIONS, represent
+    from ..data.features import REPRESENTATIONS, represent
     from .scoring import ALL_METHODS, FRACTIONS, score_fold, training_ids
 
     ds = load(dataset)
@@ -245,8 +245,8 @@ def aggregate(scores: Sequence, out, combined=None, paired=None) -> pd.DataFrame
 
 def latency(dataset, folds, fold: int, reference, out, weights=None, repeats: int = 3,
             reference_frames: Sequence[int] = (100, 200, 400, 600, 800, 1000)) -> pd.DataFrame:
-    from .latency import measure
     from .scoring import test_ids
+    from .timing import measure
 
     ds = load(dataset)
     table_f = read_folds(folds, ds)
@@ -262,7 +262,7 @@ def latency(dataset, folds, fold: int, reference, out, weights=None, repeats: in
 def segment_figure(dataset, png, csv, sample: int = 12, seed: int = 1) -> Path:
     """The segment-signal figure of a data set (PNG + CSV): a sample of recordings, each
     signal with its segments shaded."""
-    from . import figures as fig
+    from . import plots as fig
 
     fig.segment_signals(load(dataset), png, csv, sample, seed)
     return Path(png)
@@ -271,9 +271,9 @@ def segment_figure(dataset, png, csv, sample: int = 12, seed: int = 1) -> Path:
 def figures(dataset, folds, scores, cma: Sequence, variance: Sequence, histories: Sequence,
             latency_csv, reference, outdir, example_fraction: float = 1.0) -> list[Path]:
     """All figures of one motor action into `outdir` (PNG + CSV each); returns the PNGs."""
-    from . import figures as fig
-    from .alignment import align, local_cost
-    from .batch import prefix_length
+    from ..dtw.alignment import align, local_cost
+    from ..dtw.batch import prefix_length
+    from . import plots as fig
     from .scoring import test_ids
 
     out = Path(outdir)
@@ -444,7 +444,7 @@ def band_tempo(dataset, folds, references: Sequence, cma: Sequence, cma_plain: S
     """The online band on inputs at other tempos (`tempo.tempo_scores`), every fold: the
     scores into `out`, the figure (quality by tempo, with and without band) into `png`
     with its numbers in `figure_csv`."""
-    from . import figures as fig
+    from . import plots as fig
     from .tempo import FACTORS, tempo_scores
 
     ds = load(dataset)

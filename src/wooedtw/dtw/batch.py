@@ -17,7 +17,7 @@ from collections.abc import Sequence
 import numpy as np
 from numba import njit
 
-from ._checks import as_diagonal_weight, as_labels, as_rotations, same_joints
+from .._checks import as_diagonal_weight, as_labels, as_rotations, same_joints
 from ._kernels import band_limits
 from ._lanes import (
     COST,

@@ -8,8 +8,8 @@ from collections.abc import Sequence
 import numpy as np
 import pandas as pd
 
-from .batch import prefix_length
-from .online import OnlineAligner
+from ..dtw.batch import prefix_length
+from ..dtw.online import OnlineAligner
 
 
 def _resample(reference: np.ndarray, frames: int) -> np.ndarray:

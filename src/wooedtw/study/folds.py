@@ -6,7 +6,7 @@ import numpy as np
 import pandas as pd
 from sklearn.model_selection import GroupKFold
 
-from .recording import Dataset
+from ..data.recording import Dataset
 
 
 def make_folds(ds: Dataset, n_folds: int = 5, seed: int = 1) -> pd.DataFrame:

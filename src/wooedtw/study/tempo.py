@@ -11,8 +11,8 @@ import numpy as np
 import pandas as pd
 from scipy.spatial.transform import Slerp
 
-from .recording import Dataset, Recording
-from .rotations import from_wxyz, to_wxyz
+from ..data.recording import Dataset, Recording
+from ..data.rotations import from_wxyz, to_wxyz
 
 #: tempo factors of the band study: 2 = twice as fast (half the frames)
 FACTORS: tuple[float, ...] = (0.5, 0.67, 1.0, 1.5, 2.0)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._checks import as_labels
+from .._checks import as_labels
 
 
 def _checked_path(path) -> np.ndarray:

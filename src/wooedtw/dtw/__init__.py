@@ -1,0 +1,29 @@
+"""The alignment layer: numba kernels and their checked public functions.
+
+`align` (offline DTW, Open-End DTW, path-length weighting, diagonal penalty, `Band`),
+`OnlineAligner` (one frame per call), `BatchEvaluator` (many pairs for a batch of joint
+weights: the CMA-ES fitness), `MultiReferenceAligner` and `k_medoids` (several
+references), and the label tools (`alignment_quality`, `transfer_labels`, `warp`).
+"""
+
+from .alignment import Alignment, Band, align, local_cost
+from .batch import BatchEvaluator, prefix_length
+from .labels import alignment_quality, transfer_labels, warp, warp_indices
+from .online import OnlineAligner
+from .references import MultiReferenceAligner, k_medoids
+
+__all__ = [
+    "Alignment",
+    "Band",
+    "BatchEvaluator",
+    "MultiReferenceAligner",
+    "OnlineAligner",
+    "align",
+    "alignment_quality",
+    "k_medoids",
+    "local_cost",
+    "prefix_length",
+    "transfer_labels",
+    "warp",
+    "warp_indices",
+]

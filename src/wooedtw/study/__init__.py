@@ -1,0 +1,51 @@
+"""The benchmark study: folds, the methods and their scores (`scoring`), joint weights
+(`weights`: variance, CMA-ES), latency, figures, the quality regression (`regress`), the
+band on other tempos (`tempo`), and the stages as functions of files (`stages`) that the
+workflow's rules and the CLI call; the stages are importable from here too
+(``from wooedtw import study; study.score(...)``)."""
+
+from .stages import (
+    aggregate,
+    band_tempo,
+    choose_reference,
+    choose_references,
+    cma_weights,
+    compare_runs,
+    figures,
+    latency,
+    log_to,
+    make_dataset,
+    make_folds,
+    read_folds,
+    read_json,
+    read_weights,
+    run_in_memory,
+    say,
+    score,
+    segment_figure,
+    variance_weights,
+    write_json,
+)
+
+__all__ = [
+    "aggregate",
+    "band_tempo",
+    "choose_reference",
+    "choose_references",
+    "cma_weights",
+    "compare_runs",
+    "figures",
+    "latency",
+    "log_to",
+    "make_dataset",
+    "make_folds",
+    "read_folds",
+    "read_json",
+    "read_weights",
+    "run_in_memory",
+    "say",
+    "score",
+    "segment_figure",
+    "variance_weights",
+    "write_json",
+]
