@@ -125,10 +125,10 @@ def bench_extensions(m=600, k=19, n=600, repeats=5, seed=5):
     turning pseudo-joints (computed per frame, `features.TurningStream`, then 2 K joints),
     with the PCA pose (projected per frame, 8 components) and with 3 and 5 references
     side by side (`references.MultiReferenceAligner`)."""
-    from .alignment import Band
-    from .features import PosePCA, TurningStream
-    from .recording import Recording
-    from .references import MultiReferenceAligner
+    from .data.features import PosePCA, TurningStream
+    from .data.recording import Recording
+    from .dtw.alignment import Band
+    from .dtw.references import MultiReferenceAligner
 
     rng = np.random.default_rng(seed)
     refs = [smooth_motion(rng, m, k) for _ in range(5)]
