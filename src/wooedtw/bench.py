@@ -158,19 +158,22 @@ def bench_extensions(m=600, k=19, n=600, repeats=5, seed=5):
             ("WOOE-DTW with the band (wooe-band)",
              aligner(refs[0], path_weighting=True, band=band))]
     stream = TurningStream(10, 4.0)
-    wide = OnlineAligner(np.concatenate([refs[0], refs[0]], axis=1), path_weighting=False)
-    rows.append(("turning per frame + plain OE-DTW on 2 K joints (oe-cma-turning)",
-                 per_frame(lambda: (stream.reset(), wide.reset(capacity=n)),
-                           lambda f: wide.push(stream.push(f)))))
+    for plw, name in ((False, "plain OE-DTW on 2 K joints (oe-cma-turning)"),
+                      (True, "WOOE-DTW on 2 K joints (wooe-turning)")):
+        wide = OnlineAligner(np.concatenate([refs[0], refs[0]], axis=1), path_weighting=plw)
+        rows.append((f"turning per frame + {name}",
+                     per_frame(lambda w=wide: (stream.reset(), w.reset(capacity=n)),
+                               lambda f, w=wide: w.push(stream.push(f)))))
     pca = PosePCA.fit([Recording("r", refs[0], np.zeros(m, int), "s", 100.0)], 8)
     small = OnlineAligner(pca.transform(refs[0]), path_weighting=False)
     rows.append(("PCA projection per frame + plain OE-DTW on 8 components (oe-pca)",
                  per_frame(lambda: small.reset(capacity=n),
                            lambda f: small.push(pca.project_frame(f)))))
-    for kk in (3, 5):
-        multi = MultiReferenceAligner(refs[:kk], path_weighting=False)
-        rows.append((f"{kk} references side by side, plain OE-DTW (oe-cma-k{kk})",
-                     per_frame(multi.reset, multi.push)))
+    for kk, plw in ((3, False), (5, False), (3, True)):
+        multi = MultiReferenceAligner(refs[:kk], path_weighting=plw)
+        name = f"WOOE-DTW (wooe-k{kk})" if plw else f"plain OE-DTW (oe-cma-k{kk})"
+        rows.append((f"{kk} references side by side, {name}", per_frame(multi.reset,
+                                                                          multi.push)))
     return rows
 
 

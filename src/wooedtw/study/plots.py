@@ -229,8 +229,9 @@ def band_tempo(scores: pd.DataFrame, png, csv) -> pd.DataFrame:
         ax.set_xticklabels([f"{t:g}" for t in sorted(scores.tempo.unique())])
         ax.set(xlabel="input tempo (x the recorded one)",
                ylabel="quality, mean over fractions" if col == "quality" else
-               "|estimated - true| end frame (% of reference)")
-    fig.suptitle("The online band on faster and slower inputs (mean ± std over folds)")
+               "|end frame error| (% of reference)")
+    fig.suptitle("The online band on faster and slower inputs (mean ± std over folds)",
+                 y=1.02)
     _save(fig, Path(png))
     atomic_write_csv(csv, table)
     return table
