@@ -9,7 +9,6 @@ import pytest
 from scipy.spatial.transform import Rotation
 from sklearn.metrics import balanced_accuracy_score, confusion_matrix, roc_auc_score
 
-from wooedtw import synth
 from wooedtw.assess import Assessor, FeatureMaker, LinearModel, align_repetition
 from wooedtw.assess.evaluate import (
     AssessmentConfig,
@@ -19,6 +18,7 @@ from wooedtw.assess.evaluate import (
     summarise,
 )
 from wooedtw.assess.features import free_features, rotvec_deg
+from wooedtw.data import synth
 from wooedtw.data.rotations import from_wxyz, to_wxyz
 from wooedtw.data.skeleton import SQUAT_SKELETON
 from wooedtw.live.templates import Template, mirrored

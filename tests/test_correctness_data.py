@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from conftest import UIPRMD, needs_uiprmd
 
-from wooedtw import ingest, recording, synth
+from wooedtw.data import ingest, recording, synth
 from wooedtw.data.rotations import angle_deg, fill_missing
 
 

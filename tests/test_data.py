@@ -9,8 +9,8 @@ from conftest import UIPRMD, needs_uiprmd
 from scipy.spatial.transform import Rotation
 
 import wooedtw
-from wooedtw import ingest, synth
 from wooedtw.cli import main as cli
+from wooedtw.data import ingest, synth
 from wooedtw.data.recording import Dataset, Recording, load, save, segments_from_starts
 from wooedtw.data.rotations import fill_gaps, to_wxyz
 from wooedtw.study.folds import check_folds, make_folds

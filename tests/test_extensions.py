@@ -9,7 +9,7 @@ from conftest import smooth_motion
 from sklearn.decomposition import PCA
 
 import wooedtw
-from wooedtw import synth
+from wooedtw.data import synth
 from wooedtw.data.features import PosePCA, represent
 from wooedtw.dtw.references import MultiReferenceAligner, k_medoids
 from wooedtw.study.scoring import EXTENSIONS, choose_reference, choose_references, score_fold
@@ -164,3 +164,13 @@ def test_retime_keeps_the_movement_and_scales_its_length(rng):
     np.testing.assert_allclose(slow.truth[::2], rec.truth)
     with pytest.raises(ValueError, match="factor: must be > 0"):
         retime(rec, 0)
+
+
+def test_the_layers_keep_the_old_top_level_names():
+    import wooedtw.data.synth
+
+    assert wooedtw.synth is wooedtw.data.synth
+    assert wooedtw.scoring.EXTENSIONS is EXTENSIONS
+    assert callable(wooedtw.align) and wooedtw.Band is wooedtw.dtw.Band
+    with pytest.raises(AttributeError, match="no attribute 'nothing'"):
+        wooedtw.nothing  # noqa: B018

@@ -6,7 +6,7 @@ import pytest
 from conftest import random_rotations, smooth_motion
 from scipy.spatial.transform import Rotation
 
-from wooedtw import synth
+from wooedtw.data import synth
 from wooedtw.data.features import turning, with_turning
 from wooedtw.data.rotations import angle_deg, from_wxyz, to_wxyz
 

@@ -14,8 +14,8 @@ import pytest
 from conftest import random_rotations, smooth_motion
 
 import wooedtw
-from wooedtw import synth
 from wooedtw.cli import main as cli
+from wooedtw.data import synth
 from wooedtw.data.recording import save
 from wooedtw.data.rotations import euler_to_wxyz
 from wooedtw.dtw.alignment import reference_layout

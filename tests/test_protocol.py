@@ -5,9 +5,10 @@ import pandas as pd
 import pytest
 
 import wooedtw
-from wooedtw import scoring, synth, weights
 from wooedtw.cli import main as cli
+from wooedtw.data import synth
 from wooedtw.data.recording import Recording
+from wooedtw.study import scoring, weights
 from wooedtw.study.folds import make_folds
 from wooedtw.study.timing import measure
 

@@ -13,8 +13,8 @@ import pytest
 import yaml
 from conftest import UIPRMD, needs_uiprmd
 
-from wooedtw import ingest, synth
 from wooedtw.cli import main as cli
+from wooedtw.data import ingest, synth
 from wooedtw.data.recording import load, save
 from wooedtw.data.segmenting import (
     PLUGIN_GAIT_MARKERS,

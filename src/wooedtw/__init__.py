@@ -43,3 +43,23 @@ __all__ = [
     "warp_indices",
 ]
 __version__ = "0.1.0"
+
+# The modules that lived at the top before the layers became subpackages: reachable as
+# attributes still (``from wooedtw import synth``, ``wooedtw.ingest.read_uiprmd``), loaded
+# on first use; new code imports them from their layer.
+_MOVED = {
+    "synth": "data.synth", "ingest": "data.ingest", "recording": "data.recording",
+    "rotations": "data.rotations", "skeleton": "data.skeleton",
+    "segmenting": "data.segmenting", "features": "data.features",
+    "scoring": "study.scoring", "folds": "study.folds", "weights": "study.weights",
+    "references": "dtw.references", "labels": "dtw.labels", "alignment": "dtw.alignment",
+    "online": "dtw.online", "batch": "dtw.batch",
+}
+
+
+def __getattr__(name):
+    if name in _MOVED:
+        import importlib
+
+        return importlib.import_module(f".{_MOVED[name]}", __name__)
+    raise AttributeError(f"module 'wooedtw' has no attribute {name!r}")
