@@ -1,6 +1,7 @@
 """Several references (k-medoids, side-by-side online alignment) and the PCA pose."""
 
 import itertools
+import json
 
 import numpy as np
 import pandas as pd
@@ -42,12 +43,27 @@ def test_k_medoids_starts_at_the_medoid_and_reaches_a_local_optimum(rng):
         k_medoids(c, 21)
 
 
-def test_choose_references_k1_is_the_fold_medoid():
+def test_choose_references_k1_is_the_fold_medoid(tmp_path):
     ds = synth.generate(synth.SquatConfig(n_subjects=3, n_recordings=6))
     ids = [r.id for r in ds]
     refs = choose_references(ds, ids, (1, 3))
     assert refs[1] == [choose_reference(ds, ids)[0]]
     assert len(set(refs[3])) == 3 and set(refs[3]) <= set(ids)
+    # the reference stage writes both from one cost matrix
+    from wooedtw.data.recording import save
+    from wooedtw.study.folds import make_folds
+    from wooedtw.study.stages import choose_reference as stage
+
+    save(ds, tmp_path / "ds")
+    make_folds(ds, 2, 1).to_csv(tmp_path / "folds.csv", index=False)
+    table = pd.read_csv(tmp_path / "folds.csv", dtype={"recording": str, "subject": str})
+    stage(tmp_path / "ds", tmp_path / "folds.csv", 0, tmp_path / "ref.json", ks=(1, 2, 50))
+    doc = json.loads((tmp_path / "ref.json").read_text())
+    train = table.loc[table.fold != 0, "recording"].tolist()
+    # k beyond the training recordings is left out
+    assert doc["references"] == {str(k): v for k, v in choose_references(ds, train,
+                                                                          (1, 2)).items()}
+    assert doc["references"]["1"] == [doc["reference"]]
 
 
 def test_multi_reference_aligner_follows_the_best_fitting_reference(rng):

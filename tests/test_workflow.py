@@ -144,9 +144,7 @@ def test_ablation_grid_with_extensions_run(tmp_path):
     # the extensions: their own CMA-ES weights, k references, paired against oe-cma
     turning = yaml.safe_load((out / "fold-0" / "weights-cma-turning-plw.json").read_text())
     assert len(turning["weights"]) == 2 * 19 and turning["features"] == "turning"
-    pca = yaml.safe_load((out / "fold-0" / "weights-cma-pca-plain.json").read_text())
-    assert pca["joint_names"][0] == "pc1" and len(pca["weights"]) == 8
-    refs = yaml.safe_load((out / "fold-0" / "references.json").read_text())["references"]
+    refs = yaml.safe_load((out / "fold-0" / "reference.json").read_text())["references"]
     assert [len(refs[k]) for k in ("3", "5")] == [3, 5]
     paired = pd.read_csv(out / "paired_tests.csv")
     for base in ("oe-cma", "wooe"):

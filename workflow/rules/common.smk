@@ -57,7 +57,7 @@ EXTENDED = config["extensions"]["enabled"]
 if EXTENDED and not ABLATION:
     raise ValueError("extensions: enabled needs ablation: true (they are rows of its grid)")
 # the extensions' CMA-ES runs: representation-recursion
-FEATURE_CMA = ["turning-plain", "turning-plw", "pca-plain"] if EXTENDED else []
+FEATURE_CMA = ["turning-plain", "turning-plw"] if EXTENDED else []
 if EXTENDED:
     FIGURES.append("extensions")
 
@@ -105,6 +105,8 @@ def live_inputs(wildcards):
         for k in FOLDS:
             files[f"{a}_reference_{k}"] = f"results/{a}/fold-{k}/reference.json"
             files[f"{a}_weights_{k}"] = f"results/{a}/fold-{k}/weights-cma.json"
+            if config["sessions"]["turning"]:
+                files[f"{a}_turning_{k}"] = f"results/{a}/fold-{k}/weights-cma-turning-plain.json"
         if config["sessions"]["assess"]:
             files[f"{a}_incorrect"] = f"results/{a}/incorrect"
     return files
@@ -152,15 +154,12 @@ def per_fold(pattern):
 
 
 def grid_weights(wildcards):
-    """CMA-ES weights of the ablation grid's other recursions and of the extensions, and
-    the extensions' k references (none without ablation)."""
-    files = {
+    """CMA-ES weights of the ablation grid's other recursions and of the extensions
+    (none without ablation)."""
+    return {
         f"cma_{r}": f"results/{wildcards.action}/fold-{wildcards.fold}/weights-cma-{r}.json"
         for r in GRID_CMA + FEATURE_CMA
     }
-    if EXTENDED:
-        files["references"] = f"results/{wildcards.action}/fold-{wildcards.fold}/references.json"
-    return files
 
 
 def methods():

@@ -17,23 +17,6 @@ rule reference:
         "../scripts/reference.py"
 
 
-rule references:
-    input:
-        dataset="results/{action}/dataset",
-        folds="results/{action}/folds.csv",
-    output:
-        references="results/{action}/fold-{fold}/references.json",
-    log:
-        "logs/references/{action}/fold-{fold}.log",
-    conda:
-        "../envs/wooedtw.yaml"
-    resources:
-        runtime=10,
-        mem_mb=2000,
-    script:
-        "../scripts/references.py"
-
-
 rule variance_weights:
     input:
         dataset="results/{action}/dataset",

@@ -14,4 +14,4 @@ with study.log_to(snakemake.log[0]):
                 snakemake.params.fractions, snakemake.params.diagonal_weight,
                 snakemake.params.methods,
                 {r: snakemake.input[f"cma_{r}"] for r in snakemake.params.grid_cma},
-                snakemake.input.get("references"), snakemake.params.extensions)
+                snakemake.params.extensions)

@@ -100,7 +100,6 @@ EXTENSIONS: dict[str, Method] = {
         Method("wooe-k3", "plw", "cma-plw", references=3),
         Method("wooe-k5", "plw", "cma-plw", references=5),
         Method("oe-pca", "plain", "uniform", features="pca"),
-        Method("oe-pca-cma", "plain", "cma-pca-plain", features="pca"),
         Method("oe-cma-turning-k3", "plain", "cma-turning-plain", features="turning",
                references=3),
         Method("wooe-turning-k3", "plw", "cma-turning-plw", features="turning",
@@ -109,8 +108,11 @@ EXTENSIONS: dict[str, Method] = {
                band=True),
     )
 }
-#: CMA-ES runs the extensions need: (features, recursion)
-EXTENSION_CMA = (("turning", "plain"), ("turning", "plw"), ("pca", "plain"))
+#: CMA-ES runs the extensions need: (features, recursion). CMA-ES weights for the PCA
+#: components (`cma_weights(..., features="pca")`) are left out: measured once (docs/
+#: extensions.md), they did not rescue the PCA pose, and their runs would take the grid
+#: past twice the ablation's time.
+EXTENSION_CMA = (("turning", "plain"), ("turning", "plw"))
 #: every method by name: the grid, then the extensions
 ALL_METHODS: dict[str, Method] = {**GRID, **EXTENSIONS}
 
@@ -135,7 +137,8 @@ MEDOIDS = ("medoid", "medoid-normalised")
 
 
 def choose_reference(ds: Dataset, candidates: Sequence[str], choice: str = "medoid",
-                     progress: Callable[[str], None] | None = None) -> tuple[str, float]:
+                     progress: Callable[[str], None] | None = None,
+                     cost: np.ndarray | None = None) -> tuple[str, float]:
     """The fold's reference recording.
 
     ``"medoid"``: the candidate with the smallest summed offline-DTW cost (uniform weights)
@@ -144,13 +147,15 @@ def choose_reference(ds: Dataset, candidates: Sequence[str], choice: str = "medo
     (the mean local cost along the path) instead. Any other value is taken as an explicit
     recording id, which must be among the candidates (the training part of the fold).
 
+    `cost` is the candidates' `pairwise_costs` matrix of that choice if already computed.
     Returns ``(recording id, summed cost)`` (the cost is NaN for an explicit choice).
     """
     if choice not in MEDOIDS:
         if choice not in candidates:
             raise ValueError(f"reference: {choice!r} is not a training recording of the fold")
         return choice, float("nan")
-    cost = pairwise_costs(ds, candidates, choice == "medoid-normalised", progress)
+    if cost is None:
+        cost = pairwise_costs(ds, candidates, choice == "medoid-normalised", progress)
     total = cost.sum(axis=1)
     best = int(np.argmin(total))
     return candidates[best], float(total[best])
@@ -175,13 +180,14 @@ def pairwise_costs(ds: Dataset, ids: Sequence[str], normalised: bool = False,
 
 def choose_references(ds: Dataset, candidates: Sequence[str], ks: Sequence[int],
                       progress: Callable[[str], None] | None = None,
-                      ) -> dict[int, list[str]]:
+                      cost: np.ndarray | None = None) -> dict[int, list[str]]:
     """k references per k in `ks`: the k-medoids (`references.k_medoids`) of the
-    candidates by the summed offline-DTW cost of `choose_reference`'s ``"medoid"`` (k = 1
-    is that medoid)."""
+    candidates by `cost` (their `pairwise_costs` matrix; by default the summed offline-DTW
+    cost of `choose_reference`'s ``"medoid"``, and k = 1 is that medoid)."""
     from ..dtw.references import k_medoids
 
-    cost = pairwise_costs(ds, candidates, False, progress)
+    if cost is None:
+        cost = pairwise_costs(ds, candidates, False, progress)
     return {int(k): [candidates[i] for i in k_medoids(cost, int(k))] for k in ks}
 
 

@@ -119,29 +119,26 @@ def make_folds(dataset, out, n_folds: int = 5, seed: int = 1) -> pd.DataFrame:
     return table
 
 
-def choose_reference(dataset, folds, fold: int, out, choice: str = "medoid") -> str:
+def choose_reference(dataset, folds, fold: int, out, choice: str = "medoid",
+                     ks: Sequence[int] = (3, 5)) -> str:
+    """The fold's reference (`scoring.choose_reference`) and, from the same cost matrix,
+    its k references for every k in `ks` (k-medoids, `scoring.choose_references`; none for
+    an explicit reference id), into one JSON file."""
+    from .scoring import MEDOIDS, pairwise_costs, training_ids
     from .scoring import choose_reference as choose
-    from .scoring import training_ids
+    from .scoring import choose_references as choose_k
 
     ds = load(dataset)
-    table = read_folds(folds, ds)
-    rid, cost = choose(ds, training_ids(table, fold), choice, say)
+    ids = training_ids(read_folds(folds, ds), fold)
+    cost = (pairwise_costs(ds, ids, choice == "medoid-normalised", say)
+            if choice in MEDOIDS else None)
+    rid, total = choose(ds, ids, choice, say, cost)
+    refs = {} if cost is None else choose_k(ds, ids, [k for k in ks if k <= len(ids)],
+                                            cost=cost)
     write_json(out, {"fold": fold, "reference": rid, "choice": choice,
-                     "summed_dtw_cost": None if np.isnan(cost) else cost})
-    return rid
-
-
-def choose_references(dataset, folds, fold: int, out, ks: Sequence[int] = (3, 5)) -> dict:
-    """The fold's k references for every k in `ks` (k-medoids of the training recordings
-    by offline-DTW cost; `scoring.choose_references`)."""
-    from .scoring import choose_references as choose
-    from .scoring import training_ids
-
-    ds = load(dataset)
-    refs = choose(ds, training_ids(read_folds(folds, ds), fold), ks, say)
-    write_json(out, {"fold": fold, "choice": "k-medoids",
+                     "summed_dtw_cost": None if np.isnan(total) else total,
                      "references": {str(k): v for k, v in refs.items()}})
-    return refs
+    return rid
 
 
 def variance_weights(dataset, folds, fold: int, out) -> np.ndarray:
@@ -192,12 +189,12 @@ def cma_weights(dataset, folds, fold: int, reference, out, history=None,
 def score(dataset, folds, fold: int, reference, variance, cma, out,
           fractions: Sequence[float] | None = None, diagonal_weight: float = 2.0,
           methods: Sequence[str] | None = None, cma_variants: Mapping | None = None,
-          references=None, extensions: Mapping | None = None) -> pd.DataFrame:
+          extensions: Mapping | None = None) -> pd.DataFrame:
     """Score a fold; `cma_variants` maps a recursion ("plain", ...) or a representation
     and recursion ("turning-plain", ...) to its CMA-ES weights file, for the ablation
-    grid and the extensions (`methods` then names their methods); `references` is the
-    fold's k-medoids file (`choose_references`), `extensions` the config's settings of
-    the representations (``turning``, ``pca``) and of the ``band``."""
+    grid and the extensions (`methods` then names their methods; the several-reference
+    ones read the fold's k-medoids from the reference file), `extensions` the config's
+    settings of the representations (``turning``, ``pca``) and of the ``band``."""
     from ..data.features import REPRESENTATIONS, represent
     from .scoring import ALL_METHODS, FRACTIONS, score_fold, training_ids
 
@@ -210,13 +207,12 @@ def score(dataset, folds, fold: int, reference, variance, cma, out,
     for variant, path in (cma_variants or {}).items():
         kind = variant.split("-")[0]
         weights[f"cma-{variant}"] = read_weights(path, variants.get(kind, ds))
-    refs = None
-    if references is not None:
-        refs = {int(k): v for k, v in read_json(references, "references")["references"].items()}
-    table = score_fold(ds, table, fold, read_json(reference, "reference")["reference"],
+    ref_doc = read_json(reference, "reference")
+    refs = {int(k): v for k, v in (ref_doc.get("references") or {}).items()}
+    table = score_fold(ds, table, fold, ref_doc["reference"],
                        weights, fractions=fractions or FRACTIONS,
                        diagonal_weight=diagonal_weight, methods=methods, variants=variants,
-                       references=refs, band=ext.get("band"))
+                       references=refs or None, band=ext.get("band"))
     atomic_write_csv(out, table)
     return table
 
