@@ -269,3 +269,36 @@ def test_classifier_tells_actions_apart(squats, rng):
     clf = ActionClassifier.fit({"down": reps[:12], "up": [raised(q) for q in reps[:12]]})
     assert [clf.predict(q) for q in reps[12:]] == ["down"] * 6
     assert [clf.predict(raised(q)) for q in reps[12:]] == ["up"] * 6
+
+
+def test_a_turning_template_follows_on_pose_and_turning(tmp_path, squats, squat_template):
+    from dataclasses import replace
+
+    from wooedtw.data.features import turning
+
+    k = len(squats.joint_names)
+    w2 = np.concatenate([np.ones(k), 0.5 * np.ones(k)])
+    tt = replace(squat_template, turning=(0.1, 4.0), turning_weights=w2, mirror=True)
+    # the follower's reference is the rest-relative pose with its turning appended;
+    # the mirrored variant mirrors the turning weights with the joints
+    (ref, w), (mref, mw) = tt.follower_variants()
+    rel = tt.variants()[0][1]
+    lag = round(0.1 * squats.recordings[0].frame_rate)
+    np.testing.assert_array_equal(ref, np.concatenate([rel, turning(rel, lag, 4.0)], axis=1))
+    np.testing.assert_array_equal(w, w2)
+    assert mref.shape == ref.shape and mw.shape == (2 * k,)
+    # a session is followed on both halves and its repetitions found once each
+    s = make_session({"squat": squats}, squats.subjects[0], SessionConfig(seed=2))
+    mon = Monitor([replace(tt, mirror=False)])
+    assert mon._aligners[0].n_joints == 2 * k
+    action, segment, events, _ = metrics.run(mon, s)
+    row = metrics.score(s, action, segment, events)
+    assert row["recall"] >= 0.8 and row["precision"] >= 0.8, row
+    # the templates file keeps turning and its weights; old files (without) still load
+    back, _ = load_templates(save_templates([tt], tmp_path / "t.json"))
+    assert back[0].turning == (0.1, 4.0)
+    np.testing.assert_array_equal(back[0].turning_weights, w2)
+    with pytest.raises(ValueError, match="turning_weights must have 2 x 19"):
+        replace(tt, turning_weights=np.ones(k))
+    with pytest.raises(ValueError, match="turning and turning_weights go together"):
+        replace(squat_template, turning=(0.1, 4.0))

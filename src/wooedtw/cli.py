@@ -133,6 +133,9 @@ def _parser() -> argparse.ArgumentParser:
     tp.add_argument("--mirror", nargs="*", default=[],
                     help="actions whose mirrored execution counts too (other leg or arm)")
     tp.add_argument("--iterations", type=int, default=300, help="CMA-ES iterations (all)")
+    tp.add_argument("--turning", nargs=2, type=float, metavar=("LAG_S", "GAIN"),
+                    help="the follower also compares each joint's turning (the study's "
+                         "weights-cma-turning-plain.json; e.g. 0.1 4)")
     tp.add_argument("--assess", action="store_true",
                     help="also fit an assessor per action (correct / incorrect with "
                          "feedback) on the same subjects; needs results/<action>/incorrect")
@@ -151,6 +154,8 @@ def _parser() -> argparse.ArgumentParser:
     lv.add_argument("actions", nargs="+")
     lv.add_argument("--out", type=Path, required=True, help="folder for the tables")
     lv.add_argument("--mirror", nargs="*", default=[])
+    lv.add_argument("--turning", nargs=2, type=float, metavar=("LAG_S", "GAIN"),
+                    help="followers on pose and turning (weights-cma-turning-plain.json)")
 
     an = sub.add_parser("animate", help="GIF: a recording beside its reference under OE-DTW "
                                         "and WOOE-DTW, deviating joints in red")
@@ -352,7 +357,8 @@ def _templates(args) -> int:
     from .study.stages import say
 
     templates, clf = templates_of_study(args.results, args.actions, args.fold, args.mirror,
-                                        args.iterations)
+                                        args.iterations,
+                                        tuple(args.turning) if args.turning else None)
     assessors = (assessors_of_study(args.results, templates, args.fold, say)
                  if args.assess else [])
     save_templates(templates, args.out, clf, assessors)
@@ -385,7 +391,8 @@ def _live(args) -> int:
     from .live.evaluate import run_files
     from .study.stages import say
 
-    tables = run_files(args.results, args.actions, args.out, args.mirror, progress=say)
+    tables = run_files(args.results, args.actions, args.out, args.mirror, progress=say,
+                       turning=tuple(args.turning) if args.turning else None)
     print(tables["summary"].T.to_string(header=False))
     return 0
 

@@ -36,6 +36,11 @@ rule live:
         out=lambda wildcards, output: str(Path(output.summary).parent),
         monitor=config["sessions"]["monitor"],
         assess=config["sessions"]["assess"],
+        turning=(
+            [config["extensions"]["turning"]["lag_s"], config["extensions"]["turning"]["gain"]]
+            if config["sessions"]["turning"]
+            else None
+        ),
     script:
         "../scripts/live.py"
 

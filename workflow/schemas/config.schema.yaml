@@ -141,6 +141,7 @@ properties:
       mirror: {type: array, items: {type: string}, default: [], description: Actions whose mirrored execution (other leg or arm) the monitor also recognises.}
       session: {type: object, default: {}, description: wooedtw.live.SessionConfig settings (seed, sets_per_action, reps_per_set, idle lengths, restless_share, ...).}
       monitor: {type: object, default: {}, description: wooedtw.live.MonitorConfig settings (onset, calibration_s, settle_s, ...); onset_factor is chosen on training subjects.}
+      turning: {type: boolean, default: false, description: "Followers on pose and turning (extensions.turning settings; each fold's CMA-ES weights of weights-cma-turning-plain.json, made here if missing); the detector stays on the pose."}
       assess: {type: boolean, default: false, description: "Sessions mix correct and incorrect repetitions (results/<action>/incorrect, as for the assessment study) and the monitor judges each one; the tables gain correctness accuracy on matched repetitions."}
   assessment:
     type: object
@@ -171,7 +172,7 @@ properties:
   extensions:
     type: object
     additionalProperties: false
-    description: The paper's future work as methods of the ablation grid (needs ablation - true) - derivative features (turning), the online band, several references (k-medoids, k = 3 and 5), a PCA pose; each on oe-cma and wooe. Adds CMA-ES runs for turning (plain, plw) and PCA (plain).
+    description: The paper's future work as methods of the ablation grid (needs ablation - true) - derivative features (turning), the online band, several references (k-medoids, k = 3 and 5), a PCA pose; each on oe-cma and wooe. Adds CMA-ES runs for turning (plain, plw).
     default: {enabled: false, turning: {lag_s: 0.1, gain: 4.0}, pca: {components: 8}, band: {speed: 1.5, width: 0.05}}
     properties:
       enabled: {type: boolean, default: false, description: Score the extensions.}

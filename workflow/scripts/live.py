@@ -11,4 +11,5 @@ if TYPE_CHECKING:  # injected by Snakemake at run time
 with study.log_to(snakemake.log[0]):
     run_files("results", snakemake.params.actions, snakemake.params.out, snakemake.params.mirror,
               snakemake.params.session, snakemake.params.monitor, progress=study.say,
-              assess=snakemake.params.assess)
+              assess=snakemake.params.assess,
+              turning=tuple(snakemake.params.turning) if snakemake.params.turning else None)

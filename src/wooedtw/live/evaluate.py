@@ -53,23 +53,35 @@ def fold_files(results, action: str, fold: int) -> tuple[str, np.ndarray]:
             np.asarray(_read(folder / "weights-cma.json")["weights"], dtype=np.float64))
 
 
+def turning_weights(results, action: str, fold: int) -> np.ndarray:
+    """A finished study fold's CMA-ES weights of pose and turning for the plain recursion
+    (``results/<action>/fold-<fold>/weights-cma-turning-plain.json``, rule
+    ``optimise_weights_features``)."""
+    path = Path(results) / action / f"fold-{fold}" / "weights-cma-turning-plain.json"
+    return np.asarray(_read(path)["weights"], dtype=np.float64)
+
+
 def fold_template(results: Path, action: str, ds: Dataset, table: pd.DataFrame, fold: int,
-                  mirror: bool = False, path_weighting: bool = False
-                  ) -> tuple[Template, list[str]]:
+                  mirror: bool = False, path_weighting: bool = False,
+                  turning: tuple[float, float] | None = None) -> tuple[Template, list[str]]:
     """The template of one study fold (its reference and CMA-ES weights, trained on the
-    fold's training subjects) and those training recordings."""
+    fold's training subjects; with `turning` = ``(lag_s, gain)`` a follower on pose and
+    turning with `turning_weights`) and those training recordings."""
     ref, w = fold_files(results, action, fold)
     train = table[table.fold != fold].recording.tolist()
+    tw = None if turning is None else turning_weights(results, action, fold)
     return make_template(ds, ref, w, train[::2], mirror=mirror,
-                         path_weighting=path_weighting, action=action), train
+                         path_weighting=path_weighting, action=action, turning=turning,
+                         turning_weights=tw), train
 
 
 def study_templates(results: Path, datasets: Mapping[str, Dataset],
                     folds: Mapping[str, pd.DataFrame], mirror: Sequence[str],
-                    path_weighting: bool = False) -> dict[tuple[str, int], Template]:
+                    path_weighting: bool = False, turning: tuple[float, float] | None = None,
+                    ) -> dict[tuple[str, int], Template]:
     """Every (action, fold) template of a finished study under `results/<action>/`."""
     return {(action, int(fold)): fold_template(results, action, ds, folds[action], int(fold),
-                                               action in mirror, path_weighting)[0]
+                                               action in mirror, path_weighting, turning)[0]
             for action, ds in datasets.items() for fold in sorted(folds[action].fold.unique())}
 
 
@@ -247,17 +259,20 @@ def with_incorrect(results: Path, datasets: Mapping[str, Dataset],
 def run_files(results, actions: Sequence[str], out, mirror: Sequence[str] = (),
               session_settings: Mapping | None = None,
               monitor_settings: Mapping | None = None, grid=DEFAULT_GRID,
-              progress=None, assess: bool = False) -> dict[str, pd.DataFrame]:
+              progress=None, assess: bool = False,
+              turning: tuple[float, float] | None = None) -> dict[str, pd.DataFrame]:
     """`session_study` on a finished study's files (``results/<action>/dataset``,
     ``folds.csv``, ``fold-k/reference.json``, ``fold-k/weights-cma.json``); tables into
     `out` (subjects.csv, matches.csv, folds.csv, summary.csv, timing.csv) and figures into
     `out/figures` (the first subject's session timeline, the delay distributions), each
     with its CSV. With `assess`, sessions mix correct and incorrect repetitions
-    (``results/<action>/incorrect``) and the monitor judges each one (`with_incorrect`)."""
+    (``results/<action>/incorrect``) and the monitor judges each one (`with_incorrect`).
+    With `turning` = ``(lag_s, gain)`` the follower (and the true-start ceiling) compares
+    pose and turning with each fold's ``weights-cma-turning-plain.json``."""
     results, out = Path(results), Path(out)
     datasets = {a: load(results / a / "dataset").renamed(a) for a in actions}
     folds = {a: pd.read_csv(results / a / "folds.csv", dtype={"subject": str}) for a in actions}
-    tmpl = study_templates(results, datasets, folds, mirror)
+    tmpl = study_templates(results, datasets, folds, mirror, turning=turning)
     assessors = None
     if assess:
         datasets, folds, assessors = with_incorrect(results, datasets, folds, tmpl, progress)

@@ -37,6 +37,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..data.features import TurningStream
 from ..dtw.alignment import reference_layout
 from ..dtw.online import OnlineAligner
 from ..settings import Settings
@@ -250,11 +251,25 @@ class Monitor:
         self._prep = np.array([int(np.sum(np.asarray(self.templates[ti].segments) ==
                                           self.templates[ti].segments[0]))
                                for ti, *_ in self.variants], dtype=np.int64)
+        # the follower's reference per variant: the pose, or pose and turning (a template
+        # with `turning`); the stream's turning is computed once per frame for all of them
+        follow = [fv for t in self.templates for fv in t.follower_variants()]
+        settings = {t.turning for t in self.templates} - {None}
+        if len(settings) > 1:
+            raise ValueError(f"templates: turning settings differ ({sorted(settings)}); the "
+                             "stream's turning is computed once for all templates")
+        self._turning = None
+        if settings:
+            lag_s, gain = settings.pop()
+            self._turning = TurningStream(max(1, int(round(lag_s * self.frame_rate))), gain)
+        self._wide = np.array([ref.shape[1] > self.n_joints for ref, _ in follow])
         self._aligners = [OnlineAligner(ref, w, path_weighting=self.templates[ti].path_weighting)
-                          for ti, _, ref, w in self.variants]
+                          for (ti, *_), (ref, w) in zip(self.variants, follow, strict=True)]
         buf = int(self.config.max_length * max(lengths)) + int(
             self.config.calibration_s * self.frame_rate) + 8
         self._buffer = np.zeros((buf, self.n_joints, 4))
+        # the follower's frames: rest-relative pose, then its turning (with `turning`)
+        self._buffer_f = np.zeros((buf, self.n_joints * (2 if self._turning else 1), 4))
         self._absolute = np.zeros((buf, self.n_joints, 4))  # as received, for the classifier
         self._best_j = np.empty(len(self.variants), dtype=np.int64)
         self._best_cost = np.empty(len(self.variants))
@@ -280,6 +295,8 @@ class Monitor:
         self._prev = None
         self._still = 0
         self.events: list[Repetition] = []
+        if self._turning is not None:
+            self._turning.reset()
 
     # -- per frame ------------------------------------------------------------------------
 
@@ -308,6 +325,10 @@ class Monitor:
             self._learn_rest(f)
         self._absolute[t % len(self._absolute)] = f
         self._buffer[t % len(self._buffer)] = rel
+        if self._turning is not None:
+            self._buffer_f[t % len(self._buffer_f)] = self._turning.push(rel)
+        else:
+            self._buffer_f[t % len(self._buffer_f)] = rel
         _spring.step_all(rel, self._refs, self._wsums, self._offsets, self._still_cost,
                          self._acc, self._d, self._len, self._start, t, self._first_j,
                          self._after, self._best_j, self._best_cost, self._end_cost)
@@ -321,6 +342,7 @@ class Monitor:
         self.missing += 1
         n = len(self._buffer)
         self._buffer[t % n] = self._buffer[(t - 1) % n]
+        self._buffer_f[t % n] = self._buffer_f[(t - 1) % n]
         self._absolute[t % n] = self._absolute[(t - 1) % n]
         return FrameResult(t, "missing")
 
@@ -366,13 +388,17 @@ class Monitor:
         al.reset()
         n = len(self._buffer)
         for i in range(max(first, t - n + 1), t + 1):
-            al.push(self._buffer[i % n])
+            al.push(self._frame_for(v, self._buffer_f[i % n]))
         return al
+
+    def _frame_for(self, v: int, frame: np.ndarray) -> np.ndarray:
+        """The follower's frame of variant `v`: pose and turning, or the pose alone."""
+        return frame if self._wide[v] else frame[: self.n_joints]
 
     def _follow(self, t: int, rel: np.ndarray) -> FrameResult:
         v = self._active
         al = self._aligners[v]
-        al.push(rel)
+        al.push(self._frame_for(v, self._buffer_f[t % len(self._buffer_f)]))
         cfg = self.config
         # a variant that fits clearly better from (about) the same start takes over
         here = self._best_cost[v] if self._best_j[v] >= 0 else np.inf

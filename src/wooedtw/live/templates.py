@@ -19,6 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..data.features import turning
 from ..data.recording import Dataset, atomic_write_text
 from ..data.segmenting import mirror_name
 
@@ -86,6 +87,13 @@ class Template:
         Also recognise the mirrored execution (other leg or arm leading).
     cost_scale : float
         Median over training repetitions of the mean local cost of their best match.
+    turning : (float, float), optional
+        ``(lag_s, gain)``: the follower also compares how each joint is turning
+        (`wooedtw.data.features.turning`, computed online by `TurningStream`), with
+        `turning_weights`; the detector and the assessor keep the pose and `weights`.
+    turning_weights : ndarray, shape (2 K,), optional
+        The follower's weights of the pose and then the turning pseudo-joints (CMA-ES
+        weights of the study's ``weights-cma-turning-plain.json``).
     """
 
     action: str
@@ -100,8 +108,17 @@ class Template:
     mirror: bool = False
     cost_scale: float = 1.0
     rest: np.ndarray = field(default=None, repr=False)
+    turning: tuple[float, float] | None = None
+    turning_weights: np.ndarray | None = field(default=None, repr=False)
 
     def __post_init__(self):
+        k = len(self.joint_names)
+        if (self.turning is None) != (self.turning_weights is None):
+            raise ValueError(f"template {self.action!r}: turning and turning_weights go "
+                             "together")
+        if self.turning is not None and np.shape(self.turning_weights) != (2 * k,):
+            raise ValueError(f"template {self.action!r}: turning_weights must have 2 x {k} "
+                             f"values (pose, then turning), got {np.shape(self.turning_weights)}")
         if self.rest is None:
             first = np.flatnonzero(np.asarray(self.segments) == self.segments[0])
             object.__setattr__(self, "rest", rest_pose(self.reference[first]))
@@ -121,8 +138,29 @@ class Template:
             out.append(("mirrored", relative(rest, ref), rest, self.weights[order]))
         return out
 
+    def follower_variants(self) -> list[tuple[np.ndarray, np.ndarray]]:
+        """(reference, weights) of the follower per variant, in `variants` order: the
+        rest-relative reference and `weights`, or with `turning` the reference with its
+        turning pseudo-joints appended and `turning_weights` (mirrored with the joints)."""
+        out = []
+        k = len(self.joint_names)
+        for side, ref, _, w in self.variants():
+            if self.turning is None:
+                out.append((ref, w))
+                continue
+            lag = max(1, int(round(self.turning[0] * self.frame_rate)))
+            tw = np.asarray(self.turning_weights, dtype=np.float64)
+            if side == "mirrored":
+                order = mirror_order(self.joint_names)
+                tw = tw[np.concatenate([order, order + k])]
+            out.append((np.concatenate([ref, turning(ref, lag, self.turning[1])], axis=1),
+                        tw))
+        return out
+
     def as_dict(self) -> dict:
-        return {"action": self.action, "reference_id": self.reference_id,
+        extra = {} if self.turning is None else {
+            "turning": list(self.turning), "turning_weights": self.turning_weights.tolist()}
+        return {**extra, "action": self.action, "reference_id": self.reference_id,
                 "segment_names": list(self.segment_names),
                 "frame_rate": self.frame_rate, "path_weighting": self.path_weighting,
                 "mirror": self.mirror, "cost_scale": self.cost_scale,
@@ -142,7 +180,10 @@ class Template:
                     np.asarray(d["weights"], dtype=np.float64), float(d["frame_rate"]),
                     str(d.get("reference_id", "")), bool(d["path_weighting"]),
                     bool(d["mirror"]), float(d["cost_scale"]),
-                    np.asarray(d["rest"], dtype=np.float64))
+                    np.asarray(d["rest"], dtype=np.float64),
+                    tuple(float(x) for x in d["turning"]) if d.get("turning") else None,
+                    np.asarray(d["turning_weights"], dtype=np.float64)
+                    if d.get("turning") else None)
         except (KeyError, TypeError) as exc:
             raise ValueError(f"{where}: template is missing or has a bad {exc}") from None
         except ValueError as exc:
@@ -228,8 +269,10 @@ def load_assessors(path, templates: Sequence[Template]) -> dict:
 
 def make_template(ds: Dataset, reference_id: str, weights, training_ids: Sequence[str], *,
                   path_weighting: bool = False, mirror: bool = False,
-                  action: str | None = None) -> Template:
-    """A template from a study's reference and weights; its cost scale from the training
+                  action: str | None = None, turning: tuple[float, float] | None = None,
+                  turning_weights=None) -> Template:
+    """A template from a study's reference and weights (with `turning` and
+    `turning_weights`, a follower on pose and turning); its cost scale from the training
     repetitions (each relative to its own rest pose, best subsequence match)."""
     from .monitor import best_match_cost
 
@@ -237,6 +280,9 @@ def make_template(ds: Dataset, reference_id: str, weights, training_ids: Sequenc
     t = Template(action or ds.action, ref.rotations, np.asarray(ref.segments),
                  tuple(ds.segment_names), tuple(ds.joint_names),
                  np.asarray(weights, dtype=np.float64), ref.frame_rate, reference_id,
-                 path_weighting, mirror)
+                 path_weighting, mirror, turning=None if turning is None else
+                 tuple(float(x) for x in turning),
+                 turning_weights=None if turning_weights is None else
+                 np.asarray(turning_weights, dtype=np.float64))
     costs = [best_match_cost(t, ds[rid]) for rid in training_ids if rid != reference_id]
     return replace(t, cost_scale=float(np.median(costs)) if costs else 1.0)

@@ -15,11 +15,13 @@ from .templates import Template, make_template
 
 def templates_of_study(results, actions: Sequence[str], fold: str = "0",
                        mirror: Sequence[str] = (), iterations: int = 300,
+                       turning: tuple[float, float] | None = None,
                        ) -> tuple[list[Template], ActionClassifier | None]:
     """One template per action, from fold `fold`'s reference and CMA-ES weights (trained
     on that fold's training subjects), or with ``fold='all'`` from every subject (medoid
     reference and CMA-ES weights computed here); plus the classifier of the same subjects
-    (None for one action)."""
+    (None for one action). With `turning` = ``(lag_s, gain)`` (a fold only) the follower
+    compares pose and turning with the fold's ``weights-cma-turning-plain.json``."""
     from ..study.scoring import choose_reference
     from ..study.weights import CMAConfig, optimise_weights
 
@@ -28,6 +30,8 @@ def templates_of_study(results, actions: Sequence[str], fold: str = "0",
     for action in actions:
         ds = load(results / action / "dataset").renamed(action)
         if fold == "all":
+            if turning is not None:
+                raise ValueError("--turning: needs a fold's turning weights (--fold N)")
             ids = [r.id for r in ds]
             ref, _ = choose_reference(ds, ids)
             r = ds[ref]
@@ -44,7 +48,8 @@ def templates_of_study(results, actions: Sequence[str], fold: str = "0",
             table = pd.read_csv(results / action / "folds.csv", dtype={"subject": str})
             if k not in set(table.fold):
                 raise ValueError(f"--fold: {action} has no fold {k}")
-            template, ids = fold_template(results, action, ds, table, k, action in mirror)
+            template, ids = fold_template(results, action, ds, table, k, action in mirror,
+                                          turning=turning)
         templates.append(template)
         train_reps[action] = [ds[i].rotations for i in ids]
     clf = ActionClassifier.fit(train_reps) if len(actions) > 1 else None
