@@ -25,15 +25,18 @@ def local_cost(q, r, w=None):
 STEPS = ((1, 1), (0, 1), (1, 0))
 
 
-def accumulate(cost, diagonal_weight=1.0, path_weighting=False):
-    """D, L and the forward choice for every cell (padded arrays are internal)."""
+def accumulate(cost, diagonal_weight=1.0, path_weighting=False, window=None):
+    """D, L and the forward choice for every cell (padded arrays are internal); with
+    `window` (i -> (lo, hi)) only the cells lo <= j <= hi of row i are filled, the others
+    stay infinite."""
     n, m = cost.shape
     D = np.full((n + 1, m + 1), np.inf)
     L = np.zeros((n + 1, m + 1))
     D[0, 0] = 0.0
     choice = np.zeros((n, m), dtype=int)
     for i in range(n):
-        for j in range(m):
+        lo, hi = window(i) if window is not None else (0, m - 1)
+        for j in range(lo, hi + 1):
             best = None
             for s, (di, dj) in enumerate(STEPS):
                 pd, pl = D[i + 1 - di, j + 1 - dj], L[i + 1 - di, j + 1 - dj]
@@ -88,25 +91,9 @@ def band_window(i, m, typical, speed, width):
 
 def align_in_band(cost, window, path_weighting=False, rule="ratio"):
     """Open-end alignment over only the cells (i, j) with window(i)[0] <= j <= window(i)[1]:
-    (path, end, D at the end). Cells outside are never filled (D infinite)."""
-    n, m = cost.shape
-    D = np.full((n + 1, m + 1), np.inf)
-    L = np.zeros((n + 1, m + 1))
-    D[0, 0] = 0.0
-    choice = np.zeros((n, m), dtype=int)
-    for i in range(n):
-        lo, hi = window(i)
-        for j in range(lo, hi + 1):
-            best = None
-            for s, (di, dj) in enumerate(STEPS):
-                pd, pl = D[i + 1 - di, j + 1 - dj], L[i + 1 - di, j + 1 - dj]
-                if not np.isfinite(pd):
-                    continue
-                score = (pd + cost[i, j]) / (pl + 1) if path_weighting else pd + cost[i, j]
-                if best is None or score < best[0]:
-                    best = (score, pd + cost[i, j], pl + 1, s)
-            D[i + 1, j + 1], L[i + 1, j + 1], choice[i, j] = best[1], best[2], best[3]
-    D, L = D[1:, 1:], L[1:, 1:]
+    (path, end, D at the end)."""
+    D, L, choice = accumulate(cost, 1.0, path_weighting, window)
+    n = cost.shape[0]
     last = D[n - 1] / L[n - 1] if path_weighting else D[n - 1]
     end = int(np.argmin(last))
     path = backtrace(D, L, choice, n - 1, end, rule if path_weighting else "steps")
