@@ -1,7 +1,7 @@
 # Derivative features (the paper's future work: derivative DTW): the synthetic squats and
 # UI-PRMD m01, m03 and m05 with a turning pseudo-joint per joint (its rotation over the
 # last 0.1 s, angle x 4, causal; wooedtw.data.features), CMA-ES weighing pose and turning per
-# joint. Run it in its own folder and compare with the plain run (README "Derivative
+# joint. Run it in its own folder and compare with the plain run (docs/ablation.md "Derivative
 # features"):
 #   snakemake --cores 2 --directory /tmp/turning --configfile config/turning.yaml \
 #     --config uiprmd_path=$PWD/../shared/data/ui-prmd

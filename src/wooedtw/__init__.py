@@ -13,6 +13,8 @@ OnlineAligner
     The same alignment one input frame at a time, O(m K) per frame.
 Band
     A window for open-end alignment from the elapsed frames and a typical tempo.
+MultiReferenceAligner
+    Several references side by side online, the estimate from the best fitting one.
 alignment_quality
     Share of path pairs whose segment labels agree (1 - the paper's error).
 BatchEvaluator
@@ -26,6 +28,7 @@ from .dtw.alignment import Alignment, Band, align, local_cost
 from .dtw.batch import BatchEvaluator, prefix_length
 from .dtw.labels import alignment_quality, transfer_labels, warp, warp_indices
 from .dtw.online import OnlineAligner
+from .dtw.references import MultiReferenceAligner
 from .live import Monitor
 
 __all__ = [
@@ -33,6 +36,7 @@ __all__ = [
     "Band",
     "BatchEvaluator",
     "Monitor",
+    "MultiReferenceAligner",
     "OnlineAligner",
     "align",
     "alignment_quality",
