@@ -159,10 +159,14 @@ def test_ablation_grid_with_extensions_run(tmp_path):
 
 def test_sessions_study_run(tmp_path):
     """The live-sessions rule end to end on the tiny synthetic study: both designs are
-    scored on every test subject, with the figures and their CSVs."""
+    scored on every test subject, with the figures and their CSVs; the followers on pose
+    and turning (`sessions.turning`), whose weights the workflow makes first."""
     run_tiny_with(tmp_path, sessions={"enabled": True, "monitor": {"detector": "weighted"},
-                                      "session": {"sets_per_action": 1}})
+                                      "session": {"sets_per_action": 1}, "turning": True})
     live = tmp_path / "results" / "live"
+    doc = yaml.safe_load((tmp_path / "results" / "squat" / "fold-0" /
+                          "weights-cma-turning-plain.json").read_text())
+    assert doc["features"] == "turning" and len(doc["weights"]) == 2 * 19
     summary = pd.read_csv(live / "summary.csv")
     assert list(summary.design) == ["detect and follow", "SPRING only"]
     assert (summary.subjects == 6).all() and (summary.repetitions > 0).all()
