@@ -62,6 +62,21 @@ def _median_time(fn, repeats: int) -> float:
     return float(np.median(times))
 
 
+def _per_push(reset, push, frames, repeats: int) -> float:
+    """Median time of one `push` over `repeats` passes through `frames`, each after
+    `reset` (a few pushes first compile outside the measured loop)."""
+    for f in frames[:5]:
+        push(f)
+    times = []
+    for _ in range(repeats):
+        reset()
+        for f in frames:
+            t0 = time.perf_counter()
+            push(f)
+            times.append(time.perf_counter() - t0)
+    return float(np.median(times))
+
+
 def _peer():
     try:
         import dtw
@@ -83,17 +98,10 @@ def bench_online(m=600, k=19, n=600, repeats=5, seed=1):
     query = smooth_motion(rng, n, k, 1.1)
 
     def per_frame(al):
-        for f in query[:5]:  # compile outside the measured loop
+        for f in query[:5]:
             al.push(f)
-        al.path()
-        times = []
-        for _ in range(repeats):
-            al.reset(capacity=n)
-            for f in query:
-                t0 = time.perf_counter()
-                al.push(f)
-                times.append(time.perf_counter() - t0)
-        return float(np.median(times))
+        al.path()  # compile the backtrace too, outside the measured loop
+        return _per_push(lambda: al.reset(capacity=n), al.push, query, repeats)
 
     fast = per_frame(OnlineAligner(ref, path_weighting=True, dtype=np.float32))
     al = OnlineAligner(ref, path_weighting=True)
@@ -136,16 +144,7 @@ def bench_extensions(m=600, k=19, n=600, repeats=5, seed=5):
     band = Band(n, 1.5, 0.05)
 
     def per_frame(reset, push):
-        for f in query[:5]:  # compile outside the measured loop
-            push(f)
-        times = []
-        for _ in range(repeats):
-            reset()
-            for f in query:
-                t0 = time.perf_counter()
-                push(f)
-                times.append(time.perf_counter() - t0)
-        return float(np.median(times))
+        return _per_push(reset, push, query, repeats)
 
     def aligner(ref, **kw):
         al = OnlineAligner(ref, **kw)

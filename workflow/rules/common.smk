@@ -49,15 +49,17 @@ if set(ASSESS_ACTIONS) - set(ACTIONS):
     raise ValueError(
         f"assessment.actions: {sorted(set(ASSESS_ACTIONS) - set(ACTIONS))} are not actions"
     )
+from wooedtw.study import scoring as _scoring
+
 # the grid's recursions that need CMA-ES weights of their own (the paper's are "plw")
-GRID_CMA = ["plain", "diagonal", "sym2"] if ABLATION else []
+GRID_CMA = list(_scoring.GRID_CMA) if ABLATION else []
 if ABLATION:
     FIGURES.append("ablation")
 EXTENDED = config["extensions"]["enabled"]
 if EXTENDED and not ABLATION:
     raise ValueError("extensions: enabled needs ablation: true (they are rows of its grid)")
 # the extensions' CMA-ES runs: representation-recursion
-FEATURE_CMA = ["turning-plain", "turning-plw"] if EXTENDED else []
+FEATURE_CMA = [f"{f}-{r}" for f, r in _scoring.EXTENSION_CMA] if EXTENDED else []
 if EXTENDED:
     FIGURES.append("extensions")
 

@@ -41,6 +41,11 @@ def turning(rotations: np.ndarray, lag: int, gain: float) -> np.ndarray:
     return to_wxyz(scaled).reshape(t, k, 4)
 
 
+def lag_frames(lag_s: float, frame_rate: float) -> int:
+    """The turning's lag in frames: ``round(lag_s * frame_rate)``, at least 1."""
+    return max(1, int(round(lag_s * frame_rate)))
+
+
 class TurningStream:
     """`turning` one frame at a time, for live use: `push` takes a frame (K, 4) and
     returns it with its K turning pseudo-joints appended (2 K, 4), equal to the batch
@@ -49,7 +54,7 @@ class TurningStream:
     Parameters
     ----------
     lag : int
-        Frames back (``round(lag_s * frame_rate)``, at least 1).
+        Frames back (`lag_frames`).
     gain : float
         Factor on the turning angle (capped below a half turn).
     """
@@ -138,7 +143,7 @@ def with_turning(ds: Dataset, lag_s: float = 0.1, gain: float = 4.0,
     idx = [ds.joint_names.index(j) for j in names]
     recs = []
     for r in ds:
-        lag = max(1, int(round(lag_s * r.frame_rate)))
+        lag = lag_frames(lag_s, r.frame_rate)
         extra = turning(r.rotations[:, idx], lag, gain)
         missing = None
         if r.missing is not None:

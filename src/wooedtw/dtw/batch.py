@@ -157,10 +157,8 @@ def _pair_quality(q, ref, qlab, rlab, w, wsum, rows, diag_w, tiny, plw, ratio, o
         weighted_costs(absdot, w_ext, s[COST])
         if band[2] >= 0.0:  # infinite cost outside the band, as `_kernels.mask_row`
             lo, hi = band_limits(i, m, band)
-            for j in range(m):
-                if j < lo or j > hi:
-                    for t in range(LANES):
-                        s[COST, j, t] = np.inf
+            s[COST, :lo] = np.inf
+            s[COST, hi + 1:] = np.inf
         for j in range(m):
             inc[j] = base + (qlab[i] == rlab[j])
         c = _EVEN if i % 2 == 0 else _ODD

@@ -22,7 +22,6 @@ import time
 import numpy as np
 import pandas as pd
 
-from ..data.features import turning
 from ..dtw.online import OnlineAligner
 from .sessions import IDLE, Session
 from .templates import relative, rest_pose
@@ -59,9 +58,7 @@ def ceiling(templates, session: Session) -> tuple[np.ndarray, np.ndarray]:
         t = by_action[row.action]
         frames = session.frames[row.first:row.last + 1]
         rel = relative(rest_pose(frames[: max(2, int(0.25 * session.frame_rate))]), frames)
-        if t.turning is not None:  # the follower compares pose and turning
-            lag = max(1, int(round(t.turning[0] * t.frame_rate)))
-            rel = np.concatenate([rel, turning(rel, lag, t.turning[1])], axis=1)
+        rel = t.with_turning(rel)  # the frames as the follower compares them
         best = None
         for ref, w in t.follower_variants():
             al = OnlineAligner(ref, w, path_weighting=t.path_weighting)

@@ -37,7 +37,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..data.features import TurningStream
 from ..dtw.alignment import reference_layout
 from ..dtw.online import OnlineAligner
 from ..settings import Settings
@@ -254,22 +253,22 @@ class Monitor:
         # the follower's reference per variant: the pose, or pose and turning (a template
         # with `turning`); the stream's turning is computed once per frame for all of them
         follow = [fv for t in self.templates for fv in t.follower_variants()]
-        settings = {t.turning for t in self.templates} - {None}
+        turners = [t for t in self.templates if t.turning is not None]
+        settings = {t.turning for t in turners}
         if len(settings) > 1:
             raise ValueError(f"templates: turning settings differ ({sorted(settings)}); the "
                              "stream's turning is computed once for all templates")
-        self._turning = None
-        if settings:
-            lag_s, gain = settings.pop()
-            self._turning = TurningStream(max(1, int(round(lag_s * self.frame_rate))), gain)
+        self._turning = turners[0].turning_stream() if turners else None
         self._wide = np.array([ref.shape[1] > self.n_joints for ref, _ in follow])
         self._aligners = [OnlineAligner(ref, w, path_weighting=self.templates[ti].path_weighting)
                           for (ti, *_), (ref, w) in zip(self.variants, follow, strict=True)]
         buf = int(self.config.max_length * max(lengths)) + int(
             self.config.calibration_s * self.frame_rate) + 8
         self._buffer = np.zeros((buf, self.n_joints, 4))
-        # the follower's frames: rest-relative pose, then its turning (with `turning`)
-        self._buffer_f = np.zeros((buf, self.n_joints * (2 if self._turning else 1), 4))
+        # the follower's frames: rest-relative pose, then its turning (with `turning`);
+        # without turning they are the pose buffer itself
+        self._buffer_f = (np.zeros((buf, 2 * self.n_joints, 4)) if self._turning
+                          else self._buffer)
         self._absolute = np.zeros((buf, self.n_joints, 4))  # as received, for the classifier
         self._best_j = np.empty(len(self.variants), dtype=np.int64)
         self._best_cost = np.empty(len(self.variants))
@@ -327,8 +326,6 @@ class Monitor:
         self._buffer[t % len(self._buffer)] = rel
         if self._turning is not None:
             self._buffer_f[t % len(self._buffer_f)] = self._turning.push(rel)
-        else:
-            self._buffer_f[t % len(self._buffer_f)] = rel
         _spring.step_all(rel, self._refs, self._wsums, self._offsets, self._still_cost,
                          self._acc, self._d, self._len, self._start, t, self._first_j,
                          self._after, self._best_j, self._best_cost, self._end_cost)
@@ -342,7 +339,8 @@ class Monitor:
         self.missing += 1
         n = len(self._buffer)
         self._buffer[t % n] = self._buffer[(t - 1) % n]
-        self._buffer_f[t % n] = self._buffer_f[(t - 1) % n]
+        if self._turning is not None:
+            self._buffer_f[t % n] = self._buffer_f[(t - 1) % n]
         self._absolute[t % n] = self._absolute[(t - 1) % n]
         return FrameResult(t, "missing")
 

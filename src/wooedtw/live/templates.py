@@ -19,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..data.features import turning
+from ..data.features import TurningStream, lag_frames, turning
 from ..data.recording import Dataset, atomic_write_text
 from ..data.segmenting import mirror_name
 
@@ -138,6 +138,18 @@ class Template:
             out.append(("mirrored", relative(rest, ref), rest, self.weights[order]))
         return out
 
+    def with_turning(self, frames: np.ndarray) -> np.ndarray:
+        """Frames (T, K, 4) as the follower compares them: with their turning
+        pseudo-joints appended (T, 2 K, 4) when the template has `turning`."""
+        if self.turning is None:
+            return frames
+        lag = lag_frames(self.turning[0], self.frame_rate)
+        return np.concatenate([frames, turning(frames, lag, self.turning[1])], axis=1)
+
+    def turning_stream(self) -> TurningStream:
+        """`with_turning` one frame at a time, for a live stream (needs `turning`)."""
+        return TurningStream(lag_frames(self.turning[0], self.frame_rate), self.turning[1])
+
     def follower_variants(self) -> list[tuple[np.ndarray, np.ndarray]]:
         """(reference, weights) of the follower per variant, in `variants` order: the
         rest-relative reference and `weights`, or with `turning` the reference with its
@@ -148,13 +160,11 @@ class Template:
             if self.turning is None:
                 out.append((ref, w))
                 continue
-            lag = max(1, int(round(self.turning[0] * self.frame_rate)))
             tw = np.asarray(self.turning_weights, dtype=np.float64)
             if side == "mirrored":
                 order = mirror_order(self.joint_names)
                 tw = tw[np.concatenate([order, order + k])]
-            out.append((np.concatenate([ref, turning(ref, lag, self.turning[1])], axis=1),
-                        tw))
+            out.append((self.with_turning(ref), tw))
         return out
 
     def as_dict(self) -> dict:

@@ -209,7 +209,7 @@ def score_fold(ds: Dataset, folds: pd.DataFrame, fold: int, reference: str,
         Joint weights by kind, ``{"variance": ..., "cma": ...}`` (uniform is implied;
         "cma" are the paper's, optimised for path weighting; the grid's other CMA-ES weights
         are "cma-plain", "cma-diagonal", "cma-sym2"; the extensions' "cma-turning-plain",
-        "cma-turning-plw", "cma-pca-plain", of the variant's joints).
+        "cma-turning-plw", of the variant's joints).
     methods : sequence of str, optional
         Names from `METHODS` (default, the paper's six), `GRID` or `EXTENSIONS`.
     variants : mapping, optional

@@ -164,12 +164,12 @@ def cma_weights(dataset, folds, fold: int, reference, out, history=None,
     from .weights import CMAConfig, optimise_weights
 
     ds = load(dataset)
-    table = read_folds(folds, ds)
+    train_ids = training_ids(read_folds(folds, ds), fold)
     if features:
         from ..data.features import represent
 
-        ds = represent(ds, features, feature_settings, training_ids(table, fold))
-    train = [ds[r] for r in training_ids(table, fold)]
+        ds = represent(ds, features, feature_settings, train_ids)
+    train = [ds[r] for r in train_ids]
     ref = ds[read_json(reference, "reference")["reference"]]
     cfg = CMAConfig.from_dict(dict(settings or {}))
     pairs = [(r.rotations, ref.rotations, r.segments, ref.segments)

@@ -36,7 +36,7 @@ def retime(rec: Recording, factor: float) -> Recording:
         q[:, d] = to_wxyz(Slerp(frames, from_wxyz(rec.rotations[:, d]))(t))
     near = np.rint(t).astype(int)
     return replace(
-        rec, id=rec.id, rotations=q, segments=np.asarray(rec.segments)[near],
+        rec, rotations=q, segments=np.asarray(rec.segments)[near],
         truth=None if rec.truth is None else np.interp(t, frames, rec.truth),
         signal=None if rec.signal is None else np.asarray(rec.signal)[near],
         missing=None if rec.missing is None else np.asarray(rec.missing)[near],
