@@ -35,23 +35,25 @@ from wooedtw.live.templates import mirrored, relative
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def spring_costs(stream, template):
-    """D(t, m-1) of SPRING for every t, by the kernel (uniform weights)."""
+def spring_costs(stream, template, first_j=None):
+    """D(t, m-1) of SPRING for every t, by the kernel (uniform weights), the start of that
+    match and the frame at which it reached template frame `first_j` (default m - 1)."""
     m, k = template.shape[:2]
     refs = reference_layout(template, np.ones(k))
     d = np.full(m, np.inf)
-    length = np.zeros(m, dtype=np.int64)
+    reach = np.full(m, -1, dtype=np.int64)
     start = np.zeros(m, dtype=np.int64)
-    out, starts = [], []
+    out, starts, reached = [], [], []
     for t, f in enumerate(stream):
         end = np.empty(1)
         _spring.step_all(np.ascontiguousarray(f), refs, np.array([float(k)]),
-                         np.array([0, m]), np.ones(m), np.empty(m), d, length, start, t,
-                         np.array([m - 1]), -1, np.empty(1, dtype=np.int64), np.empty(1),
-                         end)
+                         np.array([0, m]), np.ones(m), np.empty(m), d, reach, start, t,
+                         np.array([m - 1 if first_j is None else first_j]), -1,
+                         np.empty(1, dtype=np.int64), np.empty(1), end)
         out.append(end[0])
         starts.append(start[m - 1])
-    return np.array(out), np.array(starts)
+        reached.append(reach[m - 1])
+    return np.array(out), np.array(starts), np.array(reached)
 
 
 @pytest.mark.parametrize(("n", "m"), [(25, 8), (12, 12), (6, 15), (1, 4)])
@@ -60,12 +62,25 @@ def test_spring_is_the_best_dtw_over_all_starts(rng, n, m):
     the template, and the start the kernel reports attains it."""
     stream = smooth_motion(rng, n, 3)
     template = smooth_motion(rng, m, 3)
-    got, starts = spring_costs(stream, template)
+    got, starts, _ = spring_costs(stream, template)
     for t in range(n):
         costs = [wooedtw.align(stream[s:t + 1], template, open_end=False).cost
                  for s in range(t + 1)]
         assert got[t] == pytest.approx(min(costs), rel=1e-12, abs=1e-12)
         assert costs[starts[t]] == pytest.approx(min(costs), rel=1e-12, abs=1e-12)
+
+
+@pytest.mark.parametrize(("n", "m", "fj"), [(30, 10, 4), (20, 12, 0), (9, 15, 14)])
+def test_spring_reach_is_where_the_best_path_enters_first_j(rng, n, m, fj):
+    """The kernel's reach frame of the complete match ending at t is the stream frame of
+    the first cell on template frame `fj` of that match's optimal path (offline DTW of
+    stream[start..t], backtraced)."""
+    stream = smooth_motion(rng, n, 3)
+    template = smooth_motion(rng, m, 3)
+    _, starts, reached = spring_costs(stream, template, fj)
+    for t in range(n):
+        path = wooedtw.align(stream[starts[t]:t + 1], template, open_end=False).path
+        assert reached[t] == starts[t] + path[np.argmax(path[:, 1] == fj), 0]
 
 
 def test_relative_frame_matches_numpy(rng):
@@ -134,6 +149,25 @@ def test_monitor_finds_each_repetition_once(squats, squat_template):
     for e in events:
         assert e.action == "squat" and e.cost_ratio > 0 and set(e.segment_frames) == set(
             squats.segment_names)
+
+
+def test_a_start_after_long_stillness_is_where_the_movement_began(squats, squat_template):
+    """Over standing still the template's rest frames cost next to nothing, so SPRING's
+    own start is arbitrary there; the event's first frame must still be about one
+    lead-in before the movement (here after 12 s of stillness)."""
+    r = squats.recordings[1]
+    seg = np.asarray(r.segments)
+    lead = int(np.sum(seg == seg[0]))
+    stream = np.concatenate([np.repeat(r.rotations[:1], 1500, axis=0), r.rotations,
+                             np.repeat(r.rotations[-1:], 300, axis=0)])
+    mon = Monitor([squat_template])
+    for f in stream:
+        mon.push(f)
+    assert len(mon.events) == 1
+    ev = mon.events[0]
+    onset = 1500 + lead  # the recording's first frame of movement
+    assert abs(ev.first - 1500) <= 0.5 * lead + 10, (ev.first, onset)
+    assert ev.detected > onset and ev.last >= 1500 + len(seg) - lead
 
 
 def test_a_pose_held_still_is_no_repetition(squats, squat_template):

@@ -9,9 +9,15 @@ s <= t on template frame 0 and ends at (t, j):
     D(t, 0) = M(t, 0)                       (a path may start at every frame)
     D(t, j) = M(t, j) + min(D(t-1, j-1), D(t-1, j), D(t, j-1))
 
-with ties to the diagonal, then (t-1, j), then (t, j-1). L(t, j) counts the path's cells
-and S(t, j) is its start frame. The monitor judges a path by its relative cost: D(t, j)
-over what a person standing still at rest would cost against template frames 0..j.
+with ties to the diagonal, then (t-1, j), then (t, j-1). S(t, j) is the path's start
+frame and A(t, j) the stream frame at which it reached template frame `first_j` (-1 before
+it). The monitor judges a path by its relative cost: D(t, j) over what a person standing
+still at rest would cost against template frames 0..j.
+
+Where the movement begins is read from A, not S: over a stretch of standing still, the
+template's own rest frames cost next to nothing against any stream frame, so S is decided
+by rounding noise and may lie anywhere in the idle before; the frame at which the path
+reaches a template frame well into the movement is well defined.
 
 The kernels here call nothing from other files, so numba's cache stays valid on its own.
 """
@@ -43,17 +49,18 @@ def relative_frame(rest_conj, frame, out):
 
 
 @njit(cache=True)
-def step_all(frame, refs, wsums, offsets, still, acc, d, length, start, t, first_j, after,
+def step_all(frame, refs, wsums, offsets, still, acc, d, reach, start, t, first_j, after,
              best_j, best_cost, end_cost):
     """Advance the SPRING states of every template variant by stream frame `t`.
 
     Variant v owns columns ``offsets[v]:offsets[v + 1]`` of the weighted joint-major
-    templates `refs` (K, 4, M) and of the states `d`, `length`, `start` (M,); `acc` (M,) is
-    scratch. `still[j]` is what a person standing at rest would cost against template
-    frames 0..j. For each variant, `best_j[v]` / `best_cost[v]` receive the template frame
-    >= `first_j[v]` whose path (starting after stream frame `after`) has the smallest
-    relative cost ``D(t, j) / still[j]``, and that ratio (-1 / inf if none); `end_cost[v]`
-    the relative cost of the complete match ending at t (inf if it starts too early)."""
+    templates `refs` (K, 4, M) and of the states `d`, `reach`, `start` (M,) (D, A, S of
+    the module docstring); `acc` (M,) is scratch. `still[j]` is what a person standing at
+    rest would cost against template frames 0..j. For each variant, `best_j[v]` /
+    `best_cost[v]` receive the template frame >= `first_j[v]` whose path (starting after
+    stream frame `after`) has the smallest relative cost ``D(t, j) / still[j]``, and that
+    ratio (-1 / inf if none); `end_cost[v]` the relative cost of the complete match ending
+    at t (inf if it starts too early)."""
     k_joints = refs.shape[0]
     n = refs.shape[2]
     for j in range(n):
@@ -67,35 +74,38 @@ def step_all(frame, refs, wsums, offsets, still, acc, d, length, start, t, first
         a = offsets[v]
         b = offsets[v + 1]
         wsum = wsums[v]
-        diag_d, diag_l, diag_s = d[a], length[a], start[a]  # (t-1, first frame)
+        fj = first_j[v]
+        diag_d, diag_r, diag_s = d[a], reach[a], start[a]  # (t-1, first frame)
         # a path may start at every frame
-        left_d, left_l, left_s = max(wsum - acc[a], 0.0), 1, t
-        d[a], length[a], start[a] = left_d, left_l, left_s
+        left_d, left_r, left_s = max(wsum - acc[a], 0.0), (t if fj == 0 else -1), t
+        d[a], reach[a], start[a] = left_d, left_r, left_s
         bj = -1
         bc = np.inf
-        if first_j[v] == 0 and left_s > after:
+        if fj == 0 and left_s > after:
             bj, bc = 0, left_d / still[a]
         for j in range(a + 1, b):
-            up_d, up_l, up_s = d[j], length[j], start[j]  # (t-1, j)
+            up_d, up_r, up_s = d[j], reach[j], start[j]  # (t-1, j)
             # selects, not branches: which predecessor wins is data-dependent and a
             # mispredicted branch costs more than the whole cell
             up = up_d < diag_d
             best_d = up_d if up else diag_d
-            best_l = up_l if up else diag_l
+            best_r = up_r if up else diag_r
             best_s = up_s if up else diag_s
             left = left_d < best_d
             best_d = left_d if left else best_d
-            best_l = left_l if left else best_l
+            best_r = left_r if left else best_r
             best_s = left_s if left else best_s
+            # a path entering template frame first_j from j - 1 reaches it now
+            enter = (j - a == fj) & (left | (up_d >= diag_d))
             left_d = best_d + max(wsum - acc[j], 0.0)
-            left_l = best_l + 1
+            left_r = t if enter else best_r
             left_s = best_s
-            diag_d, diag_l, diag_s = up_d, up_l, up_s
-            d[j], length[j], start[j] = left_d, left_l, left_s
+            diag_d, diag_r, diag_s = up_d, up_r, up_s
+            d[j], reach[j], start[j] = left_d, left_r, left_s
             # against standing still, not per path cell: a long cheap stretch at rest
             # must not dilute a stream frame that sprints through the movement
             mean = left_d / still[j]
-            better = (j - a >= first_j[v]) & (left_s > after) & (mean < bc)
+            better = (j - a >= fj) & (left_s > after) & (mean < bc)
             bc = mean if better else bc
             bj = (j - a) if better else bj
         best_j[v] = bj

@@ -3,10 +3,15 @@
 The detector compares rotations relative to the person's rest pose, which removes how the
 arms are held throughout an exercise (overhead in UI-PRMD's deep squat, not in its sit to
 stand): the cue that tells such actions apart. The classifier sees the absolute rotations
-of the whole repetition: per joint, the sign-aligned mean quaternion and the largest
-rotation away from the first frame. A scikit-learn logistic regression on standardised
-features, fit on training subjects' repetitions; its coefficients travel in the templates
-file, so a monitor needs no pickled model.
+of the whole repetition: per joint, the sign-aligned mean quaternion, the largest
+rotation away from the first frame and the pose at the repetition's peak (the frame
+furthest from the first). A scikit-learn logistic regression on standardised features,
+fit on training subjects' repetitions; its coefficients travel in the templates file, so a
+monitor needs no pickled model.
+
+The peak pose is what tells UI-PRMD's deep squat from its sit to stand, which start alike:
+subject-grouped 5-fold accuracy on the three actions' recordings (whole and first halves)
+0.937 without it (C = 1), 0.972 with it (C = 0.1).
 """
 
 from __future__ import annotations
@@ -15,11 +20,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
+#: feature sets: 1 = mean quaternion and largest angle (K * 5), 2 = also the peak pose (K * 9)
+FEATURES = 2
 
-def features(frames: np.ndarray) -> np.ndarray:
-    """Features (K * 5,) of one repetition (T, K, 4): mean quaternion per joint (sign-aligned
-    to the first frame, normalised; w made non-negative) and the largest angle (radians)
-    from the first frame."""
+
+def features(frames: np.ndarray, version: int = FEATURES) -> np.ndarray:
+    """Features of one repetition (T, K, 4): mean quaternion per joint (sign-aligned to the
+    first frame, normalised; w made non-negative), the largest angle (radians) from the
+    first frame and, with `version` 2, the pose of the frame furthest from the first
+    (the mean over joints of the angle; w non-negative): K * 5 or K * 9 values."""
     q = np.asarray(frames, dtype=np.float64)
     q = q / np.linalg.norm(q, axis=-1, keepdims=True)
     dots = np.einsum("tkc,kc->tk", q, q[0])
@@ -27,8 +36,12 @@ def features(frames: np.ndarray) -> np.ndarray:
     mean = (q * sign[..., None]).mean(axis=0)
     mean /= np.linalg.norm(mean, axis=-1, keepdims=True)
     mean *= np.where(mean[:, :1] < 0, -1.0, 1.0)
-    peak = 2 * np.arccos(np.clip(np.abs(dots), 0, 1)).max(axis=0)
-    return np.concatenate([mean.ravel(), peak])
+    angle = 2 * np.arccos(np.clip(np.abs(dots), 0, 1))
+    parts = [mean.ravel(), angle.max(axis=0)]
+    if version >= 2:
+        pose = q[int(np.argmax(angle.mean(axis=1)))]
+        parts.append((pose * np.where(pose[:, :1] < 0, -1.0, 1.0)).ravel())
+    return np.concatenate(parts)
 
 
 @dataclass(frozen=True)
@@ -40,9 +53,10 @@ class ActionClassifier:
     scale: np.ndarray
     coef: np.ndarray
     intercept: np.ndarray
+    version: int = FEATURES
 
     @classmethod
-    def fit(cls, repetitions: dict[str, list[np.ndarray]], c: float = 1.0,
+    def fit(cls, repetitions: dict[str, list[np.ndarray]], c: float = 0.1,
             seed: int = 1) -> ActionClassifier:
         """From each action's training repetitions (frames (T, K, 4) each)."""
         from sklearn.linear_model import LogisticRegression
@@ -66,7 +80,7 @@ class ActionClassifier:
         return cls(names, scaler.mean_, scale, coef, intercept)
 
     def probabilities(self, frames: np.ndarray) -> dict[str, float]:
-        z = (features(frames) - self.mean) / self.scale
+        z = (features(frames, self.version) - self.mean) / self.scale
         logits = self.coef @ z + self.intercept
         p = np.exp(logits - logits.max())
         p /= p.sum()
@@ -79,9 +93,12 @@ class ActionClassifier:
     def as_dict(self) -> dict:
         return {"classes": list(self.classes), "mean": self.mean.tolist(),
                 "scale": self.scale.tolist(), "coef": self.coef.tolist(),
-                "intercept": self.intercept.tolist()}
+                "intercept": self.intercept.tolist(), "features": self.version}
 
     @classmethod
     def from_dict(cls, d: dict) -> ActionClassifier:
+        version = int(d.get("features", 1))  # files before the peak pose: version 1
+        if version not in (1, 2):
+            raise ValueError(f"classifier features version {version}, this reads 1 and 2")
         return cls(tuple(d["classes"]), np.asarray(d["mean"]), np.asarray(d["scale"]),
-                   np.asarray(d["coef"]), np.asarray(d["intercept"]))
+                   np.asarray(d["coef"]), np.asarray(d["intercept"]), version)

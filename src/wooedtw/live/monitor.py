@@ -14,18 +14,25 @@ Design (detect with SPRING, follow with the paper's aligner):
    at a relative cost below `onset_factor`: its cost over what standing still would cost
    against the same template frames, so a pose held still (ratio about 1) never starts a
    repetition. The lowest ratio among the variants that qualify decides action and side.
-3. **Follow.** From the detected start, minus the template's rest phase, an `OnlineAligner`
-   (the template's recursion and weights) replays the buffered frames and then takes one
-   frame per push: its estimate gives the reference frame, segment and progress of every
-   frame. While it follows, a variant whose path from the same start fits clearly better
-   (`switch_ratio`) takes over; with an `ActionClassifier` (`classify`), the classifier
-   alone changes the action, once half-way and at the end (early in a movement a squat
-   and a sit-to-stand look alike, and the rest-relative costs do not see how the arms are
-   held throughout).
+3. **Follow.** From the detected start (the frame at which the match reached template
+   frame `first_j`, minus those `first_j` frames: SPRING's own start is not defined over
+   standing still, where the template's rest frames cost next to nothing), an
+   `OnlineAligner` (the template's recursion and weights) replays the buffered frames and
+   then takes one frame per push: its estimate gives the reference frame, segment and
+   progress of every frame. While it follows, a variant whose path from the same start
+   fits clearly better (`switch_ratio`) takes over; with an `ActionClassifier`
+   (`classify`), the classifier alone changes the action, once half-way (by the estimate
+   or by the time followed, whichever comes first: a follower of the wrong action may
+   never get half-way) and at the end (early in a movement a squat and a sit-to-stand
+   look alike, and the rest-relative costs do not see how the arms are held throughout).
 4. **End.** The repetition ends when the estimate has stayed in the template's last
-   segment for `settle_s`; it is abandoned (no event) if no variant matches any more
-   (every relative cost above `abort_factor`) or it lasts longer than `max_length` times
-   the template. One event per repetition, whatever the number of templates or starts.
+   segment for `settle_s` (about the length of a repetition's wrap-up at rest, so the
+   report comes near its true last frame and the rest of the wrap-up cannot start a new
+   match); it is abandoned (no event) if no variant matches any more (every relative cost
+   above `abort_factor`) or it lasts longer than `max_length` times the template. The
+   event's first frame is then read from the alignment: where it left the template's
+   lead-in, minus the lead-in's length (stream frames before that were idle matched to
+   the lead-in). One event per repetition, whatever the number of templates or starts.
 
 A frame with a NaN or zero-length quaternion (occlusion) is counted as missing: the monitor
 holds its state and says so.
@@ -67,7 +74,13 @@ class MonitorConfig(Settings):
         A followed repetition whose relative cost rises above this is abandoned without an
         event.
     settle_s : float
-        Seconds the estimate must stay in the last segment before the repetition ends.
+        Seconds the estimate must stay in the last segment before the repetition ends
+        (UI-PRMD's wrap-up phases last 0.45-0.5 s, median; F1 0.834 at 0.15 s, 0.966 at
+        0.5 s on its sessions, docs/live.md).
+    end_progress : float
+        A repetition also ends when the estimate is past this share of the template and no
+        joint has turned faster than `still_deg_s` for `settle_s` (the person is back at
+        rest while the estimate lags behind).
     max_length : float
         A repetition longer than this many times its template is abandoned.
     still_s, still_deg_s : float
@@ -87,7 +100,8 @@ class MonitorConfig(Settings):
     onset_factor: float = 0.5
     switch_ratio: float = 0.8
     abort_factor: float = 0.9
-    settle_s: float = 0.15
+    settle_s: float = 0.5
+    end_progress: float = 0.8
     max_length: float = 3.0
     still_s: float = 0.25
     still_deg_s: float = 30.0
@@ -96,6 +110,8 @@ class MonitorConfig(Settings):
     def check(self) -> None:
         if self.calibration_s <= 0 or self.settle_s < 0:
             raise ValueError("monitor: calibration_s must be > 0 and settle_s >= 0")
+        if not 0 < self.end_progress <= 1:
+            raise ValueError(f"monitor.end_progress: must be in (0, 1], got {self.end_progress}")
         if not 0 <= self.onset <= 1:
             raise ValueError(f"monitor.onset: must be in [0, 1], got {self.onset}")
         if not 0 < self.switch_ratio <= 1:
@@ -287,7 +303,7 @@ class Monitor:
         self._calib = []
         self._rest_conj = None
         self._d = np.full(self._offsets[-1], np.inf)
-        self._len = np.zeros(self._offsets[-1], dtype=np.int64)
+        self._reach = np.full(self._offsets[-1], -1, dtype=np.int64)
         self._start = np.zeros(self._offsets[-1], dtype=np.int64)
         self._after = -1  # paths must start after this frame (the last repetition's end)
         self._active = None  # variant index being followed
@@ -327,7 +343,7 @@ class Monitor:
         if self._turning is not None:
             self._buffer_f[t % len(self._buffer_f)] = self._turning.push(rel)
         _spring.step_all(rel, self._refs, self._wsums, self._offsets, self._still_cost,
-                         self._acc, self._d, self._len, self._start, t, self._first_j,
+                         self._acc, self._d, self._reach, self._start, t, self._first_j,
                          self._after, self._best_j, self._best_cost, self._end_cost)
         if self._active is None:
             return self._detect(t)
@@ -366,9 +382,11 @@ class Monitor:
         if best < 0:
             return FrameResult(t, "idle")
         a = self._offsets[best]
-        s = int(self._start[a + self._best_j[best]])
+        # the movement began about the template's lead-in before the path reached the
+        # template frame `first_j` (the path's start is not defined over standing still)
+        s = int(self._reach[a + self._best_j[best]]) - int(self._first_j[best])
         n = len(self._buffer)
-        self._begin(best, max(self._after + 1, s - self._prep[best], t - n + 1), t, t)
+        self._begin(best, max(self._after + 1, s, t - n + 1), t, t)
         return self._result(t)
 
     def _begin(self, v: int, first: int, t: int, detected: int) -> None:
@@ -377,6 +395,7 @@ class Monitor:
         self._first = first
         self._detected = detected
         self._settled = 0
+        self._calm = 0
         self._asked = False
         self._replay(v, first, t)
 
@@ -409,7 +428,8 @@ class Monitor:
                 v, al = u, self._aligners[u]
                 break
         tmpl = self.templates[self.variants[v][0]]
-        if self.classifier is not None and not self._asked and al.end >= tmpl.n_frames // 2:
+        if self.classifier is not None and not self._asked and (
+                al.end >= tmpl.n_frames // 2 or t - self._first >= tmpl.n_frames // 2):
             self._asked = True  # half-way: the classifier may correct the action once
             u = self._variant_of(self.classifier.predict(self._recent(self._first, t)), v)
             if u != v:
@@ -423,14 +443,19 @@ class Monitor:
             self._stop(t)
             return FrameResult(t, "idle")
         res = self._result(t)
-        if tmpl.segments[al.end] == tmpl.segments[-1]:
-            self._settled += 1
-            if self._settled >= cfg.settle_s * self.frame_rate:
-                a = al.alignment()
-                res.event = self._event(t, a, a.cost / max(a.length, 1))
-                self._stop(t)
-        else:
-            self._settled = 0
+        n = len(self._absolute)
+        calm = _spring.largest_turn(self._absolute[(t - 1) % n], self._absolute[t % n]) * \
+            self.frame_rate <= cfg.still_deg_s
+        self._calm = self._calm + 1 if calm else 0
+        self._settled = self._settled + 1 if tmpl.segments[al.end] == tmpl.segments[-1] else 0
+        # back at rest: settled in the last segment, or nearly through and held still (an
+        # estimate that lags on the way back may never reach the last segment)
+        need = cfg.settle_s * self.frame_rate
+        if self._settled >= need or (self._calm >= need and al.end >= cfg.end_progress * (
+                tmpl.n_frames - 1)):
+            a = al.alignment()
+            res.event = self._event(t, a, a.cost / max(a.length, 1))
+            self._stop(t)
         return res
 
     def _recent(self, first: int, t: int) -> np.ndarray:
@@ -481,8 +506,12 @@ class Monitor:
         for k, name in enumerate(tmpl.segment_names):
             frames = np.unique(a.path[labels == k, 0]).size
             spent[name] = {"input": int(frames), "reference": int(np.sum(seg == k))}
-        n = t - self._first + 1
-        ev = Repetition(tmpl.action, side, self._first, t, self._detected, t, float(mean),
+        # the alignment shows where the movement left the template's lead-in: stream frames
+        # before that beyond the lead-in's own length were idle (a start found early)
+        lead = int(np.argmax(a.path[:, 1] >= self._prep[v]))
+        first = self._first + max(0, int(a.path[lead, 0]) - int(self._prep[v]))
+        n = t - first + 1
+        ev = Repetition(tmpl.action, side, first, t, self._detected, t, float(mean),
                         float(mean / tmpl.cost_scale), n / self.frame_rate,
                         n / tmpl.n_frames, spent, tmpl.reference_id)
         if tmpl.action in self.assessors:  # the frames as received, not rest-relative
@@ -549,7 +578,8 @@ class SpringMonitor(Monitor):
         v = int(np.argmin(self._end_cost))
         ratio = self._end_cost[v]
         if ratio <= self.config.onset_factor and (self._cand is None or ratio < self._cand[0]):
-            self._cand = (ratio, v, int(self._start[self._offsets[v + 1] - 1]), t)
+            first = int(self._reach[self._offsets[v + 1] - 1]) - int(self._first_j[v])
+            self._cand = (ratio, v, max(first, self._after + 1), t)
         if self._cand is None or t - self._cand[3] < self.config.settle_s * self.frame_rate:
             return FrameResult(t, "idle")
         ratio, v, first, last = self._cand
