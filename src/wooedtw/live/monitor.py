@@ -50,6 +50,10 @@ from ..settings import Settings
 from . import _spring
 from .templates import CONJUGATE, Template, relative, rest_pose
 
+#: shares of the template (by the estimate or the time followed) at which the classifier
+#: is asked while following
+ASK_AT = (0.5, 0.75)
+
 
 @dataclass(frozen=True)
 class MonitorConfig(Settings):
@@ -396,7 +400,7 @@ class Monitor:
         self._detected = detected
         self._settled = 0
         self._calm = 0
-        self._asked = False
+        self._asked = 0  # how many of ASK_AT the classifier has been asked at
         self._replay(v, first, t)
 
     def _replay(self, v: int, first: int, t: int):
@@ -428,15 +432,18 @@ class Monitor:
                 v, al = u, self._aligners[u]
                 break
         tmpl = self.templates[self.variants[v][0]]
-        if self.classifier is not None and not self._asked and (
-                al.end >= tmpl.n_frames // 2 or t - self._first >= tmpl.n_frames // 2):
-            self._asked = True  # half-way: the classifier may correct the action once
+        asked = self._asked
+        if self.classifier is not None and asked < len(ASK_AT) and (
+                max(al.end, t - self._first) >= ASK_AT[asked] * tmpl.n_frames):
+            # half-way and three quarters: the classifier may correct the action (half-way,
+            # a squat and a sit to stand still look alike; by three quarters the peak pose
+            # is in); by the estimate or by the time followed, whichever comes first
             u = self._variant_of(self.classifier.predict(self._recent(self._first, t)), v)
             if u != v:
                 self._begin(u, self._first, t, self._detected)
-                self._asked = True
                 v, al = u, self._aligners[u]
                 tmpl = self.templates[self.variants[v][0]]
+            self._asked = asked + 1
         # abandon on the detector's view of this match (no backtrace per frame)
         if self._best_cost.min() > cfg.abort_factor or (
                 t - self._first > cfg.max_length * tmpl.n_frames):
