@@ -305,6 +305,26 @@ def test_classifier_tells_actions_apart(squats, rng):
     assert [clf.predict(raised(q)) for q in reps[12:]] == ["up"] * 6
 
 
+def test_classifier_files_before_the_peak_pose_still_load(squats):
+    """A classifier written before the peak-pose features (no ``features`` key) reads
+    as version 1 and predicts with the K * 5 features it was fit on."""
+    from wooedtw.live import classify
+
+    reps = [r.rotations for r in squats]
+    new = ActionClassifier.fit({"a": reps[:9], "b": [q[::-1] for q in reps[:9]]})
+    assert new.coef.shape[1] == 9 * len(squats.joint_names)
+    old = new.as_dict()
+    del old["features"]
+    k = len(squats.joint_names)
+    old.update(mean=old["mean"][: 5 * k], scale=old["scale"][: 5 * k],
+               coef=[row[: 5 * k] for row in old["coef"]])
+    clf = ActionClassifier.from_dict(old)
+    assert clf.version == 1 and classify.features(reps[0], 1).shape == (5 * k,)
+    assert set(clf.probabilities(reps[0])) == {"a", "b"}
+    with pytest.raises(ValueError, match="features version 3"):
+        ActionClassifier.from_dict({**new.as_dict(), "features": 3})
+
+
 def test_a_turning_template_follows_on_pose_and_turning(tmp_path, squats, squat_template):
     from dataclasses import replace
 
