@@ -6,6 +6,7 @@ import subprocess
 import sys
 import threading
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -35,21 +36,24 @@ from wooedtw.live.templates import mirrored, relative
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def spring_costs(stream, template, first_j=None):
-    """D(t, m-1) of SPRING for every t, by the kernel (uniform weights), the start of that
-    match and the frame at which it reached template frame `first_j` (default m - 1)."""
+def spring_costs(stream, template, first_j=None, weights=None, seen=None):
+    """D(t, m-1) of SPRING for every t, by the kernel (uniform weights unless given), the
+    start of that match and the frame at which it reached template frame `first_j`
+    (default m - 1); joints with `seen` False are not measured in any frame."""
     m, k = template.shape[:2]
-    refs = reference_layout(template, np.ones(k))
+    w = np.ones(k) if weights is None else np.asarray(weights, dtype=np.float64)
+    seen = np.ones(k, dtype=np.bool_) if seen is None else np.asarray(seen, dtype=np.bool_)
+    refs = reference_layout(template, w)
     d = np.full(m, np.inf)
     reach = np.full(m, -1, dtype=np.int64)
     start = np.zeros(m, dtype=np.int64)
     out, starts, reached = [], [], []
     for t, f in enumerate(stream):
         end = np.empty(1)
-        _spring.step_all(np.ascontiguousarray(f), refs, np.array([float(k)]),
+        _spring.step_all(np.ascontiguousarray(f), refs, np.array([w.sum()]),
                          np.array([0, m]), np.ones(m), np.empty(m), d, reach, start, t,
                          np.array([m - 1 if first_j is None else first_j]), -1,
-                         np.empty(1, dtype=np.int64), np.empty(1), end)
+                         np.empty(1, dtype=np.int64), np.empty(1), end, seen, w[None])
         out.append(end[0])
         starts.append(start[m - 1])
         reached.append(reach[m - 1])
@@ -86,10 +90,30 @@ def test_spring_reach_is_where_the_best_path_enters_first_j(rng, n, m, fj):
 def test_relative_frame_matches_numpy(rng):
     rest, f = random_rotations(rng, 1, 7)[0], random_rotations(rng, 1, 7)[0]
     out = np.empty((7, 4))
-    assert _spring.relative_frame(rest * [1, -1, -1, -1], f * 3.0, out) == 0  # unnormalised
-    np.testing.assert_allclose(out, relative(rest, f), atol=1e-12)
-    f[2] = np.nan
-    assert _spring.relative_frame(rest * [1, -1, -1, -1], f, out) == -1
+    seen = np.ones(7, dtype=np.bool_)
+    assert _spring.relative_frame(rest * [1, -1, -1, -1], f * 3.0, out, seen) == 0
+    np.testing.assert_allclose(out, relative(rest, f), atol=1e-12)  # unnormalised input
+    held = out.copy()
+    g = random_rotations(rng, 1, 7)[0]
+    g[2] = np.nan
+    g[5] = 0.0
+    assert _spring.relative_frame(rest * [1, -1, -1, -1], g, out, seen) == 2
+    assert list(np.flatnonzero(~seen)) == [2, 5]
+    np.testing.assert_array_equal(out[[2, 5]], held[[2, 5]])  # held at the last good value
+    np.testing.assert_allclose(out[[0, 1, 3, 4, 6]], relative(rest, g)[[0, 1, 3, 4, 6]],
+                               atol=1e-12)
+
+
+def test_spring_leaves_unmeasured_joints_out_at_full_weight(rng):
+    """With joints not measured, the cost is that of the measured joints alone (template
+    and stream without them), scaled by the full weight over theirs."""
+    stream = smooth_motion(rng, 20, 5)
+    template = smooth_motion(rng, 9, 5)
+    w = np.array([0.5, 2.0, 1.0, 0.7, 1.3])
+    seen = np.array([True, False, True, True, False])
+    got, _, _ = spring_costs(stream, template, weights=w, seen=seen)
+    alone, _, _ = spring_costs(stream[:, seen], template[:, seen], weights=w[seen])
+    np.testing.assert_allclose(got, alone * w.sum() / w[seen].sum(), rtol=1e-12)
 
 
 def test_mirror_is_uiprmds_mirror_copy_and_an_involution(rng):
@@ -184,16 +208,48 @@ def test_a_pose_held_still_is_no_repetition(squats, squat_template):
     assert not mon.events
 
 
+def test_event_cost_of_the_trimmed_path_is_the_alignments_own(squats, squat_template):
+    """The event's mean cost over part of the path (after a trimmed start) is computed per
+    cell; over the whole path it equals the aligner's cost / length (plain recursion)."""
+    r = squats.recordings[3]
+    mon = Monitor([squat_template])
+    rest = np.repeat(r.rotations[:1], 400, axis=0)
+    for f in np.concatenate([rest, r.rotations, rest]):
+        if mon.push(f).event is not None:
+            break
+    assert len(mon.events) == 1 and not squat_template.path_weighting
+    a = mon._aligners[0].alignment()
+    assert mon._mean_cost(0, a.path) == pytest.approx(a.cost / a.length, rel=1e-9)
+
+
 def test_missing_frames_are_counted_not_fatal(squats, squat_template):
     s = make_session({"squat": squats}, squats.subjects[0], SessionConfig(seed=2))
     frames = s.frames.copy()
     frames[400] = np.nan
-    frames[900, 3] = 0.0  # a zero-length quaternion (occlusion)
+    frames[900, 3] = 0.0  # a zero-length quaternion (occlusion) of one joint
     mon = Monitor([squat_template])
     out = [mon.push(f) for f in frames]
     out.append(mon.push(np.ones((2, 4))))  # wrong shape
-    assert out[400].state == out[900].state == out[-1].state == "missing"
-    assert mon.missing == 3 and out[401].state != "missing"
+    assert out[400].state == out[-1].state == "missing"
+    assert out[900].state in ("idle", "active")
+    assert out[900].missing_joints == [squat_template.joint_names[3]]
+    assert out[901].missing_joints is None and "missing_joints" not in out[901].as_dict()
+    assert mon.missing == 2 and mon.incomplete == 1 and out[401].state != "missing"
+
+
+def test_a_joint_lost_for_the_whole_stream_leaves_the_cost(squats, squat_template):
+    """A marker lost from the first frame (NaN throughout): the monitor still calibrates
+    and finds the same repetitions, the joint held and out of the detector's cost."""
+    s = make_session({"squat": squats}, squats.subjects[1], SessionConfig(seed=4))
+    mon = Monitor([squat_template])
+    k = int(np.argmax(mon._joint_w[0]))  # the joint the detector leans on most
+    lost = np.zeros((s.n_frames, len(squat_template.joint_names)), dtype=bool)
+    lost[:, k] = True
+    full = metrics.match(s, metrics.run(mon, s)[2])[0]
+    _, _, events, _ = metrics.run(mon, replace(s, missing=lost))
+    without = metrics.match(s, events)[0]
+    assert mon.incomplete == s.n_frames - mon.missing and len(full) >= 3
+    assert len(without) >= len(full) - 1 and len(events) <= len(without) + 1
 
 
 def test_templates_file_roundtrip_and_errors(tmp_path, squats, squat_template):

@@ -341,7 +341,7 @@ def _sessions(args) -> int:
         datasets[ds.action if ds.action not in datasets else path.name] = ds
     sess = make_session(datasets, args.subject, SessionConfig.from_dict(dict(args.settings)))
     args.out.mkdir(parents=True, exist_ok=True)
-    flat = sess.frames.reshape(sess.n_frames, -1)
+    flat = sess.stream().reshape(sess.n_frames, -1)  # unmeasured joints as nan
     atomic_write_text(args.out / "frames.csv",
                       "".join(",".join(f"{v:.7f}" for v in row) + "\n" for row in flat))
     atomic_write_csv(args.out / "truth.csv", sess.truth_table())

@@ -29,15 +29,20 @@ from numba import njit
 
 
 @njit(cache=True)
-def relative_frame(rest_conj, frame, out):
+def relative_frame(rest_conj, frame, out, seen):
     """``out[k] = rest[k]^-1 * frame[k]`` for unit quaternions (w, x, y, z) per joint, with
-    `rest_conj` the conjugate of the rest pose (K, 4). Returns 0, or -1 if a quaternion
-    of `frame` is NaN, inf or has zero length (a missing joint)."""
+    `rest_conj` the conjugate of the rest pose (K, 4). A quaternion of `frame` that is
+    NaN, inf or has zero length (a joint not measured) leaves ``out[k]`` as it was (the
+    last good value) and sets ``seen[k] = False``. Returns the number of such joints."""
+    unseen = 0
     for k in range(frame.shape[0]):
         w, x, y, z = frame[k, 0], frame[k, 1], frame[k, 2], frame[k, 3]
         n = w * w + x * x + y * y + z * z
         if not (n > 1e-12 and n < np.inf):
-            return -1
+            seen[k] = False
+            unseen += 1
+            continue
+        seen[k] = True
         n = 1.0 / np.sqrt(n)
         w, x, y, z = w * n, x * n, y * n, z * n
         a, b, c, e = rest_conj[k, 0], rest_conj[k, 1], rest_conj[k, 2], rest_conj[k, 3]
@@ -45,12 +50,12 @@ def relative_frame(rest_conj, frame, out):
         out[k, 1] = a * x + b * w + c * z - e * y
         out[k, 2] = a * y - b * z + c * w + e * x
         out[k, 3] = a * z + b * y - c * x + e * w
-    return 0
+    return unseen
 
 
 @njit(cache=True)
 def step_all(frame, refs, wsums, offsets, still, acc, d, reach, start, t, first_j, after,
-             best_j, best_cost, end_cost):
+             best_j, best_cost, end_cost, seen, joint_w):
     """Advance the SPRING states of every template variant by stream frame `t`.
 
     Variant v owns columns ``offsets[v]:offsets[v + 1]`` of the weighted joint-major
@@ -60,12 +65,21 @@ def step_all(frame, refs, wsums, offsets, still, acc, d, reach, start, t, first_
     `best_cost[v]` receive the template frame >= `first_j[v]` whose path (starting after
     stream frame `after`) has the smallest relative cost ``D(t, j) / still[j]``, and that
     ratio (-1 / inf if none); `end_cost[v]` the relative cost of the complete match ending
-    at t (inf if it starts too early)."""
+    at t (inf if it starts too early).
+
+    Joints with ``seen[k]`` False (not measured in this frame) leave the cost; the rest
+    are scaled up to the variant's full weight (`joint_w` (V, K), its joint weights), so
+    costs stay comparable with the yardstick `still`."""
     k_joints = refs.shape[0]
     n = refs.shape[2]
+    n_seen = 0
+    for kk in range(k_joints):
+        n_seen += 1 if seen[kk] else 0
     for j in range(n):
         acc[j] = 0.0
     for kk in range(k_joints):  # joint by joint: contiguous, vectorised sweeps
+        if not seen[kk]:
+            continue
         w, x, y, z = frame[kk, 0], frame[kk, 1], frame[kk, 2], frame[kk, 3]
         r0, r1, r2, r3 = refs[kk, 0], refs[kk, 1], refs[kk, 2], refs[kk, 3]
         for j in range(n):
@@ -74,10 +88,16 @@ def step_all(frame, refs, wsums, offsets, still, acc, d, reach, start, t, first_
         a = offsets[v]
         b = offsets[v + 1]
         wsum = wsums[v]
+        scale = 1.0
+        if n_seen < k_joints:  # the measured joints' share of the weight, scaled to all
+            for kk in range(k_joints):
+                if not seen[kk]:
+                    wsum -= joint_w[v, kk]
+            scale = wsums[v] / wsum if wsum > 1e-12 else 0.0
         fj = first_j[v]
         diag_d, diag_r, diag_s = d[a], reach[a], start[a]  # (t-1, first frame)
         # a path may start at every frame
-        left_d, left_r, left_s = max(wsum - acc[a], 0.0), (t if fj == 0 else -1), t
+        left_d, left_r, left_s = max(wsum - acc[a], 0.0) * scale, (t if fj == 0 else -1), t
         d[a], reach[a], start[a] = left_d, left_r, left_s
         bj = -1
         bc = np.inf
@@ -97,7 +117,7 @@ def step_all(frame, refs, wsums, offsets, still, acc, d, reach, start, t, first_
             best_s = left_s if left else best_s
             # a path entering template frame first_j from j - 1 reaches it now
             enter = (j - a == fj) & (left | (up_d >= diag_d))
-            left_d = best_d + max(wsum - acc[j], 0.0)
+            left_d = best_d + max(wsum - acc[j], 0.0) * scale
             left_r = t if enter else best_r
             left_s = best_s
             diag_d, diag_r, diag_s = up_d, up_r, up_s

@@ -11,7 +11,10 @@ monitor needs no pickled model.
 
 The peak pose is what tells UI-PRMD's deep squat from its sit to stand, which start alike:
 subject-grouped 5-fold accuracy on the three actions' recordings (whole and first halves)
-0.937 without it (C = 1), 0.972 with it (C = 0.1).
+0.937 without it (C = 1), 0.972 with it (C = 0.1). It learns from whole repetitions and
+their first halves and thirds (`PREFIXES`), because the monitor asks it from the moment a
+repetition is detected: on the UI-PRMD sessions that halved the frames labelled with the
+wrong action (0.096 -> 0.050 of all frames, docs/live.md).
 """
 
 from __future__ import annotations
@@ -22,6 +25,9 @@ import numpy as np
 
 #: feature sets: 1 = mean quaternion and largest angle (K * 5), 2 = also the peak pose (K * 9)
 FEATURES = 2
+#: shares of each training repetition the classifier learns from: the monitor asks it as
+#: soon as a repetition is detected (about a third in), half-way and at the end
+PREFIXES = (1.0, 0.5, 0.35)
 
 
 def features(frames: np.ndarray, version: int = FEATURES) -> np.ndarray:
@@ -65,10 +71,9 @@ class ActionClassifier:
         names = tuple(repetitions)
         if len(names) < 2:
             raise ValueError("classifier: needs repetitions of at least two actions")
-        # whole repetitions and their first halves: the monitor also asks half-way through
-        x = np.array([features(f[:n]) for a in names for f in repetitions[a]
-                      for n in (len(f), max(2, len(f) // 2))])
-        y = np.array([i for i, a in enumerate(names) for _ in repetitions[a] for _ in (0, 1)])
+        x = np.array([features(f[:max(2, int(len(f) * p))]) for a in names
+                      for f in repetitions[a] for p in PREFIXES])
+        y = np.array([i for i, a in enumerate(names) for _ in repetitions[a] for _ in PREFIXES])
         scaler = StandardScaler().fit(x)
         model = LogisticRegression(C=c, max_iter=2000, random_state=seed).fit(
             scaler.transform(x), y)

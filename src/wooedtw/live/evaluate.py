@@ -153,21 +153,25 @@ def session_study(datasets: Mapping[str, Dataset], folds: Mapping[str, pd.DataFr
         step = max(1, len(train_subjects) // max_train)
         train_subjects = train_subjects[::step][:max_train]
         clf = _subject_classifier(s, mine, datasets, folds)
-        best_f1, chosen = -1.0, grid[0]
+        best, chosen = (-1.0, -1.0), grid[0]
         for factor in grid:  # thresholds from training subjects' sessions only
             cfg = replace(monitor_cfg, onset_factor=factor)
-            tot = np.zeros(3)
+            tot, agree = np.zeros(3), []
             for x in train_subjects:
                 sess = session_of(x, [t.action for t in mine])
                 if set(sess.actions) != {t.action for t in mine}:
                     continue  # a training subject who lacks one of these actions
                 mon = design(mine, cfg, clf)
-                _, _, ev, _ = metrics.run(mon, sess)
+                act, seg, ev, _ = metrics.run(mon, sess)
                 m, _ = metrics.match(sess, ev)
                 tot += (len(m), len(ev), len(sess.recordings))
+                agree.append(metrics.agreement(sess, act, seg))
             f1 = 2 * tot[0] / (tot[1] + tot[2]) if tot[1] + tot[2] else 0.0
-            if f1 > best_f1:
-                best_f1, chosen = f1, factor
+            # the best F1; between equal ones, the better label agreement
+            key = (round(f1, 9), float(np.mean(agree)) if agree else 0.0)
+            if key > best:
+                best, chosen = key, factor
+        best_f1 = best[0]
         sess = session_of(s, actions)
         judges = {t.action: assessors[t.action, _fold_of(s, folds[t.action])]
                   for t in mine if assessors and (t.action, _fold_of(s, folds[t.action]))
@@ -180,8 +184,8 @@ def session_study(datasets: Mapping[str, Dataset], folds: Mapping[str, pd.DataFr
                    if s in set(folds[actions[0]].subject) else -1,
                    templates=len(mine), us_per_frame=us, onset_factor=chosen,
                    training_f1=best_f1,
-                   ceiling_agreement=float(np.mean((ca == sess.action) & (
-                       (cs == sess.segment) | (sess.action < 0)))))
+                   ceiling_agreement=metrics.agreement(sess, ca, cs),
+                   ceiling_agreement_movement=metrics.agreement(sess, ca, cs, movement=True))
         rows.append(row)
         m, _ = metrics.match(sess, events)
         matches.append(m.assign(subject=s))
@@ -193,7 +197,9 @@ def session_study(datasets: Mapping[str, Dataset], folds: Mapping[str, pd.DataFr
         matched=("matched", "sum"), false_alarms=("false_alarms", "sum"),
         idle_min=("idle_min", "sum"), action_accuracy=("action_accuracy", "mean"),
         label_agreement=("label_agreement", "mean"),
-        ceiling_agreement=("ceiling_agreement", "mean")).reset_index()
+        ceiling_agreement=("ceiling_agreement", "mean"),
+        label_agreement_movement=("label_agreement_movement", "mean"),
+        ceiling_agreement_movement=("ceiling_agreement_movement", "mean")).reset_index()
     per_fold["precision"] = per_fold.matched / per_fold.detections
     per_fold["recall"] = per_fold.matched / per_fold.repetitions
     per_fold["f1"] = 2 * per_fold.matched / (per_fold.detections + per_fold.repetitions)
@@ -211,6 +217,8 @@ def session_study(datasets: Mapping[str, Dataset], folds: Mapping[str, pd.DataFr
         "end_delay_ms_median": float(all_matches.end_delay_ms.median()),
         "label_agreement": float(table.label_agreement.mean()),
         "ceiling_agreement": float(table.ceiling_agreement.mean()),
+        "label_agreement_movement": float(table.label_agreement_movement.mean()),
+        "ceiling_agreement_movement": float(table.ceiling_agreement_movement.mean()),
         "us_per_frame_median": float(table.us_per_frame.median()),
         **metrics.correctness(all_matches)}])
     return {"subjects": table, "matches": all_matches, "folds": per_fold,
@@ -223,7 +231,7 @@ def frame_time(templates: Sequence[Template], session, repeats: int = 3) -> floa
     for _ in range(repeats):
         mon = Monitor(templates)
         t0 = time.perf_counter()
-        for f in session.frames:
+        for f in session.stream():
             mon.push(f)
         times.append((time.perf_counter() - t0) / session.n_frames * 1e6)
     return float(np.median(times))

@@ -12,7 +12,9 @@
   (correct or not) is right, and the balanced accuracy over correct and incorrect ones.
 - **Label agreement**: share of session frames whose label (idle, or action and segment)
   the monitor gave right, live (what it said at that frame); for the true-start ceiling, the
-  same aligner told each repetition's true first and last frame.
+  same aligner told each repetition's true first and last frame. The ceiling is told that
+  a repetition's rest lead-in (its first segment, standing still) belongs to it, which no
+  causal monitor can see; `label_agreement_movement` scores both without those frames.
 """
 
 from __future__ import annotations
@@ -39,7 +41,7 @@ def run(monitor, session: Session) -> tuple[np.ndarray, np.ndarray, list, float]
     action = np.full(session.n_frames, IDLE)
     segment = np.full(session.n_frames, IDLE)
     t0 = time.perf_counter()
-    outs = [monitor.push(f) for f in session.frames]
+    outs = [monitor.push(f) for f in session.stream()]
     us = (time.perf_counter() - t0) / session.n_frames * 1e6
     for o in outs:
         if o.state == "active":
@@ -112,8 +114,6 @@ def score(session: Session, action, segment, events) -> dict:
     recall = tp / n_true if n_true else 0.0
     f1 = 2 * precision * recall / (precision + recall) if tp else 0.0
     idle_min = np.sum(session.action == IDLE) / session.frame_rate / 60
-    agree = np.mean((action == session.action) & ((segment == session.segment)
-                                                  | (session.action == IDLE)))
     return {"subject": session.subject, "repetitions": n_true, "detections": len(events),
             "matched": tp, "precision": precision, "recall": recall, "f1": f1,
             "false_alarms": false_alarms, "idle_min": idle_min,
@@ -122,7 +122,27 @@ def score(session: Session, action, segment, events) -> dict:
             if tp else np.nan,
             "onset_delay_ms": float(matched.onset_delay_ms.median()) if tp else np.nan,
             "end_delay_ms": float(matched.end_delay_ms.median()) if tp else np.nan,
-            "label_agreement": float(agree), **correctness(matched)}
+            "label_agreement": agreement(session, action, segment),
+            "label_agreement_movement": agreement(session, action, segment, movement=True),
+            **correctness(matched)}
+
+
+def rest_lead(session: Session) -> np.ndarray:
+    """Frames of each repetition's first segment (its rest before the movement): standing
+    as in idle, so no causal monitor can tell them from it."""
+    lead = np.zeros(session.n_frames, dtype=bool)
+    for r in session.intervals().itertuples():
+        seg = session.segment[r.first:r.last + 1]
+        lead[r.first:r.first + int(np.argmax(seg != seg[0]))] = True
+    return lead
+
+
+def agreement(session: Session, action, segment, movement: bool = False) -> float:
+    """Share of frames whose label (idle, or action and segment) is right; with
+    `movement`, of the frames other than the repetitions' rest lead-ins (`rest_lead`)."""
+    right = (action == session.action) & ((segment == session.segment)
+                                          | (session.action == IDLE))
+    return float(np.mean(right[~rest_lead(session)] if movement else right))
 
 
 def correctness(matched: pd.DataFrame) -> dict:

@@ -21,10 +21,13 @@ Design (detect with SPRING, follow with the paper's aligner):
    then takes one frame per push: its estimate gives the reference frame, segment and
    progress of every frame. While it follows, a variant whose path from the same start
    fits clearly better (`switch_ratio`) takes over; with an `ActionClassifier`
-   (`classify`), the classifier alone changes the action, once half-way (by the estimate
-   or by the time followed, whichever comes first: a follower of the wrong action may
-   never get half-way) and at the end (early in a movement a squat and a sit-to-stand
-   look alike, and the rest-relative costs do not see how the arms are held throughout).
+   (`classify`), the classifier alone changes the action: as soon as the repetition is
+   detected (the rest-relative costs do not see how the arms are held throughout), again
+   half-way and at three quarters (by the estimate or by the time followed, whichever
+   comes first: a follower of the wrong action may never get half-way; early in a
+   movement a squat and a sit-to-stand look alike) and at the end. A follower that halts
+   before the template's peak while the person holds still (`stall_s`) is abandoned: a
+   change of stance between exercises, not a repetition.
 4. **End.** The repetition ends when the estimate has stayed in the template's last
    segment for `settle_s` (about the length of a repetition's wrap-up at rest, so the
    report comes near its true last frame and the rest of the wrap-up cannot start a new
@@ -34,8 +37,10 @@ Design (detect with SPRING, follow with the paper's aligner):
    lead-in, minus the lead-in's length (stream frames before that were idle matched to
    the lead-in). One event per repetition, whatever the number of templates or starts.
 
-A frame with a NaN or zero-length quaternion (occlusion) is counted as missing: the monitor
-holds its state and says so.
+A joint with a NaN or zero-length quaternion (occlusion, a lost marker) is held at its last
+good value and left out of the detector's cost for that frame, and the frame says so
+(`FrameResult.missing_joints`); a frame with no usable joint, or of the wrong size, is
+counted as missing: the monitor holds its state and says so.
 """
 
 from __future__ import annotations
@@ -51,8 +56,9 @@ from . import _spring
 from .templates import CONJUGATE, Template, relative, rest_pose
 
 #: shares of the template (by the estimate or the time followed) at which the classifier
-#: is asked while following
-ASK_AT = (0.5, 0.75)
+#: is asked while following: at once (the detector's relative costs cannot see how the arms
+#: are held), half-way and at three quarters
+ASK_AT = (0.0, 0.5, 0.75)
 
 
 @dataclass(frozen=True)
@@ -87,6 +93,13 @@ class MonitorConfig(Settings):
         rest while the estimate lags behind).
     max_length : float
         A repetition longer than this many times its template is abandoned.
+    stall_s, stall_share : float
+        A followed repetition is abandoned (no event) when no joint has turned faster than
+        `still_deg_s` for `stall_s` seconds while the estimate is short of `stall_share`
+        of the way to the template's peak (the frame farthest from its rest): the person
+        stands still in a new pose (a change of stance between exercises looks like a
+        movement begun, but a repetition does not halt before its peak); the still pose
+        becomes the rest pose.
     still_s, still_deg_s : float
         While no repetition is followed, every `still_s` seconds in which no joint turns
         faster than `still_deg_s` degrees per second make the mean pose of those seconds
@@ -107,6 +120,8 @@ class MonitorConfig(Settings):
     settle_s: float = 0.5
     end_progress: float = 0.8
     max_length: float = 3.0
+    stall_s: float = 0.4
+    stall_share: float = 0.45
     still_s: float = 0.25
     still_deg_s: float = 30.0
     detector: str = "movement"
@@ -122,6 +137,8 @@ class MonitorConfig(Settings):
             raise ValueError("monitor.switch_ratio: must be in (0, 1]")
         if self.detector not in ("movement", "weighted"):
             raise ValueError(f"monitor.detector: {self.detector!r} is not movement or weighted")
+        if self.stall_s <= 0 or not 0 <= self.stall_share <= 1:
+            raise ValueError("monitor: stall_s must be > 0 and stall_share in [0, 1]")
         if self.onset_factor <= 0 or self.abort_factor <= 0 or self.max_length <= 1:
             raise ValueError("monitor: onset_factor, abort_factor must be > 0, max_length > 1")
 
@@ -173,7 +190,9 @@ class Repetition:
 class FrameResult:
     """What the monitor says of one frame: `state` is 'calibrating', 'idle', 'active' or
     'missing'; while active, the action, side, matching reference frame, its segment and
-    the progress through the reference; `event` is set on the frame a repetition ends."""
+    the progress through the reference; `event` is set on the frame a repetition ends;
+    `missing_joints` names the joints not measured in this frame (held at their last good
+    value and left out of the detector's cost)."""
 
     frame: int
     state: str
@@ -183,6 +202,7 @@ class FrameResult:
     segment: str | None = None
     progress: float | None = None
     event: Repetition | None = None
+    missing_joints: list | None = None
 
     def as_dict(self) -> dict:
         return {k: _plain(v) for k, v in self.__dict__.items()
@@ -203,7 +223,7 @@ class Monitor:
         One per action (same joints and frame rate).
     config : MonitorConfig, optional
     classifier : ActionClassifier, optional
-        Tells the actions apart (half-way and at the end of a repetition).
+        Tells the actions apart (from detection on, and at the end of a repetition).
     assessors : mapping of action -> wooedtw.assess.Assessor, optional
         Judge each repetition when it ends (`Repetition.verdict`); 4-6 ms once per
         repetition (on the frame it ends), not per frame.
@@ -260,12 +280,14 @@ class Monitor:
         self._wsums = np.array([w.sum() for w in self._det_w])
         # how far each template frame is from the template's rest (a motionless person's
         # cost there), and its running sum: the yardstick of a match
-        first_j, still = [], []
+        first_j, still, stall_j = [], [], []
         for (_, _, ref, _), w in zip(self.variants, self._det_w, strict=True):
             dev = np.maximum(w.sum() - np.abs(ref[:, :, 0]) @ w, 0.0)
             first_j.append(int(np.argmax(dev >= self.config.onset * dev.max())))
             still.append(np.maximum(np.cumsum(dev), 1e-9))
+            stall_j.append(self.config.stall_share * int(np.argmax(dev)))
         self._first_j = np.array(first_j, dtype=np.int64)
+        self._stall_j = np.array(stall_j)
         self._still_cost = np.concatenate(still)
         self._prep = np.array([int(np.sum(np.asarray(self.templates[ti].segments) ==
                                           self.templates[ti].segments[0]))
@@ -279,6 +301,7 @@ class Monitor:
             raise ValueError(f"templates: turning settings differ ({sorted(settings)}); the "
                              "stream's turning is computed once for all templates")
         self._turning = turners[0].turning_stream() if turners else None
+        self._follow_refs = follow
         self._wide = np.array([ref.shape[1] > self.n_joints for ref, _ in follow])
         self._aligners = [OnlineAligner(ref, w, path_weighting=self.templates[ti].path_weighting)
                           for (ti, *_), (ref, w) in zip(self.variants, follow, strict=True)]
@@ -295,6 +318,8 @@ class Monitor:
         self._end_cost = np.empty(len(self.variants))
         self._rel = np.empty((self.n_joints, 4))
         self._scratch = np.empty((self.n_joints, 4))
+        self._seen = np.ones(self.n_joints, dtype=np.bool_)
+        self._joint_w = np.ascontiguousarray(np.stack(self._det_w))
         self._still_n = max(2, int(round(self.config.still_s * self.frame_rate)))
         self._raw = np.zeros((self._still_n, self.n_joints, 4))
         self._acc = np.empty(self._offsets[-1])
@@ -304,8 +329,12 @@ class Monitor:
         """Start a new stream (a new person or session): calibrate again."""
         self.n_frames = 0
         self.missing = 0
+        self.incomplete = 0
         self._calib = []
         self._rest_conj = None
+        self._unset = np.zeros(self.n_joints, dtype=bool)  # joints never measured yet
+        self._any_unset = False
+        self._scratch[:] = (1.0, 0.0, 0.0, 0.0)
         self._d = np.full(self._offsets[-1], np.inf)
         self._reach = np.full(self._offsets[-1], -1, dtype=np.int64)
         self._start = np.zeros(self._offsets[-1], dtype=np.int64)
@@ -326,36 +355,76 @@ class Monitor:
         f = np.asarray(frame, dtype=np.float64)
         if f.shape != (self.n_joints, 4):
             return self._missing(t)
+        n = len(self._absolute)
         if self._rest_conj is None:
-            norm = np.linalg.norm(f, axis=-1, keepdims=True)
-            if not (np.isfinite(f).all() and (norm > 1e-6).all()):
-                return self._missing(t)
-            self._calib.append(f / norm)
-            if len(self._calib) >= self.config.calibration_s * self.frame_rate:
-                rest = rest_pose(np.stack(self._calib))
-                self._rest_conj = rest * CONJUGATE
-                self._after = t
-            return FrameResult(t, "calibrating")
-        if _spring.relative_frame(self._rest_conj, f, self._scratch) < 0:  # occluded joint
+            return self._calibrate(t, f)
+        unseen = _spring.relative_frame(self._rest_conj, f, self._scratch, self._seen)
+        if unseen == self.n_joints:
             return self._missing(t)
+        lost = None
+        if unseen:  # joints not measured: held at their last good value, out of the cost
+            self.incomplete += 1
+            f = np.where(self._seen[:, None], f, self._absolute[(t - 1) % n])
+            lost = [self.joint_names[k] for k in np.flatnonzero(~self._seen)]
+        if self._any_unset:
+            self._first_sight(f)
         rel = self._rel
         rel[:] = self._scratch
         if self._active is None:
             self._learn_rest(f)
-        self._absolute[t % len(self._absolute)] = f
-        self._buffer[t % len(self._buffer)] = rel
+        self._absolute[t % n] = f
+        self._buffer[t % n] = rel
         if self._turning is not None:
-            self._buffer_f[t % len(self._buffer_f)] = self._turning.push(rel)
+            self._buffer_f[t % n] = self._turning.push(rel)
         _spring.step_all(rel, self._refs, self._wsums, self._offsets, self._still_cost,
                          self._acc, self._d, self._reach, self._start, t, self._first_j,
-                         self._after, self._best_j, self._best_cost, self._end_cost)
-        if self._active is None:
-            return self._detect(t)
-        return self._follow(t, rel)
+                         self._after, self._best_j, self._best_cost, self._end_cost,
+                         self._seen, self._joint_w)
+        res = self._detect(t) if self._active is None else self._follow(t, rel)
+        if lost:
+            res.missing_joints = lost
+        return res
+
+    def _calibrate(self, t: int, f: np.ndarray) -> FrameResult:
+        """Collect the first `calibration_s` seconds; each joint's rest is the mean of the
+        frames it was measured in (a joint never measured gets its rest when first seen)."""
+        norm = np.linalg.norm(f, axis=-1, keepdims=True)
+        ok = np.isfinite(norm[:, 0]) & (norm[:, 0] > 1e-6)
+        if not ok.any():
+            return self._missing(t)
+        n = len(self._absolute)
+        unit = np.where(ok[:, None], f / np.where(ok[:, None], norm, 1.0), np.nan)
+        self._calib.append(unit)
+        self._absolute[t % n] = np.where(ok[:, None], unit, self._absolute[(t - 1) % n])
+        if len(self._calib) >= self.config.calibration_s * self.frame_rate:
+            frames = np.stack(self._calib)
+            rest = np.tile([1.0, 0.0, 0.0, 0.0], (self.n_joints, 1))
+            for k in range(self.n_joints):
+                good = np.isfinite(frames[:, k, 0])
+                if good.any():
+                    rest[k] = rest_pose(frames[good, k][:, None])[0]
+            self._unset = ~np.isfinite(frames[:, :, 0]).any(axis=0)
+            self._any_unset = bool(self._unset.any())
+            self._rest_conj = rest * CONJUGATE
+            self._after = t
+        res = FrameResult(t, "calibrating")
+        if not ok.all():
+            self.incomplete += 1
+            res.missing_joints = [self.joint_names[k] for k in np.flatnonzero(~ok)]
+        return res
+
+    def _first_sight(self, f: np.ndarray) -> None:
+        """A joint measured for the first time: its rest is that pose."""
+        for k in np.flatnonzero(self._unset & self._seen):
+            q = f[k] / np.linalg.norm(f[k])
+            self._rest_conj[k] = q * CONJUGATE
+            self._scratch[k] = (1.0, 0.0, 0.0, 0.0)
+            self._unset[k] = False
+        self._any_unset = bool(self._unset.any())
 
     def _missing(self, t: int) -> FrameResult:
-        """Hold the state; the buffers keep the last good pose for this frame, so a replay
-        never sees a hole."""
+        """A frame without any usable joint: hold the state; the buffers keep the last good
+        pose for this frame, so a replay never sees a hole."""
         self.missing += 1
         n = len(self._buffer)
         self._buffer[t % n] = self._buffer[(t - 1) % n]
@@ -408,7 +477,8 @@ class Monitor:
         al = self._aligners[v]
         al.reset()
         n = len(self._buffer)
-        for i in range(max(first, t - n + 1), t + 1):
+        self._origin = max(first, t - n + 1)  # the alignment's stream frame 0
+        for i in range(self._origin, t + 1):
             al.push(self._frame_for(v, self._buffer_f[i % n]))
         return al
 
@@ -435,33 +505,39 @@ class Monitor:
         asked = self._asked
         if self.classifier is not None and asked < len(ASK_AT) and (
                 max(al.end, t - self._first) >= ASK_AT[asked] * tmpl.n_frames):
-            # half-way and three quarters: the classifier may correct the action (half-way,
-            # a squat and a sit to stand still look alike; by three quarters the peak pose
-            # is in); by the estimate or by the time followed, whichever comes first
+            # at once, half-way and three quarters: the classifier may correct the action
+            # (early on, a squat and a sit to stand look alike; by three quarters the peak
+            # pose is in); by the estimate or by the time followed, whichever comes first
             u = self._variant_of(self.classifier.predict(self._recent(self._first, t)), v)
             if u != v:
                 self._begin(u, self._first, t, self._detected)
                 v, al = u, self._aligners[u]
                 tmpl = self.templates[self.variants[v][0]]
             self._asked = asked + 1
+        n = len(self._absolute)
+        calm = _spring.largest_turn(self._absolute[(t - 1) % n], self._absolute[t % n]) * \
+            self.frame_rate <= cfg.still_deg_s
+        self._calm = self._calm + 1 if calm else 0
+        if self._calm >= cfg.stall_s * self.frame_rate and al.end < self._stall_j[v]:
+            # halted before the peak: a new stance, not a repetition; stand there now
+            self._stop(t)
+            rest = self._absolute[np.arange(t - self._calm + 1, t + 1) % n]
+            self._rest_conj = rest_pose(rest / np.linalg.norm(rest, axis=-1,
+                                                              keepdims=True)) * CONJUGATE
+            return FrameResult(t, "idle")
         # abandon on the detector's view of this match (no backtrace per frame)
         if self._best_cost.min() > cfg.abort_factor or (
                 t - self._first > cfg.max_length * tmpl.n_frames):
             self._stop(t)
             return FrameResult(t, "idle")
         res = self._result(t)
-        n = len(self._absolute)
-        calm = _spring.largest_turn(self._absolute[(t - 1) % n], self._absolute[t % n]) * \
-            self.frame_rate <= cfg.still_deg_s
-        self._calm = self._calm + 1 if calm else 0
         self._settled = self._settled + 1 if tmpl.segments[al.end] == tmpl.segments[-1] else 0
         # back at rest: settled in the last segment, or nearly through and held still (an
         # estimate that lags on the way back may never reach the last segment)
         need = cfg.settle_s * self.frame_rate
         if self._settled >= need or (self._calm >= need and al.end >= cfg.end_progress * (
                 tmpl.n_frames - 1)):
-            a = al.alignment()
-            res.event = self._event(t, a, a.cost / max(a.length, 1))
+            res.event = self._event(t, al.alignment())
             self._stop(t)
         return res
 
@@ -492,40 +568,55 @@ class Monitor:
         return FrameResult(t, "active", tmpl.action, side, j,
                            tmpl.segment_names[tmpl.segments[j]], j / max(tmpl.n_frames - 1, 1))
 
-    def _event(self, t: int, a, mean: float) -> Repetition:
+    def _event(self, t: int, a) -> Repetition:
         v = self._active
-        # the whole movement is in now: the classifier (or, without one, the best complete
-        # match of all variants) decides the action
-        if self.classifier is not None:
-            best = self._variant_of(self.classifier.predict(self._recent(self._first, t)), v)
-        else:
-            best = int(np.argmin(self._end_cost)) if np.isfinite(self._end_cost).any() else v
-            best = best if self._end_cost[best] < self._end_cost[v] else v
+        # the alignment shows where the movement left the template's lead-in: stream frames
+        # before that beyond the lead-in's own length were idle (a start found early); the
+        # event, its action, cost, segments and verdict are of the frames from there on
+        first = self._trimmed(v, a)
+        best = v
+        if self.classifier is not None:  # the whole movement is in now: the classifier
+            best = self._variant_of(self.classifier.predict(self._recent(first, t)), v)
+        elif np.isfinite(self._end_cost).any():  # or the best complete match of all variants
+            u = int(np.argmin(self._end_cost))
+            best = u if self._end_cost[u] < self._end_cost[v] else v
         if best != v:
             v = best
-            a = self._replay(v, self._first, t).alignment()
-            mean = a.cost / max(a.length, 1)
+            a = self._replay(v, first, t).alignment()
+            first = self._trimmed(v, a)
+        path = a.path[a.path[:, 0] >= first - self._origin]
+        mean = a.cost / max(a.length, 1) if first == self._origin else self._mean_cost(v, path)
         ti, side, _, _ = self.variants[v]
         tmpl = self.templates[ti]
         seg = np.asarray(tmpl.segments)
-        labels = seg[a.path[:, 1]]
+        labels = seg[path[:, 1]]
         spent = {}
         for k, name in enumerate(tmpl.segment_names):
-            frames = np.unique(a.path[labels == k, 0]).size
+            frames = np.unique(path[labels == k, 0]).size
             spent[name] = {"input": int(frames), "reference": int(np.sum(seg == k))}
-        # the alignment shows where the movement left the template's lead-in: stream frames
-        # before that beyond the lead-in's own length were idle (a start found early)
-        lead = int(np.argmax(a.path[:, 1] >= self._prep[v]))
-        first = self._first + max(0, int(a.path[lead, 0]) - int(self._prep[v]))
         n = t - first + 1
         ev = Repetition(tmpl.action, side, first, t, self._detected, t, float(mean),
                         float(mean / tmpl.cost_scale), n / self.frame_rate,
                         n / tmpl.n_frames, spent, tmpl.reference_id)
         if tmpl.action in self.assessors:  # the frames as received, not rest-relative
-            ev.verdict = self.assessors[tmpl.action].assess(
-                self._recent(self._first, t)).as_dict()
+            ev.verdict = self.assessors[tmpl.action].assess(self._recent(first, t)).as_dict()
         self.events.append(ev)
         return ev
+
+    def _mean_cost(self, v: int, path: np.ndarray) -> float:
+        """Mean local cost of the follower of variant `v` over alignment cells `path`
+        (stream frames counted from the replay's first)."""
+        ref, w = self._follow_refs[v]
+        n = len(self._buffer_f)
+        frames = self._buffer_f[(self._origin + path[:, 0]) % n][:, : ref.shape[1]]
+        dots = np.abs(np.einsum("pkc,pkc->pk", frames, ref[path[:, 1]]))
+        return float(np.mean((1.0 - dots) @ w))
+
+    def _trimmed(self, v: int, a) -> int:
+        """The stream frame where the movement began by alignment `a` of variant `v` (from
+        the replay's first frame): where the path left the lead-in, less its length."""
+        lead = int(np.argmax(a.path[:, 1] >= self._prep[v]))
+        return self._origin + max(0, int(a.path[lead, 0]) - int(self._prep[v]))
 
 
 def detector_weights(reference_rel: np.ndarray, weights: np.ndarray) -> np.ndarray:
@@ -557,9 +648,10 @@ def best_match_cost(template: Template, recording) -> float:
         bc = np.empty(1)
         wsum, offsets, first_j, end = np.array([w.sum()]), np.array([0, m]), np.array(
             [m - 1]), np.empty(1)
+        seen = np.ones(ref.shape[1], dtype=np.bool_)
         for t in range(len(rel)):
             _spring.step_all(np.ascontiguousarray(rel[t]), refs, wsum, offsets, ones, acc, d,
-                             length, start, t, first_j, -1, bj, bc, end)
+                             length, start, t, first_j, -1, bj, bc, end, seen, w[None])
             best = min(best, bc[0])
     return float(best)
 

@@ -118,6 +118,9 @@ class Session:
     correct : tuple of (bool or None)
         Whether each repetition was done right (`Recording.correct`; None where the data
         do not say).
+    missing : ndarray of bool, shape (T, K), optional
+        Joints the capture did not measure (`Recording.missing`: held at the nearest valid
+        rotation in `frames`); `stream` sends them as NaN, as a live capture would.
     """
 
     subject: str
@@ -130,10 +133,17 @@ class Session:
     actions: tuple[str, ...]
     recordings: tuple[str, ...]
     correct: tuple = ()
+    missing: np.ndarray | None = None
 
     @property
     def n_frames(self) -> int:
         return int(self.frames.shape[0])
+
+    def stream(self) -> np.ndarray:
+        """The frames as a live capture sends them: NaN where a joint was not measured."""
+        if self.missing is None or not self.missing.any():
+            return self.frames
+        return np.where(self.missing[..., None], np.nan, self.frames)
 
     def intervals(self) -> pd.DataFrame:
         """One row per true repetition: repetition, action, recording, first, last,
@@ -261,12 +271,12 @@ def make_session(datasets: dict[str, Dataset], subject: str,
     mobile = _mobile_joints(first.joint_names)
     order = [a for a in pools for _ in range(cfg.sets_per_action)]
     order = [order[i] for i in rng.permutation(len(order))]
-    pieces = []  # (frames, action, repetition, segment, idle_kind)
+    pieces = []  # (frames, action, repetition, segment, idle_kind, missing)
 
     def idle(seconds, kind, action):
         n = max(1, int(round(seconds * rate)))
         q = _idle(rng, poses[action], n, rate, kind, cfg.sway_deg, cfg.restless_deg, mobile)
-        pieces.append((q, IDLE, IDLE, np.full(n, IDLE), kind))
+        pieces.append((q, IDLE, IDLE, np.full(n, IDLE), kind, None))
 
     def idle_kind():
         return "restless" if rng.random() < cfg.restless_share else "still"
@@ -282,18 +292,22 @@ def make_session(datasets: dict[str, Dataset], subject: str,
             if not pools[action]:  # more repetitions than recordings: reuse, reshuffled
                 pools[action] = list(rng.permutation(reps[action]))
             r = datasets[action][pools[action].pop()]
-            pieces.append((r.rotations, actions.index(action), rep, r.segments, ""))
+            pieces.append((r.rotations, actions.index(action), rep, r.segments, "",
+                           r.missing))
             recordings.append(r.id)
             correct.append(r.correct)
             rep += 1
     idle(cfg.lead_s, "still", order[-1])
     # joins: interpolate from each piece's last pose to the next one's first
     n_tr = int(round(cfg.transition_s * rate))
-    parts = {"frames": [], "action": [], "repetition": [], "segment": [], "idle_kind": []}
-    for i, (q, a, rp, seg, kind) in enumerate(pieces):
+    parts = {"frames": [], "action": [], "repetition": [], "segment": [], "idle_kind": [],
+             "missing": []}
+    k_joints = len(first.joint_names)
+    for i, (q, a, rp, seg, kind, held) in enumerate(pieces):
         if i > 0 and n_tr:
             tr = _slerp(pieces[i - 1][0][-1], q[0], n_tr)
             parts["frames"].append(tr)
+            parts["missing"].append(np.zeros((n_tr, k_joints), dtype=bool))
             for key, v in (("action", IDLE), ("repetition", IDLE), ("segment", IDLE),
                            ("idle_kind", "transition")):
                 parts[key].append(np.full(n_tr, v, dtype=object if key == "idle_kind"
@@ -304,9 +318,12 @@ def make_session(datasets: dict[str, Dataset], subject: str,
         parts["repetition"].append(np.full(n, rp, dtype=np.int64))
         parts["segment"].append(np.asarray(seg, dtype=np.int64))
         parts["idle_kind"].append(np.full(n, kind, dtype=object))
+        parts["missing"].append(np.zeros((n, k_joints), dtype=bool) if held is None
+                                else np.asarray(held, dtype=bool))
     frames = np.concatenate(parts["frames"])
+    missing = np.concatenate(parts["missing"])
     frames /= np.linalg.norm(frames, axis=-1, keepdims=True)
     return Session(subject, frames, rate, np.concatenate(parts["action"]),
                    np.concatenate(parts["repetition"]), np.concatenate(parts["segment"]),
                    np.concatenate(parts["idle_kind"]).astype(str), actions,
-                   tuple(recordings), tuple(correct))
+                   tuple(recordings), tuple(correct), missing if missing.any() else None)

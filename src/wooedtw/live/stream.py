@@ -4,8 +4,10 @@ per event out, flushed as it goes, so it can sit in a pipe behind any capture so
 Input: one frame per line, K x 4 quaternion components (w, x, y, z per joint, joints in
 the templates file's order), as comma-separated numbers or as a JSON line (a flat list, a
 list of K lists of 4, or an object with key "frame" holding either). Blank lines and lines
-starting with '#' are skipped. A line with NaN or a zero-length quaternion (occlusion) is a
-missing frame; a line with the wrong number of values too, unless `strict`.
+starting with '#' are skipped. A joint given as NaN or a zero-length quaternion (occlusion,
+a lost marker) is held at its last good value and named in the frame's line
+(`missing_joints`); a line without any usable joint, or with the wrong number of values,
+is a missing frame. With `strict`, any of these stops the run with the line number.
 """
 
 from __future__ import annotations
