@@ -40,8 +40,9 @@ def run(monitor, session: Session) -> tuple[np.ndarray, np.ndarray, list, float]
                              else -2) for t in monitor.templates}
     action = np.full(session.n_frames, IDLE)
     segment = np.full(session.n_frames, IDLE)
+    frames = session.stream()
     t0 = time.perf_counter()
-    outs = [monitor.push(f) for f in session.stream()]
+    outs = [monitor.push(f) for f in frames]
     us = (time.perf_counter() - t0) / session.n_frames * 1e6
     for o in outs:
         if o.state == "active":
@@ -92,8 +93,7 @@ def match(session: Session, events) -> tuple[pd.DataFrame, int]:
         used_e.add(i)
         used_t.add(k)
         e, r = events[i], truth.iloc[k]
-        onset = int(np.flatnonzero((session.repetition == r.repetition)
-                                   & (session.segment != session.segment[r["first"]]))[0])
+        onset = movement_onset(session, r["first"], r["last"])
         verdict = getattr(e, "verdict", None)
         rows.append({"repetition": int(r.repetition), "action": r.action,
                      "detected_action": e.action, "side": e.side, "iou": iou,
@@ -127,13 +127,18 @@ def score(session: Session, action, segment, events) -> dict:
             **correctness(matched)}
 
 
+def movement_onset(session: Session, first: int, last: int) -> int:
+    """The first frame of the repetition first..last past its first segment (its rest)."""
+    seg = session.segment[first:last + 1]
+    return first + int(np.argmax(seg != seg[0]))
+
+
 def rest_lead(session: Session) -> np.ndarray:
     """Frames of each repetition's first segment (its rest before the movement): standing
     as in idle, so no causal monitor can tell them from it."""
     lead = np.zeros(session.n_frames, dtype=bool)
     for r in session.intervals().itertuples():
-        seg = session.segment[r.first:r.last + 1]
-        lead[r.first:r.first + int(np.argmax(seg != seg[0]))] = True
+        lead[r.first:movement_onset(session, r.first, r.last)] = True
     return lead
 
 

@@ -441,8 +441,12 @@ class Monitor:
         self._still = 0 if fast else self._still + 1
         self._raw[self._still % self._still_n] = f
         if self._still and self._still % self._still_n == 0:
-            rest = rest_pose(self._raw / np.linalg.norm(self._raw, axis=-1, keepdims=True))
-            self._rest_conj = rest * CONJUGATE
+            self._rest_from(self._raw)
+
+    def _rest_from(self, frames: np.ndarray) -> None:
+        """The mean pose of frames (T, K, 4) held still (as received) is the new rest."""
+        rest = rest_pose(frames / np.linalg.norm(frames, axis=-1, keepdims=True))
+        self._rest_conj = rest * CONJUGATE
 
     def _detect(self, t: int) -> FrameResult:
         best, best_ratio = -1, np.inf
@@ -521,9 +525,7 @@ class Monitor:
         if self._calm >= cfg.stall_s * self.frame_rate and al.end < self._stall_j[v]:
             # halted before the peak: a new stance, not a repetition; stand there now
             self._stop(t)
-            rest = self._absolute[np.arange(t - self._calm + 1, t + 1) % n]
-            self._rest_conj = rest_pose(rest / np.linalg.norm(rest, axis=-1,
-                                                              keepdims=True)) * CONJUGATE
+            self._rest_from(self._absolute[np.arange(t - self._calm + 1, t + 1) % n])
             return FrameResult(t, "idle")
         # abandon on the detector's view of this match (no backtrace per frame)
         if self._best_cost.min() > cfg.abort_factor or (
