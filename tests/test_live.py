@@ -175,6 +175,32 @@ def test_monitor_finds_each_repetition_once(squats, squat_template):
             squats.segment_names)
 
 
+def test_final_labels_are_the_events_alignments(squats, squat_template):
+    """Once a repetition has ended, each of its frames has one reference frame, in order;
+    the session's final labels are idle outside the events and the template's segments of
+    those frames inside; the ceiling's final labels follow each true repetition in order."""
+    s = make_session({"squat": squats}, squats.subjects[0], SessionConfig(seed=2))
+    _, _, events, _ = metrics.run(Monitor([squat_template]), s)
+    seg = np.asarray(squat_template.segments)
+    inside = np.zeros(s.n_frames, dtype=bool)
+    action, segment = metrics.final_labels([squat_template], s, events)
+    for e in events:
+        ref = np.asarray(e.reference_frames)
+        assert len(ref) == e.last - e.first + 1 and (np.diff(ref) >= 0).all()
+        assert 0 <= ref.min() and ref.max() < squat_template.n_frames
+        for k, name in enumerate(squat_template.segment_names):  # a frame's last cell
+            assert np.sum(seg[ref] == k) <= e.segment_frames[name]["input"]
+        np.testing.assert_array_equal(segment[e.first:e.last + 1], seg[ref])
+        inside[e.first:e.last + 1] = True
+    assert (action[inside] == 0).all() and (action[~inside] < 0).all()
+    assert (segment[~inside] < 0).all()
+    ca, cs = metrics.ceiling([squat_template], s, final=True)
+    np.testing.assert_array_equal(ca, metrics.ceiling([squat_template], s)[0])
+    for r in s.intervals().itertuples():
+        part = cs[r.first:r.last + 1]
+        assert (np.diff(part) >= 0).all() and part[0] == seg[0]
+
+
 def test_a_start_after_long_stillness_is_where_the_movement_began(squats, squat_template):
     """Over standing still the template's rest frames cost next to nothing, so SPRING's
     own start is arbitrary there; the event's first frame must still be about one
@@ -192,6 +218,40 @@ def test_a_start_after_long_stillness_is_where_the_movement_began(squats, squat_
     onset = 1500 + lead  # the recording's first frame of movement
     assert abs(ev.first - 1500) <= 0.5 * lead + 10, (ev.first, onset)
     assert ev.detected > onset and ev.last >= 1500 + len(seg) - lead
+
+
+def test_a_templates_own_threshold_overrides_the_configs(squats, squat_template):
+    """`Template.onset_factor` decides detection for that template: one far too strict
+    finds nothing where the config's default finds the repetitions, and set to the
+    default it changes nothing."""
+    s = make_session({"squat": squats}, squats.subjects[0], SessionConfig(seed=2))
+    found = metrics.run(Monitor([squat_template]), s)[2]
+    same = metrics.run(Monitor([replace(squat_template, onset_factor=0.5)]), s)[2]
+    strict = metrics.run(Monitor([replace(squat_template, onset_factor=1e-3)]), s)[2]
+    assert len(found) >= 3 and [e.first for e in same] == [e.first for e in found]
+    assert not strict
+    with pytest.raises(ValueError, match="onset_factor must be > 0"):
+        replace(squat_template, onset_factor=0.0)
+
+
+def test_thresholds_are_chosen_one_template_at_a_time():
+    """`choose_factors` finds each template's best value of a separable key with
+    1 + n (grid - 1) evaluations, and keeps the start on a tie."""
+    from wooedtw.live.evaluate import choose_factors
+
+    target, calls = (0.4, 0.6, 0.5), []
+
+    def key(f):
+        calls.append(f)
+        return (-sum(abs(a - b) for a, b in zip(f, target, strict=True)),)
+
+    factors, best = choose_factors(3, (0.4, 0.5, 0.6), 0.5, key)
+    assert factors == target and best == (0.0,)
+    assert len(set(calls)) == len(calls) <= 1 + 3 * 2
+    assert choose_factors(2, (0.4, 0.5, 0.6), 0.5, lambda f: (1.0,))[0] == (0.5, 0.5)
+    # one value for all: the best of the grid's uniform choices
+    uniform, best = choose_factors(3, (0.4, 0.5, 0.6), 0.5, key, per_template=False)
+    assert uniform == (0.5, 0.5, 0.5) and best[0] == pytest.approx(-0.2)
 
 
 def test_a_pose_held_still_is_no_repetition(squats, squat_template):
@@ -254,12 +314,14 @@ def test_a_joint_lost_for_the_whole_stream_leaves_the_cost(squats, squat_templat
 
 def test_templates_file_roundtrip_and_errors(tmp_path, squats, squat_template):
     other = squats.subset([r.id for r in squats.recordings[:8]]).renamed("other")
-    t2 = make_template(other, other.recordings[1].id, np.ones(19), [], mirror=True)
+    t2 = replace(make_template(other, other.recordings[1].id, np.ones(19), [], mirror=True),
+                 onset_factor=0.45)
     clf = ActionClassifier.fit({"squat": [r.rotations for r in squats.recordings[8:]],
                                 "other": [r.rotations for r in other]})
     path = save_templates([squat_template, t2], tmp_path / "t.json", clf)
     back, clf2 = load_templates(path)
     assert [t.action for t in back] == ["squat", "other"] and back[1].mirror
+    assert back[0].onset_factor is None and back[1].onset_factor == 0.45
     np.testing.assert_array_equal(back[0].reference, squat_template.reference)
     np.testing.assert_array_equal(back[0].rest, squat_template.rest)
     assert clf2.predict(squats.recordings[9].rotations) == clf.predict(

@@ -173,7 +173,7 @@ def test_sessions_study_run(tmp_path):
     for col in ("precision", "recall", "f1", "label_agreement", "ceiling_agreement"):
         assert summary[col].between(0, 1).all(), col
     subjects = pd.read_csv(live / "subjects.csv")
-    assert set(subjects.onset_factor) <= {0.4, 0.5, 0.6} and len(subjects) == 6
+    assert set(subjects.onset_factor_squat) <= {0.4, 0.5, 0.6} and len(subjects) == 6
     assert (live / "figures" / "timeline.png").stat().st_size > 10_000
     assert len(pd.read_csv(live / "figures" / "timeline.csv")) > 1000
 

@@ -7,9 +7,9 @@ Protocol, per test subject s:
   which s was a test subject (the existing per-action rules), so no template saw s;
 - **classifier**: fit on the repetitions of every subject that shares none of s's test
   folds;
-- **thresholds**: `onset_factor` is chosen from `grid` by the best pooled F1 on the
-  sessions of those training subjects (at most `max_train` of them), fed to the same
-  monitor;
+- **thresholds**: each template's `onset_factor` is chosen from `grid` by the best pooled
+  F1 on the sessions of those training subjects (at most `max_train` of them), fed to the
+  same monitor, one template at a time (`choose_factors`);
 - **session**: `make_session` of s, from s's own repetitions.
 
 The fold of a subject, for the per-fold tables, is its fold in the first action.
@@ -35,7 +35,7 @@ from .templates import Template, make_template
 
 DEFAULT_GRID = (0.4, 0.5, 0.6)
 #: thresholds of plain SPRING, on the relative cost of a complete match
-SPRING_GRID = (0.3, 0.4, 0.5, 0.6)
+SPRING_GRID = (0.2, 0.3, 0.4, 0.5, 0.6)
 
 
 def _read(path) -> dict:
@@ -120,14 +120,17 @@ def session_study(datasets: Mapping[str, Dataset], folds: Mapping[str, pd.DataFr
                   grid: Sequence[float] = DEFAULT_GRID,
                   progress: Callable[[str], None] | None = None,
                   design: type = Monitor, max_train: int = 10,
-                  assessors: Mapping | None = None) -> dict[str, pd.DataFrame]:
-    """Run the protocol of the module docstring.
+                  assessors: Mapping | None = None,
+                  per_template: bool = True) -> dict[str, pd.DataFrame]:
+    """Run the protocol of the module docstring (with `per_template` False, one
+    `onset_factor` for all templates, as `choose_factors`).
 
     Returns
     -------
     dict of DataFrame
         ``subjects`` (one row per test subject: every figure, the monitor's and the
-        ceiling's label agreement, us per frame, the chosen onset_factor), ``matches`` (one
+        ceiling's label agreement, us per frame, each template's chosen
+        ``onset_factor_<action>``), ``matches`` (one
         row per matched repetition, with delays), ``folds`` (means per fold) and
         ``summary`` (pooled and mean figures).
     """
@@ -153,44 +156,50 @@ def session_study(datasets: Mapping[str, Dataset], folds: Mapping[str, pd.DataFr
         step = max(1, len(train_subjects) // max_train)
         train_subjects = train_subjects[::step][:max_train]
         clf = _subject_classifier(s, mine, datasets, folds)
-        best, chosen = (-1.0, -1.0), grid[0]
-        for factor in grid:  # thresholds from training subjects' sessions only
-            cfg = replace(monitor_cfg, onset_factor=factor)
+
+        def training_key(factors, mine=mine, clf=clf, train_subjects=train_subjects):
+            """Pooled F1 and mean label agreement on the training subjects' sessions."""
+            tmpl = [replace(t, onset_factor=f) for t, f in zip(mine, factors, strict=True)]
             tot, agree = np.zeros(3), []
             for x in train_subjects:
                 sess = session_of(x, [t.action for t in mine])
                 if set(sess.actions) != {t.action for t in mine}:
                     continue  # a training subject who lacks one of these actions
-                mon = design(mine, cfg, clf)
-                act, seg, ev, _ = metrics.run(mon, sess)
+                act, seg, ev, _ = metrics.run(design(tmpl, monitor_cfg, clf), sess)
                 m, _ = metrics.match(sess, ev)
                 tot += (len(m), len(ev), len(sess.recordings))
                 agree.append(metrics.agreement(sess, act, seg))
             f1 = 2 * tot[0] / (tot[1] + tot[2]) if tot[1] + tot[2] else 0.0
-            # the best F1; between equal ones, the better label agreement
-            key = (round(f1, 9), float(np.mean(agree)) if agree else 0.0)
-            if key > best:
-                best, chosen = key, factor
+            return round(f1, 9), float(np.mean(agree)) if agree else 0.0
+
+        chosen, best = choose_factors(len(mine), grid, monitor_cfg.onset_factor,
+                                      training_key, per_template)
         best_f1 = best[0]
         sess = session_of(s, actions)
         judges = {t.action: assessors[t.action, _fold_of(s, folds[t.action])]
                   for t in mine if assessors and (t.action, _fold_of(s, folds[t.action]))
                   in assessors}
-        mon = design(mine, replace(monitor_cfg, onset_factor=chosen), clf, judges)
+        mine = [replace(t, onset_factor=f) for t, f in zip(mine, chosen, strict=True)]
+        mon = design(mine, monitor_cfg, clf, judges)
         action, segment, events, us = metrics.run(mon, sess)
         row = metrics.score(sess, action, segment, events)
         ca, cs = metrics.ceiling(mine, sess)
+        fa, fs = metrics.final_labels(mine, sess, events)
+        cfa, cfs = metrics.ceiling(mine, sess, final=True)
         row.update(fold=int(folds[actions[0]][folds[actions[0]].subject == s].fold.iloc[0])
                    if s in set(folds[actions[0]].subject) else -1,
-                   templates=len(mine), us_per_frame=us, onset_factor=chosen,
-                   training_f1=best_f1,
+                   templates=len(mine), us_per_frame=us, training_f1=best_f1,
+                   **{f"onset_factor_{t.action}": t.onset_factor for t in mine},
                    ceiling_agreement=metrics.agreement(sess, ca, cs),
-                   ceiling_agreement_movement=metrics.agreement(sess, ca, cs, movement=True))
+                   ceiling_agreement_movement=metrics.agreement(sess, ca, cs, movement=True),
+                   label_agreement_final=metrics.agreement(sess, fa, fs),
+                   ceiling_agreement_final=metrics.agreement(sess, cfa, cfs))
         rows.append(row)
         m, _ = metrics.match(sess, events)
         matches.append(m.assign(subject=s))
         if progress is not None:
-            progress(f"sessions: {s} F1 {row['f1']:.3f} (onset_factor {chosen})")
+            progress(f"sessions: {s} F1 {row['f1']:.3f} (onset_factor "
+                     f"{', '.join(f'{t.action} {t.onset_factor}' for t in mine)})")
     table = pd.DataFrame(rows)
     per_fold = table.groupby("fold").agg(
         repetitions=("repetitions", "sum"), detections=("detections", "sum"),
@@ -199,7 +208,9 @@ def session_study(datasets: Mapping[str, Dataset], folds: Mapping[str, pd.DataFr
         label_agreement=("label_agreement", "mean"),
         ceiling_agreement=("ceiling_agreement", "mean"),
         label_agreement_movement=("label_agreement_movement", "mean"),
-        ceiling_agreement_movement=("ceiling_agreement_movement", "mean")).reset_index()
+        ceiling_agreement_movement=("ceiling_agreement_movement", "mean"),
+        label_agreement_final=("label_agreement_final", "mean"),
+        ceiling_agreement_final=("ceiling_agreement_final", "mean")).reset_index()
     per_fold["precision"] = per_fold.matched / per_fold.detections
     per_fold["recall"] = per_fold.matched / per_fold.repetitions
     per_fold["f1"] = 2 * per_fold.matched / (per_fold.detections + per_fold.repetitions)
@@ -219,10 +230,46 @@ def session_study(datasets: Mapping[str, Dataset], folds: Mapping[str, pd.DataFr
         "ceiling_agreement": float(table.ceiling_agreement.mean()),
         "label_agreement_movement": float(table.label_agreement_movement.mean()),
         "ceiling_agreement_movement": float(table.ceiling_agreement_movement.mean()),
+        "label_agreement_final": float(table.label_agreement_final.mean()),
+        "ceiling_agreement_final": float(table.ceiling_agreement_final.mean()),
         "us_per_frame_median": float(table.us_per_frame.median()),
         **metrics.correctness(all_matches)}])
     return {"subjects": table, "matches": all_matches, "folds": per_fold,
             "summary": summary}
+
+
+def choose_factors(n: int, grid: Sequence[float], start: float,
+                   key: Callable[[tuple], tuple], per_template: bool = True,
+                   ) -> tuple[tuple[float, ...], tuple]:
+    """Each of `n` templates' `onset_factor` from `grid`, one template at a time (from all
+    at `start`, the others held): the value with the best `key` of the factors (higher is
+    better); on a tie the current value stays. One pass, 1 + n (len(grid) - 1) keys at
+    most, where the full grid would take len(grid) ** n. Without `per_template`, one value
+    of `grid` for all (on a tie, `start` if it is in the grid, else the first).
+
+    Returns
+    -------
+    factors : tuple of float
+    key : the key of those factors
+    """
+    cache = {}
+
+    def score(factors):
+        if factors not in cache:
+            cache[factors] = key(factors)
+        return cache[factors]
+
+    if not per_template:
+        uniform = max(((float(g),) * n for g in grid),
+                      key=lambda c: (score(c), c[0] == start))
+        return uniform, score(uniform)
+    current = (float(start),) * n
+    for k in range(n):
+        for g in grid:
+            trial = current[:k] + (float(g),) + current[k + 1:]
+            if score(trial) > score(current):
+                current = trial
+    return current, score(current)
 
 
 def frame_time(templates: Sequence[Template], session, repeats: int = 3) -> float:
@@ -289,8 +336,10 @@ def run_files(results, actions: Sequence[str], out, mirror: Sequence[str] = (),
     mcfg = MonitorConfig.from_dict(dict(monitor_settings or {}))
     tables = session_study(datasets, folds, tmpl, scfg, mcfg, grid, progress,
                            assessors=assessors)
+    # plain SPRING with one threshold for all templates: per template, its training F1
+    # picks lenient thresholds that fire on other actions (test F1 0.42 against 0.69)
     spring = session_study(datasets, folds, tmpl, scfg, mcfg, SPRING_GRID, progress,
-                           SpringMonitor)
+                           SpringMonitor, per_template=False)
     tables["summary"] = pd.concat([tables["summary"].assign(design="detect and follow"),
                                    spring["summary"].assign(design="SPRING only")],
                                   ignore_index=True)
@@ -308,12 +357,13 @@ def run_files(results, actions: Sequence[str], out, mirror: Sequence[str] = (),
         atomic_write_csv(out / f"{name}.csv", table)
     from ..study import plots as fig
 
-    chosen = float(tables["subjects"].onset_factor.iloc[0])
-    mon = Monitor(mine, replace(mcfg, onset_factor=chosen),
-                  _subject_classifier(subject, mine, datasets, folds))
+    first = tables["subjects"].iloc[0]
+    mine = [replace(t, onset_factor=float(first[f"onset_factor_{t.action}"])) for t in mine]
+    mon = Monitor(mine, mcfg, _subject_classifier(subject, mine, datasets, folds))
     action, segment, events, _ = metrics.run(mon, sess)
     fig.session_timeline(sess, action, segment, events, out / "figures" / "timeline.png",
-                         out / "figures" / "timeline.csv", metrics.ceiling(mine, sess))
+                         out / "figures" / "timeline.csv", metrics.ceiling(mine, sess),
+                         metrics.final_labels(mine, sess, events))
     fig.delays(tables["matches"], out / "figures" / "delays.png",
                out / "figures" / "delays.csv")
     return tables

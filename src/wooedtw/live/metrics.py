@@ -15,6 +15,10 @@
   same aligner told each repetition's true first and last frame. The ceiling is told that
   a repetition's rest lead-in (its first segment, standing still) belongs to it, which no
   causal monitor can see; `label_agreement_movement` scores both without those frames.
+  `label_agreement_final` scores the labels as known once each repetition has ended
+  (`final_labels`: idle but for the reported repetitions, each labelled by its event's
+  action and final alignment), against the ceiling's final alignments: what a session's
+  record holds, where the live labels are what a person saw as it happened.
 """
 
 from __future__ import annotations
@@ -25,6 +29,7 @@ import numpy as np
 import pandas as pd
 
 from ..dtw.online import OnlineAligner
+from .monitor import frame_matches
 from .sessions import IDLE, Session
 from .templates import relative, rest_pose
 
@@ -51,9 +56,11 @@ def run(monitor, session: Session) -> tuple[np.ndarray, np.ndarray, list, float]
     return action, segment, list(monitor.events), us
 
 
-def ceiling(templates, session: Session) -> tuple[np.ndarray, np.ndarray]:
+def ceiling(templates, session: Session, final: bool = False
+            ) -> tuple[np.ndarray, np.ndarray]:
     """Live labels of the same aligner told every repetition's true first and last frame
-    (and its action; of a template's two sides, the one that fits better)."""
+    (and its action; of a template's two sides, the one that fits better); with `final`,
+    each repetition labelled by its alignment once complete (`final_labels`' ceiling)."""
     by_action = {t.action: t for t in templates}
     action = np.full(session.n_frames, IDLE)
     segment = np.full(session.n_frames, IDLE)
@@ -67,10 +74,31 @@ def ceiling(templates, session: Session) -> tuple[np.ndarray, np.ndarray]:
             al = OnlineAligner(ref, w, path_weighting=t.path_weighting)
             est = np.array([al.push(f) for f in rel])
             a = al.alignment()
+            if final:
+                est = frame_matches(a.path)
             if best is None or a.cost < best[0]:
                 best = (a.cost, est)
         action[row.first:row.last + 1] = session.actions.index(row.action)
         segment[row.first:row.last + 1] = np.asarray(t.segments)[best[1]]
+    return action, segment
+
+
+def final_labels(templates, session: Session, events) -> tuple[np.ndarray, np.ndarray]:
+    """The session's labels as the monitor knows them once each repetition has ended:
+    idle, but for every reported repetition's frames first..last, labelled with its
+    action and the segment of the reference frame its final alignment matches
+    (`Repetition.reference_frames`; an event without them, as plain SPRING's, gets its
+    action and no segment)."""
+    segments = {t.action: np.asarray(t.segments) for t in templates}
+    action = np.full(session.n_frames, IDLE)
+    segment = np.full(session.n_frames, IDLE)
+    for e in events:
+        last = min(e.last, session.n_frames - 1)
+        action[e.first:last + 1] = (session.actions.index(e.action)
+                                    if e.action in session.actions else -2)
+        if e.reference_frames:
+            segment[e.first:last + 1] = segments[e.action][
+                np.asarray(e.reference_frames)[: last - e.first + 1]]
     return action, segment
 
 

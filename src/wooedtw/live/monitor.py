@@ -76,7 +76,8 @@ class MonitorConfig(Settings):
     onset_factor : float
         Largest relative cost of that match: its accumulated cost over what a person
         standing still at rest would cost against the same template frames (0 a perfect
-        match, 1 no better than not moving).
+        match, 1 no better than not moving); a template's own `Template.onset_factor`
+        takes precedence.
     switch_ratio : float
         While following, another variant takes over if its relative cost from the same
         start is below this share of the followed one's.
@@ -162,6 +163,10 @@ class Repetition:
         Length in seconds, and that length over the reference's.
     segment_frames : dict
         Stream frames spent in each segment (by the alignment) against the reference's.
+    reference_frames : list of int
+        For each stream frame first..last, the reference frame the final alignment matches
+        it to (the path's last cell in that frame): the repetition's labels as known once
+        it has ended, which an app can keep for the session's record.
     verdict : dict, optional
         With an assessor for the action (`wooedtw.assess`): ``correct``,
         ``p_incorrect``, ``feedback`` (joint, segment, axis, degrees, z and a line of text
@@ -180,6 +185,7 @@ class Repetition:
     tempo: float
     segment_frames: dict = field(default_factory=dict)
     reference_id: str = ""
+    reference_frames: list = field(default_factory=list)
     verdict: dict | None = None
 
     def as_dict(self) -> dict:
@@ -287,6 +293,9 @@ class Monitor:
             still.append(np.maximum(np.cumsum(dev), 1e-9))
             stall_j.append(self.config.stall_share * int(np.argmax(dev)))
         self._first_j = np.array(first_j, dtype=np.int64)
+        self._factor = np.array([self.config.onset_factor if self.templates[ti].onset_factor
+                                 is None else self.templates[ti].onset_factor
+                                 for ti, *_ in self.variants])
         self._stall_j = np.array(stall_j)
         self._still_cost = np.concatenate(still)
         self._prep = np.array([int(np.sum(np.asarray(self.templates[ti].segments) ==
@@ -454,7 +463,7 @@ class Monitor:
             if self._best_j[v] < 0:
                 continue
             ratio = self._best_cost[v]
-            if ratio <= self.config.onset_factor and ratio < best_ratio:
+            if ratio <= self._factor[v] and ratio < best_ratio:
                 best, best_ratio = v, ratio
         if best < 0:
             return FrameResult(t, "idle")
@@ -599,7 +608,8 @@ class Monitor:
         n = t - first + 1
         ev = Repetition(tmpl.action, side, first, t, self._detected, t, float(mean),
                         float(mean / tmpl.cost_scale), n / self.frame_rate,
-                        n / tmpl.n_frames, spent, tmpl.reference_id)
+                        n / tmpl.n_frames, spent, tmpl.reference_id,
+                        frame_matches(path).tolist())
         if tmpl.action in self.assessors:  # the frames as received, not rest-relative
             ev.verdict = self.assessors[tmpl.action].assess(self._recent(first, t)).as_dict()
         self.events.append(ev)
@@ -619,6 +629,12 @@ class Monitor:
         the replay's first frame): where the path left the lead-in, less its length."""
         lead = int(np.argmax(a.path[:, 1] >= self._prep[v]))
         return self._origin + max(0, int(a.path[lead, 0]) - int(self._prep[v]))
+
+
+def frame_matches(path: np.ndarray) -> np.ndarray:
+    """Per stream frame of a warping path (i, j), in order, the reference frame j of its
+    last cell (a DTW path visits every stream frame)."""
+    return path[np.flatnonzero(np.diff(path[:, 0], append=path[-1, 0] + 1)), 1]
 
 
 def detector_weights(reference_rel: np.ndarray, weights: np.ndarray) -> np.ndarray:
@@ -676,9 +692,10 @@ class SpringMonitor(Monitor):
         self._cand = None  # (ratio, variant, start, end)
 
     def _detect(self, t: int) -> FrameResult:
-        v = int(np.argmin(self._end_cost))
+        # the lowest complete match among those below their template's threshold
+        v = int(np.argmin(np.where(self._end_cost <= self._factor, self._end_cost, np.inf)))
         ratio = self._end_cost[v]
-        if ratio <= self.config.onset_factor and (self._cand is None or ratio < self._cand[0]):
+        if ratio <= self._factor[v] and (self._cand is None or ratio < self._cand[0]):
             first = int(self._reach[self._offsets[v + 1] - 1]) - int(self._first_j[v])
             self._cand = (ratio, v, max(first, self._after + 1), t)
         if self._cand is None or t - self._cand[3] < self.config.settle_s * self.frame_rate:

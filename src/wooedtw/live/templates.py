@@ -94,6 +94,9 @@ class Template:
     turning_weights : ndarray, shape (2 K,), optional
         The follower's weights of the pose and then the turning pseudo-joints (CMA-ES
         weights of the study's ``weights-cma-turning-plain.json``).
+    onset_factor : float, optional
+        This template's detection threshold (`MonitorConfig.onset_factor`, which applies
+        where it is None): actions differ in how closely people repeat them.
     """
 
     action: str
@@ -110,6 +113,7 @@ class Template:
     rest: np.ndarray = field(default=None, repr=False)
     turning: tuple[float, float] | None = None
     turning_weights: np.ndarray | None = field(default=None, repr=False)
+    onset_factor: float | None = None
 
     def __post_init__(self):
         k = len(self.joint_names)
@@ -119,6 +123,9 @@ class Template:
         if self.turning is not None and np.shape(self.turning_weights) != (2 * k,):
             raise ValueError(f"template {self.action!r}: turning_weights must have 2 x {k} "
                              f"values (pose, then turning), got {np.shape(self.turning_weights)}")
+        if self.onset_factor is not None and not self.onset_factor > 0:
+            raise ValueError(f"template {self.action!r}: onset_factor must be > 0, got "
+                             f"{self.onset_factor}")
         if self.rest is None:
             first = np.flatnonzero(np.asarray(self.segments) == self.segments[0])
             object.__setattr__(self, "rest", rest_pose(self.reference[first]))
@@ -170,6 +177,8 @@ class Template:
     def as_dict(self) -> dict:
         extra = {} if self.turning is None else {
             "turning": list(self.turning), "turning_weights": self.turning_weights.tolist()}
+        if self.onset_factor is not None:
+            extra["onset_factor"] = self.onset_factor
         return {**extra, "action": self.action, "reference_id": self.reference_id,
                 "segment_names": list(self.segment_names),
                 "frame_rate": self.frame_rate, "path_weighting": self.path_weighting,
@@ -193,7 +202,8 @@ class Template:
                     np.asarray(d["rest"], dtype=np.float64),
                     tuple(float(x) for x in d["turning"]) if d.get("turning") else None,
                     np.asarray(d["turning_weights"], dtype=np.float64)
-                    if d.get("turning") else None)
+                    if d.get("turning") else None,
+                    float(d["onset_factor"]) if d.get("onset_factor") is not None else None)
         except (KeyError, TypeError) as exc:
             raise ValueError(f"{where}: template is missing or has a bad {exc}") from None
         except ValueError as exc:

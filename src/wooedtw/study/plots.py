@@ -328,10 +328,12 @@ def segment_signals(ds, png, csv, n: int = 12, seed: int = 1) -> pd.DataFrame:
     return table
 
 
-def session_timeline(session, action, segment, events, png, csv, ceiling=None) -> pd.DataFrame:
+def session_timeline(session, action, segment, events, png, csv, ceiling=None,
+                     final=None) -> pd.DataFrame:
     """A session's truth above, the monitor's live labels below (and the true-start
-    ceiling's between, if given): one colour per action, shade per segment, grey idle;
-    the reported repetitions as brackets."""
+    ceiling's between, if given; and, if given, the labels as known once each repetition
+    has ended at the bottom): one colour per action, shade per segment, grey idle; the
+    reported repetitions as brackets."""
     names = list(session.actions)
     rows = {"frame": np.arange(session.n_frames), "time_s": np.arange(session.n_frames)
             / session.frame_rate, "truth_action": session.action,
@@ -341,6 +343,9 @@ def session_timeline(session, action, segment, events, png, csv, ceiling=None) -
         rows["ceiling_action"], rows["ceiling_segment"] = ceiling
         lanes.append(("true-start ceiling", *ceiling))
     lanes.append(("monitor, live", action, segment))
+    if final is not None:
+        rows["final_action"], rows["final_segment"] = final
+        lanes.append(("monitor, after each repetition", *final))
     table = pd.DataFrame(rows)
     sns.set_theme(style="white")
     base = sns.color_palette("colorblind", len(names))
