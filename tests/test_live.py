@@ -50,10 +50,11 @@ def spring_costs(stream, template, first_j=None, weights=None, seen=None):
     out, starts, reached = [], [], []
     for t, f in enumerate(stream):
         end = np.empty(1)
-        _spring.step_all(np.ascontiguousarray(f), refs, np.array([w.sum()]),
-                         np.array([0, m]), np.ones(m), np.empty(m), d, reach, start, t,
-                         np.array([m - 1 if first_j is None else first_j]), -1,
-                         np.empty(1, dtype=np.int64), np.empty(1), end, seen, w[None])
+        _spring.step_all(np.ascontiguousarray(f), t, -1, refs, np.array([w.sum()]),
+                         np.array([0, m]), np.ones(m), np.empty(m), d, reach, start,
+                         np.array([m - 1 if first_j is None else first_j]),
+                         np.empty(1, dtype=np.int64), np.empty(1), end, seen, w[None],
+                         np.full(1, np.inf), np.empty(1))
         out.append(end[0])
         starts.append(start[m - 1])
         reached.append(reach[m - 1])

@@ -54,9 +54,11 @@ def relative_frame(rest_conj, frame, out, seen):
 
 
 @njit(cache=True)
-def step_all(frame, refs, wsums, offsets, still, acc, d, reach, start, t, first_j, after,
-             best_j, best_cost, end_cost, seen, joint_w):
-    """Advance the SPRING states of every template variant by stream frame `t`.
+def step_all(frame, t, after, refs, wsums, offsets, still, acc, d, reach, start, first_j,
+             best_j, best_cost, end_cost, seen, joint_w, factor, low):
+    """Advance the SPRING states of every template variant by stream frame `t`; return
+    the variant whose best relative cost is lowest among those at or below their
+    threshold `factor[v]` (-1 if none), and set ``low[0]`` to the lowest of all.
 
     Variant v owns columns ``offsets[v]:offsets[v + 1]`` of the weighted joint-major
     templates `refs` (K, 4, M) and of the states `d`, `reach`, `start` (M,) (D, A, S of
@@ -69,7 +71,8 @@ def step_all(frame, refs, wsums, offsets, still, acc, d, reach, start, t, first_
 
     Joints with ``seen[k]`` False (not measured in this frame) leave the cost; the rest
     are scaled up to the variant's full weight (`joint_w` (V, K), its joint weights), so
-    costs stay comparable with the yardstick `still`."""
+    costs stay comparable with the yardstick `still`. The arguments after `after` are the
+    same arrays on every call (a caller can bind them once)."""
     k_joints = refs.shape[0]
     n = refs.shape[2]
     n_seen = 0
@@ -131,6 +134,14 @@ def step_all(frame, refs, wsums, offsets, still, acc, d, reach, start, t, first_
         best_j[v] = bj
         best_cost[v] = bc
         end_cost[v] = left_d / still[b - 1] if left_s > after else np.inf
+    chosen = -1
+    lowest = np.inf
+    for v in range(offsets.shape[0] - 1):
+        if best_cost[v] <= factor[v] and (chosen < 0 or best_cost[v] < best_cost[chosen]):
+            chosen = v
+        lowest = min(lowest, best_cost[v])
+    low[0] = lowest
+    return chosen
 
 
 @njit(cache=True)

@@ -50,7 +50,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..dtw.alignment import reference_layout
-from ..dtw.online import OnlineAligner
+from ..dtw.online import OnlineAligner, _entry_point
 from ..settings import Settings
 from . import _spring
 from .templates import CONJUGATE, Template, relative, rest_pose
@@ -325,14 +325,42 @@ class Monitor:
         self._best_j = np.empty(len(self.variants), dtype=np.int64)
         self._best_cost = np.empty(len(self.variants))
         self._end_cost = np.empty(len(self.variants))
-        self._rel = np.empty((self.n_joints, 4))
-        self._scratch = np.empty((self.n_joints, 4))
+        self._scratch = np.empty((self.n_joints, 4))  # the frame, rest-relative
         self._seen = np.ones(self.n_joints, dtype=np.bool_)
         self._joint_w = np.ascontiguousarray(np.stack(self._det_w))
         self._still_n = max(2, int(round(self.config.still_s * self.frame_rate)))
         self._raw = np.zeros((self._still_n, self.n_joints, 4))
         self._acc = np.empty(self._offsets[-1])
+        self._low = np.empty(1)
+        # per variant, as plain Python values: the per-frame code reads them every frame
+        self._tmpl_of = [self.templates[ti] for ti, *_ in self.variants]
+        self._seg_of = [t.segments.tolist() for t in self._tmpl_of]
+        self._rivals = [[u for u in range(len(self.variants)) if u != v and (
+            classifier is None or self.variants[u][0] == self.variants[v][0])]
+            for v in range(len(self.variants))]
+        self._stall_n = self.config.stall_s * self.frame_rate
+        self._settle_n = self.config.settle_s * self.frame_rate
+        # the kernels' compiled entry points, found on their first calls (skips numba's
+        # per-call type resolution: about 1 us a frame for these arguments)
+        self._relative = self._first_relative
+        self._turn = self._first_turn
+        self._step = self._first_step
         self.reset()
+
+    def _first_relative(self, *args):
+        out = _spring.relative_frame(*args)
+        self._relative = _entry_point(_spring.relative_frame, args)
+        return out
+
+    def _first_turn(self, *args):
+        out = _spring.largest_turn(*args)
+        self._turn = _entry_point(_spring.largest_turn, args)
+        return out
+
+    def _first_step(self, *args):
+        out = _spring.step_all(*args)
+        self._step = _entry_point(_spring.step_all, args)
+        return out
 
     def reset(self) -> None:
         """Start a new stream (a new person or session): calibrate again."""
@@ -349,8 +377,13 @@ class Monitor:
         self._start = np.zeros(self._offsets[-1], dtype=np.int64)
         self._after = -1  # paths must start after this frame (the last repetition's end)
         self._active = None  # variant index being followed
-        self._prev = None
+        self._prev_ok = False  # whether the previous frame was one of the idle frames
         self._still = 0
+        # step_all's arguments after `after`, the same arrays on every frame
+        self._bound = (self._refs, self._wsums, self._offsets, self._still_cost, self._acc,
+                       self._d, self._reach, self._start, self._first_j, self._best_j,
+                       self._best_cost, self._end_cost, self._seen, self._joint_w,
+                       self._factor, self._low)
         self.events: list[Repetition] = []
         if self._turning is not None:
             self._turning.reset()
@@ -367,7 +400,7 @@ class Monitor:
         n = len(self._absolute)
         if self._rest_conj is None:
             return self._calibrate(t, f)
-        unseen = _spring.relative_frame(self._rest_conj, f, self._scratch, self._seen)
+        unseen = self._relative(self._rest_conj, f, self._scratch, self._seen)
         if unseen == self.n_joints:
             return self._missing(t)
         lost = None
@@ -377,19 +410,19 @@ class Monitor:
             lost = [self.joint_names[k] for k in np.flatnonzero(~self._seen)]
         if self._any_unset:
             self._first_sight(f)
-        rel = self._rel
-        rel[:] = self._scratch
+        rel = self._scratch
+        # how far any joint turned since the previous frame (as received, held joints
+        # filled in): stillness while idle and while following
+        calm = self._turn(self._absolute[(t - 1) % n], f) * self.frame_rate <= \
+            self.config.still_deg_s
         if self._active is None:
-            self._learn_rest(f)
+            self._learn_rest(f, calm)
         self._absolute[t % n] = f
         self._buffer[t % n] = rel
         if self._turning is not None:
             self._buffer_f[t % n] = self._turning.push(rel)
-        _spring.step_all(rel, self._refs, self._wsums, self._offsets, self._still_cost,
-                         self._acc, self._d, self._reach, self._start, t, self._first_j,
-                         self._after, self._best_j, self._best_cost, self._end_cost,
-                         self._seen, self._joint_w)
-        res = self._detect(t) if self._active is None else self._follow(t, rel)
+        chosen = self._step(rel, t, self._after, *self._bound)
+        res = self._detect(t, chosen) if self._active is None else self._follow(t, calm)
         if lost:
             res.missing_joints = lost
         return res
@@ -442,11 +475,10 @@ class Monitor:
         self._absolute[t % n] = self._absolute[(t - 1) % n]
         return FrameResult(t, "missing")
 
-    def _learn_rest(self, f: np.ndarray) -> None:
+    def _learn_rest(self, f: np.ndarray, calm: bool) -> None:
         """Count frames held still; each `still_s` of them renews the rest pose."""
-        prev, self._prev = self._prev, f
-        fast = prev is None or _spring.largest_turn(prev, f) * self.frame_rate > \
-            self.config.still_deg_s
+        fast = not (self._prev_ok and calm)
+        self._prev_ok = True
         self._still = 0 if fast else self._still + 1
         self._raw[self._still % self._still_n] = f
         if self._still and self._still % self._still_n == 0:
@@ -457,14 +489,9 @@ class Monitor:
         rest = rest_pose(frames / np.linalg.norm(frames, axis=-1, keepdims=True))
         self._rest_conj = rest * CONJUGATE
 
-    def _detect(self, t: int) -> FrameResult:
-        best, best_ratio = -1, np.inf
-        for v in range(len(self.variants)):
-            if self._best_j[v] < 0:
-                continue
-            ratio = self._best_cost[v]
-            if ratio <= self._factor[v] and ratio < best_ratio:
-                best, best_ratio = v, ratio
+    def _detect(self, t: int, best: int) -> FrameResult:
+        """Variant `best` (from `_spring.step_all`; -1 none) has a match below its
+        threshold: follow it."""
         if best < 0:
             return FrameResult(t, "idle")
         a = self._offsets[best]
@@ -473,7 +500,7 @@ class Monitor:
         s = int(self._reach[a + self._best_j[best]]) - int(self._first_j[best])
         n = len(self._buffer)
         self._begin(best, max(self._after + 1, s, t - n + 1), t, t)
-        return self._result(t)
+        return self._result(t, self._aligners[best].end)
 
     def _begin(self, v: int, first: int, t: int, detected: int) -> None:
         """Follow variant `v` from stream frame `first`: replay the buffered frames."""
@@ -499,25 +526,25 @@ class Monitor:
         """The follower's frame of variant `v`: pose and turning, or the pose alone."""
         return frame if self._wide[v] else frame[: self.n_joints]
 
-    def _follow(self, t: int, rel: np.ndarray) -> FrameResult:
+    def _follow(self, t: int, calm: bool) -> FrameResult:
         v = self._active
         al = self._aligners[v]
-        al.push(self._frame_for(v, self._buffer_f[t % len(self._buffer_f)]))
+        j = al.push(self._frame_for(v, self._buffer_f[t % len(self._buffer_f)]))
         cfg = self.config
-        # a variant that fits clearly better from (about) the same start takes over
-        here = self._best_cost[v] if self._best_j[v] >= 0 else np.inf
-        for u in range(len(self.variants)):
-            same = self.variants[u][0] == self.variants[v][0]
-            if self.classifier is not None and not same:
-                continue  # with a classifier, it alone changes the action
-            if u != v and self._best_j[u] >= 0 and self._best_cost[u] < cfg.switch_ratio * here:
-                self._begin(u, self._first, t, self._detected)
-                v, al = u, self._aligners[u]
-                break
-        tmpl = self.templates[self.variants[v][0]]
+        # a variant that fits clearly better from (about) the same start takes over (no
+        # match: cost inf)
+        if self._rivals[v]:
+            cost = self._best_cost.tolist()
+            for u in self._rivals[v]:
+                if cost[u] < cfg.switch_ratio * cost[v]:
+                    self._begin(u, self._first, t, self._detected)
+                    v, al = u, self._aligners[u]
+                    j = al.end
+                    break
+        tmpl = self._tmpl_of[v]
         asked = self._asked
         if self.classifier is not None and asked < len(ASK_AT) and (
-                max(al.end, t - self._first) >= ASK_AT[asked] * tmpl.n_frames):
+                max(j, t - self._first) >= ASK_AT[asked] * tmpl.n_frames):
             # at once, half-way and three quarters: the classifier may correct the action
             # (early on, a squat and a sit to stand look alike; by three quarters the peak
             # pose is in); by the estimate or by the time followed, whichever comes first
@@ -525,28 +552,28 @@ class Monitor:
             if u != v:
                 self._begin(u, self._first, t, self._detected)
                 v, al = u, self._aligners[u]
-                tmpl = self.templates[self.variants[v][0]]
+                j = al.end
+                tmpl = self._tmpl_of[v]
             self._asked = asked + 1
-        n = len(self._absolute)
-        calm = _spring.largest_turn(self._absolute[(t - 1) % n], self._absolute[t % n]) * \
-            self.frame_rate <= cfg.still_deg_s
         self._calm = self._calm + 1 if calm else 0
-        if self._calm >= cfg.stall_s * self.frame_rate and al.end < self._stall_j[v]:
+        if self._calm >= self._stall_n and j < self._stall_j[v]:
             # halted before the peak: a new stance, not a repetition; stand there now
+            n = len(self._absolute)
             self._stop(t)
             self._rest_from(self._absolute[np.arange(t - self._calm + 1, t + 1) % n])
             return FrameResult(t, "idle")
         # abandon on the detector's view of this match (no backtrace per frame)
-        if self._best_cost.min() > cfg.abort_factor or (
+        if self._low[0] > cfg.abort_factor or (
                 t - self._first > cfg.max_length * tmpl.n_frames):
             self._stop(t)
             return FrameResult(t, "idle")
-        res = self._result(t)
-        self._settled = self._settled + 1 if tmpl.segments[al.end] == tmpl.segments[-1] else 0
+        res = self._result(t, j)
+        seg = self._seg_of[v]
+        self._settled = self._settled + 1 if seg[j] == seg[-1] else 0
         # back at rest: settled in the last segment, or nearly through and held still (an
         # estimate that lags on the way back may never reach the last segment)
-        need = cfg.settle_s * self.frame_rate
-        if self._settled >= need or (self._calm >= need and al.end >= cfg.end_progress * (
+        need = self._settle_n
+        if self._settled >= need or (self._calm >= need and j >= cfg.end_progress * (
                 tmpl.n_frames - 1)):
             res.event = self._event(t, al.alignment())
             self._stop(t)
@@ -566,18 +593,18 @@ class Monitor:
 
     def _stop(self, t: int) -> None:
         self._active = None
-        self._prev = None
+        self._prev_ok = False
         self._still = 0
         self._after = t
         self._d[:] = np.inf  # no path may reach back into this repetition
 
-    def _result(self, t: int) -> FrameResult:
+    def _result(self, t: int, j: int) -> FrameResult:
+        """The frame of the followed variant, matched to its reference frame `j`."""
         v = self._active
-        ti, side, _, _ = self.variants[v]
-        tmpl = self.templates[ti]
-        j = self._aligners[v].end
+        side = self.variants[v][1]
+        tmpl = self._tmpl_of[v]
         return FrameResult(t, "active", tmpl.action, side, j,
-                           tmpl.segment_names[tmpl.segments[j]], j / max(tmpl.n_frames - 1, 1))
+                           tmpl.segment_names[self._seg_of[v][j]], j / max(tmpl.n_frames - 1, 1))
 
     def _event(self, t: int, a) -> Repetition:
         v = self._active
@@ -667,9 +694,11 @@ def best_match_cost(template: Template, recording) -> float:
         wsum, offsets, first_j, end = np.array([w.sum()]), np.array([0, m]), np.array(
             [m - 1]), np.empty(1)
         seen = np.ones(ref.shape[1], dtype=np.bool_)
+        no_limit, low = np.full(1, np.inf), np.empty(1)
         for t in range(len(rel)):
-            _spring.step_all(np.ascontiguousarray(rel[t]), refs, wsum, offsets, ones, acc, d,
-                             length, start, t, first_j, -1, bj, bc, end, seen, w[None])
+            _spring.step_all(np.ascontiguousarray(rel[t]), t, -1, refs, wsum, offsets, ones,
+                             acc, d, length, start, first_j, bj, bc, end, seen, w[None],
+                             no_limit, low)
             best = min(best, bc[0])
     return float(best)
 
@@ -691,7 +720,7 @@ class SpringMonitor(Monitor):
         super().reset()
         self._cand = None  # (ratio, variant, start, end)
 
-    def _detect(self, t: int) -> FrameResult:
+    def _detect(self, t: int, best: int = -1) -> FrameResult:
         # the lowest complete match among those below their template's threshold
         v = int(np.argmin(np.where(self._end_cost <= self._factor, self._end_cost, np.inf)))
         ratio = self._end_cost[v]
