@@ -176,6 +176,14 @@ def test_sessions_study_run(tmp_path):
     assert set(subjects.onset_factor_squat) <= {0.4, 0.5, 0.6} and len(subjects) == 6
     assert (live / "figures" / "timeline.png").stat().st_size > 10_000
     assert len(pd.read_csv(live / "figures" / "timeline.csv")) > 1000
+    # templates for an app, each with its threshold chosen on the training subjects' sessions
+    from wooedtw.cli import main as cli
+    from wooedtw.live.templates import load_templates
+
+    out = tmp_path / "t.json"
+    assert cli(["templates", str(tmp_path / "results"), "squat", str(out), "--fold", "1",
+                "--thresholds", "--set", "detector=weighted"]) == 0
+    assert load_templates(out)[0][0].onset_factor in (0.4, 0.5, 0.6)
 
 
 def test_assessment_study_run(tmp_path):

@@ -139,6 +139,14 @@ def _parser() -> argparse.ArgumentParser:
     tp.add_argument("--assess", action="store_true",
                     help="also fit an assessor per action (correct / incorrect with "
                          "feedback) on the same subjects; needs results/<action>/incorrect")
+    tp.add_argument("--thresholds", action="store_true",
+                    help="choose each template's onset_factor (0.4, 0.5 or 0.6) on continuous "
+                         "sessions of the same subjects, as the live study does (about a "
+                         "minute); otherwise the monitor's default applies")
+    tp.add_argument("--set", dest="settings", type=_kv, action="append", default=[],
+                    metavar="KEY=VALUE",
+                    help="a MonitorConfig setting of the monitor the thresholds are chosen "
+                         "for (e.g. detector=weighted)")
 
     mo = sub.add_parser("monitor", help="follow a live stream: JSON lines per frame and event")
     mo.add_argument("templates", type=Path, help="templates JSON from 'wooedtw templates'")
@@ -352,13 +360,18 @@ def _sessions(args) -> int:
 
 
 def _templates(args) -> int:
+    from .live.monitor import MonitorConfig
     from .live.templates import save_templates
-    from .live.tools import assessors_of_study, templates_of_study
+    from .live.tools import assessors_of_study, templates_of_study, thresholds_of_study
     from .study.stages import say
 
     templates, clf = templates_of_study(args.results, args.actions, args.fold, args.mirror,
                                         args.iterations,
                                         tuple(args.turning) if args.turning else None)
+    if args.thresholds:
+        templates, _ = thresholds_of_study(
+            args.results, templates, clf, args.fold,
+            config=MonitorConfig.from_dict(dict(args.settings)), progress=say)
     assessors = (assessors_of_study(args.results, templates, args.fold, say)
                  if args.assess else [])
     save_templates(templates, args.out, clf, assessors)

@@ -157,23 +157,13 @@ def session_study(datasets: Mapping[str, Dataset], folds: Mapping[str, pd.DataFr
         train_subjects = train_subjects[::step][:max_train]
         clf = _subject_classifier(s, mine, datasets, folds)
 
-        def training_key(factors, mine=mine, clf=clf, train_subjects=train_subjects):
-            """Pooled F1 and mean label agreement on the training subjects' sessions."""
-            tmpl = [replace(t, onset_factor=f) for t, f in zip(mine, factors, strict=True)]
-            tot, agree = np.zeros(3), []
-            for x in train_subjects:
-                sess = session_of(x, [t.action for t in mine])
-                if set(sess.actions) != {t.action for t in mine}:
-                    continue  # a training subject who lacks one of these actions
-                act, seg, ev, _ = metrics.run(design(tmpl, monitor_cfg, clf), sess)
-                m, _ = metrics.match(sess, ev)
-                tot += (len(m), len(ev), len(sess.recordings))
-                agree.append(metrics.agreement(sess, act, seg))
-            f1 = 2 * tot[0] / (tot[1] + tot[2]) if tot[1] + tot[2] else 0.0
-            return round(f1, 9), float(np.mean(agree)) if agree else 0.0
-
-        chosen, best = choose_factors(len(mine), grid, monitor_cfg.onset_factor,
-                                      training_key, per_template)
+        train = [session_of(x, [t.action for t in mine]) for x in train_subjects]
+        # a training subject who lacks one of these actions is left out
+        train = [x for x in train if set(x.actions) == {t.action for t in mine}]
+        chosen, best = choose_factors(
+            len(mine), grid, monitor_cfg.onset_factor,
+            lambda f, mine=mine, clf=clf, train=train: threshold_key(
+                mine, f, train, monitor_cfg, clf, design), per_template)
         best_f1 = best[0]
         sess = session_of(s, actions)
         judges = {t.action: assessors[t.action, _fold_of(s, folds[t.action])]
@@ -236,6 +226,23 @@ def session_study(datasets: Mapping[str, Dataset], folds: Mapping[str, pd.DataFr
         **metrics.correctness(all_matches)}])
     return {"subjects": table, "matches": all_matches, "folds": per_fold,
             "summary": summary}
+
+
+def threshold_key(templates: Sequence[Template], factors: Sequence[float], sessions,
+                  config: MonitorConfig | None = None, classifier=None,
+                  design: type = Monitor) -> tuple[float, float]:
+    """How well `templates` with these `onset_factor` values do on `sessions`: the pooled
+    detection F1 (rounded to 9 digits, so that equal counts tie) and the mean label
+    agreement, higher better (the key of `choose_factors`)."""
+    tmpl = [replace(t, onset_factor=f) for t, f in zip(templates, factors, strict=True)]
+    tot, agree = np.zeros(3), []
+    for sess in sessions:
+        act, seg, ev, _ = metrics.run(design(tmpl, config, classifier), sess)
+        m, _ = metrics.match(sess, ev)
+        tot += (len(m), len(ev), len(sess.recordings))
+        agree.append(metrics.agreement(sess, act, seg))
+    f1 = 2 * tot[0] / (tot[1] + tot[2]) if tot[1] + tot[2] else 0.0
+    return round(f1, 9), float(np.mean(agree)) if agree else 0.0
 
 
 def choose_factors(n: int, grid: Sequence[float], start: float,

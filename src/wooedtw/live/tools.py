@@ -9,7 +9,9 @@ import pandas as pd
 
 from ..data.recording import load
 from .classify import ActionClassifier
-from .evaluate import fold_template
+from .evaluate import DEFAULT_GRID, choose_factors, fold_template, threshold_key
+from .monitor import MonitorConfig
+from .sessions import SessionConfig, make_session
 from .templates import Template, make_template
 
 
@@ -82,3 +84,41 @@ def assessors_of_study(results, templates: Sequence[Template], fold: str = "0",
         if progress is not None:
             progress(f"{t.action}: assessor fit on {len(subjects)} subjects")
     return out
+
+
+def thresholds_of_study(results, templates: Sequence[Template], classifier=None,
+                        fold: str = "0", grid: Sequence[float] = DEFAULT_GRID,
+                        session: SessionConfig | None = None,
+                        config: MonitorConfig | None = None, max_sessions: int = 10,
+                        progress=None) -> tuple[list[Template], tuple]:
+    """The templates with each one's `onset_factor` chosen from `grid` as the live study
+    does (`choose_factors`, one template at a time by the pooled F1, then the label
+    agreement): on continuous sessions (`make_session`) of the subjects the templates were
+    made from (fold `fold`'s training subjects, or all) who did every action, at most
+    `max_sessions` of them. Returns the templates and the chosen key (F1, agreement)."""
+    from dataclasses import replace
+
+    results = Path(results)
+    config = config or MonitorConfig()
+    datasets = {t.action: load(results / t.action / "dataset").renamed(t.action)
+                for t in templates}
+    subjects = None
+    for action, ds in datasets.items():
+        mine = set(ds.subjects)
+        if fold != "all":
+            table = pd.read_csv(results / action / "folds.csv", dtype={"subject": str})
+            mine = set(table[table.fold != int(fold)].subject)
+        subjects = mine if subjects is None else subjects & mine
+    subjects = sorted(subjects)
+    if not subjects:
+        raise ValueError("--thresholds: no subject of these templates did every action")
+    subjects = subjects[::max(1, len(subjects) // max_sessions)][:max_sessions]
+    sessions = [make_session(datasets, s, session or SessionConfig()) for s in subjects]
+    factors, key = choose_factors(
+        len(templates), grid, config.onset_factor,
+        lambda f: threshold_key(templates, f, sessions, config, classifier))
+    if progress is not None:
+        progress(f"thresholds on the sessions of {len(sessions)} subjects: "
+                 f"{', '.join(f'{t.action} {f}' for t, f in zip(templates, factors, strict=True))}"
+                 f" (F1 {key[0]:.3f}, label agreement {key[1]:.3f})")
+    return [replace(t, onset_factor=f) for t, f in zip(templates, factors, strict=True)], key
