@@ -22,6 +22,7 @@ from wooedtw.data.rotations import euler_to_wxyz
 from wooedtw.dtw.alignment import reference_layout
 from wooedtw.live import (
     Monitor,
+    MonitorConfig,
     SessionConfig,
     _spring,
     load_templates,
@@ -267,6 +268,50 @@ def test_a_pose_held_still_is_no_repetition(squats, squat_template):
     for f in down:
         mon.push(f)
     assert not mon.events
+
+
+def _stance_template() -> tuple:
+    """A template whose movement starts with a quick turn to 42 degrees (two joints) and
+    then rises slowly to 60 before returning: its onset frame (30 % of the way from rest)
+    lies before its stall point (45 % of the way to the peak frame), so a person who turns
+    quickly and then stands still there looks, for a while, like the movement begun."""
+    m = 150
+    angle = np.zeros(m)
+    angle[20:30] = np.linspace(0, 42, 10)
+    angle[30:80] = np.linspace(42, 60, 50)
+    angle[80:90] = 60
+    angle[90:130] = np.linspace(60, 0, 40)
+    euler = np.zeros((m, 3, 3))
+    euler[:, 0, 0] = angle
+    euler[:, 1, 0] = angle
+    ref = euler_to_wxyz(euler, "xyz")
+    seg = np.repeat(np.arange(5), [20, 60, 10, 40, 20])
+    t = wooedtw.live.Template("stance", ref, seg, tuple("abcde"), ("j0", "j1", "j2"),
+                              np.ones(3), 100.0)
+    return t, ref
+
+
+def test_a_turn_then_standing_still_before_the_peak_is_a_new_stance():
+    """A follower that halts before the template's peak while no joint turns (`stall_s`)
+    is dropped without an event and the held pose becomes the rest; without the rule
+    (stall_share 0) the same stream is followed through the whole hold."""
+    t, ref = _stance_template()
+    stream = np.concatenate([np.repeat(ref[:1], 150, axis=0), ref[:35],
+                             np.repeat(ref[34:35], 150, axis=0)])
+    hold = slice(150 + 35 + 60, len(stream))  # 0.6 s into the hold, and on
+    states = []
+    for share in (0.45, 0.0):
+        mon = Monitor([t], MonitorConfig(stall_share=share))
+        assert mon._first_j[0] < mon._stall_j[0] or share == 0.0
+        out = [mon.push(f) for f in stream]
+        assert any(o.state == "active" for o in out[150:150 + 35 + 10])  # detected
+        assert not mon.events
+        states.append({o.state for o in out[hold]})
+        if share:  # the held pose is the new rest: it is the identity against it
+            rel = np.empty((3, 4))
+            _spring.relative_frame(mon._rest_conj, ref[34], rel, np.ones(3, dtype=np.bool_))
+            np.testing.assert_allclose(np.abs(rel[:, 0]), 1.0, atol=1e-9)
+    assert states == [{"idle"}, {"active"}]
 
 
 def test_event_cost_of_the_trimmed_path_is_the_alignments_own(squats, squat_template):
