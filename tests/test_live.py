@@ -370,8 +370,11 @@ def test_templates_file_roundtrip_and_errors(tmp_path, squats, squat_template):
     assert back[0].onset_factor is None and back[1].onset_factor == 0.45
     np.testing.assert_array_equal(back[0].reference, squat_template.reference)
     np.testing.assert_array_equal(back[0].rest, squat_template.rest)
-    assert clf2.predict(squats.recordings[9].rotations) == clf.predict(
-        squats.recordings[9].rotations)
+    for r in squats.recordings[:6]:  # both models, the one for detection too
+        for early in (False, True):
+            assert clf2.predict(r.rotations[:60], early) == clf.predict(r.rotations[:60], early)
+    assert clf2.early is not None and clf2.early.early is None
+    np.testing.assert_array_equal(clf2.early.coef, clf.early.coef)
     doc = json.loads(path.read_text())
     doc["version"] = 99
     (tmp_path / "v.json").write_text(json.dumps(doc))
@@ -468,6 +471,16 @@ def test_classifier_tells_actions_apart(squats, rng):
     assert [clf.predict(q) for q in reps[12:]] == ["down"] * 6
     assert [clf.predict(raised(q)) for q in reps[12:]] == ["up"] * 6
 
+    def right(early, share):  # of the 12 held-out first windows, how many are named right
+        return sum(clf.predict(q[: len(q) // share], early=early) == "down" for q in
+                   reps[12:]) + sum(clf.predict(raised(q)[: len(q) // share], early=early)
+                                    == "up" for q in reps[12:])
+
+    # the model for detection beats the main one on a repetition's first quarter and
+    # fifth (mostly its rest), the window the monitor has when it detects
+    assert right(True, 4) >= 11 and right(True, 4) > right(False, 4)
+    assert right(True, 5) > right(False, 5)
+
 
 def test_classifier_files_before_the_peak_pose_still_load(squats):
     """A classifier written before the peak-pose features (no ``features`` key) reads
@@ -478,13 +491,14 @@ def test_classifier_files_before_the_peak_pose_still_load(squats):
     new = ActionClassifier.fit({"a": reps[:9], "b": [q[::-1] for q in reps[:9]]})
     assert new.coef.shape[1] == 9 * len(squats.joint_names)
     old = new.as_dict()
-    del old["features"]
+    del old["features"], old["early"]  # nor a model for detection
     k = len(squats.joint_names)
     old.update(mean=old["mean"][: 5 * k], scale=old["scale"][: 5 * k],
                coef=[row[: 5 * k] for row in old["coef"]])
     clf = ActionClassifier.from_dict(old)
     assert clf.version == 1 and classify.features(reps[0], 1).shape == (5 * k,)
     assert set(clf.probabilities(reps[0])) == {"a", "b"}
+    assert clf.early is None and clf.predict(reps[0], early=True) == clf.predict(reps[0])
     with pytest.raises(ValueError, match="features version 3"):
         ActionClassifier.from_dict({**new.as_dict(), "features": 3})
 

@@ -14,7 +14,12 @@ subject-grouped 5-fold accuracy on the three actions' recordings (whole and firs
 0.937 without it (C = 1), 0.972 with it (C = 0.1). It learns from whole repetitions and
 their first halves and thirds (`PREFIXES`), because the monitor asks it from the moment a
 repetition is detected: on the UI-PRMD sessions that halved the frames labelled with the
-wrong action (0.096 -> 0.050 of all frames, docs/live.md).
+wrong action (0.096 -> 0.050 of all frames, docs/live.md). At detection itself the monitor
+asks a second model (`early`), fit on first quarters and fifths (`EARLY_PREFIXES`): the
+window it sees then is mostly the rest before the movement, unlike any window the main
+model learnt from (UI-PRMD sessions: live label agreement 0.686 -> 0.706, every other
+figure the same). Training the main model on them too cost accuracy at the end (0.982 ->
+0.970).
 """
 
 from __future__ import annotations
@@ -28,6 +33,8 @@ FEATURES = 2
 #: shares of each training repetition the classifier learns from: the monitor asks it as
 #: soon as a repetition is detected (about a third in), half-way and at the end
 PREFIXES = (1.0, 0.5, 0.35)
+#: shares the model asked at detection (`ActionClassifier.early`) learns from
+EARLY_PREFIXES = (0.25, 0.2)
 
 
 def features(frames: np.ndarray, version: int = FEATURES) -> np.ndarray:
@@ -52,7 +59,8 @@ def features(frames: np.ndarray, version: int = FEATURES) -> np.ndarray:
 
 @dataclass(frozen=True)
 class ActionClassifier:
-    """Multinomial logistic regression on standardised `features` (inference in numpy)."""
+    """Multinomial logistic regression on standardised `features` (inference in numpy);
+    `early`, if set, is the model for the first call at detection (`predict(early=True)`)."""
 
     classes: tuple[str, ...]
     mean: np.ndarray
@@ -60,11 +68,15 @@ class ActionClassifier:
     coef: np.ndarray
     intercept: np.ndarray
     version: int = FEATURES
+    early: ActionClassifier | None = None
 
     @classmethod
     def fit(cls, repetitions: dict[str, list[np.ndarray]], c: float = 0.1,
-            seed: int = 1) -> ActionClassifier:
-        """From each action's training repetitions (frames (T, K, 4) each)."""
+            seed: int = 1, prefixes: tuple[float, ...] = PREFIXES,
+            early: tuple[float, ...] | None = EARLY_PREFIXES) -> ActionClassifier:
+        """From each action's training repetitions (frames (T, K, 4) each), learning from
+        their first `prefixes` shares; with `early`, also the model for detection, from
+        those shares."""
         from sklearn.linear_model import LogisticRegression
         from sklearn.preprocessing import StandardScaler
 
@@ -72,8 +84,8 @@ class ActionClassifier:
         if len(names) < 2:
             raise ValueError("classifier: needs repetitions of at least two actions")
         x = np.array([features(f[:max(2, int(len(f) * p))]) for a in names
-                      for f in repetitions[a] for p in PREFIXES])
-        y = np.array([i for i, a in enumerate(names) for _ in repetitions[a] for _ in PREFIXES])
+                      for f in repetitions[a] for p in prefixes])
+        y = np.array([i for i, a in enumerate(names) for _ in repetitions[a] for _ in prefixes])
         scaler = StandardScaler().fit(x)
         model = LogisticRegression(C=c, max_iter=2000, random_state=seed).fit(
             scaler.transform(x), y)
@@ -82,7 +94,8 @@ class ActionClassifier:
             coef = np.vstack([-coef[0] / 2, coef[0] / 2])
             intercept = np.array([-intercept[0] / 2, intercept[0] / 2])
         scale = np.where(scaler.scale_ > 0, scaler.scale_, 1.0)
-        return cls(names, scaler.mean_, scale, coef, intercept)
+        first = cls.fit(repetitions, c, seed, early, None) if early else None
+        return cls(names, scaler.mean_, scale, coef, intercept, early=first)
 
     def probabilities(self, frames: np.ndarray) -> dict[str, float]:
         z = (features(frames, self.version) - self.mean) / self.scale
@@ -91,19 +104,25 @@ class ActionClassifier:
         p /= p.sum()
         return dict(zip(self.classes, p.tolist(), strict=True))
 
-    def predict(self, frames: np.ndarray) -> str:
+    def predict(self, frames: np.ndarray, early: bool = False) -> str:
+        """The most probable action; with `early`, by the model for detection if there
+        is one."""
+        if early and self.early is not None:
+            return self.early.predict(frames)
         p = self.probabilities(frames)
         return max(p, key=p.get)
 
     def as_dict(self) -> dict:
+        extra = {} if self.early is None else {"early": self.early.as_dict()}
         return {"classes": list(self.classes), "mean": self.mean.tolist(),
                 "scale": self.scale.tolist(), "coef": self.coef.tolist(),
-                "intercept": self.intercept.tolist(), "features": self.version}
+                "intercept": self.intercept.tolist(), "features": self.version, **extra}
 
     @classmethod
     def from_dict(cls, d: dict) -> ActionClassifier:
         version = int(d.get("features", 1))  # files before the peak pose: version 1
         if version not in (1, 2):
             raise ValueError(f"classifier features version {version}, this reads 1 and 2")
+        early = cls.from_dict(d["early"]) if d.get("early") else None  # older files: none
         return cls(tuple(d["classes"]), np.asarray(d["mean"]), np.asarray(d["scale"]),
-                   np.asarray(d["coef"]), np.asarray(d["intercept"]), version)
+                   np.asarray(d["coef"]), np.asarray(d["intercept"]), version, early)

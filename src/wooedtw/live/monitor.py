@@ -22,7 +22,8 @@ Design (detect with SPRING, follow with the paper's aligner):
    progress of every frame. While it follows, a variant whose path from the same start
    fits clearly better (`switch_ratio`) takes over; with an `ActionClassifier`
    (`classify`), the classifier alone changes the action: as soon as the repetition is
-   detected (the rest-relative costs do not see how the arms are held throughout), again
+   detected (the rest-relative costs do not see how the arms are held throughout; its
+   model for detection, `ActionClassifier.early`, learnt from such short windows), again
    half-way and at three quarters (by the estimate or by the time followed, whichever
    comes first: a follower of the wrong action may never get half-way; early in a
    movement a squat and a sit-to-stand look alike) and at the end. A follower that halts
@@ -548,7 +549,8 @@ class Monitor:
             # at once, half-way and three quarters: the classifier may correct the action
             # (early on, a squat and a sit to stand look alike; by three quarters the peak
             # pose is in); by the estimate or by the time followed, whichever comes first
-            u = self._variant_of(self.classifier.predict(self._recent(self._first, t)), v)
+            u = self._variant_of(self.classifier.predict(self._recent(self._first, t),
+                                                         early=asked == 0), v)
             if u != v:
                 self._begin(u, self._first, t, self._detected)
                 v, al = u, self._aligners[u]
