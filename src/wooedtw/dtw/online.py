@@ -31,6 +31,23 @@ def _entry_point(dispatcher, args, key=None):
     return compiled.entry_point
 
 
+def bind_kernel(owner, name: str, dispatcher, key=None) -> None:
+    """Set ``owner.<name>`` to call numba `dispatcher`: on the first call through it
+    (which compiles or loads the kernel), then through its compiled entry point for the
+    types of that call's arguments, which must not change (`_entry_point`). With `key`,
+    an entry point another owner found under that key is taken at once."""
+    if key is not None and key in _ENTRY_POINTS:
+        setattr(owner, name, _ENTRY_POINTS[key])
+        return
+
+    def first_call(*args):
+        out = dispatcher(*args)
+        setattr(owner, name, _entry_point(dispatcher, args, key))
+        return out
+
+    setattr(owner, name, first_call)
+
+
 class OnlineAligner:
     """Align a growing input to a fixed reference, one frame per `push`.
 
@@ -100,8 +117,8 @@ class OnlineAligner:
                 f"got shape {self.reference_segments.shape}"
             )
         self._frame_shape = (self.n_joints, 4)
-        self._kernel = _ENTRY_POINTS.get(("push", self.dtype.str), self._compiled_push)
-        self._trace = _ENTRY_POINTS.get(("backtrace",), self._compiled_trace)
+        bind_kernel(self, "_kernel", K.push, ("push", self.dtype.str))
+        bind_kernel(self, "_trace", K.backtrace, ("backtrace",))
         # D and L of the newest two rows only (row i in slot i % 2), then scratch: the
         # recursion reads one row back and the backtrace reads the step codes, so older rows
         # of D and L would only stream through the caches and evict the reference and codes
@@ -152,18 +169,6 @@ class OnlineAligner:
         self.n_frames = i + 1
         self._end = j
         return j
-
-    def _compiled_push(self, f, *args):
-        """First push: compile (or load) the kernel, then call its compiled entry point
-        directly (see `_entry_point`)."""
-        j = K.push(f, *args)
-        self._kernel = _entry_point(K.push, (f, *args), ("push", self.dtype.str))
-        return j
-
-    def _compiled_trace(self, *args):
-        path = K.backtrace(*args)
-        self._trace = _entry_point(K.backtrace, args, ("backtrace",))
-        return path
 
     def _need_frames(self) -> None:
         if self.n_frames == 0:

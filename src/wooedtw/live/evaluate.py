@@ -152,9 +152,7 @@ def session_study(datasets: Mapping[str, Dataset], folds: Mapping[str, pd.DataFr
         mine = _subject_templates(s, actions, folds, templates)
         held = _held_out(s, folds)
         train_subjects = [x for x in subjects if x not in held]
-        # thresholds from at most `max_train` of them, spread deterministically
-        step = max(1, len(train_subjects) // max_train)
-        train_subjects = train_subjects[::step][:max_train]
+        train_subjects = spread(train_subjects, max_train)  # thresholds from these
         clf = _subject_classifier(s, mine, datasets, folds)
 
         train = [session_of(x, [t.action for t in mine]) for x in train_subjects]
@@ -226,6 +224,11 @@ def session_study(datasets: Mapping[str, Dataset], folds: Mapping[str, pd.DataFr
         **metrics.correctness(all_matches)}])
     return {"subjects": table, "matches": all_matches, "folds": per_fold,
             "summary": summary}
+
+
+def spread(items: Sequence, n: int) -> list:
+    """At most `n` of `items`, spread evenly and deterministically over them."""
+    return list(items)[::max(1, len(items) // n)][:n]
 
 
 def threshold_key(templates: Sequence[Template], factors: Sequence[float], sessions,

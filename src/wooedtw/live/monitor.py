@@ -51,7 +51,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..dtw.alignment import reference_layout
-from ..dtw.online import OnlineAligner, _entry_point
+from ..dtw.online import OnlineAligner, bind_kernel
 from ..settings import Settings
 from . import _spring
 from .templates import CONJUGATE, Template, relative, rest_pose
@@ -343,25 +343,10 @@ class Monitor:
         self._settle_n = self.config.settle_s * self.frame_rate
         # the kernels' compiled entry points, found on their first calls (skips numba's
         # per-call type resolution: about 1 us a frame for these arguments)
-        self._relative = self._first_relative
-        self._turn = self._first_turn
-        self._step = self._first_step
+        bind_kernel(self, "_relative", _spring.relative_frame)
+        bind_kernel(self, "_turn", _spring.largest_turn)
+        bind_kernel(self, "_step", _spring.step_all)
         self.reset()
-
-    def _first_relative(self, *args):
-        out = _spring.relative_frame(*args)
-        self._relative = _entry_point(_spring.relative_frame, args)
-        return out
-
-    def _first_turn(self, *args):
-        out = _spring.largest_turn(*args)
-        self._turn = _entry_point(_spring.largest_turn, args)
-        return out
-
-    def _first_step(self, *args):
-        out = _spring.step_all(*args)
-        self._step = _entry_point(_spring.step_all, args)
-        return out
 
     def reset(self) -> None:
         """Start a new stream (a new person or session): calibrate again."""
@@ -587,10 +572,9 @@ class Monitor:
 
     def _variant_of(self, action: str, current: int) -> int:
         """The variant of `action` that fits best now (the current one if it is one)."""
-        if self.templates[self.variants[current][0]].action == action:
+        if self._tmpl_of[current].action == action:
             return current
-        mine = [u for u, (ti, *_) in enumerate(self.variants)
-                if self.templates[ti].action == action]
+        mine = [u for u, t in enumerate(self._tmpl_of) if t.action == action]
         return min(mine, key=lambda u: self._best_cost[u])
 
     def _stop(self, t: int) -> None:
@@ -626,8 +610,7 @@ class Monitor:
             first = self._trimmed(v, a)
         path = a.path[a.path[:, 0] >= first - self._origin]
         mean = a.cost / max(a.length, 1) if first == self._origin else self._mean_cost(v, path)
-        ti, side, _, _ = self.variants[v]
-        tmpl = self.templates[ti]
+        side, tmpl = self.variants[v][1], self._tmpl_of[v]
         seg = np.asarray(tmpl.segments)
         labels = seg[path[:, 1]]
         spent = {}
@@ -735,8 +718,7 @@ class SpringMonitor(Monitor):
         self._cand = None
         if self.classifier is not None:
             v = self._variant_of(self.classifier.predict(self._recent(first, last)), v)
-        ti, side, _, _ = self.variants[v]
-        tmpl = self.templates[ti]
+        side, tmpl = self.variants[v][1], self._tmpl_of[v]
         n = last - first + 1
         ev = Repetition(tmpl.action, side, first, last, t, t, float(ratio), float(ratio),
                         n / self.frame_rate, n / tmpl.n_frames, {}, tmpl.reference_id)

@@ -9,7 +9,7 @@ import pandas as pd
 
 from ..data.recording import load
 from .classify import ActionClassifier
-from .evaluate import DEFAULT_GRID, choose_factors, fold_template, threshold_key
+from .evaluate import DEFAULT_GRID, choose_factors, fold_template, spread, threshold_key
 from .monitor import MonitorConfig
 from .sessions import SessionConfig, make_session
 from .templates import Template, make_template
@@ -58,6 +58,15 @@ def templates_of_study(results, actions: Sequence[str], fold: str = "0",
     return templates, clf
 
 
+def _made_from(results: Path, action: str, ds, fold: str) -> list[str]:
+    """The subjects a template of `action` is made from: fold `fold`'s training subjects
+    (``results/<action>/folds.csv``), or all of `ds` for ``fold='all'``."""
+    if fold == "all":
+        return list(ds.subjects)
+    table = pd.read_csv(results / action / "folds.csv", dtype={"subject": str})
+    return sorted(set(table[table.fold != int(fold)].subject))
+
+
 def assessors_of_study(results, templates: Sequence[Template], fold: str = "0",
                        progress=None) -> list:
     """An assessor per template whose action has incorrect executions in the study
@@ -75,10 +84,7 @@ def assessors_of_study(results, templates: Sequence[Template], fold: str = "0",
             raise ValueError(f"{bad_dir}: missing (run the assessment rules for "
                              f"{t.action} first, or leave out --assess)")
         ok = load(results / t.action / "dataset")
-        subjects = ok.subjects
-        if fold != "all":
-            table = pd.read_csv(results / t.action / "folds.csv", dtype={"subject": str})
-            subjects = sorted(set(table[table.fold != int(fold)].subject))
+        subjects = _made_from(results, t.action, ok, fold)
         out.append(fit_assessor(replace(t, path_weighting=True), ok, load(bad_dir),
                                 subjects))
         if progress is not None:
@@ -102,17 +108,11 @@ def thresholds_of_study(results, templates: Sequence[Template], classifier=None,
     config = config or MonitorConfig()
     datasets = {t.action: load(results / t.action / "dataset").renamed(t.action)
                 for t in templates}
-    subjects = None
-    for action, ds in datasets.items():
-        mine = set(ds.subjects)
-        if fold != "all":
-            table = pd.read_csv(results / action / "folds.csv", dtype={"subject": str})
-            mine = set(table[table.fold != int(fold)].subject)
-        subjects = mine if subjects is None else subjects & mine
-    subjects = sorted(subjects)
+    subjects = sorted(set.intersection(*(set(_made_from(results, a, ds, fold))
+                                         for a, ds in datasets.items())))
     if not subjects:
         raise ValueError("--thresholds: no subject of these templates did every action")
-    subjects = subjects[::max(1, len(subjects) // max_sessions)][:max_sessions]
+    subjects = spread(subjects, max_sessions)
     sessions = [make_session(datasets, s, session or SessionConfig()) for s in subjects]
     factors, key = choose_factors(
         len(templates), grid, config.onset_factor,
