@@ -32,7 +32,7 @@ scoring:
 latency:
   fold: 0
   repeats: 3
-  reference_frames: [100, 200, 400, 600]
+  reference_lengths: [100, 200, 400, 600]
 figures:
   example_fraction: 1.0
 # the live sessions of the same subjects, mixing correct and incorrect repetitions: the

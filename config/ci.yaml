@@ -21,6 +21,6 @@ scoring:
 latency:
   fold: 0
   repeats: 1
-  reference_frames: [100]
+  reference_lengths: [100]
 figures:
   example_fraction: 1.0

@@ -39,6 +39,6 @@ scoring:
 latency:
   fold: 0
   repeats: 3
-  reference_frames: [100, 200, 400, 600]
+  reference_lengths: [100, 200, 400, 600]
 figures:
   example_fraction: 1.0

@@ -18,6 +18,6 @@ scoring:
 latency:
   fold: 0
   repeats: 1
-  reference_frames: [100, 200]
+  reference_lengths: [100, 200]
 figures:
   example_fraction: 1.0

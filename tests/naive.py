@@ -98,3 +98,30 @@ def align_in_band(cost, window, path_weighting=False, rule="ratio"):
     end = int(np.argmin(last))
     path = backtrace(D, L, choice, n - 1, end, rule if path_weighting else "steps")
     return path, end, D[n - 1, end]
+
+
+def spring(cost, first_j=0):
+    """Subsequence DTW with a free start (SPRING), cell by cell, on a cost matrix (n, m):
+    D(t, j), the start S(t, j) and the stream frame A(t, j) at which the path reached
+    template frame `first_j` (-1 before). D(t, 0) = M(t, 0) (a path starts at every frame);
+    D(t, j) = M(t, j) + min of D(t-1, j-1), D(t-1, j), D(t, j-1), ties in that order."""
+    n, m = cost.shape
+    D = np.full((n, m), np.inf)
+    S = np.zeros((n, m), dtype=int)
+    A = np.full((n, m), -1)
+    for t in range(n):
+        D[t, 0], S[t, 0], A[t, 0] = cost[t, 0], t, (t if first_j == 0 else -1)
+        for j in range(1, m):
+            cands = []
+            if t > 0:
+                cands.append((D[t - 1, j - 1], S[t - 1, j - 1], A[t - 1, j - 1], True))
+                cands.append((D[t - 1, j], S[t - 1, j], A[t - 1, j], False))
+            cands.append((D[t, j - 1], S[t, j - 1], A[t, j - 1], True))
+            best = cands[0]
+            for c in cands[1:]:  # strictly smaller only: earlier candidates win ties
+                if c[0] < best[0]:
+                    best = c
+            D[t, j], S[t, j] = best[0] + cost[t, j], best[1]
+            # a path entering template frame first_j from frame first_j - 1 reaches it now
+            A[t, j] = t if (j == first_j and best[3]) else best[2]
+    return D, S, A

@@ -10,18 +10,18 @@ from scipy.spatial.transform import Rotation
 from sklearn.metrics import balanced_accuracy_score, confusion_matrix, roc_auc_score
 
 from wooedtw.assess import Assessor, FeatureMaker, LinearModel, align_repetition
-from wooedtw.assess.evaluate import (
+from wooedtw.data import synth
+from wooedtw.data.rotations import from_wxyz, to_wxyz
+from wooedtw.data.skeleton import SQUAT_SKELETON
+from wooedtw.live.repetition_features import free_features, rotvec_deg
+from wooedtw.live.template import Template, mirrored
+from wooedtw.study.assessment import (
     AssessmentConfig,
     assess_action,
     balanced_threshold,
     metrics_of,
     summarise,
 )
-from wooedtw.assess.features import free_features, rotvec_deg
-from wooedtw.data import synth
-from wooedtw.data.rotations import from_wxyz, to_wxyz
-from wooedtw.data.skeleton import SQUAT_SKELETON
-from wooedtw.live.templates import Template, mirrored
 from wooedtw.study.folds import make_folds
 
 
@@ -172,10 +172,11 @@ def test_threshold_and_metrics_agree_with_sklearn(rng):
 def test_assessment_protocol_on_synthetic_faults(squats):
     ok, bad = squats
     folds = make_folds(ok, 3, 1)
+    from wooedtw.study.layout import FoldWeights
     from wooedtw.study.scoring import choose_reference, training_ids
 
-    files = {f: (choose_reference(ok, training_ids(folds, f))[0], np.ones(19))
-             for f in range(3)}
+    plw = FoldWeights(np.ones(19), tuple(ok.joint_names), "plw")
+    files = {f: (choose_reference(ok, training_ids(folds, f))[0], plw) for f in range(3)}
     cfg = AssessmentConfig(personal=(1,), c_grid=(0.1,), feedback_sample=2)
     res = assess_action("squat", ok, bad, folds, files, cfg)
     pred = res["predictions"]
@@ -214,18 +215,19 @@ def test_assessor_json_round_trip_and_template_mismatch(squats):
     assert v1 == v2 and not v1.correct and v1.feedback
     small = Template(t.action, t.reference[:, :5], t.segments, t.segment_names,
                      t.joint_names[:5], t.weights[:5], t.frame_rate)
-    with pytest.raises(ValueError, match="do not fit the template"):
+    with pytest.raises(ValueError, match="do not fit the template|weights must be 5"):
         Assessor.from_dict(a.as_dict(), small, "file.json")
 
 
 def test_the_monitor_judges_each_repetition_it_reports(tmp_path, squats):
     from dataclasses import replace
 
-    from wooedtw.assess.evaluate import fit_assessor
-    from wooedtw.live import Monitor, SessionConfig, make_session, make_template, metrics
+    from wooedtw.live import Monitor, SessionConfig, make_session, make_template
+    from wooedtw.live.assessor import fit_assessor
     from wooedtw.live.monitor import MonitorConfig
     from wooedtw.live.stream import run_stream
     from wooedtw.live.templates import load_assessors, load_templates, save_templates
+    from wooedtw.study import live_metrics as metrics
 
     ok, bad = squats
     both = replace(ok, recordings=tuple(replace(r, correct=True) for r in ok)
@@ -242,8 +244,7 @@ def test_the_monitor_judges_each_repetition_it_reports(tmp_path, squats):
         if len(metrics.run(Monitor([tmpl], weighted), sess)[2]) >= 2:
             break
     assert set(sess.correct) == {True, False}  # the session mixes both
-    judge = fit_assessor(replace(tmpl, path_weighting=True), ok, bad, train,
-                         AssessmentConfig(c_grid=(0.1,)))
+    judge = fit_assessor(replace(tmpl, path_weighting=True), ok, bad, train, grid=(0.1,))
     mon = Monitor([tmpl], weighted, assessors={"squat": judge})
     _, _, events, _ = metrics.run(mon, sess)
     assert len(events) >= 2 and all(e.verdict is not None for e in events)
@@ -273,7 +274,7 @@ def test_the_monitor_judges_each_repetition_it_reports(tmp_path, squats):
 def test_stick_figures_keep_their_bones_and_the_gif_has_every_shown_frame(tmp_path, squats):
     from PIL import Image
 
-    from wooedtw.assess.animate import SKELETON_ENDS, SKELETON_OFFSETS, animate, synthetic_figure
+    from wooedtw.study.animate import SKELETON_ENDS, SKELETON_OFFSETS, animate, synthetic_figure
 
     ok, bad = squats
     rec, ref = bad.recordings[0], ok.recordings[0]

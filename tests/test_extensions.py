@@ -77,14 +77,14 @@ def test_multi_reference_aligner_follows_the_best_fitting_reference(rng):
         est = multi.push(f)
         for s in singles:
             s.push(f)
-        fits = [s.fit for s in singles]
+        fits = [s.normalized_distance for s in singles]
         assert multi.best == int(np.argmin(fits))
         assert est == singles[multi.best].end
-        np.testing.assert_array_equal(multi.fits, fits)
+        np.testing.assert_array_equal(multi.distances, fits)
         assert multi.segment() == segs[multi.best][est]
     assert multi.best == 1  # the input is a sped-up copy of reference 1
     a = wooedtw.align(q, refs[1], w, path_weighting=True)
-    assert singles[1].fit == pytest.approx(a.cost / (len(q) + a.end + 1), rel=1e-12)
+    assert singles[1].normalized_distance == pytest.approx(a.cost / (len(q) + a.end + 1), rel=1e-12)
     np.testing.assert_array_equal(multi.path(), a.path)
     multi.reset()
     assert multi.n_frames == 0
@@ -117,7 +117,7 @@ def test_score_fold_with_several_references_is_the_online_choice():
             bests.append((multi.end, ds[refs[3][multi.best]].n_frames))
             assert est[n - 1] == multi.end
         row = table[table.recording == rid].sort_values("fraction")
-        assert list(zip(row.end, row.reference_frames, strict=True)) == bests
+        assert list(zip(row.end, row.reference_length, strict=True)) == bests
 
 
 def test_pose_pca_scores_are_sklearns_and_the_cost_grows_with_their_distance(rng):

@@ -12,110 +12,45 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
-from conftest import random_rotations, smooth_motion
+from conftest import random_rotations
 
 import wooedtw
 from wooedtw.cli import main as cli
 from wooedtw.data import synth
 from wooedtw.data.recording import save
 from wooedtw.data.rotations import euler_to_wxyz
-from wooedtw.dtw.alignment import reference_layout
 from wooedtw.live import (
     Monitor,
     MonitorConfig,
     SessionConfig,
-    _spring,
+    _kernels,
     load_templates,
     make_session,
     make_template,
-    metrics,
     save_templates,
 )
 from wooedtw.live.classify import ActionClassifier
-from wooedtw.live.templates import mirrored, relative
+from wooedtw.live.template import mirrored, relative
+from wooedtw.study import live_metrics as metrics
 
 ROOT = Path(__file__).resolve().parents[1]
-
-
-def spring_costs(stream, template, first_j=None, weights=None, seen=None):
-    """D(t, m-1) of SPRING for every t, by the kernel (uniform weights unless given), the
-    start of that match and the frame at which it reached template frame `first_j`
-    (default m - 1); joints with `seen` False are not measured in any frame."""
-    m, k = template.shape[:2]
-    w = np.ones(k) if weights is None else np.asarray(weights, dtype=np.float64)
-    seen = np.ones(k, dtype=np.bool_) if seen is None else np.asarray(seen, dtype=np.bool_)
-    refs = reference_layout(template, w)
-    d = np.full(m, np.inf)
-    reach = np.full(m, -1, dtype=np.int64)
-    start = np.zeros(m, dtype=np.int64)
-    out, starts, reached = [], [], []
-    for t, f in enumerate(stream):
-        end = np.empty(1)
-        _spring.step_all(np.ascontiguousarray(f), t, -1, refs, np.array([w.sum()]),
-                         np.array([0, m]), np.ones(m), np.empty(m), d, reach, start,
-                         np.array([m - 1 if first_j is None else first_j]),
-                         np.empty(1, dtype=np.int64), np.empty(1), end, seen, w[None],
-                         np.full(1, np.inf), np.empty(1))
-        out.append(end[0])
-        starts.append(start[m - 1])
-        reached.append(reach[m - 1])
-    return np.array(out), np.array(starts), np.array(reached)
-
-
-@pytest.mark.parametrize(("n", "m"), [(25, 8), (12, 12), (6, 15), (1, 4)])
-def test_spring_is_the_best_dtw_over_all_starts(rng, n, m):
-    """D(t, m-1) = min over starts s <= t of the offline DTW cost of stream[s..t] against
-    the template, and the start the kernel reports attains it."""
-    stream = smooth_motion(rng, n, 3)
-    template = smooth_motion(rng, m, 3)
-    got, starts, _ = spring_costs(stream, template)
-    for t in range(n):
-        costs = [wooedtw.align(stream[s:t + 1], template, open_end=False).cost
-                 for s in range(t + 1)]
-        assert got[t] == pytest.approx(min(costs), rel=1e-12, abs=1e-12)
-        assert costs[starts[t]] == pytest.approx(min(costs), rel=1e-12, abs=1e-12)
-
-
-@pytest.mark.parametrize(("n", "m", "fj"), [(30, 10, 4), (20, 12, 0), (9, 15, 14)])
-def test_spring_reach_is_where_the_best_path_enters_first_j(rng, n, m, fj):
-    """The kernel's reach frame of the complete match ending at t is the stream frame of
-    the first cell on template frame `fj` of that match's optimal path (offline DTW of
-    stream[start..t], backtraced)."""
-    stream = smooth_motion(rng, n, 3)
-    template = smooth_motion(rng, m, 3)
-    _, starts, reached = spring_costs(stream, template, fj)
-    for t in range(n):
-        path = wooedtw.align(stream[starts[t]:t + 1], template, open_end=False).path
-        assert reached[t] == starts[t] + path[np.argmax(path[:, 1] == fj), 0]
 
 
 def test_relative_frame_matches_numpy(rng):
     rest, f = random_rotations(rng, 1, 7)[0], random_rotations(rng, 1, 7)[0]
     out = np.empty((7, 4))
     seen = np.ones(7, dtype=np.bool_)
-    assert _spring.relative_frame(rest * [1, -1, -1, -1], f * 3.0, out, seen) == 0
+    assert _kernels.relative_frame(rest * [1, -1, -1, -1], f * 3.0, out, seen) == 0
     np.testing.assert_allclose(out, relative(rest, f), atol=1e-12)  # unnormalised input
     held = out.copy()
     g = random_rotations(rng, 1, 7)[0]
     g[2] = np.nan
     g[5] = 0.0
-    assert _spring.relative_frame(rest * [1, -1, -1, -1], g, out, seen) == 2
+    assert _kernels.relative_frame(rest * [1, -1, -1, -1], g, out, seen) == 2
     assert list(np.flatnonzero(~seen)) == [2, 5]
     np.testing.assert_array_equal(out[[2, 5]], held[[2, 5]])  # held at the last good value
     np.testing.assert_allclose(out[[0, 1, 3, 4, 6]], relative(rest, g)[[0, 1, 3, 4, 6]],
                                atol=1e-12)
-
-
-def test_spring_leaves_unmeasured_joints_out_at_full_weight(rng):
-    """With joints not measured, the cost is that of the measured joints alone (template
-    and stream without them), scaled by the full weight over theirs."""
-    stream = smooth_motion(rng, 20, 5)
-    template = smooth_motion(rng, 9, 5)
-    w = np.array([0.5, 2.0, 1.0, 0.7, 1.3])
-    seen = np.array([True, False, True, True, False])
-    got, _, _ = spring_costs(stream, template, weights=w, seen=seen)
-    alone, _, _ = spring_costs(stream[:, seen], template[:, seen], weights=w[seen])
-    np.testing.assert_allclose(got, alone * w.sum() / w[seen].sum(), rtol=1e-12)
 
 
 def test_mirror_is_uiprmds_mirror_copy_and_an_involution(rng):
@@ -239,7 +174,7 @@ def test_a_templates_own_threshold_overrides_the_configs(squats, squat_template)
 def test_thresholds_are_chosen_one_template_at_a_time():
     """`choose_factors` finds each template's best value of a separable key with
     1 + n (grid - 1) evaluations, and keeps the start on a tie."""
-    from wooedtw.live.evaluate import choose_factors
+    from wooedtw.study.live_sessions import choose_factors
 
     target, calls = (0.4, 0.6, 0.5), []
 
@@ -302,14 +237,15 @@ def test_a_turn_then_standing_still_before_the_peak_is_a_new_stance():
     states = []
     for share in (0.45, 0.0):
         mon = Monitor([t], MonitorConfig(stall_share=share))
-        assert mon._first_j[0] < mon._stall_j[0] or share == 0.0
+        assert mon.detector.first_frames[0] < mon.detector.stall_frames[0] or share == 0.0
         out = [mon.push(f) for f in stream]
         assert any(o.state == "active" for o in out[150:150 + 35 + 10])  # detected
         assert not mon.events
         states.append({o.state for o in out[hold]})
         if share:  # the held pose is the new rest: it is the identity against it
             rel = np.empty((3, 4))
-            _spring.relative_frame(mon._rest_conj, ref[34], rel, np.ones(3, dtype=np.bool_))
+            _kernels.relative_frame(mon.rest.rest_conj, ref[34], rel,
+                                    np.ones(3, dtype=np.bool_))
             np.testing.assert_allclose(np.abs(rel[:, 0]), 1.0, atol=1e-9)
     assert states == [{"idle"}, {"active"}]
 
@@ -324,8 +260,8 @@ def test_event_cost_of_the_trimmed_path_is_the_alignments_own(squats, squat_temp
         if mon.push(f).event is not None:
             break
     assert len(mon.events) == 1 and not squat_template.path_weighting
-    a = mon._aligners[0].alignment()
-    assert mon._mean_cost(0, a.path) == pytest.approx(a.cost / a.length, rel=1e-9)
+    a = mon.follower.aligners[0].alignment()
+    assert mon.follower._mean_cost(0, a.path) == pytest.approx(a.cost / a.length, rel=1e-9)
 
 
 def test_missing_frames_are_counted_not_fatal(squats, squat_template):
@@ -348,7 +284,7 @@ def test_a_joint_lost_for_the_whole_stream_leaves_the_cost(squats, squat_templat
     and finds the same repetitions, the joint held and out of the detector's cost."""
     s = make_session({"squat": squats}, squats.subjects[1], SessionConfig(seed=4))
     mon = Monitor([squat_template])
-    k = int(np.argmax(mon._joint_w[0]))  # the joint the detector leans on most
+    k = int(np.argmax(mon.detector.weights[0]))  # the joint the detector leans on most
     lost = np.zeros((s.n_frames, len(squat_template.joint_names)), dtype=bool)
     lost[:, k] = True
     full = metrics.match(s, metrics.run(mon, s)[2])[0]
@@ -378,11 +314,36 @@ def test_templates_file_roundtrip_and_errors(tmp_path, squats, squat_template):
     doc = json.loads(path.read_text())
     doc["version"] = 99
     (tmp_path / "v.json").write_text(json.dumps(doc))
-    with pytest.raises(ValueError, match="templates format version 99, this reads version 1"):
+    with pytest.raises(ValueError, match="templates format version 99, this reads versions 1, 2"):
         load_templates(tmp_path / "v.json")
     (tmp_path / "x.json").write_text("{}")
     with pytest.raises(ValueError, match="not a wooedtw templates file"):
         load_templates(tmp_path / "x.json")
+
+
+def test_template_set_keeps_the_monitor_settings_and_reads_version_1(tmp_path, squat_template):
+    """The settings the onset factors were chosen under travel in the file, and the monitor
+    built from it runs with them (an override by name on top); a version 1 file (no
+    settings) loads with the defaults."""
+    from wooedtw.live import TemplateSet
+
+    cfg = MonitorConfig(detector="weighted", settle_s=0.4)
+    ts = TemplateSet((replace(squat_template, onset_factor=0.6),), monitor_config=cfg,
+                     onset_grid=(0.4, 0.5, 0.6), made_from={"fold": 1})
+    back = TemplateSet.load(ts.save(tmp_path / "t.json"))
+    assert back.monitor_config == cfg and back.onset_grid == (0.4, 0.5, 0.6)
+    assert back.made_from == {"fold": 1} and back.templates[0].onset_factor == 0.6
+    mon = back.monitor({"settle_s": 0.3})
+    assert mon.config.detector == "weighted" and mon.config.settle_s == 0.3
+    with pytest.raises(ValueError, match=r"--set\.settle_s: expected a number"):
+        back.monitor({"settle_s": "abc"}, "--set")
+    doc = json.loads((tmp_path / "t.json").read_text())
+    for key in ("monitor", "onset_grid", "made_from"):
+        doc.pop(key)
+    doc["version"] = 1
+    (tmp_path / "v1.json").write_text(json.dumps(doc))
+    old = TemplateSet.load(tmp_path / "v1.json")
+    assert old.monitor_config == MonitorConfig() and old.onset_grid is None
 
 
 @pytest.fixture(scope="module")
@@ -445,9 +406,9 @@ def test_monitor_cli_strict_and_bad_templates(stream_files, tmp_path, capsys):
     err = capsys.readouterr().err.strip().splitlines()
     assert err == ["error: line 4: 3 values, expected 76 (19 joints x 4)"]
     (tmp_path / "t.json").write_text(json.dumps({"format": "wooedtw-templates",
-                                                 "version": 2}))
+                                                 "version": 3}))
     assert cli(["monitor", str(tmp_path / "t.json"), str(bad)]) == 2
-    assert "version 2" in capsys.readouterr().err
+    assert "version 3" in capsys.readouterr().err
 
 
 def test_classifier_tells_actions_apart(squats, rng):
@@ -522,7 +483,7 @@ def test_a_turning_template_follows_on_pose_and_turning(tmp_path, squats, squat_
     # a session is followed on both halves and its repetitions found once each
     s = make_session({"squat": squats}, squats.subjects[0], SessionConfig(seed=2))
     mon = Monitor([replace(tt, mirror=False)])
-    assert mon._aligners[0].n_joints == 2 * k
+    assert mon.follower.aligners[0].n_joints == 2 * k
     action, segment, events, _ = metrics.run(mon, s)
     row = metrics.score(s, action, segment, events)
     assert row["recall"] >= 0.8 and row["precision"] >= 0.8, row

@@ -29,7 +29,7 @@ def test_online_equals_batch_for_every_prefix(rng, path_weighting, diagonal_weig
 
 def test_online_grows_and_resets(rng):
     q, r = random_rotations(rng, 300, 2), random_rotations(rng, 20, 2)
-    al = wooedtw.OnlineAligner(r)
+    al = wooedtw.OnlineAligner(r, path_weighting=True)
     est = [al.push(f) for f in q]  # past the initial capacity of 256
     a = wooedtw.align(q, r, path_weighting=True)
     np.testing.assert_array_equal(al.path(), a.path)
@@ -78,7 +78,7 @@ def test_sign_flips_and_scaling_change_nothing(n, m, seed, plw, oe):
 
 def test_push_rejects_bad_frames(rng):
     r = random_rotations(rng, 10, 3)
-    al = wooedtw.OnlineAligner(r)
+    al = wooedtw.OnlineAligner(r, path_weighting=True)
     with pytest.raises(ValueError, match=r"frame: expected shape \(3, 4\)"):
         al.push(np.ones((2, 4)))
     with pytest.raises(ValueError, match="frame: contains NaN or inf"):
@@ -123,11 +123,11 @@ def test_a_new_aligner_starts_with_the_compiled_entry_points(rng):
     """A new instance per repetition costs what a reset one does: it finds the kernels'
     entry points resolved by an earlier instance of the same precision."""
     ref, q = smooth_motion(rng, 40, 3), smooth_motion(rng, 30, 3)
-    first = wooedtw.OnlineAligner(ref)
+    first = wooedtw.OnlineAligner(ref, path_weighting=True)
     for f in q:
         first.push(f)
     first.path()
-    second = wooedtw.OnlineAligner(ref)
+    second = wooedtw.OnlineAligner(ref, path_weighting=True)
     assert second._kernel is first._kernel and second._trace is first._trace
     for f in q:
         second.push(f)

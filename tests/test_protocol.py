@@ -100,10 +100,10 @@ def test_scores_match_align_and_cover_the_protocol(small):
 def test_latency_table(small):
     ref = small.recordings[0].rotations
     table = measure(ref, [small.recordings[1].rotations], repeats=1,
-                    reference_frames=(50, 100))
+                    reference_lengths=(50, 100))
     assert set(table["measure"]) == {"update", "backtrace"}
     assert (table["median_us"] > 0).all()
-    assert list(table[table.fraction == 1.0].reference_frames)[-2:] == [50, 100]
+    assert list(table[table.fraction == 1.0].reference_length)[-2:] == [50, 100]
 
 
 def test_study_commands_end_to_end(tmp_path, capsys):

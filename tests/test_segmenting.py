@@ -18,14 +18,14 @@ from wooedtw.data import ingest, synth
 from wooedtw.data.recording import load, save
 from wooedtw.data.segmenting import (
     PLUGIN_GAIT_MARKERS,
-    PhaseThresholds,
+    PhaseRule,
     SegmentationError,
     SegmentSignal,
     phases_from_signal,
 )
 
 ROOT = Path(__file__).resolve().parents[1]
-EXACT = PhaseThresholds(smooth_frames=1, baseline_s=0.5)  # no smoothing: starts by hand
+EXACT = PhaseRule(smooth_frames=1, baseline_s=0.5)  # no smoothing: starts by hand
 
 
 def starts(seg):
@@ -53,8 +53,8 @@ def test_rule_finds_the_events_of_a_rise_by_hand():
 
 def test_a_drop_is_a_rise_upside_down():
     s = bump(base=900.0) + np.sin(np.arange(230)) * 0.3
-    rise = phases_from_signal(s, 100.0, PhaseThresholds(), "x", "rise")
-    drop = phases_from_signal(-s, 100.0, PhaseThresholds(), "x", "drop")
+    rise = phases_from_signal(s, 100.0, PhaseRule(), "x", "rise")
+    drop = phases_from_signal(-s, 100.0, PhaseRule(), "x", "drop")
     np.testing.assert_array_equal(rise, drop)
 
 
@@ -353,5 +353,5 @@ def test_workflow_checks_the_signal_before_any_job(tmp_path):
            "--directory", str(tmp_path), "--cores", "1", "--configfile", str(path), "-n"]
     res = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
     assert res.returncode != 0
-    assert "actions: raise: signal: name exactly one of markers, distance or angle" in (
+    assert "actions.raise: signal: name exactly one of markers, distance or angle" in (
         res.stderr + res.stdout)

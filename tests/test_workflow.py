@@ -182,7 +182,7 @@ def test_sessions_study_run(tmp_path):
 
     out = tmp_path / "t.json"
     assert cli(["templates", str(tmp_path / "results"), "squat", str(out), "--fold", "1",
-                "--thresholds", "--set", "detector=weighted"]) == 0
+                "--choose-onset", "--set", "detector=weighted"]) == 0
     assert load_templates(out)[0][0].onset_factor in (0.4, 0.5, 0.6)
 
 

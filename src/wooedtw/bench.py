@@ -110,7 +110,7 @@ def bench_online(m=600, k=19, n=600, repeats=5, seed=1):
             ("online update per frame, dtype=float32 (median)", fast)]
     # backtraces right after the push that reached the fraction, as a live user would call
     # them (D, L and step codes are then no longer in the core's caches)
-    lat = measure(ref, [query], repeats=4 * repeats, reference_frames=())
+    lat = measure(ref, [query], repeats=4 * repeats, reference_lengths=())
     back = lat[lat["measure"] == "backtrace"].set_index("fraction")["median_us"]
     for frac in (0.2, 0.6, 1.0):
         rows.append((f"backtrace at {frac:.0%} of the input", back[frac] * 1e-6))
@@ -186,7 +186,7 @@ def bench_batch(pairs=8, n=500, k=19, batch=12, fractions=20, repeats=3, seed=2)
         data.append((q, ref, _segments(n), _segments(n)))
     fr = np.arange(1, fractions + 1) / fractions
     weights = rng.uniform(0.9, 1.1, size=(batch, k))
-    ev = BatchEvaluator(data, fr)
+    ev = BatchEvaluator(data, fr, path_weighting=True)  # the paper's CMA-ES fitness
     ev.error(weights)  # compile
     t = _median_time(lambda: ev.error(weights), repeats)
     per_pair_weight = t / (pairs * batch)

@@ -127,26 +127,34 @@ def _parser() -> argparse.ArgumentParser:
     tp.add_argument("results", type=Path, help="the study's results folder (results/)")
     tp.add_argument("actions", nargs="+", help="actions (folders under results/)")
     tp.add_argument("out", type=Path, help="templates JSON to write")
-    tp.add_argument("--fold", default="0",
-                    help="fold whose reference and CMA-ES weights to take, or 'all' for a "
-                         "reference and weights from every subject (runs CMA-ES)")
+    made = tp.add_mutually_exclusive_group()
+    made.add_argument("--fold", type=int, default=0,
+                      help="fold whose reference and CMA-ES weights to take (default 0)")
+    made.add_argument("--all-subjects", action="store_true",
+                      help="a reference and weights from every subject instead (runs CMA-ES)")
+    tp.add_argument("--recursion", choices=["plain", "plw"], default="plain",
+                    help="the follower's recursion; its CMA-ES weights are the ones "
+                         "optimised for it (plain: the study's weights-cma-plain.json)")
     tp.add_argument("--mirror", nargs="*", default=[],
                     help="actions whose mirrored execution counts too (other leg or arm)")
-    tp.add_argument("--iterations", type=int, default=300, help="CMA-ES iterations (all)")
+    tp.add_argument("--iterations", type=int, default=300,
+                    help="CMA-ES iterations (--all-subjects)")
     tp.add_argument("--turning", nargs=2, type=float, metavar=("LAG_S", "GAIN"),
                     help="the follower also compares each joint's turning (the study's "
                          "weights-cma-turning-plain.json; e.g. 0.1 4)")
     tp.add_argument("--assess", action="store_true",
                     help="also fit an assessor per action (correct / incorrect with "
                          "feedback) on the same subjects; needs results/<action>/incorrect")
-    tp.add_argument("--thresholds", action="store_true",
-                    help="choose each template's onset_factor (0.4, 0.5 or 0.6) on continuous "
-                         "sessions of the same subjects, as the live study does (about a "
-                         "minute); otherwise the monitor's default applies")
+    tp.add_argument("--choose-onset", action="store_true",
+                    help="choose each template's onset_factor from --onset-grid on "
+                         "continuous sessions of the same subjects, as the live study does "
+                         "(about a minute); otherwise the monitor's default applies")
+    tp.add_argument("--onset-grid", type=float, nargs="+", default=[0.4, 0.5, 0.6],
+                    help="onset factors tried by --choose-onset (default 0.4 0.5 0.6)")
     tp.add_argument("--set", dest="settings", type=_kv, action="append", default=[],
                     metavar="KEY=VALUE",
-                    help="a MonitorConfig setting of the monitor the thresholds are chosen "
-                         "for (e.g. detector=weighted)")
+                    help="a MonitorConfig setting of the monitor the onset factors are "
+                         "chosen for (e.g. detector=weighted)")
 
     mo = sub.add_parser("monitor", help="follow a live stream: JSON lines per frame and event")
     mo.add_argument("templates", type=Path, help="templates JSON from 'wooedtw templates'")
@@ -155,7 +163,8 @@ def _parser() -> argparse.ArgumentParser:
     mo.add_argument("--strict", action="store_true",
                     help="stop with exit code 2 at a bad line instead of marking it missing")
     mo.add_argument("--set", dest="settings", type=_kv, action="append", default=[],
-                    metavar="KEY=VALUE", help="a MonitorConfig setting (JSON value)")
+                    metavar="KEY=VALUE", help="a MonitorConfig setting (JSON value) over "
+                                              "the one saved in the templates file")
 
     lv = sub.add_parser("live", help="the live-sessions study on a finished study's results")
     lv.add_argument("results", type=Path)
@@ -164,6 +173,9 @@ def _parser() -> argparse.ArgumentParser:
     lv.add_argument("--mirror", nargs="*", default=[])
     lv.add_argument("--turning", nargs=2, type=float, metavar=("LAG_S", "GAIN"),
                     help="followers on pose and turning (weights-cma-turning-plain.json)")
+    lv.add_argument("--recursion", choices=["plain", "plw"], default="plain",
+                    help="the follower's recursion, with the CMA-ES weights optimised for "
+                         "it (default plain: weights-cma-plain.json)")
 
     an = sub.add_parser("animate", help="GIF: a recording beside its reference under OE-DTW "
                                         "and WOOE-DTW, deviating joints in red")
@@ -193,7 +205,7 @@ def _synth(args) -> int:
     from .data.synth import SquatConfig, generate
     from .study.stages import _progress
 
-    cfg = SquatConfig.from_dict(dict(args.settings))
+    cfg = SquatConfig.from_dict(dict(args.settings), "--set")
     ds = generate(cfg, progress=_progress("synth"))
     save(ds, args.out)
     print(f"wrote {args.out}: {len(ds)} recordings of {len(ds.subjects)} subjects")
@@ -311,7 +323,7 @@ def _regress(args) -> int:
 
 
 def _animate(args) -> int:
-    from .assess.animate import animate_recording
+    from .study.animate import animate_recording
 
     out = animate_recording(args.results, args.action, args.recording, args.out, args.uiprmd,
                             deviation_deg=args.deviation, fps=args.fps)
@@ -340,14 +352,16 @@ def _info(args) -> int:
 
 
 def _sessions(args) -> int:
-    from .data.recording import atomic_write_csv, atomic_write_text, load
-    from .live.sessions import SessionConfig, make_session
+    from .data.files import atomic_write_csv, atomic_write_text
+    from .data.recording import load
+    from .data.sessions import SessionConfig, make_session
 
     datasets = {}
     for path in args.datasets:
         ds = load(path)
         datasets[ds.action if ds.action not in datasets else path.name] = ds
-    sess = make_session(datasets, args.subject, SessionConfig.from_dict(dict(args.settings)))
+    cfg = SessionConfig.from_dict(dict(args.settings), "--set")
+    sess = make_session(datasets, args.subject, cfg)
     args.out.mkdir(parents=True, exist_ok=True)
     flat = sess.stream().reshape(sess.n_frames, -1)  # unmeasured joints as nan
     atomic_write_text(args.out / "frames.csv",
@@ -362,33 +376,34 @@ def _sessions(args) -> int:
 def _templates(args) -> int:
     from .live.monitor import MonitorConfig
     from .live.templates import save_templates
-    from .live.tools import assessors_of_study, templates_of_study, thresholds_of_study
+    from .study.deploy import assessors_of_study, onset_factors_of_study, templates_of_study
     from .study.stages import say
 
-    templates, clf = templates_of_study(args.results, args.actions, args.fold, args.mirror,
+    fold = None if args.all_subjects else args.fold
+    config = MonitorConfig.from_dict(dict(args.settings), "--set")
+    templates, clf = templates_of_study(args.results, args.actions, fold, args.mirror,
                                         args.iterations,
-                                        tuple(args.turning) if args.turning else None)
-    if args.thresholds:
-        templates, _ = thresholds_of_study(
-            args.results, templates, clf, args.fold,
-            config=MonitorConfig.from_dict(dict(args.settings)), progress=say)
-    assessors = (assessors_of_study(args.results, templates, args.fold, say)
-                 if args.assess else [])
-    save_templates(templates, args.out, clf, assessors)
+                                        tuple(args.turning) if args.turning else None,
+                                        args.recursion)
+    if args.choose_onset:
+        templates, _ = onset_factors_of_study(
+            args.results, templates, clf, fold, tuple(args.onset_grid), config=config,
+            progress=say)
+    assessors = assessors_of_study(args.results, templates, fold, say) if args.assess else []
+    save_templates(templates, args.out, clf, assessors, config,
+                   tuple(args.onset_grid) if args.choose_onset else None,
+                   {"results": str(args.results), "fold": fold, "recursion": args.recursion})
     print(f"wrote {args.out}: {', '.join(t.action for t in templates)} "
-          f"({'fold ' + args.fold if args.fold != 'all' else 'all subjects'}"
+          f"({'all subjects' if fold is None else f'fold {fold}'}"
           f"{', with assessors' if assessors else ''})")
     return 0
 
 
 def _monitor(args) -> int:
-    from .live.monitor import Monitor, MonitorConfig
     from .live.stream import run_stream
-    from .live.templates import load_assessors, load_templates
+    from .live.templates import TemplateSet
 
-    templates, clf = load_templates(args.templates)
-    mon = Monitor(templates, MonitorConfig.from_dict(dict(args.settings)), clf,
-                  load_assessors(args.templates, templates))
+    mon = TemplateSet.load(args.templates).monitor(dict(args.settings), "--set")
     if args.input is None:
         run_stream(mon, sys.stdin, strict=args.strict)
     else:
@@ -401,11 +416,16 @@ def _monitor(args) -> int:
 
 
 def _live(args) -> int:
-    from .live.evaluate import run_files
+    from .study.layout import Results
+    from .study.live_sessions import run_files
     from .study.stages import say
 
-    tables = run_files(args.results, args.actions, args.out, args.mirror, progress=say,
-                       turning=tuple(args.turning) if args.turning else None)
+    layout = Results(args.results)
+    variants = {args.recursion} | ({"turning-plain"} if args.turning else set())
+    files = {a: layout.action_files(a, variants=sorted(variants)) for a in args.actions}
+    tables = run_files(files, args.out, args.mirror, progress=say,
+                       turning=tuple(args.turning) if args.turning else None,
+                       recursion=args.recursion)
     print(tables["summary"].T.to_string(header=False))
     return 0
 

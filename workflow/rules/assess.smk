@@ -8,7 +8,7 @@ rule assessment:
     output:
         summary=f"results/{ASSESSED}/summary.csv",
         folds=f"results/{ASSESSED}/folds.csv",
-        paired=f"results/{ASSESSED}/paired.csv",
+        paired=f"results/{ASSESSED}/paired_tests.csv",
         predictions=f"results/{ASSESSED}/predictions.csv",
         feedback=f"results/{ASSESSED}/feedback.csv",
         sample=f"results/{ASSESSED}/figures/feedback.csv",
@@ -79,7 +79,7 @@ rule publish_assessment:
     params:
         src=lambda wildcards, input: str(Path(input.summary).parent),
     shell:
-        "(mkdir -p {output} && for t in summary folds paired within_subject feedback"
+        "(mkdir -p {output} && for t in summary folds paired_tests within_subject feedback"
         " feedback_hits; do"
         " cp {params.src}/$t.csv {output}/; done && cp -r {params.src}/figures {output}/"
         " && for a in {input.animations}; do cp -r $a {output}/; done) 2> {log}"

@@ -2,6 +2,12 @@
 import sys
 from pathlib import Path
 
+from wooedtw.study.config import check_config
+from wooedtw.study.layout import Results
+
+# the results folder's layout (every path below comes from it)
+LAYOUT = Results("results")
+
 ACTIONS = [a["name"] for a in config["actions"]]
 ACTION_CONFIG = {a["name"]: a for a in config["actions"]}
 if len(ACTION_CONFIG) != len(ACTIONS):
@@ -21,19 +27,9 @@ FIGURES = [
 SIGNAL_ACTIONS = [a for a in ACTIONS if ACTION_CONFIG[a]["source"] == "ui-prmd"]
 
 
-def _check_signals():
-    """A signal the schema cannot judge (e.g. both markers and an angle) stops the run
-    before any job, naming the action."""
-    from wooedtw.data.segmenting import SegmentSignal
-
-    for name in SIGNAL_ACTIONS:
-        try:
-            SegmentSignal.from_dict(ACTION_CONFIG[name].get("signal"))
-        except ValueError as exc:
-            raise ValueError(f"actions: {name}: {exc}") from None
-
-
-_check_signals()
+# every settings section built once: a bad value stops the run here, before any job,
+# naming its key path (the schema has checked the rest)
+check_config(config)
 ABLATION = config["ablation"]
 SESSIONS = config["sessions"]["enabled"]
 LIVE = config["sessions"]["name"]
@@ -99,18 +95,17 @@ def band_tempo_figure(wildcards):
 
 
 def live_inputs(wildcards):
-    """What the sessions study reads of every action's finished study."""
+    """What the sessions study reads of every action's finished study (named inputs of
+    wooedtw.study.layout.ActionFiles, which the script reads back)."""
+    cfg = config["sessions"]
+    # the follower's weights (optimised for its recursion), the assessor's (the paper's)
+    variants = {cfg["recursion"]} | ({"plw"} if cfg["assess"] else set())
+    variants |= {"turning-plain"} if cfg["turning"] else set()
     files = {}
     for a in LIVE_ACTIONS:
-        files[f"{a}_dataset"] = f"results/{a}/dataset"
-        files[f"{a}_folds"] = f"results/{a}/folds.csv"
-        for k in FOLDS:
-            files[f"{a}_reference_{k}"] = f"results/{a}/fold-{k}/reference.json"
-            files[f"{a}_weights_{k}"] = f"results/{a}/fold-{k}/weights-cma.json"
-            if config["sessions"]["turning"]:
-                files[f"{a}_turning_{k}"] = f"results/{a}/fold-{k}/weights-cma-turning-plain.json"
-        if config["sessions"]["assess"]:
-            files[f"{a}_incorrect"] = f"results/{a}/incorrect"
+        files.update(
+            LAYOUT.action_files(a, FOLDS, sorted(variants), incorrect=cfg["assess"]).named()
+        )
     return files
 
 
@@ -132,12 +127,7 @@ def assessment_inputs(wildcards):
     """What the assessment study reads of every assessed action's finished study."""
     files = {}
     for a in ASSESS_ACTIONS:
-        files[f"{a}_incorrect"] = f"results/{a}/incorrect"
-        files[f"{a}_dataset"] = f"results/{a}/dataset"
-        files[f"{a}_folds"] = f"results/{a}/folds.csv"
-        for k in FOLDS:
-            files[f"{a}_reference_{k}"] = f"results/{a}/fold-{k}/reference.json"
-            files[f"{a}_weights_{k}"] = f"results/{a}/fold-{k}/weights-cma.json"
+        files.update(LAYOUT.action_files(a, FOLDS, incorrect=True).named())
     return files
 
 

@@ -35,6 +35,9 @@ rule live:
         session=config["sessions"]["session"],
         out=lambda wildcards, output: str(Path(output.summary).parent),
         monitor=config["sessions"]["monitor"],
+        onset_grid=config["sessions"]["onset_grid"],
+        spring_grid=config["sessions"]["spring_grid"],
+        recursion=config["sessions"]["recursion"],
         assess=config["sessions"]["assess"],
         turning=(
             [config["extensions"]["turning"]["lag_s"], config["extensions"]["turning"]["gain"]]

@@ -71,7 +71,7 @@ rule latency:
     params:
         fold=config["latency"]["fold"],
         repeats=config["latency"]["repeats"],
-        reference_frames=config["latency"]["reference_frames"],
+        reference_lengths=config["latency"]["reference_lengths"],
     script:
         "../scripts/latency.py"
 

@@ -33,8 +33,46 @@ properties:
           default: synthetic
         synth:
           type: object
-          description: Settings of the synthetic squat generator (wooedtw.data.synth.SquatConfig fields).
+          additionalProperties: false
+          description: "Settings of the synthetic squat generator (wooedtw.data.synth.SquatConfig; generated from it)."
           default: {}
+          properties:
+            n_subjects: {type: integer, default: 49, description: subjects}
+            n_recordings: {type: integer, default: 95, description: recordings; every subject has at least one}
+            frame_rate: {type: number, default: 120.0, description: frames per second}
+            seed: {type: integer, default: 20260517, description: seeds every random choice}
+            preparation_s: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [0.4, 1.0], description: standing before the descent}
+            down_s: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [0.9, 1.4], description: descent}
+            bottom_s: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [0.1, 0.6], description: hold at the bottom}
+            up_s: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [0.8, 1.3], description: ascent}
+            wrapup_s: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [0.3, 0.8], description: standing after the ascent}
+            tempo: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [0.75, 1.35], description: subject factor on all durations}
+            rep_jitter: {type: number, default: 0.12, description: relative sd of each duration per repetition}
+            depth: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [0.7, 1.0], description: subject's share of the full squat depth}
+            depth_jitter: {type: number, default: 0.04, description: relative sd of depth per repetition}
+            knee_deg: {type: number, default: 145.0, description: knee flexion at full depth}
+            hip_deg: {type: number, default: 125.0, description: hip flexion (thigh vs pelvis) at full depth}
+            pelvis_tilt_deg: {type: number, default: 35.0, description: forward tilt of the pelvis at full depth}
+            ankle_deg: {type: number, default: 30.0, description: ankle dorsiflexion at full depth}
+            spine_deg: {type: number, default: 18.0, description: spine and chest flexion at full depth (each)}
+            lean: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [0.7, 1.3], description: subject factor on trunk lean}
+            stance_deg: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [4.0, 18.0], description: hip abduction (stance width)}
+            toe_out_deg: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [0.0, 20.0], description: hip external rotation}
+            pause_probability: {type: number, default: 0.5, description: chance of a pause in each of descent and ascent}
+            pause_s: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [0.15, 0.6], description: pause length}
+            head_deg: {type: number, default: 30.0, description: amplitude of head motion unrelated to the squat}
+            hand_deg: {type: number, default: 70.0, description: amplitude of hand (wrist) motion unrelated to the squat}
+            sway_deg: {type: number, default: 1.5, description: postural sway of every joint}
+            noise_deg: {type: number, default: 0.7, description: sensor noise (sd of a random rotation per joint and frame)}
+            sign_flip_probability: {type: number, default: 0.3, description: chance that a joint's stream flips sign in places}
+            gap_probability: {type: number, default: 0.25, description: chance of an occlusion gap in a recording}
+            gap_frames: {type: array, items: {type: integer}, minItems: 2, maxItems: 2, default: [3, 12], description: gap length}
+            max_gap: {type: integer, default: 30, description: longest gap that is filled}
+            incorrect_reps: {type: integer, default: 2, description: incorrect repetitions per subject (correctness incorrect)}
+            shallow_share: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [0.35, 0.6], description: 'too shallow: share of own depth'}
+            valgus_deg: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [15.0, 30.0], description: 'knees cave in: thigh adduction at depth'}
+            heel_lift_deg: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [20.0, 35.0], description: 'heels lift: plantarflexion at depth'}
+            trunk_forward_deg: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [20.0, 35.0], description: trunk falls forward at depth}
         path:
           type: string
           description: Data folder (ui-prmd, bvh) or table file (table).
@@ -110,16 +148,17 @@ properties:
             turning:
               type: object
               additionalProperties: false
+              description: Each joint's turning over the last lag_s seconds, its angle times gain.
               properties:
-                lag_s: {type: number, exclusiveMinimum: 0, default: 0.1}
-                gain: {type: number, exclusiveMinimum: 0, default: 4.0}
+                lag_s: {type: number, exclusiveMinimum: 0, default: 0.1, description: Seconds over which a joint's turning is measured.}
+                gain: {type: number, exclusiveMinimum: 0, default: 4.0, description: Factor on the turning angle (its weight against the pose).}
                 joints: {type: array, items: {type: string}, description: Joints that get a turning pseudo-joint (default - all).}
         correctness:
           type: string
           enum: [correct, incorrect, both]
           description: Which executions to read (ui-prmd - its correct files, its incorrect ones, or both into one data set; synthetic - the generator's squats, its faulty ones, or both). Every recording then says whether it was done right.
           default: correct
-        thresholds:
+        phase_rule:
           type: object
           additionalProperties: false
           description: The event rule on the segment signal's excursion from rest (ui-prmd).
@@ -139,8 +178,44 @@ properties:
       name: {type: string, pattern: "^[A-Za-z0-9_-]+$", default: live, description: "Folder of its results (results/<name>/, published to <publish_dir>/<name>/)."}
       actions: {type: array, items: {type: string}, default: [], description: Actions strung into the sessions (default - all).}
       mirror: {type: array, items: {type: string}, default: [], description: Actions whose mirrored execution (other leg or arm) the monitor also recognises.}
-      session: {type: object, default: {}, description: wooedtw.live.SessionConfig settings (seed, sets_per_action, reps_per_set, idle lengths, restless_share, ...).}
-      monitor: {type: object, default: {}, description: wooedtw.live.MonitorConfig settings (onset, calibration_s, settle_s, ...); onset_factor is chosen on training subjects.}
+      session:
+        type: object
+        additionalProperties: false
+        description: "How sessions are strung together (wooedtw.data.sessions.SessionConfig; generated from it)."
+        default: {}
+        properties:
+          seed: {type: integer, default: 1, description: 'Seed of every random choice (order, set sizes, idle lengths and motion).'}
+          sets_per_action: {type: integer, default: 2, description: Sets of each action per session; sets are shuffled.}
+          reps_per_set: {type: array, items: {type: integer}, minItems: 2, maxItems: 2, default: [2, 4], description: Smallest and largest number of repetitions in a set.}
+          idle_within_set_s: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [0.5, 2.0], description: Ranges of the idle stretches between repetitions of a set and between sets.}
+          idle_between_sets_s: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [2.0, 5.0], description: Ranges of the idle stretches between repetitions of a set and between sets.}
+          lead_s: {type: number, default: 2.0, description: Still idle at the start and the end of a session.}
+          transition_s: {type: number, default: 0.3, description: Interpolation on the rotation group from one piece's last pose to the next one's first.}
+          restless_share: {type: number, default: 0.5, description: Share of the idle stretches (other than the lead) that are restless.}
+          sway_deg: {type: number, default: 1.0, description: 'Amplitude of the sway of still idle, per joint.'}
+          restless_deg: {type: number, default: 12.0, description: 'Amplitude of the slow perturbations of restless idle, trunk and arms.'}
+      monitor:
+        type: object
+        additionalProperties: false
+        description: "The monitor's settings (wooedtw.live.MonitorConfig; generated from it); each template's onset_factor is chosen from onset_grid on training subjects."
+        default: {}
+        properties:
+          calibration_s: {type: number, default: 1.0, description: Seconds at the start of the stream taken as the person's rest pose.}
+          onset: {type: number, default: 0.3, description: 'How far a match must reach into the template before the repetition counts as begun: the first template frame whose distance from the template''s rest pose is this share of its largest (the movement is under way).'}
+          onset_factor: {type: number, default: 0.5, description: 'Largest relative cost of that match: its accumulated cost over what a person standing still at rest would cost against the same template frames (0 a perfect match, 1 no better than not moving); a template''s own `Template.onset_factor` takes precedence.'}
+          switch_ratio: {type: number, default: 0.8, description: 'While following, another variant takes over if its relative cost from the same start is below this share of the followed one''s.'}
+          abort_factor: {type: number, default: 0.9, description: A followed repetition whose relative cost rises above this is abandoned without an event.}
+          settle_s: {type: number, default: 0.5, description: 'Seconds the estimate must stay in the last segment before the repetition ends (UI-PRMD''s wrap-up phases last 0.45-0.5 s, median; F1 0.834 at 0.15 s, 0.966 at 0.5 s on its sessions, docs/live.md).'}
+          end_progress: {type: number, default: 0.8, description: A repetition also ends when the estimate is past this share of the template and no joint has turned faster than `still_deg_s` for `settle_s` (the person is back at rest while the estimate lags behind).}
+          max_length: {type: number, default: 3.0, description: A repetition longer than this many times its template is abandoned.}
+          stall_s: {type: number, default: 0.4, description: 'A followed repetition is abandoned (no event) when no joint has turned faster than `still_deg_s` for `stall_s` seconds while the estimate is short of `stall_share` of the way to the template''s peak (the frame farthest from its rest): the person stands still in a new pose (a change of stance between exercises looks like a movement begun, but a repetition does not halt before its peak); the still pose becomes the rest pose.'}
+          stall_share: {type: number, default: 0.45, description: 'A followed repetition is abandoned (no event) when no joint has turned faster than `still_deg_s` for `stall_s` seconds while the estimate is short of `stall_share` of the way to the template''s peak (the frame farthest from its rest): the person stands still in a new pose (a change of stance between exercises looks like a movement begun, but a repetition does not halt before its peak); the still pose becomes the rest pose.'}
+          still_s: {type: number, default: 0.25, description: 'While no repetition is followed, every `still_s` seconds in which no joint turns faster than `still_deg_s` degrees per second make the mean pose of those seconds the new rest pose (people change how they stand between exercises).'}
+          still_deg_s: {type: number, default: 30.0, description: 'While no repetition is followed, every `still_s` seconds in which no joint turns faster than `still_deg_s` degrees per second make the mean pose of those seconds the new rest pose (people change how they stand between exercises).'}
+          detector: {type: string, default: movement, description: 'Joint weights of the detector: how far each joint moves in the template (''movement''), or that times the template''s own (CMA-ES) weights (''weighted''), for data whose templates carry large non-functional motion (the synthetic squats'' head and hands); on UI-PRMD ''movement'' detects better (docs/live.md).'}
+      recursion: {type: string, enum: [plain, plw], default: plain, description: "The follower's recursion - plain OE-DTW or path-length weighting - each with the CMA-ES weights optimised for it (weights-cma-plain.json, weights-cma.json)."}
+      onset_grid: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 1, default: [0.4, 0.5, 0.6], description: "The onset factors each template's is chosen from, on the training subjects' sessions (best pooled F1, then label agreement)."}
+      spring_grid: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 1, default: [0.2, 0.3, 0.4, 0.5, 0.6], description: "The thresholds plain SPRING's one threshold for all templates is chosen from."}
       turning: {type: boolean, default: false, description: "Followers on pose and turning (extensions.turning settings; each fold's CMA-ES weights of weights-cma-turning-plain.json, made here if missing); the detector stays on the pose."}
       assess: {type: boolean, default: false, description: "Sessions mix correct and incorrect repetitions (results/<action>/incorrect, as for the assessment study) and the monitor judges each one; the tables gain correctness accuracy on matched repetitions."}
   assessment:
@@ -155,7 +230,17 @@ properties:
       mirror: {type: array, items: {type: string}, default: [], description: Actions whose mirrored execution (other leg or arm) is aligned to the mirrored reference.}
       min_share: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.9, description: Share of the incorrect recordings that must be segmented; the rest are left out and named in the log and dataset.json.}
       axes: {type: object, default: {}, description: "Per action, words for a joint's x, y, z rotation components in feedback (default - UI-PRMD [abduction, flexion, rotation], synthetic [flexion, twist, abduction])."}
-      settings: {type: object, default: {}, description: wooedtw.assess.evaluate.AssessmentConfig settings (prefixes, personal, path_weighting, seed, feedback_sample, c_grid).}
+      settings:
+        type: object
+        additionalProperties: false
+        description: "Settings of the assessment study (wooedtw.study.assessment.AssessmentConfig; generated from it)."
+        default: {}
+        properties:
+          prefixes: {type: array, items: {type: number}, default: [0.5, 0.75], description: 'decide early, at these shares of a rep'}
+          personal: {type: array, items: {type: integer}, default: [1, 3], description: k correct repetitions of the person as reference}
+          seed: {type: integer, default: 1, description: which repetitions make a personal reference; the classifier's seed}
+          feedback_sample: {type: integer, default: 6, description: incorrect test repetitions per action in the feedback plot}
+          c_grid: {type: array, items: {type: number}, default: [0.01, 0.1, 1.0], description: 'logistic regressions'' C, by grouped CV on training'}
       animate: {type: integer, minimum: 0, default: 2, description: "GIFs per action (results/<name>/animations/) of the feedback-check sample: the recording beside its reference under OE-DTW and WOOE-DTW, deviating joints in red; 0 - none."}
   folds:
     type: object
@@ -182,23 +267,23 @@ properties:
         default: {lag_s: 0.1, gain: 4.0}
         description: The turning pseudo-joints (wooedtw.data.features.with_turning).
         properties:
-          lag_s: {type: number, exclusiveMinimum: 0, default: 0.1}
-          gain: {type: number, exclusiveMinimum: 0, default: 4.0}
+          lag_s: {type: number, exclusiveMinimum: 0, default: 0.1, description: Seconds over which a joint's turning is measured.}
+          gain: {type: number, exclusiveMinimum: 0, default: 4.0, description: Factor on the turning angle (its weight against the pose).}
       pca:
         type: object
         additionalProperties: false
         default: {components: 8}
         description: The PCA pose (wooedtw.data.features.PosePCA), fit per fold on the training recordings.
         properties:
-          components: {type: integer, minimum: 1, default: 8}
+          components: {type: integer, minimum: 1, default: 8, description: Principal components kept.}
       band:
         type: object
         additionalProperties: false
         default: {speed: 1.5, width: 0.05}
         description: The online band (wooedtw.Band) - tempo ratio allowed either way and slack as a share of the reference; the typical length is the fold's median training length.
         properties:
-          speed: {type: number, minimum: 1, default: 1.5}
-          width: {type: number, minimum: 0, default: 0.05}
+          speed: {type: number, minimum: 1, default: 1.5, description: Largest tempo ratio allowed either way.}
+          width: {type: number, minimum: 0, default: 0.05, description: Slack around the band as a share of the reference's frames.}
   reference:
     type: string
     description: Reference per fold - 'medoid' (smallest summed offline-DTW cost to the other training recordings), 'medoid-normalised' (each pair's cost divided by its path length, so short recordings are not favoured) or a recording id.
@@ -242,7 +327,7 @@ properties:
     properties:
       fold: {type: integer, minimum: 0, default: 0, description: Fold whose reference and test recordings are timed.}
       repeats: {type: integer, minimum: 1, default: 3, description: Repeats over the test recordings.}
-      reference_frames:
+      reference_lengths:
         type: array
         items: {type: integer, minimum: 2}
         description: Reference lengths of the update-vs-length curve.

@@ -3,7 +3,7 @@
 from typing import TYPE_CHECKING
 
 from wooedtw import study
-from wooedtw.assess.animate import animate_sample
+from wooedtw.study.animate import animate_sample
 
 if TYPE_CHECKING:  # injected by Snakemake at run time
     from snakemake.script import snakemake

@@ -3,12 +3,13 @@
 from typing import TYPE_CHECKING
 
 from wooedtw import study
-from wooedtw.assess.evaluate import run_files
+from wooedtw.study.assessment import run_files
+from wooedtw.study.layout import ActionFiles
 
 if TYPE_CHECKING:  # injected by Snakemake at run time
     from snakemake.script import snakemake
 
 with study.log_to(snakemake.log[0]):
-    run_files("results", snakemake.params.actions, snakemake.params.out,
-              snakemake.params.mirror, snakemake.params.settings, snakemake.params.axes,
-              progress=study.say)
+    files = {a: ActionFiles.from_named(snakemake.input, a) for a in snakemake.params.actions}
+    run_files(files, snakemake.params.out, snakemake.params.mirror, snakemake.params.settings,
+              snakemake.params.axes, progress=study.say)

@@ -11,4 +11,4 @@ with study.log_to(snakemake.log[0]):
     study.latency(snakemake.input.dataset, snakemake.input.folds, snakemake.params.fold,
                   snakemake.input.reference, snakemake.output.latency,
                   snakemake.input.weights, snakemake.params.repeats,
-                  snakemake.params.reference_frames)
+                  snakemake.params.reference_lengths)

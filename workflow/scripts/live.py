@@ -3,13 +3,14 @@
 from typing import TYPE_CHECKING
 
 from wooedtw import study
-from wooedtw.live.evaluate import run_files
+from wooedtw.study.layout import ActionFiles
+from wooedtw.study.live_sessions import run_files
 
 if TYPE_CHECKING:  # injected by Snakemake at run time
     from snakemake.script import snakemake
 
 with study.log_to(snakemake.log[0]):
-    run_files("results", snakemake.params.actions, snakemake.params.out, snakemake.params.mirror,
-              snakemake.params.session, snakemake.params.monitor, progress=study.say,
-              assess=snakemake.params.assess,
-              turning=tuple(snakemake.params.turning) if snakemake.params.turning else None)
+    files = {a: ActionFiles.from_named(snakemake.input, a) for a in snakemake.params.actions}
+    p = snakemake.params
+    run_files(files, p.out, p.mirror, p.session, p.monitor, p.onset_grid, p.spring_grid,
+              study.say, p.assess, tuple(p.turning) if p.turning else None, p.recursion)

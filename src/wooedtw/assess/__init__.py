@@ -1,12 +1,16 @@
-"""Movement assessment: is a repetition correct, how sure, and what went wrong where.
+"""The assessor's public names, kept where code written before the layers found them.
 
-`Assessor` judges one repetition from its alignment to a template (`features`), fit on
-training subjects; `evaluate` is the study (correct vs incorrect on test subjects, with
-the baselines and the personal-reference variant).
+The assessor is an app component and lives in `wooedtw.live` (`live.assessor`,
+`live.repetition_features`); the assessment study is `wooedtw.study.assessment`.
 """
 
-from .features import FeatureMaker, align_repetition, feature_names, free_features
-from .model import Assessor, Deviation, LinearModel, Verdict
+from ..live.assessor import Assessor, Deviation, LinearModel, Verdict
+from ..live.repetition_features import (
+    FeatureMaker,
+    align_repetition,
+    feature_names,
+    free_features,
+)
 
 __all__ = ["Assessor", "Deviation", "FeatureMaker", "LinearModel", "Verdict",
            "align_repetition", "feature_names", "free_features"]

@@ -19,7 +19,7 @@ from .recording import Dataset, Recording, segments_from_starts
 from .rotations import euler_to_wxyz, fill_gaps, fill_missing, relative_to_first, runs
 from .segmenting import (
     PLUGIN_GAIT_MARKERS,
-    PhaseThresholds,
+    PhaseRule,
     SegmentationError,
     SegmentSignal,
     choose_direction,
@@ -28,7 +28,7 @@ from .segmenting import (
 )
 from .skeleton import SQUAT_SEGMENTS
 
-__all__ = ["KINECT_18", "KINECT_JOINTS", "PLUGIN_GAIT_MARKERS", "PhaseThresholds",
+__all__ = ["KINECT_18", "KINECT_JOINTS", "PLUGIN_GAIT_MARKERS", "PhaseRule",
            "SegmentSignal", "UIPRMD_19", "UIPRMD_SEGMENTS", "UIPRMDOptions", "read_bvh",
            "read_bvh_folder", "read_table", "read_uiprmd", "uiprmd_folder"]
 
@@ -84,10 +84,10 @@ UIPRMD_ACTIONS = {"m01": "deep squat", "m02": "hurdle step", "m03": "inline lung
 _NAME = re.compile(r"^(m\d\d)_(s\d\d)_(e\d\d)_angles(_inc)?\.txt(\.gz)?$")
 
 
-def phases_from_height(height: np.ndarray, frame_rate: float, thresholds: PhaseThresholds,
+def phases_from_height(height: np.ndarray, frame_rate: float, rule: PhaseRule,
                        where: str) -> np.ndarray:
     """Five segment indices per frame from a dropping height (the pelvis rule)."""
-    return phases_from_signal(height, frame_rate, thresholds, where, "drop")
+    return phases_from_signal(height, frame_rate, rule, where, "drop")
 
 
 def _read_table(path: Path, columns: int) -> np.ndarray:
@@ -143,7 +143,7 @@ class UIPRMDOptions:
     ``_inc``), ``both`` the two into one data set; each recording says which in
     `Recording.correct`.
 
-    Segments: from `signal` (default: the pelvis height) by the event rule `thresholds`.
+    Segments: from `signal` (default: the pelvis height) by the event rule `phase_rule`.
     A recording whose signal gives no segments is refused; `min_share` is the share of
     recordings that must be segmented for the data set to be made without them (1.0:
     every one), and `report` (of `read_uiprmd`) hears of each one left out.
@@ -154,7 +154,7 @@ class UIPRMDOptions:
     euler: str = "YXZ"
     frame_rate: float = 100.0
     max_gap: int = 30
-    thresholds: PhaseThresholds = field(default_factory=PhaseThresholds)
+    phase_rule: PhaseRule = field(default_factory=PhaseRule)
     segment_names: tuple[str, ...] = SQUAT_SEGMENTS
     signal: SegmentSignal = field(default_factory=lambda: SegmentSignal.preset("pelvis"))
     min_share: float = 1.0
@@ -266,7 +266,7 @@ def read_uiprmd(folder: str | Path, options: UIPRMDOptions | None = None,
         raise ValueError("segment_names: the segment rule labels exactly 5 segments")
     if not 0 < opt.min_share <= 1:
         raise ValueError(f"min_share: must be in (0, 1], got {opt.min_share}")
-    opt.thresholds.check()
+    opt.phase_rule.check()
     sig = opt.signal
     sig.check()
     sig.check_names(marker_names, angle_names)
@@ -302,17 +302,17 @@ def read_uiprmd(folder: str | Path, options: UIPRMDOptions | None = None,
     direction = sig.direction
     if direction == "auto":  # one direction for the whole data set, never per recording
         direction = choose_direction([_livelier(r[5], opt) for r in read], opt.frame_rate,
-                                     opt.thresholds)
+                                     opt.phase_rule)
     recs, refused = [], []
     for rid, subject, path, pos_path, q, signals, held, correct in read:
         k = 0
         if len(signals) == 2:  # side 'either': the side that moves further
-            moved = [np.nan_to_num(excursion(s, opt.frame_rate, opt.thresholds, direction),
+            moved = [np.nan_to_num(excursion(s, opt.frame_rate, opt.phase_rule, direction),
                                    nan=-np.inf) for s in signals]
             k = int(moved[1] > moved[0])
         source = pos_path if sides[k].kind != "angle" else path
         try:
-            seg = phases_from_signal(signals[k], opt.frame_rate, opt.thresholds,
+            seg = phases_from_signal(signals[k], opt.frame_rate, opt.phase_rule,
                                      str(source), direction, sig.smallest_range, sig.unit)
         except SegmentationError as exc:
             refused.append((rid, exc))
@@ -357,8 +357,8 @@ def _uiprmd_rotations(raw, pos, cols, opt: UIPRMDOptions, path):
 def _livelier(signals, opt):
     """Of a recording's signals (one per side), the one that moves more either way."""
     def moved(x):
-        return np.nan_to_num(excursion(x, opt.frame_rate, opt.thresholds, "rise")
-                             + excursion(x, opt.frame_rate, opt.thresholds, "drop"),
+        return np.nan_to_num(excursion(x, opt.frame_rate, opt.phase_rule, "rise")
+                             + excursion(x, opt.frame_rate, opt.phase_rule, "drop"),
                              nan=-np.inf)
 
     return max(signals, key=moved)

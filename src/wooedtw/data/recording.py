@@ -26,13 +26,14 @@ from __future__ import annotations
 import json
 import os
 import shutil
-import tempfile
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
+
+from .files import temporary_folder
 
 FORMAT = "wooedtw-dataset"
 VERSION = 1
@@ -179,34 +180,10 @@ def validate(ds: Dataset, where: str = "dataset") -> None:
                              f"expected {rot.shape[:2]}")
 
 
-def _atomic_write(path: Path, write) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    os.close(fd)
-    try:
-        write(tmp)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-
-
-def atomic_write_text(path: str | os.PathLike, text: str) -> None:
-    """Write `text` to `path` via a temporary file and a rename."""
-    _atomic_write(Path(path), lambda tmp: Path(tmp).write_text(text))
-
-
-def atomic_write_csv(path: str | os.PathLike, frame: pd.DataFrame) -> None:
-    """Write a table to CSV via a temporary file and a rename."""
-    _atomic_write(Path(path), lambda tmp: frame.to_csv(tmp, index=False))
-
-
 def save(ds: Dataset, folder: str | os.PathLike) -> Path:
     """Write a data set to `folder` atomically (replacing an existing one)."""
     folder = Path(folder)
-    folder.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(dir=folder.parent, prefix=f".{folder.name}.", suffix=".tmp"))
+    tmp = temporary_folder(folder)
     try:
         (tmp / "recordings").mkdir()
         for r in ds.recordings:

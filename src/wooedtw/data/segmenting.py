@@ -10,7 +10,7 @@ independent ground truth:
 - ``distance``: the distance between two markers, in millimetres;
 - ``angle``: one Euler component of a segment of the angle files, in degrees (unwrapped).
 
-The **event rule** (`PhaseThresholds`) reads the signal's excursion from its resting value
+The **event rule** (`PhaseRule`) reads the signal's excursion from its resting value
 at the start: leave the rest (`leave` of the way to the extreme), reach the extreme
 (`bottom`), hold, return, back at rest; for a signal that drops (pelvis in a squat) or one
 that rises (a toe in a leg raise). ``side: either`` takes, per recording, whichever of the
@@ -49,7 +49,7 @@ _COMPONENTS = {"Y": 0, "X": 1, "Z": 2}  # UI-PRMD angle triples are (Y, X, Z)
 
 
 @dataclass(frozen=True)
-class PhaseThresholds:
+class PhaseRule:
     """The event rule on a signal's excursion from rest.
 
     With ``e = (rest - s) / (rest - extreme)`` for a dropping signal s (``(s - rest) /
@@ -66,7 +66,7 @@ class PhaseThresholds:
 
     def check(self) -> None:
         if not 0 < self.leave < self.bottom < 1:
-            raise ValueError(f"thresholds: need 0 < leave < bottom < 1, got leave="
+            raise ValueError(f"phase_rule: need 0 < leave < bottom < 1, got leave="
                              f"{self.leave}, bottom={self.bottom}")
 
 
@@ -271,32 +271,32 @@ class SegmentSignal:
         return d
 
 
-def _smoothed(signal: np.ndarray, thresholds: PhaseThresholds) -> np.ndarray | None:
+def _smoothed(signal: np.ndarray, rule: PhaseRule) -> np.ndarray | None:
     h = pd.Series(signal).interpolate(limit_direction="both").to_numpy()
     if not np.isfinite(h).all():
         return None
-    if thresholds.smooth_frames > 1:
-        h = pd.Series(h).rolling(thresholds.smooth_frames, center=True,
+    if rule.smooth_frames > 1:
+        h = pd.Series(h).rolling(rule.smooth_frames, center=True,
                                  min_periods=1).mean().to_numpy()
     return h
 
 
-def _rest(h: np.ndarray, frame_rate: float, thresholds: PhaseThresholds) -> float:
+def _rest(h: np.ndarray, frame_rate: float, rule: PhaseRule) -> float:
     """The rest value: median of the first `baseline_s` seconds (at least one frame)."""
-    return float(np.median(h[:max(1, int(round(thresholds.baseline_s * frame_rate)))]))
+    return float(np.median(h[:max(1, int(round(rule.baseline_s * frame_rate)))]))
 
 
-def excursion(signal: np.ndarray, frame_rate: float, thresholds: PhaseThresholds,
+def excursion(signal: np.ndarray, frame_rate: float, rule: PhaseRule,
               direction: str) -> float:
     """How far `signal` moves from its rest at the start in `direction` ('drop' or 'rise'),
     after the rule's gap filling and smoothing; NaN if it has no usable frame."""
-    h = _smoothed(-signal if direction == "rise" else signal, thresholds)
+    h = _smoothed(-signal if direction == "rise" else signal, rule)
     if h is None:
         return float("nan")
-    return _rest(h, frame_rate, thresholds) - float(h.min())
+    return _rest(h, frame_rate, rule) - float(h.min())
 
 
-def phases_from_signal(signal: np.ndarray, frame_rate: float, thresholds: PhaseThresholds,
+def phases_from_signal(signal: np.ndarray, frame_rate: float, rule: PhaseRule,
                        where: str, direction: str = "drop", min_range: float = 0.0,
                        unit: str = "mm") -> np.ndarray:
     """Five segment indices per frame from a signal (NaN = missing frame).
@@ -308,14 +308,14 @@ def phases_from_signal(signal: np.ndarray, frame_rate: float, thresholds: PhaseT
         `direction`, is already `leave` of the way at its first frame, or is still beyond
         `bottom` at its last.
     """
-    thresholds.check()
+    rule.check()
     if direction not in ("drop", "rise"):
         raise ValueError(f"direction: {direction!r} is not drop or rise")
     # a rising signal is a dropping one upside down: one code path, the same arithmetic
-    h = _smoothed(-signal if direction == "rise" else signal, thresholds)
+    h = _smoothed(-signal if direction == "rise" else signal, rule)
     if h is None:
         raise SegmentationError(where, "no usable frame of the segment signal")
-    standing = _rest(h, frame_rate, thresholds)
+    standing = _rest(h, frame_rate, rule)
     low = float(h.min())
     moved = standing - low
     verb = "rises" if direction == "rise" else "drops"
@@ -324,14 +324,14 @@ def phases_from_signal(signal: np.ndarray, frame_rate: float, thresholds: PhaseT
             where, f"{verb} only {max(moved, 0.0):.1f} {unit} from rest (min_range "
                    f"{min_range:g} {unit})", max(moved, 0.0))
     drop = (standing - h) / moved
-    if drop[0] >= thresholds.leave:
+    if drop[0] >= rule.leave:
         raise SegmentationError(where, f"already {drop[0]:.0%} of the way at its first "
                                        "frame (no rest before the movement)", moved)
-    if drop[-1] >= thresholds.bottom:
+    if drop[-1] >= rule.bottom:
         raise SegmentationError(where, f"still {drop[-1]:.0%} of the way at its last "
                                        "frame (no return)", moved)
-    above_leave = np.flatnonzero(drop >= thresholds.leave)
-    above_bottom = np.flatnonzero(drop >= thresholds.bottom)
+    above_leave = np.flatnonzero(drop >= rule.leave)
+    above_bottom = np.flatnonzero(drop >= rule.bottom)
     starts = [0, above_leave[0], above_bottom[0], above_bottom[-1] + 1, above_leave[-1] + 1]
     n = len(h)
     # degenerate timings (e.g. no wrap-up): keep every segment at least one frame long
@@ -341,8 +341,8 @@ def phases_from_signal(signal: np.ndarray, frame_rate: float, thresholds: PhaseT
 
 
 def choose_direction(signals: list[np.ndarray], frame_rate: float,
-                     thresholds: PhaseThresholds) -> str:
+                     rule: PhaseRule) -> str:
     """'drop' or 'rise': the direction in which the median recording moves further."""
-    drops = [excursion(s, frame_rate, thresholds, "drop") for s in signals]
-    rises = [excursion(s, frame_rate, thresholds, "rise") for s in signals]
+    drops = [excursion(s, frame_rate, rule, "drop") for s in signals]
+    rises = [excursion(s, frame_rate, rule, "rise") for s in signals]
     return "rise" if np.nanmedian(rises) > np.nanmedian(drops) else "drop"

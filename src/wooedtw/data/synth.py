@@ -96,23 +96,39 @@ class SquatConfig(Settings):
     trunk_forward_deg: tuple[float, float] = (20.0, 35.0)  #: trunk falls forward at depth
 
     def check(self) -> None:
-        if self.n_subjects < 1:
-            raise ValueError(f"synth.n_subjects: must be >= 1, got {self.n_subjects}")
-        if self.n_recordings < self.n_subjects:
-            raise ValueError(f"synth.n_recordings: {self.n_recordings} is fewer than "
-                             f"n_subjects {self.n_subjects}")
-        if not self.frame_rate > 0:
-            raise ValueError(f"synth.frame_rate: must be positive, got {self.frame_rate}")
-        if self.seed in (0, None):
-            raise ValueError("synth.seed: must be a non-zero integer")
+        if not 1 <= self.n_subjects <= 10_000:
+            raise ValueError(f"n_subjects: must be in [1, 10000], got {self.n_subjects}")
+        if not self.n_subjects <= self.n_recordings <= 100_000:
+            raise ValueError(f"n_recordings: {self.n_recordings} is fewer than n_subjects "
+                             f"{self.n_subjects} or more than 100000")
+        if not 1 <= self.frame_rate <= 1000:
+            raise ValueError(f"frame_rate: must be in [1, 1000] Hz, got {self.frame_rate}")
+        if self.seed == 0:
+            raise ValueError("seed: must be a non-zero integer (0 means 'from the clock')")
         for f in fields(self):
             v = getattr(self, f.name)
-            if isinstance(v, tuple) and (len(v) != 2 or v[0] > v[1]):
-                raise ValueError(f"synth.{f.name}: expected [low, high], got {list(v)}")
-        if self.incorrect_reps < 0:
-            raise ValueError(f"synth.incorrect_reps: must be >= 0, got {self.incorrect_reps}")
-        if not (0 <= self.shallow_share[0] and self.shallow_share[1] <= 1):
-            raise ValueError(f"synth.shallow_share: must lie in [0, 1], got "
+            if isinstance(v, tuple) and (len(v) != 2 or v[0] > v[1] or v[0] < 0):
+                raise ValueError(f"{f.name}: expected [low, high] with 0 <= low <= high, got "
+                                 f"{list(v)}")
+            if isinstance(v, float) and v < 0:
+                raise ValueError(f"{f.name}: must be >= 0, got {v}")
+        for name in ("preparation_s", "down_s", "bottom_s", "up_s", "wrapup_s", "pause_s"):
+            if getattr(self, name)[1] > 60:
+                raise ValueError(f"{name}: at most 60 s, got {list(getattr(self, name))}")
+        if not 0 < self.tempo[0]:
+            raise ValueError(f"tempo: factors must be > 0, got {list(self.tempo)}")
+        for name in ("pause_probability", "sign_flip_probability", "gap_probability",
+                     "rep_jitter", "depth_jitter"):
+            if not 0 <= getattr(self, name) <= 1:
+                raise ValueError(f"{name}: must be in [0, 1], got {getattr(self, name)}")
+        if not 0 <= self.incorrect_reps <= 100:
+            raise ValueError(f"incorrect_reps: must be in [0, 100], got {self.incorrect_reps}")
+        if not 0 <= self.max_gap <= 10_000:
+            raise ValueError(f"max_gap: must be in [0, 10000] frames, got {self.max_gap}")
+        if self.gap_frames[1] > 10_000:
+            raise ValueError(f"gap_frames: at most 10000 frames, got {list(self.gap_frames)}")
+        if not self.shallow_share[1] <= 1:
+            raise ValueError(f"shallow_share: must lie in [0, 1], got "
                              f"{list(self.shallow_share)}")
 
     def faults(self) -> list[str]:
@@ -301,7 +317,7 @@ def _generate_raw(cfg: SquatConfig | None, incorrect: bool):
     """(id, subject, rotations with gaps, segments, truth, fault) of the correct squats, or
     of the incorrect ones (fault = (name, severity))."""
     cfg = cfg or SquatConfig()
-    cfg.check()
+    cfg.validated()
     rng = np.random.default_rng(cfg.seed)
     subjects = [_draw_subject(rng, cfg) for _ in range(cfg.n_subjects)]
     if incorrect:

@@ -214,7 +214,7 @@ class BatchEvaluator:
     >>> ev.error(np.ones((12, K)))                       # doctest: +SKIP
     """
 
-    def __init__(self, pairs: Sequence, fractions: Sequence[float], *, path_weighting=True,
+    def __init__(self, pairs: Sequence, fractions: Sequence[float], *, path_weighting=False,
                  diagonal_weight=1.0, backtrace="ratio", open_end=True, dtype=np.float32,
                  end=None, band: Band | None = None):
         if len(pairs) == 0:

@@ -64,7 +64,7 @@ class OnlineAligner:
         Reference movement as unit quaternions (w, x, y, z); normalised on entry.
     weights : array_like, shape (K,), optional
         Non-negative joint weights (uniform by default).
-    path_weighting : bool, default True
+    path_weighting : bool, default False
         WOOE-DTW's path-length weighted recursion (see `align`).
     diagonal_weight : float, default 1.0
         Factor on the local cost of diagonal steps.
@@ -88,7 +88,7 @@ class OnlineAligner:
     0
     """
 
-    def __init__(self, reference, weights=None, *, path_weighting=True, diagonal_weight=1.0,
+    def __init__(self, reference, weights=None, *, path_weighting=False, diagonal_weight=1.0,
                  backtrace="ratio", reference_segments=None, dtype=np.float64,
                  band: Band | None = None):
         r = as_rotations(reference, "reference")
@@ -192,7 +192,7 @@ class OnlineAligner:
         return float(self._dl[0, (self.n_frames - 1) % 2, self._end])
 
     @property
-    def fit(self) -> float:
+    def normalized_distance(self) -> float:
         """How well the reference fits the frames so far: ``D / (n + end + 1)``, the end
         cell's cost per input plus reference frame (dtw-python's symmetric normalisation;
         comparable across references of different lengths and across recursions)."""

@@ -54,9 +54,9 @@ class MultiReferenceAligner:
     one's.
 
     Every `push` updates one `OnlineAligner` per reference (k times the work of one) and
-    picks the reference with the smallest `OnlineAligner.fit`, ``D / (n + end + 1)``: the
-    end cell's accumulated cost per input plus reference frame, which compares references
-    of different lengths fairly.
+    picks the reference with the smallest `OnlineAligner.normalized_distance`,
+    ``D / (n + end + 1)``: the end cell's accumulated cost per input plus reference frame,
+    which compares references of different lengths fairly.
 
     Parameters
     ----------
@@ -100,16 +100,16 @@ class MultiReferenceAligner:
         best, best_fit = 0, np.inf
         for r, al in enumerate(self.aligners):
             al.push(frame)
-            fit = al.fit
+            fit = al.normalized_distance
             if fit < best_fit:
                 best, best_fit = r, fit
         self.best = best
         return self.aligners[best].end
 
     @property
-    def fits(self) -> np.ndarray:
-        """`OnlineAligner.fit` of every reference for the frames so far."""
-        return np.array([al.fit for al in self.aligners])
+    def distances(self) -> np.ndarray:
+        """`OnlineAligner.normalized_distance` of every reference for the frames so far."""
+        return np.array([al.normalized_distance for al in self.aligners])
 
     @property
     def aligner(self) -> OnlineAligner:

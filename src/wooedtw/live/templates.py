@@ -1,308 +1,175 @@
-"""Templates: what a monitor knows of one motor action, and the file that holds them.
+"""The templates file: everything an app loads to run a monitor, in one JSON document.
 
-A template is one reference repetition with everything needed to find, follow and judge
-that action in a stream: its rotations and rest pose, joint weights, per-frame segments
-and their names, the recursion of the follower, whether the mirrored execution counts
-too, and the cost scale of training repetitions (thresholds are multiples of it).
+`TemplateSet` holds the templates (each with its reference, weights, recursion and onset
+factor), the `ActionClassifier` that tells their actions apart, the `Assessor` that
+judges each action's repetitions, and the `MonitorConfig` the onset factors were chosen
+under (with the grid they were chosen from), so the monitor an app builds from the file
+(`TemplateSet.monitor`) is the one that was measured. ``wooedtw templates`` writes it,
+``wooedtw monitor`` reads it.
 
-Costs are computed on rotations **relative to a rest pose** (the reference's own standing
-frames for the template, the person's first idle second for a stream), so that how a
-person happens to hold the hands while standing cancels out of the cost.
+Format ``wooedtw-templates``, version 2; version 1 files (before the monitor settings and
+the assessors' own weights were kept) load too.
 """
 
 from __future__ import annotations
 
 import json
-from collections.abc import Sequence
-from dataclasses import dataclass, field, replace
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
 from pathlib import Path
 
-import numpy as np
-
-from ..data.features import TurningStream, lag_frames, turning
-from ..data.recording import Dataset, atomic_write_text
-from ..data.segmenting import mirror_name
+from ..data.files import atomic_write_text, read_json
+from .assessor import Assessor
+from .classify import ActionClassifier
+from .monitor import Monitor, MonitorConfig
+from .template import Template
 
 FORMAT = "wooedtw-templates"
-VERSION = 1
-#: Quaternion signs of a joint's mirror image: UI-PRMD's mirror copies are (Y, X, Z) ->
-#: (Y, -X, -Z) in YXZ joint angles, which is (w, x, y, z) -> (w, -x, y, -z).
-MIRROR_SIGNS = np.array([1.0, -1.0, 1.0, -1.0])
-#: Multiplying a unit quaternion (w, x, y, z) by this gives its conjugate, the inverse.
-CONJUGATE = np.array([1.0, -1.0, -1.0, -1.0])
-
-
-def rest_pose(frames: np.ndarray) -> np.ndarray:
-    """Mean rotation (K, 4) of frames (T, K, 4): sign-aligned to the first, averaged,
-    normalised (a good mean for rotations that stay close together, as at rest)."""
-    q = np.asarray(frames, dtype=np.float64)
-    sign = np.sign(np.einsum("tkc,kc->tk", q, q[0]))
-    sign[sign == 0] = 1
-    mean = (q * sign[..., None]).mean(axis=0)
-    return mean / np.linalg.norm(mean, axis=-1, keepdims=True)
-
-
-def relative(rest: np.ndarray, frames: np.ndarray) -> np.ndarray:
-    """``rest^-1 * q`` per joint for frames (..., K, 4)."""
-    r = np.asarray(rest) * CONJUGATE
-    q = np.asarray(frames)
-    a, b, c, e = (r[..., i] for i in range(4))
-    w, x, y, z = (q[..., i] for i in range(4))
-    return np.stack([a * w - b * x - c * y - e * z, a * x + b * w + c * z - e * y,
-                     a * y - b * z + c * w + e * x, a * z + b * y - c * x + e * w], axis=-1)
-
-
-def mirror_order(joint_names: Sequence[str]) -> np.ndarray:
-    """For each joint, the index of its mirror (Left <-> Right, l_ <-> r_); itself if the
-    selection has no mirror (midline joints, or one side kept of an exact mirror copy)."""
-    names = list(joint_names)
-    return np.array([names.index(mirror_name(n)) if mirror_name(n) in names else k
-                     for k, n in enumerate(names)])
-
-
-def mirrored(frames: np.ndarray, joint_names: Sequence[str]) -> np.ndarray:
-    """The same movement done with the other side: joints swapped with their mirror and
-    each rotation reflected (`MIRROR_SIGNS`)."""
-    return np.asarray(frames)[..., mirror_order(joint_names), :] * MIRROR_SIGNS
+VERSION = 2
+READS = (1, 2)
 
 
 @dataclass(frozen=True)
-class Template:
-    """One motor action as a monitor knows it (see the module docstring).
+class TemplateSet:
+    """Templates with what a monitor needs around them (see the module docstring).
 
     Attributes
     ----------
-    action : str
-    reference : ndarray, shape (m, K, 4)
-        The reference repetition (unit quaternions), as recorded.
-    segments : ndarray of int, shape (m,)
-    segment_names : tuple of str
-    joint_names : tuple of str
-    weights : ndarray, shape (K,)
-    frame_rate : float
-    reference_id : str
-    path_weighting : bool
-        Recursion of the follower (plain OE-DTW if False).
-    mirror : bool
-        Also recognise the mirrored execution (other leg or arm leading).
-    cost_scale : float
-        Median over training repetitions of the mean local cost of their best match.
-    turning : (float, float), optional
-        ``(lag_s, gain)``: the follower also compares how each joint is turning
-        (`wooedtw.data.features.turning`, computed online by `TurningStream`), with
-        `turning_weights`; the detector and the assessor keep the pose and `weights`.
-    turning_weights : ndarray, shape (2 K,), optional
-        The follower's weights of the pose and then the turning pseudo-joints (CMA-ES
-        weights of the study's ``weights-cma-turning-plain.json``).
-    onset_factor : float, optional
-        This template's detection threshold (`MonitorConfig.onset_factor`, which applies
-        where it is None): actions differ in how closely people repeat them.
+    templates : tuple of Template
+        Same joints and frame rate.
+    classifier : ActionClassifier, optional
+    assessors : mapping of action -> Assessor
+    monitor : MonitorConfig
+        The settings the templates' onset factors were chosen under, and the monitor's.
+    onset_grid : tuple of float, optional
+        The onset factors they were chosen from (None: not chosen, the defaults apply).
+    made_from : dict
+        Where they came from (e.g. ``{"results": ..., "fold": 0, "recursion": "plw"}``).
     """
 
-    action: str
-    reference: np.ndarray
-    segments: np.ndarray
-    segment_names: tuple[str, ...]
-    joint_names: tuple[str, ...]
-    weights: np.ndarray
-    frame_rate: float
-    reference_id: str = ""
-    path_weighting: bool = False
-    mirror: bool = False
-    cost_scale: float = 1.0
-    rest: np.ndarray = field(default=None, repr=False)
-    turning: tuple[float, float] | None = None
-    turning_weights: np.ndarray | None = field(default=None, repr=False)
-    onset_factor: float | None = None
+    templates: tuple[Template, ...]
+    classifier: ActionClassifier | None = None
+    assessors: Mapping[str, Assessor] = field(default_factory=dict)
+    monitor_config: MonitorConfig = field(default_factory=MonitorConfig)
+    onset_grid: tuple[float, ...] | None = None
+    made_from: Mapping = field(default_factory=dict)
 
     def __post_init__(self):
-        k = len(self.joint_names)
-        if (self.turning is None) != (self.turning_weights is None):
-            raise ValueError(f"template {self.action!r}: turning and turning_weights go "
-                             "together")
-        if self.turning is not None and np.shape(self.turning_weights) != (2 * k,):
-            raise ValueError(f"template {self.action!r}: turning_weights must have 2 x {k} "
-                             f"values (pose, then turning), got {np.shape(self.turning_weights)}")
-        if self.onset_factor is not None and not self.onset_factor > 0:
-            raise ValueError(f"template {self.action!r}: onset_factor must be > 0, got "
-                             f"{self.onset_factor}")
-        if self.rest is None:
-            first = np.flatnonzero(np.asarray(self.segments) == self.segments[0])
-            object.__setattr__(self, "rest", rest_pose(self.reference[first]))
+        object.__setattr__(self, "templates", tuple(self.templates))
+        object.__setattr__(self, "assessors", dict(self.assessors))
+        if not self.templates:
+            raise ValueError("templates: none")
+        joints = self.templates[0].joint_names
+        for t in self.templates:
+            if t.joint_names != joints:
+                raise ValueError(f"templates: {t.action!r} has other joints than "
+                                 f"{self.templates[0].action!r}")
+        unknown = set(self.assessors) - {t.action for t in self.templates}
+        if unknown:
+            raise ValueError(f"assessors: no template for {sorted(unknown)}")
 
     @property
-    def n_frames(self) -> int:
-        return int(self.reference.shape[0])
+    def joint_names(self) -> tuple[str, ...]:
+        return self.templates[0].joint_names
 
-    def variants(self) -> list[tuple[str, np.ndarray, np.ndarray, np.ndarray]]:
-        """(side, rest-relative reference, rest, weights) as recorded and, with
-        `mirror`, mirrored."""
-        out = [("as recorded", relative(self.rest, self.reference), self.rest, self.weights)]
-        if self.mirror:
-            order = mirror_order(self.joint_names)
-            ref = mirrored(self.reference, self.joint_names)
-            rest = mirrored(self.rest, self.joint_names)
-            out.append(("mirrored", relative(rest, ref), rest, self.weights[order]))
-        return out
-
-    def with_turning(self, frames: np.ndarray) -> np.ndarray:
-        """Frames (T, K, 4) as the follower compares them: with their turning
-        pseudo-joints appended (T, 2 K, 4) when the template has `turning`."""
-        if self.turning is None:
-            return frames
-        lag = lag_frames(self.turning[0], self.frame_rate)
-        return np.concatenate([frames, turning(frames, lag, self.turning[1])], axis=1)
-
-    def turning_stream(self) -> TurningStream:
-        """`with_turning` one frame at a time, for a live stream (needs `turning`)."""
-        return TurningStream(lag_frames(self.turning[0], self.frame_rate), self.turning[1])
-
-    def follower_variants(self) -> list[tuple[np.ndarray, np.ndarray]]:
-        """(reference, weights) of the follower per variant, in `variants` order: the
-        rest-relative reference and `weights`, or with `turning` the reference with its
-        turning pseudo-joints appended and `turning_weights` (mirrored with the joints)."""
-        out = []
-        k = len(self.joint_names)
-        for side, ref, _, w in self.variants():
-            if self.turning is None:
-                out.append((ref, w))
-                continue
-            tw = np.asarray(self.turning_weights, dtype=np.float64)
-            if side == "mirrored":
-                order = mirror_order(self.joint_names)
-                tw = tw[np.concatenate([order, order + k])]
-            out.append((self.with_turning(ref), tw))
-        return out
+    def monitor(self, settings: Mapping | None = None, where: str = "settings") -> Monitor:
+        """The monitor of these templates, classifier and assessors, with the saved
+        settings (any of them overridden by `settings`, e.g. ``{"detector": "weighted"}``;
+        errors name them under `where`)."""
+        extra = dict(settings or {})
+        MonitorConfig.from_dict(extra, where)  # a bad override is named as given
+        cfg = MonitorConfig.from_dict({**self.monitor_config.as_dict(), **extra}, where)
+        return Monitor(self.templates, cfg, self.classifier, self.assessors)
 
     def as_dict(self) -> dict:
-        extra = {} if self.turning is None else {
-            "turning": list(self.turning), "turning_weights": self.turning_weights.tolist()}
-        if self.onset_factor is not None:
-            extra["onset_factor"] = self.onset_factor
-        return {**extra, "action": self.action, "reference_id": self.reference_id,
-                "segment_names": list(self.segment_names),
-                "frame_rate": self.frame_rate, "path_weighting": self.path_weighting,
-                "mirror": self.mirror, "cost_scale": self.cost_scale,
-                "weights": self.weights.tolist(), "segments": np.asarray(
-                    self.segments).astype(int).tolist(),
-                "rest": self.rest.tolist(), "reference": self.reference.tolist()}
+        doc = {"format": FORMAT, "version": VERSION, "joint_names": list(self.joint_names),
+               "quaternion": "w, x, y, z per joint, joints in joint_names order",
+               "templates": [t.as_dict() for t in self.templates],
+               "monitor": self.monitor_config.as_dict(),
+               "onset_grid": None if self.onset_grid is None else list(self.onset_grid),
+               "made_from": dict(self.made_from)}
+        if self.classifier is not None:
+            doc["classifier"] = self.classifier.as_dict()
+        if self.assessors:
+            doc["assessors"] = [a.as_dict() for a in self.assessors.values()]
+        return doc
+
+    def save(self, path) -> Path:
+        """Write the file atomically."""
+        atomic_write_text(path, json.dumps(self.as_dict()) + "\n")
+        return Path(path)
 
     @classmethod
-    def from_dict(cls, d: dict, joint_names: Sequence[str], where: str) -> Template:
+    def load(cls, path) -> TemplateSet:
+        """Read a templates file; ValueError names the file and the problem."""
+        path = Path(path)
+        doc = read_json(path, "templates")
+        if doc.get("format") != FORMAT:
+            raise ValueError(f"{path}: not a wooedtw templates file (format "
+                             f"{doc.get('format')!r})")
+        if doc.get("version") not in READS:
+            raise ValueError(f"{path}: templates format version {doc.get('version')!r}, this "
+                             f"reads versions {', '.join(map(str, READS))}")
+        joints = doc.get("joint_names")
+        if not isinstance(joints, list) or not joints or not all(
+                isinstance(j, str) for j in joints) or not isinstance(doc.get("templates"),
+                                                                      list) \
+                or not doc["templates"]:
+            raise ValueError(f"{path}: no joint names or no templates")
+        joints = tuple(joints)
+        templates = [Template.from_dict(d, joints, str(path)) for d in doc["templates"]]
         try:
-            ref = np.asarray(d["reference"], dtype=np.float64)
-            k = len(joint_names)
-            if ref.ndim != 3 or ref.shape[1:] != (k, 4):
-                raise ValueError(f"reference has shape {ref.shape}, expected (m, {k}, 4)")
-            t = cls(str(d["action"]), ref, np.asarray(d["segments"], dtype=np.int64),
-                    tuple(d["segment_names"]), tuple(joint_names),
-                    np.asarray(d["weights"], dtype=np.float64), float(d["frame_rate"]),
-                    str(d.get("reference_id", "")), bool(d["path_weighting"]),
-                    bool(d["mirror"]), float(d["cost_scale"]),
-                    np.asarray(d["rest"], dtype=np.float64),
-                    tuple(float(x) for x in d["turning"]) if d.get("turning") else None,
-                    np.asarray(d["turning_weights"], dtype=np.float64)
-                    if d.get("turning") else None,
-                    float(d["onset_factor"]) if d.get("onset_factor") is not None else None)
-        except (KeyError, TypeError) as exc:
-            raise ValueError(f"{where}: template is missing or has a bad {exc}") from None
+            clf = (ActionClassifier.from_dict(doc["classifier"]) if doc.get("classifier")
+                   else None)
+        except (KeyError, TypeError, ValueError) as exc:
+            raise ValueError(f"{path}: bad classifier ({exc})") from None
+        if clf is not None and set(clf.classes) - {t.action for t in templates}:
+            raise ValueError(f"{path}: the classifier knows actions {list(clf.classes)}, the "
+                             f"templates {[t.action for t in templates]}")
+        by_action = {t.action: t for t in templates}
+        assessors = {}
+        for d in doc.get("assessors") or []:
+            action = d.get("action") if isinstance(d, dict) else None
+            if action not in by_action:
+                raise ValueError(f"{path}: assessor of {action!r} has no template")
+            assessors[action] = Assessor.from_dict(d, by_action[action], str(path))
+        settings = doc.get("monitor") or {}
+        if not isinstance(settings, dict):
+            raise ValueError(f"{path}: monitor: expected the monitor's settings")
+        try:
+            cfg = MonitorConfig.from_dict(settings, "monitor")
         except ValueError as exc:
-            raise ValueError(f"{where}: template {d.get('action')!r}: {exc}") from None
-        if t.segments.shape != (ref.shape[0],) or t.weights.shape != (k,):
-            raise ValueError(f"{where}: template {t.action!r}: segments or weights do not "
-                             "fit the reference")
-        return t
+            raise ValueError(f"{path}: {exc}") from None
+        grid = doc.get("onset_grid")
+        try:
+            grid = None if grid is None else tuple(float(g) for g in grid)
+        except (TypeError, ValueError):
+            raise ValueError(f"{path}: onset_grid: expected a list of numbers") from None
+        made = doc.get("made_from") or {}
+        return cls(tuple(templates), clf, assessors, cfg, grid,
+                   made if isinstance(made, dict) else {})
 
 
 def save_templates(templates: Sequence[Template], path, classifier=None,
-                   assessors: Sequence = ()) -> Path:
+                   assessors: Sequence = (), monitor_config: MonitorConfig | None = None,
+                   onset_grid: Sequence[float] | None = None,
+                   made_from: Mapping | None = None) -> Path:
     """Write templates (and optionally the `ActionClassifier` that tells their actions
-    apart, and `wooedtw.assess.Assessor`s that judge their repetitions) to one JSON file,
-    atomically; they must share joints."""
-    if not templates:
-        raise ValueError("templates: none to write")
-    joints = templates[0].joint_names
-    for t in templates:
-        if t.joint_names != joints:
-            raise ValueError(f"templates: {t.action!r} has other joints than "
-                             f"{templates[0].action!r}")
-    doc = {"format": FORMAT, "version": VERSION, "joint_names": list(joints),
-           "quaternion": "w, x, y, z per joint, joints in joint_names order",
-           "templates": [t.as_dict() for t in templates]}
-    if classifier is not None:
-        doc["classifier"] = classifier.as_dict()
-    if assessors:
-        unknown = {a.template.action for a in assessors} - {t.action for t in templates}
-        if unknown:
-            raise ValueError(f"assessors: no template for {sorted(unknown)}")
-        doc["assessors"] = [a.as_dict() for a in assessors]
-    atomic_write_text(path, json.dumps(doc) + "\n")
-    return Path(path)
+    apart, the `Assessor` of each action and the monitor settings) to one templates file
+    (`TemplateSet`), atomically."""
+    return TemplateSet(tuple(templates), classifier, {a.template.action: a for a in assessors},
+                       monitor_config or MonitorConfig(),
+                       None if onset_grid is None else tuple(onset_grid),
+                       dict(made_from or {})).save(path)
 
 
-def load_templates(path):
-    """Read a templates file: (templates, classifier or None); ValueError names the file
-    and the problem."""
-    from .classify import ActionClassifier
-
-    path = Path(path)
-    try:
-        doc = json.loads(path.read_text())
-    except FileNotFoundError:
-        raise ValueError(f"{path}: missing") from None
-    except json.JSONDecodeError as exc:
-        raise ValueError(f"{path}: not valid JSON ({exc.msg}, line {exc.lineno})") from None
-    if not isinstance(doc, dict) or doc.get("format") != FORMAT:
-        raise ValueError(f"{path}: not a wooedtw templates file (format "
-                         f"{doc.get('format') if isinstance(doc, dict) else None!r})")
-    if doc.get("version") != VERSION:
-        raise ValueError(f"{path}: templates format version {doc.get('version')!r}, this "
-                         f"reads version {VERSION}")
-    joints = tuple(doc.get("joint_names") or ())
-    if not joints or not doc.get("templates"):
-        raise ValueError(f"{path}: no joint names or no templates")
-    templates = [Template.from_dict(d, joints, str(path)) for d in doc["templates"]]
-    try:
-        clf = ActionClassifier.from_dict(doc["classifier"]) if doc.get("classifier") else None
-    except (KeyError, TypeError, ValueError) as exc:
-        raise ValueError(f"{path}: bad classifier ({exc})") from None
-    return templates, clf
+def load_templates(path) -> tuple[list[Template], ActionClassifier | None]:
+    """The templates and classifier (or None) of a templates file (`TemplateSet.load` has
+    the rest); ValueError names the file and the problem."""
+    ts = TemplateSet.load(path)
+    return list(ts.templates), ts.classifier
 
 
-def load_assessors(path, templates: Sequence[Template]) -> dict:
-    """The assessors of a templates file, by action (empty if it has none); ValueError
-    names the file and the problem."""
-    from ..assess.model import Assessor
-
-    path = Path(path)
-    load_templates(path)  # a file that is not a templates file stops here, named
-    doc = json.loads(path.read_text())
-    by_action = {t.action: t for t in templates}
-    out = {}
-    for d in doc.get("assessors") or []:
-        action = d.get("action") if isinstance(d, dict) else None
-        if action not in by_action:
-            raise ValueError(f"{path}: assessor of {action!r} has no template")
-        out[action] = Assessor.from_dict(d, by_action[action], str(path))
-    return out
-
-
-def make_template(ds: Dataset, reference_id: str, weights, training_ids: Sequence[str], *,
-                  path_weighting: bool = False, mirror: bool = False,
-                  action: str | None = None, turning: tuple[float, float] | None = None,
-                  turning_weights=None) -> Template:
-    """A template from a study's reference and weights (with `turning` and
-    `turning_weights`, a follower on pose and turning); its cost scale from the training
-    repetitions (each relative to its own rest pose, best subsequence match)."""
-    from .monitor import best_match_cost
-
-    ref = ds[reference_id]
-    t = Template(action or ds.action, ref.rotations, np.asarray(ref.segments),
-                 tuple(ds.segment_names), tuple(ds.joint_names),
-                 np.asarray(weights, dtype=np.float64), ref.frame_rate, reference_id,
-                 path_weighting, mirror, turning=None if turning is None else
-                 tuple(float(x) for x in turning),
-                 turning_weights=None if turning_weights is None else
-                 np.asarray(turning_weights, dtype=np.float64))
-    costs = [best_match_cost(t, ds[rid]) for rid in training_ids if rid != reference_id]
-    return replace(t, cost_scale=float(np.median(costs)) if costs else 1.0)
+def load_assessors(path, templates: Sequence[Template] | None = None) -> dict:
+    """The assessors of a templates file, by action (empty if it has none)."""
+    return dict(TemplateSet.load(path).assessors)

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import os
-import tempfile
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -15,7 +13,7 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 import seaborn as sns  # noqa: E402
 
-from ..data.recording import atomic_write_csv  # noqa: E402
+from ..data.files import atomic_write, atomic_write_csv  # noqa: E402
 
 #: The paper's comparisons: figure name -> (methods, title).
 COMPARISONS = {
@@ -28,16 +26,11 @@ COMPARISONS = {
 
 
 def _save(fig, png: Path) -> None:
-    png.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=png.parent, prefix=f".{png.name}.", suffix=".png")
-    os.close(fd)
     try:
-        fig.savefig(tmp, dpi=130, bbox_inches="tight")
-        os.replace(tmp, png)
+        atomic_write(png, lambda tmp: fig.savefig(tmp, dpi=130, bbox_inches="tight"),
+                     suffix=".png")
     finally:
         plt.close(fig)
-        if os.path.exists(tmp):
-            os.unlink(tmp)
 
 
 def quality_curves(scores: pd.DataFrame, methods: Sequence[str], title: str, png,
@@ -116,13 +109,13 @@ def latency(table: pd.DataFrame, png, csv) -> None:
     """Update and backtrace time vs fraction observed, and update time vs reference length."""
     sns.set_theme(style="whitegrid")
     fig, (a, b) = plt.subplots(1, 2, figsize=(9, 3.6))
-    ref_len = table.loc[table.measure == "backtrace", "reference_frames"].iloc[0]
-    at = table[table.reference_frames == ref_len]
+    ref_len = table.loc[table.measure == "backtrace", "reference_length"].iloc[0]
+    at = table[table.reference_length == ref_len]
     sns.barplot(data=at, x="fraction", y="median_us", hue="measure", ax=a)
     a.set(xlabel="fraction of the input observed", ylabel="median time (us)",
           title=f"per frame, reference of {ref_len} frames")
     upd = table[(table.measure == "update") & (table.fraction == 1.0)]
-    sns.lineplot(data=upd, x="reference_frames", y="median_us", marker="o", ax=b)
+    sns.lineplot(data=upd, x="reference_length", y="median_us", marker="o", ax=b)
     b.set(xlabel="reference frames", ylabel="median update time (us)",
           title="update vs reference length")
     _save(fig, Path(png))
@@ -212,7 +205,7 @@ def band_tempo(scores: pd.DataFrame, png, csv) -> pd.DataFrame:
     per_fold = g["quality"].mean().rename("quality").to_frame()
     has_truth = "end_error" in scores and scores["end_error"].notna().any()
     if has_truth:
-        err = (100 * scores["end_error"].abs() / scores["reference_frames"]).groupby(
+        err = (100 * scores["end_error"].abs() / scores["reference_length"]).groupby(
             [scores.method, scores.tempo, scores.fold]).mean()
         per_fold["abs_end_error_pct"] = err
     table = per_fold.groupby(["method", "tempo"]).agg(["mean", "std"])
@@ -249,7 +242,7 @@ def end_errors(scores: pd.DataFrame, methods: Sequence[str], png, csv) -> pd.Dat
                 va="center", transform=ax.transAxes)
     else:
         t = scores[scores.method.isin(methods)].copy()
-        t["error_pct"] = 100 * t["end_error"] / t["reference_frames"]
+        t["error_pct"] = 100 * t["end_error"] / t["reference_length"]
         t["abs_error_pct"] = t["error_pct"].abs()
         table = (t.groupby(["method", "fraction"])
                  .agg(mean_abs_error_pct=("abs_error_pct", "mean"),

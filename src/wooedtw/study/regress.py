@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pandas as pd
 
-from ..data.recording import atomic_write_csv
+from ..data.files import atomic_write_csv
 
 KEY = ["method", "fraction"]
 

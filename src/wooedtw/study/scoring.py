@@ -9,8 +9,9 @@ import numpy as np
 import pandas as pd
 
 from ..data.recording import Dataset
-from ..dtw.alignment import align
+from ..dtw.alignment import Band, align
 from ..dtw.batch import BatchEvaluator
+from ..dtw.references import k_medoids
 
 #: The fractions of the input observed at which every method is scored.
 FRACTIONS: tuple[float, ...] = tuple(np.round(np.arange(1, 21) / 20, 2))
@@ -184,8 +185,6 @@ def choose_references(ds: Dataset, candidates: Sequence[str], ks: Sequence[int],
     """k references per k in `ks`: the k-medoids (`references.k_medoids`) of the
     candidates by `cost` (their `pairwise_costs` matrix; by default the summed offline-DTW
     cost of `choose_reference`'s ``"medoid"``, and k = 1 is that medoid)."""
-    from ..dtw.references import k_medoids
-
     if cost is None:
         cost = pairwise_costs(ds, candidates, False, progress)
     return {int(k): [candidates[i] for i in k_medoids(cost, int(k))] for k in ks}
@@ -224,13 +223,11 @@ def score_fold(ds: Dataset, folds: pd.DataFrame, fold: int, reference: str,
     Returns
     -------
     DataFrame with one row per (method, fold, recording, fraction): ``quality``, ``end``
-    (reference frame matched to the last observed frame), ``reference_frames`` and, for
+    (reference frame matched to the last observed frame), ``reference_length`` and, for
     data with a known time warp, ``end_error`` (frames, estimate minus truth). With
     several references these are of the reference that fits the prefix best
     (`MultiReferenceAligner`'s choice).
     """
-    from ..dtw.alignment import Band
-
     names = list(methods or METHODS)
     unknown = [m for m in names if m not in ALL_METHODS]
     if unknown:
@@ -280,7 +277,7 @@ def score_fold(ds: Dataset, folds: pd.DataFrame, fold: int, reference: str,
                 ref, quality, ends, _, last = results[pick[p, f]]
                 row = {"method": name, "fold": fold, "recording": r.id, "fraction": frac,
                        "quality": quality[p, f], "end": int(ends[p, f]),
-                       "reference_frames": ref.n_frames}
+                       "reference_length": ref.n_frames}
                 if truth is not None and ref.truth is not None:
                     row["end_error"] = int(ends[p, f]) - _true_end(ref.truth, truth,
                                                                    last[p, f])

@@ -14,7 +14,17 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from ..data.recording import Dataset, atomic_write_csv, atomic_write_text, load, save
+from ..data import features as data_features
+from ..data import ingest, synth
+from ..data.files import atomic_write_csv, atomic_write_text
+from ..data.recording import Dataset, load, save
+from ..data.skeleton import SQUAT_SEGMENTS
+from ..dtw.alignment import align, local_cost
+from ..dtw.batch import prefix_length
+from . import folds as folds_mod
+from . import scoring, tempo, timing
+from . import weights as weights_mod
+from .layout import Results, read_folds, read_json, read_weights
 
 
 def say(msg: str) -> None:
@@ -28,35 +38,13 @@ def _progress(label: str):
     return show
 
 
-def read_json(path, what: str) -> dict:
-    try:
-        return json.loads(Path(path).read_text())
-    except FileNotFoundError:
-        raise ValueError(f"{path}: missing ({what})") from None
-    except json.JSONDecodeError as exc:
-        raise ValueError(f"{path}: not valid JSON ({exc.msg})") from None
+def read_weights_values(path, ds: Dataset) -> np.ndarray:
+    """The joint weights of a weights file, checked against the data set's joints."""
+    return read_weights(path, ds).values
 
 
 def write_json(path, doc: dict) -> None:
     atomic_write_text(path, json.dumps(doc, indent=2) + "\n")
-
-
-def read_weights(path, ds: Dataset) -> np.ndarray:
-    doc = read_json(path, "weights")
-    if doc.get("joint_names") != list(ds.joint_names):
-        raise ValueError(f"{path}: joint names differ from the data set's")
-    return np.asarray(doc["weights"], dtype=float)
-
-
-def read_folds(path, ds: Dataset) -> pd.DataFrame:
-    from .folds import check_folds
-
-    try:
-        table = pd.read_csv(path, dtype={"recording": str, "subject": str})
-    except FileNotFoundError:
-        raise ValueError(f"{path}: missing (folds table)") from None
-    check_folds(table, ds, str(path))
-    return table
 
 
 # --------------------------------------------------------------------------- stages
@@ -65,17 +53,15 @@ def read_folds(path, ds: Dataset) -> pd.DataFrame:
 def make_dataset(source: Mapping, out) -> Dataset:
     """Generate or ingest the recordings of one motor action, as `source` describes:
     ``{"source": "synthetic", "synth": {...}}``, ``{"source": "ui-prmd", "path": ...,
-    "movement": "m01", "joints": [...], "thresholds": {...}, ...}``, ``{"source": "bvh",
+    "movement": "m01", "joints": [...], "phase_rule": {...}, ...}``, ``{"source": "bvh",
     "path": ..., "segments": [...], "joints": [...], "joint_map": {...}}`` or
     ``{"source": "table", "path": ..., "segments": [...], "frame_rate": ...}``."""
-    from ..data import ingest, synth
-    from ..data.skeleton import SQUAT_SEGMENTS
-
     kind = source.get("source")
     name = source.get("name", "action")
     segments = tuple(source.get("segments", SQUAT_SEGMENTS))
     if kind == "synthetic":
-        ds = synth.generate(synth.SquatConfig.from_dict(dict(source.get("synth", {}))),
+        ds = synth.generate(synth.SquatConfig.from_dict(source.get("synth"),
+                                                        f"actions.{name}.synth"),
                             progress=_progress("synth"),
                             correctness=source.get("correctness", "correct"))
     elif kind == "ui-prmd":
@@ -86,8 +72,8 @@ def make_dataset(source: Mapping, out) -> Dataset:
                 kw[key] = source[key]
         if source.get("joints"):  # the schema's default [] means "the reader's selection"
             kw["joints"] = tuple(source["joints"])
-        if "thresholds" in source:
-            kw["thresholds"] = ingest.PhaseThresholds(**source["thresholds"])
+        if "phase_rule" in source:
+            kw["phase_rule"] = ingest.PhaseRule(**source["phase_rule"])
         kw["signal"] = ingest.SegmentSignal.from_dict(source.get("signal"))
         ds = ingest.read_uiprmd(source["path"], ingest.UIPRMDOptions(**kw),
                                 progress=_progress("ingest"), report=say)
@@ -104,17 +90,13 @@ def make_dataset(source: Mapping, out) -> Dataset:
     for key, settings in dict(source.get("features") or {}).items():
         if key != "turning":
             raise ValueError(f"features: unknown feature {key!r} (known: turning)")
-        from ..data.features import with_turning
-
-        ds = with_turning(ds, **dict(settings or {}))
+        ds = data_features.with_turning(ds, **dict(settings or {}))
     save(ds, out)
     return ds
 
 
 def make_folds(dataset, out, n_folds: int = 5, seed: int = 1) -> pd.DataFrame:
-    from .folds import make_folds as split
-
-    table = split(load(dataset), n_folds, seed)
+    table = folds_mod.make_folds(load(dataset), n_folds, seed)
     atomic_write_csv(out, table)
     return table
 
@@ -124,17 +106,13 @@ def choose_reference(dataset, folds, fold: int, out, choice: str = "medoid",
     """The fold's reference (`scoring.choose_reference`) and, from the same cost matrix,
     its k references for every k in `ks` (k-medoids, `scoring.choose_references`; none for
     an explicit reference id), into one JSON file."""
-    from .scoring import MEDOIDS, pairwise_costs, training_ids
-    from .scoring import choose_reference as choose
-    from .scoring import choose_references as choose_k
-
     ds = load(dataset)
-    ids = training_ids(read_folds(folds, ds), fold)
-    cost = (pairwise_costs(ds, ids, choice == "medoid-normalised", say)
-            if choice in MEDOIDS else None)
-    rid, total = choose(ds, ids, choice, say, cost)
-    refs = {} if cost is None else choose_k(ds, ids, [k for k in ks if k <= len(ids)],
-                                            cost=cost)
+    ids = scoring.training_ids(read_folds(folds, ds), fold)
+    cost = (scoring.pairwise_costs(ds, ids, choice == "medoid-normalised", say)
+            if choice in scoring.MEDOIDS else None)
+    rid, total = scoring.choose_reference(ds, ids, choice, say, cost)
+    refs = {} if cost is None else scoring.choose_references(
+        ds, ids, [k for k in ks if k <= len(ids)], cost=cost)
     write_json(out, {"fold": fold, "reference": rid, "choice": choice,
                      "summed_dtw_cost": None if np.isnan(total) else total,
                      "references": {str(k): v for k, v in refs.items()}})
@@ -142,12 +120,9 @@ def choose_reference(dataset, folds, fold: int, out, choice: str = "medoid",
 
 
 def variance_weights(dataset, folds, fold: int, out) -> np.ndarray:
-    from .scoring import training_ids
-    from .weights import variance_weights as compute
-
     ds = load(dataset)
-    train = [ds[r] for r in training_ids(read_folds(folds, ds), fold)]
-    w = compute(train)
+    train = [ds[r] for r in scoring.training_ids(read_folds(folds, ds), fold)]
+    w = weights_mod.variance_weights(train)
     write_json(out, {"fold": fold, "method": "variance", "joint_names": list(ds.joint_names),
                      "weights": w.tolist()})
     return w
@@ -160,22 +135,17 @@ def cma_weights(dataset, folds, fold: int, reference, out, history=None,
     """CMA-ES weights of a fold, optimised for `recursion` (the paper: "plw"); with
     `features` ("turning", "pca") for that representation of the data
     (`features.represent`, fit on the fold's training recordings)."""
-    from .scoring import recursion_kwargs, training_ids
-    from .weights import CMAConfig, optimise_weights
-
     ds = load(dataset)
-    train_ids = training_ids(read_folds(folds, ds), fold)
+    train_ids = scoring.training_ids(read_folds(folds, ds), fold)
     if features:
-        from ..data.features import represent
-
-        ds = represent(ds, features, feature_settings, train_ids)
+        ds = data_features.represent(ds, features, feature_settings, train_ids)
     train = [ds[r] for r in train_ids]
     ref = ds[read_json(reference, "reference")["reference"]]
-    cfg = CMAConfig.from_dict(dict(settings or {}))
+    cfg = weights_mod.CMAConfig.from_dict(dict(settings or {}))
     pairs = [(r.rotations, ref.rotations, r.segments, ref.segments)
              for r in train if r.id != ref.id]
-    res = optimise_weights(pairs, cfg, progress=lambda m: say(f"fold {fold} {m}"),
-                           **recursion_kwargs(recursion, diagonal_weight))
+    res = weights_mod.optimise_weights(pairs, cfg, progress=lambda m: say(f"fold {fold} {m}"),
+                           **scoring.recursion_kwargs(recursion, diagonal_weight))
     if history is not None:
         atomic_write_csv(history, pd.DataFrame(res.history).assign(fold=fold))
     write_json(out, {"fold": fold, "method": "cma", "joint_names": list(ds.joint_names),
@@ -195,22 +165,21 @@ def score(dataset, folds, fold: int, reference, variance, cma, out,
     grid and the extensions (`methods` then names their methods; the several-reference
     ones read the fold's k-medoids from the reference file), `extensions` the config's
     settings of the representations (``turning``, ``pca``) and of the ``band``."""
-    from ..data.features import REPRESENTATIONS, represent
-    from .scoring import ALL_METHODS, FRACTIONS, score_fold, training_ids
-
     ds = load(dataset)
     table = read_folds(folds, ds)
     ext = dict(extensions or {})
-    wanted = {ALL_METHODS[m].features for m in methods or ()} & set(REPRESENTATIONS)
-    variants = {k: represent(ds, k, ext.get(k), training_ids(table, fold)) for k in wanted}
-    weights = {"variance": read_weights(variance, ds), "cma": read_weights(cma, ds)}
+    wanted = ({scoring.ALL_METHODS[m].features for m in methods or ()}
+              & set(data_features.REPRESENTATIONS))
+    train = scoring.training_ids(table, fold)
+    variants = {k: data_features.represent(ds, k, ext.get(k), train) for k in wanted}
+    weights = {"variance": read_weights_values(variance, ds), "cma": read_weights_values(cma, ds)}
     for variant, path in (cma_variants or {}).items():
         kind = variant.split("-")[0]
-        weights[f"cma-{variant}"] = read_weights(path, variants.get(kind, ds))
+        weights[f"cma-{variant}"] = read_weights_values(path, variants.get(kind, ds))
     ref_doc = read_json(reference, "reference")
     refs = {int(k): v for k, v in (ref_doc.get("references") or {}).items()}
-    table = score_fold(ds, table, fold, ref_doc["reference"],
-                       weights, fractions=fractions or FRACTIONS,
+    table = scoring.score_fold(ds, table, fold, ref_doc["reference"],
+                       weights, fractions=fractions or scoring.FRACTIONS,
                        diagonal_weight=diagonal_weight, methods=methods, variants=variants,
                        references=refs or None, band=ext.get("band"))
     atomic_write_csv(out, table)
@@ -220,9 +189,6 @@ def score(dataset, folds, fold: int, reference, variance, cma, out,
 def aggregate(scores: Sequence, out, combined=None, paired=None) -> pd.DataFrame:
     """Summary over folds into `out`; optionally all scores in one table (`combined`) and
     the paired Wilcoxon tests per recording (`paired`)."""
-    from .scoring import aggregate as agg
-    from .scoring import paired_tests
-
     frames = []
     for p in scores:
         try:
@@ -230,27 +196,24 @@ def aggregate(scores: Sequence, out, combined=None, paired=None) -> pd.DataFrame
         except FileNotFoundError:
             raise ValueError(f"{p}: missing (score table)") from None
     allscores = pd.concat(frames, ignore_index=True)
-    table = agg(allscores)
+    table = scoring.aggregate(allscores)
     if combined is not None:
         atomic_write_csv(combined, allscores)
     if paired is not None:
-        atomic_write_csv(paired, paired_tests(allscores))
+        atomic_write_csv(paired, scoring.paired_tests(allscores))
     atomic_write_csv(out, table)
     return table
 
 
 def latency(dataset, folds, fold: int, reference, out, weights=None, repeats: int = 3,
-            reference_frames: Sequence[int] = (100, 200, 400, 600, 800, 1000)) -> pd.DataFrame:
-    from .scoring import test_ids
-    from .timing import measure
-
+            reference_lengths: Sequence[int] = (100, 200, 400, 600, 800, 1000)) -> pd.DataFrame:
     ds = load(dataset)
     table_f = read_folds(folds, ds)
     ref = ds[read_json(reference, "reference")["reference"]]
-    w = read_weights(weights, ds) if weights else None
-    queries = [ds[r].rotations for r in test_ids(table_f, fold)]
-    table = measure(ref.rotations, queries, w, repeats=repeats,
-                    reference_frames=reference_frames).assign(fold=fold)
+    w = read_weights_values(weights, ds) if weights else None
+    queries = [ds[r].rotations for r in scoring.test_ids(table_f, fold)]
+    table = timing.measure(ref.rotations, queries, w, repeats=repeats,
+                    reference_lengths=reference_lengths).assign(fold=fold)
     atomic_write_csv(out, table)
     return table
 
@@ -258,7 +221,7 @@ def latency(dataset, folds, fold: int, reference, out, weights=None, repeats: in
 def segment_figure(dataset, png, csv, sample: int = 12, seed: int = 1) -> Path:
     """The segment-signal figure of a data set (PNG + CSV): a sample of recordings, each
     signal with its segments shaded."""
-    from . import plots as fig
+    from . import plots as fig  # matplotlib: loaded when a figure is drawn
 
     fig.segment_signals(load(dataset), png, csv, sample, seed)
     return Path(png)
@@ -267,10 +230,7 @@ def segment_figure(dataset, png, csv, sample: int = 12, seed: int = 1) -> Path:
 def figures(dataset, folds, scores, cma: Sequence, variance: Sequence, histories: Sequence,
             latency_csv, reference, outdir, example_fraction: float = 1.0) -> list[Path]:
     """All figures of one motor action into `outdir` (PNG + CSV each); returns the PNGs."""
-    from ..dtw.alignment import align, local_cost
-    from ..dtw.batch import prefix_length
-    from . import plots as fig
-    from .scoring import test_ids
+    from . import plots as fig  # matplotlib: loaded when a figure is drawn
 
     out = Path(outdir)
     ds = load(dataset)
@@ -298,16 +258,12 @@ def figures(dataset, folds, scores, cma: Sequence, variance: Sequence, histories
     pngs.append(out / "cma_convergence.png")
     fig.latency(pd.read_csv(latency_csv), out / "latency.png", out / "latency.csv")
     pngs.append(out / "latency.png")
-    from .scoring import GRID
-
     if set(table.method) - set(fig.COMPARISONS["fig2_dtw_vs_oe"][0]) - {
             m for ms, _ in fig.COMPARISONS.values() for m in ms}:
-        fig.ablation_grid(table, GRID, out / "ablation.png", out / "ablation.csv")
+        fig.ablation_grid(table, scoring.GRID, out / "ablation.png", out / "ablation.csv")
         pngs.append(out / "ablation.png")
-    from .scoring import EXTENSIONS
-
-    if set(table.method) & set(EXTENSIONS):
-        shown = [m for m in ("oe-cma", "wooe", *EXTENSIONS) if m in set(table.method)]
+    if set(table.method) & set(scoring.EXTENSIONS):
+        shown = [m for m in ("oe-cma", "wooe", *scoring.EXTENSIONS) if m in set(table.method)]
         fig.extensions(table, shown, out / "extensions.png", out / "extensions.csv")
         pngs.append(out / "extensions.png")
     present = [m for m in ("oe", "oe-plw", "wooe", "wooe-nm", "sym2-cma", "oe-cma",
@@ -318,7 +274,7 @@ def figures(dataset, folds, scores, cma: Sequence, variance: Sequence, histories
     ref_doc = read_json(reference, "reference")
     fold = int(ref_doc["fold"])
     ref = ds[ref_doc["reference"]]
-    q = ds[test_ids(read_folds(folds, ds), fold)[0]]
+    q = ds[scoring.test_ids(read_folds(folds, ds), fold)[0]]
     n = prefix_length(q.n_frames, example_fraction)
     w = np.asarray(read_json(cma[fold], "weights")["weights"])
     paths = {"oe": align(q.rotations[:n], ref.rotations).path,
@@ -362,30 +318,26 @@ def run_in_memory(ds: Dataset, n_folds: int = 5, seed: int = 1,
     The same steps as the workflow (folds, medoid reference, variance and CMA-ES weights,
     the six methods) for a quick study from Python or a test.
     """
-    from .folds import make_folds as split
-    from .scoring import FRACTIONS, aggregate, choose_reference, score_fold, training_ids
-    from .weights import CMAConfig, optimise_weights
-    from .weights import variance_weights as variance
-
-    fractions = list(fractions or FRACTIONS)
+    fractions = list(fractions or scoring.FRACTIONS)
     cfg = dict(cma or {})
     cfg.setdefault("fractions", fractions)
-    cfg = CMAConfig.from_dict(cfg)
-    folds = split(ds, n_folds, seed)
+    cfg = weights_mod.CMAConfig.from_dict(cfg)
+    folds = folds_mod.make_folds(ds, n_folds, seed)
     tables = []
     for fold in range(n_folds):
-        train = training_ids(folds, fold)
-        rid, _ = choose_reference(ds, train, reference)
+        train = scoring.training_ids(folds, fold)
+        rid, _ = scoring.choose_reference(ds, train, reference)
         ref = ds[rid]
         recs = [ds[r] for r in train]
         pairs = [(r.rotations, ref.rotations, r.segments, ref.segments)
                  for r in recs if r.id != rid]
-        w = {"variance": variance(recs),
-             "cma": optimise_weights(pairs, cfg, progress=lambda m: None).weights}
-        tables.append(score_fold(ds, folds, fold, rid, w, fractions=fractions,
+        w = {"variance": weights_mod.variance_weights(recs),
+             "cma": weights_mod.optimise_weights(pairs, cfg, path_weighting=True,
+                                                 progress=lambda m: None).weights}
+        tables.append(scoring.score_fold(ds, folds, fold, rid, w, fractions=fractions,
                                  diagonal_weight=diagonal_weight))
     scores = pd.concat(tables, ignore_index=True)
-    return scores, aggregate(scores)
+    return scores, scoring.aggregate(scores)
 
 
 def compare_runs(run_a, run_b, actions: Sequence[str], labels: Sequence[str] = ("a", "b"),
@@ -396,16 +348,14 @@ def compare_runs(run_a, run_b, actions: Sequence[str], labels: Sequence[str] = (
     Wilcoxon test per recording (`scoring.paired_tests`, run b minus run a); and per fold
     the length of each run's reference against the training median. Written to
     `out`/comparison.csv and `out`/references.csv when `out` is given."""
-    from .scoring import paired_tests
-
     a_lab, b_lab = labels
     rows, refs = [], []
     for action in actions:
-        sa, sb = (pd.read_csv(Path(r) / action / "scores.csv") for r in (run_a, run_b))
+        sa, sb = (pd.read_csv(Results(r).scores(action)) for r in (run_a, run_b))
         both = pd.concat([sa.assign(method=sa.method + f" ({a_lab})"),
                           sb.assign(method=sb.method + f" ({b_lab})")], ignore_index=True)
         methods = [m for m in sa.method.unique() if m in set(sb.method)]
-        tests = paired_tests(both, [(f"{m} ({b_lab})", f"{m} ({a_lab})") for m in methods])
+        tests = scoring.paired_tests(both, [(f"{m} ({b_lab})", f"{m} ({a_lab})") for m in methods])
         for m, t in zip(methods, tests.itertuples(), strict=True):
             rows.append({"action": action, "method": m,
                          f"quality_{a_lab}": sa[sa.method == m].groupby("fraction").quality
@@ -414,11 +364,11 @@ def compare_runs(run_a, run_b, actions: Sequence[str], labels: Sequence[str] = (
                          .mean().mean(),
                          "paired_diff": t.mean_diff, "p_value": t.p_value,
                          "rank_biserial": t.rank_biserial, "n": t.n})
-        ds = load(Path(run_a) / action / "dataset")
+        ds = load(Results(run_a).dataset(action))
         lengths = {r.id: r.n_frames for r in ds}
-        folds = read_folds(Path(run_a) / action / "folds.csv", ds)
+        folds = read_folds(Results(run_a).folds(action), ds)
         for k in sorted(folds.fold.unique()):
-            ra, rb = (read_json(Path(r) / action / f"fold-{k}" / "reference.json",
+            ra, rb = (read_json(Results(r).reference(action, k),
                                 "reference")["reference"] for r in (run_a, run_b))
             train = folds[folds.fold != k].recording
             refs.append({"action": action, "fold": int(k), f"reference_{a_lab}": ra,
@@ -440,17 +390,16 @@ def band_tempo(dataset, folds, references: Sequence, cma: Sequence, cma_plain: S
     """The online band on inputs at other tempos (`tempo.tempo_scores`), every fold: the
     scores into `out`, the figure (quality by tempo, with and without band) into `png`
     with its numbers in `figure_csv`."""
-    from . import plots as fig
-    from .tempo import FACTORS, tempo_scores
+    from . import plots as fig  # matplotlib: loaded when a figure is drawn
 
     ds = load(dataset)
     table = read_folds(folds, ds)
     parts = []
     for k, (ref, w, wp) in enumerate(zip(references, cma, cma_plain, strict=True)):
         say(f"band tempo: fold {k + 1}/{len(cma)}")
-        weights = {"cma": read_weights(w, ds), "cma-plain": read_weights(wp, ds)}
-        parts.append(tempo_scores(ds, table, k, read_json(ref, "reference")["reference"],
-                                  weights, band, factors or FACTORS, fractions=fractions))
+        weights = {"cma": read_weights_values(w, ds), "cma-plain": read_weights_values(wp, ds)}
+        parts.append(tempo.tempo_scores(ds, table, k, read_json(ref, "reference")["reference"],
+                                  weights, band, factors or tempo.FACTORS, fractions=fractions))
     scores = pd.concat(parts, ignore_index=True)
     atomic_write_csv(out, scores)
     fig.band_tempo(scores, png, figure_csv)

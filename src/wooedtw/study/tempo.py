@@ -13,6 +13,7 @@ from scipy.spatial.transform import Slerp
 
 from ..data.recording import Dataset, Recording
 from ..data.rotations import from_wxyz, to_wxyz
+from .scoring import FRACTIONS, score_fold, test_ids
 
 #: tempo factors of the band study: 2 = twice as fast (half the frames)
 FACTORS: tuple[float, ...] = (0.5, 0.67, 1.0, 1.5, 2.0)
@@ -50,8 +51,6 @@ def tempo_scores(ds: Dataset, folds: pd.DataFrame, fold: int, reference: str,
     """`scoring.score_fold` of `methods` on the fold's test recordings retimed by every
     factor (the training recordings, the reference and the band's typical length stay as
     they are); a ``tempo`` column gives the factor."""
-    from .scoring import FRACTIONS, score_fold, test_ids
-
     tests = set(test_ids(folds, fold))
     out = []
     for f in factors:

@@ -19,13 +19,13 @@ def _resample(reference: np.ndarray, frames: int) -> np.ndarray:
 
 def measure(reference: np.ndarray, queries: Sequence[np.ndarray], weights=None, *,
             fractions: Sequence[float] = (0.2, 0.6, 1.0),
-            reference_frames: Sequence[int] = (100, 200, 400, 600, 800, 1000),
+            reference_lengths: Sequence[int] = (100, 200, 400, 600, 800, 1000),
             repeats: int = 3, dtype=np.float64) -> pd.DataFrame:
     """Latency table (microseconds, medians over queries and repeats).
 
     Rows: ``update`` and ``backtrace`` at each fraction of the input observed (the update
     time of the frame at that point; the time of the full path there), and ``update`` for
-    the reference resampled to each length in `reference_frames` (median over all frames).
+    the reference resampled to each length in `reference_lengths` (median over all frames).
     """
     rows = []
     al = OnlineAligner(reference, weights, path_weighting=True, dtype=dtype)
@@ -50,7 +50,7 @@ def measure(reference: np.ndarray, queries: Sequence[np.ndarray], weights=None, 
     for f in fractions:
         rows.append(("update", f, len(reference), np.median(upd[f]) * 1e6, len(upd[f])))
         rows.append(("backtrace", f, len(reference), np.median(back[f]) * 1e6, len(back[f])))
-    for m in reference_frames:
+    for m in reference_lengths:
         al = OnlineAligner(_resample(reference, m), weights, path_weighting=True, dtype=dtype)
         times = []
         for _ in range(repeats):
@@ -61,5 +61,5 @@ def measure(reference: np.ndarray, queries: Sequence[np.ndarray], weights=None, 
                     al.push(frame)
                     times.append(time.perf_counter() - t0)
         rows.append(("update", 1.0, m, np.median(times) * 1e6, len(times)))
-    return pd.DataFrame(rows, columns=["measure", "fraction", "reference_frames",
+    return pd.DataFrame(rows, columns=["measure", "fraction", "reference_length",
                                        "median_us", "n"])

@@ -51,14 +51,22 @@ class CMAConfig(Settings):
     dtype: str = "float32"  #: precision of the batch evaluator
 
     def check(self) -> None:
-        if not isinstance(self.seed, int) or self.seed <= 0:
-            raise ValueError(f"cma.seed: must be a positive integer, got {self.seed!r}")
-        if self.iterations < 1 or self.popsize < 2 or not 1 <= self.parents <= self.popsize:
-            raise ValueError("cma: need iterations >= 1, popsize >= 2, 1 <= parents <= popsize")
+        if self.seed <= 0:
+            raise ValueError(f"seed: must be a positive integer (0 means 'from the clock'), "
+                             f"got {self.seed}")
+        if not 1 <= self.iterations <= 100_000:
+            raise ValueError(f"iterations: must be in [1, 100000], got {self.iterations}")
+        if not 2 <= self.popsize <= 1000:
+            raise ValueError(f"popsize: must be in [2, 1000], got {self.popsize}")
+        if not 1 <= self.parents <= self.popsize:
+            raise ValueError(f"parents: must be in [1, popsize {self.popsize}], got "
+                             f"{self.parents}")
         if not self.sigma0 > 0:
-            raise ValueError(f"cma.sigma0: must be positive, got {self.sigma0}")
+            raise ValueError(f"sigma0: must be positive, got {self.sigma0}")
+        if not self.fractions or any(not 0 < f <= 1 for f in self.fractions):
+            raise ValueError(f"fractions: shares in (0, 1], got {list(self.fractions)}")
         if self.dtype not in ("float32", "float64"):
-            raise ValueError(f"cma.dtype: float32 or float64, got {self.dtype!r}")
+            raise ValueError(f"dtype: float32 or float64, got {self.dtype!r}")
 
 
 
@@ -71,7 +79,7 @@ class CMAResult:
 
 
 def optimise_weights(pairs: Sequence, cfg: CMAConfig | None = None, *,
-                     path_weighting: bool = True, diagonal_weight: float = 1.0,
+                     path_weighting: bool = False, diagonal_weight: float = 1.0,
                      end: str | None = None,
                      progress: Callable[[str], None] | None = None) -> CMAResult:
     """Optimise joint weights with CMA-ES to minimise the summed alignment error.
@@ -96,7 +104,7 @@ def optimise_weights(pairs: Sequence, cfg: CMAConfig | None = None, *,
     import cma
 
     cfg = cfg or CMAConfig()
-    cfg.check()
+    cfg.validated()
     ev = BatchEvaluator(pairs, cfg.fractions, path_weighting=path_weighting,
                         diagonal_weight=diagonal_weight, end=end, dtype=np.dtype(cfg.dtype))
     k = ev.n_joints

@@ -22,9 +22,10 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from ..data.recording import Dataset
 from ..data.segmenting import mirror_name
-from ..live.templates import Template
-from .features import FeatureMaker, align_repetition, default_axis_names
+from .repetition_features import FeatureMaker, align_repetition, default_axis_names
+from .template import Template
 
 C_GRID = (0.01, 0.1, 1.0)
 #: the reference moves along an axis in a segment when its mean excursion is this large
@@ -143,7 +144,7 @@ class Assessor:
         Deviation features of training subjects' correct repetitions.
     axis_names : tuple of str
         Words for a joint's x, y, z rotation components.
-    threshold : float
+    cutoff : float
         P(incorrect) at or above which a repetition is judged incorrect.
     uniform : bool
         Align with uniform joint weights instead of the template's.
@@ -154,7 +155,7 @@ class Assessor:
     normal_mean: np.ndarray
     normal_sd: np.ndarray
     axis_names: tuple[str, ...]
-    threshold: float = 0.5
+    cutoff: float = 0.5
     uniform: bool = False
     z_min: float = 2.0
     _maker: FeatureMaker = field(default=None, repr=False, compare=False)
@@ -201,7 +202,7 @@ class Assessor:
 
     def verdict(self, x: np.ndarray, mirrored: bool = False, n_feedback: int = 3) -> Verdict:
         p = float(self.model.probability(x))
-        return Verdict(p < self.threshold, p, tuple(self.feedback(x, mirrored, n_feedback)),
+        return Verdict(p < self.cutoff, p, tuple(self.feedback(x, mirrored, n_feedback)),
                        mirrored)
 
     def feedback(self, x: np.ndarray, mirrored: bool = False, n: int = 3) -> list[Deviation]:
@@ -239,19 +240,26 @@ class Assessor:
     def as_dict(self) -> dict:
         return {"action": self.template.action, "model": self.model.as_dict(),
                 "path_weighting": self.template.path_weighting,
+                "weights": np.asarray(self.template.weights).tolist(),
                 "mirror": self.template.mirror,
                 "feature_names": self.feature_names,
                 "normal_mean": self.normal_mean.tolist(),
                 "normal_sd": np.where(np.isfinite(self.normal_sd), self.normal_sd,
                                       -1.0).tolist(),
-                "axis_names": list(self.axis_names), "threshold": self.threshold,
+                "axis_names": list(self.axis_names), "cutoff": self.cutoff,
                 "uniform": self.uniform, "z_min": self.z_min}
 
     @classmethod
     def from_dict(cls, d: dict, template: Template, where: str = "assessor") -> Assessor:
-        try:  # the assessor's own recursion and sides, on the template's reference
+        try:  # the assessor's own recursion, weights and sides, on the template's reference
+            weights = template.weights if d.get("weights") is None else np.asarray(
+                d["weights"], dtype=np.float64)  # files before version 2: the template's
+            if weights.shape != template.weights.shape or not np.isfinite(weights).all() \
+                    or (weights < 0).any():
+                raise ValueError(f"weights must be {template.weights.shape[0]} finite "
+                                 "values >= 0")
             template = replace(template, path_weighting=bool(d["path_weighting"]),
-                               mirror=bool(d["mirror"]))
+                               mirror=bool(d["mirror"]), weights=weights)
             maker = FeatureMaker(template)
             if list(d["feature_names"]) != maker.names:
                 raise ValueError("its features do not fit the template")
@@ -259,7 +267,8 @@ class Assessor:
             a = cls(template, LinearModel.from_dict(d["model"]),
                     np.asarray(d["normal_mean"], dtype=np.float64),
                     np.where(sd < 0, np.inf, sd), tuple(d["axis_names"]),
-                    float(d["threshold"]), bool(d["uniform"]), float(d["z_min"]),
+                    float(d["cutoff"] if "cutoff" in d else d["threshold"]),  # version 1
+                    bool(d["uniform"]), float(d["z_min"]),
                     _maker=maker)
         except (KeyError, TypeError) as exc:
             raise ValueError(f"{where}: assessor of {d.get('action')!r} is missing or has a "
@@ -272,3 +281,33 @@ class Assessor:
                              "features")
         return a
 
+
+@dataclass
+class _Rep:
+    id: str
+    subject: str
+    correct: bool
+    frames: np.ndarray
+    missing: np.ndarray | None
+    frame_rate: float
+
+
+def _repetitions(correct: Dataset, incorrect: Dataset) -> list[_Rep]:
+    return [_Rep(r.id, r.subject, ok, r.rotations, r.missing, r.frame_rate)
+            for ds, ok in ((correct, True), (incorrect, False)) for r in ds]
+
+
+def fit_assessor(template: Template, correct: Dataset, incorrect: Dataset,
+                 subjects: Sequence[str], *, axis_names: Sequence[str] | None = None,
+                 seed: int = 1, grid: Sequence[float] = C_GRID) -> Assessor:
+    """An assessor of `template`'s action fit on the correct and incorrect repetitions of
+    `subjects` (never the template's reference itself): the way an app makes one from
+    its own recordings (C by subject-grouped cross-validation over `grid`)."""
+    keep = set(subjects)
+    reps = [r for r in _repetitions(correct, incorrect)
+            if r.subject in keep and r.id != template.reference_id]
+    maker = FeatureMaker(template)
+    x = np.array([maker.features(align_repetition(template, r.frames, r.missing))
+                  for r in reps])
+    return Assessor.fit(template, x, [not r.correct for r in reps], [r.subject for r in reps],
+                        axis_names=axis_names, seed=seed, grid=grid)

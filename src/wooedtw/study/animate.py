@@ -16,18 +16,29 @@ forward, as people do.
 
 from __future__ import annotations
 
-import os
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 
+from ..data.files import atomic_write
+from ..data.ingest import (
+    UIPRMD_SEGMENTS,
+    _child,
+    _position_file,
+    _read_table,
+    angle_frames,
+    uiprmd_folder,
+)
+from ..data.recording import load
 from ..data.rotations import angle_deg, from_wxyz
-from ..data.skeleton import SQUAT_SKELETON
+from ..data.segmenting import PLUGIN_GAIT_MARKERS
+from ..data.skeleton import JOINTS, SQUAT_SKELETON
 from ..dtw.online import OnlineAligner
-from ..live.templates import relative
-from .features import from_early_rest
+from ..live.repetition_features import from_early_rest
+from ..live.template import relative
+from .layout import Results, read_folds
 
 #: Synthetic skeleton: offset of each joint from its parent in the parent's frame (m;
 #: x to the subject's right, y up, z forward); the hips sit 1 m above the floor.
@@ -127,15 +138,6 @@ def uiprmd_figure(positions: np.ndarray, marker_names) -> Figure:
 def uiprmd_positions(root, recording, joint_names) -> np.ndarray:
     """The marker positions of a UI-PRMD recording, trimmed to its angle frames (the
     reader drops leading and trailing all-zero angle rows)."""
-    from ..data.ingest import (
-        UIPRMD_SEGMENTS,
-        _child,
-        _position_file,
-        _read_table,
-        angle_frames,
-        uiprmd_folder,
-    )
-
     incorrect = recording.id.endswith("_inc")
     sensor = uiprmd_folder(root, incorrect=incorrect)
     angles = _child(sensor, "angles") / recording.source
@@ -211,18 +213,11 @@ def animate(frames, reference, weights, segments, segment_names, joint_names, fi
         return [x for ls in lines for x in ls] + heads
 
     anim = FuncAnimation(fig, draw, frames=len(shown), blit=False)
-    out = Path(out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=out.parent, prefix=f".{out.name}.", suffix=".gif")
-    os.close(fd)
     try:
-        anim.save(tmp, writer=PillowWriter(fps=fps), dpi=72)
-        os.replace(tmp, out)
+        return atomic_write(out, lambda tmp: anim.save(tmp, writer=PillowWriter(fps=fps),
+                                                       dpi=72), suffix=".gif")
     finally:
         plt.close(fig)
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-    return out
 
 
 def animate_recording(results, action: str, recording: str, out, uiprmd=None,
@@ -231,33 +226,25 @@ def animate_recording(results, action: str, recording: str, out, uiprmd=None,
     ``incorrect``) against the reference and CMA-ES weights of the fold in which its
     subject was a test subject. UI-PRMD recordings need the data folder `uiprmd` for
     their marker positions."""
-    import pandas as pd
-
-    from ..data.recording import load
-    from ..data.skeleton import JOINTS
-    from ..live.evaluate import fold_files
-
-    results = Path(results)
-    ok = load(results / action / "dataset")
-    sets = [ok] + ([load(results / action / "incorrect")]
-                   if (results / action / "incorrect").is_dir() else [])
+    layout = Results(results)
+    ok = load(layout.dataset(action))
+    sets = [ok] + ([load(layout.incorrect(action))] if layout.incorrect(action).is_dir()
+                   else [])
     rec = next((r for ds in sets for r in ds if r.id == recording), None)
     if rec is None:
-        raise ValueError(f"{results / action}: no recording {recording!r}")
-    folds = pd.read_csv(results / action / "folds.csv", dtype={"subject": str})
+        raise ValueError(f"{layout.action(action)}: no recording {recording!r}")
+    folds = read_folds(layout.folds(action))
     mine = folds[folds.subject == rec.subject]
     if mine.empty:
-        raise ValueError(f"{results / action}/folds.csv: subject {rec.subject} is in no fold")
+        raise ValueError(f"{layout.folds(action)}: subject {rec.subject} is in no fold")
     k = int(mine.fold.iloc[0])
-    ref_id, weights = fold_files(results, action, k)
+    files = layout.action_files(action, [k])
+    ref_id, weights = files.reference_id(k), files.fold_weights(k).values
     ref = ok[ref_id]
     if set(ok.joint_names) <= set(JOINTS):
         fig_in = synthetic_figure(rec.rotations, ok.joint_names)
         fig_ref = synthetic_figure(ref.rotations, ok.joint_names)
     else:
-        from ..data.ingest import UIPRMD_SEGMENTS
-        from ..data.segmenting import PLUGIN_GAIT_MARKERS
-
         if not set(ok.joint_names) <= set(UIPRMD_SEGMENTS):
             raise ValueError(f"{results / action}: stick figures need the Vicon markers or "
                              "the synthetic skeleton (the Kinect's positions are offsets "
@@ -280,8 +267,6 @@ def animate_sample(results, assessed, out, per_action: int = 2, uiprmd=None,
                    progress=None) -> list[Path]:
     """GIFs of the first `per_action` recordings per action in the assessment study's
     feedback-check sample (``results/<assessed>/figures/feedback.csv``), into `out`."""
-    import pandas as pd
-
     sample = pd.read_csv(Path(results) / assessed / "figures" / "feedback.csv",
                          usecols=["action", "recording"]).drop_duplicates()
     written = []

@@ -17,7 +17,6 @@ The fold of a subject, for the per-fold tables, is its fold in the first action.
 
 from __future__ import annotations
 
-import json
 import time
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import replace
@@ -26,62 +25,47 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from ..data.recording import Dataset, atomic_write_csv, load
-from . import metrics
-from .classify import ActionClassifier
-from .monitor import Monitor, MonitorConfig, SpringMonitor
-from .sessions import SessionConfig, make_session
-from .templates import Template, make_template
+from ..data.files import atomic_write_csv
+from ..data.recording import Dataset, load
+from ..data.sessions import SessionConfig, make_session
+from ..live.assessor import fit_assessor
+from ..live.classify import ActionClassifier
+from ..live.monitor import Monitor, MonitorConfig, SpringMonitor
+from ..live.template import Template, make_template
+from . import live_metrics as metrics
+from .layout import PAPER_RECURSION, ActionFiles, read_folds
 
 DEFAULT_GRID = (0.4, 0.5, 0.6)
 #: thresholds of plain SPRING, on the relative cost of a complete match
 SPRING_GRID = (0.2, 0.3, 0.4, 0.5, 0.6)
 
 
-def _read(path) -> dict:
-    try:
-        return json.loads(Path(path).read_text())
-    except FileNotFoundError:
-        raise ValueError(f"{path}: missing (run the study for this action first)") from None
-
-
-def fold_files(results, action: str, fold: int) -> tuple[str, np.ndarray]:
-    """A finished study fold's reference recording id and CMA-ES joint weights
-    (``results/<action>/fold-<fold>/reference.json``, ``weights-cma.json``)."""
-    folder = Path(results) / action / f"fold-{fold}"
-    return (_read(folder / "reference.json")["reference"],
-            np.asarray(_read(folder / "weights-cma.json")["weights"], dtype=np.float64))
-
-
-def turning_weights(results, action: str, fold: int) -> np.ndarray:
-    """A finished study fold's CMA-ES weights of pose and turning for the plain recursion
-    (``results/<action>/fold-<fold>/weights-cma-turning-plain.json``, rule
-    ``optimise_weights_features``)."""
-    path = Path(results) / action / f"fold-{fold}" / "weights-cma-turning-plain.json"
-    return np.asarray(_read(path)["weights"], dtype=np.float64)
-
-
-def fold_template(results: Path, action: str, ds: Dataset, table: pd.DataFrame, fold: int,
-                  mirror: bool = False, path_weighting: bool = False,
+def fold_template(files: ActionFiles, ds: Dataset, table: pd.DataFrame, fold: int,
+                  mirror: bool = False, variant: str = "plw", path_weighting: bool | None = None,
                   turning: tuple[float, float] | None = None) -> tuple[Template, list[str]]:
-    """The template of one study fold (its reference and CMA-ES weights, trained on the
-    fold's training subjects; with `turning` = ``(lag_s, gain)`` a follower on pose and
-    turning with `turning_weights`) and those training recordings."""
-    ref, w = fold_files(results, action, fold)
+    """The template of one study fold: its reference and the CMA-ES weights of `variant`
+    (trained on the fold's training subjects), following with the recursion those weights
+    were optimised for unless `path_weighting` says otherwise; with `turning` =
+    ``(lag_s, gain)`` a follower on pose and turning with the fold's "turning-plain"
+    weights. Returns the template and those training recordings."""
+    w = files.fold_weights(fold, variant)
     train = table[table.fold != fold].recording.tolist()
-    tw = None if turning is None else turning_weights(results, action, fold)
-    return make_template(ds, ref, w, train[::2], mirror=mirror,
-                         path_weighting=path_weighting, action=action, turning=turning,
+    tw = None if turning is None else files.fold_weights(fold, "turning-plain").values
+    return make_template(ds, files.reference_id(fold), w.values, train[::2], mirror=mirror,
+                         path_weighting=w.path_weighting if path_weighting is None
+                         else path_weighting, action=files.action, turning=turning,
                          turning_weights=tw), train
 
 
-def study_templates(results: Path, datasets: Mapping[str, Dataset],
+def study_templates(files: Mapping[str, ActionFiles], datasets: Mapping[str, Dataset],
                     folds: Mapping[str, pd.DataFrame], mirror: Sequence[str],
-                    path_weighting: bool = False, turning: tuple[float, float] | None = None,
+                    variant: str = "plw", path_weighting: bool | None = None,
+                    turning: tuple[float, float] | None = None,
                     ) -> dict[tuple[str, int], Template]:
-    """Every (action, fold) template of a finished study under `results/<action>/`."""
-    return {(action, int(fold)): fold_template(results, action, ds, folds[action], int(fold),
-                                               action in mirror, path_weighting, turning)[0]
+    """Every (action, fold) template of a finished study (`fold_template`)."""
+    return {(action, int(fold)): fold_template(files[action], ds, folds[action], int(fold),
+                                               action in mirror, variant, path_weighting,
+                                               turning)[0]
             for action, ds in datasets.items() for fold in sorted(folds[action].fold.unique())}
 
 
@@ -121,18 +105,21 @@ def session_study(datasets: Mapping[str, Dataset], folds: Mapping[str, pd.DataFr
                   progress: Callable[[str], None] | None = None,
                   design: type = Monitor, max_train: int = 10,
                   assessors: Mapping | None = None,
-                  per_template: bool = True) -> dict[str, pd.DataFrame]:
+                  per_template: bool = True,
+                  ) -> tuple[dict[str, pd.DataFrame], dict[str, Monitor]]:
     """Run the protocol of the module docstring (with `per_template` False, one
     `onset_factor` for all templates, as `choose_factors`).
 
     Returns
     -------
-    dict of DataFrame
+    tables : dict of DataFrame
         ``subjects`` (one row per test subject: every figure, the monitor's and the
         ceiling's label agreement, us per frame, each template's chosen
-        ``onset_factor_<action>``), ``matches`` (one
-        row per matched repetition, with delays), ``folds`` (means per fold) and
-        ``summary`` (pooled and mean figures).
+        ``onset_factor_<action>``), ``matches`` (one row per matched repetition, with
+        delays), ``folds`` (means per fold) and ``summary`` (pooled and mean figures).
+    monitors : dict of subject -> Monitor
+        Each test subject's monitor: its templates with the chosen onset factors, its
+        classifier and assessors.
     """
     session_cfg = session_cfg or SessionConfig()
     monitor_cfg = monitor_cfg or MonitorConfig()
@@ -147,7 +134,7 @@ def session_study(datasets: Mapping[str, Dataset], folds: Mapping[str, pd.DataFr
             sessions[s, have] = make_session({a: datasets[a] for a in have}, s, session_cfg)
         return sessions[s, have]
 
-    rows, matches = [], []
+    rows, matches, monitors = [], [], {}
     for s in subjects:
         mine = _subject_templates(s, actions, folds, templates)
         held = _held_out(s, folds)
@@ -169,6 +156,7 @@ def session_study(datasets: Mapping[str, Dataset], folds: Mapping[str, pd.DataFr
                   in assessors}
         mine = [replace(t, onset_factor=f) for t, f in zip(mine, chosen, strict=True)]
         mon = design(mine, monitor_cfg, clf, judges)
+        monitors[s] = mon
         action, segment, events, us = metrics.run(mon, sess)
         row = metrics.score(sess, action, segment, events)
         ca, cs = metrics.ceiling(mine, sess)
@@ -223,7 +211,7 @@ def session_study(datasets: Mapping[str, Dataset], folds: Mapping[str, pd.DataFr
         "us_per_frame_median": float(table.us_per_frame.median()),
         **metrics.correctness(all_matches)}])
     return {"subjects": table, "matches": all_matches, "folds": per_fold,
-            "summary": summary}
+            "summary": summary}, monitors
 
 
 def spread(items: Sequence, n: int) -> list:
@@ -295,16 +283,17 @@ def frame_time(templates: Sequence[Template], session, repeats: int = 3) -> floa
     return float(np.median(times))
 
 
-def with_incorrect(results: Path, datasets: Mapping[str, Dataset],
+def with_incorrect(files: Mapping[str, ActionFiles], datasets: Mapping[str, Dataset],
                    folds: Mapping[str, pd.DataFrame], templates, progress=None):
     """Each action's correct and incorrect repetitions in one data set, the folds table
     extended to the incorrect ones (a subject's fold), and an assessor per (action, fold)
-    fit on that fold's training subjects (WOOE-DTW's recursion on the fold's template)."""
-    from ..assess.evaluate import fit_assessor
-
+    fit on that fold's training subjects: the fold's template with the paper's CMA-ES
+    weights and the recursion they were optimised for (WOOE-DTW's)."""
     merged, tables, assessors = {}, {}, {}
     for a, ok in datasets.items():
-        bad = load(results / a / "incorrect")
+        if files[a].incorrect is None:
+            raise ValueError(f"{a}: no incorrect executions among the inputs")
+        bad = load(files[a].incorrect)
         table = folds[a]
         fold_of = dict(zip(table.subject, table.fold, strict=False))
         extra = pd.DataFrame([{"recording": r.id, "subject": r.subject,
@@ -315,41 +304,46 @@ def with_incorrect(results: Path, datasets: Mapping[str, Dataset],
         merged[a] = replace(ok, recordings=good + tuple(r for r in bad if r.subject in fold_of))
         for f in sorted(table.fold.unique()):
             train = sorted(set(table[table.fold != f].subject))
+            w = files[a].fold_weights(int(f), PAPER_RECURSION)
             assessors[a, int(f)] = fit_assessor(
-                replace(templates[a, int(f)], path_weighting=True), ok, bad, train)
+                replace(templates[a, int(f)], weights=w.values,
+                        path_weighting=w.path_weighting), ok, bad, train)
             if progress is not None:
                 progress(f"sessions: {a} fold {f} assessor fit")
     return merged, tables, assessors
 
 
-def run_files(results, actions: Sequence[str], out, mirror: Sequence[str] = (),
+def run_files(files: Mapping[str, ActionFiles], out, mirror: Sequence[str] = (),
               session_settings: Mapping | None = None,
               monitor_settings: Mapping | None = None, grid=DEFAULT_GRID,
-              progress=None, assess: bool = False,
-              turning: tuple[float, float] | None = None) -> dict[str, pd.DataFrame]:
-    """`session_study` on a finished study's files (``results/<action>/dataset``,
-    ``folds.csv``, ``fold-k/reference.json``, ``fold-k/weights-cma.json``); tables into
+              spring_grid=SPRING_GRID, progress=None, assess: bool = False,
+              turning: tuple[float, float] | None = None,
+              recursion: str = "plain") -> dict[str, pd.DataFrame]:
+    """`session_study` on the finished per-action studies `files` (by action; the
+    `layout.ActionFiles` a rule declared, or ``Results(root).action_files``); tables into
     `out` (subjects.csv, matches.csv, folds.csv, summary.csv, timing.csv) and figures into
     `out/figures` (the first subject's session timeline, the delay distributions), each
-    with its CSV. With `assess`, sessions mix correct and incorrect repetitions
-    (``results/<action>/incorrect``) and the monitor judges each one (`with_incorrect`).
-    With `turning` = ``(lag_s, gain)`` the follower (and the true-start ceiling) compares
-    pose and turning with each fold's ``weights-cma-turning-plain.json``."""
-    results, out = Path(results), Path(out)
-    datasets = {a: load(results / a / "dataset").renamed(a) for a in actions}
-    folds = {a: pd.read_csv(results / a / "folds.csv", dtype={"subject": str}) for a in actions}
-    tmpl = study_templates(results, datasets, folds, mirror, turning=turning)
+    with its CSV. With `assess`, sessions mix correct and incorrect repetitions (each
+    action's `ActionFiles.incorrect`) and the monitor judges each one (`with_incorrect`).
+    The follower runs `recursion` ("plain" or "plw") with the CMA-ES weights optimised
+    for it; with `turning` = ``(lag_s, gain)`` it (and the true-start ceiling) compares
+    pose and turning with each fold's "turning-plain" weights."""
+    out = Path(out)
+    actions = list(files)
+    datasets = {a: load(f.dataset).renamed(a) for a, f in files.items()}
+    folds = {a: read_folds(f.folds, datasets[a]) for a, f in files.items()}
+    tmpl = study_templates(files, datasets, folds, mirror, recursion, turning=turning)
     assessors = None
     if assess:
-        datasets, folds, assessors = with_incorrect(results, datasets, folds, tmpl, progress)
+        datasets, folds, assessors = with_incorrect(files, datasets, folds, tmpl, progress)
     scfg = SessionConfig.from_dict(dict(session_settings or {}))
     mcfg = MonitorConfig.from_dict(dict(monitor_settings or {}))
-    tables = session_study(datasets, folds, tmpl, scfg, mcfg, grid, progress,
-                           assessors=assessors)
+    tables, monitors = session_study(datasets, folds, tmpl, scfg, mcfg, grid, progress,
+                                     assessors=assessors)
     # plain SPRING with one threshold for all templates: per template, its training F1
     # picks lenient thresholds that fire on other actions (test F1 0.42 against 0.69)
-    spring = session_study(datasets, folds, tmpl, scfg, mcfg, SPRING_GRID, progress,
-                           SpringMonitor, per_template=False)
+    spring, _ = session_study(datasets, folds, tmpl, scfg, mcfg, spring_grid, progress,
+                              SpringMonitor, per_template=False)
     tables["summary"] = pd.concat([tables["summary"].assign(design="detect and follow"),
                                    spring["summary"].assign(design="SPRING only")],
                                   ignore_index=True)
@@ -365,11 +359,10 @@ def run_files(results, actions: Sequence[str], out, mirror: Sequence[str] = (),
          "us_per_frame": frame_time(mine[:1], sess)}])
     for name, table in tables.items():
         atomic_write_csv(out / f"{name}.csv", table)
-    from ..study import plots as fig
+    from . import plots as fig
 
-    first = tables["subjects"].iloc[0]
-    mine = [replace(t, onset_factor=float(first[f"onset_factor_{t.action}"])) for t in mine]
-    mon = Monitor(mine, mcfg, _subject_classifier(subject, mine, datasets, folds))
+    mon = monitors[subject]  # its templates with the onset factors chosen for it
+    mine = mon.templates
     action, segment, events, _ = metrics.run(mon, sess)
     fig.session_timeline(sess, action, segment, events, out / "figures" / "timeline.png",
                          out / "figures" / "timeline.csv", metrics.ceiling(mine, sess),

@@ -33,11 +33,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..data.ingest import UIPRMD_SEGMENTS
 from ..data.rotations import angle_deg, from_wxyz
+from ..data.skeleton import JOINTS
 from ..dtw.batch import prefix_length
 from ..dtw.labels import transfer_labels
 from ..dtw.online import OnlineAligner
-from ..live.templates import Template, mirror_order, mirrored, relative, rest_pose
+from .template import Template, mirror_order, mirrored, relative, rest_pose
 
 #: Share of a joint's frames that may be missing before it is left out of a repetition.
 MOST_MISSING = 0.5
@@ -47,9 +49,6 @@ AXES_SYNTHETIC = ("flexion", "twist", "abduction")
 
 def default_axis_names(joint_names: Sequence[str]) -> tuple[str, str, str]:
     """Words for the x, y, z components of a joint's rotation, by skeleton."""
-    from ..data.ingest import UIPRMD_SEGMENTS
-    from ..data.skeleton import JOINTS
-
     if set(joint_names) <= set(JOINTS):
         return AXES_SYNTHETIC
     if set(joint_names) <= set(UIPRMD_SEGMENTS):

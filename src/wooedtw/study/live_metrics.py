@@ -28,10 +28,10 @@ import time
 import numpy as np
 import pandas as pd
 
+from ..data.sessions import IDLE, Session
 from ..dtw.online import OnlineAligner
-from .monitor import frame_matches
-from .sessions import IDLE, Session
-from .templates import relative, rest_pose
+from ..live.monitor import frame_matches
+from ..live.template import relative, rest_pose
 
 
 def run(monitor, session: Session) -> tuple[np.ndarray, np.ndarray, list, float]:

@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from ..data.recording import atomic_write_csv
-from ..study.plots import _save, plt, sns
+from ..data.files import atomic_write_csv
+from .plots import _save, plt, sns
 
 #: the methods drawn in the ROC figure, in legend order
 ROC_METHODS = ("assessor", "assessor-uniform", "cost-threshold", "no-alignment",

@@ -4,8 +4,8 @@ Protocol, per action and study fold f (the per-action study's subject-grouped fo
 subject's incorrect repetitions go to the fold of its correct ones):
 
 - **template**: fold f's reference and CMA-ES weights (training subjects only) and the
-  recursion of `AssessmentConfig.path_weighting`; mirrored executions allowed for the
-  actions in `mirror`;
+  recursion those weights were optimised for (the paper's: path-length weighting);
+  mirrored executions allowed for the actions in `mirror`;
 - **training rows**: every correct and incorrect repetition of the training subjects but
   the reference itself; **test rows**: the test subjects' repetitions;
 - **methods**, each fit on the training rows only:
@@ -35,18 +35,23 @@ from typing import ClassVar
 import numpy as np
 import pandas as pd
 
-from ..data.recording import Dataset, atomic_write_csv, load
+from ..data.files import atomic_write_csv
+from ..data.recording import Dataset, load
+from ..data.synth import FAULTS, fault_of
 from ..dtw.alignment import align
-from ..live.templates import Template
-from ..settings import Settings
-from .features import (
+from ..dtw.labels import transfer_labels
+from ..live.assessor import C_GRID, Assessor, LinearModel, _Rep, _repetitions, _side
+from ..live.repetition_features import (
     FeatureMaker,
     align_repetition,
     default_axis_names,
     free_features,
     rotvec_deg,
 )
-from .model import C_GRID, Assessor, LinearModel, _side
+from ..live.template import Template
+from ..settings import Settings
+from . import assessment_plots as fig
+from .layout import ActionFiles, FoldWeights, read_folds
 
 POPULATION = "assessor"
 
@@ -55,24 +60,26 @@ POPULATION = "assessor"
 class AssessmentConfig(Settings):
     """Settings of the assessment study (config key ``assessment``)."""
 
-    section: ClassVar[str] = "assessment"
+    section: ClassVar[str] = "assessment.settings"
 
     prefixes: tuple[float, ...] = (0.5, 0.75)  #: decide early, at these shares of a rep
     personal: tuple[int, ...] = (1, 3)  #: k correct repetitions of the person as reference
-    path_weighting: bool = True  #: recursion of the aligner (WOOE-DTW's)
     seed: int = 1  #: which repetitions make a personal reference; the classifier's seed
     feedback_sample: int = 6  #: incorrect test repetitions per action in the feedback plot
     c_grid: tuple[float, ...] = C_GRID  #: logistic regressions' C, by grouped CV on training
 
     def check(self) -> None:
         if any(not 0 < p < 1 for p in self.prefixes):
-            raise ValueError(f"assessment.prefixes: shares in (0, 1), got {self.prefixes}")
+            raise ValueError(f"prefixes: shares in (0, 1), got {list(self.prefixes)}")
         if any(k < 1 for k in self.personal):
-            raise ValueError(f"assessment.personal: k >= 1, got {self.personal}")
-        if self.seed in (0, None):
-            raise ValueError("assessment.seed: must be a non-zero integer")
+            raise ValueError(f"personal: k >= 1, got {list(self.personal)}")
+        if self.seed == 0:
+            raise ValueError("seed: must be a non-zero integer")
         if not self.c_grid or min(self.c_grid) <= 0:
-            raise ValueError(f"assessment.c_grid: positive values, got {self.c_grid}")
+            raise ValueError(f"c_grid: positive values, got {list(self.c_grid)}")
+        if not 0 <= self.feedback_sample <= 1000:
+            raise ValueError(f"feedback_sample: must be in [0, 1000], got "
+                             f"{self.feedback_sample}")
 
 
 def balanced_threshold(score: np.ndarray, incorrect: np.ndarray) -> float:
@@ -104,27 +111,12 @@ def metrics_of(table: pd.DataFrame) -> dict:
             "fp": int((pred & ~y).sum()), "tn": int((~pred & ~y).sum())}
 
 
-@dataclass
-class _Rep:
-    id: str
-    subject: str
-    correct: bool
-    frames: np.ndarray
-    missing: np.ndarray | None
-    frame_rate: float
-
-
-def _repetitions(correct: Dataset, incorrect: Dataset) -> list[_Rep]:
-    return [_Rep(r.id, r.subject, ok, r.rotations, r.missing, r.frame_rate)
-            for ds, ok in ((correct, True), (incorrect, False)) for r in ds]
-
-
-def _template(ds: Dataset, reference: str, weights, path_weighting: bool, mirror: bool,
+def _template(ds: Dataset, reference: str, weights: FoldWeights, mirror: bool,
               action: str) -> Template:
     ref = ds[reference]
     return Template(action, ref.rotations, np.asarray(ref.segments), tuple(ds.segment_names),
-                    tuple(ds.joint_names), np.asarray(weights, dtype=np.float64),
-                    ref.frame_rate, reference, path_weighting, mirror)
+                    tuple(ds.joint_names), np.asarray(weights.values, dtype=np.float64),
+                    ref.frame_rate, reference, weights.path_weighting, mirror)
 
 
 def _rows(table: pd.DataFrame, method: str, reps: Sequence[_Rep], p: np.ndarray,
@@ -135,24 +127,8 @@ def _rows(table: pd.DataFrame, method: str, reps: Sequence[_Rep], p: np.ndarray,
                       "judged_correct": bool(pi < threshold)})
 
 
-def fit_assessor(template: Template, correct: Dataset, incorrect: Dataset,
-                 subjects: Sequence[str], cfg: AssessmentConfig | None = None,
-                 axis_names: Sequence[str] | None = None) -> Assessor:
-    """An assessor of `template`'s action fit on the correct and incorrect repetitions of
-    `subjects` (never the template's reference itself)."""
-    cfg = cfg or AssessmentConfig()
-    keep = set(subjects)
-    reps = [r for r in _repetitions(correct, incorrect)
-            if r.subject in keep and r.id != template.reference_id]
-    maker = FeatureMaker(template)
-    x = np.array([maker.features(align_repetition(template, r.frames, r.missing))
-                  for r in reps])
-    return Assessor.fit(template, x, [not r.correct for r in reps], [r.subject for r in reps],
-                        axis_names=axis_names, seed=cfg.seed, grid=cfg.c_grid)
-
-
 def assess_action(action: str, correct: Dataset, incorrect: Dataset, folds: pd.DataFrame,
-                  fold_files: Mapping[int, tuple[str, np.ndarray]],
+                  fold_files: Mapping[int, tuple[str, FoldWeights]],
                   cfg: AssessmentConfig | None = None, mirror: bool = False,
                   axis_names: Sequence[str] | None = None,
                   progress: Callable[[str], None] | None = None) -> dict[str, pd.DataFrame]:
@@ -164,7 +140,7 @@ def assess_action(action: str, correct: Dataset, incorrect: Dataset, folds: pd.D
         The action's correct and incorrect repetitions (same subjects and joints).
     folds : DataFrame
         The per-action study's folds (recording, subject, fold) of the correct ones.
-    fold_files : mapping fold -> (reference id, CMA-ES weights)
+    fold_files : mapping fold -> (reference id, CMA-ES weights with their recursion)
 
     Returns
     -------
@@ -187,7 +163,7 @@ def assess_action(action: str, correct: Dataset, incorrect: Dataset, folds: pd.D
     rows, feedback, deviation, assessors = [], [], [], {}
     prefixes = tuple(cfg.prefixes) + (1.0,)
     for fold, (ref_id, weights) in sorted(fold_files.items()):
-        tmpl = _template(correct, ref_id, weights, cfg.path_weighting, mirror, action)
+        tmpl = _template(correct, ref_id, weights, mirror, action)
         maker = FeatureMaker(tmpl)
         test = np.array([fold_of[r.subject] == fold for r in reps])
         train = ~test & np.array([r.id != ref_id for r in reps])
@@ -336,8 +312,6 @@ def _medoid(chosen: Sequence[_Rep], tmpl: Template) -> _Rep:
 def _labels(rep: _Rep, tmpl: Template) -> np.ndarray:
     """Segments of a personal reference: transferred from the population template along
     their offline alignment (a test subject's own labels are not used)."""
-    from ..dtw.labels import transfer_labels
-
     path = align(rep.frames, tmpl.reference, tmpl.weights, open_end=False,
                  path_weighting=tmpl.path_weighting).path
     return transfer_labels(path, tmpl.segments, len(rep.frames))
@@ -367,8 +341,6 @@ def _explain(feedback, deviation, assessor: Assessor, x, reps, test, flips, fold
 def fault_hits(feedback: pd.DataFrame, incorrect: Dataset) -> pd.DataFrame:
     """Where the faults are known (the synthetic generator's), per fault: how often the
     first feedback line, and any of them, names a joint the fault shows in."""
-    from ..data.synth import FAULTS, fault_of
-
     fault = {r.id: fault_of(r) for r in incorrect}
     fb = feedback[feedback.recording.map(fault).fillna("").astype(bool)] \
         if not feedback.empty else feedback
@@ -443,34 +415,34 @@ def within_subject(pred: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def run_files(results, actions: Sequence[str], out, mirror: Sequence[str] = (),
+def run_files(files: Mapping[str, ActionFiles], out, mirror: Sequence[str] = (),
               settings: Mapping | None = None, axes: Mapping[str, Sequence[str]] | None = None,
               progress=None) -> dict[str, pd.DataFrame]:
-    """The assessment study on a finished per-action study (``results/<action>/dataset``,
-    ``incorrect``, ``folds.csv``, ``fold-k/reference.json``, ``fold-k/weights-cma.json``).
-    Tables into `out` (predictions, folds, summary, paired, feedback, deviation), figures
-    into `out/figures` (ROC curves, deviation profiles, feedback check), each with its
-    CSV."""
-    from ..live.evaluate import fold_files
-    from . import figures as fig
-
-    results, out = Path(results), Path(out)
+    """The assessment study on the finished per-action studies `files` (by action: the
+    `layout.ActionFiles` a rule declared, with their incorrect executions). Tables into
+    `out` (predictions, folds, summary, paired_tests, feedback, deviation), figures into
+    `out/figures` (ROC curves, deviation profiles, feedback check), each with its CSV."""
+    out = Path(out)
+    actions = list(files)
     cfg = AssessmentConfig.from_dict(dict(settings or {}))
     tables: dict[str, list] = {"predictions": [], "feedback": [], "deviation": [],
                                "skipped": [], "curves": []}
     bad = {}
     for a in actions:
-        ok = load(results / a / "dataset")
-        bad[a] = load(results / a / "incorrect")
-        folds = pd.read_csv(results / a / "folds.csv", dtype={"subject": str})
-        files = {int(f): fold_files(results, a, int(f)) for f in sorted(folds.fold.unique())}
-        res = assess_action(a, ok, bad[a], folds, files, cfg, a in mirror,
+        ok = load(files[a].dataset)
+        if files[a].incorrect is None:
+            raise ValueError(f"{a}: no incorrect executions among the inputs")
+        bad[a] = load(files[a].incorrect)
+        folds = read_folds(files[a].folds, ok)
+        per_fold = {int(f): (files[a].reference_id(int(f)), files[a].fold_weights(int(f)))
+                    for f in sorted(folds.fold.unique())}
+        res = assess_action(a, ok, bad[a], folds, per_fold, cfg, a in mirror,
                             (axes or {}).get(a), progress)
         for name, table in res.items():
             tables[name].append(table.assign(action=a))
     joined = {k: pd.concat(v, ignore_index=True) for k, v in tables.items()}
     curves = joined.pop("curves")
-    joined["folds"], joined["summary"], joined["paired"] = summarise(joined["predictions"])
+    joined["folds"], joined["summary"], joined["paired_tests"] = summarise(joined["predictions"])
     joined["within_subject"] = within_subject(joined["predictions"])
     hits = [fault_hits(joined["feedback"][joined["feedback"].action == a],
                        bad[a]).assign(action=a) for a in actions]

@@ -30,9 +30,9 @@ import numpy as np
 import pandas as pd
 from scipy.spatial.transform import Rotation, Slerp
 
-from ..data.recording import Dataset
-from ..data.rotations import from_wxyz, to_wxyz
 from ..settings import Settings
+from .recording import Dataset
+from .rotations import from_wxyz, to_wxyz
 
 IDLE = -1  # action / repetition / segment code of idle frames
 
@@ -64,7 +64,7 @@ class SessionConfig(Settings):
         Amplitude of the slow perturbations of restless idle, trunk and arms.
     """
 
-    section = "sessions"
+    section = "sessions.session"
     seed: int = 1
     sets_per_action: int = 2
     reps_per_set: tuple[int, int] = (2, 4)
@@ -78,20 +78,27 @@ class SessionConfig(Settings):
 
     def check(self) -> None:
         if self.seed <= 0:
-            raise ValueError("sessions.seed: must be a positive integer")
-        if self.sets_per_action < 1:
-            raise ValueError("sessions.sets_per_action: must be at least 1")
+            raise ValueError(f"seed: must be a positive integer, got {self.seed}")
+        if not 1 <= self.sets_per_action <= 50:
+            raise ValueError(f"sets_per_action: must be in [1, 50], got {self.sets_per_action}")
         lo, hi = self.reps_per_set
-        if not 1 <= lo <= hi:
-            raise ValueError(f"sessions.reps_per_set: need 1 <= min <= max, got {lo, hi}")
+        if not 1 <= lo <= hi <= 100:
+            raise ValueError(f"reps_per_set: need 1 <= min <= max <= 100, got {[lo, hi]}")
         for name in ("idle_within_set_s", "idle_between_sets_s"):
             lo, hi = getattr(self, name)
-            if not 0 < lo <= hi:
-                raise ValueError(f"sessions.{name}: need 0 < min <= max, got {lo, hi}")
+            if not 0 < lo <= hi <= 600:
+                raise ValueError(f"{name}: need 0 < min <= max <= 600 s, got {[lo, hi]}")
         if not 0 <= self.restless_share <= 1:
-            raise ValueError("sessions.restless_share: must be in [0, 1]")
-        if self.transition_s < 0 or self.lead_s <= 0:
-            raise ValueError("sessions.transition_s must be >= 0 and lead_s > 0")
+            raise ValueError(f"restless_share: must be in [0, 1], got {self.restless_share}")
+        if not 0 <= self.transition_s <= 10:
+            raise ValueError(f"transition_s: must be in [0, 10] s, got {self.transition_s}")
+        if not 0 < self.lead_s <= 600:
+            raise ValueError(f"lead_s: must be in (0, 600] s, got {self.lead_s}")
+        if not 0 <= self.sway_deg <= 45:
+            raise ValueError(f"sway_deg: must be in [0, 45] degrees, got {self.sway_deg}")
+        if not 0 <= self.restless_deg <= 90:
+            raise ValueError(f"restless_deg: must be in [0, 90] degrees, got "
+                             f"{self.restless_deg}")
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,105 @@
+"""Files the project writes and reads: atomically, with the user's permissions.
+
+Every output is written to a temporary name beside its destination and renamed into place,
+so an interrupted run leaves either the old file or the new one, never half of one. The
+temporary file is created private (0600, as `tempfile` makes it) and given the mode a
+plain ``open()`` would have made (0666 less the user's umask) before the rename; a folder
+gets 0777 less the umask. So a templates file or a report can be read by the service or
+the colleague it is meant for, exactly as far as the user's umask allows.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from collections.abc import Callable
+from pathlib import Path
+
+import pandas as pd
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+def file_mode() -> int:
+    """The mode ``open(path, "w")`` gives a new file: 0666 less the umask."""
+    return 0o666 & ~_umask()
+
+
+def folder_mode() -> int:
+    """The mode ``mkdir`` gives a new folder: 0777 less the umask."""
+    return 0o777 & ~_umask()
+
+
+def writable_parent(path: Path, folder: bool = False) -> None:
+    """Make `path`'s folder; ValueError naming the path if a file stands in its way, or
+    if `path` is a folder where a file is to be written (or the reverse, with `folder`)."""
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+    except (FileExistsError, NotADirectoryError):
+        raise ValueError(f"{path}: cannot write here, a part of its folder is a file") from None
+    if not folder and path.is_dir():
+        raise ValueError(f"{path}: is a folder, expected a file name")
+    if folder and path.exists() and not path.is_dir():
+        raise ValueError(f"{path}: is a file, expected a folder to write")
+
+
+def atomic_write(path, write: Callable[[str], None], suffix: str = ".tmp") -> Path:
+    """Call ``write(tmp)`` on a temporary file beside `path`, then rename it into place
+    with the user's file mode; nothing is left behind if `write` fails."""
+    path = Path(path)
+    writable_parent(path)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=suffix)
+    os.close(fd)
+    try:
+        write(tmp)
+        os.chmod(tmp, file_mode())
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+    return path
+
+
+def atomic_write_text(path, text: str) -> Path:
+    """Write `text` to `path` via a temporary file and a rename."""
+    return atomic_write(path, lambda tmp: Path(tmp).write_text(text))
+
+
+def atomic_write_csv(path, frame: pd.DataFrame) -> Path:
+    """Write a table to CSV via a temporary file and a rename."""
+    return atomic_write(path, lambda tmp: frame.to_csv(tmp, index=False))
+
+
+def temporary_folder(folder: Path) -> Path:
+    """A new empty folder beside `folder`, with the user's folder mode, to fill and rename
+    into place."""
+    writable_parent(folder, folder=True)
+    tmp = Path(tempfile.mkdtemp(dir=folder.parent, prefix=f".{folder.name}.", suffix=".tmp"))
+    os.chmod(tmp, folder_mode())
+    return tmp
+
+
+def read_json(path, what: str) -> dict:
+    """A JSON file holding an object; ValueError naming the file if it is missing, a
+    folder, not text, not valid JSON or not an object."""
+    try:
+        doc = json.loads(Path(path).read_text())
+    except FileNotFoundError:
+        raise ValueError(f"{path}: missing ({what})") from None
+    except IsADirectoryError:
+        raise ValueError(f"{path}: is a folder, expected a {what} file") from None
+    except UnicodeDecodeError:
+        raise ValueError(f"{path}: not a text file ({what})") from None
+    except json.JSONDecodeError as exc:
+        raise ValueError(f"{path}: not valid JSON ({exc.msg}, line {exc.lineno})") from None
+    except RecursionError:
+        raise ValueError(f"{path}: JSON nested too deeply ({what})") from None
+    if not isinstance(doc, dict):
+        raise ValueError(f"{path}: not a {what} file (no JSON object)")
+    return doc

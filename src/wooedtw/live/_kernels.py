@@ -1,0 +1,51 @@
+"""numba kernels of the live layer: the rest-relative frame transform and the largest
+joint turn between two frames. They call nothing from other files, so numba's cache stays
+valid on its own."""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+
+@njit(cache=True)
+def relative_frame(rest_conj, frame, out, seen):
+    """``out[k] = rest[k]^-1 * frame[k]`` for unit quaternions (w, x, y, z) per joint, with
+    `rest_conj` the conjugate of the rest pose (K, 4). A quaternion of `frame` that is
+    NaN, inf or has zero length (a joint not measured) leaves ``out[k]`` as it was (the
+    last good value) and sets ``seen[k] = False``. Returns the number of such joints."""
+    unseen = 0
+    for k in range(frame.shape[0]):
+        w, x, y, z = frame[k, 0], frame[k, 1], frame[k, 2], frame[k, 3]
+        n = w * w + x * x + y * y + z * z
+        if not (n > 1e-12 and n < np.inf):
+            seen[k] = False
+            unseen += 1
+            continue
+        seen[k] = True
+        n = 1.0 / np.sqrt(n)
+        w, x, y, z = w * n, x * n, y * n, z * n
+        a, b, c, e = rest_conj[k, 0], rest_conj[k, 1], rest_conj[k, 2], rest_conj[k, 3]
+        out[k, 0] = a * w - b * x - c * y - e * z
+        out[k, 1] = a * x + b * w + c * z - e * y
+        out[k, 2] = a * y - b * z + c * w + e * x
+        out[k, 3] = a * z + b * y - c * x + e * w
+    return unseen
+
+
+@njit(cache=True)
+def largest_turn(prev, frame):
+    """Largest rotation angle (degrees) of any joint between two frames (K, 4), sign
+    invariant; the frames need not be normalised."""
+    worst = 0.0
+    for k in range(frame.shape[0]):
+        dot = 0.0
+        na = 0.0
+        nb = 0.0
+        for c in range(4):
+            dot += prev[k, c] * frame[k, c]
+            na += prev[k, c] * prev[k, c]
+            nb += frame[k, c] * frame[k, c]
+        cosine = min(abs(dot) / np.sqrt(na * nb), 1.0)
+        worst = max(worst, 2.0 * np.degrees(np.arccos(cosine)))
+    return worst

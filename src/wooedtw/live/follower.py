@@ -1,0 +1,246 @@
+"""The monitor's follower: one repetition from its detected start to its end.
+
+From the detected start an `OnlineAligner` (the template's recursion and weights) replays
+the buffered frames and then takes one frame per step; its estimate gives the reference
+frame, segment and progress of every frame. While it follows:
+
+- a variant whose match from about the same start fits clearly better (`switch_ratio`)
+  takes over; with an `ActionClassifier`, the classifier alone changes the action: at
+  once (its model for detection, `ActionClassifier.early`), half-way and at three
+  quarters (by the estimate or the time followed, whichever comes first) and at the end;
+- it halts before the template's peak while the person holds still (`stall_s`): a change
+  of stance, not a repetition; the still pose becomes the rest (outcome ``stalled``);
+- no variant matches any more (every ratio above `abort_factor`) or it lasts longer than
+  `max_length` times the template: abandoned, no event (``abandoned``);
+- the estimate has stayed in the template's last segment for `settle_s`, or is nearly
+  through and the person holds still: the repetition ends (``ended``) with a
+  `Repetition` whose first frame is read from the alignment (where it left the
+  template's lead-in, less the lead-in's length).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+
+import numpy as np
+
+from ..dtw.online import OnlineAligner
+from .detector import Detector, Variant
+from .events import FrameResult, Repetition, frame_matches
+from .rest import FrameBuffers
+
+#: shares of the template (by the estimate or the time followed) at which the classifier
+#: is asked while following: at once (the detector's relative costs cannot see how the arms
+#: are held), half-way and at three quarters
+ASK_AT = (0.0, 0.5, 0.75)
+
+
+class Follower:
+    """Follows one repetition at a time (see the module docstring).
+
+    Parameters
+    ----------
+    variants : sequence of Variant
+    detector : Detector
+        Read, not changed: its ratios decide switches and aborts.
+    buffers : FrameBuffers
+    frame_rate : float
+    config : MonitorConfig
+    classifier : ActionClassifier, optional
+    assessors : mapping of action -> Assessor, optional
+
+    Attributes
+    ----------
+    active : int or None
+        The variant followed.
+    outcome : str or None
+        How the last `step` ended the repetition: 'ended', 'abandoned', 'stalled'
+        (then `still_since` is the first frame held still), or None.
+    """
+
+    def __init__(self, variants: Sequence[Variant], detector: Detector,
+                 buffers: FrameBuffers, frame_rate: float, config, classifier=None,
+                 assessors: Mapping | None = None):
+        self.variants = list(variants)
+        self.detector = detector
+        self.buffers = buffers
+        self.frame_rate = frame_rate
+        self.config = config
+        self.classifier = classifier
+        self.assessors = dict(assessors or {})
+        self.n_joints = self.variants[0].reference.shape[1]
+        self.aligners = [OnlineAligner(v.follower_reference, v.follower_weights,
+                                       path_weighting=v.template.path_weighting)
+                         for v in self.variants]
+        # per variant, as plain Python values: the per-frame code reads them every frame
+        self._wide = [v.follower_reference.shape[1] > self.n_joints for v in self.variants]
+        self._tmpl_of = [v.template for v in self.variants]
+        self._seg_of = [v.template.segments.tolist() for v in self.variants]
+        self._rivals = [[u for u in range(len(self.variants)) if u != k and (
+            classifier is None or self.variants[u].index == self.variants[k].index)]
+            for k in range(len(self.variants))]
+        self._stall_n = config.stall_s * frame_rate
+        self._settle_n = config.settle_s * frame_rate
+        self.active = None
+        self.outcome = None
+        self.still_since = -1
+        self.match_ratio = float("nan")
+
+    def _frame_for(self, v: int, frame: np.ndarray) -> np.ndarray:
+        """The follower's frame of variant `v`: pose and turning, or the pose alone."""
+        return frame if self._wide[v] else frame[: self.n_joints]
+
+    def begin(self, v: int, first: int, t: int, detected: int,
+              ratio: float | None = None) -> None:
+        """Follow variant `v` from stream frame `first`: replay the buffered frames.
+        `ratio` is the detector's ratio of the match that started it (kept on a switch)."""
+        self.active = v
+        self.first = first
+        self.detected = detected
+        if ratio is not None:
+            self.match_ratio = ratio
+        self._settled = 0
+        self._calm = 0
+        self._asked = 0  # how many of ASK_AT the classifier has been asked at
+        self._replay(v, first, t)
+
+    def _replay(self, v: int, first: int, t: int) -> OnlineAligner:
+        """Variant `v`'s aligner, reset and fed the buffered frames first..t."""
+        al = self.aligners[v]
+        al.reset()
+        n = self.buffers.n
+        self.origin = max(first, t - n + 1)  # the alignment's stream frame 0
+        frames = self.buffers.follower
+        for i in range(self.origin, t + 1):
+            al.push(self._frame_for(v, frames[i % n]))
+        return al
+
+    def stop(self) -> None:
+        self.active = None
+
+    def result(self, t: int, j: int) -> FrameResult:
+        """The frame of the followed variant, matched to its reference frame `j`."""
+        v = self.active
+        tmpl = self._tmpl_of[v]
+        return FrameResult(t, "active", tmpl.action, self.variants[v].side, j,
+                           tmpl.segment_names[self._seg_of[v][j]],
+                           j / max(tmpl.n_frames - 1, 1))
+
+    def step(self, t: int, calm: bool) -> FrameResult:
+        """Frame `t` (in the buffers) while following; sets `outcome`."""
+        self.outcome = None
+        v = self.active
+        al = self.aligners[v]
+        buf = self.buffers
+        j = al.push(self._frame_for(v, buf.follower[t % buf.n]))
+        cfg = self.config
+        det = self.detector.spring
+        # a variant that fits clearly better from (about) the same start takes over (no
+        # match: cost inf)
+        if self._rivals[v]:
+            cost = det.best_ratio.tolist()
+            for u in self._rivals[v]:
+                if cost[u] < cfg.switch_ratio * cost[v]:
+                    self.begin(u, self.first, t, self.detected)
+                    v, al = u, self.aligners[u]
+                    j = al.end
+                    break
+        tmpl = self._tmpl_of[v]
+        asked = self._asked
+        if self.classifier is not None and asked < len(ASK_AT) and (
+                max(j, t - self.first) >= ASK_AT[asked] * tmpl.n_frames):
+            # at once, half-way and three quarters: the classifier may correct the action
+            # (early on, a squat and a sit to stand look alike; by three quarters the peak
+            # pose is in); by the estimate or by the time followed, whichever comes first
+            u = self.variant_of(self.classifier.predict(buf.recent(self.first, t),
+                                                        early=asked == 0), v)
+            if u != v:
+                self.begin(u, self.first, t, self.detected)
+                v, al = u, self.aligners[u]
+                j = al.end
+                tmpl = self._tmpl_of[v]
+            self._asked = asked + 1
+        self._calm = self._calm + 1 if calm else 0
+        if self._calm >= self._stall_n and j < self.detector.stall_frames[v]:
+            # halted before the peak: a new stance, not a repetition
+            self.outcome = "stalled"
+            self.still_since = t - self._calm + 1
+            return FrameResult(t, "idle")
+        # abandon on the detector's view of this match (no backtrace per frame)
+        if det.lowest > cfg.abort_factor or (
+                t - self.first > cfg.max_length * tmpl.n_frames):
+            self.outcome = "abandoned"
+            return FrameResult(t, "idle")
+        res = self.result(t, j)
+        seg = self._seg_of[v]
+        self._settled = self._settled + 1 if seg[j] == seg[-1] else 0
+        # back at rest: settled in the last segment, or nearly through and held still (an
+        # estimate that lags on the way back may never reach the last segment)
+        need = self._settle_n
+        if self._settled >= need or (self._calm >= need and j >= cfg.end_progress * (
+                tmpl.n_frames - 1)):
+            res.event = self.event(t, al.alignment())
+            self.outcome = "ended"
+        return res
+
+    def variant_of(self, action: str, current: int) -> int:
+        """The variant of `action` that fits best now (the current one if it is one)."""
+        if self._tmpl_of[current].action == action:
+            return current
+        mine = [u for u, t in enumerate(self._tmpl_of) if t.action == action]
+        ratio = self.detector.spring.best_ratio
+        return min(mine, key=lambda u: ratio[u])
+
+    def event(self, t: int, a) -> Repetition:
+        """The `Repetition` ending at frame `t`, from alignment `a` of the followed
+        variant."""
+        v = self.active
+        # the alignment shows where the movement left the template's lead-in: stream frames
+        # before that beyond the lead-in's own length were idle (a start found early); the
+        # event, its action, cost, segments and verdict are of the frames from there on
+        first = self._trimmed(v, a)
+        best = v
+        end_ratio = self.detector.spring.end_ratio
+        if self.classifier is not None:  # the whole movement is in now: the classifier
+            best = self.variant_of(self.classifier.predict(self.buffers.recent(first, t)), v)
+        elif np.isfinite(end_ratio).any():  # or the best complete match of all variants
+            u = int(np.argmin(end_ratio))
+            best = u if end_ratio[u] < end_ratio[v] else v
+        if best != v:
+            v = best
+            a = self._replay(v, first, t).alignment()
+            first = self._trimmed(v, a)
+        path = a.path[a.path[:, 0] >= first - self.origin]
+        mean = a.cost / max(a.length, 1) if first == self.origin else self._mean_cost(v, path)
+        side, tmpl = self.variants[v].side, self._tmpl_of[v]
+        seg = np.asarray(tmpl.segments)
+        labels = seg[path[:, 1]]
+        spent = {}
+        for k, name in enumerate(tmpl.segment_names):
+            frames = np.unique(path[labels == k, 0]).size
+            spent[name] = {"input": int(frames), "reference": int(np.sum(seg == k))}
+        n = t - first + 1
+        ev = Repetition(tmpl.action, side, first, t, self.detected, t, float(mean),
+                        float(mean / tmpl.cost_scale), n / self.frame_rate,
+                        n / tmpl.n_frames, spent, tmpl.reference_id,
+                        frame_matches(path).tolist(), match_ratio=float(self.match_ratio))
+        if tmpl.action in self.assessors:  # the frames as received, not rest-relative
+            ev.verdict = self.assessors[tmpl.action].assess(
+                self.buffers.recent(first, t)).as_dict()
+        return ev
+
+    def _mean_cost(self, v: int, path: np.ndarray) -> float:
+        """Mean local cost of the follower of variant `v` over alignment cells `path`
+        (stream frames counted from the replay's first)."""
+        ref, w = self.variants[v].follower_reference, self.variants[v].follower_weights
+        n = self.buffers.n
+        frames = self.buffers.follower[(self.origin + path[:, 0]) % n][:, : ref.shape[1]]
+        dots = np.abs(np.einsum("pkc,pkc->pk", frames, ref[path[:, 1]]))
+        return float(np.mean((1.0 - dots) @ w))
+
+    def _trimmed(self, v: int, a) -> int:
+        """The stream frame where the movement began by alignment `a` of variant `v` (from
+        the replay's first frame): where the path left the lead-in, less its length."""
+        lead_in = self.detector.lead_in
+        lead = int(np.argmax(a.path[:, 1] >= lead_in[v]))
+        return self.origin + max(0, int(a.path[lead, 0]) - int(lead_in[v]))

@@ -1,0 +1,242 @@
+"""One template: what a monitor knows of one motor action.
+
+A template is one reference repetition with everything needed to find, follow and judge
+that action in a stream: its rotations and rest pose, joint weights, per-frame segments
+and their names, the recursion of the follower, whether the mirrored execution counts
+too, and the cost scale of training repetitions (thresholds are multiples of it).
+
+Costs are computed on rotations **relative to a rest pose** (the reference's own standing
+frames for the template, the person's first idle second for a stream), so that how a
+person happens to hold the hands while standing cancels out of the cost.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from ..data.features import TurningStream, lag_frames, turning
+from ..data.recording import Dataset
+from ..data.segmenting import mirror_name
+from ..dtw.spring import subsequence
+
+#: Quaternion signs of a joint's mirror image: UI-PRMD's mirror copies are (Y, X, Z) ->
+#: (Y, -X, -Z) in YXZ joint angles, which is (w, x, y, z) -> (w, -x, y, -z).
+MIRROR_SIGNS = np.array([1.0, -1.0, 1.0, -1.0])
+#: Multiplying a unit quaternion (w, x, y, z) by this gives its conjugate, the inverse.
+CONJUGATE = np.array([1.0, -1.0, -1.0, -1.0])
+
+
+def rest_pose(frames: np.ndarray) -> np.ndarray:
+    """Mean rotation (K, 4) of frames (T, K, 4): sign-aligned to the first, averaged,
+    normalised (a good mean for rotations that stay close together, as at rest)."""
+    q = np.asarray(frames, dtype=np.float64)
+    sign = np.sign(np.einsum("tkc,kc->tk", q, q[0]))
+    sign[sign == 0] = 1
+    mean = (q * sign[..., None]).mean(axis=0)
+    return mean / np.linalg.norm(mean, axis=-1, keepdims=True)
+
+
+def relative(rest: np.ndarray, frames: np.ndarray) -> np.ndarray:
+    """``rest^-1 * q`` per joint for frames (..., K, 4)."""
+    r = np.asarray(rest) * CONJUGATE
+    q = np.asarray(frames)
+    a, b, c, e = (r[..., i] for i in range(4))
+    w, x, y, z = (q[..., i] for i in range(4))
+    return np.stack([a * w - b * x - c * y - e * z, a * x + b * w + c * z - e * y,
+                     a * y - b * z + c * w + e * x, a * z + b * y - c * x + e * w], axis=-1)
+
+
+def mirror_order(joint_names: Sequence[str]) -> np.ndarray:
+    """For each joint, the index of its mirror (Left <-> Right, l_ <-> r_); itself if the
+    selection has no mirror (midline joints, or one side kept of an exact mirror copy)."""
+    names = list(joint_names)
+    return np.array([names.index(mirror_name(n)) if mirror_name(n) in names else k
+                     for k, n in enumerate(names)])
+
+
+def mirrored(frames: np.ndarray, joint_names: Sequence[str]) -> np.ndarray:
+    """The same movement done with the other side: joints swapped with their mirror and
+    each rotation reflected (`MIRROR_SIGNS`)."""
+    return np.asarray(frames)[..., mirror_order(joint_names), :] * MIRROR_SIGNS
+
+
+@dataclass(frozen=True)
+class Template:
+    """One motor action as a monitor knows it (see the module docstring).
+
+    Attributes
+    ----------
+    action : str
+    reference : ndarray, shape (m, K, 4)
+        The reference repetition (unit quaternions), as recorded.
+    segments : ndarray of int, shape (m,)
+    segment_names : tuple of str
+    joint_names : tuple of str
+    weights : ndarray, shape (K,)
+    frame_rate : float
+    reference_id : str
+    path_weighting : bool
+        Recursion of the follower (plain OE-DTW if False).
+    mirror : bool
+        Also recognise the mirrored execution (other leg or arm leading).
+    cost_scale : float
+        Median over training repetitions of the mean local cost of their best match to
+        the follower (`best_match_cost`): `Repetition.cost_ratio` divides by it.
+    turning : (float, float), optional
+        ``(lag_s, gain)``: the follower also compares how each joint is turning
+        (`wooedtw.data.features.turning`, computed online by `TurningStream`), with
+        `turning_weights`; the detector and the assessor keep the pose and `weights`.
+    turning_weights : ndarray, shape (2 K,), optional
+        The follower's weights of the pose and then the turning pseudo-joints (CMA-ES
+        weights of the study's ``weights-cma-turning-plain.json``).
+    onset_factor : float, optional
+        This template's detection threshold (`MonitorConfig.onset_factor`, which applies
+        where it is None): actions differ in how closely people repeat them.
+    """
+
+    action: str
+    reference: np.ndarray
+    segments: np.ndarray
+    segment_names: tuple[str, ...]
+    joint_names: tuple[str, ...]
+    weights: np.ndarray
+    frame_rate: float
+    reference_id: str = ""
+    path_weighting: bool = False
+    mirror: bool = False
+    cost_scale: float = 1.0
+    rest: np.ndarray = field(default=None, repr=False)
+    turning: tuple[float, float] | None = None
+    turning_weights: np.ndarray | None = field(default=None, repr=False)
+    onset_factor: float | None = None
+
+    def __post_init__(self):
+        k = len(self.joint_names)
+        if (self.turning is None) != (self.turning_weights is None):
+            raise ValueError(f"template {self.action!r}: turning and turning_weights go "
+                             "together")
+        if self.turning is not None and np.shape(self.turning_weights) != (2 * k,):
+            raise ValueError(f"template {self.action!r}: turning_weights must have 2 x {k} "
+                             f"values (pose, then turning), got {np.shape(self.turning_weights)}")
+        if self.onset_factor is not None and not self.onset_factor > 0:
+            raise ValueError(f"template {self.action!r}: onset_factor must be > 0, got "
+                             f"{self.onset_factor}")
+        if self.rest is None:
+            first = np.flatnonzero(np.asarray(self.segments) == self.segments[0])
+            object.__setattr__(self, "rest", rest_pose(self.reference[first]))
+
+    @property
+    def n_frames(self) -> int:
+        return int(self.reference.shape[0])
+
+    def variants(self) -> list[tuple[str, np.ndarray, np.ndarray, np.ndarray]]:
+        """(side, rest-relative reference, rest, weights) as recorded and, with
+        `mirror`, mirrored."""
+        out = [("as recorded", relative(self.rest, self.reference), self.rest, self.weights)]
+        if self.mirror:
+            order = mirror_order(self.joint_names)
+            ref = mirrored(self.reference, self.joint_names)
+            rest = mirrored(self.rest, self.joint_names)
+            out.append(("mirrored", relative(rest, ref), rest, self.weights[order]))
+        return out
+
+    def with_turning(self, frames: np.ndarray) -> np.ndarray:
+        """Frames (T, K, 4) as the follower compares them: with their turning
+        pseudo-joints appended (T, 2 K, 4) when the template has `turning`."""
+        if self.turning is None:
+            return frames
+        lag = lag_frames(self.turning[0], self.frame_rate)
+        return np.concatenate([frames, turning(frames, lag, self.turning[1])], axis=1)
+
+    def turning_stream(self) -> TurningStream:
+        """`with_turning` one frame at a time, for a live stream (needs `turning`)."""
+        return TurningStream(lag_frames(self.turning[0], self.frame_rate), self.turning[1])
+
+    def follower_variants(self) -> list[tuple[np.ndarray, np.ndarray]]:
+        """(reference, weights) of the follower per variant, in `variants` order: the
+        rest-relative reference and `weights`, or with `turning` the reference with its
+        turning pseudo-joints appended and `turning_weights` (mirrored with the joints)."""
+        out = []
+        k = len(self.joint_names)
+        for side, ref, _, w in self.variants():
+            if self.turning is None:
+                out.append((ref, w))
+                continue
+            tw = np.asarray(self.turning_weights, dtype=np.float64)
+            if side == "mirrored":
+                order = mirror_order(self.joint_names)
+                tw = tw[np.concatenate([order, order + k])]
+            out.append((self.with_turning(ref), tw))
+        return out
+
+    def as_dict(self) -> dict:
+        extra = {} if self.turning is None else {
+            "turning": list(self.turning), "turning_weights": self.turning_weights.tolist()}
+        if self.onset_factor is not None:
+            extra["onset_factor"] = self.onset_factor
+        return {**extra, "action": self.action, "reference_id": self.reference_id,
+                "segment_names": list(self.segment_names),
+                "frame_rate": self.frame_rate, "path_weighting": self.path_weighting,
+                "mirror": self.mirror, "cost_scale": self.cost_scale,
+                "weights": self.weights.tolist(), "segments": np.asarray(
+                    self.segments).astype(int).tolist(),
+                "rest": self.rest.tolist(), "reference": self.reference.tolist()}
+
+    @classmethod
+    def from_dict(cls, d: dict, joint_names: Sequence[str], where: str) -> Template:
+        try:
+            ref = np.asarray(d["reference"], dtype=np.float64)
+            k = len(joint_names)
+            if ref.ndim != 3 or ref.shape[1:] != (k, 4):
+                raise ValueError(f"reference has shape {ref.shape}, expected (m, {k}, 4)")
+            t = cls(str(d["action"]), ref, np.asarray(d["segments"], dtype=np.int64),
+                    tuple(d["segment_names"]), tuple(joint_names),
+                    np.asarray(d["weights"], dtype=np.float64), float(d["frame_rate"]),
+                    str(d.get("reference_id", "")), bool(d["path_weighting"]),
+                    bool(d["mirror"]), float(d["cost_scale"]),
+                    np.asarray(d["rest"], dtype=np.float64),
+                    tuple(float(x) for x in d["turning"]) if d.get("turning") else None,
+                    np.asarray(d["turning_weights"], dtype=np.float64)
+                    if d.get("turning") else None,
+                    float(d["onset_factor"]) if d.get("onset_factor") is not None else None)
+        except (KeyError, TypeError) as exc:
+            raise ValueError(f"{where}: template is missing or has a bad {exc}") from None
+        except ValueError as exc:
+            raise ValueError(f"{where}: template {d.get('action')!r}: {exc}") from None
+        if t.segments.shape != (ref.shape[0],) or t.weights.shape != (k,):
+            raise ValueError(f"{where}: template {t.action!r}: segments or weights do not "
+                             "fit the reference")
+        return t
+
+
+def make_template(ds: Dataset, reference_id: str, weights, training_ids: Sequence[str], *,
+                  path_weighting: bool = False, mirror: bool = False,
+                  action: str | None = None, turning: tuple[float, float] | None = None,
+                  turning_weights=None) -> Template:
+    """A template from a study's reference and weights (with `turning` and
+    `turning_weights`, a follower on pose and turning); its cost scale from the training
+    repetitions (each relative to its own rest pose, best subsequence match)."""
+    ref = ds[reference_id]
+    t = Template(action or ds.action, ref.rotations, np.asarray(ref.segments),
+                 tuple(ds.segment_names), tuple(ds.joint_names),
+                 np.asarray(weights, dtype=np.float64), ref.frame_rate, reference_id,
+                 path_weighting, mirror, turning=None if turning is None else
+                 tuple(float(x) for x in turning),
+                 turning_weights=None if turning_weights is None else
+                 np.asarray(turning_weights, dtype=np.float64))
+    costs = [best_match_cost(t, ds[rid]) for rid in training_ids if rid != reference_id]
+    return replace(t, cost_scale=float(np.median(costs)) if costs else 1.0)
+
+
+def best_match_cost(template: Template, recording) -> float:
+    """Mean local cost of a recording's best subsequence match to the template's follower
+    (its best variant; pose and turning with `turning`), each relative to its own rest
+    pose: what a typical repetition costs the follower."""
+    seg = np.asarray(recording.segments)
+    rest = rest_pose(recording.rotations[seg == seg[0]])
+    frames = template.with_turning(relative(rest, recording.rotations))
+    return float(min(subsequence(frames, ref, w).ratio
+                     for ref, w in template.follower_variants()))

@@ -1,0 +1,60 @@
+"""The workflow's configuration, checked before any job runs.
+
+``workflow/schemas/config.schema.yaml`` checks types and ranges of the keys the workflow
+reads itself; the sections that are settings classes (`SECTIONS`) are checked here by the
+classes themselves (`wooedtw.settings.Settings.from_dict`), with the real key path in each
+error, and their part of the schema is generated from them (``python -m
+wooedtw.study.config`` prints it; ``tests/test_config.py`` checks the schema file agrees).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+from ..data.segmenting import PhaseRule, SegmentSignal
+from ..data.sessions import SessionConfig
+from ..data.synth import SquatConfig
+from ..live.monitor import MonitorConfig
+from .assessment import AssessmentConfig
+from .weights import CMAConfig
+
+#: schema path of each settings section -> its class ("*" is every action)
+SECTIONS = {
+    "actions.*.synth": SquatConfig,
+    "sessions.session": SessionConfig,
+    "sessions.monitor": MonitorConfig,
+    "assessment.settings": AssessmentConfig,
+    "cma": CMAConfig,
+}
+
+
+def check_config(config: Mapping) -> None:
+    """Every settings section of a (schema-validated) workflow config built once, so a bad
+    value stops the run before any job with one ValueError naming its key path."""
+    for action in config.get("actions", []):
+        name = action.get("name", "?")
+        if action.get("source") == "synthetic":
+            SquatConfig.from_dict(action.get("synth"), f"actions.{name}.synth")
+        if action.get("source") == "ui-prmd":
+            try:
+                SegmentSignal.from_dict(action.get("signal"))
+                PhaseRule(**dict(action.get("phase_rule") or {})).check()
+            except (TypeError, ValueError) as exc:
+                raise ValueError(f"actions.{name}: {exc}") from None
+    sessions = config.get("sessions", {})
+    SessionConfig.from_dict(sessions.get("session"), "sessions.session")
+    MonitorConfig.from_dict(sessions.get("monitor"), "sessions.monitor")
+    AssessmentConfig.from_dict(config.get("assessment", {}).get("settings"),
+                               "assessment.settings")
+    cma = dict(config.get("cma") or {})
+    if not cma.get("fractions"):
+        cma.pop("fractions", None)
+    CMAConfig.from_dict(cma, "cma")
+
+
+if __name__ == "__main__":  # the generated schema sections, for workflow/schemas
+    import yaml
+
+    for path, cls in SECTIONS.items():
+        print(f"# {path}")
+        print(yaml.safe_dump(cls.schema(), sort_keys=False, width=100))

@@ -1,0 +1,161 @@
+"""Subsequence DTW with a free start (`wooedtw.dtw.Spring`, `subsequence`) against the plain
+recursion of `naive.spring` and against offline DTW over every start."""
+
+import naive
+import numpy as np
+import pytest
+from conftest import random_rotations, smooth_motion
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import wooedtw
+from wooedtw.dtw import Spring, subsequence
+
+
+def pushed(sp, stream):
+    """Push every frame; per frame (end ratio, start, reach) of each template's complete
+    match, the chosen template, best frames and ratios, and the lowest ratio."""
+    out = []
+    for f in stream:
+        chosen = sp.push(np.ascontiguousarray(f))
+        out.append((sp.end_ratio.copy(), [sp.started(v, m - 1) for v, m in
+                                          enumerate(sp.lengths)],
+                    [sp.reached(v, m - 1) for v, m in enumerate(sp.lengths)], chosen,
+                    sp.best_frame.copy(), sp.best_ratio.copy(), sp.lowest))
+    return out
+
+
+@pytest.mark.parametrize(("n", "m", "fj"), [(25, 8, 0), (12, 12, 5), (6, 15, 14), (1, 4, 3)])
+def test_spring_equals_the_plain_recursion(rng, n, m, fj):
+    stream = smooth_motion(rng, n, 3)
+    template = smooth_motion(rng, m, 3)
+    w = rng.uniform(0.2, 2.0, 3)
+    D, S, A = naive.spring(naive.local_cost(stream, template, w), fj)
+    sp = Spring([template], [w], first_frames=[fj])
+    for t, f in enumerate(stream):
+        sp.push(f)
+        for j in range(m):
+            assert sp.cost(0, j) == pytest.approx(D[t, j], rel=1e-12, abs=1e-12)
+            assert sp.started(0, j) == S[t, j]
+            assert sp.reached(0, j) == A[t, j]
+
+
+@pytest.mark.parametrize(("n", "m"), [(25, 8), (12, 12), (6, 15), (1, 4)])
+def test_spring_is_the_best_dtw_over_all_starts(rng, n, m):
+    """D(t, m-1) = min over starts s <= t of the offline DTW cost of stream[s..t] against
+    the template, and the start it reports attains it."""
+    stream = smooth_motion(rng, n, 3)
+    template = smooth_motion(rng, m, 3)
+    for t, (_, starts, _, _, _, _, _) in enumerate(pushed(Spring([template]), stream)):
+        costs = [wooedtw.align(stream[s:t + 1], template, open_end=False).cost
+                 for s in range(t + 1)]
+        got = min(costs)
+        assert costs[starts[0]] == pytest.approx(got, rel=1e-12, abs=1e-12)
+
+
+@pytest.mark.parametrize(("n", "m", "fj"), [(30, 10, 4), (20, 12, 0), (9, 15, 14)])
+def test_spring_reach_is_where_the_best_path_enters_first_j(rng, n, m, fj):
+    """The reach frame of the complete match ending at t is the stream frame of the first
+    cell on template frame `fj` of that match's optimal path (offline DTW of
+    stream[start..t], backtraced)."""
+    stream = smooth_motion(rng, n, 3)
+    template = smooth_motion(rng, m, 3)
+    for t, (_, starts, reached, _, _, _, _) in enumerate(
+            pushed(Spring([template], first_frames=[fj]), stream)):
+        path = wooedtw.align(stream[starts[0]:t + 1], template, open_end=False).path
+        assert reached[0] == starts[0] + path[np.argmax(path[:, 1] == fj), 0]
+
+
+def test_several_templates_ratios_thresholds_and_the_choice(rng):
+    """Per template: best frame (at or after its first frame) and ratio by its yardstick,
+    the complete match's ratio, and the lowest ratio at or below its threshold chosen."""
+    stream = smooth_motion(rng, 40, 4)
+    templates = [smooth_motion(rng, m, 4) for m in (7, 11, 5)]
+    weights = [rng.uniform(0.1, 2.0, 4) for _ in templates]
+    sticks = [np.cumsum(rng.uniform(0.5, 2.0, len(t))) for t in templates]
+    first, limits = [2, 0, 4], [0.3, 0.25, 0.35]
+    sp = Spring(templates, weights, yardsticks=sticks, first_frames=first, thresholds=limits)
+    naives = [naive.spring(naive.local_cost(stream, t, w), f)[0]
+              for t, w, f in zip(templates, weights, first, strict=True)]
+    for t, (end, _, _, chosen, best_j, best, lowest) in enumerate(pushed(sp, stream)):
+        ratios = [D[t] / s for D, s in zip(naives, sticks, strict=True)]
+        for v in range(3):
+            r = ratios[v][first[v]:]
+            assert best[v] == pytest.approx(r.min(), rel=1e-12)
+            assert best_j[v] == first[v] + int(np.argmin(r))
+            assert end[v] == pytest.approx(ratios[v][-1], rel=1e-12)
+        ok = [v for v in range(3) if best[v] <= limits[v]]
+        assert chosen == (min(ok, key=lambda v: best[v]) if ok else -1)
+        assert lowest == min(best)
+
+
+def test_forget_drops_every_path_that_started_before(rng):
+    """After `forget(after)` the state is that of a stream starting at after + 1."""
+    stream = smooth_motion(rng, 30, 3)
+    template = smooth_motion(rng, 8, 3)
+    sp = Spring([template])
+    for f in stream[:12]:
+        sp.push(f)
+    sp.forget(11)
+    fresh = Spring([template])
+    for t in range(12, 30):
+        sp.push(stream[t])
+        fresh.push(stream[t], at=t)
+        assert sp.started(0, 7) == fresh.started(0, 7) >= 12
+        assert sp.end_ratio[0] == fresh.end_ratio[0]
+
+
+def test_unmeasured_joints_leave_the_cost_at_full_weight(rng):
+    """With joints not measured, the cost is that of the measured joints alone (template
+    and stream without them), scaled by the full weight over theirs."""
+    stream = smooth_motion(rng, 20, 5)
+    template = smooth_motion(rng, 9, 5)
+    w = np.array([0.5, 2.0, 1.0, 0.7, 1.3])
+    seen = np.array([True, False, True, True, False])
+    sp = Spring([template], [w])
+    alone = Spring([template[:, seen]], [w[seen]])
+    for f in stream:
+        sp.seen[:] = seen
+        sp.push(f)
+        alone.push(np.ascontiguousarray(f[seen]))
+        assert sp.cost(0, 8) == pytest.approx(alone.cost(0, 8) * w.sum() / w[seen].sum(),
+                                              rel=1e-12)
+
+
+def test_subsequence_finds_the_planted_copy(rng):
+    template = smooth_motion(rng, 12, 3)
+    stream = np.concatenate([smooth_motion(rng, 20, 3), template, smooth_motion(rng, 15, 3)])
+    m = subsequence(stream, template)
+    assert (m.start, m.end) == (20, 31) and m.cost == pytest.approx(0.0, abs=1e-12)
+    # against brute force over every stretch
+    best = min((wooedtw.align(stream[s:e + 1], template, open_end=False).cost, e)
+               for e in range(len(stream)) for s in range(e + 1))
+    assert m.cost == pytest.approx(best[0], abs=1e-12) and m.ratio == m.cost / 12
+
+
+@settings(max_examples=25, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), flips=st.lists(st.booleans(), min_size=12,
+                                                      max_size=12))
+def test_quaternion_signs_change_nothing(seed, flips):
+    rng = np.random.default_rng(seed)
+    stream = random_rotations(rng, 12, 2)
+    template = random_rotations(rng, 5, 2)
+    flipped = stream * np.where(flips, -1.0, 1.0)[:, None, None]
+    a, b = subsequence(stream, template), subsequence(flipped, template)
+    assert (a.start, a.end) == (b.start, b.end) and a.cost == pytest.approx(b.cost, abs=1e-12)
+
+
+def test_bad_input_is_refused_with_the_argument_named(rng):
+    t = random_rotations(rng, 5, 2)
+    with pytest.raises(ValueError, match="templates: need at least one"):
+        Spring([])
+    with pytest.raises(ValueError, match=r"templates\[1\]: 3 joints"):
+        Spring([t, random_rotations(rng, 5, 3)])
+    with pytest.raises(ValueError, match=r"yardsticks\[0\]"):
+        Spring([t], yardsticks=[np.zeros(5)])
+    with pytest.raises(ValueError, match="first_frames"):
+        Spring([t], first_frames=[5])
+    with pytest.raises(ValueError, match="frame: expected shape"):
+        Spring([t]).push(np.ones((3, 4)))
+    with pytest.raises(ValueError, match="frame: contains NaN"):
+        Spring([t]).push_checked(np.full((2, 4), np.nan))
