@@ -66,7 +66,7 @@ def test_spring_reach_is_where_the_best_path_enters_first_j(rng, n, m, fj):
         assert reached[0] == starts[0] + path[np.argmax(path[:, 1] == fj), 0]
 
 
-def test_several_templates_ratios_thresholds_and_the_choice(rng):
+def test_several_templates_ratios_limits_and_the_choice(rng):
     """Per template: best frame (at or after its first frame) and ratio by its yardstick,
     the complete match's ratio, and the lowest ratio at or below its threshold chosen."""
     stream = smooth_motion(rng, 40, 4)
@@ -74,7 +74,7 @@ def test_several_templates_ratios_thresholds_and_the_choice(rng):
     weights = [rng.uniform(0.1, 2.0, 4) for _ in templates]
     sticks = [np.cumsum(rng.uniform(0.5, 2.0, len(t))) for t in templates]
     first, limits = [2, 0, 4], [0.3, 0.25, 0.35]
-    sp = Spring(templates, weights, yardsticks=sticks, first_frames=first, thresholds=limits)
+    sp = Spring(templates, weights, yardsticks=sticks, first_frames=first, max_ratios=limits)
     naives = [naive.spring(naive.local_cost(stream, t, w), f)[0]
               for t, w, f in zip(templates, weights, first, strict=True)]
     for t, (end, _, _, chosen, best_j, best, lowest) in enumerate(pushed(sp, stream)):

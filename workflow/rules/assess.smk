@@ -7,6 +7,12 @@ rule assessment:
         unpack(assessment_inputs),
     output:
         summary=f"results/{ASSESSED}/summary.csv",
+        headline=report(
+            f"results/{ASSESSED}/headline.csv",
+            caption="../report/headline_assessment.rst",
+            category="assessment",
+            labels={"table": "balanced accuracy and ROC AUC (headline)"},
+        ),
         folds=f"results/{ASSESSED}/folds.csv",
         paired=f"results/{ASSESSED}/paired_tests.csv",
         predictions=f"results/{ASSESSED}/predictions.csv",
@@ -16,16 +22,19 @@ rule assessment:
             f"results/{ASSESSED}/figures/roc.png",
             caption="../report/assess_roc.rst",
             category="assessment",
+            labels={"figure": "ROC curves per action"},
         ),
         deviation=report(
             f"results/{ASSESSED}/figures/deviation.png",
             caption="../report/assess_deviation.rst",
             category="assessment",
+            labels={"figure": "deviation profiles, correct vs incorrect"},
         ),
         check=report(
             f"results/{ASSESSED}/figures/feedback.png",
             caption="../report/assess_feedback.rst",
             category="assessment",
+            labels={"figure": "feedback check on a sample"},
         ),
     log:
         f"logs/{ASSESSED}.log",
@@ -79,7 +88,7 @@ rule publish_assessment:
     params:
         src=lambda wildcards, input: str(Path(input.summary).parent),
     shell:
-        "(mkdir -p {output} && for t in summary folds paired_tests within_subject feedback"
+        "(mkdir -p {output} && for t in summary headline folds paired_tests within_subject feedback"
         " feedback_hits; do"
         " cp {params.src}/$t.csv {output}/; done && cp -r {params.src}/figures {output}/"
         " && for a in {input.animations}; do cp -r $a {output}/; done) 2> {log}"

@@ -23,6 +23,19 @@ FIGURES = [
     "latency",
     "end_error",
 ]
+# what each figure shows, as the report lists it
+FIGURE_TITLES = {
+    "fig2_dtw_vs_oe": "Fig. 2: offline DTW against OE-DTW by fraction observed",
+    "fig3_example": "Fig. 3: one alignment on the cost matrix",
+    "fig4_oe_variants": "Fig. 4: OE-DTW, diagonal penalty, path-length weighting",
+    "fig5_weights": "Fig. 5: variance against CMA-ES joint weights",
+    "joint_weights": "joint weights per fold",
+    "cma_convergence": "CMA-ES convergence per fold",
+    "latency": "time per frame of the online update",
+    "end_error": "matched reference frame against the known time warp",
+    "ablation": "the ablation grid: weights x recursion",
+    "extensions": "the extensions against oe-cma and wooe",
+}
 # actions whose segments are cut from a signal get the segment-signal figure too
 SIGNAL_ACTIONS = [a for a in ACTIONS if ACTION_CONFIG[a]["source"] == "ui-prmd"]
 

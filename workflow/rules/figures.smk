@@ -14,7 +14,7 @@ rule figures:
                 f"results/{{action}}/figures/{name}.png",
                 caption=f"../report/{name}.rst",
                 category="{action}",
-                labels={"figure": name},
+                labels={"figure": FIGURE_TITLES[name]},
             )
             for name in FIGURES
         ],
@@ -40,7 +40,7 @@ rule segment_figure:
             "results/{action}/figures/segments.png",
             caption="../report/segments.rst",
             category="{action}",
-            labels={"figure": "segments"},
+            labels={"figure": "segments cut from the signal, a sample of recordings"},
         ),
         csv="results/{action}/figures/segments.csv",
     log:

@@ -7,6 +7,12 @@ rule live:
         unpack(live_inputs),
     output:
         summary=f"results/{LIVE}/summary.csv",
+        headline=report(
+            f"results/{LIVE}/headline.csv",
+            caption="../report/headline_live.rst",
+            category="live sessions",
+            labels={"table": "detection and labels (headline)"},
+        ),
         subjects=f"results/{LIVE}/subjects.csv",
         matches=f"results/{LIVE}/matches.csv",
         folds=f"results/{LIVE}/folds.csv",
@@ -15,11 +21,13 @@ rule live:
             f"results/{LIVE}/figures/timeline.png",
             caption="../report/live_timeline.rst",
             category="live sessions",
+            labels={"figure": "one session: truth, ceiling, live and final labels"},
         ),
         delays=report(
             f"results/{LIVE}/figures/delays.png",
             caption="../report/live_delays.rst",
             category="live sessions",
+            labels={"figure": "onset and end delays"},
         ),
     log:
         f"logs/{LIVE}.log",

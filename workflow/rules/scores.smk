@@ -33,14 +33,20 @@ rule aggregate:
             "results/{action}/summary.csv",
             caption="../report/summary.rst",
             category="{action}",
-            labels={"table": "summary"},
+            labels={"table": "quality per method and fraction"},
         ),
         scores="results/{action}/scores.csv",
         paired=report(
             "results/{action}/paired_tests.csv",
             caption="../report/paired_tests.rst",
             category="{action}",
-            labels={"table": "paired tests"},
+            labels={"table": "paired tests per recording"},
+        ),
+        headline=report(
+            "results/{action}/headline.csv",
+            caption="../report/headline.rst",
+            category="{action}",
+            labels={"table": "methods ranked (headline)"},
         ),
     log:
         "logs/aggregate/{action}.log",
@@ -89,7 +95,7 @@ rule band_tempo:
             "results/{action}/figures/band_tempo.png",
             caption="../report/band_tempo.rst",
             category="{action}",
-            labels={"figure": "band_tempo"},
+            labels={"figure": "the online band on faster and slower inputs"},
         ),
         csv="results/{action}/figures/band_tempo.csv",
     log:

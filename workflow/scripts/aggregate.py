@@ -9,4 +9,5 @@ if TYPE_CHECKING:  # injected by Snakemake at run time
 
 with study.log_to(snakemake.log[0]):
     study.aggregate(snakemake.input.scores, snakemake.output.summary,
-                    snakemake.output.scores, snakemake.output.paired)
+                    snakemake.output.scores, snakemake.output.paired,
+                    snakemake.output.headline)

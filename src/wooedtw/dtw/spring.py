@@ -72,7 +72,7 @@ class Spring:
     first_frames : sequence of int, optional
         Per template, the template frame from which a match counts (``best_frame`` is at
         or after it) and whose stream frame of arrival is kept (`reached`); default 0.
-    thresholds : sequence of float, optional
+    max_ratios : sequence of float, optional
         Per template, the ratio at or below which `push` reports it (default inf: the best
         template always).
 
@@ -97,7 +97,7 @@ class Spring:
 
     def __init__(self, templates: Sequence, weights: Sequence | None = None, *,
                  yardsticks: Sequence | None = None, first_frames: Sequence[int] | None = None,
-                 thresholds: Sequence[float] | None = None):
+                 max_ratios: Sequence[float] | None = None):
         refs = [_unit(t, f"templates[{v}]") for v, t in enumerate(templates)]
         if not refs:
             raise ValueError("templates: need at least one")
@@ -121,17 +121,17 @@ class Spring:
         if first.shape != (n_v,) or (first < 0).any() or (first >= lengths).any():
             raise ValueError(f"first_frames: one frame per template within its {lengths} "
                              "frames")
-        factor = np.full(n_v, np.inf) if thresholds is None else np.asarray(
-            thresholds, dtype=np.float64)
+        factor = np.full(n_v, np.inf) if max_ratios is None else np.asarray(
+            max_ratios, dtype=np.float64)
         if factor.shape != (n_v,) or np.isnan(factor).any():
-            raise ValueError(f"thresholds: expected {n_v} numbers")
+            raise ValueError(f"max_ratios: expected {n_v} numbers")
         self.n_templates = n_v
         self.n_joints = k
         self.lengths = tuple(lengths)
         self.offsets = np.concatenate([[0], np.cumsum(lengths)]).astype(np.int64)
         self.weights = np.ascontiguousarray(np.stack(ws))
         self.first_frames = first
-        self.thresholds = factor
+        self.max_ratios = factor
         self._refs = np.ascontiguousarray(np.concatenate(
             [reference_layout(r, w) for r, w in zip(refs, ws, strict=True)], axis=2))
         self._wsums = self.weights.sum(axis=1)
@@ -151,7 +151,7 @@ class Spring:
         self._bound = (self._refs, self._wsums, self.offsets, self._sticks, self._acc,
                        self._d, self._reach, self._start, self.first_frames,
                        self.best_frame, self.best_ratio, self.end_ratio, self.seen,
-                       self.weights, self.thresholds, self._low)
+                       self.weights, self.max_ratios, self._low)
         bind_kernel(self, "_step", _spring.step_all, ("spring",))
         self.reset()
 

@@ -9,7 +9,7 @@ This layer uses the alignment kernels (`wooedtw.dtw`) and the data layer, never 
 """
 
 from ..data.sessions import Session, SessionConfig, make_session
-from .assessor import Assessor, Deviation, LinearModel, Verdict
+from .assessor import Assessor, Deviation, LinearModel, Verdict, fit_assessor
 from .classify import ActionClassifier
 from .monitor import FrameResult, Monitor, MonitorConfig, Repetition
 from .repetition_features import FeatureMaker, align_repetition, feature_names, free_features
@@ -19,5 +19,5 @@ from .templates import TemplateSet, load_assessors, load_templates, save_templat
 __all__ = ["ActionClassifier", "Assessor", "Deviation", "FeatureMaker", "FrameResult",
            "LinearModel", "Monitor", "MonitorConfig", "Repetition", "Session",
            "SessionConfig", "Template", "TemplateSet", "Verdict", "align_repetition",
-           "feature_names", "free_features", "load_assessors", "load_templates",
+           "feature_names", "fit_assessor", "free_features", "load_assessors", "load_templates",
            "make_session", "make_template", "save_templates"]

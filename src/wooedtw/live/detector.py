@@ -120,14 +120,14 @@ class Detector:
             stall.append(stall_share * int(np.argmax(dev)))
         self.first_frames = np.array(first, dtype=np.int64)
         self.stall_frames = np.array(stall)
-        self.thresholds = np.array([onset_factor if v.template.onset_factor is None
+        self.onset_factors = np.array([onset_factor if v.template.onset_factor is None
                                     else v.template.onset_factor for v in self.variants])
         self.lead_in = np.array([int(np.sum(np.asarray(v.template.segments)
                                             == v.template.segments[0]))
                                  for v in self.variants], dtype=np.int64)
         self.weights = det_w
         self.spring = Spring([v.reference for v in self.variants], det_w, yardsticks=still,
-                             first_frames=self.first_frames, thresholds=self.thresholds)
+                             first_frames=self.first_frames, max_ratios=self.onset_factors)
         self.seen = self.spring.seen
 
     def reset(self) -> None:

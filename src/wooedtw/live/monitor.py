@@ -325,7 +325,7 @@ class SpringMonitor(Monitor):
     def _detect(self, t: int, best: int = -1) -> FrameResult:
         # the lowest complete match among those below their template's threshold
         det = self.detector
-        end_ratio, factor = det.spring.end_ratio, det.thresholds
+        end_ratio, factor = det.spring.end_ratio, det.onset_factors
         v = int(np.argmin(np.where(end_ratio <= factor, end_ratio, np.inf)))
         ratio = end_ratio[v]
         if ratio <= factor[v] and (self._cand is None or ratio < self._cand[0]):

@@ -3,7 +3,7 @@
 A template is one reference repetition with everything needed to find, follow and judge
 that action in a stream: its rotations and rest pose, joint weights, per-frame segments
 and their names, the recursion of the follower, whether the mirrored execution counts
-too, and the cost scale of training repetitions (thresholds are multiples of it).
+too, and the cost scale of training repetitions (`Repetition.cost_ratio` divides by it).
 
 Costs are computed on rotations **relative to a rest pose** (the reference's own standing
 frames for the template, the person's first idle second for a stream), so that how a

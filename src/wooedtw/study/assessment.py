@@ -51,6 +51,7 @@ from ..live.repetition_features import (
 from ..live.template import Template
 from ..settings import Settings
 from . import assessment_plots as fig
+from . import headline
 from .layout import ActionFiles, FoldWeights, read_folds
 
 POPULATION = "assessor"
@@ -447,6 +448,7 @@ def run_files(files: Mapping[str, ActionFiles], out, mirror: Sequence[str] = (),
     hits = [fault_hits(joined["feedback"][joined["feedback"].action == a],
                        bad[a]).assign(action=a) for a in actions]
     joined["feedback_hits"] = pd.concat(hits, ignore_index=True)
+    joined["headline"] = headline.assessment_headline(joined["summary"])
     for name, table in joined.items():
         atomic_write_csv(out / f"{name}.csv", table)
     figs = out / "figures"

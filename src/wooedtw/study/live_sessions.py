@@ -7,7 +7,7 @@ Protocol, per test subject s:
   which s was a test subject (the existing per-action rules), so no template saw s;
 - **classifier**: fit on the repetitions of every subject that shares none of s's test
   folds;
-- **thresholds**: each template's `onset_factor` is chosen from `grid` by the best pooled
+- **onset factors**: each template's `onset_factor` is chosen from `grid` by the best pooled
   F1 on the sessions of those training subjects (at most `max_train` of them), fed to the
   same monitor, one template at a time (`choose_factors`);
 - **session**: `make_session` of s, from s's own repetitions.
@@ -32,11 +32,12 @@ from ..live.assessor import fit_assessor
 from ..live.classify import ActionClassifier
 from ..live.monitor import Monitor, MonitorConfig, SpringMonitor
 from ..live.template import Template, make_template
+from . import headline
 from . import live_metrics as metrics
 from .layout import PAPER_RECURSION, ActionFiles, read_folds
 
 DEFAULT_GRID = (0.4, 0.5, 0.6)
-#: thresholds of plain SPRING, on the relative cost of a complete match
+#: onset factors tried for plain SPRING (one for all templates), on a complete match
 SPRING_GRID = (0.2, 0.3, 0.4, 0.5, 0.6)
 
 
@@ -139,7 +140,7 @@ def session_study(datasets: Mapping[str, Dataset], folds: Mapping[str, pd.DataFr
         mine = _subject_templates(s, actions, folds, templates)
         held = _held_out(s, folds)
         train_subjects = [x for x in subjects if x not in held]
-        train_subjects = spread(train_subjects, max_train)  # thresholds from these
+        train_subjects = spread(train_subjects, max_train)  # onset factors from these
         clf = _subject_classifier(s, mine, datasets, folds)
 
         train = [session_of(x, [t.action for t in mine]) for x in train_subjects]
@@ -341,7 +342,7 @@ def run_files(files: Mapping[str, ActionFiles], out, mirror: Sequence[str] = (),
     tables, monitors = session_study(datasets, folds, tmpl, scfg, mcfg, grid, progress,
                                      assessors=assessors)
     # plain SPRING with one threshold for all templates: per template, its training F1
-    # picks lenient thresholds that fire on other actions (test F1 0.42 against 0.69)
+    # picks lenient onset factors that fire on other actions (test F1 0.42 against 0.69)
     spring, _ = session_study(datasets, folds, tmpl, scfg, mcfg, spring_grid, progress,
                               SpringMonitor, per_template=False)
     tables["summary"] = pd.concat([tables["summary"].assign(design="detect and follow"),
@@ -357,6 +358,7 @@ def run_files(files: Mapping[str, ActionFiles], out, mirror: Sequence[str] = (),
          "us_per_frame": frame_time(mine, sess)},
         {"templates": 1, "variants": len(mine[0].variants()),
          "us_per_frame": frame_time(mine[:1], sess)}])
+    tables["headline"] = headline.live_headline(tables["summary"])
     for name, table in tables.items():
         atomic_write_csv(out / f"{name}.csv", table)
     from . import plots as fig

@@ -22,7 +22,7 @@ from ..data.skeleton import SQUAT_SEGMENTS
 from ..dtw.alignment import align, local_cost
 from ..dtw.batch import prefix_length
 from . import folds as folds_mod
-from . import scoring, tempo, timing
+from . import headline, scoring, tempo, timing
 from . import weights as weights_mod
 from .layout import Results, read_folds, read_json, read_weights
 
@@ -186,9 +186,11 @@ def score(dataset, folds, fold: int, reference, variance, cma, out,
     return table
 
 
-def aggregate(scores: Sequence, out, combined=None, paired=None) -> pd.DataFrame:
-    """Summary over folds into `out`; optionally all scores in one table (`combined`) and
-    the paired Wilcoxon tests per recording (`paired`)."""
+def aggregate(scores: Sequence, out, combined=None, paired=None,
+              headline_csv=None) -> pd.DataFrame:
+    """Summary over folds into `out`; optionally all scores in one table (`combined`), the
+    paired Wilcoxon tests per recording (`paired`) and the headline table (methods ranked,
+    `headline_csv`)."""
     frames = []
     for p in scores:
         try:
@@ -201,6 +203,8 @@ def aggregate(scores: Sequence, out, combined=None, paired=None) -> pd.DataFrame
         atomic_write_csv(combined, allscores)
     if paired is not None:
         atomic_write_csv(paired, scoring.paired_tests(allscores))
+    if headline_csv is not None:
+        atomic_write_csv(headline_csv, headline.study_headline(table))
     atomic_write_csv(out, table)
     return table
 
