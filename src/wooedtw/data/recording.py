@@ -33,6 +33,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from .channels import Channel
 from .files import temporary_folder
 
 FORMAT = "wooedtw-dataset"
@@ -69,6 +70,9 @@ class Recording:
     missing : ndarray of bool, shape (T, K), optional
         Frames of a joint that carry no measurement (a long dropout held at the nearest
         valid rotation, `rotations.fill_missing`); a cost should leave them out.
+    execution : str
+        How it was done where the data say so (``correct``, ``too fast``, ``low
+        amplitude``, ...); "" otherwise.
     """
 
     id: str
@@ -82,6 +86,7 @@ class Recording:
     signal_label: str = field(default="", compare=False)
     correct: bool | None = None
     missing: np.ndarray | None = field(default=None, compare=False)
+    execution: str = ""
 
     @property
     def n_frames(self) -> int:
@@ -94,7 +99,10 @@ class Dataset:
 
     `signal` says what the segments were cut from (empty where they came with the data);
     `excluded` lists (recording, reason) of recordings left out because their signal gave
-    no segments."""
+    no segments. `channels` says what each column of the recordings' arrays is
+    (`wooedtw.data.channels`: rotations, or vectors such as an inertial unit's triads;
+    empty: every column a joint's rotation), and `rest_relative` whether a monitor should
+    compare them relative to a rest pose (False for channels that need none)."""
 
     action: str
     joint_names: tuple[str, ...]
@@ -102,6 +110,8 @@ class Dataset:
     recordings: tuple[Recording, ...]
     signal: str = ""
     excluded: tuple[tuple[str, str], ...] = ()
+    channels: tuple = ()
+    rest_relative: bool = True
 
     def __post_init__(self):
         validate(self)
@@ -142,6 +152,8 @@ class Dataset:
         if any(r.correct is not None for r in self.recordings):
             table["correct"] = ["" if r.correct is None else str(r.correct).lower()
                                 for r in self.recordings]
+        if any(r.execution for r in self.recordings):
+            table["execution"] = [r.execution for r in self.recordings]
         return table
 
 
@@ -153,6 +165,8 @@ def validate(ds: Dataset, where: str = "dataset") -> None:
         raise ValueError(f"{where}: no joints")
     if n_seg == 0:
         raise ValueError(f"{where}: no segment names")
+    if ds.channels and len(ds.channels) != k:
+        raise ValueError(f"{where}: {len(ds.channels)} channels for {k} joint names")
     seen = set()
     for r in ds.recordings:
         name = f"{where}: recording {r.id!r}"
@@ -203,6 +217,10 @@ def save(ds: Dataset, folder: str | os.PathLike) -> Path:
             meta["segment_signal"] = ds.signal
         if ds.excluded:
             meta["excluded"] = [list(e) for e in ds.excluded]
+        if ds.channels:
+            meta["channels"] = [c.as_dict() for c in ds.channels]
+        if not ds.rest_relative:
+            meta["rest_relative"] = False
         (tmp / "dataset.json").write_text(json.dumps(meta, indent=2) + "\n")
         ds.manifest().to_csv(tmp / "manifest.csv", index=False)
         if folder.exists():
@@ -268,12 +286,15 @@ def load(folder: str | os.PathLike) -> Dataset:
         correct = _correct(getattr(row, "correct", ""), man_path, row.recording)
         recs.append(Recording(str(row.recording), rot, seg, str(row.subject),
                               float(row.frame_rate), str(row.source), truth, signal, label,
-                              correct, held))
+                              correct, held, str(getattr(row, "execution", "") or "")))
     try:
         return Dataset(str(meta["action"]), tuple(meta["joint_names"]),
                        tuple(meta["segment_names"]), tuple(recs),
                        str(meta.get("segment_signal", "")),
-                       tuple((str(a), str(b)) for a, b in meta.get("excluded", [])))
+                       tuple((str(a), str(b)) for a, b in meta.get("excluded", [])),
+                       tuple(Channel.from_dict(c, str(meta_path))
+                             for c in meta.get("channels") or ()),
+                       bool(meta.get("rest_relative", True)))
     except ValueError as exc:
         raise ValueError(f"{folder}: {exc}") from None
 

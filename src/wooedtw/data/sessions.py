@@ -128,6 +128,8 @@ class Session:
     missing : ndarray of bool, shape (T, K), optional
         Joints the capture did not measure (`Recording.missing`: held at the nearest valid
         rotation in `frames`); `stream` sends them as NaN, as a live capture would.
+    executions : tuple of str
+        How each repetition was done where the data say so (`Recording.execution`).
     """
 
     subject: str
@@ -141,6 +143,7 @@ class Session:
     recordings: tuple[str, ...]
     correct: tuple = ()
     missing: np.ndarray | None = None
+    executions: tuple = ()
 
     @property
     def n_frames(self) -> int:
@@ -154,15 +157,23 @@ class Session:
 
     def intervals(self) -> pd.DataFrame:
         """One row per true repetition: repetition, action, recording, first, last,
-        correct."""
+        correct, execution."""
         rows = []
         correct = self.correct or (None,) * len(self.recordings)
+        kinds = self.executions or ("",) * len(self.recordings)
         for k, rid in enumerate(self.recordings):
             idx = np.flatnonzero(self.repetition == k)
             rows.append((k, self.actions[self.action[idx[0]]], rid, int(idx[0]), int(idx[-1]),
-                         correct[k]))
+                         correct[k], kinds[k]))
         return pd.DataFrame(rows, columns=["repetition", "action", "recording", "first", "last",
-                                           "correct"])
+                                           "correct", "execution"])
+
+    def idle_intervals(self) -> list[tuple[int, int]]:
+        """The runs of idle frames (first, last): before, between and after the
+        repetitions."""
+        idle = np.concatenate([[False], self.action == IDLE, [False]])
+        edges = np.flatnonzero(np.diff(idle.astype(np.int8)))
+        return [(int(a), int(b) - 1) for a, b in zip(edges[::2], edges[1::2], strict=True)]
 
     def truth_table(self) -> pd.DataFrame:
         """Frame-level truth: frame, action (name or 'idle'), repetition, segment index."""

@@ -28,8 +28,8 @@ from numba import njit
 
 
 @njit(cache=True)
-def step_all(frame, t, after, refs, wsums, offsets, still, acc, d, reach, start, first_j,
-             best_j, best_cost, end_cost, seen, joint_w, factor, low):
+def step_all(frame, t, after, onset_after, refs, wsums, offsets, still, acc, d, reach, start,
+             first_j, best_j, best_cost, end_cost, seen, joint_w, factor, low):
     """Advance the SPRING states of every template variant by stream frame `t`; return
     the variant whose best relative cost is lowest among those at or below their
     threshold `factor[v]` (-1 if none), and set ``low[0]`` to the lowest of all.
@@ -39,14 +39,14 @@ def step_all(frame, t, after, refs, wsums, offsets, still, acc, d, reach, start,
     the module docstring); `acc` (M,) is scratch. `still[j]` is what a person standing at
     rest would cost against template frames 0..j. For each variant, `best_j[v]` /
     `best_cost[v]` receive the template frame >= `first_j[v]` whose path (starting after
-    stream frame `after`) has the smallest relative cost ``D(t, j) / still[j]``, and that
-    ratio (-1 / inf if none); `end_cost[v]` the relative cost of the complete match ending
-    at t (inf if it starts too early).
+    stream frame `onset_after`, at least `after`) has the smallest relative cost
+    ``D(t, j) / still[j]``, and that ratio (-1 / inf if none); `end_cost[v]` the relative
+    cost of the complete match ending at t (inf if it starts at or before `after`).
 
     Joints with ``seen[k]`` False (not measured in this frame) leave the cost; the rest
     are scaled up to the variant's full weight (`joint_w` (V, K), its joint weights), so
-    costs stay comparable with the yardstick `still`. The arguments after `after` are the
-    same arrays on every call (a caller can bind them once)."""
+    costs stay comparable with the yardstick `still`. The arguments after `onset_after` are
+    the same arrays on every call (a caller can bind them once)."""
     k_joints = refs.shape[0]
     n = refs.shape[2]
     n_seen = 0
@@ -78,7 +78,7 @@ def step_all(frame, t, after, refs, wsums, offsets, still, acc, d, reach, start,
         d[a], reach[a], start[a] = left_d, left_r, left_s
         bj = -1
         bc = np.inf
-        if fj == 0 and left_s > after:
+        if fj == 0 and left_s > onset_after:
             bj, bc = 0, left_d / still[a]
         for j in range(a + 1, b):
             up_d, up_r, up_s = d[j], reach[j], start[j]  # (t-1, j)
@@ -102,7 +102,7 @@ def step_all(frame, t, after, refs, wsums, offsets, still, acc, d, reach, start,
             # against standing still, not per path cell: a long cheap stretch at rest
             # must not dilute a stream frame that sprints through the movement
             mean = left_d / still[j]
-            better = (j - a >= fj) & (left_s > after) & (mean < bc)
+            better = (j - a >= fj) & (left_s > onset_after) & (mean < bc)
             bc = mean if better else bc
             bj = (j - a) if better else bj
         best_j[v] = bj

@@ -83,6 +83,10 @@ class Spring:
         unless `push` was told their indices).
     after : int
         Matches must start after this stream frame (`forget`); -1 at first.
+    onset_after : int
+        `best_frame` and `best_ratio` count only matches that start after this frame too
+        (e.g. after the frame a repetition followed now could end): the next repetition's
+        onset, while the complete matches (`end_ratio`) keep counting from `after`.
     best_frame, best_ratio : ndarray, shape (V,)
         After a `push`, per template the frame j >= its first frame whose match (starting
         after `after`) has the lowest ratio, and that ratio (-1 and inf if none).
@@ -147,7 +151,7 @@ class Spring:
         self.seen = np.ones(k, dtype=np.bool_)
         self._low = np.empty(1)
         self._frame_shape = (k, 4)
-        # the arguments after `after`, the same arrays on every frame
+        # the arguments after `onset_after`, the same arrays on every frame
         self._bound = (self._refs, self._wsums, self.offsets, self._sticks, self._acc,
                        self._d, self._reach, self._start, self.first_frames,
                        self.best_frame, self.best_ratio, self.end_ratio, self.seen,
@@ -159,6 +163,7 @@ class Spring:
         """Start a new stream."""
         self.n_frames = 0
         self.after = -1
+        self.onset_after = -1
         self._d.fill(np.inf)
         self._reach.fill(-1)
         self._start.fill(0)
@@ -182,7 +187,8 @@ class Spring:
         if frame.shape != self._frame_shape:
             raise ValueError(f"frame: expected shape {self._frame_shape}, got {frame.shape}")
         t = self.n_frames if at is None else at
-        chosen = self._step(frame, t, self.after, *self._bound)
+        chosen = self._step(frame, t, self.after, max(self.after, self.onset_after),
+                            *self._bound)
         self.n_frames = t + 1
         return chosen
 
@@ -196,9 +202,18 @@ class Spring:
 
     def forget(self, after: int) -> None:
         """From now on a match must start after stream frame `after` (e.g. the end of a
-        repetition just reported): every path that started earlier is dropped."""
+        repetition just reported): every path is dropped."""
         self.after = int(after)
+        self.onset_after = -1
         self._d.fill(np.inf)
+
+    def drop_before(self, after: int) -> None:
+        """From now on a match must start after stream frame `after`: the paths that
+        started at or before it are dropped, those that started later are kept (a
+        repetition that began right after the one that ended there)."""
+        self.after = int(after)
+        self.onset_after = -1
+        self._d[self._start <= after] = np.inf
 
     @property
     def lowest(self) -> float:

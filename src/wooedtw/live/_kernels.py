@@ -36,7 +36,8 @@ def relative_frame(rest_conj, frame, out, seen):
 @njit(cache=True)
 def largest_turn(prev, frame):
     """Largest rotation angle (degrees) of any joint between two frames (K, 4), sign
-    invariant; the frames need not be normalised."""
+    invariant; the frames need not be normalised (a zero quaternion, a buffer not filled
+    yet, counts as no turn)."""
     worst = 0.0
     for k in range(frame.shape[0]):
         dot = 0.0
@@ -46,6 +47,37 @@ def largest_turn(prev, frame):
             dot += prev[k, c] * frame[k, c]
             na += prev[k, c] * prev[k, c]
             nb += frame[k, c] * frame[k, c]
+        if not na * nb > 0.0:  # a frame not seen yet (the stream's first) turns nothing
+            continue
         cosine = min(abs(dot) / np.sqrt(na * nb), 1.0)
         worst = max(worst, 2.0 * np.degrees(np.arccos(cosine)))
+    return worst
+
+
+@njit(cache=True)
+def largest_motion(prev, frame, kind, scale, frame_rate):
+    """How fast the fastest channel moves between two frames (C, 4), in degrees per
+    second: a rotation's turn (sign invariant), a lifted vector's angle, and an angular
+    rate's own magnitude (kind 0, 1, 2; `scale` the rate's lift scale). Frames need not be
+    normalised; a zero or non-finite channel (not seen yet, missing) counts as still."""
+    worst = 0.0
+    for k in range(frame.shape[0]):
+        if kind[k] == 2:
+            w = frame[k, 0]
+            v = np.sqrt(frame[k, 1] ** 2 + frame[k, 2] ** 2 + frame[k, 3] ** 2)
+            if w > 0.0 and v < np.inf:
+                worst = max(worst, np.degrees(scale[k] * v / w))
+            continue
+        dot = 0.0
+        na = 0.0
+        nb = 0.0
+        for c in range(4):
+            dot += prev[k, c] * frame[k, c]
+            na += prev[k, c] * prev[k, c]
+            nb += frame[k, c] * frame[k, c]
+        if not (na * nb > 0.0 and na * nb < np.inf):
+            continue
+        cosine = min(abs(dot) / np.sqrt(na * nb), 1.0)
+        angle = np.degrees(np.arccos(cosine))
+        worst = max(worst, (2.0 * angle if kind[k] == 0 else angle) * frame_rate)
     return worst

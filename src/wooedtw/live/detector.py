@@ -37,8 +37,10 @@ class Variant:
     side : str
         'as recorded' or 'mirrored'.
     reference, weights : ndarray
-        The rest-relative reference (m, K, 4) and the template's joint weights (K,), on
-        this side.
+        The reference as compared (m, K, 4; rest-relative, or as it is) and the
+        template's joint weights (K,), on this side.
+    still : ndarray
+        The pose of a person at rest in those frames (K, 4): the detector's yardstick.
     follower_reference, follower_weights : ndarray
         What the follower aligns: the same, or with turning pseudo-joints (m, 2 K, 4).
     """
@@ -50,6 +52,7 @@ class Variant:
     weights: np.ndarray
     follower_reference: np.ndarray
     follower_weights: np.ndarray
+    still: np.ndarray
 
     @property
     def n_frames(self) -> int:
@@ -60,18 +63,27 @@ def variants_of(templates: Sequence[Template]) -> list[Variant]:
     """Every template's variants, in order (as recorded, then mirrored)."""
     out = []
     for ti, t in enumerate(templates):
-        for (side, ref, _, w), (fref, fw) in zip(t.variants(), t.follower_variants(),
-                                                 strict=True):
-            out.append(Variant(t, ti, side, ref, w, fref, fw))
+        for (side, ref, rest, w), (fref, fw) in zip(t.variants(), t.follower_variants(),
+                                                    strict=True):
+            out.append(Variant(t, ti, side, ref, w, fref, fw, t.still_pose(rest)))
     return out
 
 
-def detector_weights(reference_rel: np.ndarray, weights: np.ndarray) -> np.ndarray:
-    """Per joint, the largest local cost of the rest-relative template against its rest,
-    ``max_j (1 - |w_j|)``, times the template's own joint weight (which keeps joints with
-    large non-functional motion, such as hands, out), scaled to mean 1; a joint that never
-    moves gets a small floor."""
-    peak = (1.0 - np.abs(reference_rel[:, :, 0])).max(axis=0)
+def still_cost(reference: np.ndarray, still: np.ndarray) -> np.ndarray:
+    """Per template frame and joint (m, K), the local cost of the pose at rest against the
+    reference: ``1 - |still . ref_j|`` (for rest-relative frames, ``1 - |w_j|``)."""
+    return 1.0 - np.abs(np.einsum("mkc,kc->mk", reference, still))
+
+
+def detector_weights(reference: np.ndarray, weights: np.ndarray,
+                     still: np.ndarray | None = None) -> np.ndarray:
+    """Per joint, the largest local cost of the template against the pose at rest
+    (`still`; the identity for rest-relative frames), times the template's own joint weight
+    (which keeps joints with large non-functional motion, such as hands, out), scaled to
+    mean 1; a joint that never moves gets a small floor."""
+    if still is None:
+        still = np.tile([1.0, 0.0, 0.0, 0.0], (reference.shape[1], 1))
+    peak = still_cost(reference, still).max(axis=0)
     peak = np.maximum(peak, 0.02 * peak.max()) * np.maximum(weights, 0.0)
     return peak / peak.mean() if peak.mean() > 0 else np.ones_like(peak)
 
@@ -109,12 +121,15 @@ class Detector:
                  weighted: bool = False, stall_share: float = 0.45):
         self.variants = list(variants)
         det_w = [detector_weights(v.reference, v.weights if weighted
-                                  else np.ones_like(v.weights)) for v in self.variants]
+                                  else np.ones_like(v.weights), v.still)
+                 for v in self.variants]
         first, still, stall = [], [], []
         for v, w in zip(self.variants, det_w, strict=True):
             # how far each template frame is from the template's rest (a motionless
             # person's cost there), and its running sum: the yardstick of a match
-            dev = np.maximum(w.sum() - np.abs(v.reference[:, :, 0]) @ w, 0.0)
+            # w.sum() - |.| @ w, not (1 - |.|) @ w: the same cost, rounded as it always was
+            dev = np.maximum(w.sum() - np.abs(np.einsum("mkc,kc->mk", v.reference,
+                                                        v.still)) @ w, 0.0)
             first.append(int(np.argmax(dev >= onset * dev.max())))
             still.append(np.maximum(np.cumsum(dev), 1e-9))
             stall.append(stall_share * int(np.argmax(dev)))
@@ -146,6 +161,10 @@ class Detector:
     def forget(self, after: int) -> None:
         """No match may reach back into frames up to `after` (a repetition's end)."""
         self.spring.forget(after)
+
+    def drop_before(self, after: int) -> None:
+        """No match may reach back into frames up to `after`; later ones are kept."""
+        self.spring.drop_before(after)
 
     def onset_start(self, v: int) -> int:
         """Where variant `v`'s best match began: the frame at which it reached the onset

@@ -26,6 +26,12 @@ class Repetition:
         The detector's judgement of the match that started the repetition: its cost over
         what standing still would cost against the same template frames (0 a perfect
         match, 1 no better than not moving).
+    execution : str
+        How it was done, where templates show execution types (``correct``, ``too
+        fast``, ...): the type that fits the repetition best (`Follower.execution_of`).
+    complete : bool
+        False for the repetition in progress when the stream ended (`Monitor.finish`)
+        that had not got near its template's end.
     duration_s, tempo : float
         Length in seconds, and that length over the reference's.
     segment_frames : dict
@@ -55,6 +61,8 @@ class Repetition:
     reference_frames: list = field(default_factory=list)
     verdict: dict | None = None
     match_ratio: float = float("nan")
+    execution: str = ""
+    complete: bool = True
 
     def as_dict(self) -> dict:
         return {"event": "repetition", **{k: _plain(v) for k, v in self.__dict__.items()}}

@@ -15,7 +15,12 @@ frame, segment and progress of every frame. While it follows:
 - the estimate has stayed in the template's last segment for `settle_s`, or is nearly
   through and the person holds still: the repetition ends (``ended``) with a
   `Repetition` whose first frame is read from the alignment (where it left the
-  template's lead-in, less the lead-in's length).
+  template's lead-in, less the lead-in's length);
+- once the estimate is nearly through (`end_progress`), the followed variant's complete
+  match is watched (the **tail**): its best ratio and the frame it ended at. Where
+  repetitions follow each other without rest, the monitor ends this one at that frame as
+  soon as the next one is detected after it (`end_at`); where another movement follows,
+  the repetition ends there once that match has not improved for `settle_s`.
 """
 
 from __future__ import annotations
@@ -48,6 +53,10 @@ class Follower:
     config : MonitorConfig
     classifier : ActionClassifier, optional
     assessors : mapping of action -> Assessor, optional
+    stall : bool
+        Drop a follower that halts before the template's peak (a change of stance, which
+        moves a learnt rest pose); off where the monitor learns no rest, whose frames are
+        compared as they come and where a hold mid-movement is part of an exercise.
 
     Attributes
     ----------
@@ -60,7 +69,8 @@ class Follower:
 
     def __init__(self, variants: Sequence[Variant], detector: Detector,
                  buffers: FrameBuffers, frame_rate: float, config, classifier=None,
-                 assessors: Mapping | None = None):
+                 assessors: Mapping | None = None, stall: bool = True):
+        self.stalls = stall
         self.variants = list(variants)
         self.detector = detector
         self.buffers = buffers
@@ -85,6 +95,8 @@ class Follower:
         self.outcome = None
         self.still_since = -1
         self.match_ratio = float("nan")
+        self.tail = None
+        self._tail_stale = 0
 
     def _frame_for(self, v: int, frame: np.ndarray) -> np.ndarray:
         """The follower's frame of variant `v`: pose and turning, or the pose alone."""
@@ -99,6 +111,8 @@ class Follower:
         self.detected = detected
         if ratio is not None:
             self.match_ratio = ratio
+        self.tail = None  # (frame, ratio) of the best complete match once nearly through
+        self._tail_stale = 0
         self._settled = 0
         self._calm = 0
         self._asked = 0  # how many of ASK_AT the classifier has been asked at
@@ -136,8 +150,9 @@ class Follower:
         cfg = self.config
         det = self.detector.spring
         # a variant that fits clearly better from (about) the same start takes over (no
-        # match: cost inf)
-        if self._rivals[v]:
+        # match: cost inf); not in the tail, where the detector's ratios are of matches
+        # that start after it (the next repetition's)
+        if self._rivals[v] and self.tail is None:
             cost = det.best_ratio.tolist()
             for u in self._rivals[v]:
                 if cost[u] < cfg.switch_ratio * cost[v]:
@@ -161,17 +176,30 @@ class Follower:
                 tmpl = self._tmpl_of[v]
             self._asked = asked + 1
         self._calm = self._calm + 1 if calm else 0
-        if self._calm >= self._stall_n and j < self.detector.stall_frames[v]:
+        if self.stalls and self._calm >= self._stall_n and j < self.detector.stall_frames[v]:
             # halted before the peak: a new stance, not a repetition
             self.outcome = "stalled"
             self.still_since = t - self._calm + 1
             return FrameResult(t, "idle")
-        # abandon on the detector's view of this match (no backtrace per frame)
-        if det.lowest > cfg.abort_factor or (
+        # abandon on the detector's view of this match (no backtrace per frame; in the tail
+        # its ratios are of the next repetition's matches)
+        if (self.tail is None and det.lowest > cfg.abort_factor) or (
                 t - self.first > cfg.max_length * tmpl.n_frames):
             self.outcome = "abandoned"
             return FrameResult(t, "idle")
         res = self.result(t, j)
+        if j >= cfg.end_progress * (tmpl.n_frames - 1):
+            ratio = float(det.end_ratio[v])
+            if self.tail is None or ratio < self.tail[1]:
+                self.tail = (t, ratio)
+                self._tail_stale = 0
+            else:
+                self._tail_stale += 1
+            if self._tail_stale >= self._settle_n and np.isfinite(self.tail[1]):
+                # the complete match has stopped improving: another movement follows
+                res.event = self.end_at(self.tail[0], t)
+                self.outcome = "ended"
+                return res
         seg = self._seg_of[v]
         self._settled = self._settled + 1 if seg[j] == seg[-1] else 0
         # back at rest: settled in the last segment, or nearly through and held still (an
@@ -182,6 +210,15 @@ class Follower:
             res.event = self.event(t, al.alignment())
             self.outcome = "ended"
         return res
+
+    def end_at(self, last: int, t: int) -> Repetition:
+        """The repetition followed ends at stream frame `last` (<= `t`, the frame now):
+        its event, from the alignment of its frames up to `last`."""
+        v = self.active
+        a = (self.aligners[v] if last == t else self._replay(v, self.first, last)).alignment()
+        ev = self.event(last, a)
+        ev.reported = t
+        return ev
 
     def variant_of(self, action: str, current: int) -> int:
         """The variant of `action` that fits best now (the current one if it is one)."""
@@ -223,7 +260,8 @@ class Follower:
         ev = Repetition(tmpl.action, side, first, t, self.detected, t, float(mean),
                         float(mean / tmpl.cost_scale), n / self.frame_rate,
                         n / tmpl.n_frames, spent, tmpl.reference_id,
-                        frame_matches(path).tolist(), match_ratio=float(self.match_ratio))
+                        frame_matches(path).tolist(), match_ratio=float(self.match_ratio),
+                        execution=tmpl.execution)
         if tmpl.action in self.assessors:  # the frames as received, not rest-relative
             ev.verdict = self.assessors[tmpl.action].assess(
                 self.buffers.recent(first, t)).as_dict()

@@ -33,6 +33,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..data.channels import motion_arrays
 from ..dtw.alignment import align
 from ..settings import Settings
 from . import _kernels
@@ -188,6 +189,10 @@ class Monitor:
         self.n_joints = len(self.joint_names)
         self.frame_rate = t0.frame_rate
         self.variants = variants_of(self.templates)
+        kinds = {t.rest_relative for t in self.templates}
+        if len(kinds) > 1:
+            raise ValueError("templates: some compare rest-relative frames, some frames as "
+                             "they come (rest_relative); one stream is one or the other")
         turners = [t for t in self.templates if t.turning is not None]
         settings = {t.turning for t in turners}
         if len(settings) > 1:
@@ -200,11 +205,17 @@ class Monitor:
         self.buffers = FrameBuffers(n, self.n_joints,
                                     turners[0].turning_stream() if turners else None)
         self.rest = RestTracker(self.n_joints, cfg.calibration_s * self.frame_rate,
-                                int(round(cfg.still_s * self.frame_rate)))
+                                int(round(cfg.still_s * self.frame_rate)), kinds == {True})
         self.rest.seen = self.detector.seen  # the detector leaves out what rest did not see
         self.follower = Follower(self.variants, self.detector, self.buffers, self.frame_rate,
-                                 cfg, classifier, self.assessors)
-        self._turn = _kernels.largest_turn
+                                 cfg, classifier, self.assessors, self.rest.learns)
+        chans = t0.channel_list()
+        for t in self.templates:
+            if t.channel_list() != chans:
+                raise ValueError(f"templates: {t.action!r} has other channels than "
+                                 f"{t0.action!r}")
+        self._motion = _kernels.largest_motion
+        self._kinds, self._scales = motion_arrays(chans)
         self.reset()
 
     def reset(self) -> None:
@@ -244,14 +255,14 @@ class Monitor:
         rel = rest.relative_frame
         # how far any joint turned since the previous frame (as received, held joints
         # filled in): stillness while idle and while following
-        calm = self._turn(buf.absolute[(t - 1) % buf.n], f) * self.frame_rate <= \
-            self.config.still_deg_s
+        calm = self._motion(buf.absolute[(t - 1) % buf.n], f, self._kinds, self._scales,
+                            self.frame_rate) <= self.config.still_deg_s
         following = self.follower.active is not None
         if not following:
             rest.learn(f, calm)
         buf.put(t, f, rel)
         chosen = self.detector.step(rel, t)
-        res = self._follow(t, calm) if following else self._detect(t, chosen)
+        res = self._follow(t, calm, chosen) if following else self._detect(t, chosen)
         if lost:
             res.missing_joints = lost
         return res
@@ -287,8 +298,24 @@ class Monitor:
         self.follower.begin(best, first, t, t, float(self.detector.spring.best_ratio[best]))
         return self.follower.result(t, self.follower.aligners[best].end)
 
-    def _follow(self, t: int, calm: bool) -> FrameResult:
+    def _follow(self, t: int, calm: bool, chosen: int = -1) -> FrameResult:
         fol = self.follower
+        det = self.detector
+        tail = fol.tail
+        if tail is not None and chosen >= 0:
+            # the next repetition began after the best end of this one: end it there and
+            # follow the next (repetitions back to back, without rest between them)
+            ev = fol.end_at(tail[0], t)
+            self.events.append(ev)
+            start = det.onset_start(chosen)
+            fol.stop()
+            self.rest.interrupt()
+            det.drop_before(tail[0])
+            first = max(tail[0] + 1, start, t - self.buffers.n + 1)
+            fol.begin(chosen, first, t, t, float(det.spring.best_ratio[chosen]))
+            res = fol.result(t, fol.aligners[chosen].end)
+            res.event = ev
+            return res
         res = fol.step(t, calm)
         outcome = fol.outcome
         if outcome is not None:
@@ -298,7 +325,25 @@ class Monitor:
             if outcome == "stalled":  # a new stance, not a repetition: stand there now
                 buf = self.buffers
                 self.rest.rest_from(buf.absolute[np.arange(fol.still_since, t + 1) % buf.n])
+        else:  # the next repetition's onset must start after this one's best end
+            det.spring.onset_after = -1 if fol.tail is None else fol.tail[0]
         return res
+
+    def finish(self) -> Repetition | None:
+        """The stream has ended: the repetition in progress, if any, is reported (its
+        event's `complete` False if it had not got near its template's end) and the
+        monitor is idle."""
+        fol = self.follower
+        if fol.active is None or self.n_frames == 0:
+            return None
+        t = self.n_frames - 1
+        v = fol.active
+        j = fol.aligners[v].end
+        ev = fol.end_at(t, t)
+        ev.complete = bool(j >= self.config.end_progress * (self.variants[v].n_frames - 1))
+        self.events.append(ev)
+        self._stop(t)
+        return ev
 
     def _stop(self, t: int) -> None:
         self.follower.stop()

@@ -67,10 +67,15 @@ class RestTracker:
         Frames at the start of the stream taken as rest.
     still_frames : int
         Frames held still (outside a repetition) that renew the rest.
+    learn : bool
+        Learn a rest pose at all; without (templates whose frames need no rest, e.g. an
+        inertial unit's triads) every frame is compared as it comes, from the first.
     """
 
-    def __init__(self, n_joints: int, calibration_frames: float, still_frames: int):
+    def __init__(self, n_joints: int, calibration_frames: float, still_frames: int,
+                 learn: bool = True):
         self.n_joints = n_joints
+        self.learns = learn
         self.calibration_frames = calibration_frames
         self.still_frames = max(2, int(still_frames))
         self.relative_frame = np.empty((n_joints, 4))  # the newest frame, rest-relative
@@ -81,7 +86,9 @@ class RestTracker:
 
     def reset(self) -> None:
         self._calib = []
-        self.rest_conj = None  # the rest pose's conjugate, (K, 4), once calibrated
+        # the rest pose's conjugate, (K, 4), once calibrated; the identity without learning
+        self.rest_conj = None if self.learns else np.tile([1.0, 0.0, 0.0, 0.0],
+                                                          (self.n_joints, 1))
         self._unset = np.zeros(self.n_joints, dtype=bool)  # joints never measured yet
         self.any_unset = False
         self.relative_frame[:] = (1.0, 0.0, 0.0, 0.0)
@@ -133,6 +140,8 @@ class RestTracker:
     def learn(self, f: np.ndarray, calm: bool) -> None:
         """An idle frame as received: count frames held still; each `still_frames` of them
         renews the rest pose."""
+        if not self.learns:
+            return
         fast = not (self._prev_ok and calm)
         self._prev_ok = True
         self._still = 0 if fast else self._still + 1
@@ -147,5 +156,7 @@ class RestTracker:
 
     def rest_from(self, frames: np.ndarray) -> None:
         """The mean pose of frames (T, K, 4) held still (as received) is the new rest."""
+        if not self.learns:
+            return
         rest = rest_pose(frames / np.linalg.norm(frames, axis=-1, keepdims=True))
         self.rest_conj = rest * CONJUGATE

@@ -17,6 +17,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from ..data.channels import Channel, rotation_channels
 from ..data.features import TurningStream, lag_frames, turning
 from ..data.recording import Dataset
 from ..data.segmenting import mirror_name
@@ -95,6 +96,18 @@ class Template:
     onset_factor : float, optional
         This template's detection threshold (`MonitorConfig.onset_factor`, which applies
         where it is None): actions differ in how closely people repeat them.
+    rest_relative : bool
+        Compare rotations relative to a rest pose (the template's own, the stream's
+        learnt one), which removes how a person happens to stand; False for channels that
+        need no rest (an inertial unit's triads in its own frame), which the monitor then
+        compares as they come, so a stream may start mid-exercise. `rest` is then only
+        the yardstick's pose of standing still.
+    execution : str
+        The execution type the template shows (``correct``, ``too fast``, ...; "" if one
+        kind only): with templates per type, every event says which fitted.
+    channels : tuple of Channel
+        What each of the K columns is (`wooedtw.data.channels`: rotation, vector, angular
+        rate, with its scale); empty: every column is a joint's rotation.
     """
 
     action: str
@@ -112,6 +125,9 @@ class Template:
     turning: tuple[float, float] | None = None
     turning_weights: np.ndarray | None = field(default=None, repr=False)
     onset_factor: float | None = None
+    rest_relative: bool = True
+    execution: str = ""
+    channels: tuple = ()
 
     def __post_init__(self):
         k = len(self.joint_names)
@@ -121,6 +137,9 @@ class Template:
         if self.turning is not None and np.shape(self.turning_weights) != (2 * k,):
             raise ValueError(f"template {self.action!r}: turning_weights must have 2 x {k} "
                              f"values (pose, then turning), got {np.shape(self.turning_weights)}")
+        if self.channels and len(self.channels) != k:
+            raise ValueError(f"template {self.action!r}: {len(self.channels)} channels for "
+                             f"{k} joint names")
         if self.onset_factor is not None and not self.onset_factor > 0:
             raise ValueError(f"template {self.action!r}: onset_factor must be > 0, got "
                              f"{self.onset_factor}")
@@ -132,16 +151,33 @@ class Template:
     def n_frames(self) -> int:
         return int(self.reference.shape[0])
 
+    def channel_list(self) -> tuple[Channel, ...]:
+        """The channels, rotations named by the joints where none are given."""
+        return self.channels or rotation_channels(self.joint_names)
+
+    def compared(self, rest: np.ndarray, frames: np.ndarray) -> np.ndarray:
+        """Frames as this template compares them: relative to `rest` if `rest_relative`,
+        else as they are."""
+        return relative(rest, frames) if self.rest_relative else np.asarray(frames)
+
     def variants(self) -> list[tuple[str, np.ndarray, np.ndarray, np.ndarray]]:
-        """(side, rest-relative reference, rest, weights) as recorded and, with
-        `mirror`, mirrored."""
-        out = [("as recorded", relative(self.rest, self.reference), self.rest, self.weights)]
+        """(side, reference as compared, rest, weights) as recorded and, with `mirror`,
+        mirrored (the reference rest-relative, or as it is without `rest_relative`)."""
+        out = [("as recorded", self.compared(self.rest, self.reference), self.rest,
+                self.weights)]
         if self.mirror:
             order = mirror_order(self.joint_names)
             ref = mirrored(self.reference, self.joint_names)
             rest = mirrored(self.rest, self.joint_names)
-            out.append(("mirrored", relative(rest, ref), rest, self.weights[order]))
+            out.append(("mirrored", self.compared(rest, ref), rest, self.weights[order]))
         return out
+
+    def still_pose(self, rest: np.ndarray) -> np.ndarray:
+        """What a person at rest looks like in the compared frames: the identity for
+        rest-relative frames, else the rest pose itself."""
+        if self.rest_relative:
+            return np.tile([1.0, 0.0, 0.0, 0.0], (len(self.joint_names), 1))
+        return np.asarray(rest)
 
     def with_turning(self, frames: np.ndarray) -> np.ndarray:
         """Frames (T, K, 4) as the follower compares them: with their turning
@@ -177,6 +213,12 @@ class Template:
             "turning": list(self.turning), "turning_weights": self.turning_weights.tolist()}
         if self.onset_factor is not None:
             extra["onset_factor"] = self.onset_factor
+        if not self.rest_relative:
+            extra["rest_relative"] = False
+        if self.execution:
+            extra["execution"] = self.execution
+        if self.channels:
+            extra["channels"] = [c.as_dict() for c in self.channels]
         return {**extra, "action": self.action, "reference_id": self.reference_id,
                 "segment_names": list(self.segment_names),
                 "frame_rate": self.frame_rate, "path_weighting": self.path_weighting,
@@ -201,7 +243,9 @@ class Template:
                     tuple(float(x) for x in d["turning"]) if d.get("turning") else None,
                     np.asarray(d["turning_weights"], dtype=np.float64)
                     if d.get("turning") else None,
-                    float(d["onset_factor"]) if d.get("onset_factor") is not None else None)
+                    float(d["onset_factor"]) if d.get("onset_factor") is not None else None,
+                    bool(d.get("rest_relative", True)), str(d.get("execution", "")),
+                    tuple(Channel.from_dict(c, where) for c in d.get("channels") or ()))
         except (KeyError, TypeError) as exc:
             raise ValueError(f"{where}: template is missing or has a bad {exc}") from None
         except ValueError as exc:
@@ -218,7 +262,9 @@ def make_template(ds: Dataset, reference_id: str, weights, training_ids: Sequenc
                   turning_weights=None) -> Template:
     """A template from a study's reference and weights (with `turning` and
     `turning_weights`, a follower on pose and turning); its cost scale from the training
-    repetitions (each relative to its own rest pose, best subsequence match)."""
+    repetitions (each relative to its own rest pose, best subsequence match). The data
+    set's channels and whether they are compared rest-relative, and the reference's
+    execution type, go with it."""
     ref = ds[reference_id]
     t = Template(action or ds.action, ref.rotations, np.asarray(ref.segments),
                  tuple(ds.segment_names), tuple(ds.joint_names),
@@ -226,7 +272,9 @@ def make_template(ds: Dataset, reference_id: str, weights, training_ids: Sequenc
                  path_weighting, mirror, turning=None if turning is None else
                  tuple(float(x) for x in turning),
                  turning_weights=None if turning_weights is None else
-                 np.asarray(turning_weights, dtype=np.float64))
+                 np.asarray(turning_weights, dtype=np.float64),
+                 rest_relative=ds.rest_relative, execution=ref.execution,
+                 channels=tuple(ds.channels))
     costs = [best_match_cost(t, ds[rid]) for rid in training_ids if rid != reference_id]
     return replace(t, cost_scale=float(np.median(costs)) if costs else 1.0)
 
@@ -237,6 +285,6 @@ def best_match_cost(template: Template, recording) -> float:
     pose: what a typical repetition costs the follower."""
     seg = np.asarray(recording.segments)
     rest = rest_pose(recording.rotations[seg == seg[0]])
-    frames = template.with_turning(relative(rest, recording.rotations))
+    frames = template.with_turning(template.compared(rest, recording.rotations))
     return float(min(subsequence(frames, ref, w).ratio
                      for ref, w in template.follower_variants()))

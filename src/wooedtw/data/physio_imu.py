@@ -1,0 +1,164 @@
+"""The Physical Therapy Exercises Dataset (Yurtman and Barshan; wearable IMUs): its
+sessions as channels, its executions as recordings, its test sessions with truth.
+
+Layout (``../shared/data/physio-imu/README.md``): ``s<S>/e<E>/u<U>/template_session.txt``
+and ``test.txt`` (25 Hz, acc / gyr / mag per unit, the five units' rows in step),
+``s<S>/e<E>/template_times.txt`` (the template of each execution type: time indices of the
+template session, 1-based, some with halves) and ``annotations/annotations_s<S>_e<E>
+_annotations.csv`` (every execution of the test session: 0-based start, end exclusive,
+type 0 correct, 1 too fast, 2 low amplitude).
+
+Segments: the signal is the turn of the unit that turns most in the exercise (its
+orientation by a Madgwick filter, accelerometer and gyroscope, angle from the execution's
+first frame), cut by the event rule; an execution whose signal does not fit is aligned to
+its template (`wooedtw.data.annotated`).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from .annotated import executions, session_of, turn_angle
+from .imu import (
+    Annotations,
+    ImuRecording,
+    ImuRepresentation,
+    OrientationFilter,
+    read_annotations,
+    read_physio_imu,
+)
+from .recording import Dataset, Recording
+from .segmenting import PhaseRule
+from .sessions import Session
+
+SUBJECTS = (1, 2, 3, 4, 5)
+EXERCISES = (1, 2, 3, 4, 5, 6, 7, 8)
+TYPES = ("correct", "too fast", "low amplitude")
+SEGMENTS = ("rest", "moving out", "held", "moving back", "rest again")
+
+
+def action_name(exercise: int) -> str:
+    return f"e{exercise}"
+
+
+def template_times(root, subject: int, exercise: int, n_frames: int) -> list[tuple[str, int,
+                                                                                     int]]:
+    """The template of each execution type: (type, first, last) frames, 0-based, last
+    inclusive, from ``template_times.txt`` (1-based time indices, halves rounded inwards)."""
+    path = Path(root) / f"s{subject}" / f"e{exercise}" / "template_times.txt"
+    try:
+        table = pd.read_csv(path, sep=";")
+    except FileNotFoundError:
+        raise ValueError(f"{path}: missing") from None
+    except (pd.errors.ParserError, pd.errors.EmptyDataError) as exc:
+        raise ValueError(f"{path}: not a template-times table ({exc})") from None
+    cols = ["execution type", "start", "end"]
+    if list(table.columns) != cols:
+        raise ValueError(f"{path}: header is not '{';'.join(cols)}'")
+    out = []
+    for row in table.itertuples(index=False):
+        k, a, b = int(row[0]), math.ceil(float(row[1])) - 1, math.floor(float(row[2])) - 1
+        if not (1 <= k <= len(TYPES)) or not 0 <= a < b < n_frames:
+            raise ValueError(f"{path}: row {list(row)} is not a type 1-3 with 1 <= start < "
+                             f"end <= {n_frames}")
+        out.append((TYPES[k - 1], a, b))
+    return out
+
+
+def signal_of(orientation: np.ndarray) -> Callable[[int, int], np.ndarray]:
+    """The segment signal of an execution first..last: its turn from its first frame."""
+    return lambda first, last: turn_angle(orientation[first:last + 1], 0)
+
+
+def orientation_of(raw: ImuRecording, unit: int) -> np.ndarray:
+    """One unit's orientation (T, 1, 4) by a Madgwick filter of its accelerometer and
+    gyroscope (no magnetometer: the turn angle needs no heading)."""
+    f = OrientationFilter(raw.frame_rate, "madgwick", use_mag=False)
+    return f.run(raw.samples[:, unit])[:, None]
+
+
+@dataclass(frozen=True)
+class PhysioSession:
+    """One subject's test session of one exercise."""
+
+    subject: str
+    exercise: int
+    session: Session
+    repetitions: tuple[Recording, ...]
+
+
+def read_exercise(root, exercise: int, rep: ImuRepresentation,
+                  subjects: Sequence[int] = SUBJECTS, rule: PhaseRule | None = None,
+                  min_range: float = 5.0,
+                  progress: Callable[[str], None] | None = None
+                  ) -> tuple[Dataset, Dataset, list[PhysioSession]]:
+    """One exercise of every subject: the test sessions' executions (a data set, for the
+    per-action study), the template sessions' chosen templates (one per execution type and
+    subject) and the test sessions with truth.
+
+    The segment signal is the turn (degrees from the execution's first frame) of the unit
+    that turns most in the exercise's executions (median over all of them), from a
+    Madgwick filter run over the whole session; where it does not fit, a test execution
+    is aligned to the subject's template of its type (or any of its templates whose
+    signal fitted)."""
+    action = action_name(exercise)
+    rule = rule or PhaseRule(baseline_s=0.12)
+    raw = {}
+    for s in subjects:
+        raw[s] = (read_physio_imu(root, s, exercise, "template_session"),
+                  read_physio_imu(root, s, exercise, "test"))
+    notes = {s: read_annotations(Path(root) / "annotations" /
+                                 f"annotations_s{s}_e{exercise}_annotations.csv",
+                                 raw[s][1].n_frames, action, TYPES) for s in subjects}
+    units = raw[subjects[0]][1].units
+    turns = {(s, k): [orientation_of(r, u) for u in range(len(units))]
+             for s in subjects for k, r in enumerate(raw[s])}
+    excursion = [np.median([turn_angle(turns[s, 1][u][a:b + 1], 0).max()
+                            for s in subjects
+                            for a, b in zip(notes[s].first, notes[s].last, strict=True)])
+                 for u in range(len(units))]
+    unit = int(np.argmax(excursion))
+    channels = rep.channel_list(units)
+    tests, templates, sessions = [], [], []
+    for s in subjects:
+        subj = f"s{s}"
+        tmpl_raw, test_raw = raw[s]
+
+        times = template_times(root, s, exercise, tmpl_raw.n_frames)
+        picked = Annotations(np.array([a for _, a, _ in times]),
+                             np.array([b for _, _, b in times]), (action,) * len(times),
+                             tuple(k for k, _, _ in times))
+        mine = executions(rep.frames(tmpl_raw), picked, tmpl_raw.frame_rate, subj,
+                          f"{subj}_{action}_template", signal_of(turns[s, 0][unit]), rule,
+                          min_range, source=tmpl_raw.source, strict=False)
+        templates += mine
+        by_type = {r.execution: r for r in mine if r.source.endswith("segments: signal")}
+
+        def reference(label, kind, by_type=by_type):
+            return by_type.get(kind) or next(iter(by_type.values()), None)
+
+        frames = rep.frames(test_raw)
+        reps = executions(frames, notes[s], test_raw.frame_rate, subj, f"{subj}_{action}",
+                          signal_of(turns[s, 1][unit]), rule, min_range, reference,
+                          test_raw.source)
+        tests += reps
+        sessions.append(PhysioSession(subj, exercise, session_of(
+            frames, notes[s], reps, test_raw.frame_rate, subj, [action]), tuple(reps)))
+        if progress is not None:
+            how = [r.source.rsplit(" ", 1)[-1] for r in reps]
+            progress(f"physio-imu {action}: {subj} read, {len(reps)} executions "
+                     f"({how.count('signal')} segmented by the signal of {units[unit]}, "
+                     f"{how.count('alignment')} by alignment to a template)")
+    names = tuple(c.name for c in channels)
+    label = f"turn of {units[unit]} (deg)"
+    ds = Dataset(action, names, SEGMENTS, tuple(tests), label, channels=tuple(channels),
+                 rest_relative=False)
+    tm = Dataset(action, names, SEGMENTS, tuple(templates), label, channels=tuple(channels),
+                 rest_relative=False)
+    return ds, tm, sessions
