@@ -24,6 +24,7 @@ include: "workflow/rules/figures.smk"
 include: "workflow/rules/publish.smk"
 include: "workflow/rules/live.smk"
 include: "workflow/rules/assess.smk"
+include: "workflow/rules/continuous.smk"
 
 
 rule all:
@@ -34,4 +35,5 @@ rule all:
         (expand("results/{action}/figures/band_tempo.png", action=ACTIONS) if EXTENDED else []),
         [f"results/{LIVE}/summary.csv"] if SESSIONS else [],
         [f"results/{ASSESSED}/summary.csv"] if ASSESS else [],
+        [f"results/{CONTINUOUS_NAME}/summary.csv"] if CONTINUOUS else [],
         ([f"results/{ASSESSED}/animations"] if ASSESS and config["assessment"]["animate"] else []),

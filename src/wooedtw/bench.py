@@ -232,23 +232,58 @@ def bench_monitor(m=250, k=19, reps=6, repeats=3, seed=3):
     stream = np.concatenate([rest] + [np.concatenate([templates[i % 3].reference, rest])
                                       for i in range(reps)])
 
-    def per_frame(ts):
-        mon = Monitor(ts)
-        for f in stream[:200]:  # compile outside the measured loop
-            mon.push(f)
-        times = []
-        for _ in range(repeats):
-            mon.reset()
-            t0 = time.perf_counter()
-            for f in stream:
-                mon.push(f)
-            times.append((time.perf_counter() - t0) / len(stream))
-        return float(np.median(times))
-
     return [(f"monitor per frame, 1 template of {m} frames (mean over a stream)",
-             per_frame(templates[:1])),
+             _monitor_per_frame(Monitor(templates[:1]), stream, repeats)),
             (f"monitor per frame, 3 templates of {m} frames, one mirrored",
-             per_frame(templates))]
+             _monitor_per_frame(Monitor(templates), stream, repeats))]
+
+
+def _monitor_per_frame(mon, stream, repeats: int) -> float:
+    """Median seconds per frame of a monitor over a stream (compiled outside the loop)."""
+    for f in stream[:200]:
+        mon.push(f)
+    times = []
+    for _ in range(repeats):
+        mon.reset()
+        t0 = time.perf_counter()
+        for f in stream:
+            mon.push(f)
+        times.append((time.perf_counter() - t0) / len(stream))
+    return float(np.median(times))
+
+
+def bench_imu_monitor(templates=24, m=150, units=5, repeats=3, seed=5):
+    """`live.Monitor` per frame with every template of the physiotherapy study loaded: 24
+    templates (8 exercises x 3 execution types) of about `m` frames, each frame 5 inertial
+    units' acc, gyr and mag triads as lifted vector channels, compared as they come (no
+    rest), on a stream of back-to-back executions."""
+    from .data.channels import Channel, lift
+    from .live import Monitor, Template
+
+    rng = np.random.default_rng(seed)
+    c = 3 * units
+    chans = tuple(Channel(f"u{u} {k}", "rate" if k == "gyr" else "vector", s)
+                  for u in range(units) for k, s in (("acc", 19.62), ("gyr", 5.0),
+                                                     ("mag", 1.5)))
+    scales = np.array([ch.scale for ch in chans])
+
+    def execution(n, amp):
+        t = np.linspace(0, np.pi, n)
+        base = rng.normal(0, 0.2, (1, c, 3)) * scales[None, :, None]
+        bump = np.sin(t)[:, None, None] * rng.normal(0, amp, (1, c, 3)) * scales[None, :, None]
+        return lift(base + bump, scales)
+
+    tm = []
+    for i in range(templates):
+        ref = execution(int(m * rng.uniform(0.5, 1.4)), 0.3)
+        tm.append(Template(f"e{i // 3}", ref, _segments(len(ref)), tuple("abcde"),
+                           tuple(ch.name for ch in chans), np.ones(c), 25.0,
+                           rest_relative=False, channels=chans,
+                           execution=("correct", "too fast", "low amplitude")[i % 3]))
+    stream = np.concatenate([tm[i % templates].reference for i in range(12)])
+    return [(f"monitor per frame, {templates} templates of about {m} frames, {units} IMUs "
+             f"x acc/gyr/mag ({c} vector channels)",
+             _monitor_per_frame(Monitor(tm), stream, repeats))]
 
 
 def bench_fastdtw(n=600, radii=(1, 10), repeats=3, seed=4):
@@ -307,9 +342,11 @@ def run(quick: bool = False) -> list[tuple[str, float]]:
     if quick:
         rows += bench_online(m=200, n=200, repeats=2) + bench_batch(pairs=2, n=150, repeats=1)
         rows += bench_monitor(m=100, reps=3, repeats=1)
+        rows += bench_imu_monitor(templates=6, m=60, repeats=1)
         rows += bench_extensions(m=200, n=200, repeats=1)
     else:
         rows += bench_online() + bench_extensions() + bench_batch() + bench_monitor()
+        rows += bench_imu_monitor()
         rows += bench_fastdtw()
     return rows
 

@@ -31,8 +31,10 @@ def _parser() -> argparse.ArgumentParser:
                    metavar="KEY=VALUE", help="a SquatConfig setting (JSON value)")
 
     g = sub.add_parser("ingest", help="read real recordings into a data set")
-    g.add_argument("--format", required=True, choices=["ui-prmd", "bvh", "table"])
-    g.add_argument("source", type=Path, help="UI-PRMD folder, BVH folder or table file")
+    g.add_argument("--format", required=True,
+                   choices=["ui-prmd", "bvh", "table", "physio-imu", "imu-table"])
+    g.add_argument("source", type=Path, help="UI-PRMD folder, BVH folder, table file, "
+                                             "physio-imu folder or IMU table (CSV, Parquet)")
     g.add_argument("out", type=Path, help="data set folder to write")
     g.add_argument("--movement", default="m01", help="UI-PRMD movement (m01 ... m10)")
     g.add_argument("--joints", nargs="+", help="joints to keep, by name, in this order")
@@ -47,6 +49,14 @@ def _parser() -> argparse.ArgumentParser:
                    help="share of recordings that must be segmented (ui-prmd; default 1)")
     g.add_argument("--sensor", choices=["vicon", "kinect"], default="vicon",
                    help="ui-prmd: the Vicon or the Kinect recordings")
+    g.add_argument("--exercise", type=int, default=1, help="physio-imu: the exercise (1-8)")
+    g.add_argument("--annotations", type=Path,
+                   help="imu-table: the annotation table (start, end exclusive, label, type)")
+    g.add_argument("--subject", default="s1", help="imu-table: the subject's name")
+    g.add_argument("--representation", type=_kv, action="append", default=[],
+                   metavar="KEY=VALUE",
+                   help="physio-imu, imu-table: an ImuRepresentation setting, e.g. "
+                        "'channels=[\"acc\",\"gyr\",\"mag\"]'")
     g.add_argument("--correctness", choices=["correct", "incorrect", "both"],
                    default="correct",
                    help="ui-prmd: its correct executions, its incorrect ones, or both")
@@ -230,6 +240,8 @@ def _ingest(args) -> int:
             kw["frame_rate"] = args.frame_rate
         ds = ingest.read_uiprmd(args.source, ingest.UIPRMDOptions(**kw),
                                 progress=_progress("ingest"), report=say)
+    elif args.format in ("physio-imu", "imu-table"):
+        return _ingest_imu(args)
     elif args.format == "bvh":
         ds = ingest.read_bvh_folder(args.source, args.action or "action", segments,
                                     joints=args.joints)
@@ -240,6 +252,38 @@ def _ingest(args) -> int:
                                args.frame_rate, args.max_gap)
     save(ds, args.out)
     print(f"wrote {args.out}: {len(ds)} recordings of {len(ds.subjects)} subjects")
+    return 0
+
+
+def _ingest_imu(args) -> int:
+    """Annotated continuous inertial recordings: executions, templates (physio-imu) and
+    sessions with truth, into OUT/dataset, OUT/templates, OUT/sessions (OUT/session)."""
+    from .data import physio_imu
+    from .data.imu import ImuRepresentation, read_annotations, read_imu_table
+    from .data.recording import save
+    from .data.sessions import save_session
+    from .study.stages import say
+
+    rep = ImuRepresentation.from_dict(dict(args.representation), "--representation")
+    if args.format == "physio-imu":
+        ds, tm, sessions = physio_imu.read_exercise(args.source, args.exercise, rep,
+                                                    progress=say)
+        physio_imu.write_exercise(ds, tm, sessions, args.out / "dataset",
+                                  args.out / "templates", args.out / "sessions")
+        print(f"wrote {args.out}: {len(ds)} executions of {len(ds.subjects)} subjects, "
+              f"{len(tm)} templates, {len(sessions)} sessions")
+        return 0
+    if args.annotations is None:
+        raise ValueError("--annotations: required for --format imu-table")
+    raw = read_imu_table(args.source, args.frame_rate)
+    notes = read_annotations(args.annotations, raw.n_frames, args.action)
+    ds, session = physio_imu.annotated_imu(raw, notes, rep, args.subject)
+    save(ds, args.out / "dataset")
+    save_session(session, args.out / "session")
+    how = [r.source.rsplit(" ", 1)[-1] for r in ds]
+    print(f"wrote {args.out}: {len(ds)} executions ({how.count('signal')} segmented by the "
+          f"signal, {how.count('alignment')} by alignment, {how.count('even')} evenly) and "
+          f"the session ({session.n_frames} frames)")
     return 0
 
 

@@ -38,6 +38,9 @@ FIGURE_TITLES = {
 }
 # actions whose segments are cut from a signal get the segment-signal figure too
 SIGNAL_ACTIONS = [a for a in ACTIONS if ACTION_CONFIG[a]["source"] == "ui-prmd"]
+# actions read from real continuous sessions: executions, templates and sessions
+PHYSIO_ACTIONS = [a for a in ACTIONS if ACTION_CONFIG[a]["source"] == "physio-imu"]
+OTHER_ACTIONS = [a for a in ACTIONS if a not in PHYSIO_ACTIONS]
 
 
 # every settings section built once: a bad value stops the run here, before any job,
@@ -51,6 +54,16 @@ if set(LIVE_ACTIONS) - set(ACTIONS):
     raise ValueError(
         f"sessions.actions: {sorted(set(LIVE_ACTIONS) - set(ACTIONS))} are not actions"
     )
+CONTINUOUS = config["continuous"]["enabled"]
+CONTINUOUS_NAME = config["continuous"]["name"]
+CONTINUOUS_ACTIONS = config["continuous"]["actions"] or PHYSIO_ACTIONS
+if CONTINUOUS and set(CONTINUOUS_ACTIONS) - set(PHYSIO_ACTIONS):
+    raise ValueError(
+        f"continuous.actions: {sorted(set(CONTINUOUS_ACTIONS) - set(PHYSIO_ACTIONS))} are not "
+        "physio-imu actions"
+    )
+if CONTINUOUS and not CONTINUOUS_ACTIONS:
+    raise ValueError("continuous.enabled: needs physio-imu actions")
 ASSESS = config["assessment"]["enabled"]
 ASSESSED = config["assessment"]["name"]
 ASSESS_ACTIONS = config["assessment"]["actions"] or ACTIONS
@@ -92,6 +105,8 @@ def source_of(wildcards):
     src = dict(ACTION_CONFIG[wildcards.action])
     if src["source"] == "ui-prmd" and not src.get("path"):
         src["path"] = config["uiprmd_path"]
+    if src["source"] == "physio-imu" and not src.get("path"):
+        src["path"] = config["physio_path"]
     return src
 
 
@@ -119,6 +134,15 @@ def live_inputs(wildcards):
         files.update(
             LAYOUT.action_files(a, FOLDS, sorted(variants), incorrect=cfg["assess"]).named()
         )
+    return files
+
+
+def continuous_inputs(wildcards):
+    """What the continuous sessions study reads of every physio-imu action's study."""
+    files = {}
+    for a in CONTINUOUS_ACTIONS:
+        variant = [config["continuous"]["recursion"]]
+        files.update(LAYOUT.action_files(a, FOLDS, variant, continuous=True).named())
     return files
 
 

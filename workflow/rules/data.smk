@@ -3,6 +3,8 @@ rule dataset:
         dataset=directory("results/{action}/dataset"),
     log:
         "logs/dataset/{action}.log",
+    wildcard_constraints:
+        action="|".join(OTHER_ACTIONS) or "(?!)",
     conda:
         "../envs/wooedtw.yaml"
     resources:
@@ -47,3 +49,23 @@ rule folds:
         seed=config["folds"]["seed"],
     script:
         "../scripts/folds.py"
+
+
+rule physio_dataset:
+    output:
+        dataset=directory("results/{action}/dataset"),
+        templates=directory("results/{action}/templates"),
+        sessions=directory("results/{action}/sessions"),
+    log:
+        "logs/dataset/{action}.log",
+    wildcard_constraints:
+        action="|".join(PHYSIO_ACTIONS) or "(?!)",
+    conda:
+        "../envs/wooedtw.yaml"
+    resources:
+        runtime=10,
+        mem_mb=3000,
+    params:
+        source=source_of,
+    script:
+        "../scripts/physio_dataset.py"

@@ -34,3 +34,4 @@ rule publish:
         expand(f"{PUBLISH}/{{action}}/summary.csv", action=ACTIONS),
         [f"{PUBLISH}/{LIVE}"] if SESSIONS else [],
         [f"{PUBLISH}/{ASSESSED}"] if ASSESS else [],
+        [f"{PUBLISH}/{CONTINUOUS_NAME}"] if CONTINUOUS else [],

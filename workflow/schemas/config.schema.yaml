@@ -11,6 +11,10 @@ properties:
     type: string
     description: Folder of the UI-PRMD data; used by ui-prmd actions without a path.
     default: ../shared/data/ui-prmd
+  physio_path:
+    type: string
+    description: Folder of the Physical Therapy Exercises Dataset (physio-imu); used by physio-imu actions without a path.
+    default: ../shared/data/physio-imu
   actions:
     type: array
     description: Motor actions to study, each with its own data, folds, weights, figures and tables (results/<name>/). A list, so that a --configfile with its own list replaces the default one.
@@ -28,7 +32,7 @@ properties:
           default: squat
         source:
           type: string
-          enum: [synthetic, ui-prmd, bvh, table]
+          enum: [synthetic, ui-prmd, bvh, table, physio-imu]
           description: Where the recordings come from.
           default: synthetic
         synth:
@@ -153,6 +157,20 @@ properties:
                 lag_s: {type: number, exclusiveMinimum: 0, default: 0.1, description: Seconds over which a joint's turning is measured.}
                 gain: {type: number, exclusiveMinimum: 0, default: 4.0, description: Factor on the turning angle (its weight against the pose).}
                 joints: {type: array, items: {type: string}, description: Joints that get a turning pseudo-joint (default - all).}
+        exercise:
+          type: integer
+          minimum: 1
+          description: The exercise of a physio-imu source (1-8).
+          default: 1
+        subjects:
+          type: array
+          items: {type: integer, minimum: 1}
+          description: Subjects of a physio-imu source (default - all five).
+          default: []
+        representation:
+          type: object
+          description: "How a physio-imu source's inertial units become channels (wooedtw.data.imu.ImuRepresentation: channels per unit among orientation, acc, gyr, mag; filter; reference_unit; lowpass_hz; scales)."
+          default: {}
         correctness:
           type: string
           enum: [correct, incorrect, both]
@@ -168,6 +186,19 @@ properties:
             bottom: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.9, description: Share of the excursion that starts and ends the middle segment (at the extreme).}
             baseline_s: {type: number, exclusiveMinimum: 0, default: 0.3, description: Seconds at the start whose median is the rest value.}
             smooth_frames: {type: integer, minimum: 1, default: 5, description: Moving-average window of the signal.}
+  continuous:
+    type: object
+    additionalProperties: false
+    description: The real continuous sessions study (docs/continuous.md) on top of the per-action study of physio-imu actions - the anchor's protocol (each subject's own templates), the population protocol (templates and weights from the other subjects) and leave one exercise out, with plain SPRING beside.
+    default: {}
+    properties:
+      enabled: {type: boolean, default: false, description: Run the continuous sessions study.}
+      name: {type: string, pattern: "^[A-Za-z0-9_-]+$", default: continuous, description: "Folder of its results (results/<name>/, published to <publish_dir>/<name>/)."}
+      actions: {type: array, items: {type: string}, default: [], description: "Actions of the study (default - every physio-imu action)."}
+      recursion: {type: string, enum: [plain, plw], default: plain, description: "The population templates' recursion, with the per-action study's CMA-ES weights optimised for it."}
+      onset_grid: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 1, default: [0.3, 0.4, 0.5, 0.6], description: "The onset factors, one per execution type, are chosen from these on the other subjects' sessions (leave one subject out)."}
+      spring_grid: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 1, default: [0.1, 0.2, 0.3, 0.4], description: "The one onset factor of plain SPRING is chosen from these, the same way."}
+      monitor: {type: object, default: {}, description: "wooedtw.live.MonitorConfig settings of the study's monitors (validated as sessions.monitor)."}
   sessions:
     type: object
     additionalProperties: false

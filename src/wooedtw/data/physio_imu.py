@@ -17,6 +17,7 @@ its template (`wooedtw.data.annotated`).
 from __future__ import annotations
 
 import math
+import shutil
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -25,6 +26,7 @@ import numpy as np
 import pandas as pd
 
 from .annotated import executions, session_of, turn_angle
+from .files import replace_folder, temporary_folder
 from .imu import (
     Annotations,
     ImuRecording,
@@ -33,9 +35,9 @@ from .imu import (
     read_annotations,
     read_physio_imu,
 )
-from .recording import Dataset, Recording
+from .recording import Dataset, Recording, save
 from .segmenting import PhaseRule
-from .sessions import Session
+from .sessions import Session, load_session, save_session
 
 SUBJECTS = (1, 2, 3, 4, 5)
 EXERCISES = (1, 2, 3, 4, 5, 6, 7, 8)
@@ -85,12 +87,12 @@ def orientation_of(raw: ImuRecording, unit: int) -> np.ndarray:
 
 @dataclass(frozen=True)
 class PhysioSession:
-    """One subject's test session of one exercise."""
+    """One subject's test session of one action (its executions are `repetitions`)."""
 
     subject: str
-    exercise: int
+    action: str
     session: Session
-    repetitions: tuple[Recording, ...]
+    repetitions: tuple[Recording, ...] = ()
 
 
 def read_exercise(root, exercise: int, rep: ImuRepresentation,
@@ -148,7 +150,7 @@ def read_exercise(root, exercise: int, rep: ImuRepresentation,
                           signal_of(turns[s, 1][unit]), rule, min_range, reference,
                           test_raw.source)
         tests += reps
-        sessions.append(PhysioSession(subj, exercise, session_of(
+        sessions.append(PhysioSession(subj, action, session_of(
             frames, notes[s], reps, test_raw.frame_rate, subj, [action]), tuple(reps)))
         if progress is not None:
             how = [r.source.rsplit(" ", 1)[-1] for r in reps]
@@ -162,3 +164,70 @@ def read_exercise(root, exercise: int, rep: ImuRepresentation,
     tm = Dataset(action, names, SEGMENTS, tuple(templates), label, channels=tuple(channels),
                  rest_relative=False)
     return ds, tm, sessions
+
+
+def write_exercise(ds: Dataset, templates: Dataset, sessions: Sequence[PhysioSession],
+                   dataset_out, templates_out, sessions_out) -> None:
+    """The three outputs of `read_exercise`: the executions, the templates (data sets)
+    and the sessions, one folder per subject (`wooedtw.data.sessions.save_session`)."""
+    save(ds, dataset_out)
+    save(templates, templates_out)
+    folder = Path(sessions_out)
+    tmp = temporary_folder(folder)
+    try:
+        for ps in sessions:
+            save_session(ps.session, tmp / ps.subject)
+        replace_folder(tmp, folder)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+
+
+def read_sessions(folder, action: str) -> list[PhysioSession]:
+    """The sessions `write_exercise` wrote (their repetitions are in the data set)."""
+    folder = Path(folder)
+    if not folder.is_dir():
+        raise ValueError(f"{folder}: missing (the sessions of {action})")
+    out = []
+    for sub in sorted(p for p in folder.iterdir() if p.is_dir()):
+        s = load_session(sub)
+        out.append(PhysioSession(s.subject, action, s))
+    if not out:
+        raise ValueError(f"{folder}: no sessions")
+    return out
+
+
+def annotated_imu(raw: ImuRecording, notes: Annotations, rep: ImuRepresentation,
+                  subject: str, rule: PhaseRule | None = None, min_range: float = 5.0
+                  ) -> tuple[Dataset, Session]:
+    """Any annotated inertial recording (e.g. `read_imu_table` and `read_annotations`):
+    its executions (segments from the turn of the unit that turns most, else aligned to
+    an execution of the same label and type whose signal fitted) and its session."""
+    rule = rule or PhaseRule(baseline_s=0.12)
+    turns = [orientation_of(raw, u) for u in range(len(raw.units))]
+    excursion = [np.median([turn_angle(q[a:b + 1], 0).max()
+                            for a, b in zip(notes.first, notes.last, strict=True)])
+                 for q in turns]
+    unit = int(np.argmax(excursion))
+    frames = rep.frames(raw)
+    labels = sorted(set(notes.label))
+    first = executions(frames, notes, raw.frame_rate, subject, subject, signal_of(turns[unit]),
+                       rule, min_range, strict=False, source=raw.source)
+    by_label = {}
+    for r, label in zip(first, notes.label, strict=True):
+        if r.source.endswith("segments: signal"):
+            by_label.setdefault((label, r.execution), r)
+            by_label.setdefault((label, ""), r)
+
+    def reference(label, kind):
+        return by_label.get((label, kind)) or by_label.get((label, ""))
+
+    reps = executions(frames, notes, raw.frame_rate, subject, subject, signal_of(turns[unit]),
+                      rule, min_range, reference, raw.source, strict=False)
+    channels = rep.channel_list(raw.units)
+    names = tuple(c.name for c in channels)
+    label = f"turn of {raw.units[unit]} (deg)"
+    action = labels[0] if len(labels) == 1 else "+".join(labels)
+    ds = Dataset(action, names, SEGMENTS, tuple(reps), label, channels=tuple(channels),
+                 rest_relative=False)
+    return ds, session_of(frames, notes, reps, raw.frame_rate, subject, labels)

@@ -34,7 +34,7 @@ import numpy as np
 import pandas as pd
 
 from .channels import Channel
-from .files import temporary_folder
+from .files import replace_folder, temporary_folder
 
 FORMAT = "wooedtw-dataset"
 VERSION = 1
@@ -223,14 +223,7 @@ def save(ds: Dataset, folder: str | os.PathLike) -> Path:
             meta["rest_relative"] = False
         (tmp / "dataset.json").write_text(json.dumps(meta, indent=2) + "\n")
         ds.manifest().to_csv(tmp / "manifest.csv", index=False)
-        if folder.exists():
-            old = folder.with_name(f".{folder.name}.old")
-            shutil.rmtree(old, ignore_errors=True)
-            os.replace(folder, old)
-            os.replace(tmp, folder)
-            shutil.rmtree(old, ignore_errors=True)
-        else:
-            os.replace(tmp, folder)
+        replace_folder(tmp, folder)
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise

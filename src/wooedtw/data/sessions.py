@@ -24,13 +24,17 @@ tire or speed up within a set.
 
 from __future__ import annotations
 
+import json
+import shutil
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
 from scipy.spatial.transform import Rotation, Slerp
 
 from ..settings import Settings
+from .files import read_json, replace_folder, temporary_folder
 from .recording import Dataset
 from .rotations import from_wxyz, to_wxyz
 
@@ -345,3 +349,58 @@ def make_session(datasets: dict[str, Dataset], subject: str,
                    np.concatenate(parts["repetition"]), np.concatenate(parts["segment"]),
                    np.concatenate(parts["idle_kind"]).astype(str), actions,
                    tuple(recordings), tuple(correct), missing if missing.any() else None)
+
+
+SESSION_FORMAT = "wooedtw-session"
+
+
+def save_session(session: Session, folder) -> Path:
+    """Write a session to `folder` atomically: ``session.npz`` (frames, truth per frame,
+    missing joints), ``session.json`` (subject, frame rate, actions, repetitions, their
+    correctness and execution types) and, for a reader, ``truth.csv`` and
+    ``repetitions.csv``."""
+    folder = Path(folder)
+    tmp = temporary_folder(folder)
+    try:
+        arrays = {"frames": session.frames, "action": session.action,
+                  "repetition": session.repetition, "segment": session.segment,
+                  "idle_kind": np.asarray(session.idle_kind, dtype=str)}
+        if session.missing is not None:
+            arrays["missing"] = session.missing
+        np.savez_compressed(tmp / "session.npz", **arrays)
+        meta = {"format": SESSION_FORMAT, "version": 1, "subject": session.subject,
+                "frame_rate": session.frame_rate, "actions": list(session.actions),
+                "recordings": list(session.recordings),
+                "correct": [None if c is None else bool(c) for c in session.correct],
+                "executions": list(session.executions)}
+        (tmp / "session.json").write_text(json.dumps(meta, indent=1) + "\n")
+        session.truth_table().to_csv(tmp / "truth.csv", index=False)
+        session.intervals().to_csv(tmp / "repetitions.csv", index=False)
+        replace_folder(tmp, folder)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    return folder
+
+
+def load_session(folder) -> Session:
+    """Read a session written by `save_session`; ValueError names the file and problem."""
+    folder = Path(folder)
+    meta = read_json(folder / "session.json", "session")
+    if meta.get("format") != SESSION_FORMAT:
+        raise ValueError(f"{folder / 'session.json'}: not a wooedtw session")
+    try:
+        with np.load(folder / "session.npz") as z:
+            arrays = {k: z[k] for k in z.files}
+    except FileNotFoundError:
+        raise ValueError(f"{folder / 'session.npz'}: missing") from None
+    except (ValueError, OSError, EOFError) as exc:
+        raise ValueError(f"{folder / 'session.npz'}: unreadable ({exc})") from None
+    try:
+        return Session(str(meta["subject"]), arrays["frames"], float(meta["frame_rate"]),
+                       arrays["action"], arrays["repetition"], arrays["segment"],
+                       arrays["idle_kind"].astype(str), tuple(meta["actions"]),
+                       tuple(meta["recordings"]), tuple(meta.get("correct") or ()),
+                       arrays.get("missing"), tuple(meta.get("executions") or ()))
+    except KeyError as exc:
+        raise ValueError(f"{folder}: session without {exc}") from None

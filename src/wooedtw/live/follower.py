@@ -30,7 +30,7 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 
 from ..dtw.online import OnlineAligner
-from .detector import Detector, Variant
+from .detector import Detector, Variant, still_cost
 from .events import FrameResult, Repetition, frame_matches
 from .rest import FrameBuffers
 
@@ -89,6 +89,9 @@ class Follower:
         self._rivals = [[u for u in range(len(self.variants)) if u != k and (
             classifier is None or self.variants[u].index == self.variants[k].index)]
             for k in range(len(self.variants))]
+        # how far each template's movement goes from rest, detector-weighted (execution_of)
+        self._amplitude = [float((still_cost(v.reference, v.still) @ w).max()) / w.sum()
+                           for v, w in zip(self.variants, detector.weights, strict=True)]
         self._stall_n = config.stall_s * frame_rate
         self._settle_n = config.settle_s * frame_rate
         self.active = None
@@ -220,6 +223,32 @@ class Follower:
         ev.reported = t
         return ev
 
+    def execution_of(self, v: int, first: int, last: int) -> str:
+        """The execution type of a repetition first..last followed with variant `v`: of
+        the variants of its action (and side) that show a type, the one nearest in
+        duration and amplitude, ``|log(n / m)| + |log(a / a_ref)|`` with n, m the
+        repetition's and template's frames and a the largest detector cost against the
+        pose at rest (how far the movement goes). DTW is blind to tempo by design, so
+        the match's cost cannot tell a too-fast execution from a correct one."""
+        var = self.variants[v]
+        kin = [u for u, x in enumerate(self.variants) if x.template.action == var.template.action
+               and x.side == var.side and x.template.execution]
+        if not kin:
+            return var.template.execution
+        n = last - first + 1
+        frames = self.buffers.relative[np.arange(max(first, last - self.buffers.n + 1),
+                                                 last + 1) % self.buffers.n]
+        best, kind = np.inf, var.template.execution
+        for u in kin:
+            x = self.variants[u]
+            w = self.detector.weights[u]
+            a_ref = self._amplitude[u]
+            a = float((still_cost(frames, x.still) @ w).max()) / w.sum()
+            score = abs(np.log(n / x.n_frames)) + abs(np.log(max(a, 1e-9) / max(a_ref, 1e-9)))
+            if score < best:
+                best, kind = score, x.template.execution
+        return kind
+
     def variant_of(self, action: str, current: int) -> int:
         """The variant of `action` that fits best now (the current one if it is one)."""
         if self._tmpl_of[current].action == action:
@@ -261,7 +290,7 @@ class Follower:
                         float(mean / tmpl.cost_scale), n / self.frame_rate,
                         n / tmpl.n_frames, spent, tmpl.reference_id,
                         frame_matches(path).tolist(), match_ratio=float(self.match_ratio),
-                        execution=tmpl.execution)
+                        execution=self.execution_of(v, first, t))
         if tmpl.action in self.assessors:  # the frames as received, not rest-relative
             ev.verdict = self.assessors[tmpl.action].assess(
                 self.buffers.recent(first, t)).as_dict()

@@ -392,7 +392,8 @@ class SpringMonitor(Monitor):
         mean = a.cost / a.length
         ev = Repetition(tmpl.action, var.side, first, last, t, t, float(mean),
                         float(mean / tmpl.cost_scale), n / self.frame_rate, n / tmpl.n_frames,
-                        {}, tmpl.reference_id, match_ratio=float(ratio))
+                        {}, tmpl.reference_id, match_ratio=float(ratio),
+                        execution=tmpl.execution)
         self.events.append(ev)
         self.detector.forget(last)
         return FrameResult(t, "idle", event=ev)

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 
+from ..data.imu import ImuRepresentation
 from ..data.segmenting import PhaseRule, SegmentSignal
 from ..data.sessions import SessionConfig
 from ..data.synth import SquatConfig
@@ -41,6 +42,10 @@ def check_config(config: Mapping) -> None:
                 PhaseRule(**dict(action.get("phase_rule") or {})).check()
             except (TypeError, ValueError) as exc:
                 raise ValueError(f"actions.{name}: {exc}") from None
+        if action.get("source") == "physio-imu":
+            ImuRepresentation.from_dict(action.get("representation"),
+                                        f"actions.{name}.representation")
+    MonitorConfig.from_dict(config.get("continuous", {}).get("monitor"), "continuous.monitor")
     sessions = config.get("sessions", {})
     SessionConfig.from_dict(sessions.get("session"), "sessions.session")
     MonitorConfig.from_dict(sessions.get("monitor"), "sessions.monitor")

@@ -26,15 +26,20 @@ from __future__ import annotations
 import time
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, replace
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
-from ..data.physio_imu import PhysioSession
-from ..data.recording import Dataset
+from ..data.files import atomic_write_csv
+from ..data.physio_imu import PhysioSession, read_sessions
+from ..data.recording import Dataset, load
 from ..live.detector import detector_weights
-from ..live.monitor import Monitor, MonitorConfig
+from ..live.monitor import Monitor, MonitorConfig, SpringMonitor
 from ..live.template import Template, make_template
+from . import headline
+from .layout import read_folds
+from .live_sessions import choose_factors
 from .scoring import choose_reference
 
 
@@ -205,3 +210,167 @@ def run_protocol(sessions: Sequence[PhysioSession],
 
 def with_factor(templates: Sequence[Template], factor: float) -> list[Template]:
     return [replace(t, onset_factor=factor) for t in templates]
+
+
+def factor_keys(templates: Sequence[Template]) -> list[str]:
+    """The groups that share an onset factor: one per execution type ("" if none)."""
+    return sorted({t.execution for t in templates})
+
+
+def with_factors(templates: Sequence[Template], factors: Mapping[str, float]) -> list[Template]:
+    """The templates with the onset factor of their execution type."""
+    return [replace(t, onset_factor=factors[t.execution]) for t in templates]
+
+
+def choose_onset_factors(train: Sequence[PhysioSession],
+                         templates_of: Callable[[str, str], list[Template]],
+                         grid: Sequence[float], config: MonitorConfig | None = None,
+                         start: float = 0.5) -> tuple[dict[str, float], tuple]:
+    """One onset factor per execution type, from `grid`, chosen on the `train` sessions
+    (other subjects', each with their templates) one type at a time by the detection F1
+    and then the fewest false alarms (`live_sessions.choose_factors`)."""
+    subjects = sorted({ps.subject for ps in train})
+    base = {s: templates_of(s, "") for s in subjects}
+    keys = factor_keys(next(iter(base.values())))
+
+    def key(factors):
+        f = dict(zip(keys, factors, strict=True))
+        cache = {s: Monitor(with_factors(base[s], f), config or MonitorConfig())
+                 for s in subjects}
+        fig = figures([run_session(cache[ps.subject], ps) for ps in train])
+        return round(fig["f1"], 9), -fig["false_alarms"]
+
+    chosen, best = choose_factors(len(keys), grid, start, key)
+    return dict(zip(keys, chosen, strict=True)), best
+
+
+#: onset factors tried per execution type, and for plain SPRING (one for all)
+ONSET_GRID = (0.3, 0.4, 0.5, 0.6)
+SPRING_GRID = (0.1, 0.2, 0.3, 0.4)
+
+
+def loso(sessions: Sequence[PhysioSession],
+         templates_of: Callable[[str, str], list[Template]], grid: Sequence[float],
+         config: MonitorConfig | None = None, design: type = Monitor,
+         progress: Callable[[str], None] | None = None, known: bool = True,
+         one_factor: bool = False, train_templates_of=None,
+         ) -> tuple[dict, list[SessionResult], dict]:
+    """A protocol with its onset factors chosen leave-one-subject-out: for each subject,
+    on the other subjects' sessions (each with `train_templates_of(subject, s)`, default
+    their own `templates_of`), then that subject's sessions run with `templates_of`."""
+    subjects = sorted({ps.subject for ps in sessions})
+    results, chosen = [], {}
+    train_templates_of = train_templates_of or (lambda held, s: templates_of(s, ""))
+    for s in subjects:
+        train = [ps for ps in sessions if ps.subject != s]
+        base = {x: train_templates_of(s, x) for x in {ps.subject for ps in train}}
+        keys = [""] if one_factor else factor_keys(next(iter(base.values())))
+
+        def key(factors, base=base, train=train, keys=keys):
+            f = dict(zip(keys, factors, strict=True))
+            mons = {x: design([replace(t, onset_factor=f["" if one_factor else t.execution])
+                               for t in base[x]], config or MonitorConfig()) for x in base}
+            fig = figures([run_session(mons[ps.subject], ps) for ps in train])
+            return round(fig["f1"], 9), -fig["false_alarms"]
+
+        factors, _ = choose_factors(len(keys), grid, 0.5 if 0.5 in grid else grid[0], key,
+                                    per_template=not one_factor)
+        f = dict(zip(keys, factors, strict=True))
+        chosen[s] = f
+        mine = [ps for ps in sessions if ps.subject == s]
+        cache = {}
+        for ps in mine:
+            k = ps.session.actions[0] if not known else ""
+            if k not in cache:
+                cache[k] = design([replace(t, onset_factor=f["" if one_factor else t.execution])
+                                   for t in templates_of(s, k)], config or MonitorConfig())
+            results.append(run_session(cache[k], ps))
+        if progress is not None:
+            progress(f"{design.__name__} {s}: onset factors {f}, "
+                     f"{sum(len(r.events) for r in results[-len(mine):])} events")
+    return figures(results, known), results, chosen
+
+
+def session_table(results: Sequence[SessionResult], protocol: str) -> pd.DataFrame:
+    """One row per session: its figures."""
+    rows = []
+    for r in results:
+        f = figures([r])
+        rows.append({"protocol": protocol, "subject": r.subject, "exercise": r.exercise,
+                     **{k: f[k] for k in ("executions", "detections", "matched", "missed_pct",
+                                          "false_alarms", "exercise_accuracy_pct",
+                                          "exercise_type_accuracy_pct", "f1",
+                                          "us_per_frame_median")}})
+    return pd.DataFrame(rows)
+
+
+def run_files(files, out, monitor_settings: Mapping | None = None,
+              grid: Sequence[float] = ONSET_GRID, spring_grid: Sequence[float] = SPRING_GRID,
+              variant: str = "plain", progress=None) -> dict[str, pd.DataFrame]:
+    """The protocols of the module docstring on the actions' files (`layout.ActionFiles`
+    with `templates` and `sessions`): tables into `out` (summary: one row per protocol
+    and design; sessions; matches; factors: the onset factors chosen per test subject;
+    headline) and the timeline figure of one subject's sessions."""
+    out = Path(out)
+    cfg = MonitorConfig.from_dict(dict(monitor_settings or {}), "continuous.monitor")
+    datasets = {a: load(f.dataset) for a, f in files.items()}
+    templates = {a: load(f.templates) for a, f in files.items()}
+    sessions = [ps for a, f in files.items() for ps in read_sessions(f.sessions, a)]
+    folds = {a: read_folds(f.folds, datasets[a]) for a, f in files.items()}
+    fold_of = {a: dict(zip(t.subject, t.fold, strict=False)) for a, t in folds.items()}
+
+    def population_weights(subject):
+        return {a: files[a].fold_weights(int(fold_of[a][subject]), variant).values
+                for a in files}
+
+    def own(subject, exercise):
+        t = own_templates(templates, subject)
+        return [x for x in t if x.action != exercise] if exercise else t
+
+    def population(subject, exercise=""):
+        return population_templates(datasets, subject, population_weights(subject))
+
+    rows, tables, matches, factors = [], [], [], []
+
+    def record(name, design, fig, res, chosen, known=True):
+        rows.append({"protocol": name, "design": design, **fig})
+        tables.append(session_table(res, name))
+        if known:
+            for r in res:
+                m, _ = match(r)
+                matches.append(m.assign(protocol=name))
+        for s, f in chosen.items():
+            factors.append({"protocol": name, "subject": s, **{f"onset_factor_{k or 'all'}": v
+                                                                for k, v in f.items()}})
+        if progress is not None:
+            progress(f"{name} ({design}): F1 {fig['f1']:.3f}, missed {fig['missed_pct']:.1f} %,"
+                     f" false alarms {fig['false_alarms_pct_idle_intervals']:.1f} % of idle "
+                     "intervals")
+
+    fig, res, chosen = loso(sessions, own, grid, cfg, progress=progress)
+    record("own templates", "detect and follow", fig, res, chosen)
+    own_results = res
+    fig, res, _ = loso(sessions, own, grid, cfg, known=False, progress=progress)
+    record("leave one exercise out", "detect and follow", fig, res, chosen, known=False)
+    fig, res, chosen = loso(sessions, lambda s, e: population(s), grid, cfg,
+                            progress=progress,
+                            train_templates_of=lambda held, s: population(held))
+    record("population", "detect and follow", fig, res, chosen)
+    uniform = {a: np.ones(len(ds.joint_names)) for a, ds in templates.items()}
+    fig, res, chosen = loso(sessions, lambda s, e: own_templates(templates, s, uniform),
+                            spring_grid, cfg, SpringMonitor, progress, one_factor=True)
+    record("own templates", "SPRING only (the anchor's method)", fig, res, chosen)
+    tables_out = {"summary": pd.DataFrame(rows),
+                  "sessions": pd.concat(tables, ignore_index=True),
+                  "matches": pd.concat(matches, ignore_index=True),
+                  "factors": pd.DataFrame(factors)}
+    tables_out["headline"] = headline.continuous_headline(tables_out["summary"])
+    for name, table in tables_out.items():
+        atomic_write_csv(out / f"{name}.csv", table)
+    from . import plots as fig_mod  # matplotlib: loaded when a figure is drawn
+
+    first = own_results[0].subject
+    fig_mod.detection_timeline([r for r in own_results if r.subject == first],
+                               out / "figures" / "timeline.png",
+                               out / "figures" / "timeline.csv")
+    return tables_out

@@ -58,3 +58,15 @@ def assessment_headline(summary: pd.DataFrame) -> pd.DataFrame:
     wide = wide.reindex(order)
     wide.columns = [f"{c}: balanced accuracy / ROC AUC" for c in wide.columns]
     return wide.reset_index()
+
+
+def continuous_headline(summary: pd.DataFrame) -> pd.DataFrame:
+    """Per protocol and design, the anchor's figures and ours."""
+    cols = {"missed_pct": "missed %", "false_alarms_pct_idle_intervals":
+            "false alarms % of idle intervals", "false_alarms_per_idle_min":
+            "false alarms per idle min", "exercise_accuracy_pct": "exercise %",
+            "exercise_type_accuracy_pct": "exercise and type %", "f1": "F1",
+            "count_error_per_session": "count error per session",
+            "us_per_frame_median": "us per frame"}
+    table = summary[["protocol", "design", *cols]].rename(columns=cols)
+    return table.round(3)

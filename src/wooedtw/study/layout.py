@@ -4,6 +4,8 @@
 
     results/<action>/dataset/                 the recordings (`wooedtw.data.recording`)
     results/<action>/incorrect/               their incorrect executions (assessment)
+    results/<action>/templates/, sessions/    executions chosen as templates, and the
+                                              continuous sessions with truth (real sessions)
     results/<action>/folds.csv                recording, subject, fold
     results/<action>/fold-<k>/reference.json  the fold's reference (and its k-medoids)
     results/<action>/fold-<k>/weights-variance.json
@@ -60,6 +62,14 @@ class Results:
     def incorrect(self, action: str) -> Path:
         return self.root / action / "incorrect"
 
+    def templates(self, action: str) -> Path:
+        """Executions chosen as templates (e.g. a template session's), a data set."""
+        return self.root / action / "templates"
+
+    def sessions(self, action: str) -> Path:
+        """The action's continuous sessions with truth, one folder per subject."""
+        return self.root / action / "sessions"
+
     def folds(self, action: str) -> Path:
         return self.root / action / "folds.csv"
 
@@ -115,7 +125,7 @@ class Results:
 
     def action_files(self, action: str, folds: Sequence[int] | None = None,
                      variants: Sequence[str] = (PAPER_RECURSION,),
-                     incorrect: bool = False) -> ActionFiles:
+                     incorrect: bool = False, continuous: bool = False) -> ActionFiles:
         """What a study over actions reads of `action`'s finished study: its data set,
         folds, each fold's reference, its CMA-ES weights of each variant ("plw", "plain",
         "turning-plain": a recursion, or a representation and a recursion) and its
@@ -130,13 +140,17 @@ class Results:
                                           features=features or "pose") for k in ks}
         return ActionFiles(action, self.dataset(action), self.folds(action),
                            {k: self.reference(action, k) for k in ks}, weights,
-                           self.incorrect(action) if incorrect else None)
+                           self.incorrect(action) if incorrect else None,
+                           self.templates(action) if continuous else None,
+                           self.sessions(action) if continuous else None)
 
 
 @dataclass(frozen=True)
 class ActionFiles:
     """The files of one action's finished study that a study over actions reads:
-    `weights` maps a variant ("plw", "plain", "turning-plain") to each fold's file."""
+    `weights` maps a variant ("plw", "plain", "turning-plain") to each fold's file;
+    `templates` and `sessions` are an action's chosen template executions and its real
+    continuous sessions, where it has them."""
 
     action: str
     dataset: Path
@@ -144,6 +158,8 @@ class ActionFiles:
     references: Mapping[int, Path]
     weights: Mapping[str, Mapping[int, Path]]
     incorrect: Path | None = None
+    templates: Path | None = None
+    sessions: Path | None = None
 
     def named(self) -> dict[str, str]:
         """The files as named Snakemake inputs (``<action>_dataset``,
@@ -155,8 +171,9 @@ class ActionFiles:
         for v, per_fold in self.weights.items():
             for k, p in per_fold.items():
                 out[f"{a}_weights_{v}_{k}"] = str(p)
-        if self.incorrect is not None:
-            out[f"{a}_incorrect"] = str(self.incorrect)
+        for key in ("incorrect", "templates", "sessions"):
+            if getattr(self, key) is not None:
+                out[f"{a}_{key}"] = str(getattr(self, key))
         return out
 
     @classmethod
@@ -173,9 +190,12 @@ class ActionFiles:
             elif rest.startswith("weights_"):
                 variant, _, k = rest[len("weights_"):].rpartition("_")
                 weights.setdefault(variant, {})[int(k)] = Path(v)
+        def optional(key):
+            return Path(files[f"{action}_{key}"]) if f"{action}_{key}" in files else None
+
         return cls(action, Path(files[f"{action}_dataset"]), Path(files[f"{action}_folds"]),
-                   refs, weights, Path(files[f"{action}_incorrect"])
-                   if f"{action}_incorrect" in files else None)
+                   refs, weights, optional("incorrect"), optional("templates"),
+                   optional("sessions"))
 
     def fold_numbers(self) -> list[int]:
         return sorted(self.references)

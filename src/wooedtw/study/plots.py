@@ -390,3 +390,39 @@ def delays(matches: pd.DataFrame, png, csv) -> None:
     ax.set_ylabel("ms after the true frame (dashed: 300 ms)")
     _save(fig, Path(png))
     atomic_write_csv(csv, matches)
+
+
+def detection_timeline(results, png, csv) -> pd.DataFrame:
+    """One subject's real sessions, one row each: the true executions (colour by type)
+    above, the monitor's detections (colour by the type it said, hatched where the
+    exercise is wrong) below; grey frames are idle."""
+    colours = {"correct": "#1b9e77", "too fast": "#d95f02", "low amplitude": "#7570b3",
+               "": "#666666"}
+    rows = []
+    fig, axes = plt.subplots(len(results), 1, figsize=(12, 0.9 * len(results) + 1),
+                             squeeze=False)
+    for ax, r in zip(axes[:, 0], results, strict=True):
+        for row in r.truth.itertuples():
+            ax.broken_barh([(row.first, row.last - row.first + 1)], (1, 0.8),
+                           color=colours.get(row.execution, "#666666"))
+            rows.append({"subject": r.subject, "exercise": r.exercise, "kind": "truth",
+                         "first": row.first, "last": row.last, "execution": row.execution,
+                         "action": row.action})
+        for e in r.events:
+            wrong = e.action != r.exercise
+            ax.broken_barh([(e.first, e.last - e.first + 1)], (0, 0.8),
+                           color=colours.get(e.execution, "#666666"),
+                           hatch="//" if wrong else None, edgecolor="k" if wrong else None)
+            rows.append({"subject": r.subject, "exercise": r.exercise, "kind": "detection",
+                         "first": e.first, "last": e.last, "execution": e.execution,
+                         "action": e.action})
+        ax.set_yticks([0.4, 1.4], ["detected", "truth"])
+        ax.set_ylabel(r.exercise, rotation=0, labelpad=20)
+        ax.set_xlim(0, max([x.last for x in r.truth.itertuples()] + [0]) + 50)
+    axes[-1, 0].set_xlabel(f"frame ({results[0].frame_rate:g} Hz)" if results else "frame")
+    handles = [plt.Rectangle((0, 0), 1, 1, color=c) for k, c in colours.items() if k]
+    fig.legend(handles, [k for k in colours if k], loc="upper center", ncol=3)
+    table = pd.DataFrame(rows)
+    atomic_write_csv(csv, table)
+    _save(fig, Path(png))
+    return table

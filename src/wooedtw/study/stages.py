@@ -15,8 +15,9 @@ import numpy as np
 import pandas as pd
 
 from ..data import features as data_features
-from ..data import ingest, synth
+from ..data import ingest, physio_imu, synth
 from ..data.files import atomic_write_csv, atomic_write_text
+from ..data.imu import ImuRepresentation
 from ..data.recording import Dataset, load, save
 from ..data.skeleton import SQUAT_SEGMENTS
 from ..dtw.alignment import align, local_cost
@@ -92,6 +93,23 @@ def make_dataset(source: Mapping, out) -> Dataset:
             raise ValueError(f"features: unknown feature {key!r} (known: turning)")
         ds = data_features.with_turning(ds, **dict(settings or {}))
     save(ds, out)
+    return ds
+
+
+def make_physio(source: Mapping, dataset_out, templates_out, sessions_out) -> Dataset:
+    """One exercise of the physiotherapy data set (``{"source": "physio-imu", "path": ...,
+    "exercise": 5, "representation": {...}, "min_range": 5}``): its test executions (a
+    data set), the template sessions' chosen templates and the test sessions with truth
+    (`wooedtw.data.physio_imu`)."""
+    rep = ImuRepresentation.from_dict(source.get("representation"),
+                                      f"actions.{source.get('name', '?')}.representation")
+    ds, tm, sessions = physio_imu.read_exercise(
+        source["path"], int(source.get("exercise", 1)), rep,
+        tuple(source.get("subjects") or physio_imu.SUBJECTS),
+        min_range=float(source.get("min_range", 5.0)), progress=say)
+    name = source.get("name", ds.action)
+    ds, tm = ds.renamed(name), tm.renamed(name)
+    physio_imu.write_exercise(ds, tm, sessions, dataset_out, templates_out, sessions_out)
     return ds
 
 

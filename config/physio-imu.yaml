@@ -1,0 +1,34 @@
+# Real continuous sessions from wearable sensors (docs/continuous.md): the Physical Therapy
+# Exercises Dataset (5 subjects, 8 exercises, 5 Xsens units at 25 Hz, every execution
+# annotated). The per-action study on each exercise's executions (5 subject-grouped folds:
+# one subject each), then the continuous sessions study under the anchor's protocols.
+#   snakemake --cores 2 --configfile config/physio-imu.yaml
+physio_path: ../shared/data/physio-imu
+publish_dir: reports/physio-imu
+actions:
+  - {name: e1, source: physio-imu, exercise: 1, representation: {channels: [acc, gyr, mag]}}
+  - {name: e2, source: physio-imu, exercise: 2, representation: {channels: [acc, gyr, mag]}}
+  - {name: e3, source: physio-imu, exercise: 3, representation: {channels: [acc, gyr, mag]}}
+  - {name: e4, source: physio-imu, exercise: 4, representation: {channels: [acc, gyr, mag]}}
+  - {name: e5, source: physio-imu, exercise: 5, representation: {channels: [acc, gyr, mag]}}
+  - {name: e6, source: physio-imu, exercise: 6, representation: {channels: [acc, gyr, mag]}}
+  - {name: e7, source: physio-imu, exercise: 7, representation: {channels: [acc, gyr, mag]}}
+  - {name: e8, source: physio-imu, exercise: 8, representation: {channels: [acc, gyr, mag]}}
+continuous:
+  enabled: true
+folds:
+  n: 5
+  seed: 1
+reference: medoid
+cma:
+  iterations: 100
+  seed: 1
+scoring:
+  fractions: [0.05, 0.10, 0.15, 0.20, 0.25, 0.30, 0.35, 0.40, 0.45, 0.50, 0.55, 0.60, 0.65, 0.70, 0.75, 0.80, 0.85, 0.90, 0.95, 1.00]
+  diagonal_weight: 2.0
+latency:
+  fold: 0
+  repeats: 1
+  reference_lengths: [100, 200]
+figures:
+  example_fraction: 1.0

@@ -1,0 +1,243 @@
+"""Inertial units and real continuous sessions: vector channels, IMU readers, annotated
+recordings, the monitor on back-to-back repetitions, the anchor's figures."""
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import wooedtw
+from wooedtw.data.annotated import executions, session_of
+from wooedtw.data.channels import Channel, lift, unlift, vector_cost
+from wooedtw.data.imu import (
+    Annotations,
+    ImuRecording,
+    ImuRepresentation,
+    OrientationFilter,
+    read_annotations,
+    read_imu_table,
+    read_physio_unit,
+)
+from wooedtw.live import Monitor, MonitorConfig, Template
+from wooedtw.study import continuous
+
+PHYSIO = Path(__file__).resolve().parents[2] / "shared" / "data" / "physio-imu"
+
+
+@settings(max_examples=60, deadline=None)
+@given(x=st.lists(st.floats(-15, 15), min_size=3, max_size=3),
+       y=st.lists(st.floats(-15, 15), min_size=3, max_size=3))
+def test_vector_cost_is_zero_for_equal_bounded_and_symmetric(x, y):
+    x, y = np.array(x), np.array(y)
+    assert vector_cost(x, x, 20.0) == pytest.approx(0.0, abs=1e-12)
+    c = vector_cost(x, y, 20.0)
+    assert 0.0 <= c <= 1.0 and c == pytest.approx(vector_cost(y, x, 20.0), abs=1e-12)
+    if np.linalg.norm(x) <= 20.0:  # clipped beyond its scale, given back within it
+        np.testing.assert_allclose(unlift(lift(x, 20.0), 20.0), x, atol=1e-9)
+    else:
+        assert np.linalg.norm(unlift(lift(x, 20.0), 20.0)) == pytest.approx(20.0)
+
+
+def test_vector_cost_grows_with_distance_and_opposites_stay_apart():
+    base = np.array([0.0, 0.0, 9.81])
+    costs = [vector_cost(base, base + [d, 0, 0], 19.62) for d in (0.5, 2, 5, 10)]
+    assert all(a < b for a, b in zip(costs, costs[1:], strict=False))
+    # x and -x do not fold onto each other (the clip keeps 1 + x.y/s^2 >= 0)
+    assert vector_cost(base, -base, 19.62) > vector_cost(base, base + [5, 0, 0], 19.62)
+
+
+def test_kernels_compare_lifted_vectors_with_the_vector_cost(rng):
+    q = rng.normal(0, 5, (12, 2, 3))
+    r = rng.normal(0, 5, (9, 2, 3))
+    w = np.array([0.7, 1.3])
+    m = wooedtw.local_cost(lift(q, 19.62), lift(r, 19.62), w)
+    expect = sum(w[k] * vector_cost(q[:, None, k], r[None, :, k], 19.62) for k in range(2))
+    np.testing.assert_allclose(m, expect, atol=1e-12)
+
+
+def test_imu_stream_equals_the_offline_channels(rng):
+    raw = ImuRecording(rng.normal(0, 1, (80, 2, 9)) + [0, 0, 9.8, 0, 0, 0, 0.5, 0, 0.2],
+                       ("a", "b"), 25.0)
+    for rep in (ImuRepresentation(channels=("acc", "gyr", "mag"), lowpass_hz=3.0),
+                ImuRepresentation(channels=("orientation", "gyr"))):
+        offline = rep.frames(raw)
+        s = rep.stream(raw.units, raw.frame_rate)
+        online = np.stack([s.push(x) for x in raw.samples])
+        np.testing.assert_allclose(offline, online, atol=1e-12)
+        assert offline.shape[1] == len(rep.channel_list(raw.units))
+        np.testing.assert_allclose(np.linalg.norm(offline, axis=-1), 1.0, atol=1e-9)
+
+
+def test_orientation_filter_follows_a_turn_about_gravity():
+    rate = 100.0
+    gyr = np.tile([0.0, 0.0, np.radians(45.0)], (200, 1))  # 45 deg/s about z for 2 s
+    acc = np.tile([0.0, 0.0, 9.81], (200, 1))
+    f = OrientationFilter(rate, "madgwick", use_mag=False)
+    q = f.run(np.concatenate([acc, gyr, np.full((200, 3), np.nan)], axis=1))
+    angle = np.degrees(2 * np.arccos(np.clip(abs(q[-1] @ q[0]), 0, 1)))
+    assert angle == pytest.approx(90.0, abs=3.0)
+
+
+def _table(tmp_path, n=50, rate=50.0, mag=True):
+    t = np.arange(n) / rate
+    cols = {"time": t}
+    for u in ("wrist", "thigh"):
+        for trip in ("acc", "gyr") + (("mag",) if mag else ()):
+            for a in "xyz":
+                cols[f"{u}_{trip}_{a}"] = np.sin(t + len(u)) + (9.8 if (trip, a) == ("acc", "z")
+                                                                else 0.0)
+    path = tmp_path / "imu.csv"
+    pd.DataFrame(cols).to_csv(path, index=False)
+    return path
+
+
+def test_imu_table_reads_units_and_rate_and_a_missing_magnetometer(tmp_path):
+    rec = read_imu_table(_table(tmp_path, mag=False))
+    assert rec.units == ("wrist", "thigh") and rec.frame_rate == pytest.approx(50.0)
+    assert np.isnan(rec.samples[:, :, 6:9]).all() and np.isfinite(rec.samples[:, :, :6]).all()
+    frames = ImuRepresentation(channels=("acc", "gyr", "mag")).frames(rec)
+    assert np.isnan(frames[:, 2::3]).all()  # the mag channels: missing, not made up
+
+
+@pytest.mark.parametrize(("edit", "message"), [
+    (lambda d: d.drop(columns=["wrist_gyr_y"]), "no column wrist_gyr_y"),
+    (lambda d: d.assign(extra=1), "column 'extra' is neither"),
+    (lambda d: d.assign(time=d.time[::-1].to_numpy()), "must increase"),
+    (lambda d: d.assign(wrist_acc_x=["a"] * len(d)), "not a number"),
+    (lambda d: d.drop(columns=["thigh_mag_z"]), "2 of the 3 mag columns"),
+])
+def test_bad_imu_tables_are_refused_by_name(tmp_path, edit, message):
+    path = _table(tmp_path)
+    edit(pd.read_csv(path)).to_csv(path, index=False)
+    with pytest.raises(ValueError, match=message):
+        read_imu_table(path)
+
+
+def test_physio_unit_file_errors_name_the_line(tmp_path):
+    path = tmp_path / "test.txt"
+    head = "time index;acc_x;acc_y;acc_z;gyr_x;gyr_y;gyr_z;mag_x;mag_y;mag_z\n"
+    path.write_text(head + "1;1;2;3;4;5;6;7;8;9\n2;1;2;3\n")
+    with pytest.raises(ValueError, match="line 3 has 4 values, expected 10"):
+        read_physio_unit(path)
+    path.write_text(head + "1;1;2;3;4;5;6;7;8;9\n3;1;2;3;4;5;6;7;8;9\n")
+    with pytest.raises(ValueError, match="line 3 has time index 3, expected 2"):
+        read_physio_unit(path)
+
+
+def test_annotations_trim_a_small_overlap_and_refuse_a_large_one(tmp_path):
+    path = tmp_path / "a.csv"
+    path.write_text("start,end,type\n10,50,0\n48,90,1\n")
+    a = read_annotations(path, 100, "x", ("correct", "too fast"))
+    assert a.last.tolist() == [47, 89] and a.kind == ("correct", "too fast")
+    path.write_text("start,end,type\n10,50,0\n30,90,1\n")
+    with pytest.raises(ValueError, match="overlap by 20 frames"):
+        read_annotations(path, 100, "x", ("correct", "too fast"))
+    path.write_text("start,end\n10,200\n")
+    with pytest.raises(ValueError, match="past the recording's 100"):
+        read_annotations(path, 100, "x")
+
+
+def bump_session(n_reps=3, gap=0, rate=25.0, rng=None):
+    """Channels of back-to-back bumps of one vector channel (a limb raised and lowered),
+    with rest before and after, and their annotations."""
+    rng = rng or np.random.default_rng(0)
+    m = 60
+    t = np.linspace(0, np.pi, m)
+    one = np.zeros((m, 2, 3))
+    one[:, 0, 0] = 8 * np.sin(t) ** 2
+    one[:, 1, 2] = 1.5 * np.sin(2 * t)
+    rest = np.zeros((40, 2, 3))
+    parts, first, last, pos = [rest], [], [], 40
+    for _ in range(n_reps):
+        parts.append(one + rng.normal(0, 0.05, one.shape))
+        first.append(pos)
+        last.append(pos + m - 1)
+        pos += m
+        if gap:
+            parts.append(np.zeros((gap, 2, 3)))
+            pos += gap
+    parts.append(rest)
+    x = np.concatenate(parts) + [0, 0, 9.8]
+    frames = lift(x, 19.62)
+    notes = Annotations(np.array(first), np.array(last), ("raise",) * n_reps,
+                        ("correct",) * n_reps)
+    seg = np.minimum(np.arange(m) * 5 // m, 4)
+    template = Template("raise", lift(one + [0, 0, 9.8], 19.62), seg, tuple("abcde"),
+                        ("acc", "gyr"), np.ones(2), rate, rest_relative=False,
+                        channels=(Channel("acc", "vector", 19.62), Channel("gyr", "vector", 19.62)),
+                        execution="correct")
+    return frames, notes, template
+
+
+def test_monitor_without_rest_splits_back_to_back_repetitions():
+    frames, notes, template = bump_session(n_reps=4)
+    mon = Monitor([template])
+    out = [mon.push(f) for f in frames]
+    assert "calibrating" not in {o.state for o in out}  # compared as they come
+    got = [(e.first, e.last) for e in mon.events]
+    assert len(got) == 4, got
+    for (a, b), (ta, tb) in zip(got, zip(notes.first, notes.last, strict=True), strict=True):
+        assert continuous._iou(a, b, ta, tb) >= 0.7
+
+
+def test_the_repetition_in_progress_is_reported_when_the_stream_ends():
+    frames, notes, template = bump_session(n_reps=1)
+    mon = Monitor([template])
+    for f in frames[: notes.first[0] + 40]:  # stops two thirds through
+        mon.push(f)
+    ev = mon.finish()
+    assert ev is not None and not ev.complete and ev.last == notes.first[0] + 39
+    assert mon.follower.active is None and mon.finish() is None
+
+
+def test_annotated_executions_and_session_truth():
+    frames, notes, template = bump_session(n_reps=3, gap=20)
+    ref = wooedtw.data.recording.Recording("ref", template.reference, template.segments,
+                                            "s", 25.0)
+    reps = executions(frames, notes, 25.0, "s1", "s1_raise",
+                      reference=lambda label, kind: ref)
+    assert [r.n_frames for r in reps] == [60, 60, 60]
+    assert all(r.source.endswith("segments: alignment") for r in reps)
+    sess = session_of(frames, notes, reps, 25.0, "s1", ["raise"])
+    assert sess.intervals()[["first", "last"]].values.tolist() == [
+        [int(a), int(b)] for a, b in zip(notes.first, notes.last, strict=True)]
+    assert len(sess.idle_intervals()) == 4 and sess.executions == ("correct",) * 3
+
+
+def test_the_anchors_figures_count_as_defined():
+    truth = pd.DataFrame({"repetition": [0, 1], "action": ["raise", "raise"],
+                          "first": [10, 80], "last": [69, 139], "execution": ["correct"] * 2})
+
+    class E:
+        def __init__(self, a, b, act="raise", ex="correct"):
+            self.first, self.last, self.detected, self.reported = a, b, a + 5, b + 2
+            self.action, self.execution = act, ex
+
+    res = continuous.SessionResult("s1", "raise", truth, [E(12, 70), E(150, 190), E(81, 135,
+                                                                                     ex="too fast")],
+                                   [(0, 9), (140, 200)], 25.0, 10.0)
+    fig = continuous.figures([res])
+    assert fig["matched"] == 2 and fig["missed_pct"] == 0
+    assert fig["false_alarms"] == 1 and fig["false_alarms_pct_idle_intervals"] == 50.0
+    assert fig["exercise_type_accuracy_pct"] == 50.0 and fig["f1"] == pytest.approx(0.8)
+
+
+@pytest.mark.skipif(not PHYSIO.is_dir(), reason="../shared/data/physio-imu is absent")
+def test_physio_imu_exercise_reads_executions_templates_and_sessions():
+    from wooedtw.data.physio_imu import read_exercise
+
+    ds, tm, sessions = read_exercise(PHYSIO, 1, ImuRepresentation(channels=("acc", "gyr")),
+                                     subjects=(1,))
+    assert len(ds) == 30 and len(tm) == 3 and len(sessions) == 1
+    assert {r.execution for r in ds} == {"correct", "too fast", "low amplitude"}
+    s = sessions[0].session
+    ann = pd.read_csv(PHYSIO / "annotations" / "annotations_s1_e1_annotations.csv")
+    assert s.intervals()["first"].tolist() == sorted(ann.start.tolist())
+    assert len(ds.channels) == 10 and not ds.rest_relative
+    # the own-template monitor finds most of the session's executions, live
+    mon = Monitor(continuous.own_templates({"e1": tm}, "s1"), MonitorConfig())
+    fig = continuous.figures([continuous.run_session(mon, sessions[0])])
+    assert fig["matched"] >= 25 and fig["exercise_accuracy_pct"] == 100.0

@@ -1,0 +1,55 @@
+# The real continuous sessions study (config continuous.enabled): the monitor on the
+# physiotherapy data set's test sessions under the anchor's protocols; docs/continuous.md.
+
+
+rule continuous:
+    input:
+        unpack(continuous_inputs),
+    output:
+        summary=f"results/{CONTINUOUS_NAME}/summary.csv",
+        headline=report(
+            f"results/{CONTINUOUS_NAME}/headline.csv",
+            caption="../report/headline_continuous.rst",
+            category="continuous sessions",
+            labels={"table": "the anchor's figures and ours (headline)"},
+        ),
+        sessions=f"results/{CONTINUOUS_NAME}/sessions.csv",
+        matches=f"results/{CONTINUOUS_NAME}/matches.csv",
+        factors=f"results/{CONTINUOUS_NAME}/factors.csv",
+        timeline=report(
+            f"results/{CONTINUOUS_NAME}/figures/timeline.png",
+            caption="../report/continuous_timeline.rst",
+            category="continuous sessions",
+            labels={"figure": "one subject's sessions: truth and detections"},
+        ),
+    log:
+        f"logs/{CONTINUOUS_NAME}.log",
+    conda:
+        "../envs/wooedtw.yaml"
+    threads: 1
+    resources:
+        runtime=60,
+        mem_mb=4000,
+    params:
+        actions=CONTINUOUS_ACTIONS,
+        out=lambda wildcards, output: str(Path(output.summary).parent),
+        monitor=config["continuous"]["monitor"],
+        onset_grid=config["continuous"]["onset_grid"],
+        spring_grid=config["continuous"]["spring_grid"],
+        recursion=config["continuous"]["recursion"],
+    script:
+        "../scripts/continuous.py"
+
+
+rule publish_continuous:
+    input:
+        summary=f"results/{CONTINUOUS_NAME}/summary.csv",
+    output:
+        directory(f"{PUBLISH}/{CONTINUOUS_NAME}"),
+    log:
+        f"logs/publish/{CONTINUOUS_NAME}.log",
+    conda:
+        "../envs/wooedtw.yaml"
+    shell:
+        f"(mkdir -p {{output}} && cp results/{CONTINUOUS_NAME}/*.csv {{output}}/ && cp -r"
+        f" results/{CONTINUOUS_NAME}/figures {{output}}/) 2> {{log}}"
