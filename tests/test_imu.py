@@ -216,9 +216,9 @@ def test_the_anchors_figures_count_as_defined():
             self.first, self.last, self.detected, self.reported = a, b, a + 5, b + 2
             self.action, self.execution = act, ex
 
-    res = continuous.SessionResult("s1", "raise", truth, [E(12, 70), E(150, 190), E(81, 135,
-                                                                                     ex="too fast")],
-                                   [(0, 9), (140, 200)], 25.0, 10.0)
+    events = [E(12, 70), E(150, 190), E(81, 135, ex="too fast")]
+    res = continuous.SessionResult("s1", "raise", truth, events, [(0, 9), (140, 200)], 25.0,
+                                   10.0)
     fig = continuous.figures([res])
     assert fig["matched"] == 2 and fig["missed_pct"] == 0
     assert fig["false_alarms"] == 1 and fig["false_alarms_pct_idle_intervals"] == 50.0
