@@ -30,6 +30,7 @@ include: "workflow/rules/continuous.smk"
 rule all:
     input:
         expand("results/{action}/summary.csv", action=ACTIONS),
+        (expand("results/{action}/grid/summary.csv", action=ACTIONS) if ABLATION else []),
         expand("results/{action}/figures/{figure}.png", action=ACTIONS, figure=FIGURES),
         expand("results/{action}/figures/segments.png", action=SIGNAL_ACTIONS),
         (expand("results/{action}/figures/band_tempo.png", action=ACTIONS) if EXTENDED else []),

@@ -3,8 +3,15 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import settings
 
 from wooedtw.bench import smooth_motion  # noqa: F401  (re-exported for the tests)
+
+# generated inputs: the same examples on every run (CI reproduces a failure exactly);
+# HYPOTHESIS_PROFILE=explore draws new ones
+settings.register_profile("ci", derandomize=True)
+settings.register_profile("explore", derandomize=False)
+settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
 
 
 def random_rotations(rng, n, k):

@@ -34,7 +34,8 @@ def test_vector_cost_is_zero_for_equal_bounded_and_symmetric(x, y):
     x, y = np.array(x), np.array(y)
     assert vector_cost(x, x, 20.0) == pytest.approx(0.0, abs=1e-12)
     c = vector_cost(x, y, 20.0)
-    assert 0.0 <= c <= 1.0 and c == pytest.approx(vector_cost(y, x, 20.0), abs=1e-12)
+    assert -1e-12 <= c <= 1.0 + 1e-12  # 1 - |dot| of unit vectors, up to rounding
+    assert c == pytest.approx(vector_cost(y, x, 20.0), abs=1e-12)
     if np.linalg.norm(x) <= 20.0:  # clipped beyond its scale, given back within it
         np.testing.assert_allclose(unlift(lift(x, 20.0), 20.0), x, atol=1e-9)
     else:

@@ -404,7 +404,7 @@ def test_monitor_cli_strict_and_bad_templates(stream_files, tmp_path, capsys):
     capsys.readouterr()
     assert cli(["monitor", str(stream_files / "t.json"), str(bad), "--strict"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
-    assert err == ["error: line 4: 3 values, expected 76 (19 joints x 4)"]
+    assert err == [f"error: {bad}: line 4: 3 values, expected 76 (19 joints x 4)"]
     (tmp_path / "t.json").write_text(json.dumps({"format": "wooedtw-templates",
                                                  "version": 3}))
     assert cli(["monitor", str(tmp_path / "t.json"), str(bad)]) == 2

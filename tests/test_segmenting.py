@@ -210,7 +210,8 @@ def test_reader_leaves_out_a_few_when_allowed_and_says_so(tmp_path):
     ds = ingest.read_uiprmd(tmp_path, ingest.UIPRMDOptions(movement="m06", signal=sig,
                                                            min_share=0.85), report=said.append)
     assert len(ds) == 7 and [e[0] for e in ds.excluded] == ["m06_s02_e02"]
-    assert said[0].startswith("m06: left out m06_s02_e02: rises only")
+    assert said[0] == "m06: segment signal RANK z: direction auto chose rises"
+    assert said[1].startswith("m06: left out m06_s02_e02: rises only")
     assert said[-1] == "m06: left out 1 of 8 recordings (12%; min_share 0.85)"
     back = load(save(ds, tmp_path / "out"))  # the signal and the left-out list are kept
     assert back.excluded == ds.excluded and back.signal == ds.signal

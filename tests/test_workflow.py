@@ -1,5 +1,6 @@
 """The Snakemake workflow end to end on the tiny config, in temporary folders."""
 
+import json
 import subprocess
 import sys
 from pathlib import Path
@@ -98,8 +99,10 @@ def test_slurm_profile_dry_run(tmp_path):
     assert "optimise_weights" in res.stdout
 
 
-def test_killed_mid_run_resumes_to_the_same_tables(tiny_run, tmp_path):
-    """SIGKILL the whole run once the first CMA-ES result is written, then start again."""
+def test_interrupted_run_resumes_with_the_same_command(tiny_run, tmp_path):
+    """Ctrl-C (SIGINT to the whole run) once the first CMA-ES result is written, then the
+    same command again: the default workflow profile (profiles/default) reruns what the
+    interruption left incomplete, and the tables are those of an uninterrupted run."""
     import os
     import signal
     import time
@@ -112,13 +115,11 @@ def test_killed_mid_run_resumes_to_the_same_tables(tiny_run, tmp_path):
     deadline = time.monotonic() + 300
     while not target.exists() and proc.poll() is None and time.monotonic() < deadline:
         time.sleep(0.05)
-    assert proc.poll() is None, "the run finished before it could be killed"
-    os.killpg(proc.pid, signal.SIGKILL)
-    proc.wait()
+    assert proc.poll() is None, "the run finished before it could be interrupted"
+    os.killpg(proc.pid, signal.SIGINT)
+    proc.wait(timeout=120)
     assert not (tmp_path / "results" / "squat" / "summary.csv").exists()
-    # a killed Snakemake leaves its lock behind; outputs are written atomically
-    assert snakemake(tmp_path, "--unlock").returncode == 0
-    res = snakemake(tmp_path, "--rerun-incomplete")
+    res = snakemake(tmp_path)
     assert res.returncode == 0, res.stderr[-2000:]
     for table in ("scores.csv", "summary.csv"):
         a = (tiny_run / "results" / "squat" / table).read_text()
@@ -133,9 +134,18 @@ def test_ablation_grid_with_extensions_run(tmp_path):
     res = subprocess.run(cmd, capture_output=True, text=True, timeout=900)
     assert res.returncode == 0, res.stderr[-3000:]
     out = tmp_path / "results" / "squat"
-    from wooedtw.study.scoring import EXTENSIONS, GRID
+    from wooedtw.study.scoring import EXTENSIONS, GRID, METHODS
 
-    assert set(pd.read_csv(out / "summary.csv").method) == set(GRID) | set(EXTENSIONS)
+    # the grid keeps its own tables; the protocol's stay the six methods', the same rows
+    grid_summary = pd.read_csv(out / "grid" / "summary.csv")
+    assert set(grid_summary.method) == set(GRID) | set(EXTENSIONS)
+    protocol = pd.read_csv(out / "summary.csv")
+    assert set(protocol.method) == set(METHODS)
+    def rows(t):
+        return t.sort_values(["method", "fraction"]).reset_index(drop=True)
+
+    pd.testing.assert_frame_equal(rows(protocol),
+                                  rows(grid_summary[grid_summary.method.isin(METHODS)]))
     grid = pd.read_csv(out / "figures" / "ablation.csv")
     assert set(grid.recursion) == {"plain", "diagonal", "plw", "plw-nm", "sym2"}
     assert (out / "fold-0" / "weights-cma-sym2.json").exists()
@@ -146,7 +156,7 @@ def test_ablation_grid_with_extensions_run(tmp_path):
     assert len(turning["weights"]) == 2 * 19 and turning["features"] == "turning"
     refs = yaml.safe_load((out / "fold-0" / "reference.json").read_text())["references"]
     assert [len(refs[k]) for k in ("3", "5")] == [3, 5]
-    paired = pd.read_csv(out / "paired_tests.csv")
+    paired = pd.read_csv(out / "grid" / "paired_tests.csv")
     for base in ("oe-cma", "wooe"):
         assert set(paired.loc[paired.baseline == base, "method"]) >= set(EXTENSIONS)
     ext = pd.read_csv(out / "figures" / "extensions.csv")
@@ -238,3 +248,48 @@ def test_compare_runs_pairs_recordings(tiny_run, tmp_path):
     assert (row.drop("oe").paired_diff == 0).all() and (row.drop("oe").p_value == 1).all()
     assert (references.reference_x == references.reference_y).all() and len(references) == 3
     assert (tmp_path / "out" / "comparison.csv").is_file()
+
+
+def test_a_refused_data_set_ends_the_run_with_its_one_line(tmp_path):
+    """Bad input inside a rule (a table that is not there): the reason on the console
+    and in the rule's log as one line, no Python traceback."""
+    cfg = yaml.safe_load(TINY.read_text())
+    cfg["actions"] = [{"name": "squat", "source": "table", "path": "nosuch.csv",
+                       "frame_rate": 30}]
+    path = tmp_path / "config.yaml"
+    path.write_text(yaml.safe_dump(cfg))
+    res = snakemake(tmp_path, "--until", "dataset", configfile=path)
+    assert res.returncode != 0
+    assert "error: nosuch.csv: missing" in res.stderr
+    assert "Traceback" not in res.stderr
+    log = (tmp_path / "logs" / "dataset" / "squat.log").read_text().strip().splitlines()
+    assert log[-1] == "error: nosuch.csv: missing"
+
+
+def test_publish_refuses_another_configurations_tables(tiny_run, tmp_path):
+    """A run publishes its parts stamped; a run of another configuration (here another
+    example fraction) refuses to replace them with one line, leaving them as they were,
+    until told to with publish_overwrite."""
+    import shutil
+
+    shutil.copytree(tiny_run / "results", tmp_path / "results")
+    res = snakemake(tmp_path, "publish")
+    assert res.returncode == 0, res.stderr[-2000:]
+    stamp = json.loads((tmp_path / "reports" / "squat" / "published.json").read_text())
+    assert stamp["configfiles"] == ["tiny.yaml"] and len(stamp["fingerprint"]) == 16
+    before = (tmp_path / "reports" / "squat" / "summary.csv").read_bytes()
+    other = yaml.safe_load(TINY.read_text())
+    other["figures"] = {**other.get("figures", {}), "example_fraction": 0.4}
+    path = tmp_path / "other.yaml"
+    path.write_text(yaml.safe_dump(other))
+    res = snakemake(tmp_path, "publish", configfile=path)
+    assert res.returncode != 0
+    assert "error: reports: squat (made by tiny.yaml): this run (other.yaml) would replace " \
+           "them" in res.stderr
+    assert "Traceback" not in res.stderr
+    assert (tmp_path / "reports" / "squat" / "summary.csv").read_bytes() == before
+    res = snakemake(tmp_path, "publish", "--config", "publish_overwrite=true",
+                    configfile=path)
+    assert res.returncode == 0, res.stderr[-2000:]
+    stamp = json.loads((tmp_path / "reports" / "squat" / "published.json").read_text())
+    assert stamp["configfiles"] == ["other.yaml"]

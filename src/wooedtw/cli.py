@@ -1,11 +1,20 @@
-"""Command line: ``wooedtw <command>``. Bad input: one line on stderr, exit code 2."""
+"""Command line: ``wooedtw <command>``.
+
+Bad input: one line on stderr, exit code 2. Ctrl-C: one line, exit code 130. Anything
+else that goes wrong is a bug of ours: one line saying so, exit code 1, and with
+``WOOEDTW_TRACEBACK=1`` in the environment the traceback.
+"""
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from pathlib import Path
+
+#: the environment variable that shows the traceback of an internal error
+TRACEBACK = "WOOEDTW_TRACEBACK"
 
 
 def _kv(text: str) -> tuple[str, object]:
@@ -210,6 +219,17 @@ def _parser() -> argparse.ArgumentParser:
     return p
 
 
+def _turning(args) -> tuple[float, float] | None:
+    """--turning LAG_S GAIN, both positive finite numbers, or None."""
+    if not args.turning:
+        return None
+    lag, gain = args.turning
+    if not all(0 < x < float("inf") for x in (lag, gain)):
+        raise ValueError(f"--turning: LAG_S and GAIN must be positive numbers, got {lag:g} "
+                         f"{gain:g}")
+    return float(lag), float(gain)
+
+
 def _synth(args) -> int:
     from .data.recording import save
     from .data.synth import SquatConfig, generate
@@ -367,8 +387,10 @@ def _regress(args) -> int:
 
 
 def _animate(args) -> int:
+    from .data.files import writable_parent
     from .study.animate import animate_recording
 
+    writable_parent(args.out)
     out = animate_recording(args.results, args.action, args.recording, args.out, args.uiprmd,
                             deviation_deg=args.deviation, fps=args.fps)
     print(f"wrote {out}")
@@ -396,10 +418,11 @@ def _info(args) -> int:
 
 
 def _sessions(args) -> int:
-    from .data.files import atomic_write_csv, atomic_write_text
+    from .data.files import atomic_write_csv, atomic_write_text, writable_parent
     from .data.recording import load
     from .data.sessions import SessionConfig, make_session
 
+    writable_parent(args.out, folder=True)  # before the work, not after it
     datasets = {}
     for path in args.datasets:
         ds = load(path)
@@ -418,17 +441,17 @@ def _sessions(args) -> int:
 
 
 def _templates(args) -> int:
+    from .data.files import writable_parent
     from .live.monitor import MonitorConfig
     from .live.templates import save_templates
     from .study.deploy import assessors_of_study, onset_factors_of_study, templates_of_study
     from .study.stages import say
 
+    writable_parent(args.out)  # before the work (minutes with --all-subjects)
     fold = None if args.all_subjects else args.fold
     config = MonitorConfig.from_dict(dict(args.settings), "--set")
     templates, clf = templates_of_study(args.results, args.actions, fold, args.mirror,
-                                        args.iterations,
-                                        tuple(args.turning) if args.turning else None,
-                                        args.recursion)
+                                        args.iterations, _turning(args), args.recursion)
     if args.choose_onset:
         templates, _ = onset_factors_of_study(
             args.results, templates, clf, fold, tuple(args.onset_grid), config=config,
@@ -448,14 +471,17 @@ def _monitor(args) -> int:
     from .live.templates import TemplateSet
 
     mon = TemplateSet.load(args.templates).monitor(dict(args.settings), "--set")
-    if args.input is None:
-        run_stream(mon, sys.stdin, strict=args.strict)
-    else:
-        try:
-            with args.input.open() as fh:
-                run_stream(mon, fh, strict=args.strict)
-        except FileNotFoundError:
-            raise ValueError(f"{args.input}: missing") from None
+    if args.input is None:  # bytes, so that a line that is not UTF-8 is one bad frame
+        run_stream(mon, sys.stdin.buffer, strict=args.strict, source="<stdin>")
+        return 0
+    if args.input.is_dir():
+        raise ValueError(f"{args.input}: is a folder, expected a frames file")
+    try:
+        fh = args.input.open("rb")
+    except FileNotFoundError:
+        raise ValueError(f"{args.input}: missing") from None
+    with fh:
+        run_stream(mon, fh, strict=args.strict, source=str(args.input))
     return 0
 
 
@@ -465,11 +491,11 @@ def _live(args) -> int:
     from .study.stages import say
 
     layout = Results(args.results)
-    variants = {args.recursion} | ({"turning-plain"} if args.turning else set())
+    turning = _turning(args)
+    variants = {args.recursion} | ({"turning-plain"} if turning else set())
     files = {a: layout.action_files(a, variants=sorted(variants)) for a in args.actions}
     tables = run_files(files, args.out, args.mirror, progress=say,
-                       turning=tuple(args.turning) if args.turning else None,
-                       recursion=args.recursion)
+                       turning=turning, recursion=args.recursion)
     print(tables["summary"].T.to_string(header=False))
     return 0
 
@@ -493,7 +519,33 @@ def main(argv: list[str] | None = None) -> int:
         print(f"error: {exc}", file=sys.stderr)
         return 2
     except BrokenPipeError:  # the reader of a pipe went away: not an error of ours
+        _quiet_stdout()
         return 0
+    except OSError as exc:  # a path the system refused (permissions, a full disk, ...)
+        where = f"{exc.filename}: " if exc.filename else ""
+        print(f"error: {where}{exc.strerror or exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("interrupted", file=sys.stderr)
+        return 130
+    except Exception as exc:  # noqa: BLE001  (the promise: never a traceback)
+        if os.environ.get(TRACEBACK):
+            raise
+        what = " ".join(str(exc).split())[:200]
+        print(f"error: internal error in 'wooedtw {args.command}' ({type(exc).__name__}: "
+              f"{what}); this is a bug, please report it with the traceback that "
+              f"{TRACEBACK}=1 wooedtw ... shows", file=sys.stderr)
+        return 1
+
+
+def _quiet_stdout() -> None:
+    """Point stdout at /dev/null, so that Python's flush at exit into the closed pipe
+    does not print a second error."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError):
+        pass
 
 
 if __name__ == "__main__":

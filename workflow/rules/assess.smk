@@ -77,6 +77,7 @@ rule animations:
 
 rule publish_assessment:
     input:
+        guard="results/.publish-guard",
         summary=f"results/{ASSESSED}/summary.csv",
         animations=([f"results/{ASSESSED}/animations"] if config["assessment"]["animate"] else []),
     output:
@@ -86,9 +87,24 @@ rule publish_assessment:
     conda:
         "../envs/wooedtw.yaml"
     params:
-        src=lambda wildcards, input: str(Path(input.summary).parent),
-    shell:
-        "(mkdir -p {output} && for t in summary headline folds paired_tests within_subject feedback"
-        " feedback_hits; do"
-        " cp {params.src}/$t.csv {output}/; done && cp -r {params.src}/figures {output}/"
-        " && for a in {input.animations}; do cp -r $a {output}/; done) 2> {log}"
+        part=lambda wildcards, input: published(
+            ASSESSED,
+            {
+                f"{t}.csv": f"results/{ASSESSED}/{t}.csv"
+                for t in (
+                    "summary",
+                    "headline",
+                    "folds",
+                    "paired_tests",
+                    "within_subject",
+                    "feedback",
+                    "feedback_hits",
+                )
+            },
+            {
+                "figures": f"results/{ASSESSED}/figures",
+                **({"animations": input.animations[0]} if input.animations else {}),
+            },
+        ),
+    script:
+        "../scripts/publish.py"

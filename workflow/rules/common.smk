@@ -77,6 +77,8 @@ from wooedtw.study import scoring as _scoring
 GRID_CMA = list(_scoring.GRID_CMA) if ABLATION else []
 if ABLATION:
     FIGURES.append("ablation")
+# where the figures and publish read the scores: the grid's own tables with the grid
+TABLES = "results/{action}/grid" if ABLATION else "results/{action}"
 EXTENDED = config["extensions"]["enabled"]
 if EXTENDED and not ABLATION:
     raise ValueError("extensions: enabled needs ablation: true (they are rows of its grid)")

@@ -43,6 +43,7 @@ rule continuous:
 
 rule publish_continuous:
     input:
+        guard="results/.publish-guard",
         summary=f"results/{CONTINUOUS_NAME}/summary.csv",
     output:
         directory(f"{PUBLISH}/{CONTINUOUS_NAME}"),
@@ -50,6 +51,11 @@ rule publish_continuous:
         f"logs/publish/{CONTINUOUS_NAME}.log",
     conda:
         "../envs/wooedtw.yaml"
-    shell:
-        f"(mkdir -p {{output}} && cp results/{CONTINUOUS_NAME}/*.csv {{output}}/ && cp -r"
-        f" results/{CONTINUOUS_NAME}/figures {{output}}/) 2> {{log}}"
+    params:
+        part=published(
+            CONTINUOUS_NAME,
+            folders={"figures": f"results/{CONTINUOUS_NAME}/figures"},
+        ),
+        patterns={"*.csv": f"results/{CONTINUOUS_NAME}"},
+    script:
+        "../scripts/publish.py"

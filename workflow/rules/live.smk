@@ -58,6 +58,7 @@ rule live:
 
 rule publish_live:
     input:
+        guard="results/.publish-guard",
         summary=f"results/{LIVE}/summary.csv",
     output:
         directory(f"{PUBLISH}/{LIVE}"),
@@ -65,6 +66,11 @@ rule publish_live:
         f"logs/publish/{LIVE}.log",
     conda:
         "../envs/wooedtw.yaml"
-    shell:
-        f"(mkdir -p {{output}} && cp results/{LIVE}/*.csv {{output}}/ && cp -r"
-        f" results/{LIVE}/figures {{output}}/) 2> {{log}}"
+    params:
+        part=published(
+            LIVE,
+            folders={"figures": f"results/{LIVE}/figures"},
+        ),
+        patterns={"*.csv": f"results/{LIVE}"},
+    script:
+        "../scripts/publish.py"

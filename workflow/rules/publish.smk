@@ -1,37 +1,70 @@
 # `snakemake --cores 1 publish`: copy the tables and figures that the README shows into
-# <publish_dir>/<action>/ (committed), after a run.
+# <publish_dir>/<part>/ (committed), after a run. Each part is stamped with the
+# fingerprint of the configuration that made it (wooedtw.study.publish); the guard
+# refuses to replace a part another configuration made, unless publish_overwrite is set.
+from wooedtw.study import publish as _publish
+
 PUBLISH = config["publish_dir"]
+PUBLISHED = _publish.fingerprints(config)
+CONFIGFILES = [str(Path(c).name) for c in workflow.configfiles]
+
+
+def published(name, files=None, folders=None):
+    """The params of a publish rule: what to copy into part `name`, and its stamp."""
+    return {
+        "files": files or {},
+        "folders": folders or {},
+        "fingerprint": PUBLISHED.get(name, ""),  # "" for a study this config does not run
+        "configfiles": CONFIGFILES,
+    }
+
+
+rule publish_guard:
+    output:
+        temp("results/.publish-guard"),
+    log:
+        "logs/publish/guard.log",
+    params:
+        publish_dir=PUBLISH,
+        parts=PUBLISHED,
+        overwrite=config["publish_overwrite"],
+        configfiles=CONFIGFILES,
+    script:
+        "../scripts/publish_guard.py"
 
 
 rule publish_action:
     input:
-        summary="results/{action}/summary.csv",
+        guard="results/.publish-guard",
+        summary=TABLES + "/summary.csv",
         latency="results/{action}/latency.csv",
-        paired="results/{action}/paired_tests.csv",
+        paired=TABLES + "/paired_tests.csv",
         figures=expand("results/{{action}}/figures/{figure}.png", figure=FIGURES),
         segments=segment_figure,
         band_tempo=band_tempo_figure,
     output:
-        summary=f"{PUBLISH}/{{action}}/summary.csv",
-        latency=f"{PUBLISH}/{{action}}/latency.csv",
-        paired=f"{PUBLISH}/{{action}}/paired_tests.csv",
-        figures=directory(f"{PUBLISH}/{{action}}/figures"),
+        directory(f"{PUBLISH}/{{action}}"),
     log:
         "logs/publish/{action}.log",
     conda:
         "../envs/wooedtw.yaml"
     params:
-        src=lambda wildcards: f"results/{wildcards.action}/figures",
-    shell:
-        "(cp {input.summary} {output.summary} && cp {input.latency} {output.latency}"
-        " && cp {input.paired} {output.paired}"
-        " && mkdir -p {output.figures} && cp {params.src}/*.png {params.src}/*.csv"
-        " {output.figures}/) 2> {log}"
+        part=lambda wildcards, input: published(
+            wildcards.action,
+            {
+                "summary.csv": input.summary,
+                "latency.csv": input.latency,
+                "paired_tests.csv": input.paired,
+            },
+            {"figures": f"results/{wildcards.action}/figures"},
+        ),
+    script:
+        "../scripts/publish.py"
 
 
 rule publish:
     input:
-        expand(f"{PUBLISH}/{{action}}/summary.csv", action=ACTIONS),
+        expand(f"{PUBLISH}/{{action}}", action=ACTIONS),
         [f"{PUBLISH}/{LIVE}"] if SESSIONS else [],
         [f"{PUBLISH}/{ASSESSED}"] if ASSESS else [],
         [f"{PUBLISH}/{CONTINUOUS_NAME}"] if CONTINUOUS else [],

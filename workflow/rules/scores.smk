@@ -8,6 +8,8 @@ rule score:
         cma="results/{action}/fold-{fold}/weights-cma.json",
     output:
         scores="results/{action}/fold-{fold}/scores.csv",
+        # the grid's own table (every method), beside the protocol's six
+        grid=["results/{action}/grid/fold-{fold}/scores.csv"] if ABLATION else [],
     log:
         "logs/score/{action}/fold-{fold}.log",
     conda:
@@ -57,6 +59,33 @@ rule aggregate:
         mem_mb=1000,
     script:
         "../scripts/aggregate.py"
+
+
+use rule aggregate as aggregate_grid with:
+    input:
+        scores=per_fold("results/{action}/grid/fold-{fold}/scores.csv"),
+    output:
+        summary=report(
+            "results/{action}/grid/summary.csv",
+            caption="../report/summary.rst",
+            category="{action}",
+            labels={"table": "quality per method and fraction (the grid)"},
+        ),
+        scores="results/{action}/grid/scores.csv",
+        paired=report(
+            "results/{action}/grid/paired_tests.csv",
+            caption="../report/paired_tests.rst",
+            category="{action}",
+            labels={"table": "paired tests per recording (the grid)"},
+        ),
+        headline=report(
+            "results/{action}/grid/headline.csv",
+            caption="../report/headline.rst",
+            category="{action}",
+            labels={"table": "methods ranked (the grid)"},
+        ),
+    log:
+        "logs/aggregate_grid/{action}.log",
 
 
 rule latency:

@@ -7,6 +7,10 @@ properties:
     type: string
     description: Folder that 'snakemake publish' copies each action's tables and figures into.
     default: reports
+  publish_overwrite:
+    type: boolean
+    description: Let 'snakemake publish' replace published parts that another configuration made (each part's published.json names the config files that made it); off, it refuses with one line.
+    default: false
   uiprmd_path:
     type: string
     description: Folder of the UI-PRMD data; used by ui-prmd actions without a path.

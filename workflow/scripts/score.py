@@ -14,4 +14,5 @@ with study.log_to(snakemake.log[0]):
                 snakemake.params.fractions, snakemake.params.diagonal_weight,
                 snakemake.params.methods,
                 {r: snakemake.input[f"cma_{r}"] for r in snakemake.params.grid_cma},
-                snakemake.params.extensions)
+                snakemake.params.extensions,
+                snakemake.output.grid[0] if snakemake.output.get("grid") else None)

@@ -99,6 +99,8 @@ def _read_table(path: Path, columns: int) -> np.ndarray:
         raise ValueError(f"{path}: missing") from None
     except (OSError, EOFError, zlib.error) as exc:
         raise ValueError(f"{path}: unreadable ({exc})") from None
+    except UnicodeDecodeError as exc:
+        raise ValueError(f"{path}: not text ({exc.reason} at byte {exc.start})") from None
     rows = []
     for lineno, line in enumerate(text.splitlines(), start=1):
         if not line.strip():
@@ -293,7 +295,7 @@ def read_uiprmd(folder: str | Path, options: UIPRMDOptions | None = None,
         pos = _read_table(pos_path, width).reshape(-1, len(marker_names), 3) * to_mm
         if len(pos) != len(raw):
             raise ValueError(f"{pos_path}: {len(pos)} frames, angles have {len(raw)}")
-        q, held, raw, pos = _uiprmd_rotations(raw, pos, cols, opt, path)
+        q, held, raw, pos = _uiprmd_rotations(raw, pos, cols, opt, path, report)
         signals = [s.extract(raw, pos, angle_names, marker_names) for s in sides]
         rid = f"{mv}_{subject}_{rep}{'_inc' if inc else ''}"
         read.append((rid, subject, path, pos_path, q, signals, held, not inc))
@@ -303,6 +305,9 @@ def read_uiprmd(folder: str | Path, options: UIPRMDOptions | None = None,
     if direction == "auto":  # one direction for the whole data set, never per recording
         direction = choose_direction([_livelier(r[5], opt) for r in read], opt.frame_rate,
                                      opt.phase_rule)
+        if report is not None:
+            report(f"{action}: segment signal {sig.describe()}: direction auto chose "
+                   f"{direction}s")
     recs, refused = [], []
     for rid, subject, path, pos_path, q, signals, held, correct in read:
         k = 0
@@ -336,9 +341,17 @@ def angle_frames(raw, cols, path) -> slice:
     return slice(int(valid[0]), int(valid[-1]) + 1)
 
 
-def _uiprmd_rotations(raw, pos, cols, opt: UIPRMDOptions, path):
+def _uiprmd_rotations(raw, pos, cols, opt: UIPRMDOptions, path, report=None):
     """Quaternions of the selected segments, the mask of held (unmeasured) frames, and the
-    raw angles and positions trimmed to the frames with any angle."""
+    raw angles and positions trimmed to the frames with any angle. A triple with a NaN or
+    infinite angle is missing, as a zero-filled one is, and `report` hears of it."""
+    lost = ~np.isfinite(raw).all(axis=2)
+    if lost.any():
+        frames = np.flatnonzero(lost.any(axis=1))
+        if report is not None:
+            report(f"{path}: {int(lost.sum())} angle triples with NaN or inf in "
+                   f"{frames.size} frames (first frame {frames[0]}), treated as missing")
+        raw = np.where(lost[..., None], 0.0, raw)
     keep = angle_frames(raw, cols, path)
     first = keep.start
     raw, pos = raw[keep], pos[keep]

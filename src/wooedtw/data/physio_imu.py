@@ -109,6 +109,11 @@ def read_exercise(root, exercise: int, rep: ImuRepresentation,
     Madgwick filter run over the whole session; where it does not fit, a test execution
     is aligned to the subject's template of its type (or any of its templates whose
     signal fitted)."""
+    if exercise not in EXERCISES:
+        raise ValueError(f"exercise: {exercise!r} is not one of the data set's "
+                         f"{EXERCISES[0]}-{EXERCISES[-1]}")
+    if not subjects or set(subjects) - set(SUBJECTS):
+        raise ValueError(f"subjects: {list(subjects)} are not among {list(SUBJECTS)}")
     action = action_name(exercise)
     rule = rule or PhaseRule(baseline_s=0.12)
     raw = {}

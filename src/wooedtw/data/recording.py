@@ -34,7 +34,7 @@ import numpy as np
 import pandas as pd
 
 from .channels import Channel
-from .files import replace_folder, temporary_folder
+from .files import read_json, replace_folder, temporary_folder
 
 FORMAT = "wooedtw-dataset"
 VERSION = 1
@@ -236,10 +236,7 @@ def load(folder: str | os.PathLike) -> Dataset:
     meta_path = folder / "dataset.json"
     if not meta_path.is_file():
         raise ValueError(f"{meta_path}: missing (not a wooedtw data set folder)")
-    try:
-        meta = json.loads(meta_path.read_text())
-    except json.JSONDecodeError as exc:
-        raise ValueError(f"{meta_path}: not valid JSON ({exc.msg}, line {exc.lineno})") from None
+    meta = read_json(meta_path, "data set description")
     if meta.get("format") != FORMAT:
         raise ValueError(f"{meta_path}: format is {meta.get('format')!r}, expected {FORMAT!r}")
     if meta.get("version") != VERSION:
@@ -253,6 +250,10 @@ def load(folder: str | os.PathLike) -> Dataset:
                           keep_default_na=False)
     except FileNotFoundError:
         raise ValueError(f"{man_path}: missing") from None
+    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError,
+            ValueError) as exc:
+        raise ValueError(f"{man_path}: not a manifest table ({str(exc).splitlines()[0]})"
+                         ) from None
     missing = [c for c in MANIFEST_COLUMNS if c not in man.columns]
     if missing:
         raise ValueError(f"{man_path}: missing columns {missing}")
@@ -269,8 +270,10 @@ def load(folder: str | os.PathLike) -> Dataset:
                 held = z["missing"].astype(bool) if "missing" in z.files else None
         except FileNotFoundError:
             raise ValueError(f"{path}: missing (listed in {man_path.name})") from None
-        except (KeyError, ValueError, OSError) as exc:
-            raise ValueError(f"{path}: unreadable recording ({exc})") from None
+        except Exception as exc:  # noqa: BLE001  (a corrupt file: numpy's parser raises
+            # anything from BadZipFile and zlib.error to SyntaxError in the header)
+            raise ValueError(f"{path}: unreadable recording ({type(exc).__name__}: "
+                             f"{' '.join(str(exc).split())[:120]})") from None
         if rot.shape[0] != row.frames:
             raise ValueError(f"{path}: {rot.shape[0]} frames, manifest says {row.frames}")
         if signal is not None and signal.shape != (rot.shape[0],):

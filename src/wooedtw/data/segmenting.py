@@ -320,6 +320,16 @@ def phases_from_signal(signal: np.ndarray, frame_rate: float, rule: PhaseRule,
     moved = standing - low
     verb = "rises" if direction == "rise" else "drops"
     if moved <= 0 or moved < min_range:
+        # started inside the movement (e.g. at a squat's bottom): it ends far the other
+        # way from where it started, where a signal that moves the wrong way comes back
+        n0 = max(1, int(round(rule.baseline_s * frame_rate)))
+        back = float(np.median(h[-n0:])) - standing
+        if back >= max(min_range, 2 * max(moved, 0.0)) and back > 0:
+            raise SegmentationError(
+                where, f"already moving at its first frame: it ends {back:.1f} {unit} the "
+                       f"other way from its first {rule.baseline_s:g} s and {verb} only "
+                       f"{max(moved, 0.0):.1f} {unit} (starts mid-movement, no rest before "
+                       "it)", max(moved, 0.0))
         raise SegmentationError(
             where, f"{verb} only {max(moved, 0.0):.1f} {unit} from rest (min_range "
                    f"{min_range:g} {unit})", max(moved, 0.0))

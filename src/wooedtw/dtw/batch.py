@@ -39,7 +39,7 @@ def prefix_length(n_frames: int, fraction: float, minimum: int = 3) -> int:
     ``round(fraction * n_frames)`` (halves up), at least `minimum` and at most `n_frames`.
     """
     if not 0 < fraction <= 1:
-        raise ValueError(f"fraction: must be in (0, 1], got {fraction!r}")
+        raise ValueError(f"fraction: must be in (0, 1], got {float(fraction):g}")
     return int(min(n_frames, max(minimum, np.floor(fraction * n_frames + 0.5))))
 
 

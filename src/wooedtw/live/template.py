@@ -12,11 +12,13 @@ person happens to hold the hands while standing cancels out of the cost.
 
 from __future__ import annotations
 
+import numbers
 from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from .._checks import as_rotations, as_weights
 from ..data.channels import Channel, rotation_channels
 from ..data.features import TurningStream, lag_frames, turning
 from ..data.recording import Dataset
@@ -62,6 +64,15 @@ def mirrored(frames: np.ndarray, joint_names: Sequence[str]) -> np.ndarray:
     """The same movement done with the other side: joints swapped with their mirror and
     each rotation reflected (`MIRROR_SIGNS`)."""
     return np.asarray(frames)[..., mirror_order(joint_names), :] * MIRROR_SIGNS
+
+
+def _unit(x, name: str, ndim: int) -> np.ndarray:
+    """Checked unit quaternions, kept as they are (a file read back gives the same bits)."""
+    a = as_rotations(x, name, ndim=ndim, normalise=False)
+    worst = float(np.abs(np.sqrt(np.einsum("...c,...c->...", a, a)) - 1).max())
+    if worst > 1e-6:
+        raise ValueError(f"{name}: not unit quaternions (a norm is off 1 by {worst:.3g})")
+    return a
 
 
 @dataclass(frozen=True)
@@ -131,6 +142,34 @@ class Template:
 
     def __post_init__(self):
         k = len(self.joint_names)
+        name = f"template {self.action!r}"
+        object.__setattr__(self, "reference", _unit(self.reference, f"{name}: reference", 3))
+        if self.reference.shape[1] != k:
+            raise ValueError(f"{name}: reference has {self.reference.shape[1]} joints, "
+                             f"{k} joint names")
+        object.__setattr__(self, "weights", as_weights(self.weights, k, f"{name}: weights"))
+        seg = np.asarray(self.segments)
+        if seg.shape != (self.reference.shape[0],) or not np.issubdtype(seg.dtype, np.integer):
+            raise ValueError(f"{name}: segments must be {self.reference.shape[0]} integers, "
+                             f"one per reference frame, got shape {seg.shape}")
+        outside = (seg < 0) | (seg >= len(self.segment_names))
+        if outside.any():
+            raise ValueError(f"{name}: segment index {int(seg[outside][0])} out of range for "
+                             f"{len(self.segment_names)} segment names")
+        for key in ("frame_rate", "cost_scale"):
+            value = getattr(self, key)
+            if not (isinstance(value, numbers.Real) and np.isfinite(value) and value > 0):
+                raise ValueError(f"{name}: {key} must be a positive finite number, got "
+                                 f"{value!r}")
+        if self.rest is not None:
+            object.__setattr__(self, "rest", _unit(self.rest, f"{name}: rest", 2))
+            if self.rest.shape[0] != k:
+                raise ValueError(f"{name}: rest has {self.rest.shape[0]} joints, {k} joint "
+                                 "names")
+        if self.turning is not None and not (
+                len(self.turning) == 2 and all(np.isfinite(x) and x > 0 for x in self.turning)):
+            raise ValueError(f"{name}: turning must be (lag_s, gain), both positive, got "
+                             f"{self.turning}")
         if (self.turning is None) != (self.turning_weights is None):
             raise ValueError(f"template {self.action!r}: turning and turning_weights go "
                              "together")
@@ -140,7 +179,8 @@ class Template:
         if self.channels and len(self.channels) != k:
             raise ValueError(f"template {self.action!r}: {len(self.channels)} channels for "
                              f"{k} joint names")
-        if self.onset_factor is not None and not self.onset_factor > 0:
+        if self.onset_factor is not None and not (np.isfinite(self.onset_factor)
+                                                  and self.onset_factor > 0):
             raise ValueError(f"template {self.action!r}: onset_factor must be > 0, got "
                              f"{self.onset_factor}")
         if self.rest is None:
@@ -233,7 +273,8 @@ class Template:
             ref = np.asarray(d["reference"], dtype=np.float64)
             k = len(joint_names)
             if ref.ndim != 3 or ref.shape[1:] != (k, 4):
-                raise ValueError(f"reference has shape {ref.shape}, expected (m, {k}, 4)")
+                raise ValueError(f"template {d.get('action')!r}: reference has shape "
+                                 f"{ref.shape}, expected (m, {k}, 4)")
             t = cls(str(d["action"]), ref, np.asarray(d["segments"], dtype=np.int64),
                     tuple(d["segment_names"]), tuple(joint_names),
                     np.asarray(d["weights"], dtype=np.float64), float(d["frame_rate"]),
@@ -248,8 +289,8 @@ class Template:
                     tuple(Channel.from_dict(c, where) for c in d.get("channels") or ()))
         except (KeyError, TypeError) as exc:
             raise ValueError(f"{where}: template is missing or has a bad {exc}") from None
-        except ValueError as exc:
-            raise ValueError(f"{where}: template {d.get('action')!r}: {exc}") from None
+        except ValueError as exc:  # the template's checks name it
+            raise ValueError(f"{where}: {exc}") from None
         if t.segments.shape != (ref.shape[0],) or t.weights.shape != (k,):
             raise ValueError(f"{where}: template {t.action!r}: segments or weights do not "
                              "fit the reference")

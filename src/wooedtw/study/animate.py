@@ -165,10 +165,19 @@ def estimates(frames, reference, weights, path_weighting: bool) -> np.ndarray:
     return np.array([al.push(f) for f in frames])
 
 
+def check_animation(fps: float = 20.0, deviation_deg: float = 20.0) -> None:
+    """ValueError naming the option of a GIF's frame rate or deviation out of range."""
+    if not (np.isfinite(fps) and 0 < fps <= 100):
+        raise ValueError(f"--fps: must be in (0, 100] frames per second, got {fps:g}")
+    if not (np.isfinite(deviation_deg) and 0 < deviation_deg <= 180):
+        raise ValueError(f"--deviation: must be in (0, 180] degrees, got {deviation_deg:g}")
+
+
 def animate(frames, reference, weights, segments, segment_names, joint_names, fig_in: Figure,
             fig_ref: Figure, out, *, title: str = "", frame_rate: float = 100.0,
             fps: float = 20.0, deviation_deg: float = 20.0) -> Path:
     """Write the three-panel GIF (see the module docstring) to `out`, atomically."""
+    check_animation(fps, deviation_deg)
     import matplotlib
 
     matplotlib.use("Agg")
@@ -226,6 +235,7 @@ def animate_recording(results, action: str, recording: str, out, uiprmd=None,
     ``incorrect``) against the reference and CMA-ES weights of the fold in which its
     subject was a test subject. UI-PRMD recordings need the data folder `uiprmd` for
     their marker positions."""
+    check_animation(**{k: v for k, v in kwargs.items() if k in ("fps", "deviation_deg")})
     layout = Results(results)
     ok = load(layout.dataset(action))
     sets = [ok] + ([load(layout.incorrect(action))] if layout.incorrect(action).is_dir()
@@ -239,7 +249,7 @@ def animate_recording(results, action: str, recording: str, out, uiprmd=None,
         raise ValueError(f"{layout.folds(action)}: subject {rec.subject} is in no fold")
     k = int(mine.fold.iloc[0])
     files = layout.action_files(action, [k])
-    ref_id, weights = files.reference_id(k), files.fold_weights(k).values
+    ref_id, weights = files.reference_id(k, ok), files.fold_weights(k, ds=ok).values
     ref = ok[ref_id]
     if set(ok.joint_names) <= set(JOINTS):
         fig_in = synthetic_figure(rec.rotations, ok.joint_names)

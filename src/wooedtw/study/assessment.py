@@ -435,7 +435,8 @@ def run_files(files: Mapping[str, ActionFiles], out, mirror: Sequence[str] = (),
             raise ValueError(f"{a}: no incorrect executions among the inputs")
         bad[a] = load(files[a].incorrect)
         folds = read_folds(files[a].folds, ok)
-        per_fold = {int(f): (files[a].reference_id(int(f)), files[a].fold_weights(int(f)))
+        per_fold = {int(f): (files[a].reference_id(int(f), ok),
+                             files[a].fold_weights(int(f), ds=ok))
                     for f in sorted(folds.fold.unique())}
         res = assess_action(a, ok, bad[a], folds, per_fold, cfg, a in mirror,
                             (axes or {}).get(a), progress)

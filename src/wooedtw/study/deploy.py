@@ -19,7 +19,14 @@ from ..live.classify import ActionClassifier
 from ..live.monitor import MonitorConfig
 from ..live.template import Template, make_template
 from .layout import FOLLOWER_RECURSIONS, PAPER_RECURSION, Results, read_folds
-from .live_sessions import DEFAULT_GRID, choose_factors, fold_template, spread, threshold_key
+from .live_sessions import (
+    DEFAULT_GRID,
+    check_mirror,
+    choose_factors,
+    fold_template,
+    spread,
+    threshold_key,
+)
 from .scoring import choose_reference, recursion_kwargs
 from .weights import CMAConfig, optimise_weights
 
@@ -35,6 +42,7 @@ def templates_of_study(results, actions: Sequence[str], fold: int | None = 0,
     `iterations`); plus the classifier of the same subjects (None for one action). With
     `turning` = ``(lag_s, gain)`` (a fold only) the follower compares pose and turning
     with the fold's "turning-plain" weights."""
+    check_mirror(mirror, actions)
     layout = Results(results)
     templates, train_reps = [], {}
     for action in actions:

@@ -200,16 +200,20 @@ class ActionFiles:
     def fold_numbers(self) -> list[int]:
         return sorted(self.references)
 
-    def reference_id(self, fold: int) -> str:
-        return read_json(self.references[fold], "reference")["reference"]
+    def reference_id(self, fold: int, ds: Dataset | None = None) -> str:
+        """Fold `fold`'s reference recording (checked to be in `ds` if given)."""
+        return read_reference(self.references[fold], ds)
 
-    def fold_weights(self, fold: int, variant: str = PAPER_RECURSION) -> FoldWeights:
-        """Fold `fold`'s weights of `variant`, with the recursion they were optimised for."""
+    def fold_weights(self, fold: int, variant: str = PAPER_RECURSION,
+                     ds: Dataset | None = None) -> FoldWeights:
+        """Fold `fold`'s weights of `variant`, with the recursion they were optimised for
+        (their joints checked to be `ds`'s if given)."""
         try:
-            return read_weights(self.weights[variant][fold])
+            path = self.weights[variant][fold]
         except KeyError:
             raise ValueError(f"{self.action}: no {variant} weights of fold {fold} among the "
                              "inputs") from None
+        return read_weights(path, ds)
 
 
 @dataclass(frozen=True)
@@ -232,6 +236,19 @@ class FoldWeights:
                              f"{self.recursion!r}, an online follower runs "
                              f"{sorted(FOLLOWER_RECURSIONS)}")
         return FOLLOWER_RECURSIONS[self.recursion]
+
+
+def read_reference(path, ds: Dataset | None = None) -> str:
+    """The recording id of a reference file (`wooedtw reference`); with `ds`, it must be
+    one of the data set's recordings."""
+    doc = read_json(path, "reference")
+    rid = doc.get("reference")
+    if not isinstance(rid, str) or not rid:
+        raise ValueError(f"{path}: no reference recording id")
+    if ds is not None and rid not in {r.id for r in ds}:
+        raise ValueError(f"{path}: reference {rid!r} is not a recording of the data set "
+                         f"({len(ds)} recordings, e.g. {ds.recordings[0].id!r})")
+    return rid
 
 
 def read_weights(path, ds: Dataset | None = None) -> FoldWeights:

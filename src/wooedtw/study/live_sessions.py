@@ -41,6 +41,15 @@ DEFAULT_GRID = (0.4, 0.5, 0.6)
 SPRING_GRID = (0.2, 0.3, 0.4, 0.5, 0.6)
 
 
+def check_mirror(mirror: Sequence[str], actions: Sequence[str]) -> None:
+    """ValueError for a mirrored action that is not one of `actions` (a typo would
+    otherwise leave the mirrored execution unrecognised without a word)."""
+    unknown = [m for m in mirror if m not in actions]
+    if unknown:
+        raise ValueError(f"--mirror: {', '.join(map(repr, unknown))} is not one of the "
+                         f"actions ({', '.join(actions)})")
+
+
 def fold_template(files: ActionFiles, ds: Dataset, table: pd.DataFrame, fold: int,
                   mirror: bool = False, variant: str = "plw", path_weighting: bool | None = None,
                   turning: tuple[float, float] | None = None) -> tuple[Template, list[str]]:
@@ -49,10 +58,10 @@ def fold_template(files: ActionFiles, ds: Dataset, table: pd.DataFrame, fold: in
     were optimised for unless `path_weighting` says otherwise; with `turning` =
     ``(lag_s, gain)`` a follower on pose and turning with the fold's "turning-plain"
     weights. Returns the template and those training recordings."""
-    w = files.fold_weights(fold, variant)
+    w = files.fold_weights(fold, variant, ds)
     train = table[table.fold != fold].recording.tolist()
     tw = None if turning is None else files.fold_weights(fold, "turning-plain").values
-    return make_template(ds, files.reference_id(fold), w.values, train[::2], mirror=mirror,
+    return make_template(ds, files.reference_id(fold, ds), w.values, train[::2], mirror=mirror,
                          path_weighting=w.path_weighting if path_weighting is None
                          else path_weighting, action=files.action, turning=turning,
                          turning_weights=tw), train
@@ -331,6 +340,7 @@ def run_files(files: Mapping[str, ActionFiles], out, mirror: Sequence[str] = (),
     pose and turning with each fold's "turning-plain" weights."""
     out = Path(out)
     actions = list(files)
+    check_mirror(mirror, actions)
     datasets = {a: load(f.dataset).renamed(a) for a, f in files.items()}
     folds = {a: read_folds(f.folds, datasets[a]) for a, f in files.items()}
     tmpl = study_templates(files, datasets, folds, mirror, recursion, turning=turning)

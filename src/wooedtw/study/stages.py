@@ -25,7 +25,7 @@ from ..dtw.batch import prefix_length
 from . import folds as folds_mod
 from . import headline, scoring, tempo, timing
 from . import weights as weights_mod
-from .layout import Results, read_folds, read_json, read_weights
+from .layout import Results, read_folds, read_json, read_reference, read_weights
 
 
 def say(msg: str) -> None:
@@ -158,7 +158,7 @@ def cma_weights(dataset, folds, fold: int, reference, out, history=None,
     if features:
         ds = data_features.represent(ds, features, feature_settings, train_ids)
     train = [ds[r] for r in train_ids]
-    ref = ds[read_json(reference, "reference")["reference"]]
+    ref = ds[read_reference(reference, ds)]
     cfg = weights_mod.CMAConfig.from_dict(dict(settings or {}))
     pairs = [(r.rotations, ref.rotations, r.segments, ref.segments)
              for r in train if r.id != ref.id]
@@ -177,12 +177,14 @@ def cma_weights(dataset, folds, fold: int, reference, out, history=None,
 def score(dataset, folds, fold: int, reference, variance, cma, out,
           fractions: Sequence[float] | None = None, diagonal_weight: float = 2.0,
           methods: Sequence[str] | None = None, cma_variants: Mapping | None = None,
-          extensions: Mapping | None = None) -> pd.DataFrame:
+          extensions: Mapping | None = None, grid_out=None) -> pd.DataFrame:
     """Score a fold; `cma_variants` maps a recursion ("plain", ...) or a representation
     and recursion ("turning-plain", ...) to its CMA-ES weights file, for the ablation
     grid and the extensions (`methods` then names their methods; the several-reference
     ones read the fold's k-medoids from the reference file), `extensions` the config's
-    settings of the representations (``turning``, ``pca``) and of the ``band``."""
+    settings of the representations (``turning``, ``pca``) and of the ``band``. With
+    `grid_out`, every method's rows go there and `out` keeps the paper's six, so that a
+    grid run leaves the protocol's tables as the protocol makes them."""
     ds = load(dataset)
     table = read_folds(folds, ds)
     ext = dict(extensions or {})
@@ -196,10 +198,13 @@ def score(dataset, folds, fold: int, reference, variance, cma, out,
         weights[f"cma-{variant}"] = read_weights_values(path, variants.get(kind, ds))
     ref_doc = read_json(reference, "reference")
     refs = {int(k): v for k, v in (ref_doc.get("references") or {}).items()}
-    table = scoring.score_fold(ds, table, fold, ref_doc["reference"],
+    table = scoring.score_fold(ds, table, fold, read_reference(reference, ds),
                        weights, fractions=fractions or scoring.FRACTIONS,
                        diagonal_weight=diagonal_weight, methods=methods, variants=variants,
                        references=refs or None, band=ext.get("band"))
+    if grid_out is not None:  # the grid's own table; the protocol's keeps its six methods
+        atomic_write_csv(grid_out, table)
+        table = table[table.method.isin(scoring.METHODS)].reset_index(drop=True)
     atomic_write_csv(out, table)
     return table
 
@@ -231,7 +236,7 @@ def latency(dataset, folds, fold: int, reference, out, weights=None, repeats: in
             reference_lengths: Sequence[int] = (100, 200, 400, 600, 800, 1000)) -> pd.DataFrame:
     ds = load(dataset)
     table_f = read_folds(folds, ds)
-    ref = ds[read_json(reference, "reference")["reference"]]
+    ref = ds[read_reference(reference, ds)]
     w = read_weights_values(weights, ds) if weights else None
     queries = [ds[r].rotations for r in scoring.test_ids(table_f, fold)]
     table = timing.measure(ref.rotations, queries, w, repeats=repeats,
@@ -295,7 +300,7 @@ def figures(dataset, folds, scores, cma: Sequence, variance: Sequence, histories
     # the paper's Fig. 3: one test recording of the reference's fold
     ref_doc = read_json(reference, "reference")
     fold = int(ref_doc["fold"])
-    ref = ds[ref_doc["reference"]]
+    ref = ds[read_reference(reference, ds)]
     q = ds[scoring.test_ids(read_folds(folds, ds), fold)[0]]
     n = prefix_length(q.n_frames, example_fraction)
     w = np.asarray(read_json(cma[fold], "weights")["weights"])
@@ -310,8 +315,12 @@ def figures(dataset, folds, scores, cma: Sequence, variance: Sequence, histories
 
 
 class log_to:
-    """Route stderr (progress lines, warnings) to a rule's log file while a stage runs; a
-    stage stopped by bad input (ValueError) leaves its one-line reason there too."""
+    """Route stderr (progress lines, warnings) to a rule's log file while a stage runs.
+
+    A stage stopped by bad input (ValueError, or a path the system refused) ends the
+    script with its one-line reason in the log and on the console and exit code 2, not a
+    traceback: Snakemake then reports the failed rule and its log.
+    """
 
     def __init__(self, path):
         self.path = Path(path)
@@ -324,10 +333,17 @@ class log_to:
         return self
 
     def __exit__(self, kind, exc, tb):
-        if kind is not None and issubclass(kind, ValueError):
-            print(f"error: {exc}", file=self._file, flush=True)
+        bad_input = kind is not None and issubclass(kind, ValueError | OSError)
+        if bad_input:
+            where = (f"{exc.filename}: " if isinstance(exc, OSError) and exc.filename
+                     else "")
+            line = f"error: {where}{(exc.strerror or exc) if isinstance(exc, OSError) else exc}"
+            print(line, file=self._file, flush=True)
+            print(line, file=self._old, flush=True)
         sys.stderr = self._old
         self._file.close()
+        if bad_input:
+            raise SystemExit(2) from None
         return False
 
 
@@ -390,8 +406,8 @@ def compare_runs(run_a, run_b, actions: Sequence[str], labels: Sequence[str] = (
         lengths = {r.id: r.n_frames for r in ds}
         folds = read_folds(Results(run_a).folds(action), ds)
         for k in sorted(folds.fold.unique()):
-            ra, rb = (read_json(Results(r).reference(action, k),
-                                "reference")["reference"] for r in (run_a, run_b))
+            ra, rb = (read_reference(Results(r).reference(action, k), ds)
+                      for r in (run_a, run_b))
             train = folds[folds.fold != k].recording
             refs.append({"action": action, "fold": int(k), f"reference_{a_lab}": ra,
                          f"frames_{a_lab}": lengths[ra], f"reference_{b_lab}": rb,
@@ -420,7 +436,7 @@ def band_tempo(dataset, folds, references: Sequence, cma: Sequence, cma_plain: S
     for k, (ref, w, wp) in enumerate(zip(references, cma, cma_plain, strict=True)):
         say(f"band tempo: fold {k + 1}/{len(cma)}")
         weights = {"cma": read_weights_values(w, ds), "cma-plain": read_weights_values(wp, ds)}
-        parts.append(tempo.tempo_scores(ds, table, k, read_json(ref, "reference")["reference"],
+        parts.append(tempo.tempo_scores(ds, table, k, read_reference(ref, ds),
                                   weights, band, factors or tempo.FACTORS, fractions=fractions))
     scores = pd.concat(parts, ignore_index=True)
     atomic_write_csv(out, scores)

@@ -27,6 +27,8 @@ def measure(reference: np.ndarray, queries: Sequence[np.ndarray], weights=None, 
     time of the frame at that point; the time of the full path there), and ``update`` for
     the reference resampled to each length in `reference_lengths` (median over all frames).
     """
+    if not 1 <= int(repeats) <= 1000:
+        raise ValueError(f"repeats: must be in [1, 1000], got {repeats}")
     rows = []
     al = OnlineAligner(reference, weights, path_weighting=True, dtype=dtype)
     for f in queries[0][:3]:  # compile outside the measurements

@@ -1,0 +1,402 @@
+"""The bad inputs of issue 24, as a user or a capture program really produces them: one
+place that builds each one, so the regression tests (``tests/test_bad_input.py``) and the
+before/after table of ``docs/bad-input.md`` try exactly the same inputs.
+
+A case is a name, what it tries, and a function of the work folder that returns the
+command line (``wooedtw`` arguments) and optionally the standard input bytes. Expected of
+every case: exit code 2 and one line on stderr that starts with ``error:`` and names the
+file, line or argument (`Case.names`).
+
+Run as a script, it prints the table for the wooedtw found on ``sys.path`` (point
+PYTHONPATH at another checkout's ``src`` for the "before" column)::
+
+    python tests/bad_inputs.py /tmp/bad-work [--only NAME ...]
+"""
+
+from __future__ import annotations
+
+import gzip
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+Command = tuple[list[str], bytes | None]
+
+
+@dataclass(frozen=True)
+class Case:
+    name: str
+    what: str
+    make: Callable[[Path], Command]
+    names: str  # a word the one line must contain (file, argument, line number)
+    #: "refused": exit 2 and one line; "reported": it runs (exit 0) and says `names` on
+    #: stderr or in its output (a bad frame marked missing, a bad cell treated as missing)
+    expect: str = "refused"
+
+
+def build_work(work: Path) -> Path:
+    """A tiny finished study (one action, two folds), its templates file and a session,
+    made through the API: the ground every case mutates."""
+    work = Path(work)
+    if (work / "ready").exists():
+        return work
+    from wooedtw.data import synth
+    from wooedtw.data.recording import save
+    from wooedtw.live.template import make_template
+    from wooedtw.live.templates import save_templates
+    from wooedtw.study import stages
+
+    work.mkdir(parents=True, exist_ok=True)
+    res = work / "results" / "squat"
+    ds = synth.generate(synth.SquatConfig(n_subjects=4, n_recordings=8, seed=3))
+    ds = ds.renamed("squat")
+    save(ds, res / "dataset")
+    stages.make_folds(res / "dataset", res / "folds.csv", 2, 1)
+    for k in (0, 1):
+        fold = res / f"fold-{k}"
+        stages.choose_reference(res / "dataset", res / "folds.csv", k, fold / "reference.json")
+        stages.variance_weights(res / "dataset", res / "folds.csv", k,
+                                fold / "weights-variance.json")
+        for name, recursion in (("weights-cma.json", "plw"), ("weights-cma-plain.json", "plain")):
+            stages.write_json(fold / name, {
+                "fold": k, "method": "cma", "joint_names": list(ds.joint_names),
+                "weights": [1.0] * len(ds.joint_names), "recursion": recursion})
+    train = [r.id for r in ds if r.subject != ds.subjects[0]]
+    save_templates([make_template(ds, train[0], np.ones(len(ds.joint_names)), train[1:4])],
+                   work / "t.json")
+    frames = ds.recordings[0].rotations.reshape(ds.recordings[0].n_frames, -1)
+    (work / "frames.csv").write_text(
+        "".join(",".join(f"{v:.6f}" for v in row) + "\n" for row in frames[:40]))
+    (work / "ready").write_text("")
+    return work
+
+
+def _frames(work: Path, n: int = 5) -> list[str]:
+    return (work / "frames.csv").read_text().splitlines()[:n]
+
+
+def _templates_with(work: Path, name: str, change: Callable[[dict], None]) -> Path:
+    doc = json.loads((work / "t.json").read_text())
+    change(doc["templates"][0])
+    path = work / f"t-{name}.json"
+    path.write_text(json.dumps(doc))
+    return path
+
+
+def _results_with(work: Path, name: str, change: Callable[[Path], None]) -> Path:
+    import shutil
+
+    root = work / f"results-{name}"
+    if root.exists():
+        shutil.rmtree(root)
+    shutil.copytree(work / "results", root)
+    change(root / "squat")
+    return root
+
+
+def _truncate(path: Path) -> None:
+    data = path.read_bytes()
+    path.write_bytes(data[: len(data) // 2])
+
+
+def _first_npz(action: Path) -> Path:
+    return sorted((action / "dataset" / "recordings").glob("*.npz"))[0]
+
+
+def _monitor_line(work: Path, line: bytes, strict: bool = False) -> Command:
+    body = "\n".join(_frames(work, 3)).encode() + b"\n" + line + b"\n"
+    return ["monitor", str(work / "t.json"), *(["--strict"] if strict else [])], body
+
+
+def _mutated_frames(work: Path, name: str, data: bytes) -> Path:
+    path = work / f"frames-{name}.csv"
+    path.write_bytes("\n".join(_frames(work, 3)).encode() + b"\n" + data + b"\n")
+    return path
+
+
+#: UI-PRMD's Vicon recordings, read in place; the ingest cases copy a few of them
+UIPRMD = Path(os.environ.get("WOOEDTW_UIPRMD", Path(__file__).resolve().parents[2] / "shared"
+                             / "data" / "ui-prmd"))
+
+
+def _uiprmd_copy(work: Path, name: str, change: Callable[[Path], None] | None = None) -> Path:
+    """Six squats of two subjects in UI-PRMD's layout, one angle file changed."""
+    import shutil
+
+    root = work / f"uiprmd-{name}"
+    if root.exists():
+        shutil.rmtree(root)
+    for kind in ("angles", "positions"):
+        (root / "vicon" / kind).mkdir(parents=True)
+        for s in ("s01", "s02"):
+            for e in ("e01", "e02", "e03"):
+                src = UIPRMD / "vicon" / kind / f"m01_{s}_{e}_{kind}.txt.gz"
+                shutil.copy(src, root / "vicon" / kind / src.name)
+    if change is not None:
+        change(root / "vicon" / "angles" / "m01_s01_e02_angles.txt.gz")
+    return root
+
+
+def _angle_cell(value: str) -> Callable[[Path], None]:
+    def change(path: Path) -> None:
+        rows = gzip.decompress(path.read_bytes()).decode().splitlines()
+        cells = rows[50].split(",")
+        cells[3] = value
+        rows[50] = ",".join(cells)
+        path.write_bytes(gzip.compress(("\n".join(rows) + "\n").encode()))
+    return change
+
+
+def _latin1(path: Path) -> None:
+    rows = gzip.decompress(path.read_bytes()).splitlines()
+    rows[20] = rows[20].replace(b"2", b"\xb2", 1)
+    path.write_bytes(gzip.compress(b"\n".join(rows) + b"\n"))
+
+
+CASES: list[Case] = [
+    # wooedtw monitor
+    Case("monitor-huge-int", "a JSON integer too large for a float",
+         lambda w: _monitor_line(w, b"[" + b",".join([b"1" + b"0" * 400] * 76) + b"]",
+                                 strict=True), "line 4"),
+    Case("monitor-deep-json", "a JSON line nested 100 000 deep",
+         lambda w: _monitor_line(w, b"[" * 100_000 + b"]" * 100_000, strict=True), "line 4"),
+    Case("monitor-huge-int-lenient", "a JSON integer too large for a float, not --strict",
+         lambda w: _monitor_line(w, b"[" + b",".join([b"1" + b"0" * 400] * 76) + b"]"),
+         '"error": "line 4', "reported"),
+    Case("monitor-deep-json-lenient", "a JSON line nested 100 000 deep, not --strict",
+         lambda w: _monitor_line(w, b"[" * 100_000 + b"]" * 100_000), '"error": "line 4',
+         "reported"),
+    Case("monitor-templates-dir", "a folder as the templates path",
+         lambda w: (["monitor", str(w), str(w / "frames.csv")], None), "is a folder"),
+    Case("monitor-input-dir", "a folder as the input path",
+         lambda w: (["monitor", str(w / "t.json"), str(w)], None), "is a folder"),
+    Case("monitor-set-type", "--set settle_s=abc (a word for a number)",
+         lambda w: (["monitor", str(w / "t.json"), str(w / "frames.csv"),
+                     "--set", "settle_s=abc"], None), "settle_s"),
+    Case("monitor-set-onset", "--set onset=abc",
+         lambda w: (["monitor", str(w / "t.json"), str(w / "frames.csv"),
+                     "--set", "onset=abc"], None), "onset"),
+    Case("monitor-set-unknown", "--set nosuch=1 (no such setting)",
+         lambda w: (["monitor", str(w / "t.json"), str(w / "frames.csv"),
+                     "--set", "nosuch=1"], None), "nosuch"),
+    Case("monitor-zero-quaternion", "a zero-length quaternion under --strict",
+         lambda w: _monitor_line(w, ",".join(["0"] * 4 + _frames(w, 1)[0].split(",")[4:])
+                                 .encode(), strict=True), "line 4"),
+    Case("monitor-utf8-lenient", "bytes that are not UTF-8 in an input file",
+         lambda w: (["monitor", str(w / "t.json"),
+                     str(_mutated_frames(w, "latin1", b"\xff\xfe,1,2"))], None),
+         '"error": "line 4', "reported"),
+    Case("monitor-utf8-file", "bytes that are not UTF-8 in an input file, under --strict",
+         lambda w: (["monitor", str(w / "t.json"),
+                     str(_mutated_frames(w, "latin1", b"\xff\xfe,1,2")), "--strict"], None),
+         "line 4"),
+    Case("monitor-frame-rate-0", "a templates file whose frame rate is 0",
+         lambda w: (["monitor", str(_templates_with(w, "rate", lambda t: t.update(
+             frame_rate=0))), str(w / "frames.csv")], None), "frame_rate"),
+    Case("monitor-segment-range", "a templates file with a segment index out of range",
+         lambda w: (["monitor", str(_templates_with(w, "seg", lambda t: t.update(
+             segments=[9] * len(t["segments"])))), str(w / "frames.csv")], None), "segment"),
+    Case("monitor-cost-scale-0", "a templates file with cost_scale 0",
+         lambda w: (["monitor", str(_templates_with(w, "scale", lambda t: t.update(
+             cost_scale=0))), str(w / "frames.csv")], None), "cost_scale"),
+    Case("monitor-nan-weight", "a templates file with a NaN weight",
+         lambda w: (["monitor", str(_templates_with(w, "nanw", lambda t: t["weights"]
+                     .__setitem__(0, float("nan")))), str(w / "frames.csv")], None),
+         "t-nanw.json"),
+    Case("monitor-truncated-templates", "a templates file cut in half",
+         lambda w: (["monitor", str(_truncated_copy(w / "t.json", w / "t-half.json")),
+                     str(w / "frames.csv")], None), "t-half.json"),
+    # wooedtw templates
+    Case("templates-no-folds", "a study without folds.csv",
+         lambda w: (["templates", str(_results_with(w, "nofolds", lambda a: (
+             a / "folds.csv").unlink())), "squat", str(w / "out.json")], None), "folds.csv"),
+    Case("templates-garbled-folds", "a folds.csv of random text",
+         lambda w: (["templates", str(_results_with(w, "garbled", lambda a: (
+             a / "folds.csv").write_text("x;y\n\x01\x02\n"))), "squat", str(w / "out.json")],
+                    None), "folds.csv"),
+    Case("templates-truncated-npz", "a recording file cut in half",
+         lambda w: (["templates", str(_results_with(w, "trunc", lambda a: _truncate(
+             _first_npz(a)))), "squat", str(w / "out.json")], None), ".npz"),
+    Case("info-truncated-npz", "wooedtw info on a recording cut in half",
+         lambda w: (["info", str(_results_with(w, "trunc2", lambda a: _truncate(
+             _first_npz(a))) / "squat" / "dataset")], None), ".npz"),
+    Case("templates-unknown-reference", "a reference id that is not in the data set",
+         lambda w: (["templates", str(_results_with(w, "ref", lambda a: _edit_json(
+             a / "fold-0" / "reference.json", reference="nosuch"))), "squat",
+                     str(w / "out.json")], None), "nosuch"),
+    Case("templates-out-dir", "a folder as the output path",
+         lambda w: (["templates", str(w / "results"), "squat", str(w)], None), "is a folder"),
+    Case("templates-nan-weight", "a NaN among the CMA-ES weights",
+         lambda w: (["templates", str(_results_with(w, "nanw", lambda a: _edit_json(
+             a / "fold-0" / "weights-cma-plain.json",
+             weights=[float("nan")] + [1.0] * 18))), "squat", str(w / "out.json")], None),
+         "weights-cma-plain.json"),
+    Case("templates-5-weights", "5 weights for 19 joints",
+         lambda w: (["templates", str(_results_with(w, "w5", lambda a: _edit_json(
+             a / "fold-0" / "weights-cma-plain.json", weights=[1.0] * 5))), "squat",
+                     str(w / "out.json")], None), "weights-cma-plain.json"),
+    Case("templates-mirror-unknown", "--mirror of an action that is not given",
+         lambda w: (["templates", str(w / "results"), "squat", str(w / "out.json"),
+                     "--mirror", "nosuch"], None), "--mirror"),
+    # wooedtw sessions
+    Case("sessions-set-type", "--set reps_per_set=abc",
+         lambda w: (["sessions", str(w / "results" / "squat" / "dataset"), str(w / "s1"),
+                     "--subject", "s01", "--set", "reps_per_set=abc"], None), "reps_per_set"),
+    Case("sessions-out-under-file", "an output folder under a file",
+         lambda w: (["sessions", str(w / "results" / "squat" / "dataset"),
+                     str(w / "frames.csv" / "s"), "--subject", "s01"], None), "frames.csv"),
+    Case("sessions-huge", "reps_per_set=[1,100000] (unbounded work)",
+         lambda w: (["sessions", str(w / "results" / "squat" / "dataset"), str(w / "s2"),
+                     "--subject", "s01", "--set", "reps_per_set=[1,100000]"], None),
+         "reps_per_set"),
+    Case("sessions-nan-sway", "sway_deg=NaN",
+         lambda w: (["sessions", str(w / "results" / "squat" / "dataset"), str(w / "s3"),
+                     "--subject", "s01", "--set", "sway_deg=NaN"], None), "sway_deg"),
+    Case("sessions-unknown-subject", "a subject that is not in the data set",
+         lambda w: (["sessions", str(w / "results" / "squat" / "dataset"), str(w / "s4"),
+                     "--subject", "nosuch"], None), "nosuch"),
+    # wooedtw animate
+    Case("animate-fps-0", "--fps 0",
+         lambda w: (["animate", str(w / "results"), "squat", "s01_r01", str(w / "a.gif"),
+                     "--fps", "0"], None), "--fps"),
+    Case("animate-fps-negative", "--fps -5",
+         lambda w: (["animate", str(w / "results"), "squat", "s01_r01", str(w / "a.gif"),
+                     "--fps", "-5"], None), "--fps"),
+    # wooedtw ingest
+    Case("ingest-nan-cell", "a NaN angle cell in a UI-PRMD file",
+         lambda w: (["ingest", "--format", "ui-prmd", str(_uiprmd_copy(
+             w, "nan", _angle_cell("nan"))), str(w / "ds-nan")], None),
+         "m01_s01_e02_angles.txt.gz", "reported"),
+    Case("ingest-inf-cell", "an infinite angle cell in a UI-PRMD file",
+         lambda w: (["ingest", "--format", "ui-prmd", str(_uiprmd_copy(
+             w, "inf", _angle_cell("inf"))), str(w / "ds-inf")], None),
+         "m01_s01_e02_angles.txt.gz", "reported"),
+    Case("ingest-gzip-latin1", "bytes that are not UTF-8 inside a gzip angle file",
+         lambda w: (["ingest", "--format", "ui-prmd", str(_uiprmd_copy(w, "latin1", _latin1)),
+                     str(w / "ds-gz")], None), "m01_s01_e02_angles.txt.gz"),
+]
+
+
+def _edit_json(path: Path, **changes) -> None:
+    doc = json.loads(path.read_text())
+    doc.update(changes)
+    path.write_text(json.dumps(doc))
+
+
+def _truncated_copy(src: Path, dst: Path) -> Path:
+    data = src.read_bytes()
+    dst.write_bytes(data[: len(data) // 2])
+    return dst
+
+
+@dataclass(frozen=True)
+class Outcome:
+    code: int | None
+    stderr: str
+    seconds: float
+    stdout: str = ""
+
+    def describe(self, case: Case) -> str:
+        lines = [x for x in self.stderr.strip().splitlines() if x.strip()]
+        if self.code is None:
+            return f"still running after {self.seconds:.0f} s"
+        if "Traceback (most recent call last)" in self.stderr:
+            last = lines[-1] if lines else ""
+            return f"traceback, exit {self.code}: `{last.split(':')[0][:60]}`"
+        if self.code == 0:
+            said = [x for x in lines if case is not None and case.names in x]
+            if case is not None and case.expect == "reported" and case.names in self.stdout:
+                said = [next(x for x in self.stdout.splitlines() if case.names in x)]
+            return f"exit 0: `{said[0][:90]}`" if said else "exit 0, nothing said"
+        one = lines[0] if lines else ""
+        more = f" (+{len(lines) - 1} lines)" if len(lines) > 1 else ""
+        return f"exit {self.code}: `{one[:90]}`{more}"
+
+    def ok(self, case: Case) -> bool:
+        lines = [x for x in self.stderr.strip().splitlines() if x.strip()]
+        if case.expect == "reported":
+            return (self.code == 0 and "Traceback" not in self.stderr
+                    and (case.names in self.stderr or case.names in self.stdout))
+        return (self.code == 2 and len(lines) == 1 and lines[0].startswith("error:")
+                and case.names in lines[0])
+
+
+def run_case(case: Case, work: Path, timeout: float = 60.0, env=None) -> Outcome:
+    argv, stdin = case.make(work)
+    t0 = time.monotonic()
+    proc = subprocess.Popen([sys.executable, "-m", "wooedtw", *argv], stdin=subprocess.PIPE,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env,
+                            cwd=work)
+    try:
+        out, err = proc.communicate(stdin or b"", timeout=timeout)
+        return Outcome(proc.returncode, err.decode(errors="replace"), time.monotonic() - t0,
+                       out.decode(errors="replace"))
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        _, err = proc.communicate()
+        return Outcome(None, err.decode(errors="replace"), time.monotonic() - t0)
+
+
+def interrupt_outcome(work: Path, env=None) -> Outcome:
+    """Ctrl-C while the monitor waits on standard input (after it answered 3 frames)."""
+    proc = subprocess.Popen([sys.executable, "-m", "wooedtw", "monitor", str(work / "t.json")],
+                            stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, env=env, cwd=work)
+    proc.stdin.write(("\n".join(_frames(work, 3)) + "\n").encode())
+    proc.stdin.flush()
+    t0 = time.monotonic()
+    for _ in range(3):  # the frames' answers: it is now waiting for the next line
+        proc.stdout.readline()
+    proc.send_signal(signal.SIGINT)
+    try:
+        proc.wait(timeout=90)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+    err = proc.stderr.read().decode(errors="replace")
+    proc.stdin.close()
+    return Outcome(proc.poll(), err, time.monotonic() - t0)
+
+
+def main(argv: list[str]) -> int:
+    import argparse
+
+    p = argparse.ArgumentParser()
+    p.add_argument("work", type=Path)
+    p.add_argument("--only", nargs="*")
+    p.add_argument("--timeout", type=float, default=60)
+    p.add_argument("--templates-v1", action="store_true",
+                   help="rewrite the templates file as version 1 (for an older wooedtw)")
+    args = p.parse_args(argv)
+    work = build_work(args.work.resolve())
+    if args.templates_v1:
+        doc = json.loads((work / "t.json").read_text())
+        for key in ("monitor", "onset_grid", "made_from"):
+            doc.pop(key, None)
+        doc["version"] = 1
+        (work / "t.json").write_text(json.dumps(doc))
+    env = dict(os.environ)
+    print("| case | what | outcome | |")
+    print("|---|---|---|---|")
+    for case in CASES:
+        if args.only and case.name not in args.only:
+            continue
+        out = run_case(case, work, args.timeout, env)
+        print(f"| {case.name} | {case.what} | {out.describe(case)} | "
+              f"{'ok' if out.ok(case) else 'FAIL'} |", flush=True)
+    if not args.only or "monitor-ctrl-c" in args.only:
+        out = interrupt_outcome(work, env)
+        print(f"| monitor-ctrl-c | Ctrl-C while waiting on standard input | "
+              f"{out.describe(None)} | {'ok' if out.code == 130 else 'FAIL'} |")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
