@@ -15,9 +15,9 @@ METHODS = {"dtw", "oe", "oe-diagonal", "oe-plw", "oe-plw-variance", "wooe"}
 
 
 def snakemake(workdir, *args, configfile=TINY):
-    cmd = [sys.executable, "-m", "snakemake", "--snakefile", str(ROOT / "Snakefile"),
-           "--directory", str(workdir), "--cores", "2", "--configfile", str(configfile),
-           *args]
+    # Targets and options first: --configfile takes every word after it.
+    cmd = [sys.executable, "-m", "snakemake", *args, "--snakefile", str(ROOT / "Snakefile"),
+           "--directory", str(workdir), "--cores", "2", "--configfile", str(configfile)]
     return subprocess.run(cmd, capture_output=True, text=True, timeout=900)
 
 
@@ -60,19 +60,6 @@ def test_outputs_have_the_protocol(tiny_run):
         assert len(pd.read_csv(res / "figures" / f"{name}.csv")) > 0
     lat = pd.read_csv(res / "latency.csv")
     assert set(lat.measure) == {"update", "backtrace"} and (lat.median_us > 0).all()
-
-
-def test_same_config_same_tables_and_resume(tiny_run, tmp_path):
-    # a second run that stops after the folds and is then resumed
-    res = snakemake(tmp_path, "--until", "folds")
-    assert res.returncode == 0, res.stderr[-2000:]
-    assert not (tmp_path / "results" / "squat" / "summary.csv").exists()
-    res = snakemake(tmp_path)
-    assert res.returncode == 0, res.stderr[-2000:]
-    for table in ("scores.csv", "summary.csv", "folds.csv"):
-        a = (tiny_run / "results" / "squat" / table).read_text()
-        b = (tmp_path / "results" / "squat" / table).read_text()
-        assert a == b, table
 
 
 def test_bad_config_stops_before_any_job(tmp_path):
@@ -121,7 +108,8 @@ def test_interrupted_run_resumes_with_the_same_command(tiny_run, tmp_path):
     assert not (tmp_path / "results" / "squat" / "summary.csv").exists()
     res = snakemake(tmp_path)
     assert res.returncode == 0, res.stderr[-2000:]
-    for table in ("scores.csv", "summary.csv"):
+    # the same config gives the same tables, whether the run was interrupted or not
+    for table in ("scores.csv", "summary.csv", "folds.csv"):
         a = (tiny_run / "results" / "squat" / table).read_text()
         b = (tmp_path / "results" / "squat" / table).read_text()
         assert a == b, table
@@ -167,14 +155,26 @@ def test_ablation_grid_with_extensions_run(tmp_path):
     assert set(tempo.method) == {"oe-cma", "oe-cma-band", "wooe", "wooe-band"}
 
 
-def test_sessions_study_run(tmp_path):
+@pytest.fixture(scope="module")
+def live_run(tmp_path_factory):
+    """One run of the tiny study with the live sessions (turning followers, verdicts) and
+    the assessment study: the live and the assessment tests read it."""
+    work = tmp_path_factory.mktemp("live")
+    run_tiny_with(work,
+                  assessment={"enabled": True, "settings": {
+                      "c_grid": [0.1], "personal": [1], "feedback_sample": 2}},
+                  sessions={"enabled": True, "assess": True, "turning": True,
+                            "monitor": {"detector": "weighted"},
+                            "session": {"sets_per_action": 1}})
+    return work
+
+
+def test_sessions_study_run(live_run, tmp_path):
     """The live-sessions rule end to end on the tiny synthetic study: both designs are
     scored on every test subject, with the figures and their CSVs; the followers on pose
     and turning (`sessions.turning`), whose weights the workflow makes first."""
-    run_tiny_with(tmp_path, sessions={"enabled": True, "monitor": {"detector": "weighted"},
-                                      "session": {"sets_per_action": 1}, "turning": True})
-    live = tmp_path / "results" / "live"
-    doc = yaml.safe_load((tmp_path / "results" / "squat" / "fold-0" /
+    live = live_run / "results" / "live"
+    doc = yaml.safe_load((live_run / "results" / "squat" / "fold-0" /
                           "weights-cma-turning-plain.json").read_text())
     assert doc["features"] == "turning" and len(doc["weights"]) == 2 * 19
     summary = pd.read_csv(live / "summary.csv")
@@ -191,25 +191,19 @@ def test_sessions_study_run(tmp_path):
     from wooedtw.live.templates import load_templates
 
     out = tmp_path / "t.json"
-    assert cli(["templates", str(tmp_path / "results"), "squat", str(out), "--fold", "1",
+    assert cli(["templates", str(live_run / "results"), "squat", str(out), "--fold", "1",
                 "--choose-onset", "--set", "detector=weighted"]) == 0
     assert load_templates(out)[0][0].onset_factor in (0.4, 0.5, 0.6)
 
 
-def test_assessment_study_run(tmp_path):
+def test_assessment_study_run(live_run, tmp_path):
     """The assessment rules end to end on the tiny synthetic study (faulty squats made by
     the generator): every method scored, figures with their CSVs, sessions judged by the
     monitor, and `wooedtw templates --assess` on the finished study."""
     from wooedtw.cli import main as cli
     from wooedtw.live.templates import load_assessors, load_templates
 
-    run_tiny_with(tmp_path,
-                  assessment={"enabled": True, "settings": {
-                      "c_grid": [0.1], "personal": [1], "feedback_sample": 2}},
-                  sessions={"enabled": True, "assess": True,
-                            "monitor": {"detector": "weighted"},
-                            "session": {"sets_per_action": 1}})
-    out = tmp_path / "results" / "assessment"
+    out = live_run / "results" / "assessment"
     summary = pd.read_csv(out / "summary.csv")
     assert set(summary.method) == {"assessor", "assessor-uniform", "assessor-50%",
                                    "assessor-75%", "cost-threshold", "no-alignment",
@@ -221,9 +215,9 @@ def test_assessment_study_run(tmp_path):
         assert len(pd.read_csv(out / "figures" / f"{name}.csv")) > 0
     gifs = sorted((out / "animations").glob("*.gif"))
     assert len(gifs) == 2 and all(g.stat().st_size > 10_000 for g in gifs)
-    live = pd.read_csv(tmp_path / "results" / "live" / "summary.csv")
+    live = pd.read_csv(live_run / "results" / "live" / "summary.csv")
     assert {"correctness_accuracy", "correctness_balanced_accuracy", "judged"} <= set(live)
-    results = tmp_path / "results"
+    results = live_run / "results"
     assert cli(["templates", str(results), "squat", str(tmp_path / "t.json"), "--fold", "1",
                 "--assess"]) == 0
     templates, _ = load_templates(tmp_path / "t.json")
@@ -288,7 +282,7 @@ def test_publish_refuses_another_configurations_tables(tiny_run, tmp_path):
            "them" in res.stderr
     assert "Traceback" not in res.stderr
     assert (tmp_path / "reports" / "squat" / "summary.csv").read_bytes() == before
-    res = snakemake(tmp_path, "publish", "--config", "publish_overwrite=true",
+    res = snakemake(tmp_path, "publish", "--config", "publish_overwrite=True",
                     configfile=path)
     assert res.returncode == 0, res.stderr[-2000:]
     stamp = json.loads((tmp_path / "reports" / "squat" / "published.json").read_text())

@@ -6,7 +6,12 @@ from wooedtw.study import publish as _publish
 
 PUBLISH = config["publish_dir"]
 PUBLISHED = _publish.fingerprints(config)
-CONFIGFILES = [str(Path(c).name) for c in workflow.configfiles]
+# the files the user gave: the default config, read first, is the base of every run
+CONFIGFILES = [
+    Path(c).name
+    for c in workflow.configfiles
+    if Path(c).resolve() != Path(workflow.basedir, "config", "config.yaml").resolve()
+]
 
 
 def published(name, files=None, folders=None):

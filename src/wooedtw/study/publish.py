@@ -5,7 +5,7 @@ Every published part (an action's tables, a study over actions) carries a stamp,
 ``published.json``: the fingerprint of the configuration sections that made it and the
 config files named on the command line. Publishing refuses to replace a part whose stamp
 has another fingerprint (or a part without a stamp), unless told to with
-``--config publish_overwrite=true``; so a tiny smoke run cannot overwrite the committed
+``--config publish_overwrite=True``; so a tiny smoke run cannot overwrite the committed
 paper-scale tables by accident. Machine-local settings (data paths, the publish folder
 itself) are not part of the fingerprint.
 """
@@ -82,7 +82,7 @@ def check(publish_dir, parts: Mapping[str, str], overwrite: bool = False,
         parts_said = "; ".join(f"{k} ({v})" for k, v in sorted(other.items()))
         raise ValueError(f"{root}: {parts_said}: this run ({this}) would replace them; "
                          "publish elsewhere with --config publish_dir=<folder>, or replace "
-                         "them with --config publish_overwrite=true")
+                         "them with --config publish_overwrite=True")
 
 
 def stamp(folder, fingerprint: str, configfiles: Sequence[str] = ()) -> Path:
