@@ -16,6 +16,8 @@ actions:
   - {name: e8, source: physio-imu, exercise: 8, representation: {channels: [acc, gyr, mag]}}
 continuous:
   enabled: true
+  # the correct executions' factor sat at the lowest of the default grid on every subject
+  onset_grid: [0.2, 0.3, 0.4, 0.5, 0.6]
 folds:
   n: 5
   seed: 1

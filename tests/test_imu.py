@@ -226,6 +226,45 @@ def test_the_anchors_figures_count_as_defined():
     assert fig["exercise_type_accuracy_pct"] == 50.0 and fig["f1"] == pytest.approx(0.8)
 
 
+def bump(m, size):
+    """One bump of a raised limb: m frames, `size` the acceleration's peak."""
+    t = np.linspace(0, np.pi, m)
+    one = np.zeros((m, 2, 3))
+    one[:, 0, 0] = size * np.sin(t) ** 2
+    one[:, 1, 2] = 0.2 * size * np.sin(2 * t)
+    return one + [0, 0, 9.8]
+
+
+def test_each_event_gets_the_execution_type_of_its_template():
+    """Templates of three execution types of one action: a correct bump, one as large in
+    half the frames (too fast) and one as long at half the size (low amplitude). Each
+    repetition of a stream of all three is named by its type: tempo from the duration,
+    amplitude from the DTW cost (`MonitorConfig.type_cost`); by duration alone the
+    low-amplitude ones pass for correct."""
+    rng = np.random.default_rng(3)
+    kinds = {"correct": (60, 8.0), "too fast": (30, 8.0), "low amplitude": (60, 4.0)}
+    ch = (Channel("acc", "vector", 19.62), Channel("gyr", "vector", 19.62))
+    templates = [Template("raise", lift(bump(m, a), 19.62), np.minimum(np.arange(m) * 5 // m, 4),
+                          tuple("abcde"), ("acc", "gyr"), np.ones(2), 25.0, rest_relative=False,
+                          channels=ch, execution=k) for k, (m, a) in kinds.items()]
+    order = ["correct", "low amplitude", "too fast", "correct", "too fast", "low amplitude"]
+    parts = [np.zeros((40, 2, 3)) + [0, 0, 9.8]]
+    for k in order:
+        m, a = kinds[k]
+        parts += [bump(m, a) + rng.normal(0, 0.05, (m, 2, 3)),
+                  np.zeros((25, 2, 3)) + [0, 0, 9.8]]
+    frames = lift(np.concatenate(parts), 19.62)
+    named = {}
+    for cost in (0.3, 0.0):
+        mon = Monitor(templates, MonitorConfig(type_cost=cost))
+        for f in frames:
+            mon.push(f)
+        mon.finish()
+        named[cost] = [e.execution for e in mon.events]
+    assert named[0.3] == order
+    assert named[0.0].count("low amplitude") < 2
+
+
 @pytest.mark.skipif(not PHYSIO.is_dir(), reason="../shared/data/physio-imu is absent")
 def test_physio_imu_exercise_reads_executions_templates_and_sessions():
     from wooedtw.data.physio_imu import read_exercise

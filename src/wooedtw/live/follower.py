@@ -29,8 +29,9 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 
+from ..dtw.alignment import align
 from ..dtw.online import OnlineAligner
-from .detector import Detector, Variant, still_cost
+from .detector import Detector, Variant
 from .events import FrameResult, Repetition, frame_matches
 from .rest import FrameBuffers
 
@@ -89,9 +90,7 @@ class Follower:
         self._rivals = [[u for u in range(len(self.variants)) if u != k and (
             classifier is None or self.variants[u].index == self.variants[k].index)]
             for k in range(len(self.variants))]
-        # how far each template's movement goes from rest, detector-weighted (execution_of)
-        self._amplitude = [float((still_cost(v.reference, v.still) @ w).max()) / w.sum()
-                           for v, w in zip(self.variants, detector.weights, strict=True)]
+        self._type_cost = config.type_cost
         self._stall_n = config.stall_s * frame_rate
         self._settle_n = config.settle_s * frame_rate
         self.active = None
@@ -225,11 +224,11 @@ class Follower:
 
     def execution_of(self, v: int, first: int, last: int) -> str:
         """The execution type of a repetition first..last followed with variant `v`: of
-        the variants of its action (and side) that show a type, the one nearest in
-        duration and amplitude, ``|log(n / m)| + |log(a / a_ref)|`` with n, m the
-        repetition's and template's frames and a the largest detector cost against the
-        pose at rest (how far the movement goes). DTW is blind to tempo by design, so
-        the match's cost cannot tell a too-fast execution from a correct one."""
+        the variants of its action (and side) that show a type, the one with the least
+        ``|log(n / m)| + type_cost * log(c)``, n and m the repetition's and template's
+        frames and c the DTW cost of the repetition against the template. DTW is blind
+        to tempo by design, so its cost alone cannot tell a too-fast execution from a
+        correct one; the duration alone cannot tell a low-amplitude one."""
         var = self.variants[v]
         kin = [u for u, x in enumerate(self.variants) if x.template.action == var.template.action
                and x.side == var.side and x.template.execution]
@@ -241,10 +240,10 @@ class Follower:
         best, kind = np.inf, var.template.execution
         for u in kin:
             x = self.variants[u]
-            w = self.detector.weights[u]
-            a_ref = self._amplitude[u]
-            a = float((still_cost(frames, x.still) @ w).max()) / w.sum()
-            score = abs(np.log(n / x.n_frames)) + abs(np.log(max(a, 1e-9) / max(a_ref, 1e-9)))
+            score = abs(np.log(n / x.n_frames))
+            if self._type_cost:
+                c = align(frames, x.reference, x.weights, open_end=False).normalized_cost
+                score += self._type_cost * np.log(max(c, 1e-9))
             if score < best:
                 best, kind = score, x.template.execution
         return kind

@@ -95,6 +95,13 @@ class MonitorConfig(Settings):
         ('movement'), or that times the template's own (CMA-ES) weights ('weighted'), for
         data whose templates carry large non-functional motion (the synthetic squats' head
         and hands); on UI-PRMD 'movement' detects better (docs/live.md).
+    type_cost : float
+        Where an action's templates show execution types (correct, too fast, ...), a
+        repetition gets the type of the template with the least ``|log(n / m)| +
+        type_cost * log(c)``: n and m the repetition's and the template's frames (the
+        tempo, which DTW is blind to), c the DTW cost of the repetition against it (the
+        shape and amplitude); 0 names it by duration alone. The default was chosen on the
+        physiotherapy sessions (docs/continuous.md).
     """
 
     section = "sessions.monitor"
@@ -111,6 +118,7 @@ class MonitorConfig(Settings):
     still_s: float = 0.25
     still_deg_s: float = 30.0
     detector: str = "movement"
+    type_cost: float = 0.3
 
     def check(self) -> None:
         if not 0 < self.calibration_s <= 60:
@@ -138,6 +146,8 @@ class MonitorConfig(Settings):
                              f"{self.max_length}")
         if self.still_deg_s <= 0:
             raise ValueError(f"still_deg_s: must be > 0, got {self.still_deg_s}")
+        if not 0 <= self.type_cost <= 100:
+            raise ValueError(f"type_cost: must be in [0, 100], got {self.type_cost}")
 
 
 class Monitor:

@@ -99,6 +99,43 @@ def match(res: SessionResult) -> tuple[pd.DataFrame, list[int]]:
     return pd.DataFrame(rows), [i for i in range(len(res.events)) if i not in used_e]
 
 
+def miss_reasons(results: Sequence[SessionResult]) -> pd.DataFrame:
+    """Why each true execution without a match was missed, one row each: ``not detected``
+    (no event overlaps it), ``merged`` (the event overlapping it most also covers most of
+    a neighbouring execution), ``matched to a neighbour`` (that event is matched to
+    another execution) or ``misplaced`` (overlaps, but with IoU below 0.5)."""
+    rows = []
+    for res in results:
+        m, _ = match(res)
+        done = set(m.repetition) if len(m) else set()
+        truth = res.truth.reset_index(drop=True)
+        for k, r in truth.iterrows():
+            if int(r.repetition) in done:
+                continue
+            over = [(min(e.last, r["last"]) - max(e.first, r["first"]) + 1, e)
+                    for e in res.events]
+            over = [(o, e) for o, e in over if o > 0]
+            if not over:
+                reason = "not detected"
+            else:
+                _, e = max(over, key=lambda x: x[0])
+                covers = [j for j, q in truth.iterrows() if j != k and
+                          min(e.last, q["last"]) - max(e.first, q["first"]) + 1
+                          > 0.5 * (q["last"] - q["first"] + 1)]
+                if covers:
+                    reason = "merged"
+                elif any(_iou(e.first, e.last, q["first"], q["last"]) >= 0.5
+                         for j, q in truth.iterrows() if j != k):
+                    reason = "matched to a neighbour"
+                else:
+                    reason = "misplaced"
+            rows.append({"subject": res.subject, "exercise": res.exercise,
+                         "repetition": int(r.repetition), "execution": r.execution,
+                         "reason": reason})
+    return pd.DataFrame(rows, columns=["subject", "exercise", "repetition", "execution",
+                                       "reason"])
+
+
 def figures(results: Sequence[SessionResult], known: bool = True) -> dict:
     """The anchor's figures and ours over sessions (`known` False: the sessions'
     exercise has no template, so every detection is a false alarm)."""
