@@ -235,6 +235,50 @@ def bump(m, size):
     return one + [0, 0, 9.8]
 
 
+def test_ingest_an_imu_table_and_its_annotations_with_no_python(tmp_path, capsys):
+    """`wooedtw ingest --format imu-table`: a recording of back-to-back executions (an IMU
+    table with a missing magnetometer) and its annotation table become a data set of the
+    executions, typed and segmented, and the session with its truth; a bad table is one
+    line and exit 2."""
+    from wooedtw.cli import main as cli
+    from wooedtw.data.recording import load
+    from wooedtw.data.sessions import load_session
+
+    rate, m = 25.0, 60
+    x = np.zeros((40 + 4 * m + 40, 2, 3)) + [0, 0, 9.8]
+    t = np.linspace(0, np.pi, m)
+    for k in range(4):  # four raises of the wrist, back to back
+        x[40 + k * m: 40 + (k + 1) * m, 0, 0] += 8 * np.sin(t) ** 2
+        x[40 + k * m: 40 + (k + 1) * m, 1, 2] += 1.5 * np.sin(2 * t)
+    cols = {"time": np.arange(len(x)) / rate}
+    for u, name in enumerate(("acc", "gyr")):
+        for a, axis in enumerate("xyz"):
+            cols[f"wrist_{name}_{axis}"] = x[:, u, a]
+    pd.DataFrame(cols).to_csv(tmp_path / "rec.csv", index=False)
+    pd.DataFrame({"start": [40 + k * m for k in range(4)],
+                  "end": [40 + (k + 1) * m for k in range(4)],
+                  "label": ["raise"] * 4, "type": [0, 0, 1, 1]}
+                 ).to_csv(tmp_path / "ann.csv", index=False)
+    out = tmp_path / "out"
+    assert cli(["ingest", "--format", "imu-table", str(tmp_path / "rec.csv"), str(out),
+                "--annotations", str(tmp_path / "ann.csv"), "--subject", "p1",
+                "--representation", 'channels=["acc","gyr"]']) == 0
+    ds = load(out / "dataset")
+    assert len(ds) == 4 and set(ds.subjects) == {"p1"} and not ds.rest_relative
+    assert [len(r.rotations) for r in ds] == [m] * 4
+    assert sorted({r.execution for r in ds}) == ["0", "1"]  # type codes as written
+    session = load_session(out / "session")
+    truth = session.intervals()
+    assert truth["first"].tolist() == [40 + k * m for k in range(4)]
+    assert truth["last"].tolist() == [39 + (k + 1) * m for k in range(4)]
+    assert "4 executions" in capsys.readouterr().out
+    (tmp_path / "bad.csv").write_text("time,wrist_acc_x\n0,1\n0.04,x\n")
+    assert cli(["ingest", "--format", "imu-table", str(tmp_path / "bad.csv"), str(out),
+                "--annotations", str(tmp_path / "ann.csv")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "bad.csv" in err[0], err
+
+
 def test_each_event_gets_the_execution_type_of_its_template():
     """Templates of three execution types of one action: a correct bump, one as large in
     half the frames (too fast) and one as long at half the size (low amplitude). Each

@@ -246,7 +246,8 @@ def load(folder: str | os.PathLike) -> Dataset:
             raise ValueError(f"{meta_path}: missing key {key!r}")
     man_path = folder / "manifest.csv"
     try:
-        man = pd.read_csv(man_path, dtype={"recording": str, "subject": str, "source": str},
+        man = pd.read_csv(man_path, dtype={"recording": str, "subject": str, "source": str,
+                                           "execution": str},
                           keep_default_na=False)
     except FileNotFoundError:
         raise ValueError(f"{man_path}: missing") from None
