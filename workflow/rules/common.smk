@@ -199,3 +199,26 @@ def methods():
     from wooedtw.study.scoring import EXTENSIONS, GRID, METHODS
 
     return list(GRID if ABLATION else METHODS) + (list(EXTENSIONS) if EXTENDED else [])
+
+
+# `snakemake --cores 1 publish` (rules/publish.smk): where parts go, and their stamps
+from wooedtw.study import publish as _publish
+
+PUBLISH = config["publish_dir"]
+PUBLISHED = _publish.fingerprints(config)
+# the files the user gave: the default config, read first, is the base of every run
+CONFIGFILES = [
+    Path(c).name
+    for c in workflow.configfiles
+    if Path(c).resolve() != Path(workflow.basedir, "config", "config.yaml").resolve()
+]
+
+
+def published(name, files=None, folders=None):
+    """The params of a publish rule: what to copy into part `name`, and its stamp."""
+    return {
+        "files": files or {},
+        "folders": folders or {},
+        "fingerprint": PUBLISHED.get(name, ""),  # "" for a study this config does not run
+        "configfiles": CONFIGFILES,
+    }

@@ -2,7 +2,7 @@ rule figures:
     input:
         dataset="results/{action}/dataset",
         folds="results/{action}/folds.csv",
-        scores=TABLES + "/scores.csv",
+        scores=f"{TABLES}/scores.csv",
         cma=per_fold("results/{action}/fold-{fold}/weights-cma.json"),
         variance=per_fold("results/{action}/fold-{fold}/weights-variance.json"),
         histories=per_fold("results/{action}/fold-{fold}/cma-history.csv"),
