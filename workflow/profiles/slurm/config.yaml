@@ -5,6 +5,8 @@ executor: slurm
 jobs: 50
 latency-wait: 60
 retries: 1
+# as the default profile: an interrupted run resumes with the same command
+rerun-incomplete: true
 default-resources:
   slurm_account: "your-account"
   slurm_partition: "your-partition"
