@@ -181,7 +181,7 @@ def test_monitor_without_rest_splits_back_to_back_repetitions():
     got = [(e.first, e.last) for e in mon.events]
     assert len(got) == 4, got
     for (a, b), (ta, tb) in zip(got, zip(notes.first, notes.last, strict=True), strict=True):
-        assert continuous._iou(a, b, ta, tb) >= 0.7
+        assert continuous.interval_iou(a, b, ta, tb) >= 0.7
 
 
 def test_the_repetition_in_progress_is_reported_when_the_stream_ends():

@@ -33,6 +33,20 @@ def relative_frame(rest_conj, frame, out, seen):
     return unseen
 
 
+@njit(cache=True, inline="always")
+def _dot_and_norms(prev, frame, k):
+    """Channel k of two frames (C, 4): their dot product and the product of their squared
+    norms."""
+    dot = 0.0
+    na = 0.0
+    nb = 0.0
+    for c in range(4):
+        dot += prev[k, c] * frame[k, c]
+        na += prev[k, c] * prev[k, c]
+        nb += frame[k, c] * frame[k, c]
+    return dot, na * nb
+
+
 @njit(cache=True)
 def largest_turn(prev, frame):
     """Largest rotation angle (degrees) of any joint between two frames (K, 4), sign
@@ -40,16 +54,10 @@ def largest_turn(prev, frame):
     yet, counts as no turn)."""
     worst = 0.0
     for k in range(frame.shape[0]):
-        dot = 0.0
-        na = 0.0
-        nb = 0.0
-        for c in range(4):
-            dot += prev[k, c] * frame[k, c]
-            na += prev[k, c] * prev[k, c]
-            nb += frame[k, c] * frame[k, c]
-        if not na * nb > 0.0:  # a frame not seen yet (the stream's first) turns nothing
+        dot, nn = _dot_and_norms(prev, frame, k)
+        if not nn > 0.0:  # a frame not seen yet (the stream's first) turns nothing
             continue
-        cosine = min(abs(dot) / np.sqrt(na * nb), 1.0)
+        cosine = min(abs(dot) / np.sqrt(nn), 1.0)
         worst = max(worst, 2.0 * np.degrees(np.arccos(cosine)))
     return worst
 
@@ -68,16 +76,10 @@ def largest_motion(prev, frame, kind, scale, frame_rate):
             if w > 0.0 and v < np.inf:
                 worst = max(worst, np.degrees(scale[k] * v / w))
             continue
-        dot = 0.0
-        na = 0.0
-        nb = 0.0
-        for c in range(4):
-            dot += prev[k, c] * frame[k, c]
-            na += prev[k, c] * prev[k, c]
-            nb += frame[k, c] * frame[k, c]
-        if not (na * nb > 0.0 and na * nb < np.inf):
+        dot, nn = _dot_and_norms(prev, frame, k)
+        if not (nn > 0.0 and nn < np.inf):
             continue
-        cosine = min(abs(dot) / np.sqrt(na * nb), 1.0)
+        cosine = min(abs(dot) / np.sqrt(nn), 1.0)
         angle = np.degrees(np.arccos(cosine))
         worst = max(worst, (2.0 * angle if kind[k] == 0 else angle) * frame_rate)
     return worst

@@ -39,13 +39,9 @@ from ..live.monitor import Monitor, MonitorConfig, SpringMonitor
 from ..live.template import Template, make_template
 from . import headline
 from .layout import read_folds
+from .live_metrics import interval_iou, one_to_one
 from .live_sessions import choose_factors
 from .scoring import choose_reference
-
-
-def _iou(a0, a1, b0, b1) -> float:
-    inter = max(0, min(a1, b1) - max(a0, b0) + 1)
-    return inter / ((a1 - a0 + 1) + (b1 - b0 + 1) - inter)
 
 
 @dataclass
@@ -80,15 +76,9 @@ def match(res: SessionResult) -> tuple[pd.DataFrame, list[int]]:
     """One-to-one matches (IoU >= 0.5, best first) of events to true executions, and the
     indices of the unmatched events."""
     truth = res.truth
-    pairs = sorted(((_iou(e.first, e.last, r.first, r.last), i, k)
-                    for i, e in enumerate(res.events) for k, r in enumerate(truth.itertuples())),
-                   reverse=True)
-    used_e, used_t, rows = set(), set(), []
+    pairs = one_to_one(res.events, truth)
+    rows = []
     for iou, i, k in pairs:
-        if iou < 0.5 or i in used_e or k in used_t:
-            continue
-        used_e.add(i)
-        used_t.add(k)
         e, r = res.events[i], truth.iloc[k]
         rows.append({"subject": res.subject, "exercise": res.exercise,
                      "repetition": int(r.repetition), "execution": r.execution,
@@ -96,7 +86,8 @@ def match(res: SessionResult) -> tuple[pd.DataFrame, list[int]]:
                      "detected_execution": getattr(e, "execution", ""), "iou": iou,
                      "onset_delay_ms": (e.detected - r["first"]) / res.frame_rate * 1e3,
                      "end_delay_ms": (e.reported - r["last"]) / res.frame_rate * 1e3})
-    return pd.DataFrame(rows), [i for i in range(len(res.events)) if i not in used_e]
+    matched = {i for _, i, _ in pairs}
+    return pd.DataFrame(rows), [i for i in range(len(res.events)) if i not in matched]
 
 
 def miss_reasons(results: Sequence[SessionResult]) -> pd.DataFrame:
@@ -124,7 +115,7 @@ def miss_reasons(results: Sequence[SessionResult]) -> pd.DataFrame:
                           > 0.5 * (q["last"] - q["first"] + 1)]
                 if covers:
                     reason = "merged"
-                elif any(_iou(e.first, e.last, q["first"], q["last"]) >= 0.5
+                elif any(interval_iou(e.first, e.last, q["first"], q["last"]) >= 0.5
                          for j, q in truth.iterrows() if j != k):
                     reason = "matched to a neighbour"
                 else:

@@ -102,24 +102,36 @@ def final_labels(templates, session: Session, events) -> tuple[np.ndarray, np.nd
     return action, segment
 
 
-def _iou(a0, a1, b0, b1) -> float:
+def interval_iou(a0, a1, b0, b1) -> float:
+    """Intersection over union of the frame intervals a0..a1 and b0..b1 (inclusive)."""
     inter = max(0, min(a1, b1) - max(a0, b0) + 1)
     return inter / ((a1 - a0 + 1) + (b1 - b0 + 1) - inter)
+
+
+def one_to_one(events, truth: pd.DataFrame, min_iou: float = 0.5) -> list[tuple]:
+    """One-to-one matches of events to the true intervals of `truth` (columns first,
+    last), best IoU first: (IoU, event index, truth row) for each pair at `min_iou` or
+    above."""
+    pairs = sorted(((interval_iou(e.first, e.last, r.first, r.last), i, k)
+                    for i, e in enumerate(events) for k, r in enumerate(truth.itertuples())),
+                   reverse=True)
+    used_e, used_t, out = set(), set(), []
+    for iou, i, k in pairs:
+        if iou < min_iou or i in used_e or k in used_t:
+            continue
+        used_e.add(i)
+        used_t.add(k)
+        out.append((iou, i, k))
+    return out
 
 
 def match(session: Session, events) -> tuple[pd.DataFrame, int]:
     """One-to-one matches (IoU >= 0.5, best first) of events to true repetitions: a table
     of matched pairs and the number of unmatched events (false alarms)."""
     truth = session.intervals()
-    pairs = sorted(((_iou(e.first, e.last, r.first, r.last), i, k)
-                    for i, e in enumerate(events) for k, r in enumerate(truth.itertuples())),
-                   reverse=True)
-    used_e, used_t, rows = set(), set(), []
+    pairs = one_to_one(events, truth)
+    rows = []
     for iou, i, k in pairs:
-        if iou < 0.5 or i in used_e or k in used_t:
-            continue
-        used_e.add(i)
-        used_t.add(k)
         e, r = events[i], truth.iloc[k]
         onset = movement_onset(session, r["first"], r["last"])
         verdict = getattr(e, "verdict", None)
@@ -130,7 +142,7 @@ def match(session: Session, events) -> tuple[pd.DataFrame, int]:
                      "onset_delay_ms": (e.detected - onset) / session.frame_rate * 1e3,
                      "first_delay_ms": (e.detected - r["first"]) / session.frame_rate * 1e3,
                      "end_delay_ms": (e.reported - r["last"]) / session.frame_rate * 1e3})
-    return pd.DataFrame(rows), len(events) - len(used_e)
+    return pd.DataFrame(rows), len(events) - len(pairs)
 
 
 def score(session: Session, action, segment, events) -> dict:
