@@ -14,7 +14,8 @@ import json
 import os
 import shutil
 import tempfile
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from pathlib import Path
 
 import pandas as pd
@@ -96,6 +97,20 @@ def replace_folder(tmp: Path, folder: Path) -> None:
         shutil.rmtree(old, ignore_errors=True)
     else:
         os.replace(tmp, folder)
+
+
+@contextmanager
+def folder_in_place(folder: Path) -> Iterator[Path]:
+    """A temporary folder to fill (`temporary_folder`), moved to `folder` when the block
+    ends (`replace_folder`), removed if it raises: an interrupted write leaves the old
+    folder, or none."""
+    tmp = temporary_folder(folder)
+    try:
+        yield tmp
+        replace_folder(tmp, folder)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
 
 
 def read_json(path, what: str) -> dict:

@@ -17,7 +17,6 @@ its template (`wooedtw.data.annotated`).
 from __future__ import annotations
 
 import math
-import shutil
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -26,7 +25,7 @@ import numpy as np
 import pandas as pd
 
 from .annotated import executions, session_of, turn_angle
-from .files import replace_folder, temporary_folder
+from .files import folder_in_place
 from .imu import (
     Annotations,
     ImuRecording,
@@ -178,14 +177,9 @@ def write_exercise(ds: Dataset, templates: Dataset, sessions: Sequence[PhysioSes
     save(ds, dataset_out)
     save(templates, templates_out)
     folder = Path(sessions_out)
-    tmp = temporary_folder(folder)
-    try:
+    with folder_in_place(folder) as tmp:
         for ps in sessions:
             save_session(ps.session, tmp / ps.subject)
-        replace_folder(tmp, folder)
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
 
 
 def read_sessions(folder, action: str) -> list[PhysioSession]:

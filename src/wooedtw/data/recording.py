@@ -25,7 +25,6 @@ from __future__ import annotations
 
 import json
 import os
-import shutil
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -34,7 +33,7 @@ import numpy as np
 import pandas as pd
 
 from .channels import Channel
-from .files import read_json, replace_folder, temporary_folder
+from .files import folder_in_place, read_json
 
 FORMAT = "wooedtw-dataset"
 VERSION = 1
@@ -197,8 +196,7 @@ def validate(ds: Dataset, where: str = "dataset") -> None:
 def save(ds: Dataset, folder: str | os.PathLike) -> Path:
     """Write a data set to `folder` atomically (replacing an existing one)."""
     folder = Path(folder)
-    tmp = temporary_folder(folder)
-    try:
+    with folder_in_place(folder) as tmp:
         (tmp / "recordings").mkdir()
         for r in ds.recordings:
             arrays = dict(rotations=np.asarray(r.rotations, dtype=np.float64),
@@ -223,10 +221,6 @@ def save(ds: Dataset, folder: str | os.PathLike) -> Path:
             meta["rest_relative"] = False
         (tmp / "dataset.json").write_text(json.dumps(meta, indent=2) + "\n")
         ds.manifest().to_csv(tmp / "manifest.csv", index=False)
-        replace_folder(tmp, folder)
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
     return folder
 
 

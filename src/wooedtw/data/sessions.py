@@ -25,7 +25,6 @@ tire or speed up within a set.
 from __future__ import annotations
 
 import json
-import shutil
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -34,7 +33,7 @@ import pandas as pd
 from scipy.spatial.transform import Rotation, Slerp
 
 from ..settings import Settings
-from .files import read_json, replace_folder, temporary_folder
+from .files import folder_in_place, read_json
 from .recording import Dataset
 from .rotations import from_wxyz, to_wxyz
 
@@ -360,8 +359,7 @@ def save_session(session: Session, folder) -> Path:
     correctness and execution types) and, for a reader, ``truth.csv`` and
     ``repetitions.csv``."""
     folder = Path(folder)
-    tmp = temporary_folder(folder)
-    try:
+    with folder_in_place(folder) as tmp:
         arrays = {"frames": session.frames, "action": session.action,
                   "repetition": session.repetition, "segment": session.segment,
                   "idle_kind": np.asarray(session.idle_kind, dtype=str)}
@@ -376,10 +374,6 @@ def save_session(session: Session, folder) -> Path:
         (tmp / "session.json").write_text(json.dumps(meta, indent=1) + "\n")
         session.truth_table().to_csv(tmp / "truth.csv", index=False)
         session.intervals().to_csv(tmp / "repetitions.csv", index=False)
-        replace_folder(tmp, folder)
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
     return folder
 
 

@@ -18,7 +18,7 @@ import shutil
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 
-from ..data.files import atomic_write_text, read_json, replace_folder, temporary_folder
+from ..data.files import atomic_write_text, folder_in_place, read_json
 
 STAMP = "published.json"
 #: the sections every action's study depends on
@@ -103,16 +103,11 @@ def publish_files(files: Mapping[str, str], folder, fingerprint: str,
     files = dict(files)
     for pattern, src in (patterns or {}).items():
         files.update({p.name: str(p) for p in sorted(Path(src).glob(pattern))})
-    tmp = temporary_folder(folder)
-    try:
+    with folder_in_place(folder) as tmp:
         for name, src in files.items():
             (tmp / name).parent.mkdir(parents=True, exist_ok=True)
             shutil.copyfile(src, tmp / name)
         for name, src in (folders or {}).items():
             shutil.copytree(src, tmp / name)
         stamp(tmp, fingerprint, configfiles)
-        replace_folder(tmp, folder)
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
     return folder
