@@ -14,7 +14,7 @@ from wooedtw.data import synth
 from wooedtw.data.rotations import from_wxyz, to_wxyz
 from wooedtw.data.skeleton import SQUAT_SKELETON
 from wooedtw.live.repetition_features import free_features, rotvec_deg
-from wooedtw.live.template import Template, mirrored
+from wooedtw.live.template import Template
 from wooedtw.study.assessment import (
     AssessmentConfig,
     assess_action,
@@ -119,7 +119,7 @@ def test_the_mirrored_execution_is_aligned_to_the_mirrored_side(squats):
     ok, _ = squats
     rid = ok.recordings[0].id
     t = _template(ok, rid, mirror=True)
-    other_side = mirrored(ok[rid].rotations, ok.joint_names)
+    other_side = t.mirrored(ok[rid].rotations)
     al = align_repetition(t, other_side)
     assert al.mirrored
     x = FeatureMaker(t).features(al)

@@ -30,7 +30,7 @@ from wooedtw.live import (
     save_templates,
 )
 from wooedtw.live.classify import ActionClassifier
-from wooedtw.live.template import mirrored, relative
+from wooedtw.live.template import relative
 from wooedtw.study import live_metrics as metrics
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -51,17 +51,6 @@ def test_relative_frame_matches_numpy(rng):
     np.testing.assert_array_equal(out[[2, 5]], held[[2, 5]])  # held at the last good value
     np.testing.assert_allclose(out[[0, 1, 3, 4, 6]], relative(rest, g)[[0, 1, 3, 4, 6]],
                                atol=1e-12)
-
-
-def test_mirror_is_uiprmds_mirror_copy_and_an_involution(rng):
-    names = ("Pelvis", "Left femur", "Right femur", "Thorax")
-    angles = rng.uniform(-80, 80, size=(5, 4, 3))
-    q = euler_to_wxyz(angles, "YXZ")
-    m = mirrored(q, names)
-    # the right femur's mirror image is the left femur with (Y, X, Z) -> (Y, -X, -Z)
-    expect = euler_to_wxyz(angles[:, 1] * [1, -1, -1], "YXZ")
-    np.testing.assert_allclose(np.abs(np.einsum("tc,tc->t", m[:, 2], expect)), 1, atol=1e-12)
-    np.testing.assert_allclose(mirrored(m, names), q, atol=1e-15)
 
 
 @pytest.fixture(scope="module")

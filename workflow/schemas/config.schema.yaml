@@ -142,6 +142,15 @@ properties:
           maximum: 1
           description: Share of recordings that must be segmented (ui-prmd). 1 - any recording whose signal gives no segments stops ingestion; below 1 - up to that share is left out, each one reported in the log and in dataset.json.
           default: 1.0
+        mirror_axes:
+          description: How this action's joints mirror (wooedtw.data.mirroring) - one axis for every joint (x, y, z, none) or a table joint -> axis; the source's stated reflection (UI-PRMD, synthetic) or, where none is stated, the one estimated from the standing frames is the default.
+          oneOf:
+            - {type: string, enum: [x, y, z, none]}
+            - {type: object, additionalProperties: {type: string, enum: [x, y, z, none]}}
+        one_side:
+          type: boolean
+          description: A one-sided movement done with either limb - the recordings of the less common leading side are mirrored, so each meets a reference of its own side (wooedtw.data.sides; the side of every recording in the data set's manifest and the log).
+          default: false
         sensor:
           type: string
           enum: [vicon, kinect]

@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from .mirroring import stated_reflection
 from .recording import Dataset, Recording, segments_from_starts
 from .rotations import euler_to_wxyz, fill_gaps, fill_missing, relative_to_first, runs
 from .segmenting import (
@@ -328,8 +329,11 @@ def read_uiprmd(folder: str | Path, options: UIPRMDOptions | None = None,
                               correct=correct, missing=held if held.any() else None))
     excluded = _refusals(action, sig, direction, refused, len(read), opt.min_share, report)
     label = f"{sig.describe()}{' or its mirror' if len(sides) == 2 else ''}, {direction}s"
+    mirror = stated_reflection("ui-prmd" if opt.sensor == "vicon" else "ui-prmd-kinect",
+                               opt.joints)
     return Dataset(UIPRMD_ACTIONS.get(opt.movement, opt.movement), tuple(opt.joints),
-                   tuple(opt.segment_names), tuple(recs), signal=label, excluded=excluded)
+                   tuple(opt.segment_names), tuple(recs), signal=label, excluded=excluded,
+                   reflection=mirror)
 
 
 def angle_frames(raw, cols, path) -> slice:

@@ -34,6 +34,7 @@ import pandas as pd
 
 from .channels import Channel
 from .files import folder_in_place, read_json
+from .mirroring import Reflection, estimate_reflection
 
 FORMAT = "wooedtw-dataset"
 VERSION = 1
@@ -72,6 +73,10 @@ class Recording:
     execution : str
         How it was done where the data say so (``correct``, ``too fast``, ``low
         amplitude``, ...); "" otherwise.
+    side : str
+        The side that led (``left`` / ``right``, `wooedtw.data.sides`); "" if not asked.
+    mirrored : bool
+        The rotations are the mirror image of the recording (the other side's form).
     """
 
     id: str
@@ -86,6 +91,8 @@ class Recording:
     correct: bool | None = None
     missing: np.ndarray | None = field(default=None, compare=False)
     execution: str = ""
+    side: str = ""
+    mirrored: bool = False
 
     @property
     def n_frames(self) -> int:
@@ -111,9 +118,29 @@ class Dataset:
     excluded: tuple[tuple[str, str], ...] = ()
     channels: tuple = ()
     rest_relative: bool = True
+    reflection: Reflection | None = None
 
     def __post_init__(self):
         validate(self)
+
+    def mirror(self) -> Reflection:
+        """How these recordings mirror (`wooedtw.data.mirroring`): the source's stated
+        reflection, or where it states none, the one estimated from every recording's
+        first segment (people start standing, and stand nearly symmetrically).
+        ValueError for channels that are not rotations (no reflection is stated for an
+        inertial unit's triads)."""
+        if self.reflection is not None:
+            return self.reflection
+        odd = [c.name for c in self.channels if c.kind != "rotation"]
+        if odd:
+            raise ValueError(f"{self.action}: mirroring is stated for rotations only, "
+                             f"not for channel {odd[0]!r} ({len(odd)} channels)")
+        standing = [r.rotations[np.asarray(r.segments) == r.segments[0]]
+                    for r in self.recordings]
+        if not standing:
+            raise ValueError(f"{self.action}: no recordings to estimate mirroring from")
+        return estimate_reflection(standing, self.joint_names, source=(
+            f"estimated from the standing frames of {len(standing)} recordings"))[0]
 
     def __len__(self) -> int:
         return len(self.recordings)
@@ -153,6 +180,9 @@ class Dataset:
                                 for r in self.recordings]
         if any(r.execution for r in self.recordings):
             table["execution"] = [r.execution for r in self.recordings]
+        if any(r.side for r in self.recordings):
+            table["side"] = [r.side for r in self.recordings]
+            table["mirrored"] = [str(r.mirrored).lower() for r in self.recordings]
         return table
 
 
@@ -219,6 +249,8 @@ def save(ds: Dataset, folder: str | os.PathLike) -> Path:
             meta["channels"] = [c.as_dict() for c in ds.channels]
         if not ds.rest_relative:
             meta["rest_relative"] = False
+        if ds.reflection is not None:
+            meta["mirror"] = ds.reflection.as_dict()
         (tmp / "dataset.json").write_text(json.dumps(meta, indent=2) + "\n")
         ds.manifest().to_csv(tmp / "manifest.csv", index=False)
     return folder
@@ -241,7 +273,7 @@ def load(folder: str | os.PathLike) -> Dataset:
     man_path = folder / "manifest.csv"
     try:
         man = pd.read_csv(man_path, dtype={"recording": str, "subject": str, "source": str,
-                                           "execution": str},
+                                           "execution": str, "side": str, "mirrored": str},
                           keep_default_na=False)
     except FileNotFoundError:
         raise ValueError(f"{man_path}: missing") from None
@@ -277,7 +309,9 @@ def load(folder: str | os.PathLike) -> Dataset:
         correct = _correct(getattr(row, "correct", ""), man_path, row.recording)
         recs.append(Recording(str(row.recording), rot, seg, str(row.subject),
                               float(row.frame_rate), str(row.source), truth, signal, label,
-                              correct, held, str(getattr(row, "execution", "") or "")))
+                              correct, held, str(getattr(row, "execution", "") or ""),
+                              str(getattr(row, "side", "") or ""),
+                              str(getattr(row, "mirrored", "")).lower() == "true"))
     try:
         return Dataset(str(meta["action"]), tuple(meta["joint_names"]),
                        tuple(meta["segment_names"]), tuple(recs),
@@ -285,7 +319,9 @@ def load(folder: str | os.PathLike) -> Dataset:
                        tuple((str(a), str(b)) for a, b in meta.get("excluded", [])),
                        tuple(Channel.from_dict(c, str(meta_path))
                              for c in meta.get("channels") or ()),
-                       bool(meta.get("rest_relative", True)))
+                       bool(meta.get("rest_relative", True)),
+                       Reflection.from_dict(meta["mirror"], meta["joint_names"],
+                                            str(meta_path)) if meta.get("mirror") else None)
     except ValueError as exc:
         raise ValueError(f"{folder}: {exc}") from None
 

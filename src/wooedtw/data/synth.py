@@ -34,6 +34,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from ..settings import Settings
+from .mirroring import stated_reflection
 from .recording import Dataset, Recording
 from .rotations import fill_gaps, relative_to_first, to_wxyz
 from .skeleton import JOINTS, SQUAT_SEGMENTS
@@ -399,4 +400,5 @@ def generate(cfg: SquatConfig | None = None, progress=None,
                                   correct=label))
             if progress is not None:
                 progress(len(recs), total)
-    return Dataset("squat", JOINTS, SQUAT_SEGMENTS, tuple(recs))
+    return Dataset("squat", JOINTS, SQUAT_SEGMENTS, tuple(recs),
+                   reflection=stated_reflection("synthetic", JOINTS))

@@ -23,7 +23,6 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from ..data.recording import Dataset
-from ..data.segmenting import mirror_name
 from .repetition_features import FeatureMaker, align_repetition, default_axis_names
 from .template import Template
 
@@ -32,9 +31,12 @@ C_GRID = (0.01, 0.1, 1.0)
 MOVES_DEG = 5.0
 
 
-def _side(joint: str, mirrored: bool) -> str:
+def _side(template: Template, joint: str, mirrored: bool) -> str:
     """A joint's name on the side the person used (midline joints keep theirs)."""
-    return (mirror_name(joint) or joint) if mirrored else joint
+    if not mirrored:
+        return joint
+    names = template.joint_names
+    return names[template.mirror_rule().order()[names.index(joint)]]
 
 
 @dataclass(frozen=True)
@@ -224,7 +226,7 @@ class Assessor:
                 break
             c = int(axis[s, j])
             d = float(dev[s, j, c])
-            joint = _side(t.joint_names[j], mirrored)
+            joint = _side(t, t.joint_names[j], mirrored)
             moves = float(profile[s, j, c])
             word = self.axis_names[c]
             if abs(moves) >= MOVES_DEG:

@@ -39,7 +39,7 @@ from ..data.skeleton import JOINTS
 from ..dtw.batch import prefix_length
 from ..dtw.labels import transfer_labels
 from ..dtw.online import OnlineAligner
-from .template import Template, mirror_order, mirrored, relative, rest_pose
+from .template import Template, relative, rest_pose
 
 #: Share of a joint's frames that may be missing before it is left out of a repetition.
 MOST_MISSING = 0.5
@@ -102,11 +102,11 @@ def align_repetition(template: Template, frames: np.ndarray, missing: np.ndarray
         used = np.asarray(missing).mean(axis=0) <= MOST_MISSING
     weights = np.ones(k) if uniform else np.asarray(template.weights, dtype=np.float64)
     stops = {p: prefix_length(len(frames), p, minimum=1) for p in prefixes}
-    order = mirror_order(template.joint_names)
+    order = template.mirror_rule().order()
     best = None
     sides = [False, True] if template.mirror else [False]
     for mirror in sides:
-        x = mirrored(frames, template.joint_names) if mirror else frames
+        x = template.mirrored(frames) if mirror else frames
         u = used[order] if mirror else used
         held = None
         if missing is not None:

@@ -21,13 +21,10 @@ import numpy as np
 from .._checks import as_rotations, as_weights
 from ..data.channels import Channel, rotation_channels
 from ..data.features import TurningStream, lag_frames, turning
+from ..data.mirroring import LEGACY_AXIS, Reflection
 from ..data.recording import Dataset
-from ..data.segmenting import mirror_name
 from ..dtw.spring import subsequence
 
-#: Quaternion signs of a joint's mirror image: UI-PRMD's mirror copies are (Y, X, Z) ->
-#: (Y, -X, -Z) in YXZ joint angles, which is (w, x, y, z) -> (w, -x, y, -z).
-MIRROR_SIGNS = np.array([1.0, -1.0, 1.0, -1.0])
 #: Multiplying a unit quaternion (w, x, y, z) by this gives its conjugate, the inverse.
 CONJUGATE = np.array([1.0, -1.0, -1.0, -1.0])
 
@@ -50,20 +47,6 @@ def relative(rest: np.ndarray, frames: np.ndarray) -> np.ndarray:
     w, x, y, z = (q[..., i] for i in range(4))
     return np.stack([a * w - b * x - c * y - e * z, a * x + b * w + c * z - e * y,
                      a * y - b * z + c * w + e * x, a * z + b * y - c * x + e * w], axis=-1)
-
-
-def mirror_order(joint_names: Sequence[str]) -> np.ndarray:
-    """For each joint, the index of its mirror (Left <-> Right, l_ <-> r_); itself if the
-    selection has no mirror (midline joints, or one side kept of an exact mirror copy)."""
-    names = list(joint_names)
-    return np.array([names.index(mirror_name(n)) if mirror_name(n) in names else k
-                     for k, n in enumerate(names)])
-
-
-def mirrored(frames: np.ndarray, joint_names: Sequence[str]) -> np.ndarray:
-    """The same movement done with the other side: joints swapped with their mirror and
-    each rotation reflected (`MIRROR_SIGNS`)."""
-    return np.asarray(frames)[..., mirror_order(joint_names), :] * MIRROR_SIGNS
 
 
 def _unit(x, name: str, ndim: int) -> np.ndarray:
@@ -119,6 +102,10 @@ class Template:
     channels : tuple of Channel
         What each of the K columns is (`wooedtw.data.channels`: rotation, vector, angular
         rate, with its scale); empty: every column is a joint's rotation.
+    reflection : Reflection, optional
+        How the joints mirror (`wooedtw.data.mirroring`; the data set's, see
+        `Dataset.mirror`); None: the rule before 0.4, every joint's y axis, which a
+        templates file written then implies.
     """
 
     action: str
@@ -139,6 +126,7 @@ class Template:
     rest_relative: bool = True
     execution: str = ""
     channels: tuple = ()
+    reflection: Reflection | None = None
 
     def __post_init__(self):
         k = len(self.joint_names)
@@ -183,6 +171,8 @@ class Template:
                                                   and self.onset_factor > 0):
             raise ValueError(f"template {self.action!r}: onset_factor must be > 0, got "
                              f"{self.onset_factor}")
+        if self.reflection is not None and self.reflection.joint_names != self.joint_names:
+            raise ValueError(f"{name}: the reflection's joints are not the template's")
         if self.rest is None:
             first = np.flatnonzero(np.asarray(self.segments) == self.segments[0])
             object.__setattr__(self, "rest", rest_pose(self.reference[first]))
@@ -195,6 +185,15 @@ class Template:
         """The channels, rotations named by the joints where none are given."""
         return self.channels or rotation_channels(self.joint_names)
 
+    def mirror_rule(self) -> Reflection:
+        """`reflection`, or the rule before 0.4 where the template has none."""
+        return self.reflection or Reflection.of(
+            self.joint_names, LEGACY_AXIS, "before 0.4: every joint's y axis")
+
+    def mirrored(self, frames: np.ndarray) -> np.ndarray:
+        """Frames (..., K, 4) as the other side would show them (`mirror_rule`)."""
+        return self.mirror_rule().apply(frames)
+
     def compared(self, rest: np.ndarray, frames: np.ndarray) -> np.ndarray:
         """Frames as this template compares them: relative to `rest` if `rest_relative`,
         else as they are."""
@@ -206,9 +205,8 @@ class Template:
         out = [("as recorded", self.compared(self.rest, self.reference), self.rest,
                 self.weights)]
         if self.mirror:
-            order = mirror_order(self.joint_names)
-            ref = mirrored(self.reference, self.joint_names)
-            rest = mirrored(self.rest, self.joint_names)
+            order = self.mirror_rule().order()
+            ref, rest = self.mirrored(self.reference), self.mirrored(self.rest)
             out.append(("mirrored", self.compared(rest, ref), rest, self.weights[order]))
         return out
 
@@ -243,7 +241,7 @@ class Template:
                 continue
             tw = np.asarray(self.turning_weights, dtype=np.float64)
             if side == "mirrored":
-                order = mirror_order(self.joint_names)
+                order = self.mirror_rule().order()
                 tw = tw[np.concatenate([order, order + k])]
             out.append((self.with_turning(ref), tw))
         return out
@@ -259,6 +257,8 @@ class Template:
             extra["execution"] = self.execution
         if self.channels:
             extra["channels"] = [c.as_dict() for c in self.channels]
+        if self.reflection is not None:
+            extra["mirror_axes"] = self.reflection.as_dict()
         return {**extra, "action": self.action, "reference_id": self.reference_id,
                 "segment_names": list(self.segment_names),
                 "frame_rate": self.frame_rate, "path_weighting": self.path_weighting,
@@ -286,7 +286,9 @@ class Template:
                     if d.get("turning") else None,
                     float(d["onset_factor"]) if d.get("onset_factor") is not None else None,
                     bool(d.get("rest_relative", True)), str(d.get("execution", "")),
-                    tuple(Channel.from_dict(c, where) for c in d.get("channels") or ()))
+                    tuple(Channel.from_dict(c, where) for c in d.get("channels") or ()),
+                    Reflection.from_dict(d["mirror_axes"], joint_names, where)
+                    if d.get("mirror_axes") else None)
         except (KeyError, TypeError) as exc:
             raise ValueError(f"{where}: template is missing or has a bad {exc}") from None
         except ValueError as exc:  # the template's checks name it
@@ -315,7 +317,8 @@ def make_template(ds: Dataset, reference_id: str, weights, training_ids: Sequenc
                  turning_weights=None if turning_weights is None else
                  np.asarray(turning_weights, dtype=np.float64),
                  rest_relative=ds.rest_relative, execution=ref.execution,
-                 channels=tuple(ds.channels))
+                 channels=tuple(ds.channels),
+                 reflection=ds.mirror() if mirror else ds.reflection)
     costs = [best_match_cost(t, ds[rid]) for rid in training_ids if rid != reference_id]
     return replace(t, cost_scale=float(np.median(costs)) if costs else 1.0)
 

@@ -117,7 +117,8 @@ def _template(ds: Dataset, reference: str, weights: FoldWeights, mirror: bool,
     ref = ds[reference]
     return Template(action, ref.rotations, np.asarray(ref.segments), tuple(ds.segment_names),
                     tuple(ds.joint_names), np.asarray(weights.values, dtype=np.float64),
-                    ref.frame_rate, reference, weights.path_weighting, mirror)
+                    ref.frame_rate, reference, weights.path_weighting, mirror,
+                    reflection=ds.mirror() if mirror else None)
 
 
 def _rows(table: pd.DataFrame, method: str, reps: Sequence[_Rep], p: np.ndarray,
@@ -230,7 +231,7 @@ def _curves(feedback: pd.DataFrame, reps, assessors, cfg: AssessmentConfig) -> p
         al = align_repetition(t, by_id[rid].frames, by_id[rid].missing)
         maker = a._maker
         path = al.paths[1.0]
-        j = t.joint_names.index(_side(line.joint, al.mirrored))
+        j = t.joint_names.index(_side(t, line.joint, al.mirrored))
         c = list(a.axis_names).index(line.axis)
         mine = rotvec_deg(maker.relative_input(al.frames, path)[:, j])[:, c]
         matched = np.empty(len(al.frames), dtype=np.int64)

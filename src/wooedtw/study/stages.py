@@ -9,6 +9,7 @@ from __future__ import annotations
 import json
 import sys
 from collections.abc import Mapping, Sequence
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -18,7 +19,9 @@ from ..data import features as data_features
 from ..data import ingest, physio_imu, synth
 from ..data.files import atomic_write_csv, atomic_write_text
 from ..data.imu import ImuRepresentation
+from ..data.mirroring import Reflection
 from ..data.recording import Dataset, load, save
+from ..data.sides import to_one_side
 from ..data.skeleton import SQUAT_SEGMENTS
 from ..dtw.alignment import align, local_cost
 from ..dtw.batch import prefix_length
@@ -88,11 +91,31 @@ def make_dataset(source: Mapping, out) -> Dataset:
                                int(source.get("max_gap", 30)))
     else:
         raise ValueError(f"source: unknown kind {kind!r} (synthetic, ui-prmd, bvh, table)")
+    if source.get("mirror_axes"):
+        ds = replace(ds, reflection=Reflection.of(
+            ds.joint_names, source["mirror_axes"], f"stated in actions.{name}.mirror_axes"))
+    if source.get("one_side"):
+        ds = one_side(ds, name)
     for key, settings in dict(source.get("features") or {}).items():
         if key != "turning":
             raise ValueError(f"features: unknown feature {key!r} (known: turning)")
         ds = data_features.with_turning(ds, **dict(settings or {}))
     save(ds, out)
+    return ds
+
+
+def one_side(ds: Dataset, name: str) -> Dataset:
+    """`wooedtw.data.sides.to_one_side`, each recording's side said in the log."""
+    ds, table = to_one_side(ds)
+    say(ds.mirror().describe())
+    flipped = table[table["mirrored"]]
+    who = flipped["subject"].value_counts().sort_index()
+    say(f"{name}: leading side from {table['pair'].iloc[0]}: {len(table) - len(flipped)} "
+        f"recordings kept as recorded, {len(flipped)} mirrored "
+        f"({', '.join(f'{s} x{n}' for s, n in who.items()) or 'none'})")
+    for row in table.itertuples():
+        say(f"{name}: {row.recording}: {row.side} side leads ({row.left_deg:.0f} / "
+            f"{row.right_deg:.0f} deg){', mirrored' if row.mirrored else ''}")
     return ds
 
 
