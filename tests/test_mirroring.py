@@ -237,3 +237,57 @@ def test_the_leading_side_is_found_and_brought_to_one_side():
     for r in one.recordings:
         np.testing.assert_allclose(np.abs(np.einsum("tkc,tkc->tk", r.rotations,
                                                      again[r.id].rotations)), 1, atol=1e-9)
+
+
+@needs_uiprmd
+@pytest.mark.parametrize("movement, joint, motion", [
+    ("m07", "Head", "sideways tilt"),   # the issue's "56 deg of flexion" was a tilt
+    ("m07", "Right shoulder", "abduction"),
+    ("m03", "Right femur", "flexion"),
+])
+def test_uiprmd_motion_words_follow_the_markers(movement, joint, motion):
+    """On a sample of recordings, the marker angle of the motion (head tilt from the
+    left and right head markers, arm abduction from shoulder to elbow in the frontal
+    plane, thigh flexion from hip to knee in the sagittal plane) follows the rotation
+    component that `motion_words` gives that name."""
+    from wooedtw.data.ingest import PLUGIN_GAIT_MARKERS as M
+    from wooedtw.data.ingest import SegmentSignal
+    from wooedtw.data.mirroring import motion_words
+    from wooedtw.live.repetition_features import AXES_UIPRMD
+    from wooedtw.live.template import relative
+    from wooedtw.study.animate import uiprmd_positions
+
+    kw = {"signal": SegmentSignal(angle="Right shoulder", component="X", direction="rise",
+                                  side="either")} if movement == "m07" else {}
+    joints = ("Pelvis", "Head", "Thorax", "Right shoulder", "Right femur")
+    ds = read_uiprmd(UIPRMD, UIPRMDOptions(movement=movement, joints=joints, **kw))
+    k = joints.index(joint)
+    words = motion_words(ds.mirror(), AXES_UIPRMD)[k]
+    named = words.index(motion)
+
+    def at(pos, *names):
+        return pos[:, [M.index(n) for n in names]].mean(axis=1)
+
+    best = []
+    for r in ds.recordings[::6]:
+        pos = uiprmd_positions(UIPRMD, r, ds.joint_names)
+        lat = at(pos, "LASI") - at(pos, "RASI")
+        lat[:, 2] = 0
+        lat /= np.linalg.norm(lat, axis=1, keepdims=True)
+        fwd = np.cross(lat, [0.0, 0.0, 1.0])
+
+        plane, (tip, base) = {  # which marker vector, in which plane
+            "Head": (lat, (("LFHD", "LBHD"), ("RFHD", "RBHD"))),
+            "Right shoulder": (lat, (("RELB",), ("RSHO",))),
+            "Right femur": (fwd, (("RKNE",), ("RASI", "RPSI"))),
+        }[joint]
+        v = at(pos, *tip) - at(pos, *base)
+        signal = np.degrees(np.arctan2((v * plane).sum(1), v[:, 2]))
+        if np.std(signal) < 2:  # the motion not done in this recording
+            continue
+        q = relative(rest_pose(r.rotations[:30]), r.rotations)[:, k]
+        rv = from_wxyz(q).as_rotvec()
+        best.append(int(np.argmax([abs(np.corrcoef(signal, rv[:, c])[0, 1])
+                                   for c in range(3)])))
+    assert len(best) >= 1
+    assert np.mean(np.array(best) == named) >= 0.5, (words, best)

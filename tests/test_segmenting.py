@@ -356,3 +356,21 @@ def test_workflow_checks_the_signal_before_any_job(tmp_path):
     assert res.returncode != 0
     assert "actions.raise: signal: name exactly one of markers, distance or angle" in (
         res.stderr + res.stdout)
+
+
+def test_info_lists_what_moves_per_side(tmp_path, capsys):
+    """The made-up leg raises move the ankles' heights (about 850 mm) and nothing else
+    much: `wooedtw info FOLDER --movement` lists them first, with their sides."""
+    _write_uiprmd(tmp_path, _leg_raises(), False)
+    table = ingest.what_moves(tmp_path, "m06")
+    markers = table[table.kind == "marker"]
+    top = markers.head(2)
+    assert set(top.name) == {"RANK", "LANK"} and set(top.component) == {"z"}
+    assert set(top.side) == {"left", "right"} and (top.range_p90 > 700).all()
+    assert (top.range_median < top.range_p90).all()  # half the subjects use each leg
+    assert markers.iloc[2].range_p90 < 10  # the rest only noise
+    assert table[(table.kind == "marker") & (table.name == "C7")].side.iloc[0] == "midline"
+    assert cli(["info", str(tmp_path), "--movement", "m06", "--top", "3"]) == 0
+    out = capsys.readouterr().out
+    assert "markers of m06 that move most" in out and "LANK" in out
+    assert cli(["info", str(tmp_path), "--movement", "m02"]) == 2  # no such files

@@ -208,8 +208,14 @@ def _parser() -> argparse.ArgumentParser:
                     help="degrees from the matched reference frame that turn a joint red")
     an.add_argument("--fps", type=float, default=20.0, help="frames per second of the GIF")
 
-    i = sub.add_parser("info", help="recordings, subjects, frames, segment shares")
-    i.add_argument("dataset", type=Path)
+    i = sub.add_parser("info", help="recordings, subjects, frames, segment shares; or, for "
+                       "a UI-PRMD folder and --movement, what moves")
+    i.add_argument("dataset", type=Path, help="a data set folder, or a UI-PRMD folder with "
+                   "--movement")
+    i.add_argument("--movement", default=None, help="with a UI-PRMD folder: list the range "
+                   "of every marker axis and angle component of this movement, per side")
+    i.add_argument("--sensor", default="vicon", help="with --movement: vicon or kinect")
+    i.add_argument("--top", type=int, default=15, help="with --movement: rows per kind")
     i.add_argument("--ranges", action="store_true", help="also per-joint motion ranges")
     i.add_argument("--segments", type=Path, metavar="PNG",
                    help="draw the segment signal of a sample of recordings with its segments "
@@ -401,6 +407,20 @@ def _info(args) -> int:
     from .data.info import joint_ranges, summary
     from .data.recording import load
 
+    if args.movement:
+        from .data.ingest import what_moves
+        from .study.stages import _progress
+
+        if args.top < 1:
+            raise ValueError(f"--top: must be at least 1, got {args.top}")
+        table = what_moves(args.dataset, args.movement, args.sensor,
+                           progress=_progress("read"))
+        for kind, part in table.groupby("kind", sort=False):
+            print(f"{kind}s of {args.movement} that move most (median range over "
+                  f"recordings):")
+            print(part.head(args.top).drop(columns="kind").to_string(
+                index=False, float_format="%.1f"))
+        return 0
     ds = load(args.dataset)
     for key, value in summary(ds).items():
         print(f"{key:<40} {value}")

@@ -89,12 +89,17 @@ class Reflection:
         each mirrors as a midline joint).
     source : str
         Where the axes come from ("stated: ...", "estimated from ...").
+    vertical : str
+        The axis of the joint frames that points up (along the body) at rest, where the
+        source states one ("" if not): with the mirror axis it names a joint's motions
+        (`motion_words`).
     """
 
     joint_names: tuple[str, ...]
     axes: tuple[str, ...]
     unpaired: tuple[str, ...] = ()
     source: str = ""
+    vertical: str = ""
 
     def __post_init__(self):
         if len(self.axes) != len(self.joint_names):
@@ -103,6 +108,8 @@ class Reflection:
         bad = [a for a in self.axes if a not in AXES]
         if bad:
             raise ValueError(f"mirror axes: {bad[0]!r} is not one of {', '.join(AXES)}")
+        if self.vertical not in ("", "x", "y", "z"):
+            raise ValueError(f"mirror axes: vertical must be x, y or z, got {self.vertical!r}")
         stray = [j for j in self.unpaired if j not in self.joint_names]
         if stray:
             raise ValueError(f"mirror axes: unpaired joint {stray[0]!r} is not a joint")
@@ -114,16 +121,18 @@ class Reflection:
 
     @classmethod
     def of(cls, joint_names: Sequence[str], axes: Mapping[str, str] | str,
-           source: str = "", unpaired: Sequence[str] = ()) -> Reflection:
+           source: str = "", unpaired: Sequence[str] = (), vertical: str = ""
+           ) -> Reflection:
         """From a table joint -> axis (every joint named) or one axis for all joints."""
         names = tuple(joint_names)
         if isinstance(axes, str):
-            return cls(names, (axes,) * len(names), tuple(unpaired), source)
+            return cls(names, (axes,) * len(names), tuple(unpaired), source, vertical)
         missing = [n for n in names if n not in axes]
         if missing:
             raise ValueError(f"mirror axes: no axis for joint {missing[0]!r} "
                              f"({len(missing)} of {len(names)} joints have none)")
-        return cls(names, tuple(str(axes[n]) for n in names), tuple(unpaired), source)
+        return cls(names, tuple(str(axes[n]) for n in names), tuple(unpaired), source,
+                   vertical)
 
     def order(self) -> np.ndarray:
         """For each joint, the index of the joint whose rotation it takes when mirrored."""
@@ -146,17 +155,18 @@ class Reflection:
         table = dict(zip(self.joint_names, self.axes, strict=True))
         names = tuple(joint_names)
         return Reflection.of(names, table, self.source,
-                             [j for j in self.unpaired if j in names])
+                             [j for j in self.unpaired if j in names], self.vertical)
 
     def as_dict(self) -> dict:
         return {"axes": dict(zip(self.joint_names, self.axes, strict=True)),
-                "unpaired": list(self.unpaired), "source": self.source}
+                "unpaired": list(self.unpaired), "source": self.source,
+                "vertical": self.vertical}
 
     @classmethod
     def from_dict(cls, d: Mapping, joint_names: Sequence[str], where: str) -> Reflection:
         try:
             return cls.of(joint_names, dict(d["axes"]), str(d.get("source", "")),
-                          tuple(d.get("unpaired", ())))
+                          tuple(d.get("unpaired", ())), str(d.get("vertical", "")))
         except (KeyError, TypeError, AttributeError):
             raise ValueError(f"{where}: mirror: expected {{axes: {{joint: axis}}, ...}}"
                              ) from None
@@ -299,11 +309,12 @@ def stated_reflection(source: str, joint_names: Sequence[str]) -> Reflection:
     names = tuple(joint_names)
     if source == "ui-prmd":
         return Reflection.of(names, UIPRMD_VICON_AXES, "estimated for UI-PRMD Vicon angles",
-                             [j for j in UIPRMD_VICON_UNPAIRED if j in names])
+                             [j for j in UIPRMD_VICON_UNPAIRED if j in names], vertical="z")
     if source == "ui-prmd-kinect":
         return Reflection.of(names, UIPRMD_KINECT_AXES, "estimated for UI-PRMD Kinect")
     if source == "synthetic":
-        return Reflection.of(names, SQUAT_AXES, "stated: x to the right in every frame")
+        return Reflection.of(names, SQUAT_AXES, "stated: x to the right in every frame",
+                             vertical="y")
     raise ValueError(f"mirror: no stated reflection for source {source!r}")
 
 
@@ -321,3 +332,24 @@ def side_of(name: str, names: Sequence[str]) -> str | None:
                     _swap(name, a, b, prefix) == other:
                 return "right"
     return None
+
+
+def motion_words(reflection: Reflection, plain: Sequence[str]) -> tuple[tuple[str, ...], ...]:
+    """Per joint, the motions its x, y, z rotation components are.
+
+    A joint that reflects in axis a flexes about a (a sagittal motion is its own mirror
+    image); with the source's `Reflection.vertical` axis the motion about it is a
+    rotation and the third one abduction (sideways tilt for a midline joint: head,
+    trunk, pelvis). Joints whose sides share their values (``none``, Plug-in Gait style)
+    and sources that state no vertical axis keep `plain`, the source's own words."""
+    order = reflection.order()
+    out = []
+    for k, axis in enumerate(reflection.axes):
+        up = reflection.vertical
+        if axis == "none" or not up or up == axis:
+            out.append(tuple(plain))
+            continue
+        side = "abduction" if order[k] != k else "sideways tilt"
+        words = {axis: "flexion", up: "rotation"}
+        out.append(tuple(words.get(c, side) for c in "xyz"))
+    return tuple(out)

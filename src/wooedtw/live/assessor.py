@@ -22,6 +22,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from ..data.mirroring import motion_words
 from ..data.recording import Dataset
 from .repetition_features import FeatureMaker, align_repetition, default_axis_names
 from .template import Template
@@ -45,14 +46,16 @@ class Deviation:
 
     joint: str
     segment: str
-    axis: str
+    axis: str  #: the rotation component, by the assessor's `axis_names`
     degrees: float  #: the repetition's mean departure from the reference (signed)
     z: float  #: against training subjects' correct repetitions
     text: str
+    motion: str = ""  #: what that component is for this joint (`motion_words`)
 
     def as_dict(self) -> dict:
         return {"joint": self.joint, "segment": self.segment, "axis": self.axis,
-                "degrees": round(self.degrees, 1), "z": round(self.z, 2), "text": self.text}
+                "motion": self.motion or self.axis, "degrees": round(self.degrees, 1),
+                "z": round(self.z, 2), "text": self.text}
 
 
 @dataclass(frozen=True)
@@ -203,9 +206,20 @@ class Assessor:
         return self.verdict(feats[1.0], al.mirrored, n_feedback)
 
     def verdict(self, x: np.ndarray, mirrored: bool = False, n_feedback: int = 3) -> Verdict:
+        """The verdict; its feedback lines say what to correct when the repetition is
+        judged incorrect, and are worded as notes ("note: ...") when it is judged
+        correct."""
         p = float(self.model.probability(x))
-        return Verdict(p < self.cutoff, p, tuple(self.feedback(x, mirrored, n_feedback)),
-                       mirrored)
+        ok = p < self.cutoff
+        lines = self.feedback(x, mirrored, n_feedback)
+        if ok:
+            lines = [replace(d, text=f"note: {d.text}") for d in lines]
+        return Verdict(ok, p, tuple(lines), mirrored)
+
+    @property
+    def motions(self) -> tuple[tuple[str, ...], ...]:
+        """Per joint, the words of its x, y, z components (`motion_words`)."""
+        return motion_words(self.template.mirror_rule(), self.axis_names)
 
     def feedback(self, x: np.ndarray, mirrored: bool = False, n: int = 3) -> list[Deviation]:
         """The `n` (joint, segment) pairs whose deviation stands out most from correct
@@ -228,7 +242,7 @@ class Assessor:
             d = float(dev[s, j, c])
             joint = _side(t, t.joint_names[j], mirrored)
             moves = float(profile[s, j, c])
-            word = self.axis_names[c]
+            word = self.motions[j][c]
             if abs(moves) >= MOVES_DEG:
                 how = "more" if np.sign(d) == np.sign(moves) else "less"
                 text = f"{joint}, {t.segment_names[s]}: {abs(d):.0f} deg {how} {word} than " \
@@ -236,7 +250,8 @@ class Assessor:
             else:
                 text = (f"{joint}, {t.segment_names[s]}: {abs(d):.0f} deg of {word} "
                         f"({'+' if d > 0 else '-'}) where the reference holds still")
-            out.append(Deviation(joint, t.segment_names[s], word, d, float(zz[s, j]), text))
+            out.append(Deviation(joint, t.segment_names[s], self.axis_names[c], d,
+                                 float(zz[s, j]), text, word))
         return out
 
     def as_dict(self) -> dict:
