@@ -41,9 +41,9 @@ def _parser() -> argparse.ArgumentParser:
 
     g = sub.add_parser("ingest", help="read real recordings into a data set")
     g.add_argument("--format", required=True,
-                   choices=["ui-prmd", "bvh", "table", "physio-imu", "imu-table"])
-    g.add_argument("source", type=Path, help="UI-PRMD folder, BVH folder, table file, "
-                                             "physio-imu folder or IMU table (CSV, Parquet)")
+                   choices=["ui-prmd", "c3d", "bvh", "table", "physio-imu", "imu-table"])
+    g.add_argument("source", type=Path, help="UI-PRMD folder, C3D folder, BVH folder, table "
+                   "file, physio-imu folder or IMU table (CSV, Parquet)")
     g.add_argument("out", type=Path, help="data set folder to write")
     g.add_argument("--movement", default="m01", help="UI-PRMD movement (m01 ... m10)")
     g.add_argument("--joints", nargs="+", help="joints to keep, by name, in this order")
@@ -52,8 +52,15 @@ def _parser() -> argparse.ArgumentParser:
     g.add_argument("--frame-rate", type=float, help="frames per second (ui-prmd, table)")
     g.add_argument("--max-gap", type=int, default=30, help="longest gap filled (frames)")
     g.add_argument("--signal", type=_kv, action="append", default=[], metavar="KEY=VALUE",
-                   help="segment signal setting (ui-prmd), e.g. markers='[\"RANK\"]', "
+                   help="segment signal setting (ui-prmd, c3d), e.g. markers='[\"RANK\"]', "
                         "side=either, preset=pelvis; default: the pelvis preset")
+    g.add_argument("--vectors", nargs="+", default=[],
+                   help="c3d: markers to align on as vector channels (relative to --origin)")
+    g.add_argument("--origin", nargs="+", default=[],
+                   help="c3d: markers whose mean each --vectors marker is taken from")
+    g.add_argument("--one-side", action="store_true",
+                   help="mirror the recordings of the less common leading side (a movement "
+                        "done with either limb); each recording's side goes in the manifest")
     g.add_argument("--min-share", type=float, default=1.0,
                    help="share of recordings that must be segmented (ui-prmd; default 1)")
     g.add_argument("--sensor", choices=["vicon", "kinect"], default="vicon",
@@ -268,6 +275,15 @@ def _ingest(args) -> int:
                                 progress=_progress("ingest"), report=say)
     elif args.format in ("physio-imu", "imu-table"):
         return _ingest_imu(args)
+    elif args.format == "c3d":
+        from .data.c3d_files import read_c3d_folder
+
+        ds = read_c3d_folder(args.source, args.action or "action", segments,
+                             ingest.SegmentSignal.from_dict(dict(args.signal)),
+                             joints=args.joints or (), vectors=args.vectors,
+                             origin=args.origin, max_gap=args.max_gap,
+                             min_share=args.min_share, progress=_progress("ingest"),
+                             report=say)
     elif args.format == "bvh":
         ds = ingest.read_bvh_folder(args.source, args.action or "action", segments,
                                     joints=args.joints)
@@ -276,6 +292,10 @@ def _ingest(args) -> int:
             raise ValueError("--frame-rate: required for --format table")
         ds = ingest.read_table(args.source, args.action or "action", segments,
                                args.frame_rate, args.max_gap)
+    if args.one_side:
+        from .study.stages import one_side
+
+        ds = one_side(ds, ds.action)
     save(ds, args.out)
     print(f"wrote {args.out}: {len(ds)} recordings of {len(ds.subjects)} subjects")
     return 0

@@ -147,6 +147,7 @@ properties:
           oneOf:
             - {type: string, enum: [x, y, z, none]}
             - {type: object, additionalProperties: {type: string, enum: [x, y, z, none]}}
+          default: {}
         one_side:
           type: boolean
           description: A one-sided movement done with either limb - the recordings of the less common leading side are mirrored, so each meets a reference of its own side (wooedtw.data.sides; the side of every recording in the data set's manifest and the log).

@@ -304,10 +304,27 @@ def read_uiprmd(folder: str | Path, options: UIPRMDOptions | None = None,
         read.append((rid, subject, path, pos_path, q, signals, held, not inc))
         if progress is not None:
             progress(count, len(files))
+    recs, excluded, direction = segment_read(read, sig, sides, opt.frame_rate, opt.phase_rule,
+                                             opt.min_share, action, report)
+    label = f"{sig.describe()}{' or its mirror' if len(sides) == 2 else ''}, {direction}s"
+    mirror = stated_reflection("ui-prmd" if opt.sensor == "vicon" else "ui-prmd-kinect",
+                               opt.joints)
+    return Dataset(UIPRMD_ACTIONS.get(opt.movement, opt.movement), tuple(opt.joints),
+                   tuple(opt.segment_names), tuple(recs), signal=label, excluded=excluded,
+                   reflection=mirror)
+
+
+def segment_read(read, sig: SegmentSignal, sides, frame_rate: float, rule: PhaseRule,
+                 min_share: float, action: str, report=None):
+    """Recordings with segments from their signal, for the readers of marker and angle
+    files (UI-PRMD, C3D): `read` holds per recording (id, subject, angle file, position
+    file, rotations, [signal per side], held mask, correct). Side 'either' takes the side
+    that moves further; direction 'auto' one direction for the whole data set. Returns
+    (recordings, excluded, direction); too many refusals raise (`min_share`)."""
     direction = sig.direction
     if direction == "auto":  # one direction for the whole data set, never per recording
-        direction = choose_direction([_livelier(r[5], opt) for r in read], opt.frame_rate,
-                                     opt.phase_rule)
+        direction = choose_direction([_livelier(r[5], frame_rate, rule) for r in read],
+                                     frame_rate, rule)
         if report is not None:
             report(f"{action}: segment signal {sig.describe()}: direction auto chose "
                    f"{direction}s")
@@ -315,27 +332,22 @@ def read_uiprmd(folder: str | Path, options: UIPRMDOptions | None = None,
     for rid, subject, path, pos_path, q, signals, held, correct in read:
         k = 0
         if len(signals) == 2:  # side 'either': the side that moves further
-            moved = [np.nan_to_num(excursion(s, opt.frame_rate, opt.phase_rule, direction),
-                                   nan=-np.inf) for s in signals]
+            moved = [np.nan_to_num(excursion(x, frame_rate, rule, direction), nan=-np.inf)
+                     for x in signals]
             k = int(moved[1] > moved[0])
         source = pos_path if sides[k].kind != "angle" else path
         try:
-            seg = phases_from_signal(signals[k], opt.frame_rate, opt.phase_rule,
-                                     str(source), direction, sig.smallest_range, sig.unit)
+            seg = phases_from_signal(signals[k], frame_rate, rule, str(source), direction,
+                                     sig.smallest_range, sig.unit)
         except SegmentationError as exc:
             refused.append((rid, exc))
             continue
-        recs.append(Recording(rid, q, seg, subject, opt.frame_rate, path.name,
+        recs.append(Recording(rid, q, seg, subject, frame_rate, Path(path).name,
                               signal=signals[k],
                               signal_label=f"{sides[k].describe()} ({sig.unit})",
                               correct=correct, missing=held if held.any() else None))
-    excluded = _refusals(action, sig, direction, refused, len(read), opt.min_share, report)
-    label = f"{sig.describe()}{' or its mirror' if len(sides) == 2 else ''}, {direction}s"
-    mirror = stated_reflection("ui-prmd" if opt.sensor == "vicon" else "ui-prmd-kinect",
-                               opt.joints)
-    return Dataset(UIPRMD_ACTIONS.get(opt.movement, opt.movement), tuple(opt.joints),
-                   tuple(opt.segment_names), tuple(recs), signal=label, excluded=excluded,
-                   reflection=mirror)
+    excluded = _refusals(action, sig, direction, refused, len(read), min_share, report)
+    return recs, excluded, direction
 
 
 def angle_frames(raw, cols, path) -> slice:
@@ -373,12 +385,11 @@ def _uiprmd_rotations(raw, pos, cols, opt: UIPRMDOptions, path, report=None):
     return q, held, raw, pos
 
 
-def _livelier(signals, opt):
+def _livelier(signals, frame_rate: float, rule: PhaseRule):
     """Of a recording's signals (one per side), the one that moves more either way."""
     def moved(x):
-        return np.nan_to_num(excursion(x, opt.frame_rate, opt.phase_rule, "rise")
-                             + excursion(x, opt.frame_rate, opt.phase_rule, "drop"),
-                             nan=-np.inf)
+        return np.nan_to_num(excursion(x, frame_rate, rule, "rise")
+                             + excursion(x, frame_rate, rule, "drop"), nan=-np.inf)
 
     return max(signals, key=moved)
 

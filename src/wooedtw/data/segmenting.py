@@ -81,7 +81,7 @@ class SegmentationError(ValueError):
         self.excursion = excursion
 
 
-_MARKER = re.compile(r"^[LR][A-Z0-9]+$")
+_MARKER = re.compile(r"^[LR][A-Z0-9]")  # LTOE, LKneeAngles (not Root, LowerBack)
 _SIDES = (("Left ", "Right "), ("Right ", "Left "), ("l_", "r_"), ("r_", "l_"))
 
 
