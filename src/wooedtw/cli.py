@@ -41,9 +41,10 @@ def _parser() -> argparse.ArgumentParser:
 
     g = sub.add_parser("ingest", help="read real recordings into a data set")
     g.add_argument("--format", required=True,
-                   choices=["ui-prmd", "c3d", "bvh", "table", "physio-imu", "imu-table"])
-    g.add_argument("source", type=Path, help="UI-PRMD folder, C3D folder, BVH folder, table "
-                   "file, physio-imu folder or IMU table (CSV, Parquet)")
+                   choices=["ui-prmd", "c3d", "asf-amc", "bvh", "table", "physio-imu",
+                            "imu-table"])
+    g.add_argument("source", type=Path, help="UI-PRMD folder, C3D folder, ASF/AMC folder, "
+                   "BVH folder, table file, physio-imu folder or IMU table (CSV, Parquet)")
     g.add_argument("out", type=Path, help="data set folder to write")
     g.add_argument("--movement", default="m01", help="UI-PRMD movement (m01 ... m10)")
     g.add_argument("--joints", nargs="+", help="joints to keep, by name, in this order")
@@ -284,6 +285,15 @@ def _ingest(args) -> int:
                              origin=args.origin, max_gap=args.max_gap,
                              min_share=args.min_share, progress=_progress("ingest"),
                              report=say)
+    elif args.format == "asf-amc":
+        from .data.acclaim import read_acclaim_folder
+
+        ds = read_acclaim_folder(args.source, args.action or "action", segments,
+                                 ingest.SegmentSignal.from_dict(dict(args.signal)),
+                                 joints=args.joints or (),
+                                 frame_rate=args.frame_rate or 120.0,
+                                 min_share=args.min_share, progress=_progress("ingest"),
+                                 report=say)
     elif args.format == "bvh":
         ds = ingest.read_bvh_folder(args.source, args.action or "action", segments,
                                     joints=args.joints)

@@ -53,6 +53,18 @@ def _swap(name: str, a: str, b: str, prefix: bool) -> str | None:
     return None
 
 
+def spellings(name: str) -> list[str]:
+    """Every name the other side's joint of `name` could have (empty for a name with no
+    side marker in any spelling: 'C7', 'Pelvis')."""
+    out = []
+    for rules, prefix in ((_PREFIXES, True), (_SUFFIXES, False)):
+        for a, b in rules:
+            other = _swap(name, a, b, prefix)
+            if other and other != name and other not in out:
+                out.append(other)
+    return out
+
+
 def partner(name: str, names: Sequence[str]) -> str | None:
     """The other side's joint of `name` among `names` (None for a midline joint).
 
@@ -60,12 +72,7 @@ def partner(name: str, names: Sequence[str]) -> str | None:
     so a single letter ('lfemur' / 'rfemur') pairs only where both joints exist and a
     name like 'lowerback' stays midline."""
     present = set(names)
-    for rules, prefix in ((_PREFIXES, True), (_SUFFIXES, False)):
-        for a, b in rules:
-            other = _swap(name, a, b, prefix)
-            if other and other != name and other in present:
-                return other
-    return None
+    return next((other for other in spellings(name) if other in present), None)
 
 
 def mirror_order(joint_names: Sequence[str]) -> np.ndarray:

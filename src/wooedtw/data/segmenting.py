@@ -26,12 +26,13 @@ The pelvis rule of the first UI-PRMD studies is the preset ``pelvis`` (the defau
 from __future__ import annotations
 
 import re
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, fields, replace
 
 import numpy as np
 import pandas as pd
 
+from .mirroring import partner, spellings
 from .recording import segments_from_starts
 
 #: The 39 markers of UI-PRMD's Vicon position files, in column order (Plug-in Gait
@@ -210,7 +211,8 @@ class SegmentSignal:
             raise ValueError(f"signal.direction: {self.direction!r} is not drop, rise or auto")
         if self.side not in ("fixed", "either"):
             raise ValueError(f"signal.side: {self.side!r} is not fixed or either")
-        if self.side == "either" and self.mirrored() == self:
+        if self.side == "either" and self.mirrored() == self and not any(
+                spellings(n) for n in self.markers + self.distance + (self.angle,) if n):
             raise ValueError(f"signal.side: 'either' needs a left or right {self.kind}, "
                              f"{self.describe()} has no mirror")
         if self.min_range is not None and not self.min_range >= 0:
@@ -219,7 +221,11 @@ class SegmentSignal:
     def check_names(self, marker_names, angle_names) -> None:
         """Raise ValueError unless every marker or angle named (and, with side 'either',
         its mirror) is in the reader's tables."""
-        sigs = [self, self.mirrored()] if self.side == "either" else [self]
+        names = tuple(marker_names) + tuple(angle_names)
+        if self.side == "either" and self.mirrored(names) == self:
+            raise ValueError(f"signal.side: 'either' needs a left or right {self.kind}, "
+                             f"{self.describe()} has no mirror among the names")
+        sigs = [self, self.mirrored(names)] if self.side == "either" else [self]
         for sig in sigs:
             for name in sig.markers + sig.distance:
                 if name not in marker_names:
@@ -229,13 +235,16 @@ class SegmentSignal:
                 raise ValueError(f"signal.angle: unknown segment {sig.angle!r} (segments: "
                                  f"{', '.join(angle_names)})")
 
-    def mirrored(self) -> SegmentSignal:
-        """The same signal on the other side of the body (names without a side stay)."""
-        def swap(names):
-            return tuple(mirror_name(n) or n for n in names)
+    def mirrored(self, names: Sequence[str] = ()) -> SegmentSignal:
+        """The same signal on the other side of the body (names without a side stay);
+        with the reader's `names`, any spelling `wooedtw.data.mirroring.partner` pairs
+        (the Acclaim 'rtibia' / 'ltibia')."""
+        def other(n):
+            return (partner(n, names) if names else None) or mirror_name(n) or n
 
-        return replace(self, markers=swap(self.markers), distance=swap(self.distance),
-                       angle=(mirror_name(self.angle) or self.angle) if self.angle else "")
+        return replace(self, markers=tuple(map(other, self.markers)),
+                       distance=tuple(map(other, self.distance)),
+                       angle=other(self.angle) if self.angle else "")
 
     def extract(self, angles: np.ndarray, positions: np.ndarray,
                 angle_names=None, marker_names=PLUGIN_GAIT_MARKERS) -> np.ndarray:
