@@ -279,8 +279,10 @@ def test_stick_figures_keep_their_bones_and_the_gif_has_every_shown_frame(tmp_pa
     ok, bad = squats
     rec, ref = bad.recordings[0], ok.recordings[0]
     fig = synthetic_figure(rec.rotations, ok.joint_names)
-    side = np.linalg.norm(fig.points[:, [b for _, b, _ in fig.bones]]
-                          - fig.points[:, [a for a, _, _ in fig.bones]], axis=-1)
+    assert fig.plane() == "side"  # a squat moves forward and back, not sideways
+    seen = fig.view("side")
+    side = np.linalg.norm(seen[:, [b for _, b, _ in fig.bones]]
+                          - seen[:, [a for a, _, _ in fig.bones]], axis=-1)
     names = [n for n, _ in SQUAT_SKELETON]
     full = np.array([np.linalg.norm(SKELETON_OFFSETS[names[b]]) if b < len(names) else
                      np.linalg.norm(SKELETON_ENDS[j[0]]) for _, b, j in fig.bones])
@@ -297,3 +299,21 @@ def test_stick_figures_keep_their_bones_and_the_gif_has_every_shown_frame(tmp_pa
                       ref.rotations, ok.joint_names), tmp_path / "a.gif", frame_rate=120,
                   fps=20)
     assert Image.open(out).n_frames == 10  # every 6th of 60 frames
+    # an arm raised sideways is seen from the front; two rows and a caption fit the GIF
+    k = ok.joint_names.index("r_upper_arm")
+    raise_ = np.tile([1.0, 0, 0, 0], (60, 19, 1))
+    angle = np.radians(np.linspace(0, 80, 60))
+    raise_[:, k] = np.column_stack([np.cos(angle / 2), 0 * angle, 0 * angle,
+                                    np.sin(angle / 2)])  # about z, the forward axis
+    arm = synthetic_figure(raise_, ok.joint_names)
+    assert arm.plane() == "front"
+    two = animate(raise_, ref.rotations, np.ones(19), np.asarray(ref.segments),
+                  ok.segment_names, ok.joint_names, arm, synthetic_figure(
+                      ref.rotations, ok.joint_names), tmp_path / "b.gif", frame_rate=120,
+                  fps=20, view="both", caption="judged incorrect (p incorrect 0.91) - "
+                  "Right upper arm, raising: 30 deg more abduction than the reference")
+    im = Image.open(two)
+    assert im.n_frames == 10 and im.size[1] > Image.open(out).size[1] * 1.5
+    with pytest.raises(ValueError, match="--view: must be one of auto, side, front, both"):
+        animate(raise_, ref.rotations, np.ones(19), np.asarray(ref.segments),
+                ok.segment_names, ok.joint_names, arm, arm, tmp_path / "c.gif", view="top")

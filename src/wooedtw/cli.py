@@ -215,6 +215,9 @@ def _parser() -> argparse.ArgumentParser:
     an.add_argument("--deviation", type=float, default=20.0,
                     help="degrees from the matched reference frame that turn a joint red")
     an.add_argument("--fps", type=float, default=20.0, help="frames per second of the GIF")
+    an.add_argument("--view", default="auto", help="side, front, both, or auto: from the "
+                    "plane the repetition moves in")
+    an.add_argument("--caption", default="", help="a line under the panels (a verdict)")
 
     i = sub.add_parser("info", help="recordings, subjects, frames, segment shares; or, for "
                        "a UI-PRMD folder and --movement, what moves")
@@ -428,7 +431,8 @@ def _animate(args) -> int:
 
     writable_parent(args.out)
     out = animate_recording(args.results, args.action, args.recording, args.out, args.uiprmd,
-                            deviation_deg=args.deviation, fps=args.fps)
+                            args.caption, deviation_deg=args.deviation, fps=args.fps,
+                            view=args.view)
     print(f"wrote {out}")
     return 0
 

@@ -57,6 +57,8 @@ rule assessment:
 rule animations:
     input:
         sample=f"results/{ASSESSED}/figures/feedback.csv",
+        predictions=f"results/{ASSESSED}/predictions.csv",
+        feedback=f"results/{ASSESSED}/feedback.csv",
     output:
         directory(f"results/{ASSESSED}/animations"),
     log:

@@ -86,16 +86,35 @@ UIPRMD_BONES = (
 
 @dataclass(frozen=True)
 class Figure:
-    """Stick-figure points (T, P, 2) in a side view and the bones: (point a, point b,
-    joint names whose deviation colours the bone)."""
+    """Stick-figure points (T, P, 3) and the bones: (point a, point b, joint names whose
+    deviation colours the bone); which axis of the points is up, forward and lateral."""
 
     points: np.ndarray
     bones: tuple[tuple[int, int, tuple[str, ...]], ...]
+    up: int = 1
+    forward: int = 2
+    lateral: int = 0
+
+    def plane(self) -> str:
+        """The view that shows the movement: 'front' where the points move further
+        sideways than forward and back (a side lunge, an abduction), else 'side'."""
+        with np.errstate(all="ignore"):
+            span = np.nanpercentile(self.points, 95, axis=0) - np.nanpercentile(
+                self.points, 5, axis=0)
+        return "front" if np.nansum(span[:, self.lateral]) > np.nansum(
+            span[:, self.forward]) else "side"
+
+    def view(self, name: str) -> np.ndarray:
+        """Points (T, P, 2) seen from the side (forward, up) or the front (lateral, up)."""
+        across = {"side": self.forward, "front": self.lateral}[name]
+        return self.points[..., [across, self.up]]
+
+
+VIEWS = ("auto", "side", "front", "both")
 
 
 def synthetic_figure(rotations: np.ndarray, joint_names) -> Figure:
-    """Forward kinematics of the synthetic skeleton, seen from the side (z forward,
-    y up)."""
+    """Forward kinematics of the synthetic skeleton (x lateral, y up, z forward)."""
     names = list(joint_names)
     t = rotations.shape[0]
     world, pos = {}, {}
@@ -118,13 +137,12 @@ def synthetic_figure(rotations: np.ndarray, joint_names) -> Figure:
     for leaf, off in SKELETON_ENDS.items():
         points.append(pos[leaf] + world[leaf].apply(np.asarray(off)))
         bones.append((labels.index(leaf), len(points) - 1, (leaf,)))
-    p = np.stack(points, axis=1)
-    return Figure(p[..., [2, 1]], tuple(bones))
+    return Figure(np.stack(points, axis=1), tuple(bones), up=1, forward=2, lateral=0)
 
 
 def uiprmd_figure(positions: np.ndarray, marker_names) -> Figure:
-    """The UI-PRMD stick figure from marker positions (T, 39, 3), in the sagittal plane
-    (the horizontal axis across the shoulders is left out; z is up)."""
+    """The UI-PRMD stick figure from marker positions (T, 39, 3) (z is up; the lateral
+    axis is the horizontal one the shoulders span)."""
     names = list(marker_names)
     pts = np.stack([positions[:, [names.index(m) for m in ms]].mean(axis=1)
                     for ms in UIPRMD_POINTS.values()], axis=1)
@@ -132,7 +150,7 @@ def uiprmd_figure(positions: np.ndarray, marker_names) -> Figure:
     across = np.abs(pts[0, keys.index("LSHO"), :2] - pts[0, keys.index("RSHO"), :2])
     forward = int(np.argmin(across))  # the horizontal axis the shoulders do not span
     bones = tuple((keys.index(a), keys.index(b), j) for a, b, j in UIPRMD_BONES)
-    return Figure(pts[..., [forward, 2]], bones)
+    return Figure(pts, bones, up=2, forward=forward, lateral=1 - forward)
 
 
 def uiprmd_positions(root, recording, joint_names) -> np.ndarray:
@@ -165,19 +183,26 @@ def estimates(frames, reference, weights, path_weighting: bool) -> np.ndarray:
     return np.array([al.push(f) for f in frames])
 
 
-def check_animation(fps: float = 20.0, deviation_deg: float = 20.0) -> None:
-    """ValueError naming the option of a GIF's frame rate or deviation out of range."""
+def check_animation(fps: float = 20.0, deviation_deg: float = 20.0, view: str = "auto"
+                    ) -> None:
+    """ValueError naming the option of a GIF's frame rate, deviation or view out of range."""
     if not (np.isfinite(fps) and 0 < fps <= 100):
         raise ValueError(f"--fps: must be in (0, 100] frames per second, got {fps:g}")
     if not (np.isfinite(deviation_deg) and 0 < deviation_deg <= 180):
         raise ValueError(f"--deviation: must be in (0, 180] degrees, got {deviation_deg:g}")
+    if view not in VIEWS:
+        raise ValueError(f"--view: must be one of {', '.join(VIEWS)}, got {view!r}")
 
 
 def animate(frames, reference, weights, segments, segment_names, joint_names, fig_in: Figure,
-            fig_ref: Figure, out, *, title: str = "", frame_rate: float = 100.0,
-            fps: float = 20.0, deviation_deg: float = 20.0) -> Path:
-    """Write the three-panel GIF (see the module docstring) to `out`, atomically."""
-    check_animation(fps, deviation_deg)
+            fig_ref: Figure, out, *, title: str = "", caption: str = "",
+            frame_rate: float = 100.0, fps: float = 20.0, deviation_deg: float = 20.0,
+            view: str = "auto") -> Path:
+    """Write the three-panel GIF (see the module docstring) to `out`, atomically: seen
+    from the side, the front (`view`; 'auto' from the plane the repetition moves in,
+    `Figure.plane`) or both (two rows); `caption` (the verdict and the first feedback
+    line) under the panels."""
+    check_animation(fps, deviation_deg, view)
     import matplotlib
 
     matplotlib.use("Agg")
@@ -190,28 +215,39 @@ def animate(frames, reference, weights, segments, segment_names, joint_names, fi
     names = list(joint_names)
     step = max(1, int(round(frame_rate / fps)))
     shown = np.arange(0, len(frames), step)
-    both = np.concatenate([fig_in.points.reshape(-1, 2), fig_ref.points.reshape(-1, 2)])
-    lo, hi = np.nanmin(both, axis=0), np.nanmax(both, axis=0)
-    pad = 0.08 * (hi - lo).max()
-    fig, axes = plt.subplots(1, 3, figsize=(10.5, 4.0))
-    panels = [(axes[0], fig_in, None, "this repetition"),
-              (axes[1], fig_ref, oe, "reference, OE-DTW"),
-              (axes[2], fig_ref, wooe, "reference, WOOE-DTW")]
-    lines = []
-    for ax, f, _, _ in panels:
-        ax.set(xlim=(lo[0] - pad, hi[0] + pad), ylim=(lo[1] - pad, hi[1] + pad),
-               aspect="equal", xticks=[], yticks=[])
-        lines.append([ax.plot([], [], lw=2.5, solid_capstyle="round")[0] for _ in f.bones])
+    views = ["side", "front"] if view == "both" else [fig_in.plane() if view == "auto"
+                                                      else view]
+    fig, axes = plt.subplots(len(views), 3, figsize=(10.5, 3.6 * len(views) + 0.6),
+                             squeeze=False)
+    panels, lines = [], []
+    for row, v in enumerate(views):
+        p_in, p_ref = fig_in.view(v), fig_ref.view(v)
+        both = np.concatenate([p_in.reshape(-1, 2), p_ref.reshape(-1, 2)])
+        lo, hi = np.nanmin(both, axis=0), np.nanmax(both, axis=0)
+        pad = 0.08 * (hi - lo).max()
+        for ax, pts, bones, est, label in (
+                (axes[row, 0], p_in, fig_in.bones, None, "this repetition"),
+                (axes[row, 1], p_ref, fig_ref.bones, oe, "reference, OE-DTW"),
+                (axes[row, 2], p_ref, fig_ref.bones, wooe, "reference, WOOE-DTW")):
+            ax.set(xlim=(lo[0] - pad, hi[0] + pad), ylim=(lo[1] - pad, hi[1] + pad),
+                   aspect="equal", xticks=[], yticks=[])
+            ax.set_ylabel(f"{v} view" if ax is axes[row, 0] else "", fontsize=8)
+            panels.append((ax, pts, bones, est, label))
+            lines.append([ax.plot([], [], lw=2.5, solid_capstyle="round")[0]
+                          for _ in bones])
     heads = [ax.set_title("") for ax, *_ in panels]
     fig.suptitle(title, fontsize=9)
-    fig.subplots_adjust(top=0.8)
+    if caption:
+        fig.text(0.5, 0.02, caption, ha="center", va="bottom", fontsize=9, wrap=True)
+    fig.subplots_adjust(top=1 - 0.7 / fig.get_figheight(),
+                        bottom=0.5 / fig.get_figheight() if caption else 0.02)
 
     def draw(n):
         i = shown[n]
-        for (_, f, est, label), ls, head in zip(panels, lines, heads, strict=True):
+        for (_, pts, bones, est, label), ls, head in zip(panels, lines, heads, strict=True):
             k = i if est is None else est[i]
-            for (a, b, joints), line in zip(f.bones, ls, strict=True):
-                line.set_data(f.points[k, [a, b], 0], f.points[k, [a, b], 1])
+            for (a, b, joints), line in zip(bones, ls, strict=True):
+                line.set_data(pts[k, [a, b], 0], pts[k, [a, b], 1])
                 red = est is None and any(j in names and off[i, names.index(j)]
                                           for j in joints)
                 line.set_color("crimson" if red else "0.25")
@@ -230,12 +266,13 @@ def animate(frames, reference, weights, segments, segment_names, joint_names, fi
 
 
 def animate_recording(results, action: str, recording: str, out, uiprmd=None,
-                      **kwargs) -> Path:
+                      caption: str = "", **kwargs) -> Path:
     """`animate` one recording of a finished study (``results/<action>/dataset`` or
     ``incorrect``) against the reference and CMA-ES weights of the fold in which its
     subject was a test subject. UI-PRMD recordings need the data folder `uiprmd` for
     their marker positions."""
-    check_animation(**{k: v for k, v in kwargs.items() if k in ("fps", "deviation_deg")})
+    check_animation(**{k: v for k, v in kwargs.items()
+                       if k in ("fps", "deviation_deg", "view")})
     layout = Results(results)
     ok = load(layout.dataset(action))
     sets = [ok] + ([load(layout.incorrect(action))] if layout.incorrect(action).is_dir()
@@ -270,21 +307,43 @@ def animate_recording(results, action: str, recording: str, out, uiprmd=None,
              f"joints more than {kwargs.get('deviation_deg', 20.0):g} deg from WOOE-DTW's match")
     return animate(rec.rotations, ref.rotations, weights, np.asarray(ref.segments),
                    ok.segment_names, ok.joint_names, fig_in, fig_ref, out, title=title,
-                   frame_rate=rec.frame_rate, **kwargs)
+                   caption=caption, frame_rate=rec.frame_rate, **kwargs)
+
+
+def verdict_captions(results, assessed) -> dict[str, str]:
+    """Per recording of the assessment study, the assessor's verdict and its first
+    feedback line (``results/<assessed>/predictions.csv`` and ``feedback.csv``)."""
+    folder = Path(results) / assessed
+    pred = pd.read_csv(folder / "predictions.csv")
+    pred = pred[pred["method"] == "assessor"]
+    lines = pd.read_csv(folder / "feedback.csv")
+    first = lines.sort_values("rank").groupby("recording")["text"].first()
+    out = {}
+    for row in pred.itertuples():
+        judged = "correct" if bool(row.judged_correct) else "incorrect"
+        text = first.get(row.recording, "")
+        if text and judged == "correct":
+            text = f"note: {text}"
+        out[row.recording] = (f"judged {judged} (p incorrect {row.p_incorrect:.2f})"
+                              + (f" - {text}" if text else ""))
+    return out
 
 
 def animate_sample(results, assessed, out, per_action: int = 2, uiprmd=None,
                    progress=None) -> list[Path]:
     """GIFs of the first `per_action` recordings per action in the assessment study's
-    feedback-check sample (``results/<assessed>/figures/feedback.csv``), into `out`."""
+    feedback-check sample (``results/<assessed>/figures/feedback.csv``), into `out`, each
+    with its verdict and first feedback line."""
     sample = pd.read_csv(Path(results) / assessed / "figures" / "feedback.csv",
                          usecols=["action", "recording"]).drop_duplicates()
+    captions = verdict_captions(results, assessed)
     written = []
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     for action, g in sample.groupby("action", sort=False):
         for rid in list(g.recording)[:per_action]:
-            written.append(animate_recording(results, action, rid, out / f"{rid}.gif", uiprmd))
+            written.append(animate_recording(results, action, rid, out / f"{rid}.gif", uiprmd,
+                                             captions.get(rid, "")))
             if progress is not None:
                 progress(f"animated {action} {rid}")
     return written
