@@ -95,8 +95,8 @@ def _json_values():
     leaves = st.one_of(st.none(), st.booleans(), st.integers(), st.floats(),
                        st.text(max_size=5))
     return st.recursive(leaves, lambda inner: st.one_of(
-        st.lists(inner, max_size=8), st.dictionaries(st.sampled_from(["frame", "x"]), inner,
-                                                     max_size=2)), max_leaves=40)
+        st.lists(inner, max_size=8), st.dictionaries(
+            st.sampled_from(["frame", "x", "vectors"]), inner, max_size=2)), max_leaves=40)
 
 
 def _lines():

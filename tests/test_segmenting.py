@@ -374,3 +374,21 @@ def test_info_lists_what_moves_per_side(tmp_path, capsys):
     out = capsys.readouterr().out
     assert "markers of m06 that move most" in out and "LANK" in out
     assert cli(["info", str(tmp_path), "--movement", "m02"]) == 2  # no such files
+
+
+def test_the_root_height_comes_as_a_vector_channel(tmp_path):
+    from wooedtw.data.channels import unlift
+
+    _write_uiprmd(tmp_path, _leg_raises(), False)
+    opt = ingest.UIPRMDOptions(movement="m06", root_height=True, signal=SegmentSignal(
+        markers=("RANK",), direction="rise", side="either"))
+    ds = ingest.read_uiprmd(tmp_path, opt)
+    assert ds.joint_names[-1] == "root height" and len(ds.joint_names) == 20
+    assert ds.channels[-1].kind == "vector" and ds.channels[0].kind == "rotation"
+    h = unlift(ds.recordings[0].rotations[:, -1], 1000.0)
+    assert np.allclose(h[:, :2], 0) and np.allclose(h[:, 2], 950, atol=3)  # the pelvis
+    refl = ds.mirror()
+    assert refl.axes[-1] == "none" and refl.apply(ds.recordings[0].rotations)[:, -1].tolist() \
+        == ds.recordings[0].rotations[:, -1].tolist()
+    back = load(save(ds, tmp_path / "ds"))
+    assert back.channels == ds.channels and back.reflection == ds.reflection

@@ -148,6 +148,10 @@ properties:
             - {type: string, enum: [x, y, z, none]}
             - {type: object, additionalProperties: {type: string, enum: [x, y, z, none]}}
           default: {}
+        root_height:
+          type: boolean
+          description: ui-prmd - a last channel holds the pelvis height (the pelvis markers' mean; the Kinect's spine base) as a vector channel, for the aligner and the monitor next to the rotations (a stream sends it by name, as vectors).
+          default: false
         one_side:
           type: boolean
           description: A one-sided movement done with either limb - the recordings of the less common leading side are mirrored, so each meets a reference of its own side (wooedtw.data.sides; the side of every recording in the data set's manifest and the log).

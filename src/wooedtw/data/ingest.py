@@ -16,7 +16,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from .mirroring import stated_reflection
+from .channels import Channel, lift, rotation_channels
+from .mirroring import Reflection, stated_reflection
 from .recording import Dataset, Recording, segments_from_starts
 from .rotations import euler_to_wxyz, fill_gaps, fill_missing, relative_to_first, runs
 from .segmenting import (
@@ -148,6 +149,12 @@ class UIPRMDOptions:
     ``_inc``), ``both`` the two into one data set; each recording says which in
     `Recording.correct`.
 
+    Root height: with `root_height`, a last channel ``root height`` holds the height of
+    the pelvis (the mean of LASI, RASI, LPSI, RPSI; the Kinect's spine base) as a vector
+    (0, 0, mm) of scale 1000 (`wooedtw.data.channels`), what defines a squat, for the
+    aligner and the monitor next to the rotations (a stream sends it by name, see
+    `wooedtw.live.stream`); it mirrors unchanged.
+
     Segments: from `signal` (default: the pelvis height) by the event rule `phase_rule`.
     A recording whose signal gives no segments is refused; `min_share` is the share of
     recordings that must be segmented for the data set to be made without them (1.0:
@@ -166,6 +173,7 @@ class UIPRMDOptions:
     name: str = ""
     correctness: str = "correct"
     sensor: str = "vicon"
+    root_height: bool = False
 
     def for_sensor(self) -> UIPRMDOptions:
         """The options with the sensor's defaults where the Vicon ones were left: Kinect
@@ -299,6 +307,8 @@ def read_uiprmd(folder: str | Path, options: UIPRMDOptions | None = None,
         if len(pos) != len(raw):
             raise ValueError(f"{pos_path}: {len(pos)} frames, angles have {len(raw)}")
         q, held, raw, pos = _uiprmd_rotations(raw, pos, cols, opt, path, report)
+        if opt.root_height:
+            q, held = _with_root_height(q, held, raw, pos, opt, angle_names, marker_names)
         signals = [s.extract(raw, pos, angle_names, marker_names) for s in sides]
         rid = f"{mv}_{subject}_{rep}{'_inc' if inc else ''}"
         read.append((rid, subject, path, pos_path, q, signals, held, not inc))
@@ -309,9 +319,30 @@ def read_uiprmd(folder: str | Path, options: UIPRMDOptions | None = None,
     label = f"{sig.describe()}{' or its mirror' if len(sides) == 2 else ''}, {direction}s"
     mirror = stated_reflection("ui-prmd" if opt.sensor == "vicon" else "ui-prmd-kinect",
                                opt.joints)
-    return Dataset(UIPRMD_ACTIONS.get(opt.movement, opt.movement), tuple(opt.joints),
+    names, channels = tuple(opt.joints), ()
+    if opt.root_height:
+        names += (ROOT_HEIGHT,)
+        channels = rotation_channels(opt.joints) + (Channel(ROOT_HEIGHT, "vector", 1000.0,
+                                                            "mm"),)
+        mirror = Reflection.of(names, dict(zip(mirror.joint_names, mirror.axes, strict=True))
+                               | {ROOT_HEIGHT: "none"}, mirror.source, mirror.unpaired,
+                               mirror.vertical)
+    return Dataset(UIPRMD_ACTIONS.get(opt.movement, opt.movement), names,
                    tuple(opt.segment_names), tuple(recs), signal=label, excluded=excluded,
-                   reflection=mirror)
+                   channels=channels, reflection=mirror)
+
+
+ROOT_HEIGHT = "root height"
+
+
+def _with_root_height(q, held, raw, pos, opt, angle_names, marker_names):
+    """The rotations with the pelvis height appended as a vector channel (0, 0, mm)."""
+    preset = SegmentSignal.preset("pelvis" if opt.sensor == "vicon" else "spine base")
+    h = preset.extract(raw, pos, angle_names, marker_names)
+    v = lift(np.column_stack([np.zeros_like(h), np.zeros_like(h), h]), 1000.0)
+    v[~np.isfinite(h)] = np.nan
+    v, lost = fill_missing(v[:, None], opt.max_gap)
+    return np.concatenate([q, v], axis=1), np.concatenate([held, lost], axis=1)
 
 
 def segment_read(read, sig: SegmentSignal, sides, frame_rate: float, rule: PhaseRule,

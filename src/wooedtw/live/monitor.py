@@ -220,6 +220,7 @@ class Monitor:
         self.follower = Follower(self.variants, self.detector, self.buffers, self.frame_rate,
                                  cfg, classifier, self.assessors, self.rest.learns)
         chans = t0.channel_list()
+        self.channels = chans
         for t in self.templates:
             if t.channel_list() != chans:
                 raise ValueError(f"templates: {t.action!r} has other channels than "

@@ -10,6 +10,13 @@ a lost marker) is held at its last good value and named in the frame's line
 is a missing frame; so is a line that is not UTF-8 text, holds a number too large for a
 float (or beyond 1e6, which no quaternion component is) or JSON nested too deeply to
 read. With `strict`, any of these stops the run with the line number.
+
+Channels that are not rotations (the templates' vector channels: a root or marker
+position, an inertial unit's triads, `wooedtw.data.channels`) may come as they are
+measured, by name, next to the rotations: ``{"frame": [...], "vectors": {"root": [x, y,
+z]}}``, where "frame" then holds the rotation channels only (in order) and every vector
+channel's raw 3 values are lifted by its scale; a vector channel left out of "vectors" (or
+null) is a missing joint. Without "vectors", a line holds all K channels as 4-vectors.
 """
 
 from __future__ import annotations
@@ -21,6 +28,7 @@ import sys
 import numpy as np
 
 from .._checks import MIN_NORM
+from ..data.channels import Channel, lift
 
 
 class StreamError(ValueError):
@@ -42,9 +50,51 @@ def _text(line, lineno: int) -> str:
     return line
 
 
-def parse_frame(line: str | bytes, n_joints: int, lineno: int) -> np.ndarray:
+def _numbers(doc, lineno: int, what: str = "the frame") -> np.ndarray:
+    try:
+        return np.asarray(doc, dtype=np.float64).ravel()
+    except OverflowError:
+        raise ValueError(f"line {lineno}: a number too large for a float") from None
+    except (TypeError, ValueError, RecursionError):
+        raise ValueError(f"line {lineno}: {what} is not a list of numbers") from None
+
+
+def _with_vectors(doc: dict, channels, lineno: int) -> np.ndarray:
+    """The K x 4 values of a line with named raw vectors (see the module docstring)."""
+    vectors = doc.get("vectors")
+    if not isinstance(vectors, dict):
+        raise ValueError(f"line {lineno}: vectors must be an object of channel name -> "
+                         "[x, y, z]")
+    kinds = [c.kind != "rotation" for c in channels]
+    named = {c.name: k for k, c in enumerate(channels) if kinds[k]}
+    unknown = [n for n in vectors if n not in named]
+    if unknown:
+        raise ValueError(f"line {lineno}: {unknown[0]!r} is no vector channel of the "
+                         f"templates ({', '.join(named) or 'they have none'})")
+    rot = _numbers(doc.get("frame", []), lineno)
+    n_rot = len(channels) - len(named)
+    if rot.size != 4 * n_rot:
+        raise ValueError(f"line {lineno}: {rot.size} rotation values, expected {4 * n_rot} "
+                         f"({n_rot} rotation channels x 4) next to the vectors")
+    out = np.full((len(channels), 4), np.nan)
+    out[[k for k, v in enumerate(kinds) if not v]] = rot.reshape(n_rot, 4)
+    for name, value in vectors.items():
+        if value is None:
+            continue
+        v = _numbers(value, lineno, f"vector {name!r}")
+        if v.size != 3:
+            raise ValueError(f"line {lineno}: vector {name!r} has {v.size} values, not 3")
+        if (np.abs(v[np.isfinite(v)]) > 1e12).any():
+            raise ValueError(f"line {lineno}: vector {name!r} holds a value beyond 1e12")
+        out[named[name]] = lift(v, channels[named[name]].scale)
+    return out
+
+
+def parse_frame(line: str | bytes, n_joints: int, lineno: int,
+                channels: tuple[Channel, ...] = ()) -> np.ndarray:
     """One input line (text or bytes) as a (K, 4) frame; ValueError says what is wrong
-    with it, and no other exception comes out whatever the line holds."""
+    with it, and no other exception comes out whatever the line holds. `channels` (the
+    templates') lets a JSON line name raw vectors (see the module docstring)."""
     text = _text(line, lineno).strip()
     if len(text) > MAX_LINE:
         raise ValueError(f"line {lineno}: {len(text)} characters, longer than a frame can be")
@@ -55,14 +105,14 @@ def parse_frame(line: str | bytes, n_joints: int, lineno: int) -> np.ndarray:
             raise ValueError(f"line {lineno}: not valid JSON ({exc.msg})") from None
         except RecursionError:
             raise ValueError(f"line {lineno}: JSON nested too deeply") from None
+        if isinstance(doc, dict) and "vectors" in doc:
+            if len(channels) != n_joints:
+                raise ValueError(f"line {lineno}: vectors by name need the templates' "
+                                 "channels")
+            return _with_vectors(doc, channels, lineno)
         if isinstance(doc, dict):
             doc = doc.get("frame")
-        try:
-            values = np.asarray(doc, dtype=np.float64).ravel()
-        except OverflowError:
-            raise ValueError(f"line {lineno}: a number too large for a float") from None
-        except (TypeError, ValueError, RecursionError):
-            raise ValueError(f"line {lineno}: the frame is not a list of numbers") from None
+        values = _numbers(doc, lineno)
     else:
         try:
             values = np.array([float(x) for x in text.split(",")])
@@ -106,7 +156,8 @@ def run_stream(monitor, lines, out=None, strict: bool = False, source: str = "")
         if not line.strip() or line.lstrip().startswith(comment):
             continue
         try:
-            frame = parse_frame(line, monitor.n_joints, lineno)
+            frame = parse_frame(line, monitor.n_joints, lineno,
+                                getattr(monitor, "channels", ()))
         except ValueError as exc:
             if strict:
                 raise StreamError(f"{where}{exc}") from None

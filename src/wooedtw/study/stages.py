@@ -71,7 +71,8 @@ def make_dataset(source: Mapping, out) -> Dataset:
     elif kind == "ui-prmd":
         kw = {"movement": source.get("movement", "m01"), "segment_names": segments,
               "name": name}
-        for key in ("euler", "frame_rate", "max_gap", "min_share", "correctness", "sensor"):
+        for key in ("euler", "frame_rate", "max_gap", "min_share", "correctness", "sensor",
+                    "root_height"):
             if key in source:
                 kw[key] = source[key]
         if source.get("joints"):  # the schema's default [] means "the reader's selection"
