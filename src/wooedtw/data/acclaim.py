@@ -31,7 +31,7 @@ from scipy.spatial.transform import Rotation
 from .mirroring import Reflection
 from .recording import Dataset
 from .rotations import from_wxyz, relative_to_first, to_wxyz
-from .segmenting import PhaseRule, SegmentSignal
+from .segmenting import PhaseRule, SegmentSignal, segment_read
 
 #: Every ASF joint reflects in the world's x axis (CMU: x to the subject's left, y up).
 ACCLAIM_AXES = "x"
@@ -289,8 +289,6 @@ def read_acclaim_folder(folder: str | Path, action: str, segment_names: Sequence
     ``["root"]`` with axis y is the pelvis height, ``["rtibia"]`` the right ankle); AMC
     files carry no frame rate (CMU: 120).
     """
-    from .ingest import segment_read
-
     folder = Path(folder)
     if not folder.is_dir():
         raise ValueError(f"{folder}: not a folder")

@@ -24,13 +24,14 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
+import c3d
 import numpy as np
 
 from .channels import Channel, lift, rotation_channels
 from .mirroring import Reflection, partner
 from .recording import Dataset
 from .rotations import euler_to_wxyz, fill_missing, relative_to_first
-from .segmenting import PhaseRule, SegmentSignal
+from .segmenting import PhaseRule, SegmentSignal, segment_read
 
 #: Point groups of model outputs other than angles (C3D POINT parameters).
 _OTHER_OUTPUTS = ("FORCES", "MOMENTS", "POWERS", "SCALARS", "REACTIONS")
@@ -100,8 +101,6 @@ def _param_strings(reader, group: str, name: str) -> tuple[str, ...]:
 
 def read_c3d(path: str | Path) -> C3DFile:
     """Read one C3D file; ValueError naming the file for anything it cannot read."""
-    import c3d
-
     path = Path(path)
     try:
         with open(path, "rb") as fh, warnings.catch_warnings():
@@ -197,8 +196,6 @@ def read_c3d_folder(folder: str | Path, action: str, segment_names: Sequence[str
         One line naming the file and the problem, or the action when too many recordings
         cannot be segmented (`min_share`).
     """
-    from .ingest import segment_read  # the UI-PRMD reader's segmentation
-
     folder = Path(folder)
     if not folder.is_dir():
         raise ValueError(f"{folder}: not a folder")

@@ -23,12 +23,10 @@ from .rotations import euler_to_wxyz, fill_gaps, fill_missing, relative_to_first
 from .segmenting import (
     PLUGIN_GAIT_MARKERS,
     PhaseRule,
-    SegmentationError,
     SegmentSignal,
-    choose_direction,
-    excursion,
     mirror_name,
     phases_from_signal,
+    segment_read,
 )
 from .skeleton import SQUAT_SEGMENTS
 
@@ -345,41 +343,6 @@ def _with_root_height(q, held, raw, pos, opt, angle_names, marker_names):
     return np.concatenate([q, v], axis=1), np.concatenate([held, lost], axis=1)
 
 
-def segment_read(read, sig: SegmentSignal, sides, frame_rate: float, rule: PhaseRule,
-                 min_share: float, action: str, report=None):
-    """Recordings with segments from their signal, for the readers of marker and angle
-    files (UI-PRMD, C3D): `read` holds per recording (id, subject, angle file, position
-    file, rotations, [signal per side], held mask, correct). Side 'either' takes the side
-    that moves further; direction 'auto' one direction for the whole data set. Returns
-    (recordings, excluded, direction); too many refusals raise (`min_share`)."""
-    direction = sig.direction
-    if direction == "auto":  # one direction for the whole data set, never per recording
-        direction = choose_direction([_livelier(r[5], frame_rate, rule) for r in read],
-                                     frame_rate, rule)
-        if report is not None:
-            report(f"{action}: segment signal {sig.describe()}: direction auto chose "
-                   f"{direction}s")
-    recs, refused = [], []
-    for rid, subject, path, pos_path, q, signals, held, correct in read:
-        k = 0
-        if len(signals) == 2:  # side 'either': the side that moves further
-            moved = [np.nan_to_num(excursion(x, frame_rate, rule, direction), nan=-np.inf)
-                     for x in signals]
-            k = int(moved[1] > moved[0])
-        source = pos_path if sides[k].kind != "angle" else path
-        try:
-            seg = phases_from_signal(signals[k], frame_rate, rule, str(source), direction,
-                                     sig.smallest_range, sig.unit)
-        except SegmentationError as exc:
-            refused.append((rid, exc))
-            continue
-        recs.append(Recording(rid, q, seg, subject, frame_rate, Path(path).name,
-                              signal=signals[k],
-                              signal_label=f"{sides[k].describe()} ({sig.unit})",
-                              correct=correct, missing=held if held.any() else None))
-    excluded = _refusals(action, sig, direction, refused, len(read), min_share, report)
-    return recs, excluded, direction
-
 
 def angle_frames(raw, cols, path) -> slice:
     """The frames of an angle table (T, S, 3) from the first to the last with any of the
@@ -416,42 +379,6 @@ def _uiprmd_rotations(raw, pos, cols, opt: UIPRMDOptions, path, report=None):
     return q, held, raw, pos
 
 
-def _livelier(signals, frame_rate: float, rule: PhaseRule):
-    """Of a recording's signals (one per side), the one that moves more either way."""
-    def moved(x):
-        return np.nan_to_num(excursion(x, frame_rate, rule, "rise")
-                             + excursion(x, frame_rate, rule, "drop"), nan=-np.inf)
-
-    return max(signals, key=moved)
-
-
-def _refusals(action, sig, direction, refused, total, min_share, report):
-    """Stop, in one line, if more recordings were refused than `min_share` allows; else
-    report each one left out and return them as (recording, reason) pairs."""
-    if not refused:
-        return ()
-    share = len(refused) / total
-    if 1 - share < min_share - 1e-12:
-        rid, exc = refused[0]
-        moved = [e.excursion for _, e in refused if np.isfinite(e.excursion)]
-        found = (f"; the refused ones move {min(moved):.1f}-{max(moved):.1f} {sig.unit}"
-                 if moved else "")
-        raise ValueError(
-            f"{action}: {len(refused)} of {total} recordings ({share:.0%}) cannot be segmented "
-            f"by {sig.describe()} ({direction}), e.g. {rid}: {exc.reason}{found}; choose a "
-            f"signal that moves (docs/adding-a-motor-action.md) or allow leaving a few out "
-            f"with min_share (now {min_share:g})")
-    for rid, exc in refused:
-        if report is not None:
-            report(f"{action}: left out {rid}: {exc.reason}")
-    if report is not None:
-        report(f"{action}: left out {len(refused)} of {total} recordings ({share:.0%}; "
-               f"min_share {min_share:g})")
-    return tuple((rid, exc.reason) for rid, exc in refused)
-
-
-# ---------------------------------------------------------------------------------------
-# BVH
 
 
 def read_bvh(path: str | Path, joint_map: dict[str, str] | None = None,

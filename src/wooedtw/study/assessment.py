@@ -147,7 +147,7 @@ def assess_action(action: str, correct: Dataset, incorrect: Dataset, folds: pd.D
     Returns
     -------
     dict of DataFrame
-        ``predictions`` (fold, method, recording, subject, correct, p_incorrect,
+        ``predictions`` (fold, method, recording, subject, correct, p_incorrect, side,
         judged_correct), ``feedback`` (each incorrect test repetition's feedback lines
         from the assessor), ``deviation`` (mean |z| per joint and segment, correct vs
         incorrect test repetitions) and ``skipped`` (incorrect recordings of subjects
@@ -162,7 +162,7 @@ def assess_action(action: str, correct: Dataset, incorrect: Dataset, folds: pd.D
                                           if r.subject not in fold_of]})
     axes = tuple(axis_names or default_axis_names(correct.joint_names))
     free = np.array([free_features(r.frames, r.frame_rate, r.missing) for r in reps])
-    rows, feedback, deviation, assessors = [], [], [], {}
+    rows, feedback, deviation, assessors, sides = [], [], [], {}, []
     prefixes = tuple(cfg.prefixes) + (1.0,)
     for fold, (ref_id, weights) in sorted(fold_files.items()):
         tmpl = _template(correct, ref_id, weights, mirror, action)
@@ -176,6 +176,7 @@ def assess_action(action: str, correct: Dataset, incorrect: Dataset, folds: pd.D
             for p in prefixes:
                 feats[p].append(maker.features(al, p))
             flips.append(al.mirrored)
+            sides.append((fold, r.id, "mirrored" if al.mirrored else "as recorded"))
             uni.append(maker.features(align_repetition(tmpl, r.frames, r.missing,
                                                        uniform=True)))
         feats = {p: np.array(v) for p, v in feats.items()}
@@ -207,7 +208,9 @@ def assess_action(action: str, correct: Dataset, incorrect: Dataset, folds: pd.D
         if progress is not None:
             progress(f"{action}: fold {fold} assessed ({int(test.sum())} test repetitions)")
     feedback = pd.DataFrame(feedback)
-    return {"predictions": pd.DataFrame(rows), "feedback": feedback,
+    side = pd.DataFrame(sides, columns=["fold", "recording", "side"])  # the side aligned
+    predictions = pd.DataFrame(rows).merge(side, on=["fold", "recording"], how="left")
+    return {"predictions": predictions, "feedback": feedback,
             "deviation": pd.DataFrame(deviation), "skipped": skipped,
             "curves": _curves(feedback, reps, assessors, cfg)}
 
@@ -337,7 +340,9 @@ def _explain(feedback, deviation, assessor: Assessor, x, reps, test, flips, fold
         v = assessor.verdict(x[i], flips[i])
         for rank, d in enumerate(v.feedback, start=1):
             feedback.append({"fold": fold, "recording": r.id, "subject": r.subject,
-                             "p_incorrect": v.probability, "rank": rank, **d.as_dict()})
+                             "p_incorrect": v.probability, "rank": rank,
+                             "side": "mirrored" if flips[i] else "as recorded",
+                             **d.as_dict()})
 
 
 def fault_hits(feedback: pd.DataFrame, incorrect: Dataset) -> pd.DataFrame:
