@@ -208,3 +208,14 @@ def test_the_cli_ingests_an_acclaim_folder(folder, tmp_path):
                 "--signal", 'markers=["rtibia"]', "--signal", "axis=y", "--signal",
                 "direction=rise", "--signal", "side=either", "--frame-rate", "120"]) == 0
     assert len(load(out)) == 6
+
+
+def test_an_acclaim_action_by_configuration(folder, tmp_path):
+    from wooedtw.study.stages import make_dataset
+
+    ds = make_dataset({"name": "raise", "source": "asf-amc", "path": str(folder),
+                       "segments": list("abcde"), "one_side": True,
+                       "signal": {"markers": ["rtibia"], "axis": "y", "direction": "rise",
+                                  "side": "either"}}, tmp_path / "ds")
+    assert len(ds) == 6 and {r.subject for r in ds if r.mirrored} == {"87"}
+    assert load(tmp_path / "ds").reflection == ds.reflection

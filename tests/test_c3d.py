@@ -166,3 +166,18 @@ def test_a_cut_or_mutated_file_is_refused_with_its_name_or_read(tmp_path_factory
         assert str(exc).startswith(str(tmp / "bad.c3d")) and "\n" not in str(exc)
     else:
         assert f.points.ndim == 3 and f.points.shape[2] == 3
+
+
+def test_a_c3d_action_by_configuration(folder, tmp_path):
+    from wooedtw.study.config import check_config
+    from wooedtw.study.stages import make_dataset
+
+    action = {"name": "raise", "source": "c3d", "path": str(folder), "one_side": True,
+              "segments": ["standing", "raising", "raised", "lowering", "standing again"],
+              "signal": {"markers": ["RANK"], "direction": "rise", "side": "either"}}
+    check_config({"actions": [action]})
+    ds = make_dataset(action, tmp_path / "ds")
+    assert len(load(tmp_path / "ds")) == 8 and {r.subject for r in ds if r.mirrored} == {"s3"}
+    with pytest.raises(ValueError, match="actions.raise: signal.direction"):
+        check_config({"actions": [action | {"signal": {"markers": ["RANK"],
+                                                       "direction": "up"}}]})

@@ -36,7 +36,7 @@ properties:
           default: squat
         source:
           type: string
-          enum: [synthetic, ui-prmd, bvh, table, physio-imu]
+          enum: [synthetic, ui-prmd, c3d, asf-amc, bvh, table, physio-imu]
           description: Where the recordings come from.
           default: synthetic
         synth:
@@ -83,7 +83,7 @@ properties:
             trunk_forward_deg: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [20.0, 35.0], description: trunk falls forward at depth}
         path:
           type: string
-          description: Data folder (ui-prmd, bvh) or table file (table).
+          description: Data folder (ui-prmd, c3d, asf-amc, bvh) or table file (table).
           default: ""
         movement:
           type: string
@@ -148,6 +148,16 @@ properties:
             - {type: string, enum: [x, y, z, none]}
             - {type: object, additionalProperties: {type: string, enum: [x, y, z, none]}}
           default: {}
+        vectors:
+          type: array
+          items: {type: string}
+          description: c3d - markers to align on as vector channels, each relative to the mean of the origin markers (what a file without angle outputs aligns on).
+          default: []
+        origin:
+          type: array
+          items: {type: string}
+          description: c3d - the markers whose mean each of vectors is taken from.
+          default: []
         root_height:
           type: boolean
           description: ui-prmd - a last channel holds the pelvis height (the pelvis markers' mean; the Kinect's spine base) as a vector channel, for the aligner and the monitor next to the rotations (a stream sends it by name, as vectors).

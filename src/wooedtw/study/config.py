@@ -36,7 +36,7 @@ def check_config(config: Mapping) -> None:
         name = action.get("name", "?")
         if action.get("source") == "synthetic":
             SquatConfig.from_dict(action.get("synth"), f"actions.{name}.synth")
-        if action.get("source") == "ui-prmd":
+        if action.get("source") in ("ui-prmd", "c3d", "asf-amc"):
             try:
                 SegmentSignal.from_dict(action.get("signal"))
                 PhaseRule(**dict(action.get("phase_rule") or {})).check()

@@ -17,6 +17,8 @@ import pandas as pd
 
 from ..data import features as data_features
 from ..data import ingest, physio_imu, synth
+from ..data.acclaim import read_acclaim_folder
+from ..data.c3d_files import read_c3d_folder
 from ..data.files import atomic_write_csv, atomic_write_text
 from ..data.imu import ImuRepresentation
 from ..data.mirroring import Reflection
@@ -83,6 +85,21 @@ def make_dataset(source: Mapping, out) -> Dataset:
         ds = ingest.read_uiprmd(source["path"], ingest.UIPRMDOptions(**kw),
                                 progress=_progress("ingest"), report=say)
         ds = ds.renamed(name)
+    elif kind in ("c3d", "asf-amc"):
+        kw = {"joints": tuple(source.get("joints") or ()),
+              "min_share": float(source.get("min_share", 1.0)),
+              "progress": _progress("ingest"), "report": say}
+        if "phase_rule" in source:
+            kw["phase_rule"] = ingest.PhaseRule(**source["phase_rule"])
+        signal = ingest.SegmentSignal.from_dict(source.get("signal"))
+        if kind == "c3d":
+            ds = read_c3d_folder(source["path"], name, segments, signal,
+                                 vectors=tuple(source.get("vectors") or ()),
+                                 origin=tuple(source.get("origin") or ()),
+                                 max_gap=int(source.get("max_gap", 30)), **kw)
+        else:
+            ds = read_acclaim_folder(source["path"], name, segments, signal,
+                                     frame_rate=float(source.get("frame_rate", 120.0)), **kw)
     elif kind == "bvh":
         ds = ingest.read_bvh_folder(source["path"], name, segments,
                                     joints=source.get("joints") or None,
@@ -91,7 +108,8 @@ def make_dataset(source: Mapping, out) -> Dataset:
         ds = ingest.read_table(source["path"], name, segments, float(source["frame_rate"]),
                                int(source.get("max_gap", 30)))
     else:
-        raise ValueError(f"source: unknown kind {kind!r} (synthetic, ui-prmd, bvh, table)")
+        raise ValueError(f"source: unknown kind {kind!r} (synthetic, ui-prmd, c3d, asf-amc, "
+                         f"bvh, table)")
     if source.get("mirror_axes"):
         ds = replace(ds, reflection=Reflection.of(
             ds.joint_names, source["mirror_axes"], f"stated in actions.{name}.mirror_axes"))
