@@ -181,3 +181,17 @@ def test_a_c3d_action_by_configuration(folder, tmp_path):
     with pytest.raises(ValueError, match="actions.raise: signal.direction"):
         check_config({"actions": [action | {"signal": {"markers": ["RANK"],
                                                        "direction": "up"}}]})
+
+
+def test_info_lists_what_moves_in_a_c3d_folder(folder, capsys):
+    from wooedtw.data.c3d_files import what_moves
+
+    table = what_moves(folder)
+    markers = table[table.kind == "marker"]
+    assert set(markers.head(2).name) == {"RANK", "LANK"}  # one subject raises the left
+    top = markers.iloc[0]
+    assert top["name"] == "RANK" and top.side == "right" and top.range_p90 > 350
+    angles = table[table.kind == "angle"]
+    assert angles.iloc[0]["name"] in ("RHipAngles", "LHipAngles")
+    assert cli(["info", str(folder), "--moves", "--top", "2"]) == 0
+    assert "RANK" in capsys.readouterr().out

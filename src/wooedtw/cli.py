@@ -223,8 +223,11 @@ def _parser() -> argparse.ArgumentParser:
                        "a UI-PRMD folder and --movement, what moves")
     i.add_argument("dataset", type=Path, help="a data set folder, or a UI-PRMD folder with "
                    "--movement")
-    i.add_argument("--movement", default=None, help="with a UI-PRMD folder: list the range "
-                   "of every marker axis and angle component of this movement, per side")
+    i.add_argument("--moves", action="store_true", help="for a folder of C3D files or "
+                   "(with --movement) UI-PRMD's: the range of every marker axis and angle "
+                   "component, per side, largest first")
+    i.add_argument("--movement", default=None, help="with a UI-PRMD folder: list what moves "
+                   "in this movement (implies --moves)")
     i.add_argument("--sensor", default="vicon", help="with --movement: vicon or kinect")
     i.add_argument("--top", type=int, default=15, help="with --movement: rows per kind")
     i.add_argument("--ranges", action="store_true", help="also per-joint motion ranges")
@@ -441,17 +444,21 @@ def _info(args) -> int:
     from .data.info import joint_ranges, summary
     from .data.recording import load
 
-    if args.movement:
+    if args.movement or args.moves:
+        from .data.c3d_files import what_moves as c3d_moves
         from .data.ingest import what_moves
         from .study.stages import _progress
 
         if args.top < 1:
             raise ValueError(f"--top: must be at least 1, got {args.top}")
-        table = what_moves(args.dataset, args.movement, args.sensor,
-                           progress=_progress("read"))
+        if args.movement:
+            table, what = what_moves(args.dataset, args.movement, args.sensor,
+                                     progress=_progress("read")), args.movement
+        else:
+            table, what = c3d_moves(args.dataset, progress=_progress("read")), args.dataset
         for kind, part in table.groupby("kind", sort=False):
-            print(f"{kind}s of {args.movement} that move most (median range over "
-                  f"recordings):")
+            print(f"{kind}s of {what} that move most (range per recording: its 90th "
+                  f"percentile over recordings, and the median):")
             print(part.head(args.top).drop(columns="kind").to_string(
                 index=False, float_format="%.1f"))
         return 0

@@ -28,6 +28,7 @@ import c3d
 import numpy as np
 
 from .channels import Channel, lift, rotation_channels
+from .info import movement_ranges
 from .mirroring import Reflection, partner
 from .recording import Dataset
 from .rotations import euler_to_wxyz, fill_missing, relative_to_first
@@ -261,3 +262,20 @@ def read_c3d_folder(folder: str | Path, action: str, segment_names: Sequence[str
                    excluded=excluded, channels=channels,
                    reflection=plugin_gait_reflection(joint_names)
                    if plugin_gait and not vectors else None)
+
+
+def what_moves(folder: str | Path, progress: Callable[[int, int], None] | None = None):
+    """`wooedtw.data.info.movement_ranges` of the C3D files below `folder`: markers (mm)
+    and angle outputs (degrees, components in file order)."""
+    files = sorted(p for p in Path(folder).rglob("*") if p.suffix.lower() == ".c3d")
+    if not files:
+        raise ValueError(f"{folder}: no .c3d files")
+
+    def tables(path):
+        f = read_c3d(path)
+        out = {"marker": (f.table(f.markers), f.markers, "xyz", "mm")}
+        if f.angles:
+            out["angle"] = (f.table(f.angles), f.angles, "123", "deg")
+        return out
+
+    return movement_ranges(files, tables, progress)

@@ -7,7 +7,6 @@ from __future__ import annotations
 
 import gzip
 import re
-import warnings
 import zlib
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field, replace
@@ -17,6 +16,7 @@ import numpy as np
 import pandas as pd
 
 from .channels import Channel, lift, rotation_channels
+from .info import movement_ranges
 from .mirroring import Reflection, stated_reflection
 from .recording import Dataset, Recording, segments_from_starts
 from .rotations import euler_to_wxyz, fill_gaps, fill_missing, relative_to_first, runs
@@ -24,7 +24,6 @@ from .segmenting import (
     PLUGIN_GAIT_MARKERS,
     PhaseRule,
     SegmentSignal,
-    mirror_name,
     phases_from_signal,
     segment_read,
 )
@@ -535,15 +534,9 @@ def read_table(path: str | Path, action: str, segment_names: Sequence[str],
 def what_moves(folder: str | Path, movement: str, sensor: str = "vicon",
                incorrect: bool = False, progress: Callable[[int, int], None] | None = None
                ) -> pd.DataFrame:
-    """Which markers and angles of one UI-PRMD movement move, per side: for choosing a
-    segment signal (`SegmentSignal`) or joints for a new movement without a script.
-
-    Per marker axis and angle component, its range in each recording (95th minus 5th
-    percentile, mm or degrees; zero-filled frames left out): the 90th percentile over
-    recordings (``range_p90``: what moves in a movement that some do with the other
-    limb) and the median, with the side of the body its name says (left, right or
-    midline); largest first.
-    """
+    """Which markers and angles of one UI-PRMD movement move, per side
+    (`wooedtw.data.info.movement_ranges`): for choosing a segment signal
+    (`SegmentSignal`) or joints for a new movement without a script."""
     angle_names, marker_names, _, _, to_mm = SENSORS.get(sensor, (None,) * 5)
     if angle_names is None:
         raise ValueError(f"sensor: must be one of {', '.join(SENSORS)}, got {sensor!r}")
@@ -556,33 +549,15 @@ def what_moves(folder: str | Path, movement: str, sensor: str = "vicon",
     if not files:
         raise ValueError(f"{angle_dir}: no files of movement {movement}")
     width = 3 * len(angle_names)
-    ranges = {"angle": [], "marker": []}
-    for count, path in enumerate(files, start=1):
+
+    def tables(path):
         ang = _read_table(path, width).reshape(-1, len(angle_names), 3)
         pos = _read_table(_position_file(pos_dir, path), width).reshape(
             -1, len(marker_names), 3) * to_mm
-        for kind, x in (("angle", ang), ("marker", pos)):
-            x = np.where((x == 0).all(axis=2, keepdims=True), np.nan, x)
-            with np.errstate(all="ignore"):
-                ranges[kind].append(np.nanpercentile(x, 95, axis=0)
-                                    - np.nanpercentile(x, 5, axis=0))
-        if progress is not None:
-            progress(count, len(files))
-    rows = []
-    for kind, names, comps, unit in (("angle", angle_names, "YXZ", "deg"),
-                                     ("marker", marker_names, "xyz", "mm")):
-        every = np.array(ranges[kind])
-        with warnings.catch_warnings():  # a column zero-filled in every file
-            warnings.simplefilter("ignore", RuntimeWarning)
-            med, most = np.nanmedian(every, axis=0), np.nanpercentile(every, 90, axis=0)
-        for k, name in enumerate(names):
-            other = mirror_name(name)
-            side = ("midline" if other is None else
-                    "left" if name.startswith(("Left", "L")) else "right")
-            for c, comp in enumerate(comps):
-                rows.append((kind, name, comp, side, float(most[k, c]), float(med[k, c]),
-                             unit))
-    table = pd.DataFrame(rows, columns=["kind", "name", "component", "side", "range_p90",
-                                        "range_median", "unit"])
-    return table.sort_values(["kind", "range_p90"], ascending=[True, False],
-                             ignore_index=True)
+        zero = np.nan  # a zero-filled triple is missing
+        return {"angle": (np.where((ang == 0).all(axis=2, keepdims=True), zero, ang),
+                          angle_names, "YXZ", "deg"),
+                "marker": (np.where((pos == 0).all(axis=2, keepdims=True), zero, pos),
+                           marker_names, "xyz", "mm")}
+
+    return movement_ranges(files, tables, progress)
