@@ -282,7 +282,39 @@ CASES: list[Case] = [
     Case("ingest-gzip-latin1", "bytes that are not UTF-8 inside a gzip angle file",
          lambda w: (["ingest", "--format", "ui-prmd", str(_uiprmd_copy(w, "latin1", _latin1)),
                      str(w / "ds-gz")], None), "m01_s01_e02_angles.txt.gz"),
+    Case("ingest-c3d-not-c3d", "a text file named .c3d in a C3D folder",
+         lambda w: (["ingest", "--format", "c3d", str(_file(w, "c3d/trial.c3d", b"hello\n" * 90)),
+                     str(w / "ds-c3d"), "--signal", 'markers=["RANK"]'], None),
+         "trial.c3d: not a readable C3D file"),
+    Case("ingest-asf-bad-number", "an ASF bone length that is not a number",
+         lambda w: (["ingest", "--format", "asf-amc", str(_acclaim(w)), str(w / "ds-asf"),
+                     "--signal", 'markers=["root"]', "--signal", "axis=y"], None),
+         "86.asf: line 7: expected 1 number,"),
+    Case("info-moves-no-c3d", "wooedtw info --moves on a folder without C3D files",
+         lambda w: (["info", str(_file(w, "empty/readme.txt", b"x")), "--moves"], None),
+         "no .c3d files"),
+    Case("monitor-unknown-vector", "a stream line naming a vector channel the templates lack",
+         lambda w: _monitor_line(w, b'{"frame": [], "vectors": {"pelvis": [0, 0, 1]}}',
+                                 strict=True), "'pelvis' is no vector channel"),
 ]
+
+
+def _file(work: Path, rel: str, data: bytes) -> Path:
+    """`work/rel` with `data`; returns its folder."""
+    path = work / rel
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_bytes(data)
+    return path.parent
+
+
+def _acclaim(work: Path) -> Path:
+    """A folder with one AMC and an ASF whose bone length is a word."""
+    asf = (":units\n  length 0.45\n:bonedata\n  begin\n    name lfemur\n"
+           "    direction 0 -1 0\n    length nine\n    axis 0 0 0 XYZ\n  end\n"
+           ":hierarchy\n  begin\n    root lfemur\n  end\n")
+    folder = _file(work, "cmu/86.asf", asf.encode())
+    (folder / "86_01.amc").write_text(":DEGREES\n1\nroot 0 0 0 0 0 0\n")
+    return folder
 
 
 def _edit_json(path: Path, **changes) -> None:

@@ -188,7 +188,7 @@ def test_bad_files_name_file_and_line(tmp_path, folder):
     (tmp_path / "a.asf").write_text(ASF.replace("length 9\n     axis 0 0 20  XYZ\n    dof rx\n",
                                                 "length nine\n     axis 0 0 20  XYZ\n"
                                                 "    dof rx\n", 1))
-    with pytest.raises(ValueError, match=r"a.asf: line \d+: expected 1 numbers"):
+    with pytest.raises(ValueError, match=r"a.asf: line \d+: expected 1 number,"):
         read_asf(tmp_path / "a.asf")
     sk = read_asf(folder / "86.asf")
     (tmp_path / "b.amc").write_text(":DEGREES\n1\nroot 0 0 0 0 0 0\nrfemur 1 2\n")

@@ -73,9 +73,10 @@ def _floats(path, line, parts, n):
     try:
         values = [float(p) for p in parts[:n]]
     except ValueError:
-        _fail(path, line, f"expected {n} numbers, got {' '.join(parts[:n])!r}")
+        _fail(path, line, f"expected {n} number{'s' * (n > 1)}, got "
+                          f"{' '.join(parts[:n])!r}")
     if len(values) != n:
-        _fail(path, line, f"expected {n} numbers, got {len(values)}")
+        _fail(path, line, f"expected {n} number{'s' * (n > 1)}, got {len(values)}")
     return np.array(values)
 
 
