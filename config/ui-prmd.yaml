@@ -14,7 +14,6 @@ actions:
     source: ui-prmd
     movement: m03
     segments: [preparation, stepping down, lunge hold, rising, wrap-up]
-    one_side: true  # s02, s07, s10 lead with the left leg: mirrored to the right
   - name: m05
     source: ui-prmd
     movement: m05
@@ -24,13 +23,11 @@ actions:
     movement: m06
     segments: [standing, raising, raised, lowering, standing again]
     signal: {markers: [RANK], axis: z, direction: rise, side: either}
-    one_side: true
   - name: m07
     source: ui-prmd
     movement: m07
     segments: [arm down, raising, arm up, lowering, arm down again]
     signal: {angle: Right shoulder, component: X, direction: rise, side: either}
-    one_side: true
 folds:
   n: 5
   seed: 1
