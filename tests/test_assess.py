@@ -317,3 +317,23 @@ def test_stick_figures_keep_their_bones_and_the_gif_has_every_shown_frame(tmp_pa
     with pytest.raises(ValueError, match="--view: must be one of auto, side, front, both"):
         animate(raise_, ref.rotations, np.ones(19), np.asarray(ref.segments),
                 ok.segment_names, ok.joint_names, arm, arm, tmp_path / "c.gif", view="top")
+
+
+def test_a_uiprmd_figure_is_turned_to_face_forward_whichever_way_the_person_stood():
+    from wooedtw.data.segmenting import PLUGIN_GAIT_MARKERS
+    from wooedtw.study.animate import UIPRMD_POINTS, uiprmd_figure
+
+    pos = np.zeros((3, 39, 3))
+    names = list(PLUGIN_GAIT_MARKERS)
+    for m in names:  # standing facing -x: the right hip at -y... turned 90 degrees
+        pos[:, names.index(m)] = [0.0, 0.0, 1000.0]
+    for m, y in (("LASI", 120.0), ("LPSI", 60.0), ("RASI", -120.0), ("RPSI", -60.0)):
+        pos[:, names.index(m)] = [0.0, y, 950.0]
+    pos[:, names.index("RANK")] = [-300.0, -100.0, 80.0]  # the right foot forward (-x)
+    fig = uiprmd_figure(pos, PLUGIN_GAIT_MARKERS)
+    keys = list(UIPRMD_POINTS)
+    lat = fig.points[0, keys.index("RHIP")] - fig.points[0, keys.index("LHIP")]
+    assert lat[0] > 0 and abs(lat[1]) < 1e-9  # the hips' line is x
+    ank = fig.points[0, keys.index("RANK")] - fig.points[0, keys.index("RHIP")]
+    assert abs(ank[1]) > 250  # the step forward is along the side view's axis
+    assert fig.plane() == "side"

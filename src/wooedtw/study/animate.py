@@ -105,9 +105,13 @@ class Figure:
             span[:, self.forward]) else "side"
 
     def view(self, name: str) -> np.ndarray:
-        """Points (T, P, 2) seen from the side (forward, up) or the front (lateral, up)."""
+        """Points (T, P, 2) seen from the side (forward, up) or the front (lateral, up),
+        the horizontal axis centred on the figure's first frame (people stand anywhere in
+        a lab, and the panels share their scale)."""
         across = {"side": self.forward, "front": self.lateral}[name]
-        return self.points[..., [across, self.up]]
+        pts = self.points[..., [across, self.up]].copy()
+        pts[..., 0] -= np.nanmean(pts[0, :, 0])
+        return pts
 
 
 VIEWS = ("auto", "side", "front", "both")
@@ -141,16 +145,19 @@ def synthetic_figure(rotations: np.ndarray, joint_names) -> Figure:
 
 
 def uiprmd_figure(positions: np.ndarray, marker_names) -> Figure:
-    """The UI-PRMD stick figure from marker positions (T, 39, 3) (z is up; the lateral
-    axis is the horizontal one the shoulders span)."""
+    """The UI-PRMD stick figure from marker positions (T, 39, 3), turned about the
+    vertical (z) so that the hips' left-right line of the first frame is x and forward y
+    (people face any way in the lab, and turn the shoulders in a lunge)."""
     names = list(marker_names)
     pts = np.stack([positions[:, [names.index(m) for m in ms]].mean(axis=1)
                     for ms in UIPRMD_POINTS.values()], axis=1)
     keys = list(UIPRMD_POINTS)
-    across = np.abs(pts[0, keys.index("LSHO"), :2] - pts[0, keys.index("RSHO"), :2])
-    forward = int(np.argmin(across))  # the horizontal axis the shoulders do not span
+    lat = np.nanmean(pts[:5, keys.index("RHIP"), :2] - pts[:5, keys.index("LHIP"), :2], axis=0)
+    a = -np.arctan2(lat[1], lat[0])
+    turn = np.array([[np.cos(a), -np.sin(a), 0.0], [np.sin(a), np.cos(a), 0.0],
+                     [0.0, 0.0, 1.0]])
     bones = tuple((keys.index(a), keys.index(b), j) for a, b, j in UIPRMD_BONES)
-    return Figure(pts, bones, up=2, forward=forward, lateral=1 - forward)
+    return Figure(pts @ turn.T, bones, up=2, forward=1, lateral=0)
 
 
 def uiprmd_positions(root, recording, joint_names) -> np.ndarray:
