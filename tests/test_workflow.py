@@ -1,6 +1,7 @@
 """The Snakemake workflow end to end on the tiny config, in temporary folders."""
 
 import json
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -115,13 +116,17 @@ def test_interrupted_run_resumes_with_the_same_command(tiny_run, tmp_path):
         assert a == b, table
 
 
-def test_ablation_grid_with_extensions_run(tmp_path):
+def test_ablation_grid_with_extensions_run(tiny_run, tmp_path):
+    # in a copy of the tiny run: its data set, folds, references and weights are reused,
+    # as when a user adds the extensions after a data set's run (docs/workflow.md)
+    work = tmp_path / "work"
+    shutil.copytree(tiny_run, work, symlinks=True)
     cmd = [sys.executable, "-m", "snakemake", "--snakefile", str(ROOT / "Snakefile"),
-           "--directory", str(tmp_path), "--cores", "2", "--configfile", str(TINY),
+           "--directory", str(work), "--cores", "2", "--configfile", str(TINY),
            str(ROOT / "config" / "extensions.yaml")]
     res = subprocess.run(cmd, capture_output=True, text=True, timeout=900)
     assert res.returncode == 0, res.stderr[-3000:]
-    out = tmp_path / "results" / "squat"
+    out = work / "results" / "squat"
     from wooedtw.study.scoring import EXTENSIONS, GRID, METHODS
 
     # the grid keeps its own tables; the protocol's stay the six methods', the same rows
