@@ -291,3 +291,15 @@ def test_uiprmd_motion_words_follow_the_markers(movement, joint, motion):
                                    for c in range(3)])))
     assert len(best) >= 1
     assert np.mean(np.array(best) == named) >= 0.5, (words, best)
+
+
+def test_the_assessment_template_keeps_the_data_sets_reflection_without_mirror():
+    """Feedback words need the source's conventions whether or not mirroring is on."""
+    from wooedtw.study.assessment import _template
+    from wooedtw.study.layout import FoldWeights
+
+    ds = synth.generate(synth.SquatConfig(n_subjects=2, n_recordings=4, seed=1))
+    w = FoldWeights(np.ones(len(JOINTS)), tuple(JOINTS), "plw")
+    for mirror in (False, True):
+        t = _template(ds, ds.recordings[0].id, w, mirror, "squat")
+        assert t.mirror_rule() == ds.reflection

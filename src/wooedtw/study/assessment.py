@@ -118,7 +118,7 @@ def _template(ds: Dataset, reference: str, weights: FoldWeights, mirror: bool,
     return Template(action, ref.rotations, np.asarray(ref.segments), tuple(ds.segment_names),
                     tuple(ds.joint_names), np.asarray(weights.values, dtype=np.float64),
                     ref.frame_rate, reference, weights.path_weighting, mirror,
-                    reflection=ds.mirror() if mirror else None)
+                    reflection=ds.mirror() if mirror else ds.reflection)
 
 
 def _rows(table: pd.DataFrame, method: str, reps: Sequence[_Rep], p: np.ndarray,
