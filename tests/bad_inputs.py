@@ -377,11 +377,19 @@ def run_case(case: Case, work: Path, timeout: float = 60.0, env=None) -> Outcome
         return Outcome(None, err.decode(errors="replace"), time.monotonic() - t0)
 
 
+def hear_ctrl_c() -> None:
+    """In the child, before exec: Ctrl-C as a terminal sends it. A run started in the
+    background of a non-interactive shell (nohup ... &) inherits SIGINT ignored, and the
+    child would never hear it."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def interrupt_outcome(work: Path, env=None) -> Outcome:
     """Ctrl-C while the monitor waits on standard input (after it answered 3 frames)."""
     proc = subprocess.Popen([sys.executable, "-m", "wooedtw", "monitor", str(work / "t.json")],
                             stdin=subprocess.PIPE, stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, env=env, cwd=work)
+                            stderr=subprocess.PIPE, env=env, cwd=work,
+                            preexec_fn=hear_ctrl_c)
     proc.stdin.write(("\n".join(_frames(work, 3)) + "\n").encode())
     proc.stdin.flush()
     t0 = time.monotonic()

@@ -98,7 +98,8 @@ def test_interrupted_run_resumes_with_the_same_command(tiny_run, tmp_path):
     cmd = [sys.executable, "-m", "snakemake", "--snakefile", str(ROOT / "Snakefile"),
            "--directory", str(tmp_path), "--cores", "2", "--configfile", str(TINY)]
     proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                            start_new_session=True)
+                            start_new_session=True,  # SIGINT heard even if inherited ignored
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     target = tmp_path / "results" / "squat" / "fold-0" / "weights-cma.json"
     deadline = time.monotonic() + 300
     while not target.exists() and proc.poll() is None and time.monotonic() < deadline:
