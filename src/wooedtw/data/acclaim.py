@@ -28,6 +28,7 @@ from pathlib import Path
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from .files import files_below, read_lines
 from .mirroring import Reflection
 from .recording import Dataset
 from .rotations import from_wxyz, relative_to_first, to_wxyz
@@ -89,12 +90,7 @@ def _euler(order: str, angles, degrees: bool) -> Rotation:
 def read_asf(path: str | Path) -> Skeleton:
     """Read an ASF skeleton; ValueError naming the file and line for a malformed one."""
     path = Path(path)
-    try:
-        lines = path.read_text(errors="strict").splitlines()
-    except FileNotFoundError:
-        raise ValueError(f"{path}: missing") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ValueError(f"{path}: unreadable ({exc})") from None
+    lines = read_lines(path)
     section, length_unit, degrees = "", 1.0, True
     root = {"order": ("tx", "ty", "tz", "rx", "ry", "rz"), "axis": "XYZ",
             "position": np.zeros(3), "orientation": np.zeros(3)}
@@ -177,12 +173,7 @@ def read_amc(path: str | Path, skeleton: Skeleton) -> dict[str, np.ndarray]:
     """Per bone (and 'root') its dof values per frame (T, n_dof); ValueError naming the
     file and line for a bad frame."""
     path = Path(path)
-    try:
-        lines = path.read_text(errors="strict").splitlines()
-    except FileNotFoundError:
-        raise ValueError(f"{path}: missing") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ValueError(f"{path}: unreadable ({exc})") from None
+    lines = read_lines(path)
     width = {"root": len(skeleton.root_order)} | {b.name: len(b.dof) for b in skeleton.bones}
     frames, cur = [], None
     for no, raw in enumerate(lines, start=1):
@@ -291,11 +282,7 @@ def read_acclaim_folder(folder: str | Path, action: str, segment_names: Sequence
     files carry no frame rate (CMU: 120).
     """
     folder = Path(folder)
-    if not folder.is_dir():
-        raise ValueError(f"{folder}: not a folder")
-    files = sorted(p for p in folder.rglob("*") if p.suffix.lower() == ".amc")
-    if not files:
-        raise ValueError(f"{folder}: no .amc files")
+    files = files_below(folder, ".amc")
     if signal.kind == "angle":
         raise ValueError("signal: an ASF/AMC folder gives bone positions (markers: bone "
                          "names), not angle tables")

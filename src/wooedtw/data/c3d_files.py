@@ -28,6 +28,7 @@ import c3d
 import numpy as np
 
 from .channels import Channel, lift, rotation_channels
+from .files import files_below
 from .info import movement_ranges
 from .mirroring import Reflection, partner
 from .recording import Dataset
@@ -198,11 +199,7 @@ def read_c3d_folder(folder: str | Path, action: str, segment_names: Sequence[str
         cannot be segmented (`min_share`).
     """
     folder = Path(folder)
-    if not folder.is_dir():
-        raise ValueError(f"{folder}: not a folder")
-    files = sorted(p for p in folder.rglob("*") if p.suffix.lower() == ".c3d")
-    if not files:
-        raise ValueError(f"{folder}: no .c3d files")
+    files = files_below(folder, ".c3d")
     rule = phase_rule or PhaseRule()
     rule.check()
     signal.check()
@@ -267,9 +264,7 @@ def read_c3d_folder(folder: str | Path, action: str, segment_names: Sequence[str
 def what_moves(folder: str | Path, progress: Callable[[int, int], None] | None = None):
     """`wooedtw.data.info.movement_ranges` of the C3D files below `folder`: markers (mm)
     and angle outputs (degrees, components in file order)."""
-    files = sorted(p for p in Path(folder).rglob("*") if p.suffix.lower() == ".c3d")
-    if not files:
-        raise ValueError(f"{folder}: no .c3d files")
+    files = files_below(folder, ".c3d")
 
     def tables(path):
         f = read_c3d(path)

@@ -131,3 +131,27 @@ def read_json(path, what: str) -> dict:
     if not isinstance(doc, dict):
         raise ValueError(f"{path}: not a {what} file (no JSON object)")
     return doc
+
+
+def read_lines(path) -> list[str]:
+    """The lines of a text file; ValueError naming the file if it is missing or cannot be
+    read as text."""
+    path = Path(path)
+    try:
+        return path.read_text(errors="strict").splitlines()
+    except FileNotFoundError:
+        raise ValueError(f"{path}: missing") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ValueError(f"{path}: unreadable ({exc})") from None
+
+
+def files_below(folder, suffix: str) -> list[Path]:
+    """The files ending in `suffix` (any case) anywhere below `folder`, sorted; ValueError
+    if `folder` is not a folder or holds none."""
+    folder = Path(folder)
+    if not folder.is_dir():
+        raise ValueError(f"{folder}: not a folder")
+    files = sorted(p for p in folder.rglob("*") if p.suffix.lower() == suffix)
+    if not files:
+        raise ValueError(f"{folder}: no {suffix} files")
+    return files
