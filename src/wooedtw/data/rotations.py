@@ -26,6 +26,16 @@ def euler_to_wxyz(angles_deg: np.ndarray, seq: str) -> np.ndarray:
     return q.reshape(a.shape[:-1] + (4,))
 
 
+def rest_pose(frames: np.ndarray) -> np.ndarray:
+    """Mean rotation (K, 4) of frames (T, K, 4): sign-aligned to the first, averaged,
+    normalised (a good mean for rotations that stay close together, as at rest)."""
+    q = np.asarray(frames, dtype=np.float64)
+    sign = np.sign(np.einsum("tkc,kc->tk", q, q[0]))
+    sign[sign == 0] = 1
+    mean = (q * sign[..., None]).mean(axis=0)
+    return mean / np.linalg.norm(mean, axis=-1, keepdims=True)
+
+
 def relative_to_first(q: np.ndarray) -> np.ndarray:
     """Rotations (T, 4) expressed relative to the first frame: q_0^-1 q_t."""
     r = from_wxyz(q)

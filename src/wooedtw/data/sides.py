@@ -16,17 +16,14 @@ import pandas as pd
 
 from .mirroring import partner, side_of
 from .recording import Dataset, Recording
+from .rotations import rest_pose
 
 
 def _relative_angles(rec: Recording) -> np.ndarray:
     """Per frame and joint, degrees turned from the mean standing pose (T, K)."""
     q = np.asarray(rec.rotations, dtype=float)
     seg = np.asarray(rec.segments)
-    rest = q[seg == seg[0]]
-    sign = np.sign(np.einsum("tkc,kc->tk", rest, rest[0]))
-    sign[sign == 0] = 1
-    mean = (rest * sign[..., None]).mean(axis=0)
-    mean /= np.linalg.norm(mean, axis=-1, keepdims=True)
+    mean = rest_pose(q[seg == seg[0]])
     dot = np.abs(np.einsum("tkc,kc->tk", q, mean))  # |w| of mean^-1 q
     return np.degrees(2.0 * np.arccos(np.clip(dot, 0.0, 1.0)))
 

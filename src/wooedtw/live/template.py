@@ -23,20 +23,11 @@ from ..data.channels import Channel, rotation_channels
 from ..data.features import TurningStream, lag_frames, turning
 from ..data.mirroring import LEGACY_AXIS, Reflection
 from ..data.recording import Dataset
+from ..data.rotations import rest_pose
 from ..dtw.spring import subsequence
 
 #: Multiplying a unit quaternion (w, x, y, z) by this gives its conjugate, the inverse.
 CONJUGATE = np.array([1.0, -1.0, -1.0, -1.0])
-
-
-def rest_pose(frames: np.ndarray) -> np.ndarray:
-    """Mean rotation (K, 4) of frames (T, K, 4): sign-aligned to the first, averaged,
-    normalised (a good mean for rotations that stay close together, as at rest)."""
-    q = np.asarray(frames, dtype=np.float64)
-    sign = np.sign(np.einsum("tkc,kc->tk", q, q[0]))
-    sign[sign == 0] = 1
-    mean = (q * sign[..., None]).mean(axis=0)
-    return mean / np.linalg.norm(mean, axis=-1, keepdims=True)
 
 
 def relative(rest: np.ndarray, frames: np.ndarray) -> np.ndarray:
