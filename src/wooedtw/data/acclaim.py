@@ -9,7 +9,7 @@ A bone's rotation relative to its parent is ``L = C M C^-1`` with C its axis rot
 and M the rotation of its dofs (applied in the order listed), both in world-aligned
 frames: in the rest pose every bone frame is the world frame, so one reflection serves
 every joint. The CMU convention is x to the subject's left and y up, so every joint
-mirrors in its x axis (`ACCLAIM_AXES`) and pairs by the ``l``/``r`` prefix
+mirrors in its x axis (`mirroring.ACCLAIM_AXES`) and pairs by the ``l``/``r`` prefix
 (``lfemur``/``rfemur``; ``lowerback`` stays midline). Forward kinematics gives each
 bone's end in mm (the CMU length unit, inches times ``:units length``), so segment signals
 can read bone positions by bone name (the root's position is ``root``).
@@ -29,13 +29,11 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from .files import files_below, read_lines
-from .mirroring import Reflection
+from .mirroring import stated_reflection
 from .recording import Dataset
 from .rotations import from_wxyz, relative_to_first, to_wxyz
 from .segmenting import PhaseRule, SegmentSignal, segment_read
 
-#: Every ASF joint reflects in the world's x axis (CMU: x to the subject's left, y up).
-ACCLAIM_AXES = "x"
 _MM_PER_INCH = 25.4
 
 
@@ -247,12 +245,6 @@ def forward(skeleton: Skeleton, rotations: np.ndarray, root: np.ndarray) -> np.n
     return np.stack([pos[n] for n in names], axis=1)
 
 
-def acclaim_reflection(joint_names: Sequence[str]) -> Reflection:
-    return Reflection.of(joint_names, ACCLAIM_AXES,
-                         "stated: Acclaim ASF, world-aligned bone frames, x lateral",
-                         vertical="y")
-
-
 def _skeleton_for(amc: Path, folder: Path) -> Path:
     """The ASF of an AMC: same folder, named as the AMC's stem up to its last '_'
     (CMU: 86_01.amc -> 86.asf), or the folder's only ASF."""
@@ -318,4 +310,4 @@ def read_acclaim_folder(folder: str | Path, action: str, segment_names: Sequence
                                              min_share, action, report)
     label = f"{signal.describe()}{' or its mirror' if len(sides) == 2 else ''}, {direction}s"
     return Dataset(action, tuple(names), tuple(segment_names), tuple(recs), signal=label,
-                   excluded=excluded, reflection=acclaim_reflection(names))
+                   excluded=excluded, reflection=stated_reflection("acclaim", names))

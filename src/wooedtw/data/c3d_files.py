@@ -30,7 +30,7 @@ import numpy as np
 from .channels import Channel, lift, rotation_channels
 from .files import files_below
 from .info import movement_ranges
-from .mirroring import Reflection, partner
+from .mirroring import stated_reflection
 from .recording import Dataset
 from .rotations import euler_to_wxyz, fill_missing, relative_to_first
 from .segmenting import PhaseRule, SegmentSignal, segment_read
@@ -145,14 +145,6 @@ def read_c3d(path: str | Path) -> C3DFile:
                    samples[:, :width], analog_rate)
 
 
-#: Plug-in Gait's outputs: pairs carry over, the midline ones reflect in y, z is up.
-def plugin_gait_reflection(joint_names: Sequence[str]) -> Reflection:
-    names = tuple(joint_names)
-    axes = {n: ("none" if partner(n, names) else "y") for n in names}
-    return Reflection.of(names, axes, "stated: Plug-in Gait (clinical signs on both sides)",
-                         vertical="z")
-
-
 def _subject(path: Path, folder: Path, pattern: str) -> str:
     rel = path.relative_to(folder)
     if len(rel.parts) > 1:  # folder/subject/trial.c3d
@@ -257,7 +249,7 @@ def read_c3d_folder(folder: str | Path, action: str, segment_names: Sequence[str
     label = f"{signal.describe()}{' or its mirror' if len(sides) == 2 else ''}, {direction}s"
     return Dataset(action, joint_names, tuple(segment_names), tuple(recs), signal=label,
                    excluded=excluded, channels=channels,
-                   reflection=plugin_gait_reflection(joint_names)
+                   reflection=stated_reflection("plug-in-gait", joint_names)
                    if plugin_gait and not vectors else None)
 
 

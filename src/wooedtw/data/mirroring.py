@@ -308,12 +308,23 @@ UIPRMD_VICON_AXES: dict[str, str] = {
 UIPRMD_VICON_UNPAIRED = ("Left thorax", "Right thorax")
 #: UI-PRMD's Kinect joints, estimated the same way: every joint reflects in its y axis.
 UIPRMD_KINECT_AXES = "y"
+#: Acclaim ASF/AMC: bone frames are world-aligned and CMU's x is lateral (y up).
+ACCLAIM_AXES = "x"
 
 
 def stated_reflection(source: str, joint_names: Sequence[str]) -> Reflection:
     """The reflection a source states (or that was estimated for it once): 'ui-prmd'
-    (Vicon), 'ui-prmd-kinect', 'synthetic'; ValueError for an unknown source."""
+    (Vicon), 'ui-prmd-kinect', 'synthetic', 'plug-in-gait' (a C3D file's angle outputs:
+    pairs carry over, the midline ones reflect in y, z is up) and 'acclaim' (ASF/AMC);
+    ValueError for an unknown source."""
     names = tuple(joint_names)
+    if source == "plug-in-gait":
+        axes = {n: ("none" if partner(n, names) else "y") for n in names}
+        return Reflection.of(names, axes, "stated: Plug-in Gait (clinical signs on both "
+                             "sides)", vertical="z")
+    if source == "acclaim":
+        return Reflection.of(names, ACCLAIM_AXES, "stated: Acclaim ASF, world-aligned bone "
+                             "frames, x lateral", vertical="y")
     if source == "ui-prmd":
         return Reflection.of(names, UIPRMD_VICON_AXES, "estimated for UI-PRMD Vicon angles",
                              [j for j in UIPRMD_VICON_UNPAIRED if j in names], vertical="z")
