@@ -32,7 +32,7 @@ from .files import files_below, read_lines
 from .mirroring import stated_reflection
 from .recording import Dataset
 from .rotations import from_wxyz, relative_to_first, to_wxyz
-from .segmenting import PhaseRule, SegmentSignal, segment_read
+from .segmenting import PhaseRule, SegmentSignal, checked_rule, segment_read
 
 _MM_PER_INCH = 25.4
 
@@ -278,11 +278,7 @@ def read_acclaim_folder(folder: str | Path, action: str, segment_names: Sequence
     if signal.kind == "angle":
         raise ValueError("signal: an ASF/AMC folder gives bone positions (markers: bone "
                          "names), not angle tables")
-    rule = phase_rule or PhaseRule()
-    rule.check()
-    signal.check()
-    if len(segment_names) != 5:
-        raise ValueError("segment_names: the segment rule labels exactly 5 segments")
+    rule = checked_rule(phase_rule, signal, segment_names)
     skeletons: dict[Path, Skeleton] = {}
     read, names, sides = [], None, None
     for count, path in enumerate(files, start=1):

@@ -33,7 +33,7 @@ from .info import movement_ranges
 from .mirroring import stated_reflection
 from .recording import Dataset
 from .rotations import euler_to_wxyz, fill_missing, relative_to_first
-from .segmenting import PhaseRule, SegmentSignal, segment_read
+from .segmenting import PhaseRule, SegmentSignal, checked_rule, segment_read
 
 #: Point groups of model outputs other than angles (C3D POINT parameters).
 _OTHER_OUTPUTS = ("FORCES", "MOMENTS", "POWERS", "SCALARS", "REACTIONS")
@@ -192,11 +192,7 @@ def read_c3d_folder(folder: str | Path, action: str, segment_names: Sequence[str
     """
     folder = Path(folder)
     files = files_below(folder, ".c3d")
-    rule = phase_rule or PhaseRule()
-    rule.check()
-    signal.check()
-    if len(segment_names) != 5:
-        raise ValueError("segment_names: the segment rule labels exactly 5 segments")
+    rule = checked_rule(phase_rule, signal, segment_names)
     sides = [signal, signal.mirrored()] if signal.side == "either" else [signal]
     read, names, rate, plugin_gait = [], None, None, False
     for count, path in enumerate(files, start=1):

@@ -368,6 +368,19 @@ def choose_direction(signals: list[np.ndarray], frame_rate: float,
     return "rise" if np.nanmedian(rises) > np.nanmedian(drops) else "drop"
 
 
+def checked_rule(rule: PhaseRule | None, signal: SegmentSignal,
+                 segment_names: Sequence[str]) -> PhaseRule:
+    """The phase rule (default `PhaseRule()`) once it, the signal and the five segment
+    names are checked (ValueError naming the setting): what a reader of recordings with
+    a segment signal checks before it reads a file."""
+    rule = rule or PhaseRule()
+    rule.check()
+    signal.check()
+    if len(segment_names) != 5:
+        raise ValueError("segment_names: the segment rule labels exactly 5 segments")
+    return rule
+
+
 def segment_read(read, sig: SegmentSignal, sides, frame_rate: float, rule: PhaseRule,
                  min_share: float, action: str, report=None):
     """Recordings with segments from their signal, for the readers of marker and angle
