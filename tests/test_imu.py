@@ -325,3 +325,50 @@ def test_physio_imu_exercise_reads_executions_templates_and_sessions():
     mon = Monitor(continuous.own_templates({"e1": tm}, "s1"), MonitorConfig())
     fig = continuous.figures([continuous.run_session(mon, sessions[0])])
     assert fig["matched"] >= 25 and fig["exercise_accuracy_pct"] == 100.0
+
+
+def test_leave_one_subject_out_runs_each_training_subject_once_per_factors(monkeypatch):
+    """The onset factors chosen leave one subject out: each training subject's sessions run
+    once per set of factors and serve every fold that trains on them (and a second protocol
+    given the same memo), with the same figures as running them anew in every fold."""
+    from wooedtw.data.physio_imu import PhysioSession
+
+    sessions, templates = [], {}
+    for i, s in enumerate(("s1", "s2", "s3")):
+        frames, notes, template = bump_session(n_reps=3, gap=15,
+                                               rng=np.random.default_rng(10 + i))
+        ref = wooedtw.data.recording.Recording("ref", template.reference, template.segments,
+                                                s, 25.0)
+        reps = executions(frames, notes, 25.0, s, f"{s}_raise",
+                          reference=lambda label, kind, ref=ref: ref)
+        sessions.append(PhysioSession(s, "raise",
+                                      session_of(frames, notes, reps, 25.0, s, ["raise"])))
+        templates[s] = [template]
+    runs = []
+    run_session = continuous.run_session
+
+    def counted(monitor, ps):
+        runs.append(ps.subject)
+        return run_session(monitor, ps)
+
+    monkeypatch.setattr(continuous, "run_session", counted)
+
+    def own(subject, exercise):
+        return templates[subject]
+
+    grid = (0.3, 0.5)
+    plain = continuous.loso(sessions, own, grid, train_templates_of=lambda held, s: own(s, ""))
+    n_plain = len(runs)
+    runs.clear()
+    memo = {}
+    fig, res, chosen = continuous.loso(sessions, own, grid, memo=memo)
+    assert fig == {**plain[0], "us_per_frame_median": fig["us_per_frame_median"]}
+    assert chosen == plain[2]
+    assert [(e.first, e.last) for r in res for e in r.events] == [
+        (e.first, e.last) for r in plain[1] for e in r.events]
+    # training runs: once per subject and factors (3 x 2), not once per fold (2 x 2 x 3);
+    # plus each held-out subject's own run
+    assert n_plain == 3 * 2 * 2 + 3 and len(runs) == 3 * 2 + 3, (n_plain, len(runs))
+    runs.clear()
+    continuous.loso(sessions, own, grid, known=False, memo=memo)
+    assert len(runs) == 3  # the second protocol trained on the same runs: only the tests

@@ -281,24 +281,36 @@ def loso(sessions: Sequence[PhysioSession],
          templates_of: Callable[[str, str], list[Template]], grid: Sequence[float],
          config: MonitorConfig | None = None, design: type = Monitor,
          progress: Callable[[str], None] | None = None, known: bool = True,
-         one_factor: bool = False, train_templates_of=None,
+         one_factor: bool = False, train_templates_of=None, memo: dict | None = None,
          ) -> tuple[dict, list[SessionResult], dict]:
     """A protocol with its onset factors chosen leave-one-subject-out: for each subject,
     on the other subjects' sessions (each with `train_templates_of(subject, s)`, default
-    their own `templates_of`), then that subject's sessions run with `templates_of`."""
+    their own `templates_of`), then that subject's sessions run with `templates_of`.
+
+    Where a training subject's templates do not depend on who is held out (the default
+    `train_templates_of`), a subject's sessions run once per set of factors and are reused
+    by every fold that trains on them, and by later calls given the same `memo` dict."""
     subjects = sorted({ps.subject for ps in sessions})
     results, chosen = [], {}
+    shared = train_templates_of is None
+    memo = {} if memo is None or not shared else memo
     train_templates_of = train_templates_of or (lambda held, s: templates_of(s, ""))
     for s in subjects:
         train = [ps for ps in sessions if ps.subject != s]
         base = {x: train_templates_of(s, x) for x in {ps.subject for ps in train}}
         keys = [""] if one_factor else factor_keys(next(iter(base.values())))
 
-        def key(factors, base=base, train=train, keys=keys):
+        def key(factors, base=base, train=train, keys=keys, held=s):
             f = dict(zip(keys, factors, strict=True))
-            mons = {x: design([replace(t, onset_factor=f["" if one_factor else t.execution])
-                               for t in base[x]], config or MonitorConfig()) for x in base}
-            fig = figures([run_session(mons[ps.subject], ps) for ps in train])
+            got = []
+            for x in sorted(base):
+                tag = (x, design.__name__, tuple(keys), factors, "" if shared else held)
+                if tag not in memo:
+                    mon = design([replace(t, onset_factor=f["" if one_factor else t.execution])
+                                  for t in base[x]], config or MonitorConfig())
+                    memo[tag] = [run_session(mon, ps) for ps in train if ps.subject == x]
+                got += memo[tag]
+            fig = figures(got)
             return round(fig["f1"], 9), -fig["false_alarms"]
 
         factors, _ = choose_factors(len(keys), grid, 0.5 if 0.5 in grid else grid[0], key,
@@ -375,10 +387,11 @@ def run_files(files, out, monitor_settings: Mapping | None = None,
                      f" false alarms {fig['false_alarms_pct_idle_intervals']:.1f} % of idle "
                      "intervals")
 
-    fig, res, chosen = loso(sessions, own, grid, cfg, progress=progress)
+    memo: dict = {}  # the training runs of own templates, shared by the two protocols
+    fig, res, chosen = loso(sessions, own, grid, cfg, progress=progress, memo=memo)
     record("own templates", "detect and follow", fig, res, chosen)
     own_results = res
-    fig, res, _ = loso(sessions, own, grid, cfg, known=False, progress=progress)
+    fig, res, _ = loso(sessions, own, grid, cfg, known=False, progress=progress, memo=memo)
     record("leave one exercise out", "detect and follow", fig, res, chosen, known=False)
     fig, res, chosen = loso(sessions, lambda s, e: population(s), grid, cfg,
                             progress=progress,
