@@ -18,6 +18,10 @@ continuous:
   enabled: true
   # the correct executions' factor sat at the lowest of the default grid on every subject
   onset_grid: [0.2, 0.3, 0.4, 0.5, 0.6]
+  # a second operating point of own templates and leave one exercise out: factors chosen
+  # by the F1 less the detections per execution on exercises without a template (1: one
+  # such detection weighs about as much as a missed execution)
+  unknown_alarm_weight: 1.0
 folds:
   n: 5
   seed: 1

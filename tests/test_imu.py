@@ -372,3 +372,57 @@ def test_leave_one_subject_out_runs_each_training_subject_once_per_factors(monke
     runs.clear()
     continuous.loso(sessions, own, grid, known=False, memo=memo)
     assert len(runs) == 3  # the second protocol trained on the same runs: only the tests
+
+
+def test_onset_factors_can_weigh_the_alarms_on_exercises_without_a_template():
+    """With `unknown_alarms` w, each fold's factor is the one with the best training F1
+    less w times the training sessions' detections per execution when their own
+    exercise's templates are left out; w = 0 is the F1 alone. Here a raise (a bump) and a
+    lift (the same at a third of its size, done at 0.6 of the raise's): both factors find
+    every execution, but the looser one also takes more lifts for raises."""
+    from dataclasses import replace
+
+    from wooedtw.data.physio_imu import PhysioSession
+
+    sessions, templates = [], {}
+    for i, s in enumerate(("s1", "s2", "s3")):
+        for action, size, done in (("raise", 1.0, 0.6), ("lift", 0.35, 0.35)):
+            frames, notes, template = bump_session(n_reps=3, gap=15,
+                                                   rng=np.random.default_rng(20 + i))
+            x = unlift(frames, 19.62)
+            x[..., 0] *= done
+            frames = lift(x, 19.62)
+            notes = replace(notes, label=(action,) * len(notes.label))
+            template = replace(template, action=action,
+                               reference=lift(unlift(template.reference, 19.62) * [size, 1, 1],
+                                              19.62))
+            ref = wooedtw.data.recording.Recording("ref", template.reference,
+                                                    template.segments, s, 25.0)
+            reps = executions(frames, notes, 25.0, s, f"{s}_{action}",
+                              reference=lambda label, kind, ref=ref: ref)
+            sessions.append(PhysioSession(s, action, session_of(frames, notes, reps, 25.0, s,
+                                                                [action])))
+            templates.setdefault(s, []).append(template)
+
+    def own(subject, exercise):
+        return [t for t in templates[subject] if t.action != exercise]
+
+    grid = (0.6, 0.3)  # from 0.6: the F1 alone keeps it on a tie
+    picked = {}
+    for weight in (0.0, 1.0):
+        memo = {}
+        _, _, chosen = continuous.loso(sessions, own, grid, memo=memo, unknown_alarms=weight)
+        for held, f in chosen.items():
+            score = {}
+            for g in grid:
+                train = [x for x in ("s1", "s2", "s3") if x != held]
+                fig = continuous.figures([r for x in train
+                                          for r in memo[(x, "Monitor", ("correct",), (g,), "")]])
+                alarms = sum(len(r.events) for x in train for r in memo.get(
+                    (x, "Monitor", ("correct",), (g,), "unknown"), []))
+                score[g] = (round(fig["f1"] - weight * alarms / fig["executions"], 9),
+                            -fig["false_alarms"] - (alarms if weight else 0))
+            assert score[f["correct"]] == max(score.values()), (weight, held, f, score)
+        assert any(k[-1] == "unknown" for k in memo) == (weight > 0)
+        picked[weight] = {f["correct"] for f in chosen.values()}
+    assert picked == {0.0: {0.6}, 1.0: {0.3}}

@@ -37,6 +37,7 @@ rule continuous:
         onset_grid=config["continuous"]["onset_grid"],
         spring_grid=config["continuous"]["spring_grid"],
         recursion=config["continuous"]["recursion"],
+        unknown_alarm_weight=config["continuous"]["unknown_alarm_weight"],
     script:
         "../scripts/continuous.py"
 

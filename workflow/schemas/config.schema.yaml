@@ -226,6 +226,7 @@ properties:
       recursion: {type: string, enum: [plain, plw], default: plain, description: "The population templates' recursion, with the per-action study's CMA-ES weights optimised for it."}
       onset_grid: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 1, default: [0.3, 0.4, 0.5, 0.6], description: "The onset factors, one per execution type, are chosen from these on the other subjects' sessions (leave one subject out)."}
       spring_grid: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 1, default: [0.1, 0.2, 0.3, 0.4], description: "The one onset factor of plain SPRING is chosen from these, the same way."}
+      unknown_alarm_weight: {type: number, minimum: 0, maximum: 10, default: 0.0, description: "The own-templates onset factors maximise the training subjects' detection F1 less this times their detections per execution with the session's own exercise's templates left out (leave one exercise out, where every detection is a false alarm), as a second pair of rows beside the factors by F1 alone; 1 - one such detection weighs about as much as a missed execution (which lowers the F1 by about 1 / executions); 0 - no second pair."}
       monitor: {type: object, default: {}, description: "wooedtw.live.MonitorConfig settings of the study's monitors (validated as sessions.monitor)."}
   sessions:
     type: object

@@ -13,4 +13,4 @@ with study.log_to(snakemake.log[0]):
     p = snakemake.params
     files = {a: ActionFiles.from_named(snakemake.input, a) for a in p.actions}
     run_files(files, p.out, p.monitor, p.onset_grid, p.spring_grid, p.recursion,
-              progress=study.say)
+              progress=study.say, unknown_alarms=p.unknown_alarm_weight)

@@ -282,10 +282,16 @@ def loso(sessions: Sequence[PhysioSession],
          config: MonitorConfig | None = None, design: type = Monitor,
          progress: Callable[[str], None] | None = None, known: bool = True,
          one_factor: bool = False, train_templates_of=None, memo: dict | None = None,
-         ) -> tuple[dict, list[SessionResult], dict]:
+         unknown_alarms: float = 0.0) -> tuple[dict, list[SessionResult], dict]:
     """A protocol with its onset factors chosen leave-one-subject-out: for each subject,
     on the other subjects' sessions (each with `train_templates_of(subject, s)`, default
     their own `templates_of`), then that subject's sessions run with `templates_of`.
+
+    The factors with the best detection F1 on the training sessions win (then the fewest
+    false alarms); with `unknown_alarms` w > 0, the F1 less w times the detections per
+    execution of the training sessions run without their own exercise's templates
+    (`templates_of(s, exercise)`, the leave-one-exercise-out protocol, where every
+    detection is a false alarm): factors that fire on movements no template is of lose.
 
     Where a training subject's templates do not depend on who is held out (the default
     `train_templates_of`), a subject's sessions run once per set of factors and are reused
@@ -311,7 +317,24 @@ def loso(sessions: Sequence[PhysioSession],
                     memo[tag] = [run_session(mon, ps) for ps in train if ps.subject == x]
                 got += memo[tag]
             fig = figures(got)
-            return round(fig["f1"], 9), -fig["false_alarms"]
+            if not unknown_alarms:
+                return round(fig["f1"], 9), -fig["false_alarms"]
+            alarms = 0
+            for x in sorted(base):
+                tag = (x, design.__name__, tuple(keys), factors, "unknown")
+                if tag not in memo:
+                    memo[tag] = []
+                    for ps in train:
+                        others = templates_of(x, ps.session.actions[0]) if (
+                            ps.subject == x) else []
+                        if others:  # (none: the subject's only exercise)
+                            mon = design([replace(t, onset_factor=f["" if one_factor
+                                                                    else t.execution])
+                                          for t in others], config or MonitorConfig())
+                            memo[tag].append(run_session(mon, ps))
+                alarms += sum(len(r.events) for r in memo[tag])
+            return (round(fig["f1"] - unknown_alarms * alarms / fig["executions"], 9),
+                    -fig["false_alarms"] - alarms)
 
         factors, _ = choose_factors(len(keys), grid, 0.5 if 0.5 in grid else grid[0], key,
                                     per_template=not one_factor)
@@ -346,11 +369,15 @@ def session_table(results: Sequence[SessionResult], protocol: str) -> pd.DataFra
 
 def run_files(files, out, monitor_settings: Mapping | None = None,
               grid: Sequence[float] = ONSET_GRID, spring_grid: Sequence[float] = SPRING_GRID,
-              variant: str = "plain", progress=None) -> dict[str, pd.DataFrame]:
+              variant: str = "plain", progress=None, unknown_alarms: float = 0.0,
+              ) -> dict[str, pd.DataFrame]:
     """The protocols of the module docstring on the actions' files (`layout.ActionFiles`
     with `templates` and `sessions`): tables into `out` (summary: one row per protocol
     and design; sessions; matches; factors: the onset factors chosen per test subject;
-    headline) and the timeline figure of one subject's sessions."""
+    headline) and the timeline figure of one subject's sessions. With `unknown_alarms` >
+    0, the own-templates and leave-one-exercise-out protocols once more, their onset
+    factors chosen with that weight of the training subjects' leave-one-exercise-out
+    detections (`loso`): a second operating point, fewer false alarms for more misses."""
     out = Path(out)
     cfg = MonitorConfig.from_dict(dict(monitor_settings or {}), "continuous.monitor")
     datasets = {a: load(f.dataset) for a, f in files.items()}
@@ -374,25 +401,31 @@ def run_files(files, out, monitor_settings: Mapping | None = None,
 
     def record(name, design, fig, res, chosen, known=True):
         rows.append({"protocol": name, "design": design, **fig})
-        tables.append(session_table(res, name))
+        tables.append(session_table(res, name).assign(design=design))
         if known:
             for r in res:
                 m, _ = match(r)
-                matches.append(m.assign(protocol=name))
+                matches.append(m.assign(protocol=name, design=design))
         for s, f in chosen.items():
-            factors.append({"protocol": name, "subject": s, **{f"onset_factor_{k or 'all'}": v
-                                                                for k, v in f.items()}})
+            factors.append({"protocol": name, "design": design, "subject": s,
+                            **{f"onset_factor_{k or 'all'}": v for k, v in f.items()}})
         if progress is not None:
             progress(f"{name} ({design}): F1 {fig['f1']:.3f}, missed {fig['missed_pct']:.1f} %,"
                      f" false alarms {fig['false_alarms_pct_idle_intervals']:.1f} % of idle "
                      "intervals")
 
-    memo: dict = {}  # the training runs of own templates, shared by the two protocols
-    fig, res, chosen = loso(sessions, own, grid, cfg, progress=progress, memo=memo)
-    record("own templates", "detect and follow", fig, res, chosen)
-    own_results = res
-    fig, res, _ = loso(sessions, own, grid, cfg, known=False, progress=progress, memo=memo)
-    record("leave one exercise out", "detect and follow", fig, res, chosen, known=False)
+    memo: dict = {}  # the training runs of own templates, shared by the protocols
+    own_results = None
+    for weight in (0.0, unknown_alarms) if unknown_alarms else (0.0,):
+        design = "detect and follow" + (", factors also by unknown-exercise alarms"
+                                        if weight else "")
+        fig, res, chosen = loso(sessions, own, grid, cfg, progress=progress, memo=memo,
+                                unknown_alarms=weight)
+        record("own templates", design, fig, res, chosen)
+        own_results = own_results or res
+        fig, res, _ = loso(sessions, own, grid, cfg, known=False, progress=progress,
+                           memo=memo, unknown_alarms=weight)
+        record("leave one exercise out", design, fig, res, chosen, known=False)
     fig, res, chosen = loso(sessions, lambda s, e: population(s), grid, cfg,
                             progress=progress,
                             train_templates_of=lambda held, s: population(held))
