@@ -301,6 +301,11 @@ def loso(sessions: Sequence[PhysioSession],
     shared = train_templates_of is None
     memo = {} if memo is None or not shared else memo
     train_templates_of = train_templates_of or (lambda held, s: templates_of(s, ""))
+
+    def monitor(templates, f):  # the design with each template's onset factor from f
+        return design([replace(t, onset_factor=f["" if one_factor else t.execution])
+                       for t in templates], config or MonitorConfig())
+
     for s in subjects:
         train = [ps for ps in sessions if ps.subject != s]
         base = {x: train_templates_of(s, x) for x in {ps.subject for ps in train}}
@@ -312,8 +317,7 @@ def loso(sessions: Sequence[PhysioSession],
             for x in sorted(base):
                 tag = (x, design.__name__, tuple(keys), factors, "" if shared else held)
                 if tag not in memo:
-                    mon = design([replace(t, onset_factor=f["" if one_factor else t.execution])
-                                  for t in base[x]], config or MonitorConfig())
+                    mon = monitor(base[x], f)
                     memo[tag] = [run_session(mon, ps) for ps in train if ps.subject == x]
                 got += memo[tag]
             fig = figures(got)
@@ -328,10 +332,7 @@ def loso(sessions: Sequence[PhysioSession],
                         others = templates_of(x, ps.session.actions[0]) if (
                             ps.subject == x) else []
                         if others:  # (none: the subject's only exercise)
-                            mon = design([replace(t, onset_factor=f["" if one_factor
-                                                                    else t.execution])
-                                          for t in others], config or MonitorConfig())
-                            memo[tag].append(run_session(mon, ps))
+                            memo[tag].append(run_session(monitor(others, f), ps))
                 alarms += sum(len(r.events) for r in memo[tag])
             return (round(fig["f1"] - unknown_alarms * alarms / fig["executions"], 9),
                     -fig["false_alarms"] - alarms)
@@ -345,8 +346,7 @@ def loso(sessions: Sequence[PhysioSession],
         for ps in mine:
             k = ps.session.actions[0] if not known else ""
             if k not in cache:
-                cache[k] = design([replace(t, onset_factor=f["" if one_factor else t.execution])
-                                   for t in templates_of(s, k)], config or MonitorConfig())
+                cache[k] = monitor(templates_of(s, k), f)
             results.append(run_session(cache[k], ps))
         if progress is not None:
             progress(f"{design.__name__} {s}: onset factors {f}, "
@@ -422,7 +422,8 @@ def run_files(files, out, monitor_settings: Mapping | None = None,
         fig, res, chosen = loso(sessions, own, grid, cfg, progress=progress, memo=memo,
                                 unknown_alarms=weight)
         record("own templates", design, fig, res, chosen)
-        own_results = own_results or res
+        if own_results is None:  # the timeline shows the factors by F1
+            own_results = res
         fig, res, _ = loso(sessions, own, grid, cfg, known=False, progress=progress,
                            memo=memo, unknown_alarms=weight)
         record("leave one exercise out", design, fig, res, chosen, known=False)
