@@ -426,3 +426,36 @@ def test_onset_factors_can_weigh_the_alarms_on_exercises_without_a_template():
         assert any(k[-1] == "unknown" for k in memo) == (weight > 0)
         picked[weight] = {f["correct"] for f in chosen.values()}
     assert picked == {0.0: {0.6}, 1.0: {0.3}}
+
+
+def test_population_templates_leave_out_every_subject_named_and_reuse_the_costs():
+    """Population templates: per execution type the medoid of the executions of every
+    subject not left out; with a costs cache the same medoids, each type's DTW costs
+    computed once for all subsets."""
+    from wooedtw.data.channels import Channel
+    from wooedtw.data.recording import Dataset
+
+    recs = []
+    for i, s in enumerate(("s1", "s2", "s3", "s4")):
+        frames, notes, template = bump_session(n_reps=4, gap=10,
+                                               rng=np.random.default_rng(40 + i))
+        notes = Annotations(notes.first, notes.last, notes.label,
+                            ("correct", "too fast") * 2)
+        ref = wooedtw.data.recording.Recording("ref", template.reference, template.segments,
+                                                s, 25.0)
+        recs += executions(frames, notes, 25.0, s, f"{s}_raise",
+                           reference=lambda label, kind, ref=ref: ref)
+    ds = Dataset("raise", ("acc", "gyr"), tuple("abcde"), tuple(recs),
+                 channels=(Channel("acc", "vector", 19.62), Channel("gyr", "vector", 19.62)),
+                 rest_relative=False)
+    subject = {r.id: r.subject for r in ds}
+    costs = {}
+    for left in ("s1", {"s1", "s2"}, {"s3", "s4"}, ()):
+        plain = continuous.population_templates({"raise": ds}, left)
+        cached = continuous.population_templates({"raise": ds}, left, costs=costs)
+        assert [t.reference_id for t in plain] == [t.reference_id for t in cached]
+        assert [t.execution for t in cached] == ["correct", "too fast"]
+        gone = {left} if isinstance(left, str) else set(left)
+        assert not {subject[t.reference_id] for t in cached} & gone
+    assert sorted(costs) == [("raise", "correct"), ("raise", "too fast")]
+    assert costs["raise", "correct"][1].shape == (8, 8)  # all four subjects' executions

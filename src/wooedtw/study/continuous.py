@@ -9,7 +9,8 @@ back to back within a block of one type, idle between blocks):
   all loaded at once, run over that subject's test sessions;
 - **population**: templates and weights from the other subjects only (per exercise and
   type the medoid of their executions; the joint weights of the per-action study's fold
-  in which the subject is the test subject);
+  in which the subject is the test subject); the onset factors are chosen on the other
+  subjects each with templates from the three that are neither they nor the test subject;
 - **leave one exercise out**: own templates without those of the session's exercise,
   so everything detected is a false alarm.
 
@@ -24,7 +25,7 @@ per frame.
 from __future__ import annotations
 
 import time
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Collection, Mapping, Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
 
@@ -41,7 +42,7 @@ from . import headline
 from .layout import read_folds
 from .live_metrics import interval_iou, one_to_one
 from .live_sessions import choose_factors
-from .scoring import choose_reference
+from .scoring import choose_reference, pairwise_costs
 
 
 @dataclass
@@ -199,20 +200,33 @@ def own_templates(templates: Mapping[str, Dataset], subject: str,
     return out
 
 
-def population_templates(datasets: Mapping[str, Dataset], subject: str,
-                         weights: Mapping[str, np.ndarray] | None = None) -> list[Template]:
-    """Templates from the other subjects: per exercise and execution type the medoid of
-    their executions (offline DTW, `study.scoring.choose_reference`), with the exercise's
-    joint weights (uniform unless given); each template's cost scale from those
-    executions."""
+def population_templates(datasets: Mapping[str, Dataset], subject: str | Collection[str],
+                         weights: Mapping[str, np.ndarray] | None = None,
+                         costs: dict | None = None) -> list[Template]:
+    """Templates from the subjects other than `subject` (one, or several): per exercise
+    and execution type the medoid of their executions (offline DTW,
+    `study.scoring.choose_reference`), with the exercise's joint weights (uniform unless
+    given); each template's cost scale from those executions. `costs`, a dict kept
+    between calls, holds each exercise and type's DTW costs between all its executions,
+    computed once: the medoid of any subset is read from it (the same medoid)."""
+    skip = {subject} if isinstance(subject, str) else set(subject)
     out = []
     for action, ds in datasets.items():
         k = len(ds.joint_names)
         w = np.ones(k) if weights is None else weights[action]
-        others = [r for r in ds if r.subject != subject]
+        others = [r for r in ds if r.subject not in skip]
         for kind in sorted({r.execution for r in others}):
             ids = [r.id for r in others if r.execution == kind]
-            ref, _ = choose_reference(ds, ids)
+            cost = None
+            if costs is not None:
+                if (action, kind) not in costs:
+                    every = [r.id for r in ds if r.execution == kind]
+                    costs[action, kind] = ({x: i for i, x in enumerate(every)},
+                                           pairwise_costs(ds, every))
+                where, full = costs[action, kind]
+                pos = [where[x] for x in ids]
+                cost = full[np.ix_(pos, pos)]
+            ref, _ = choose_reference(ds, ids, cost=cost)
             out.append(make_template(ds, ref, w, ids[::3], action=action))
     return out
 
@@ -394,8 +408,13 @@ def run_files(files, out, monitor_settings: Mapping | None = None,
         t = own_templates(templates, subject)
         return [x for x in t if x.action != exercise] if exercise else t
 
-    def population(subject, exercise=""):
-        return population_templates(datasets, subject, population_weights(subject))
+    costs: dict = {}  # DTW costs between executions, for every medoid of a subset
+
+    def population(held, without=()):
+        """Templates and weights from every subject but `held` and `without`: the test
+        subject's, and for training subject s in that fold, from the three others."""
+        return population_templates(datasets, {held, *without}, population_weights(held),
+                                    costs)
 
     rows, tables, matches, factors = [], [], [], []
 
@@ -429,7 +448,7 @@ def run_files(files, out, monitor_settings: Mapping | None = None,
         record("leave one exercise out", design, fig, res, chosen, known=False)
     fig, res, chosen = loso(sessions, lambda s, e: population(s), grid, cfg,
                             progress=progress,
-                            train_templates_of=lambda held, s: population(held))
+                            train_templates_of=lambda held, s: population(held, (s,)))
     record("population", "detect and follow", fig, res, chosen)
     uniform = {a: np.ones(len(ds.joint_names)) for a, ds in templates.items()}
     fig, res, chosen = loso(sessions, lambda s, e: own_templates(templates, s, uniform),
