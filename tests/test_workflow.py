@@ -10,6 +10,9 @@ import pandas as pd
 import pytest
 import yaml
 
+sys.path.insert(0, str(Path(__file__).parent))
+from bad_inputs import hear_ctrl_c  # noqa: E402
+
 ROOT = Path(__file__).resolve().parents[1]
 TINY = ROOT / "config" / "tiny.yaml"
 METHODS = {"dtw", "oe", "oe-diagonal", "oe-plw", "oe-plw-variance", "wooe"}
@@ -98,8 +101,7 @@ def test_interrupted_run_resumes_with_the_same_command(tiny_run, tmp_path):
     cmd = [sys.executable, "-m", "snakemake", "--snakefile", str(ROOT / "Snakefile"),
            "--directory", str(tmp_path), "--cores", "2", "--configfile", str(TINY)]
     proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                            start_new_session=True,  # SIGINT heard even if inherited ignored
-                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+                            start_new_session=True, preexec_fn=hear_ctrl_c)
     target = tmp_path / "results" / "squat" / "fold-0" / "weights-cma.json"
     deadline = time.monotonic() + 300
     while not target.exists() and proc.poll() is None and time.monotonic() < deadline:
