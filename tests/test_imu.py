@@ -21,6 +21,7 @@ from wooedtw.data.imu import (
     read_imu_table,
     read_physio_unit,
 )
+from wooedtw.data.physio_imu import PhysioSession
 from wooedtw.live import Monitor, MonitorConfig, Template
 from wooedtw.study import continuous
 
@@ -173,6 +174,23 @@ def bump_session(n_reps=3, gap=0, rate=25.0, rng=None):
     return frames, notes, template
 
 
+def aligned_executions(frames, notes, template, subject, prefix):
+    """The annotated executions of a bump session, their segments from the alignment to
+    the session's template (no signal marks them)."""
+    ref = wooedtw.data.recording.Recording("ref", template.reference, template.segments,
+                                            subject, 25.0)
+    return executions(frames, notes, 25.0, subject, prefix,
+                      reference=lambda label, kind: ref)
+
+
+def physio_session(frames, notes, template, subject, action):
+    """A bump session as the physio-imu reader gives one: a subject's session of one
+    action with its executions' truth."""
+    reps = aligned_executions(frames, notes, template, subject, f"{subject}_{action}")
+    return PhysioSession(subject, action, session_of(frames, notes, reps, 25.0, subject,
+                                                     [action]))
+
+
 def test_monitor_without_rest_splits_back_to_back_repetitions():
     frames, notes, template = bump_session(n_reps=4)
     mon = Monitor([template])
@@ -196,10 +214,7 @@ def test_the_repetition_in_progress_is_reported_when_the_stream_ends():
 
 def test_annotated_executions_and_session_truth():
     frames, notes, template = bump_session(n_reps=3, gap=20)
-    ref = wooedtw.data.recording.Recording("ref", template.reference, template.segments,
-                                            "s", 25.0)
-    reps = executions(frames, notes, 25.0, "s1", "s1_raise",
-                      reference=lambda label, kind: ref)
+    reps = aligned_executions(frames, notes, template, "s1", "s1_raise")
     assert [r.n_frames for r in reps] == [60, 60, 60]
     assert all(r.source.endswith("segments: alignment") for r in reps)
     sess = session_of(frames, notes, reps, 25.0, "s1", ["raise"])
@@ -331,18 +346,11 @@ def test_leave_one_subject_out_runs_each_training_subject_once_per_factors(monke
     """The onset factors chosen leave one subject out: each training subject's sessions run
     once per set of factors and serve every fold that trains on them (and a second protocol
     given the same memo), with the same figures as running them anew in every fold."""
-    from wooedtw.data.physio_imu import PhysioSession
-
     sessions, templates = [], {}
     for i, s in enumerate(("s1", "s2", "s3")):
         frames, notes, template = bump_session(n_reps=3, gap=15,
                                                rng=np.random.default_rng(10 + i))
-        ref = wooedtw.data.recording.Recording("ref", template.reference, template.segments,
-                                                s, 25.0)
-        reps = executions(frames, notes, 25.0, s, f"{s}_raise",
-                          reference=lambda label, kind, ref=ref: ref)
-        sessions.append(PhysioSession(s, "raise",
-                                      session_of(frames, notes, reps, 25.0, s, ["raise"])))
+        sessions.append(physio_session(frames, notes, template, s, "raise"))
         templates[s] = [template]
     runs = []
     run_session = continuous.run_session
@@ -382,8 +390,6 @@ def test_onset_factors_can_weigh_the_alarms_on_exercises_without_a_template():
     every execution, but the looser one also takes more lifts for raises."""
     from dataclasses import replace
 
-    from wooedtw.data.physio_imu import PhysioSession
-
     sessions, templates = [], {}
     for i, s in enumerate(("s1", "s2", "s3")):
         for action, size, done in (("raise", 1.0, 0.6), ("lift", 0.35, 0.35)):
@@ -396,12 +402,7 @@ def test_onset_factors_can_weigh_the_alarms_on_exercises_without_a_template():
             template = replace(template, action=action,
                                reference=lift(unlift(template.reference, 19.62) * [size, 1, 1],
                                               19.62))
-            ref = wooedtw.data.recording.Recording("ref", template.reference,
-                                                    template.segments, s, 25.0)
-            reps = executions(frames, notes, 25.0, s, f"{s}_{action}",
-                              reference=lambda label, kind, ref=ref: ref)
-            sessions.append(PhysioSession(s, action, session_of(frames, notes, reps, 25.0, s,
-                                                                [action])))
+            sessions.append(physio_session(frames, notes, template, s, action))
             templates.setdefault(s, []).append(template)
 
     def own(subject, exercise):
@@ -441,10 +442,7 @@ def test_population_templates_leave_out_every_subject_named_and_reuse_the_costs(
                                                rng=np.random.default_rng(40 + i))
         notes = Annotations(notes.first, notes.last, notes.label,
                             ("correct", "too fast") * 2)
-        ref = wooedtw.data.recording.Recording("ref", template.reference, template.segments,
-                                                s, 25.0)
-        recs += executions(frames, notes, 25.0, s, f"{s}_raise",
-                           reference=lambda label, kind, ref=ref: ref)
+        recs += aligned_executions(frames, notes, template, s, f"{s}_raise")
     ds = Dataset("raise", ("acc", "gyr"), tuple("abcde"), tuple(recs),
                  channels=(Channel("acc", "vector", 19.62), Channel("gyr", "vector", 19.62)),
                  rest_relative=False)
