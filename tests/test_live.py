@@ -182,9 +182,13 @@ def test_thresholds_are_chosen_one_template_at_a_time():
 
 def test_a_pose_held_still_is_no_repetition(squats, squat_template):
     r = squats.recordings[0]
-    mon = Monitor([squat_template])
     still = np.repeat(r.rotations[:1], 3000, axis=0)  # 25 s standing still
-    assert {mon.push(f).state for f in still} == {"calibrating", "idle"}
+    # rest from the stream's start (before 0.5): a calibration second, then idle
+    start = Monitor([squat_template], MonitorConfig(rest="start"))
+    assert {start.push(f).state for f in still} == {"calibrating", "idle"}
+    mon = Monitor([squat_template])  # rest once held still: idle from the first frame
+    assert {mon.push(f).state for f in still} == {"idle"}
+    assert mon.rest.found
     # going down for real, then holding the bottom for 12 s: no repetition is reported
     bottom = int(np.flatnonzero(r.segments == 2)[0]) + 5
     down = np.concatenate([r.rotations[:bottom], np.repeat(r.rotations[bottom:bottom + 1],

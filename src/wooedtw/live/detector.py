@@ -104,6 +104,10 @@ class Detector:
     stall_share : float
         Share of the way to the template's peak before which a halt is a stall
         (`stall_frames`, for the follower).
+    min_tempo : float
+        A match must take at least this share of the template frames it covers in stream
+        frames (0: any; the monitor passes ``1 / max_length``, the same bound the other
+        way).
 
     Attributes
     ----------
@@ -118,8 +122,10 @@ class Detector:
     """
 
     def __init__(self, variants: Sequence[Variant], onset: float, onset_factor: float,
-                 weighted: bool = False, stall_share: float = 0.45):
+                 weighted: bool = False, stall_share: float = 0.45,
+                 min_tempo: float = 0.0):
         self.variants = list(variants)
+        self.min_tempo = float(min_tempo)
         det_w = [detector_weights(v.reference, v.weights if weighted
                                   else np.ones_like(v.weights), v.still)
                  for v in self.variants]
@@ -150,8 +156,19 @@ class Detector:
 
     def step(self, relative_frame: np.ndarray, t: int) -> int:
         """Stream frame `t`, rest-relative (its unmeasured joints marked in `seen`): the
-        variant to follow (lowest ratio at or below its threshold), or -1."""
-        return self.spring.push(relative_frame, t)
+        variant to follow (lowest ratio at or below its threshold), or -1.
+
+        A match that reached its template frame in fewer stream frames than
+        `min_tempo` of the template frames it covers is none: subsequence DTW can take
+        many template frames against one stream frame (a pose half-way through rising
+        from a squat matches the way down), which no repetition does."""
+        v = self.spring.push(relative_frame, t)
+        if v >= 0 and self.min_tempo > 0:
+            sp = self.spring
+            j = int(sp.best_frame[v])
+            if t - sp.started(v, j) + 1 < self.min_tempo * (j + 1):
+                return -1
+        return v
 
     @property
     def after(self) -> int:

@@ -15,7 +15,11 @@ frame, segment and progress of every frame. While it follows:
 - the estimate has stayed in the template's last segment for `settle_s`, or is nearly
   through and the person holds still: the repetition ends (``ended``) with a
   `Repetition` whose first frame is read from the alignment (where it left the
-  template's lead-in, less the lead-in's length);
+  template's lead-in, less the lead-in's length) and whose last frame is its own end
+  (``end: own``: where the estimate entered the last segment plus that segment's length
+  at the repetition's tempo; with ``end: settled`` the frame the end was decided);
+- the classifier changes the action only on evidence (``classifier: evidence``: its
+  probability of the other action at least `classifier_confidence`);
 - once the estimate is nearly through (`end_progress`), the followed variant's complete
   match is watched (the **tail**): its best ratio and the frame it ended at. Where
   repetitions follow each other without rest, the monitor ends this one at that frame as
@@ -91,6 +95,10 @@ class Follower:
             classifier is None or self.variants[u].index == self.variants[k].index)]
             for k in range(len(self.variants))]
         self._type_cost = config.type_cost
+        self._own_end = config.end == "own"
+        # the probability at which the classifier may rename (0: whenever it disagrees)
+        self._confidence = (config.classifier_confidence if config.classifier == "evidence"
+                            else 0.0)
         self._stall_n = config.stall_s * frame_rate
         self._settle_n = config.settle_s * frame_rate
         self.active = None
@@ -169,8 +177,7 @@ class Follower:
             # at once, half-way and three quarters: the classifier may correct the action
             # (early on, a squat and a sit to stand look alike; by three quarters the peak
             # pose is in); by the estimate or by the time followed, whichever comes first
-            u = self.variant_of(self.classifier.predict(buf.recent(self.first, t),
-                                                        early=asked == 0), v)
+            u = self.classified(self.first, t, v, early=asked == 0)
             if u != v:
                 self.begin(u, self.first, t, self.detected)
                 v, al = u, self.aligners[u]
@@ -194,6 +201,7 @@ class Follower:
             ratio = float(det.end_ratio[v])
             if self.tail is None or ratio < self.tail[1]:
                 self.tail = (t, ratio)
+                self._tail_ends = det.end_ratio.copy()  # every variant's, at that frame
                 self._tail_stale = 0
             else:
                 self._tail_stale += 1
@@ -209,9 +217,26 @@ class Follower:
         need = self._settle_n
         if self._settled >= need or (self._calm >= need and j >= cfg.end_progress * (
                 tmpl.n_frames - 1)):
-            res.event = self.event(t, al.alignment())
+            # the repetition's own end, not the frame the end was decided, so the next
+            # repetition, begun meanwhile, is not swallowed: where the estimate entered the
+            # last segment, plus that segment's length at the repetition's tempo
+            last = self._own_last(v, t) if self._own_end else t
+            res.event = self.end_at(last, t) if last < t else self.event(t, al.alignment())
             self.outcome = "ended"
         return res
+
+    def _own_last(self, v: int, t: int) -> int:
+        """The last frame of a repetition whose estimate has been in the template's last
+        segment since frame ``t - settled + 1``: that frame plus the last segment's
+        frames at the tempo so far (never after `t`)."""
+        seg = self._seg_of[v]
+        m = len(seg)
+        n_last = int(np.sum(np.asarray(seg) == seg[-1]))
+        entered = t - self._settled + 1 if self._settled else t
+        if m - n_last <= 0:
+            return t
+        tempo = max(entered - self.first, 1) / (m - n_last)
+        return int(min(t, entered + round(n_last * tempo) - 1))
 
     def end_at(self, last: int, t: int) -> Repetition:
         """The repetition followed ends at stream frame `last` (<= `t`, the frame now):
@@ -248,6 +273,27 @@ class Follower:
                 best, kind = score, x.template.execution
         return kind
 
+    def classified(self, first: int, t: int, current: int, early: bool = False) -> int:
+        """The variant to follow after asking the classifier about frames first..t:
+        `current`, or the best variant of the action it names where it names another
+        with at least the confidence required (no classifier: `current`)."""
+        return self._ask(first, t, current, early)[0]
+
+    def _ask(self, first: int, t: int, current: int, early: bool = False
+             ) -> tuple[int, bool]:
+        """`classified`, and whether the classifier decided (named an action with the
+        confidence required, the current one or another)."""
+        clf = self.classifier
+        if clf is None:
+            return current, False
+        frames = self.buffers.recent(first, t)
+        model = clf.early if early and clf.early is not None else clf
+        p = model.probabilities(frames)
+        action = max(p, key=p.get)
+        if p[action] < self._confidence:
+            return current, False
+        return self.variant_of(action, current), True
+
     def variant_of(self, action: str, current: int) -> int:
         """The variant of `action` that fits best now (the current one if it is one)."""
         if self._tmpl_of[current].action == action:
@@ -266,9 +312,12 @@ class Follower:
         first = self._trimmed(v, a)
         best = v
         end_ratio = self.detector.spring.end_ratio
+        if self._own_end and self.tail is not None:
+            end_ratio = self._tail_ends  # the complete matches where this one's best ended
+        decided = False
         if self.classifier is not None:  # the whole movement is in now: the classifier
-            best = self.variant_of(self.classifier.predict(self.buffers.recent(first, t)), v)
-        elif np.isfinite(end_ratio).any():  # or the best complete match of all variants
+            best, decided = self._ask(first, t, v)
+        if not decided and np.isfinite(end_ratio).any():  # or the best complete match
             u = int(np.argmin(end_ratio))
             best = u if end_ratio[u] < end_ratio[v] else v
         if best != v:

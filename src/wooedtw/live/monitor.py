@@ -3,11 +3,13 @@
 Detect with SPRING, follow with the paper's aligner, in three parts a reader can take one
 at a time:
 
-1. **Rest** (`rest.RestTracker`): the first `calibration_s` seconds of the stream are the
-   person at rest, and again every `still_s` seconds held still outside a repetition;
-   every frame is expressed relative to the latest rest pose and each template relative
-   to its own (`template`), so static differences between people and exercises (how the
-   hands are held) leave the cost.
+1. **Rest** (`rest.RestTracker`): every `still_s` seconds held still outside a
+   repetition (each joint's turn over `still_lag_s` under `still_deg_s`) are the person at
+   rest; every frame is expressed relative to the latest rest pose and each template
+   relative to its own (`template`), so static differences between people and exercises
+   (how the hands are held) leave the cost. Until the stream has stood still, the rest is
+   the templates' own (their mean): a stream that starts mid-exercise is compared as it
+   comes (``rest: start`` takes the first `calibration_s` seconds instead).
 2. **Detect** (`detector.Detector`): every template variant (as recorded, and mirrored
    where `Template.mirror`) keeps a subsequence DTW state with a free start at every
    frame (`wooedtw.dtw.Spring`); a repetition has begun when a match started after the
@@ -19,7 +21,8 @@ at a time:
    push; its estimate gives every frame's reference frame, segment and progress. A better
    fitting variant or the classifier may change the action; a halt before the peak is a
    change of stance; the repetition ends when the estimate has settled in the last
-   segment (`settle_s`), with one `Repetition` event, whatever the number of templates.
+   segment (`settle_s`), with one `Repetition` event, whatever the number of templates,
+   that ends at the repetition's own end (``end: own``), so the next one may have begun.
 
 A joint with a NaN or zero-length quaternion (occlusion, a lost marker) is held at its last
 good value and left out of the detector's cost for that frame, and the frame says so
@@ -34,6 +37,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..data.channels import motion_arrays
+from ..data.rotations import rest_pose
 from ..dtw.alignment import align
 from ..settings import Settings
 from . import _kernels
@@ -45,6 +49,11 @@ from .rest import FrameBuffers, RestTracker
 __all__ = ["ASK_AT", "FrameResult", "Monitor", "MonitorConfig", "Repetition",
            "SpringMonitor", "detector_weights", "frame_matches"]
 
+#: where the rest pose comes from, where an event ends, what the classifier may do
+REST_RULES = ("stillness", "start")
+END_RULES = ("own", "settled")
+CLASSIFIER_RULES = ("evidence", "on", "off")
+
 
 @dataclass(frozen=True)
 class MonitorConfig(Settings):
@@ -52,8 +61,15 @@ class MonitorConfig(Settings):
 
     Attributes
     ----------
+    rest : {'stillness', 'start'}
+        Where the person's rest pose comes from. 'stillness' (the default): only from
+        `still_s` seconds held still (the stillness test below), at any time outside a
+        repetition, renewed at each; until one is found the stream is compared relative
+        to the templates' own rest pose (their mean), so a stream that starts
+        mid-exercise, or never stands still, is compared as it comes. 'start': the first
+        `calibration_s` seconds are taken as rest, whatever they hold (before 0.5).
     calibration_s : float
-        Seconds at the start of the stream taken as the person's rest pose.
+        With ``rest: start``: seconds at the start of the stream taken as the rest pose.
     onset : float
         How far a match must reach into the template before the repetition counts as
         begun: the first template frame whose distance from the template's rest pose is
@@ -90,6 +106,29 @@ class MonitorConfig(Settings):
         While no repetition is followed, every `still_s` seconds in which no joint turns
         faster than `still_deg_s` degrees per second make the mean pose of those seconds
         the new rest pose (people change how they stand between exercises).
+    still_lag_s : float
+        The stillness test's speeds are each joint's turn over this many seconds (at
+        least one frame), not from one frame to the next: a frame-to-frame turn grows with
+        the frame rate for the same jitter (at 120 fps on 31 bones of a motion capture the
+        quietest quarter second of a session still had a joint at 78-149 deg/s frame to
+        frame, 32-78 over 0.1 s), so one `still_deg_s` holds at 25 and at 120 fps.
+    end : {'own', 'settled'}
+        Where a repetition's event ends. 'own' (the default): at the repetition's own end
+        (where the estimate entered the template's last segment plus that segment's
+        length at the repetition's tempo), and matches that began after it are kept, so
+        the next repetition (the other leg's raise, begun while this one settled) is
+        followed from its start; a match must also take at least ``1 / max_length`` of
+        the template frames it covers in stream frames. 'settled': at the frame the end
+        was decided (`settle_s` later), no match reaching back before it (before 0.5).
+    classifier : {'evidence', 'on', 'off'}
+        What the `ActionClassifier` (where the templates file has one) may do. 'evidence'
+        (the default): change the followed action only where it names another action
+        with probability at least `classifier_confidence`; 'on': wherever its most
+        probable action differs (before 0.5); 'off': never (the templates' matches alone
+        decide).
+    classifier_confidence : float
+        With ``classifier: evidence``, the probability at or above which the classifier
+        overrides the template match.
     detector : {'movement', 'weighted'}
         Joint weights of the detector: how far each joint moves in the template
         ('movement'), or that times the template's own (CMA-ES) weights ('weighted'), for
@@ -105,6 +144,7 @@ class MonitorConfig(Settings):
     """
 
     section = "sessions.monitor"
+    rest: str = "stillness"
     calibration_s: float = 1.0
     onset: float = 0.3
     onset_factor: float = 0.5
@@ -117,8 +157,12 @@ class MonitorConfig(Settings):
     stall_share: float = 0.45
     still_s: float = 0.25
     still_deg_s: float = 30.0
+    still_lag_s: float = 0.1
     detector: str = "movement"
     type_cost: float = 0.3
+    end: str = "own"
+    classifier: str = "evidence"
+    classifier_confidence: float = 0.8
 
     def check(self) -> None:
         if not 0 < self.calibration_s <= 60:
@@ -148,6 +192,24 @@ class MonitorConfig(Settings):
             raise ValueError(f"still_deg_s: must be > 0, got {self.still_deg_s}")
         if not 0 <= self.type_cost <= 100:
             raise ValueError(f"type_cost: must be in [0, 100], got {self.type_cost}")
+        for key, allowed in (("rest", REST_RULES), ("end", END_RULES),
+                             ("classifier", CLASSIFIER_RULES)):
+            if getattr(self, key) not in allowed:
+                raise ValueError(f"{key}: {getattr(self, key)!r} is not one of "
+                                 f"{', '.join(allowed)}")
+        if not 0 <= self.still_lag_s <= 2:
+            raise ValueError(f"still_lag_s: must be in [0, 2] s, got {self.still_lag_s}")
+        if not 0 <= self.classifier_confidence <= 1:
+            raise ValueError(f"classifier_confidence: must be in [0, 1], got "
+                             f"{self.classifier_confidence}")
+
+    @classmethod
+    def before_05(cls, **changes) -> MonitorConfig:
+        """The monitor's rules before 0.5 (rest from the stream's start, events ending where
+        the end was decided, the classifier free to rename, frame-to-frame stillness), for
+        the studies that reproduce earlier tables."""
+        return cls(**{"rest": "start", "end": "settled", "classifier": "on",
+                      "still_lag_s": 0.0, **changes})
 
 
 class Monitor:
@@ -209,16 +271,24 @@ class Monitor:
             raise ValueError(f"templates: turning settings differ ({sorted(settings)}); the "
                              "stream's turning is computed once for all templates")
         self.detector = Detector(self.variants, cfg.onset, cfg.onset_factor,
-                                 cfg.detector == "weighted", cfg.stall_share)
+                                 cfg.detector == "weighted", cfg.stall_share,
+                                 1.0 / cfg.max_length if cfg.end == "own" else 0.0)
         n = int(cfg.max_length * max(v.n_frames for v in self.variants)) + int(
             cfg.calibration_s * self.frame_rate) + 8
         self.buffers = FrameBuffers(n, self.n_joints,
                                     turners[0].turning_stream() if turners else None)
+        provisional = None
+        if cfg.rest == "stillness":  # until the stream stands still: the templates' rest
+            provisional = rest_pose(np.stack([t.rest for t in self.templates]))
         self.rest = RestTracker(self.n_joints, cfg.calibration_s * self.frame_rate,
-                                int(round(cfg.still_s * self.frame_rate)), kinds == {True})
+                                int(round(cfg.still_s * self.frame_rate)), kinds == {True},
+                                provisional)
         self.rest.seen = self.detector.seen  # the detector leaves out what rest did not see
+        # the stillness test's lag in frames (at least one)
+        self._lag = max(1, int(round(cfg.still_lag_s * self.frame_rate)))
         self.follower = Follower(self.variants, self.detector, self.buffers, self.frame_rate,
-                                 cfg, classifier, self.assessors, self.rest.learns)
+                                 cfg, None if cfg.classifier == "off" else classifier,
+                                 self.assessors, self.rest.learns)
         chans = t0.channel_list()
         self.channels = chans
         for t in self.templates:
@@ -264,13 +334,14 @@ class Monitor:
         if rest.any_unset:
             rest.first_sight(f)
         rel = rest.relative_frame
-        # how far any joint turned since the previous frame (as received, held joints
+        # how fast any joint turned over the last `still_lag_s` (as received, held joints
         # filled in): stillness while idle and while following
-        calm = self._motion(buf.absolute[(t - 1) % buf.n], f, self._kinds, self._scales,
-                            self.frame_rate) <= self.config.still_deg_s
+        lag = max(1, min(self._lag, t))
+        calm = self._motion(buf.absolute[(t - lag) % buf.n], f, self._kinds, self._scales,
+                            self.frame_rate / lag) <= self.config.still_deg_s
         following = self.follower.active is not None
-        if not following:
-            rest.learn(f, calm)
+        if not following and rest.learn(f, calm):
+            self.detector.forget(t)  # the first rest found: no path spans the change
         buf.put(t, f, rel)
         chosen = self.detector.step(rel, t)
         res = self._follow(t, calm, chosen) if following else self._detect(t, chosen)
@@ -332,7 +403,7 @@ class Monitor:
         if outcome is not None:
             if outcome == "ended":
                 self.events.append(res.event)
-            self._stop(t)
+            self._stop(t, res.event.last if outcome == "ended" else None)
             if outcome == "stalled":  # a new stance, not a repetition: stand there now
                 buf = self.buffers
                 self.rest.rest_from(buf.absolute[np.arange(fol.still_since, t + 1) % buf.n])
@@ -356,10 +427,15 @@ class Monitor:
         self._stop(t)
         return ev
 
-    def _stop(self, t: int) -> None:
+    def _stop(self, t: int, last: int | None = None) -> None:
+        """The follower stops at frame `t`; a repetition that ended at frame `last`
+        (``end: own``) keeps the matches that began after it."""
         self.follower.stop()
         self.rest.interrupt()
-        self.detector.forget(t)  # no path may reach back into this repetition
+        if last is not None and self.config.end == "own":
+            self.detector.drop_before(last)  # the next repetition may have begun
+        else:
+            self.detector.forget(t)  # no path may reach back into this repetition
 
 class SpringMonitor(Monitor):
     """The alternative of plain SPRING (Sakurai et al. 2007): a repetition is reported when
@@ -390,9 +466,7 @@ class SpringMonitor(Monitor):
             return FrameResult(t, "idle")
         ratio, v, first, last = self._cand
         self._cand = None
-        if self.classifier is not None:
-            v = self.follower.variant_of(self.classifier.predict(
-                self.buffers.recent(first, last)), v)
+        v = self.follower.classified(first, last, v)
         var = self.variants[v]
         tmpl = var.template
         n = last - first + 1

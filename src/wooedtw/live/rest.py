@@ -1,10 +1,12 @@
 """The monitor's view of the person at rest, and the frames it keeps.
 
-`RestTracker` learns the person's rest pose (from the first `calibration_s` seconds, again
-after every `still_s` seconds held still between repetitions, or from a pose held after a
-stalled follow) and expresses every frame relative to it: static differences between
-people and exercises leave the cost. A joint sent as NaN or a zero-length quaternion is
-held at its last good value and marked unseen for that frame.
+`RestTracker` learns the person's rest pose (from `still_s` seconds held still between
+repetitions, at any time, or from a pose held after a stalled follow; with ``rest:
+start``, first from the first `calibration_s` seconds) and expresses every frame relative
+to it: static differences between people and exercises leave the cost. Until a rest is
+found it is a provisional one, the templates' own: a stream that starts mid-exercise or
+never stands still is then compared as it comes. A joint sent as NaN or a zero-length
+quaternion is held at its last good value and marked unseen for that frame.
 
 `FrameBuffers` keep the last frames three ways: as received (held joints filled in, for
 the classifier, the assessor and the rest), rest-relative (for the detector) and as the
@@ -32,6 +34,7 @@ class FrameBuffers:
         self.follower = np.zeros((n, 2 * n_joints, 4)) if turning is not None else self.relative
 
     def reset(self) -> None:
+        self.absolute.fill(0.0)  # a new stream: nothing of the last one is compared
         if self.turning is not None:
             self.turning.reset()
 
@@ -70,12 +73,22 @@ class RestTracker:
     learn : bool
         Learn a rest pose at all; without (templates whose frames need no rest, e.g. an
         inertial unit's triads) every frame is compared as it comes, from the first.
+    provisional : ndarray, shape (K, 4), optional
+        The rest to compare with until one is found held still (the templates' own);
+        None: calibrate on the first `calibration_frames` frames instead.
+
+    Attributes
+    ----------
+    found : bool
+        Whether the rest in use was found in the stream (False while provisional).
     """
 
     def __init__(self, n_joints: int, calibration_frames: float, still_frames: int,
-                 learn: bool = True):
+                 learn: bool = True, provisional: np.ndarray | None = None):
         self.n_joints = n_joints
         self.learns = learn
+        self.provisional = None if provisional is None else np.asarray(
+            provisional, dtype=np.float64) * CONJUGATE
         self.calibration_frames = calibration_frames
         self.still_frames = max(2, int(still_frames))
         self.relative_frame = np.empty((n_joints, 4))  # the newest frame, rest-relative
@@ -86,9 +99,13 @@ class RestTracker:
 
     def reset(self) -> None:
         self._calib = []
-        # the rest pose's conjugate, (K, 4), once calibrated; the identity without learning
+        # the rest pose's conjugate, (K, 4), once calibrated (or the provisional one); the
+        # identity without learning
         self.rest_conj = None if self.learns else np.tile([1.0, 0.0, 0.0, 0.0],
                                                           (self.n_joints, 1))
+        if self.learns and self.provisional is not None:
+            self.rest_conj = self.provisional.copy()
+        self.found = not self.learns
         self._unset = np.zeros(self.n_joints, dtype=bool)  # joints never measured yet
         self.any_unset = False
         self.relative_frame[:] = (1.0, 0.0, 0.0, 0.0)
@@ -121,6 +138,7 @@ class RestTracker:
             self._unset = ~np.isfinite(frames[:, :, 0]).any(axis=0)
             self.any_unset = bool(self._unset.any())
             self.rest_conj = rest * CONJUGATE
+            self.found = True
         return ok, unit
 
     def relate(self, f: np.ndarray) -> int:
@@ -137,17 +155,21 @@ class RestTracker:
             self._unset[k] = False
         self.any_unset = bool(self._unset.any())
 
-    def learn(self, f: np.ndarray, calm: bool) -> None:
+    def learn(self, f: np.ndarray, calm: bool) -> bool:
         """An idle frame as received: count frames held still; each `still_frames` of them
-        renews the rest pose."""
+        renews the rest pose. Returns whether the first rest of the stream was found now
+        (the provisional one replaced)."""
         if not self.learns:
-            return
+            return False
         fast = not (self._prev_ok and calm)
         self._prev_ok = True
         self._still = 0 if fast else self._still + 1
         self._raw[self._still % self.still_frames] = f
         if self._still and self._still % self.still_frames == 0:
+            first = not self.found
             self.rest_from(self._raw)
+            return first
+        return False
 
     def interrupt(self) -> None:
         """A repetition was followed: the count of still frames starts again."""
@@ -158,5 +180,10 @@ class RestTracker:
         """The mean pose of frames (T, K, 4) held still (as received) is the new rest."""
         if not self.learns:
             return
-        rest = rest_pose(frames / np.linalg.norm(frames, axis=-1, keepdims=True))
-        self.rest_conj = rest * CONJUGATE
+        norm = np.linalg.norm(frames, axis=-1, keepdims=True)
+        good = (norm[..., 0] > 1e-6).all(axis=0)  # a joint never seen yet keeps its rest
+        if not good.any():
+            return
+        rest = rest_pose(frames[:, good] / norm[:, good])
+        self.rest_conj[good] = rest * CONJUGATE
+        self.found = True
