@@ -17,7 +17,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from wooedtw.data.physio_imu import read_sessions
+from wooedtw.data.readers.physio_imu import read_sessions
 from wooedtw.data.recording import load
 from wooedtw.live import follower
 from wooedtw.live.monitor import Monitor, MonitorConfig

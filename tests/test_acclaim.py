@@ -5,7 +5,7 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 from wooedtw.cli import main as cli
-from wooedtw.data.acclaim import forward, motion, read_acclaim_folder, read_amc, read_asf
+from wooedtw.data.readers.acclaim import forward, motion, read_acclaim_folder, read_amc, read_asf
 from wooedtw.data.recording import load
 from wooedtw.data.rotations import from_wxyz
 from wooedtw.data.segmenting import SegmentSignal

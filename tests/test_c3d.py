@@ -7,7 +7,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from wooedtw.cli import main as cli
-from wooedtw.data.c3d_files import read_c3d, read_c3d_folder
+from wooedtw.data.readers.c3d import read_c3d, read_c3d_folder
 from wooedtw.data.recording import load
 from wooedtw.data.segmenting import SegmentSignal
 from wooedtw.data.sides import to_one_side
@@ -184,7 +184,7 @@ def test_a_c3d_action_by_configuration(folder, tmp_path):
 
 
 def test_info_lists_what_moves_in_a_c3d_folder(folder, capsys):
-    from wooedtw.data.c3d_files import what_moves
+    from wooedtw.data.readers.c3d import what_moves
 
     table = what_moves(folder)
     markers = table[table.kind == "marker"]

@@ -12,16 +12,10 @@ from hypothesis import strategies as st
 import wooedtw
 from wooedtw.data.annotated import executions, session_of
 from wooedtw.data.channels import Channel, lift, unlift, vector_cost
-from wooedtw.data.imu import (
-    Annotations,
-    ImuRecording,
-    ImuRepresentation,
-    OrientationFilter,
-    read_annotations,
-    read_imu_table,
-    read_physio_unit,
-)
-from wooedtw.data.physio_imu import PhysioSession
+from wooedtw.data.annotations import Annotations, read_annotations
+from wooedtw.data.imu import ImuRecording, ImuRepresentation, OrientationFilter
+from wooedtw.data.readers.imu_table import read_imu_table
+from wooedtw.data.readers.physio_imu import PhysioSession, read_physio_unit
 from wooedtw.live import Monitor, MonitorConfig, Template
 from wooedtw.study import continuous
 
@@ -278,11 +272,12 @@ def test_ingest_an_imu_table_and_its_annotations_with_no_python(tmp_path, capsys
     assert cli(["ingest", "--format", "imu-table", str(tmp_path / "rec.csv"), str(out),
                 "--annotations", str(tmp_path / "ann.csv"), "--subject", "p1",
                 "--representation", 'channels=["acc","gyr"]']) == 0
-    ds = load(out / "dataset")
+    ds = load(out / "executions" / "raise")  # one data set per label
     assert len(ds) == 4 and set(ds.subjects) == {"p1"} and not ds.rest_relative
     assert [len(r.rotations) for r in ds] == [m] * 4
     assert sorted({r.execution for r in ds}) == ["0", "1"]  # type codes as written
-    session = load_session(out / "session")
+    assert [r.id for r in ds] == [f"p1_rec_{k:03d}" for k in range(4)]  # subject and file
+    session = load_session(out / "sessions" / "p1_rec")
     truth = session.intervals()
     assert truth["first"].tolist() == [40 + k * m for k in range(4)]
     assert truth["last"].tolist() == [39 + (k + 1) * m for k in range(4)]
@@ -326,7 +321,7 @@ def test_each_event_gets_the_execution_type_of_its_template():
 
 @pytest.mark.skipif(not PHYSIO.is_dir(), reason="../shared/data/physio-imu is absent")
 def test_physio_imu_exercise_reads_executions_templates_and_sessions():
-    from wooedtw.data.physio_imu import read_exercise
+    from wooedtw.data.readers.physio_imu import read_exercise
 
     ds, tm, sessions = read_exercise(PHYSIO, 1, ImuRepresentation(channels=("acc", "gyr")),
                                      subjects=(1,))

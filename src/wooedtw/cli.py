@@ -27,6 +27,70 @@ def _kv(text: str) -> tuple[str, object]:
         return key, value
 
 
+#: the formats of `wooedtw.data.readers.READERS` (named here so that `--help` loads none
+#: of them; tests/test_readers.py keeps the two lists equal)
+FORMATS = ("ui-prmd", "c3d", "asf-amc", "bvh", "table", "imu-table", "physio-imu")
+
+
+def _reading_args(sp) -> None:
+    """The reading options every format takes the same way, and its own."""
+    sp.add_argument("--frame-rate", type=float, default=0.0,
+                    help="frames per second where the files say none (asf-amc: 120, "
+                         "table), or instead of theirs (time stamps that jitter)")
+    sp.add_argument("--units", default="", help="length unit of positions where a file "
+                    "does not say: mm, cm, m or in")
+    sp.add_argument("--subject", default="", help="every file's subject (default: the "
+                    "manifest's, the sub-folder's, the format's, or the file name up to "
+                    "its first '_')")
+    sp.add_argument("--subject-pattern", default=r"^([^_\-\s]+)",
+                    help="regular expression whose first group in a file's name is its "
+                         "subject")
+    sp.add_argument("--joints", nargs="+", default=[], help="channels to keep, by name, in "
+                    "this order")
+    sp.add_argument("--max-gap", type=int, default=30, help="longest gap filled (frames)")
+    sp.add_argument("--option", type=_kv, action="append", default=[], metavar="KEY=VALUE",
+                    help="an option of the format's own (JSON value): ui-prmd movement, "
+                         "sensor, correctness, euler, root_height; c3d vectors, origin, "
+                         "vector_scale, euler; asf-amc skeleton, heading; bvh heading; "
+                         "imu-table and physio-imu the representation (channels, filter, "
+                         "reference_unit, lowpass_hz, acc_scale, gyr_scale, mag_scale), "
+                         "time_column, acc_unit (m/s^2, g), gyr_unit (rad/s, deg/s); "
+                         "physio-imu part")
+    sp.add_argument("--movement", help="ui-prmd: the movement (m01 ... m10); as "
+                    "--option movement=...")
+    sp.add_argument("--sensor", choices=["vicon", "kinect"],
+                    help="ui-prmd: the Vicon or the Kinect recordings")
+    sp.add_argument("--correctness", choices=["correct", "incorrect", "both"],
+                    help="ui-prmd: its correct executions, its incorrect ones, or both")
+    sp.add_argument("--vectors", nargs="+", default=[],
+                    help="c3d: markers to align on as vector channels (relative to --origin)")
+    sp.add_argument("--origin", nargs="+", default=[],
+                    help="c3d: markers whose mean each --vectors marker is taken from")
+    sp.add_argument("--representation", type=_kv, action="append", default=[],
+                    metavar="KEY=VALUE", help="imu-table, physio-imu: a representation "
+                    "setting, e.g. 'channels=[\"acc\",\"gyr\",\"mag\"]' (as --option)")
+
+
+def _reading(args):
+    """The reader, common options and own options of --format and the reading args."""
+    from .data.readers import ReadOptions, reader
+
+    r = reader(args.format)
+    opts = ReadOptions.from_dict({"frame_rate": args.frame_rate, "units": args.units,
+                                  "subject": args.subject,
+                                  "subject_pattern": args.subject_pattern,
+                                  "joints": list(args.joints), "max_gap": args.max_gap},
+                                 "option")
+    own = dict(args.option) | dict(args.representation)
+    for key in ("movement", "sensor", "correctness"):
+        if getattr(args, key, None):
+            own[key] = getattr(args, key)
+    for key in ("vectors", "origin"):
+        if getattr(args, key, None):
+            own[key] = list(getattr(args, key))
+    return r, opts, r.own_options(own, "--option")
+
+
 def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="wooedtw", description=__doc__)
     sub = p.add_subparsers(dest="command", required=True)
@@ -39,44 +103,66 @@ def _parser() -> argparse.ArgumentParser:
     s.add_argument("--set", dest="settings", type=_kv, action="append", default=[],
                    metavar="KEY=VALUE", help="a SquatConfig setting (JSON value)")
 
-    g = sub.add_parser("ingest", help="read real recordings into a data set")
-    g.add_argument("--format", required=True,
-                   choices=["ui-prmd", "c3d", "asf-amc", "bvh", "table", "physio-imu",
-                            "imu-table"])
-    g.add_argument("source", type=Path, help="UI-PRMD folder, C3D folder, ASF/AMC folder, "
-                   "BVH folder, table file, physio-imu folder or IMU table (CSV, Parquet)")
-    g.add_argument("out", type=Path, help="data set folder to write")
-    g.add_argument("--movement", default="m01", help="UI-PRMD movement (m01 ... m10)")
-    g.add_argument("--joints", nargs="+", help="joints to keep, by name, in this order")
-    g.add_argument("--action", help="motor action name (bvh, table)")
+    g = sub.add_parser("ingest", help="read real recordings: a data set of one-repetition "
+                       "files, or with --annotations executions and sessions of whole ones")
+    g.add_argument("--format", required=True, choices=FORMATS,
+                   help="the files' format (docs/data.md lists what each reads)")
+    g.add_argument("source", type=Path, help="a file, a folder (every file of the format "
+                   "below it) or a manifest CSV (columns path, optional subject, frame_rate)")
+    g.add_argument("out", type=Path, help="folder to write: a data set, or with "
+                   "--annotations executions/<label>/ and sessions/<recording>/")
+    _reading_args(g)
+    g.add_argument("--annotations", type=Path,
+                   help="an annotation table of whole recordings (recording, start, end, "
+                        "label, optional type and side; frames or start_s/end_s seconds): "
+                        "cut them into executions (one data set per label) and sessions "
+                        "with frame truth")
+    g.add_argument("--first-frame", type=int, default=0, choices=[0, 1],
+                   help="--annotations: the number of a recording's first frame (0 or 1)")
+    g.add_argument("--end", choices=["exclusive", "inclusive"], default="exclusive",
+                   help="--annotations: whether the end frame belongs to the execution")
+    g.add_argument("--columns", nargs="+", default=[], metavar="OURS=THEIRS",
+                   help="--annotations: the table's own column names, e.g. "
+                        "start=first_frame label=action")
+    g.add_argument("--signals", type=Path, help="--annotations: a YAML or JSON file of a "
+                   "segment signal per label (e.g. KneeRaise: {markers: [lfemur], axis: y, "
+                   "side: either}); default: the turn of the channel that turns most")
+    g.add_argument("--label", help="--annotations: the action of a table with no label "
+                   "column")
+    g.add_argument("--action", help="the motor action's name (one-repetition data sets)")
     g.add_argument("--segments", nargs="+", help="ordered segment names (bvh, table)")
-    g.add_argument("--frame-rate", type=float, help="frames per second (ui-prmd, table)")
-    g.add_argument("--max-gap", type=int, default=30, help="longest gap filled (frames)")
     g.add_argument("--signal", type=_kv, action="append", default=[], metavar="KEY=VALUE",
-                   help="segment signal setting (ui-prmd, c3d), e.g. markers='[\"RANK\"]', "
-                        "side=either, preset=pelvis; default: the pelvis preset")
-    g.add_argument("--vectors", nargs="+", default=[],
-                   help="c3d: markers to align on as vector channels (relative to --origin)")
-    g.add_argument("--origin", nargs="+", default=[],
-                   help="c3d: markers whose mean each --vectors marker is taken from")
+                   help="segment signal setting of a one-repetition data set (ui-prmd, c3d, "
+                        "asf-amc), e.g. markers='[\"RANK\"]', side=either, preset=pelvis; "
+                        "default: the format's (pelvis height; asf-amc: the root's)")
     g.add_argument("--one-side", action="store_true",
                    help="mirror the recordings of the less common leading side (a movement "
                         "done with either limb); each recording's side goes in the manifest")
     g.add_argument("--min-share", type=float, default=1.0,
-                   help="share of recordings that must be segmented (ui-prmd; default 1)")
-    g.add_argument("--sensor", choices=["vicon", "kinect"], default="vicon",
-                   help="ui-prmd: the Vicon or the Kinect recordings")
-    g.add_argument("--exercise", type=int, default=1, help="physio-imu: the exercise (1-8)")
-    g.add_argument("--annotations", type=Path,
-                   help="imu-table: the annotation table (start, end exclusive, label, type)")
-    g.add_argument("--subject", default="s1", help="imu-table: the subject's name")
-    g.add_argument("--representation", type=_kv, action="append", default=[],
-                   metavar="KEY=VALUE",
-                   help="physio-imu, imu-table: an ImuRepresentation setting, e.g. "
-                        "'channels=[\"acc\",\"gyr\",\"mag\"]'")
-    g.add_argument("--correctness", choices=["correct", "incorrect", "both"],
-                   default="correct",
-                   help="ui-prmd: its correct executions, its incorrect ones, or both")
+                   help="share of recordings that must be segmented (default 1)")
+    g.add_argument("--exercise", type=int, default=None,
+                   help="physio-imu: one exercise (1-8) as the data set's own layout "
+                        "(dataset, templates from the template sessions, sessions)")
+
+    rp = sub.add_parser("repetitions", help="the repetitions inside labelled segments (a "
+                        "label per bout of an exercise), found by a signal per label: an "
+                        "annotation table for ingest --annotations")
+    rp.add_argument("--format", required=True, choices=FORMATS, help="the recordings' format")
+    rp.add_argument("source", type=Path, help="the recordings (file, folder or manifest)")
+    rp.add_argument("segments", type=Path, help="the segment table (recording, start, end, "
+                    "label; as an annotation table)")
+    rp.add_argument("out", type=Path, help="annotation table to write (CSV)")
+    _reading_args(rp)
+    rp.add_argument("--signals", type=Path, required=True, help="YAML or JSON: per label "
+                    "its signal (e.g. Squat: {preset: root height}; KneeRaise: {markers: "
+                    "[lfemur], axis: y, direction: rise, side: either}); other labels are "
+                    "left out")
+    rp.add_argument("--first-frame", type=int, default=0, choices=[0, 1])
+    rp.add_argument("--end", choices=["exclusive", "inclusive"], default="exclusive")
+    rp.add_argument("--columns", nargs="+", default=[], metavar="OURS=THEIRS")
+    rp.add_argument("--set", dest="settings", type=_kv, action="append", default=[],
+                    metavar="KEY=VALUE", help="a RepetitionRule setting (height, prominence, "
+                                              "min_gap_s, leave, rest)")
 
     f = sub.add_parser("folds", help="subject-grouped k-fold split of a data set")
     f.add_argument("dataset", type=Path)
@@ -183,6 +269,40 @@ def _parser() -> argparse.ArgumentParser:
                     help="a MonitorConfig setting of the monitor the onset factors are "
                          "chosen for (e.g. detector=weighted)")
 
+    tf = sub.add_parser("templates-from", help="templates from one's own annotated "
+                        "executions (no study needed), for live use")
+    tf.add_argument("executions", type=Path, nargs="+", help="folders of executions: what "
+                    "'wooedtw ingest --annotations' wrote, or data set folders (one action "
+                    "each)")
+    tf.add_argument("out", type=Path, help="templates JSON to write")
+    tf.add_argument("--recordings", nargs="+", default=[], help="only the executions cut "
+                    "from these recordings (ids, as the ingest named them), e.g. one session "
+                    "for templates, the others to test on")
+    tf.add_argument("--use", default="first", help="which executions become templates: "
+                    "first (of each execution type), first:K, all, or ids (comma "
+                    "separated)")
+    tf.add_argument("--weights", default="consistency",
+                    choices=["consistency", "movement", "uniform", "variance", "cma"],
+                    help="joint weights: how far each joint moves discounted by how "
+                         "differently the other executions move it (consistency, the "
+                         "default), how far it moves, uniform, the variance rule, or CMA-ES "
+                         "on the other executions")
+    tf.add_argument("--iterations", type=int, default=300, help="CMA-ES iterations "
+                    "(--weights cma)")
+    tf.add_argument("--mirror", nargs="*", default=[],
+                    help="actions whose mirrored execution counts too (other leg or arm)")
+    tf.add_argument("--classifier", action="store_true",
+                    help="also fit an action classifier on the executions (two actions or "
+                         "more); the monitor lets it rename only on evidence")
+    tf.add_argument("--sessions", type=Path, nargs="*", default=[],
+                    help="sessions with truth to choose each action's onset factor on (the "
+                         "sessions/<recording> folders of an ingest)")
+    tf.add_argument("--onset-grid", type=float, nargs="+", default=[0.3, 0.4, 0.5, 0.6],
+                    help="onset factors tried with --sessions")
+    tf.add_argument("--set", dest="settings", type=_kv, action="append", default=[],
+                    metavar="KEY=VALUE", help="a MonitorConfig setting saved with the "
+                                              "templates")
+
     mo = sub.add_parser("monitor", help="follow a live stream: JSON lines per frame and event")
     mo.add_argument("templates", type=Path, help="templates JSON from 'wooedtw templates'")
     mo.add_argument("input", nargs="?", type=Path,
@@ -219,17 +339,16 @@ def _parser() -> argparse.ArgumentParser:
                     "plane the repetition moves in")
     an.add_argument("--caption", default="", help="a line under the panels (a verdict)")
 
-    i = sub.add_parser("info", help="recordings, subjects, frames, segment shares; or, for "
-                       "a UI-PRMD folder and --movement, what moves")
-    i.add_argument("dataset", type=Path, help="a data set folder, or a UI-PRMD folder with "
-                   "--movement")
-    i.add_argument("--moves", action="store_true", help="for a folder of C3D files or "
-                   "(with --movement) UI-PRMD's: the range of every marker axis and angle "
-                   "component, per side, largest first")
-    i.add_argument("--movement", default=None, help="with a UI-PRMD folder: list what moves "
-                   "in this movement (implies --moves)")
-    i.add_argument("--sensor", default="vicon", help="with --movement: vicon or kinect")
-    i.add_argument("--top", type=int, default=15, help="with --movement: rows per kind")
+    i = sub.add_parser("info", help="recordings, subjects, frames, segment shares of a data "
+                       "set; or, with --moves, what moves in recordings of any format")
+    i.add_argument("dataset", type=Path, help="a data set folder, or with --moves a source "
+                   "of recordings (file, folder or manifest)")
+    i.add_argument("--moves", action="store_true", help="the range of every marker axis, "
+                   "angle component and raw triad axis, per side, largest first")
+    i.add_argument("--format", choices=FORMATS, help="with --moves: the recordings' format "
+                   "(default: ui-prmd with --movement, else from the files' endings)")
+    _reading_args(i)
+    i.add_argument("--top", type=int, default=15, help="with --moves: rows per kind")
     i.add_argument("--ranges", action="store_true", help="also per-joint motion ranges")
     i.add_argument("--segments", type=Path, metavar="PNG",
                    help="draw the segment signal of a sample of recordings with its segments "
@@ -263,51 +382,24 @@ def _synth(args) -> int:
 
 
 def _ingest(args) -> int:
-    from .data import ingest
+    from .data.files import writable_parent
+    from .data.readers import DatasetSpec
     from .data.recording import save
+    from .data.segmenting import SegmentSignal
     from .data.skeleton import SQUAT_SEGMENTS
     from .study.stages import _progress, say
 
+    writable_parent(args.out, folder=True)  # before the work
+    if args.format == "physio-imu" and args.exercise is not None:
+        return _ingest_physio(args)
+    r, opts, own = _reading(args)
+    if args.annotations is not None or args.format == "physio-imu":
+        return _ingest_annotated(args, r, opts, own)
     segments = tuple(args.segments) if args.segments else SQUAT_SEGMENTS
-    if args.format == "ui-prmd":
-        kw = dict(movement=args.movement, max_gap=args.max_gap, segment_names=segments,
-                  signal=ingest.SegmentSignal.from_dict(dict(args.signal)),
-                  min_share=args.min_share, correctness=args.correctness,
-                  sensor=args.sensor)
-        if args.joints:
-            kw["joints"] = tuple(args.joints)
-        if args.frame_rate:
-            kw["frame_rate"] = args.frame_rate
-        ds = ingest.read_uiprmd(args.source, ingest.UIPRMDOptions(**kw),
-                                progress=_progress("ingest"), report=say)
-    elif args.format in ("physio-imu", "imu-table"):
-        return _ingest_imu(args)
-    elif args.format == "c3d":
-        from .data.c3d_files import read_c3d_folder
-
-        ds = read_c3d_folder(args.source, args.action or "action", segments,
-                             ingest.SegmentSignal.from_dict(dict(args.signal)),
-                             joints=args.joints or (), vectors=args.vectors,
-                             origin=args.origin, max_gap=args.max_gap,
-                             min_share=args.min_share, progress=_progress("ingest"),
-                             report=say)
-    elif args.format == "asf-amc":
-        from .data.acclaim import read_acclaim_folder
-
-        ds = read_acclaim_folder(args.source, args.action or "action", segments,
-                                 ingest.SegmentSignal.from_dict(dict(args.signal)),
-                                 joints=args.joints or (),
-                                 frame_rate=args.frame_rate or 120.0,
-                                 min_share=args.min_share, progress=_progress("ingest"),
-                                 report=say)
-    elif args.format == "bvh":
-        ds = ingest.read_bvh_folder(args.source, args.action or "action", segments,
-                                    joints=args.joints)
-    else:
-        if not args.frame_rate:
-            raise ValueError("--frame-rate: required for --format table")
-        ds = ingest.read_table(args.source, args.action or "action", segments,
-                               args.frame_rate, args.max_gap)
+    spec = DatasetSpec(args.action or getattr(own, "movement", "") or "action", segments,
+                       SegmentSignal.from_dict(dict(args.signal), r.default_signal),
+                       min_share=args.min_share)
+    ds = r.dataset(args.source, spec, opts, own, progress=_progress("ingest"), report=say)
     if args.one_side:
         from .study.stages import one_side
 
@@ -317,35 +409,118 @@ def _ingest(args) -> int:
     return 0
 
 
-def _ingest_imu(args) -> int:
-    """Annotated continuous inertial recordings: executions, templates (physio-imu) and
-    sessions with truth, into OUT/dataset, OUT/templates, OUT/sessions (OUT/session)."""
-    from .data import physio_imu
-    from .data.imu import ImuRepresentation, read_annotations, read_imu_table
-    from .data.recording import save
-    from .data.sessions import save_session
+def _ingest_annotated(args, r, opts, own) -> int:
+    """Whole recordings and an annotation table: executions and sessions."""
+
+    from .data.annotations import AnnotationFormat
+    from .data.continuous import read_annotated, write_annotated
+    from .study.stages import _progress, say
+
+    fmt = AnnotationFormat.from_dict({"first_frame": args.first_frame, "end": args.end,
+                                      "columns": list(args.columns)}, "--annotations")
+    signals = _signals(args.signals)
+    datasets, sessions = read_annotated(args.format, args.source, args.annotations, opts,
+                                        own.as_dict() if own is not None else None, fmt,
+                                        signals, label=args.label,
+                                        progress=_progress("read"), say=say)
+    write_annotated(datasets, sessions, args.out)
+    n = sum(len(d) for d in datasets.values())
+    print(f"wrote {args.out}: {n} executions of {', '.join(datasets)} "
+          f"({', '.join(f'{k} {len(d)}' for k, d in datasets.items())}) in "
+          f"{len(sessions)} sessions")
+    return 0
+
+
+def _ingest_physio(args) -> int:
+    """One exercise of the physio-imu layout: its executions, the templates of its
+    template sessions and its test sessions (OUT/dataset, OUT/templates, OUT/sessions)."""
+    from .data.imu import ImuRepresentation
+    from .data.readers import physio_imu
     from .study.stages import say
 
-    rep = ImuRepresentation.from_dict(dict(args.representation), "--representation")
-    if args.format == "physio-imu":
-        ds, tm, sessions = physio_imu.read_exercise(args.source, args.exercise, rep,
-                                                    progress=say)
-        physio_imu.write_exercise(ds, tm, sessions, args.out / "dataset",
-                                  args.out / "templates", args.out / "sessions")
-        print(f"wrote {args.out}: {len(ds)} executions of {len(ds.subjects)} subjects, "
-              f"{len(tm)} templates, {len(sessions)} sessions")
-        return 0
-    if args.annotations is None:
-        raise ValueError("--annotations: required for --format imu-table")
-    raw = read_imu_table(args.source, args.frame_rate)
-    notes = read_annotations(args.annotations, raw.n_frames, args.action)
-    ds, session = physio_imu.annotated_imu(raw, notes, rep, args.subject)
-    save(ds, args.out / "dataset")
-    save_session(session, args.out / "session")
-    how = [r.source.rsplit(" ", 1)[-1] for r in ds]
-    print(f"wrote {args.out}: {len(ds)} executions ({how.count('signal')} segmented by the "
-          f"signal, {how.count('alignment')} by alignment, {how.count('even')} evenly) and "
-          f"the session ({session.n_frames} frames)")
+    rep = ImuRepresentation.from_dict(dict(args.representation) | dict(args.option),
+                                      "--representation")
+    ds, tm, sessions = physio_imu.read_exercise(args.source, args.exercise, rep,
+                                                progress=say)
+    physio_imu.write_exercise(ds, tm, sessions, args.out / "dataset",
+                              args.out / "templates", args.out / "sessions")
+    print(f"wrote {args.out}: {len(ds)} executions of {len(ds.subjects)} subjects, "
+          f"{len(tm)} templates, {len(sessions)} sessions")
+    return 0
+
+
+def _signals(path: Path | None) -> dict:
+    """Per label a `SegmentSignal`, from a YAML or JSON file (--signals)."""
+    import yaml
+
+    from .data.segmenting import SegmentSignal
+
+    if path is None:
+        return {}
+    try:
+        doc = yaml.safe_load(path.read_text())
+    except FileNotFoundError:
+        raise ValueError(f"{path}: missing (--signals)") from None
+    except IsADirectoryError:
+        raise ValueError(f"{path}: is a folder, expected a signals file") from None
+    except (yaml.YAMLError, UnicodeDecodeError) as exc:
+        raise ValueError(f"{path}: not YAML or JSON ({' '.join(str(exc).split())[:80]})"
+                         ) from None
+    if not isinstance(doc, dict) or not doc:
+        raise ValueError(f"{path}: expected a mapping of label -> signal settings")
+    out = {}
+    for label, d in doc.items():
+        try:
+            out[str(label)] = SegmentSignal.from_dict(d)
+        except (TypeError, ValueError, AttributeError) as exc:
+            raise ValueError(f"{path}: {label}: {exc}") from None
+    return out
+
+
+def _repetitions(args) -> int:
+    import pandas as pd
+
+    from .data.annotations import (
+        AnnotationFormat,
+        annotations_of,
+        read_table,
+        split_by_recording,
+    )
+    from .data.files import atomic_write_csv, writable_parent
+    from .data.repetitions import RepetitionRule, split_segments
+    from .study.stages import _progress, say
+
+    writable_parent(args.out)
+    signals = _signals(args.signals)
+    try:
+        rule = RepetitionRule(**dict(args.settings))
+    except TypeError as exc:
+        raise ValueError(f"--set: {exc}") from None
+    rule.check()
+    fmt = AnnotationFormat.from_dict({"first_frame": args.first_frame, "end": args.end,
+                                      "columns": list(args.columns)}, "--segments")
+    r, opts, own = _reading(args)
+    takes = r.takes(args.source, opts, own, _progress("read"))
+    table = read_table(args.segments, fmt)
+    aliases = {t.id: tuple({t.id, Path(t.source).name, Path(t.source).stem}) for t in takes}
+    parts = split_by_recording(args.segments, table, aliases)
+    out = []
+    for t in takes:
+        if t.id not in parts:
+            continue
+        n = annotations_of(args.segments, parts[t.id], t.n_frames, t.frame_rate, fmt,
+                           warn=say)
+        segs = pd.DataFrame({"first": n.first, "last": n.last, "label": n.label})
+        out.append(split_segments(t, segs, signals, rule, say))
+    reps = pd.concat(out, ignore_index=True) if out else pd.DataFrame()
+    if reps.empty:
+        raise ValueError(f"{args.segments}: no repetitions found (labels with a signal: "
+                         f"{', '.join(signals)})")
+    atomic_write_csv(args.out, reps)
+    counts = reps.groupby("label").size()
+    print(f"wrote {args.out}: {len(reps)} repetitions ("
+          f"{', '.join(f'{k} {v}' for k, v in counts.items())}) in {reps.recording.nunique()} "
+          "recordings")
     return 0
 
 
@@ -445,17 +620,17 @@ def _info(args) -> int:
     from .data.recording import load
 
     if args.movement or args.moves:
-        from .data.c3d_files import what_moves as c3d_moves
-        from .data.ingest import what_moves
+        from .data.readers import what_moves
         from .study.stages import _progress
 
         if args.top < 1:
             raise ValueError(f"--top: must be at least 1, got {args.top}")
-        if args.movement:
-            table, what = what_moves(args.dataset, args.movement, args.sensor,
-                                     progress=_progress("read")), args.movement
-        else:
-            table, what = c3d_moves(args.dataset, progress=_progress("read")), args.dataset
+        args.format = args.format or ("ui-prmd" if args.movement else _guess_format(
+            args.dataset))
+        r, opts, own = _reading(args)
+        table = what_moves(args.format, args.dataset, opts,
+                           own.as_dict() if own is not None else None, _progress("read"))
+        what = args.movement or args.dataset
         for kind, part in table.groupby("kind", sort=False):
             print(f"{kind}s of {what} that move most (range per recording: its 90th "
                   f"percentile over recordings, and the median):")
@@ -476,6 +651,20 @@ def _info(args) -> int:
                         args.seed)
         print(f"wrote {args.segments} and {args.segments.with_suffix('.csv')}")
     return 0
+
+
+def _guess_format(source: Path) -> str:
+    """The format of a folder or file from its files' endings (--moves without
+    --format)."""
+    ends = {".c3d": "c3d", ".amc": "asf-amc", ".bvh": "bvh"}
+    if source.is_file():
+        found = {ends[source.suffix.lower()]} if source.suffix.lower() in ends else set()
+    else:
+        found = {ends[p.suffix.lower()] for p in source.rglob("*") if p.suffix.lower() in ends}
+    if len(found) != 1:
+        raise ValueError(f"{source}: say which format with --format ("
+                         f"{'several found' if found else 'no .c3d, .amc or .bvh files'})")
+    return found.pop()
 
 
 def _sessions(args) -> int:
@@ -527,6 +716,44 @@ def _templates(args) -> int:
     return 0
 
 
+def _templates_from(args) -> int:
+    from .data.files import writable_parent
+    from .data.sessions import load_session
+    from .live.classify import ActionClassifier
+    from .live.monitor import MonitorConfig
+    from .live.own import own_templates
+    from .live.templates import save_templates
+    from .study.deploy import execution_sets, onset_factors_on_sessions, own_weights_of
+    from .study.stages import say
+
+    writable_parent(args.out)
+    if args.iterations < 1:
+        raise ValueError(f"--iterations: must be at least 1, got {args.iterations}")
+    config = MonitorConfig.from_dict(dict(args.settings), "--set")
+    datasets = execution_sets(args.executions, args.recordings)
+    use = args.use if args.use in ("first", "all") or args.use.startswith("first:") \
+        else [u.strip() for u in args.use.split(",") if u.strip()]
+    weights = own_weights_of(datasets, use, args.weights, args.iterations, say)
+    templates = own_templates(datasets, use, weights, args.mirror, warn=say)
+    clf = None
+    if args.classifier:
+        clf = ActionClassifier.fit({a: [r.rotations for r in ds]
+                                    for a, ds in datasets.items()})
+    grid = None
+    if args.sessions:
+        sessions = [load_session(p) for p in args.sessions]
+        grid = tuple(args.onset_grid)
+        if not all(0 < g < 10 for g in grid):
+            raise ValueError(f"--onset-grid: factors must be in (0, 10), got {list(grid)}")
+        templates = onset_factors_on_sessions(templates, sessions, grid, config, clf, say)
+    save_templates(templates, args.out, clf, (), config, grid,
+                   {"executions": [str(p) for p in args.executions], "use": args.use,
+                    "weights": args.weights})
+    print(f"wrote {args.out}: {len(templates)} templates ("
+          f"{', '.join(f'{t.action} {t.reference_id}' for t in templates)})")
+    return 0
+
+
 def _monitor(args) -> int:
     from .live.stream import run_stream
     from .live.templates import TemplateSet
@@ -568,7 +795,8 @@ def main(argv: list[str] | None = None) -> int:
                 "aggregate": _aggregate, "latency": _latency, "regress": _regress,
                 "compare": _compare,
                 "sessions": _sessions, "templates": _templates, "monitor": _monitor,
-                "animate": _animate,
+                "templates-from": _templates_from,
+                "animate": _animate, "repetitions": _repetitions,
                 "live": _live}
     try:
         if args.command == "bench":

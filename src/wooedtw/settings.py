@@ -58,7 +58,11 @@ def _coerce(key: str, value, hint):
     if hint is float:
         if isinstance(value, bool) or not isinstance(value, int | float):
             raise ValueError(f"{key}: expected a number, got {value!r}")
-        value = float(value)
+        try:
+            value = float(value)
+        except OverflowError:  # an integer of hundreds of digits
+            raise ValueError(f"{key}: must be finite, got a number of {len(str(value))} "
+                             "digits") from None
         if not math.isfinite(value):
             raise ValueError(f"{key}: must be finite, got {value}")
         return value

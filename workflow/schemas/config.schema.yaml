@@ -108,9 +108,9 @@ properties:
           default: [preparation, going down, is down, going up, wrap-up]
         frame_rate:
           type: number
-          exclusiveMinimum: 0
-          description: Frames per second (ui-prmd default 100, table required).
-          default: 100
+          minimum: 0
+          description: "Frames per second where the files say none, or to use instead of theirs (0 - the file's, or the format's usual one: ui-prmd 100, Kinect 30, asf-amc 120; table needs one)."
+          default: 0
         euler:
           type: string
           pattern: "^([XYZ]{3}|[xyz]{3})$"

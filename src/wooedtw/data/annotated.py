@@ -18,17 +18,20 @@ inertial tables, and any source that gives channels and an annotation table work
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import replace
 
 import numpy as np
 
 from ..dtw.alignment import align
 from ..dtw.labels import transfer_labels
-from .imu import Annotations
-from .recording import Recording
+from .annotations import Annotations
+from .recording import Dataset, Recording
 from .segmenting import PhaseRule, SegmentationError, phases_from_signal
 from .sessions import IDLE, Session
+
+#: the five segments an execution's signal is cut into (the event rule's)
+SEGMENTS = ("rest", "moving out", "held", "moving back", "rest again")
 
 
 def turn_angle(frames: np.ndarray, channel: int) -> np.ndarray:
@@ -139,3 +142,160 @@ def relabel(recordings: Sequence[Recording], reference: Recording,
     return [replace(r, segments=segments_by_alignment(r.rotations, reference, weights),
                     source=r.source.replace("segments: signal", "segments: alignment"))
             for r in recordings]
+
+
+# --------------------------------------------------------------------------- any format
+
+
+def turning_channel(frames_of: Sequence[np.ndarray]) -> int:
+    """The channel that turns most in these executions (each (T, C, 4)): the largest
+    median over executions of its largest turn from the execution's first frame."""
+    peaks = np.array([[turn_angle(x, c).max() for c in range(x.shape[1])] for x in frames_of])
+    return int(np.argmax(np.nanmedian(peaks, axis=0)))
+
+
+def cut(takes: Sequence, notes: Mapping[str, Annotations], rule: PhaseRule | None = None,
+        min_range: float = 5.0, signals: Mapping | None = None,
+        progress: Callable[[str], None] | None = None
+        ) -> tuple[dict[str, Dataset], dict[str, Session]]:
+    """The executions and sessions of annotated takes (`wooedtw.data.takes.Take`), of any
+    format.
+
+    Parameters
+    ----------
+    takes : sequence of Take
+        The same channels in each.
+    notes : mapping of take id -> Annotations
+        A take without annotations is left out.
+    rule, min_range
+        The event rule cutting an execution's segment signal into five segments, and the
+        smallest excursion that is movement (degrees for the default signal).
+    signals : mapping of label -> SegmentSignal, optional
+        A label's segment signal from the takes' positions (e.g. a knee's height for a
+        knee raise); by default the turn (degrees from the execution's first frame) of
+        the channel that turns most in that label's executions.
+
+    Returns
+    -------
+    datasets : dict of label -> Dataset
+        Per label its executions, one `Recording` each, ids ``<take>_<k>`` (k from 0 in
+        time order within the take), with execution type and side; their segments from
+        the signal, else from the alignment to an execution of the same label (and type)
+        whose signal fitted, else five equal ones (``Recording.source`` says which).
+    sessions : dict of take id -> Session
+        Every annotated take with its frame truth (idle between executions).
+    """
+    rule = rule or PhaseRule(baseline_s=0.12)
+    signals = dict(signals or {})
+    used = [t for t in takes if t.id in notes]
+    if not used:
+        raise ValueError("annotations: no recording read has any")
+    first = used[0]
+    for t in used:
+        if t.joint_names != first.joint_names:
+            raise ValueError(f"{t.source}: its channels {list(t.joint_names)[:4]}... are not "
+                             f"those of {first.source}")
+    labels = sorted({lab for t in used for lab in notes[t.id].label})
+    for t in used:  # the truth may not hold a NaN where a channel was not measured
+        if not np.isfinite(t.frames).all() and not (
+                t.channels and any(c.kind != "rotation" for c in t.channels)):
+            bad = int(np.flatnonzero(~np.isfinite(t.frames).all(axis=(1, 2)))[0])
+            raise ValueError(f"{t.source}: frame {bad} has a channel not measured")
+    channel = {}
+    for label in labels:
+        if label in signals:
+            continue
+        frames_of = [np.nan_to_num(t.frames[a:b + 1]) for t in used
+                     for a, b, lab in zip(notes[t.id].first, notes[t.id].last,
+                                          notes[t.id].label, strict=True) if lab == label]
+        channel[label] = turning_channel(frames_of)
+
+    def signal_for(t, label):
+        if label in signals:
+            sig = signals[label]
+            sides = [sig, sig.mirrored(t.position_names or t.angle_names)] \
+                if sig.side == "either" else [sig]
+
+            def values(a, b):  # with side 'either': the side that moves more
+                zeros = np.zeros((b - a + 1, 0, 3))
+                got = [s.extract(t.angles[a:b + 1] if t.angles is not None else zeros,
+                                 t.positions[a:b + 1] if t.positions is not None else zeros,
+                                 t.angle_names, t.position_names) for s in sides]
+                spans = [np.nanmax(g) - np.nanmin(g) if np.isfinite(g).any() else -1.0
+                         for g in got]
+                return got[int(np.argmax(spans))]
+            return values
+        c = channel[label]
+        return lambda a, b: turn_angle(np.nan_to_num(t.frames[a:b + 1]), c)
+
+    direction = {lab: (signals[lab].direction if lab in signals and
+                       signals[lab].direction != "auto" else "rise") for lab in labels}
+    # first pass: the executions whose signal fits, as references for the others
+    fitted: dict[tuple[str, str], Recording] = {}
+    per_take: dict[str, list[Recording]] = {}
+    for t in used:
+        n = notes[t.id]
+        out = []
+        for k in range(len(n)):
+            a, b, label = int(n.first[k]), int(n.last[k]), n.label[k]
+            kind = n.kind[k] if n.kind else ""
+            rid = f"{t.id}_{k:03d}"
+            x = np.nan_to_num(t.frames[a:b + 1])
+            try:
+                seg = phases_from_signal(signal_for(t, label)(a, b), t.frame_rate, rule, rid,
+                                         direction[label], signals[label].smallest_range
+                                         if label in signals else min_range,
+                                         signals[label].unit if label in signals else "deg")
+                how = "signal"
+            except SegmentationError:
+                seg, how = None, ""
+            rec = Recording(rid, np.ascontiguousarray(x), seg if seg is not None else
+                            np.zeros(len(x), dtype=np.int64), t.subject, t.frame_rate,
+                            f"{t.source} frames {a}-{b} segments: {how or 'pending'}",
+                            execution=kind, correct=(kind == "correct") if kind else None,
+                            side=n.side[k] if n.side else "")
+            if how and fitted.get((label, kind)) is None:
+                fitted[(label, kind)] = rec
+            if how and fitted.get((label, "")) is None:
+                fitted[(label, "")] = rec
+            out.append(rec)
+        per_take[t.id] = out
+    datasets_recs: dict[str, list[Recording]] = {lab: [] for lab in labels}
+    sessions = {}
+    for t in used:
+        n = notes[t.id]
+        done = []
+        for k, rec in enumerate(per_take[t.id]):
+            label = n.label[k]
+            if rec.source.endswith("pending"):
+                ref = fitted.get((label, rec.execution)) or fitted.get((label, ""))
+                if ref is not None:
+                    rec = replace(rec, segments=segments_by_alignment(rec.rotations, ref),
+                                  source=rec.source.replace("pending", "alignment"))
+                else:
+                    m = rec.n_frames
+                    rec = replace(rec, segments=np.minimum(np.arange(m) * 5 // m, 4),
+                                  source=rec.source.replace("pending", "even"))
+            done.append(rec)
+            datasets_recs[label].append(rec)
+        missing = ~np.isfinite(t.frames).all(axis=2)
+        sess = session_of(np.nan_to_num(t.frames), n, done, t.frame_rate, t.subject, labels)
+        if missing.any():
+            sess = replace(sess, missing=missing)
+        sessions[t.id] = sess
+        if progress is not None:
+            how = [r.source.rsplit(" ", 1)[-1] for r in done]
+            progress(f"{t.id}: {len(done)} executions ({how.count('signal')} segmented by "
+                     f"their signal, {how.count('alignment')} by alignment, "
+                     f"{how.count('even')} evenly)")
+    names = first.joint_names
+    datasets = {}
+    for label in labels:
+        sig = (signals[label].describe() if label in signals
+               else f"turn of {names[channel[label]]} (deg)")
+        datasets[label] = Dataset(label, names, SEGMENTS, tuple(datasets_recs[label]), sig,
+                                  channels=tuple(first.channels),
+                                  rest_relative=first.rest_relative,
+                                  reflection=first.reflection)
+    return datasets, sessions
+

@@ -10,6 +10,7 @@ the colleague it is meant for, exactly as far as the user's umask allows.
 
 from __future__ import annotations
 
+import gzip
 import json
 import os
 import shutil
@@ -155,3 +156,26 @@ def files_below(folder, suffix: str) -> list[Path]:
     if not files:
         raise ValueError(f"{folder}: no {suffix} files")
     return files
+
+
+def read_text(path) -> str:
+    """A text file (gzip-compressed if it ends in .gz) as UTF-8 text; ValueError naming
+    the file if it is missing, a folder, a cut gzip stream or not UTF-8."""
+    path = Path(path)
+    try:
+        data = path.read_bytes()
+    except FileNotFoundError:
+        raise ValueError(f"{path}: missing") from None
+    except IsADirectoryError:
+        raise ValueError(f"{path}: is a folder, expected a data file") from None
+    except OSError as exc:
+        raise ValueError(f"{path}: unreadable ({exc.strerror or exc})") from None
+    if path.suffix == ".gz":
+        try:
+            data = gzip.decompress(data)
+        except (OSError, EOFError) as exc:
+            raise ValueError(f"{path}: not a complete gzip file ({exc})") from None
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise ValueError(f"{path}: not UTF-8 text (byte {exc.start})") from None

@@ -20,21 +20,17 @@ of these ways per unit, by configuration:
 monitor; `ImuRepresentation.frames` runs it over a whole recording, so offline and online
 channels are the same numbers.
 
-Readers: `read_physio_imu` (the Physical Therapy Exercises Dataset's layout) and
-`read_imu_table` (a CSV or Parquet table: a time column and ``<unit>_<triad>_<axis>``
-columns).
+The readers are in `wooedtw.data.readers`: ``physio-imu`` (the Physical Therapy
+Exercises Dataset's layout) and ``imu-table`` (a CSV or Parquet table: a time column and
+``<unit>_<triad>_<axis>`` columns).
 """
 
 from __future__ import annotations
 
-import gzip
-import re
 from collections.abc import Sequence
-from dataclasses import dataclass, field
-from pathlib import Path
+from dataclasses import dataclass
 
 import numpy as np
-import pandas as pd
 
 from ..settings import Settings
 from .channels import Channel, lift
@@ -42,8 +38,6 @@ from .channels import Channel, lift
 TRIADS = ("acc", "gyr", "mag")
 AXES = ("x", "y", "z")
 FILTERS = ("madgwick", "mahony", "ekf")
-#: the physio-imu files' header, in order
-PHYSIO_COLUMNS = ["time index", *(f"{t}_{a}" for t in TRIADS for a in AXES)]
 
 
 @dataclass(frozen=True)
@@ -287,218 +281,3 @@ def _product(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     w2, x2, y2, z2 = b
     return np.array([w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2, w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
                      w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2, w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2])
-
-
-# --------------------------------------------------------------------------- readers
-
-
-def _read_text(path: Path) -> str:
-    try:
-        data = path.read_bytes()
-    except FileNotFoundError:
-        raise ValueError(f"{path}: missing") from None
-    except IsADirectoryError:
-        raise ValueError(f"{path}: is a folder, expected a data file") from None
-    if path.suffix == ".gz":
-        try:
-            data = gzip.decompress(data)
-        except (OSError, EOFError) as exc:
-            raise ValueError(f"{path}: not a complete gzip file ({exc})") from None
-    try:
-        return data.decode("utf-8")
-    except UnicodeDecodeError as exc:
-        raise ValueError(f"{path}: not UTF-8 text (byte {exc.start})") from None
-
-
-def read_physio_unit(path) -> np.ndarray:
-    """One unit's file of the physio-imu layout (``time index;acc_x;...;mag_z``, time
-    index 1, 2, ...): (T, 9)."""
-    path = Path(path)
-    lines = _read_text(path).splitlines()
-    if not lines or [c.strip() for c in lines[0].split(";")] != PHYSIO_COLUMNS:
-        raise ValueError(f"{path}: header is not '{';'.join(PHYSIO_COLUMNS)}'")
-    rows = []
-    for n, line in enumerate(lines[1:], start=2):
-        if not line.strip():
-            continue
-        parts = line.split(";")
-        if len(parts) != 10:
-            raise ValueError(f"{path}: line {n} has {len(parts)} values, expected 10")
-        try:
-            values = [float(p) for p in parts]
-        except ValueError:
-            raise ValueError(f"{path}: line {n} is not numbers") from None
-        if values[0] != len(rows) + 1:
-            raise ValueError(f"{path}: line {n} has time index {parts[0]}, expected "
-                             f"{len(rows) + 1}")
-        rows.append(values[1:])
-    if not rows:
-        raise ValueError(f"{path}: no samples")
-    return np.array(rows)
-
-
-PHYSIO_RATE = 25.0
-PHYSIO_UNITS = ("u1", "u2", "u3", "u4", "u5")
-
-
-def read_physio_imu(root, subject: int, exercise: int, part: str = "test") -> ImuRecording:
-    """A session of the Physical Therapy Exercises Dataset: ``s<subject>/e<exercise>/u1..u5/
-    <part>.txt(.gz)``, `part` ``test`` or ``template_session``; the units must have the same
-    number of rows."""
-    if part not in ("test", "template_session"):
-        raise ValueError(f"part: 'test' or 'template_session', got {part!r}")
-    folder = Path(root) / f"s{subject}" / f"e{exercise}"
-    units = []
-    for u in PHYSIO_UNITS:
-        base = folder / u / f"{part}.txt"
-        path = base if base.exists() else base.with_suffix(".txt.gz")
-        units.append(read_physio_unit(path))
-    lengths = {len(x) for x in units}
-    if len(lengths) != 1:
-        raise ValueError(f"{folder}: the units have different numbers of samples "
-                         f"{[len(x) for x in units]}")
-    return ImuRecording(np.stack(units, axis=1), PHYSIO_UNITS, PHYSIO_RATE,
-                        f"s{subject}/e{exercise}/{part}")
-
-
-_COLUMN = re.compile(r"^(?P<unit>.+)_(?P<triad>acc|gyr|mag)_(?P<axis>[xyz])$")
-
-
-def read_imu_table(path, frame_rate: float | None = None,
-                   time_column: str = "time") -> ImuRecording:
-    """A table of inertial samples (CSV, or Parquet with pyarrow): a `time_column`
-    (seconds, increasing at a steady rate, which gives the frame rate unless `frame_rate`
-    is given) and, per unit, ``<unit>_acc_x`` ... ``<unit>_gyr_z`` and optionally
-    ``<unit>_mag_x`` ... ``<unit>_mag_z``; empty cells are missing samples."""
-    path = Path(path)
-    try:
-        if path.suffix == ".parquet":
-            table = pd.read_parquet(path)
-        else:
-            table = pd.read_csv(path)
-    except FileNotFoundError:
-        raise ValueError(f"{path}: missing") from None
-    except ImportError:
-        raise ValueError(f"{path}: reading Parquet needs pyarrow (pip install "
-                         "'wooedtw[parquet]')") from None
-    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError,
-            OSError) as exc:
-        raise ValueError(f"{path}: not a table ({str(exc).splitlines()[0]})") from None
-    units: dict[str, dict[str, str]] = {}
-    for col in table.columns:
-        m = _COLUMN.match(str(col))
-        if m:
-            units.setdefault(m["unit"], {})[f"{m['triad']}_{m['axis']}"] = col
-        elif col != time_column:
-            raise ValueError(f"{path}: column {col!r} is neither {time_column!r} nor "
-                             "<unit>_<acc|gyr|mag>_<x|y|z>")
-    if not units:
-        raise ValueError(f"{path}: no <unit>_acc_x ... columns")
-    for u, cols in units.items():
-        for t in ("acc", "gyr"):
-            for a in AXES:
-                if f"{t}_{a}" not in cols:
-                    raise ValueError(f"{path}: unit {u!r} has no column {u}_{t}_{a}")
-        mags = [a for a in AXES if f"mag_{a}" in cols]
-        if mags and len(mags) != 3:
-            raise ValueError(f"{path}: unit {u!r} has {len(mags)} of the 3 mag columns")
-    try:
-        values = table.drop(columns=[time_column], errors="ignore").apply(
-            pd.to_numeric, errors="raise")
-    except (ValueError, TypeError) as exc:
-        raise ValueError(f"{path}: a value is not a number ({exc})") from None
-    n = len(table)
-    if n < 2:
-        raise ValueError(f"{path}: fewer than two samples")
-    if frame_rate is None:
-        if time_column not in table:
-            raise ValueError(f"{path}: no {time_column!r} column (or give the frame rate)")
-        t = pd.to_numeric(table[time_column], errors="coerce").to_numpy()
-        dt = np.diff(t)
-        if not np.isfinite(t).all() or (dt <= 0).any():
-            raise ValueError(f"{path}: {time_column!r} must increase, sample by sample")
-        step = float(np.median(dt))
-        if np.abs(dt - step).max() > 0.25 * step:
-            raise ValueError(f"{path}: samples are not at a steady rate (steps "
-                             f"{dt.min():.4g}-{dt.max():.4g} s)")
-        frame_rate = 1.0 / step
-    if not (np.isfinite(frame_rate) and frame_rate > 0):
-        raise ValueError(f"frame rate: must be a positive number, got {frame_rate}")
-    names = tuple(units)
-    samples = np.full((n, len(names), 9), np.nan)
-    for k, u in enumerate(names):
-        for i, key in enumerate(f"{t}_{a}" for t in TRIADS for a in AXES):
-            if key in units[u]:
-                samples[:, k, i] = values[units[u][key]].to_numpy(dtype=np.float64)
-    if np.isinf(samples).any():
-        raise ValueError(f"{path}: an infinite value")
-    return ImuRecording(samples, names, float(frame_rate), str(path))
-
-
-@dataclass(frozen=True)
-class Annotations:
-    """Executions annotated in a continuous recording: 0-based first frame, last frame
-    (inclusive), label (the action) and execution type ("" if not given)."""
-
-    first: np.ndarray
-    last: np.ndarray
-    label: tuple[str, ...]
-    kind: tuple[str, ...] = field(default=())
-
-
-def read_annotations(path, n_frames: int | None = None, label: str | None = None,
-                     types: Sequence[str] | None = None, end_exclusive: bool = True,
-                     max_overlap: int = 5) -> Annotations:
-    """An annotation table (CSV with columns ``start``, ``end`` and optionally ``label``
-    and ``type``): 0-based frames, `end` exclusive unless told otherwise. `label` gives
-    the action where the table has no label column; `types` names type codes (0, 1, ...).
-    Back-to-back executions that overlap by at most `max_overlap` frames (a hand-made
-    boundary off by a frame or two) are trimmed to meet; a larger overlap is refused."""
-    path = Path(path)
-    try:
-        table = pd.read_csv(path)
-    except FileNotFoundError:
-        raise ValueError(f"{path}: missing (annotations)") from None
-    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
-        raise ValueError(f"{path}: not an annotation table ({str(exc).splitlines()[0]})"
-                         ) from None
-    for col in ("start", "end"):
-        if col not in table:
-            raise ValueError(f"{path}: no column {col!r}")
-        if not pd.api.types.is_integer_dtype(table[col]):
-            raise ValueError(f"{path}: column {col!r} must hold whole frame numbers")
-    first = table.start.to_numpy(np.int64)
-    last = table.end.to_numpy(np.int64) - (1 if end_exclusive else 0)
-    if (last < first).any() or (first < 0).any():
-        bad = int(np.flatnonzero((last < first) | (first < 0))[0])
-        raise ValueError(f"{path}: row {bad + 2} ends before it starts (or starts before 0)")
-    if n_frames is not None and (last >= n_frames).any():
-        bad = int(np.flatnonzero(last >= n_frames)[0])
-        raise ValueError(f"{path}: row {bad + 2} ends at frame {last[bad]}, past the "
-                         f"recording's {n_frames}")
-    order = np.argsort(first, kind="stable")
-    first, last = first[order], last[order]
-    over = last[:-1] - first[1:] + 1  # frames the execution shares with the next
-    if (over > max_overlap).any():
-        k = int(np.flatnonzero(over > max_overlap)[0])
-        raise ValueError(f"{path}: executions at frames {first[k]}-{last[k]} and "
-                         f"{first[k + 1]}-{last[k + 1]} overlap by {over[k]} frames")
-    last[:-1] = np.where(over > 0, first[1:] - 1, last[:-1])
-    if "label" in table:
-        labels = tuple(str(x) for x in table["label"])
-    elif label is not None:
-        labels = (label,) * len(table)
-    else:
-        raise ValueError(f"{path}: no 'label' column (name the action)")
-    kinds = ()
-    if "type" in table:
-        raw = table["type"]
-        if types is not None:
-            try:
-                kinds = tuple(types[int(k)] for k in raw)
-            except (ValueError, IndexError):
-                raise ValueError(f"{path}: type codes must be 0..{len(types) - 1}") from None
-        else:
-            kinds = tuple(str(k) for k in raw)
-    return Annotations(first, last, tuple(labels[i] for i in order),
-                       tuple(kinds[i] for i in order) if kinds else ())

@@ -42,6 +42,22 @@ def relative_to_first(q: np.ndarray) -> np.ndarray:
     return to_wxyz(r[0].inv() * r)
 
 
+def without_heading(q: np.ndarray, vertical: str) -> np.ndarray:
+    """Rotations (T, 4) with their turn about the `vertical` axis ('x', 'y' or 'z')
+    taken out: the swing-twist decomposition ``q = twist * swing`` about that axis gives
+    the heading (twist); what is left (``twist^-1 q``) is how the body is tilted, the same
+    whichever way a person faces the room."""
+    q = np.asarray(q, dtype=np.float64)
+    axis = {"x": 1, "y": 2, "z": 3}[vertical]
+    twist = np.zeros_like(q)
+    twist[:, 0] = q[:, 0]
+    twist[:, axis] = q[:, axis]
+    norm = np.linalg.norm(twist, axis=1, keepdims=True)
+    twist = np.where(norm > 1e-12, twist / np.where(norm > 1e-12, norm, 1.0),
+                     [1.0, 0.0, 0.0, 0.0])
+    return to_wxyz(from_wxyz(twist).inv() * from_wxyz(q))
+
+
 def angle_deg(q: np.ndarray) -> np.ndarray:
     """Rotation angle in degrees of unit quaternions (..., 4), sign invariant."""
     w = np.clip(np.abs(np.asarray(q)[..., 0]), 0.0, 1.0)

@@ -138,21 +138,25 @@ class SegmentSignal:
 
     @classmethod
     def preset(cls, name: str) -> SegmentSignal:
-        """A named signal: 'pelvis' (mean height of LASI, RASI, LPSI, RPSI, dropping) or
-        'spine base' (the Kinect's spine-base height, dropping)."""
+        """A named signal: 'pelvis' (mean height of LASI, RASI, LPSI, RPSI, dropping),
+        'spine base' (the Kinect's spine-base height, dropping) or 'root height' (an
+        Acclaim skeleton's root, dropping)."""
         presets = {"pelvis": cls(markers=("LASI", "RASI", "LPSI", "RPSI"), axis="z",
                                  direction="drop"),
                    # the Kinect's joint 0 (absolute; y is up in its position files)
-                   "spine base": cls(markers=("Spine base",), axis="y", direction="drop")}
+                   "spine base": cls(markers=("Spine base",), axis="y", direction="drop"),
+                   # an Acclaim skeleton's root (ASF/AMC: y is up)
+                   "root height": cls(markers=("root",), axis="y", direction="drop")}
         if name not in presets:
             raise ValueError(f"signal.preset: unknown preset {name!r} (known: "
                              f"{', '.join(presets)})")
         return presets[name]
 
     @classmethod
-    def from_dict(cls, d: Mapping | None) -> SegmentSignal:
-        """From a config mapping; empty or missing means the 'pelvis' preset, and a
-        'preset' key starts from that preset with the other keys overriding it."""
+    def from_dict(cls, d: Mapping | None, default: str = "pelvis") -> SegmentSignal:
+        """From a config mapping; empty or missing means the `default` preset (a format's
+        own, `Reader.default_signal`), and a 'preset' key starts from that preset with
+        the other keys overriding it."""
         d = dict(d or {})
         known = {f.name for f in fields(cls)} | {"preset"}
         unknown = sorted(set(d) - known)
@@ -161,7 +165,7 @@ class SegmentSignal:
         if "preset" in d:
             base = cls.preset(d.pop("preset"))
         else:
-            base = cls.preset("pelvis") if not d else cls()
+            base = cls.preset(default) if not d else cls()
         for key in ("markers", "distance"):
             if isinstance(d.get(key), str):
                 d[key] = (d[key],)

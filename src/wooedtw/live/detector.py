@@ -88,6 +88,15 @@ def detector_weights(reference: np.ndarray, weights: np.ndarray,
     return peak / peak.mean() if peak.mean() > 0 else np.ones_like(peak)
 
 
+def own_weights(v: Variant) -> np.ndarray:
+    """A template's own detector weights (`Template.detector_weights`) on variant `v`'s
+    side, scaled to mean 1."""
+    w = np.asarray(v.template.detector_weights, dtype=np.float64)
+    if v.side == "mirrored":
+        w = w[v.template.mirror_rule().order()]
+    return w / w.mean()
+
+
 class Detector:
     """SPRING over every variant (see the module docstring).
 
@@ -126,7 +135,8 @@ class Detector:
                  min_tempo: float = 0.0):
         self.variants = list(variants)
         self.min_tempo = float(min_tempo)
-        det_w = [detector_weights(v.reference, v.weights if weighted
+        det_w = [own_weights(v) if v.template.detector_weights is not None else
+                 detector_weights(v.reference, v.weights if weighted
                                   else np.ones_like(v.weights), v.still)
                  for v in self.variants]
         first, still, stall = [], [], []

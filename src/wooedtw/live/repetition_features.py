@@ -33,7 +33,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..data.ingest import UIPRMD_SEGMENTS
+from ..data.readers.uiprmd import UIPRMD_SEGMENTS
 from ..data.rotations import angle_deg, from_wxyz
 from ..data.skeleton import JOINTS
 from ..dtw.batch import prefix_length

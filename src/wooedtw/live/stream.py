@@ -177,4 +177,10 @@ def run_stream(monitor, lines, out=None, strict: bool = False, source: str = "")
             out.write(json.dumps(_clean(res.event.as_dict())) + "\n")
         out.flush()
         n += 1
+    # the input has ended: the repetition in progress is reported (its "complete" false
+    # if it had not got near its template's end), as `Monitor.finish` does
+    last = monitor.finish() if hasattr(monitor, "finish") else None
+    if last is not None:
+        out.write(json.dumps(_clean(last.as_dict())) + "\n")
+        out.flush()
     return n

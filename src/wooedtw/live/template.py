@@ -97,6 +97,11 @@ class Template:
         How the joints mirror (`wooedtw.data.mirroring`; the data set's, see
         `Dataset.mirror`); None: the rule before 0.4, every joint's y axis, which a
         templates file written then implies.
+    detector_weights : ndarray, shape (K,), optional
+        The detector's joint weights of this template (as recorded; mirrored with the
+        joints), where it was made with them (`wooedtw.live.own`: how far each joint
+        moves, discounted by how differently the template's other executions move it);
+        None: the detector's own rule (`MonitorConfig.detector`).
     """
 
     action: str
@@ -118,6 +123,7 @@ class Template:
     execution: str = ""
     channels: tuple = ()
     reflection: Reflection | None = None
+    detector_weights: np.ndarray | None = field(default=None, repr=False)
 
     def __post_init__(self):
         k = len(self.joint_names)
@@ -162,6 +168,11 @@ class Template:
                                                   and self.onset_factor > 0):
             raise ValueError(f"template {self.action!r}: onset_factor must be > 0, got "
                              f"{self.onset_factor}")
+        if self.detector_weights is not None:
+            dw = as_weights(self.detector_weights, k, f"{name}: detector_weights")
+            if not dw.sum() > 0:
+                raise ValueError(f"{name}: detector_weights are all zero")
+            object.__setattr__(self, "detector_weights", dw)
         if self.reflection is not None and self.reflection.joint_names != self.joint_names:
             raise ValueError(f"{name}: the reflection's joints are not the template's")
         if self.rest is None:
@@ -250,6 +261,8 @@ class Template:
             extra["channels"] = [c.as_dict() for c in self.channels]
         if self.reflection is not None:
             extra["mirror_axes"] = self.reflection.as_dict()
+        if self.detector_weights is not None:
+            extra["detector_weights"] = self.detector_weights.tolist()
         return {**extra, "action": self.action, "reference_id": self.reference_id,
                 "segment_names": list(self.segment_names),
                 "frame_rate": self.frame_rate, "path_weighting": self.path_weighting,
@@ -279,7 +292,9 @@ class Template:
                     bool(d.get("rest_relative", True)), str(d.get("execution", "")),
                     tuple(Channel.from_dict(c, where) for c in d.get("channels") or ()),
                     Reflection.from_dict(d["mirror_axes"], joint_names, where)
-                    if d.get("mirror_axes") else None)
+                    if d.get("mirror_axes") else None,
+                    np.asarray(d["detector_weights"], dtype=np.float64)
+                    if d.get("detector_weights") is not None else None)
         except (KeyError, TypeError) as exc:
             raise ValueError(f"{where}: template is missing or has a bad {exc}") from None
         except ValueError as exc:  # the template's checks name it

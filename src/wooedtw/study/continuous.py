@@ -33,7 +33,7 @@ import numpy as np
 import pandas as pd
 
 from ..data.files import atomic_write_csv
-from ..data.physio_imu import PhysioSession, read_sessions
+from ..data.readers.physio_imu import PhysioSession, read_sessions
 from ..data.recording import Dataset, load
 from ..live.detector import detector_weights
 from ..live.monitor import Monitor, MonitorConfig, SpringMonitor
@@ -81,7 +81,7 @@ def match(res: SessionResult) -> tuple[pd.DataFrame, list[int]]:
     rows = []
     for iou, i, k in pairs:
         e, r = res.events[i], truth.iloc[k]
-        rows.append({"subject": res.subject, "exercise": res.exercise,
+        rows.append({"subject": res.subject, "exercise": r.action,
                      "repetition": int(r.repetition), "execution": r.execution,
                      "detected_action": e.action,
                      "detected_execution": getattr(e, "execution", ""), "iou": iou,

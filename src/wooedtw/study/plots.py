@@ -408,8 +408,9 @@ def detection_timeline(results, png, csv) -> pd.DataFrame:
             rows.append({"subject": r.subject, "exercise": r.exercise, "kind": "truth",
                          "first": row.first, "last": row.last, "execution": row.execution,
                          "action": row.action})
-        for e in r.events:
-            wrong = e.action != r.exercise
+        for e in r.events:  # hatched: no execution of its action where it lies
+            wrong = not any(row.action == e.action and min(e.last, row.last) >= max(
+                e.first, row.first) for row in r.truth.itertuples())
             ax.broken_barh([(e.first, e.last - e.first + 1)], (0, 0.8),
                            color=colours.get(e.execution, "#666666"),
                            hatch="//" if wrong else None, edgecolor="k" if wrong else None)

@@ -16,13 +16,13 @@ import numpy as np
 import pandas as pd
 
 from ..data import features as data_features
-from ..data import ingest, physio_imu, synth
-from ..data.acclaim import read_acclaim_folder
-from ..data.c3d_files import read_c3d_folder
+from ..data import readers, synth
 from ..data.files import atomic_write_csv, atomic_write_text
 from ..data.imu import ImuRepresentation
 from ..data.mirroring import Reflection
+from ..data.readers import physio_imu
 from ..data.recording import Dataset, load, save
+from ..data.segmenting import PhaseRule, SegmentSignal
 from ..data.sides import to_one_side
 from ..data.skeleton import SQUAT_SEGMENTS
 from ..dtw.alignment import align, local_cost
@@ -58,10 +58,13 @@ def write_json(path, doc: dict) -> None:
 
 def make_dataset(source: Mapping, out) -> Dataset:
     """Generate or ingest the recordings of one motor action, as `source` describes:
-    ``{"source": "synthetic", "synth": {...}}``, ``{"source": "ui-prmd", "path": ...,
-    "movement": "m01", "joints": [...], "phase_rule": {...}, ...}``, ``{"source": "bvh",
-    "path": ..., "segments": [...], "joints": [...], "joint_map": {...}}`` or
-    ``{"source": "table", "path": ..., "segments": [...], "frame_rate": ...}``."""
+    ``{"source": "synthetic", "synth": {...}}`` or a format of `wooedtw.data.readers`
+    with its path, the common reading options (`ReadOptions`: ``frame_rate``, ``units``,
+    ``subject``, ``joints``, ``max_gap``), the format's own (e.g. ``movement`` of
+    ui-prmd, ``vectors`` of c3d) and the segments (``segments``, ``signal``,
+    ``phase_rule``, ``min_share``): e.g. ``{"source": "ui-prmd", "path": ...,
+    "movement": "m01"}``, ``{"source": "bvh", "path": ..., "segments": [...],
+    "joint_map": {...}}``, ``{"source": "table", "path": ..., "frame_rate": 100}``."""
     kind = source.get("source")
     name = source.get("name", "action")
     segments = tuple(source.get("segments", SQUAT_SEGMENTS))
@@ -70,46 +73,19 @@ def make_dataset(source: Mapping, out) -> Dataset:
                                                         f"actions.{name}.synth"),
                             progress=_progress("synth"),
                             correctness=source.get("correctness", "correct"))
-    elif kind == "ui-prmd":
-        kw = {"movement": source.get("movement", "m01"), "segment_names": segments,
-              "name": name}
-        for key in ("euler", "frame_rate", "max_gap", "min_share", "correctness", "sensor",
-                    "root_height"):
-            if key in source:
-                kw[key] = source[key]
-        if source.get("joints"):  # the schema's default [] means "the reader's selection"
-            kw["joints"] = tuple(source["joints"])
-        if "phase_rule" in source:
-            kw["phase_rule"] = ingest.PhaseRule(**source["phase_rule"])
-        kw["signal"] = ingest.SegmentSignal.from_dict(source.get("signal"))
-        ds = ingest.read_uiprmd(source["path"], ingest.UIPRMDOptions(**kw),
-                                progress=_progress("ingest"), report=say)
-        ds = ds.renamed(name)
-    elif kind in ("c3d", "asf-amc"):
-        kw = {"joints": tuple(source.get("joints") or ()),
-              "min_share": float(source.get("min_share", 1.0)),
-              "progress": _progress("ingest"), "report": say}
-        if "phase_rule" in source:
-            kw["phase_rule"] = ingest.PhaseRule(**source["phase_rule"])
-        signal = ingest.SegmentSignal.from_dict(source.get("signal"))
-        if kind == "c3d":
-            ds = read_c3d_folder(source["path"], name, segments, signal,
-                                 vectors=tuple(source.get("vectors") or ()),
-                                 origin=tuple(source.get("origin") or ()),
-                                 max_gap=int(source.get("max_gap", 30)), **kw)
-        else:
-            ds = read_acclaim_folder(source["path"], name, segments, signal,
-                                     frame_rate=float(source.get("frame_rate", 120.0)), **kw)
-    elif kind == "bvh":
-        ds = ingest.read_bvh_folder(source["path"], name, segments,
-                                    joints=source.get("joints") or None,
-                                    joint_map=source.get("joint_map"))
-    elif kind == "table":
-        ds = ingest.read_table(source["path"], name, segments, float(source["frame_rate"]),
-                               int(source.get("max_gap", 30)))
     else:
-        raise ValueError(f"source: unknown kind {kind!r} (synthetic, ui-prmd, c3d, asf-amc, "
-                         f"bvh, table)")
+        if kind not in readers.READERS:
+            raise ValueError(f"source: unknown kind {kind!r} (synthetic, "
+                             f"{', '.join(readers.READERS)})")
+        r = readers.reader(kind)
+        opts, own = reading_options(r, source, f"actions.{name}")
+        rule = source.get("phase_rule")
+        spec = readers.DatasetSpec(name, segments, SegmentSignal.from_dict(
+            source.get("signal"), r.default_signal), PhaseRule(**rule) if rule else None,
+                                   float(source.get("min_share", 1.0)))
+        extra = {"joint_map": source.get("joint_map")} if kind == "bvh" else {}
+        ds = r.dataset(source["path"], spec, opts, own, progress=_progress("ingest"),
+                       report=say, **extra).renamed(name)
     if source.get("mirror_axes"):
         ds = replace(ds, reflection=Reflection.of(
             ds.joint_names, source["mirror_axes"], f"stated in actions.{name}.mirror_axes"))
@@ -121,6 +97,36 @@ def make_dataset(source: Mapping, out) -> Dataset:
         ds = data_features.with_turning(ds, **dict(settings or {}))
     save(ds, out)
     return ds
+
+
+#: keys of a workflow source that are not reading options
+_SOURCE_KEYS = {"source", "name", "path", "segments", "signal", "phase_rule", "min_share",
+                "joint_map", "mirror_axes", "one_side", "features", "synth", "exercise",
+                "subjects", "min_range", "annotations", "representation"}
+
+
+def reading_options(r, source: Mapping, where: str):
+    """The common and the format's own reading options of a workflow source (its keys
+    other than `_SOURCE_KEYS`), each refused by its key path where bad."""
+    from dataclasses import fields
+
+    common = {f.name for f in fields(readers.ReadOptions)}
+    mine = {f.name for f in fields(r.options)} if r.options is not None else set()
+    given = {k: v for k, v in source.items() if k not in _SOURCE_KEYS}
+    given |= dict(source.get("representation") or {})
+    # the schema fills in every key of every format: another format's key is refused only
+    # where it was set to something else than its default
+    defaults = {f.name: f.default for c in readers.option_classes() for f in fields(c)}
+    for key in sorted(set(given) - common - mine):
+        value = given.pop(key)
+        if key in defaults and value not in (defaults[key], list(defaults[key]) if isinstance(
+                defaults[key], tuple) else defaults[key]):
+            raise ValueError(f"{where}.{key}: not an option of format {r.name} (common: "
+                             f"{sorted(common)}; its own: {sorted(mine)})")
+    opts = readers.ReadOptions.from_dict({k: v for k, v in given.items() if k in common},
+                                         where)
+    own = r.own_options({k: v for k, v in given.items() if k in mine}, where)
+    return opts, own
 
 
 def one_side(ds: Dataset, name: str) -> Dataset:

@@ -1,0 +1,93 @@
+"""Continuous recordings in, for every format: whole recordings (takes, from any reader
+of `wooedtw.data.readers`) and an annotation table (`wooedtw.data.annotations`) become the
+executions of each label (data sets, for templates, folds and CMA-ES) and the sessions
+with frame truth (`wooedtw.data.annotated.cut`), in one folder (`write_annotated`):
+what ``wooedtw ingest --annotations`` and a workflow source with ``annotations`` do."""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Callable, Mapping
+from pathlib import Path
+
+import pandas as pd
+
+from .annotated import cut
+from .annotations import (
+    AnnotationFormat,
+    Annotations,
+    annotations_of,
+    read_table,
+    split_by_recording,
+)
+from .files import folder_in_place
+from .readers import reader
+from .recording import Dataset, save
+from .segmenting import PhaseRule
+from .sessions import Session, save_session
+
+
+def read_annotated(fmt: str, source, annotations=None, opts=None, own: Mapping | None = None,
+                   table_format=None, signals: Mapping | None = None,
+                   rule: PhaseRule | None = None, min_range: float = 5.0,
+                   label: str | None = None,
+                   progress: Callable[[int, int], None] | None = None,
+                   say: Callable[[str], None] | None = None
+                   ) -> tuple[dict[str, Dataset], dict[str, Session]]:
+    """Whole recordings of any format (`wooedtw.data.readers`) and an annotation table
+    (`wooedtw.data.annotations`; a format with its own, physio-imu, needs none) cut into
+    executions and sessions (`cut`). `label` names the action of a table without a label
+    column; `say` hears of executions clipped at a recording's end."""
+    r = reader(fmt)
+    takes = r.takes(source, opts, r.own_options(own), progress)
+    table_format = table_format or AnnotationFormat()
+    notes: dict[str, Annotations] = {}
+    if annotations is not None:
+        table = read_table(annotations, table_format)
+        aliases = {}
+        for t in takes:
+            p = Path(str(t.source).split(" recording ")[0])
+            names = {t.id, p.name, p.stem, p.name.split(".")[0]}
+            aliases[t.id] = tuple(n for n in names if n)
+        for tid, rows in split_by_recording(annotations, table, aliases).items():
+            t = next(x for x in takes if x.id == tid)
+            notes[tid] = annotations_of(annotations, rows, t.n_frames, t.frame_rate,
+                                        table_format, label, warn=say)
+    else:
+        for t in takes:
+            got = r.annotation_rows(source, t)
+            if got is not None:
+                path, rows, tf, lab, types = got
+                notes[t.id] = annotations_of(path, rows, t.n_frames, t.frame_rate, tf, lab,
+                                             types, warn=say)
+        if not notes:
+            raise ValueError(f"{source}: format {fmt} comes with no annotations: give an "
+                             "annotation table (--annotations)")
+    notes = {k: v for k, v in notes.items() if len(v)}
+    return cut(takes, notes, rule, min_range, signals, say)
+
+
+def write_annotated(datasets: Mapping[str, Dataset], sessions: Mapping[str, Session],
+                    out) -> Path:
+    """`read_annotated`'s results in one folder, written atomically: ``executions/<label>``
+    (a data set per label), ``sessions/<recording>`` (`save_session`) and
+    ``executions.csv`` (every execution: id, label, recording, subject, frames, type,
+    side, how its segments were found)."""
+    out = Path(out)
+    with folder_in_place(out) as tmp:
+        rows = []
+        for label, ds in datasets.items():
+            save(ds, tmp / "executions" / _safe(label))
+            for r in ds:
+                rows.append({"execution": r.id, "label": label, "subject": r.subject,
+                             "frames": r.n_frames, "type": r.execution, "side": r.side,
+                             "segments": r.source.rsplit(" ", 1)[-1], "source": r.source})
+        for tid, s in sessions.items():
+            save_session(s, tmp / "sessions" / tid)
+        pd.DataFrame(rows).to_csv(tmp / "executions.csv", index=False)
+    return out
+
+
+def _safe(label: str) -> str:
+    """A label as a folder name (letters, digits, '.', '_', '-')."""
+    return re.sub(r"[^A-Za-z0-9._-]+", "_", label).strip("_") or "label"
