@@ -25,6 +25,7 @@ include: "workflow/rules/publish.smk"
 include: "workflow/rules/live.smk"
 include: "workflow/rules/assess.smk"
 include: "workflow/rules/continuous.smk"
+include: "workflow/rules/recordings.smk"
 
 
 rule all:
@@ -37,4 +38,5 @@ rule all:
         [f"results/{LIVE}/summary.csv"] if SESSIONS else [],
         [f"results/{ASSESSED}/summary.csv"] if ASSESS else [],
         [f"results/{CONTINUOUS_NAME}/summary.csv"] if CONTINUOUS else [],
+        [f"results/{RECORDINGS_NAME}/summary.csv"] if RECORDINGS else [],
         ([f"results/{ASSESSED}/animations"] if ASSESS and config["assessment"]["animate"] else []),

@@ -64,6 +64,10 @@ if CONTINUOUS and set(CONTINUOUS_ACTIONS) - set(PHYSIO_ACTIONS):
     )
 if CONTINUOUS and not CONTINUOUS_ACTIONS:
     raise ValueError("continuous.enabled: needs physio-imu actions")
+RECORDINGS = config["recordings"]["enabled"]
+RECORDINGS_NAME = config["recordings"]["name"]
+if not ACTIONS and not RECORDINGS:
+    raise ValueError("actions: none, and the recordings study is not enabled: nothing to run")
 ASSESS = config["assessment"]["enabled"]
 ASSESSED = config["assessment"]["name"]
 ASSESS_ACTIONS = config["assessment"]["actions"] or ACTIONS
@@ -146,6 +150,14 @@ def continuous_inputs(wildcards):
         variant = [config["continuous"]["recursion"]]
         files.update(LAYOUT.action_files(a, FOLDS, variant, continuous=True).named())
     return files
+
+
+def recordings_annotations(wildcards):
+    """The annotation table of the recordings study: the configured one, or the
+    repetitions found in its segments."""
+    if config["recordings"]["annotations"]:
+        return config["recordings"]["annotations"]
+    return f"results/{RECORDINGS_NAME}/repetitions.csv"
 
 
 def incorrect_source(wildcards):

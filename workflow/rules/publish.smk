@@ -53,3 +53,4 @@ rule publish:
         [f"{PUBLISH}/{LIVE}"] if SESSIONS else [],
         [f"{PUBLISH}/{ASSESSED}"] if ASSESS else [],
         [f"{PUBLISH}/{CONTINUOUS_NAME}"] if CONTINUOUS else [],
+        [f"{PUBLISH}/{RECORDINGS_NAME}"] if RECORDINGS else [],

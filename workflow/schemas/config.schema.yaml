@@ -21,8 +21,7 @@ properties:
     default: ../shared/data/physio-imu
   actions:
     type: array
-    description: Motor actions to study, each with its own data, folds, weights, figures and tables (results/<name>/). A list, so that a --configfile with its own list replaces the default one.
-    minItems: 1
+    description: Motor actions to study, each with its own data, folds, weights, figures and tables (results/<name>/). A list, so that a --configfile with its own list replaces the default one; empty only where the recordings study runs alone.
     default: [{name: squat, source: synthetic}]
     items:
       type: object
@@ -228,6 +227,35 @@ properties:
       spring_grid: {type: array, items: {type: number, exclusiveMinimum: 0}, minItems: 1, default: [0.1, 0.2, 0.3, 0.4], description: "The one onset factor of plain SPRING is chosen from these, the same way."}
       unknown_alarm_weight: {type: number, minimum: 0, maximum: 10, default: 0.0, description: "The own-templates onset factors maximise the training subjects' detection F1 less this times their detections per execution with the session's own exercise's templates left out (leave one exercise out, where every detection is a false alarm), as a second pair of rows beside the factors by F1 alone; 1 - one such detection weighs about as much as a missed execution (which lowers the F1 by about 1 / executions); 0 - no second pair."}
       monitor: {type: object, default: {}, description: "wooedtw.live.MonitorConfig settings of the study's monitors (validated as sessions.monitor)."}
+  recordings:
+    type: object
+    additionalProperties: false
+    description: "The continuous study on anyone's own recordings (docs/own-recordings.md) - whole recordings of any format and an annotation table become executions and sessions with frame truth; templates from named recordings (as wooedtw templates-from makes them) followed on the same subject's other sessions with the monitor's defaults."
+    default: {}
+    properties:
+      enabled: {type: boolean, default: false, description: Run the recordings study.}
+      name: {type: string, pattern: "^[A-Za-z0-9_-]+$", default: recordings, description: "Folder of its results (results/<name>/, published to <publish_dir>/<name>/)."}
+      format: {type: string, enum: [ui-prmd, c3d, asf-amc, bvh, table, imu-table, physio-imu], default: asf-amc, description: "The recordings' format (wooedtw.data.readers)."}
+      path: {type: string, default: "", description: "The recordings - a file, a folder (every file of the format below it) or a manifest CSV (path, optional subject and frame_rate)."}
+      annotations: {type: string, default: "", description: "An annotation table of the executions (recording, start, end, label, optional type and side; frames or start_s / end_s seconds)."}
+      segments: {type: string, default: "", description: "Instead of annotations - a table of labelled segments (bouts of an exercise), split into repetitions by repetition_signals (wooedtw.data.repetitions)."}
+      repetition_signals: {type: object, default: {}, description: "Per label of the segments its signal (SegmentSignal settings, e.g. {markers: [lfemur], axis: y, direction: rise, side: either}); labels without one are left out."}
+      repetition_rule: {type: object, default: {}, description: "RepetitionRule settings (height, prominence, min_gap_s, leave, rest)."}
+      annotation_format: {type: object, default: {}, description: "How the annotation (or segment) table counts - AnnotationFormat settings (first_frame 0 or 1, end exclusive or inclusive, columns as ours=theirs, max_overlap, max_past_end_s)."}
+      reading: {type: object, default: {}, description: "ReadOptions settings every format takes (frame_rate, units, subject, subject_pattern, joints, max_gap)."}
+      options: {type: object, default: {}, description: "The format's own options (asf-amc skeleton, heading; c3d vectors, origin; imu-table representation and units; ...)."}
+      signals: {type: object, default: {}, description: "Per label the segment signal of its executions (default - the turn of the channel that turns most)."}
+      protocol:
+        type: object
+        additionalProperties: false
+        default: {}
+        description: How templates are made (wooedtw.study.recordings.Protocol).
+        properties:
+          templates: {type: array, items: {type: string}, default: [], description: "The recordings templates come from, one run each, tested on the same subject's other sessions (default - each subject's first recording)."}
+          use: {type: string, default: first, description: "Which of their executions become templates - first (of each type), first:K, all."}
+          weights: {type: string, enum: [consistency, movement, uniform], default: consistency, description: "Joint weights (wooedtw.live.own)."}
+          mirror: {type: array, items: {type: string}, default: [], description: Actions also met done with the other limb.}
+      monitor: {type: object, default: {}, description: "wooedtw.live.MonitorConfig settings of the study's monitors (default - the monitor's defaults)."}
   sessions:
     type: object
     additionalProperties: false

@@ -16,6 +16,7 @@ from ..data.segmenting import PhaseRule, SegmentSignal
 from ..data.sessions import SessionConfig
 from ..data.synth import SquatConfig
 from ..live.monitor import MonitorConfig
+from . import recordings
 from .assessment import AssessmentConfig
 from .weights import CMAConfig
 
@@ -46,6 +47,8 @@ def check_config(config: Mapping) -> None:
             ImuRepresentation.from_dict(action.get("representation"),
                                         f"actions.{name}.representation")
     MonitorConfig.from_dict(config.get("continuous", {}).get("monitor"), "continuous.monitor")
+    if (config.get("recordings") or {}).get("enabled"):
+        recordings.checked(config["recordings"])
     sessions = config.get("sessions", {})
     SessionConfig.from_dict(sessions.get("session"), "sessions.session")
     MonitorConfig.from_dict(sessions.get("monitor"), "sessions.monitor")

@@ -398,13 +398,20 @@ def detection_timeline(results, png, csv) -> pd.DataFrame:
     exercise is wrong) below; grey frames are idle."""
     colours = {"correct": "#1b9e77", "too fast": "#d95f02", "low amplitude": "#7570b3",
                "": "#666666"}
+    by_type = any(r.truth.execution.astype(str).str.len().gt(0).any() for r in results)
+    if not by_type:  # no execution types: colour by action (sessions of several)
+        names = sorted({a for r in results for a in r.truth.action} |
+                       {e.action for r in results for e in r.events})
+        colours = dict(zip(names, sns.color_palette("deep", len(names)).as_hex(),
+                           strict=True))
     rows = []
     fig, axes = plt.subplots(len(results), 1, figsize=(12, 0.9 * len(results) + 1),
                              squeeze=False)
     for ax, r in zip(axes[:, 0], results, strict=True):
         for row in r.truth.itertuples():
             ax.broken_barh([(row.first, row.last - row.first + 1)], (1, 0.8),
-                           color=colours.get(row.execution, "#666666"))
+                           color=colours.get(row.execution if by_type else row.action,
+                                             "#666666"))
             rows.append({"subject": r.subject, "exercise": r.exercise, "kind": "truth",
                          "first": row.first, "last": row.last, "execution": row.execution,
                          "action": row.action})
@@ -412,7 +419,8 @@ def detection_timeline(results, png, csv) -> pd.DataFrame:
             wrong = not any(row.action == e.action and min(e.last, row.last) >= max(
                 e.first, row.first) for row in r.truth.itertuples())
             ax.broken_barh([(e.first, e.last - e.first + 1)], (0, 0.8),
-                           color=colours.get(e.execution, "#666666"),
+                           color=colours.get(e.execution if by_type else e.action,
+                                             "#666666"),
                            hatch="//" if wrong else None, edgecolor="k" if wrong else None)
             rows.append({"subject": r.subject, "exercise": r.exercise, "kind": "detection",
                          "first": e.first, "last": e.last, "execution": e.execution,

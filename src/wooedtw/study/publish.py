@@ -25,7 +25,7 @@ STAMP = "published.json"
 ACTION_SECTIONS = ("folds", "reference", "cma", "scoring", "latency", "figures", "ablation",
                    "extensions")
 #: the studies over actions: (enabled flag's section, name key) per kind
-STUDIES = ("sessions", "assessment", "continuous")
+STUDIES = ("sessions", "assessment", "continuous", "recordings")
 #: settings of where things are, not of what is computed
 LOCAL_KEYS = ("path",)
 

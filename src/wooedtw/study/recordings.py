@@ -30,13 +30,17 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from ..data.annotations import AnnotationFormat, annotations_of, read_table, split_by_recording
+from ..data.continuous import read_annotated, write_annotated
 from ..data.files import atomic_write_csv
+from ..data.readers import ReadOptions, reader
 from ..data.readers.physio_imu import PhysioSession
 from ..data.recording import Dataset
+from ..data.repetitions import RepetitionRule, split_segments
+from ..data.segmenting import SegmentSignal
 from ..data.sessions import load_session
 from ..live.monitor import Monitor, MonitorConfig, SpringMonitor
 from ..live.own import WEIGHT_RULES, own_templates
-from ..live.template import Template
 from .continuous import SessionResult, match, run_session
 from .deploy import execution_sets
 
@@ -252,4 +256,100 @@ def run_study(folder, out, protocol: Protocol | None = None,
 
     plots.detection_timeline(first_results, out / "figures" / "timeline.png",
                              out / "figures" / "timeline.csv")
+    return tables
+
+
+# --------------------------------------------------------------------------- the workflow's
+
+
+def _signals_of(doc: Mapping | None, where: str) -> dict:
+    out = {}
+    for label, d in dict(doc or {}).items():
+        try:
+            out[str(label)] = SegmentSignal.from_dict(d)
+        except (TypeError, ValueError) as exc:
+            raise ValueError(f"{where}.{label}: {exc}") from None
+    return out
+
+
+def checked(cfg: Mapping) -> dict:
+    """The ``recordings`` section built once (a bad value named by its key path): the
+    reader, reading options, own options, annotation format, signals, repetition rule,
+    protocol and monitor settings."""
+    where = "recordings"
+    r = reader(cfg.get("format", ""))
+    if not cfg.get("path"):
+        raise ValueError(f"{where}.path: the recordings (a file, folder or manifest)")
+    if bool(cfg.get("annotations")) == bool(cfg.get("segments")):
+        raise ValueError(f"{where}: give annotations (a table of executions) or segments (a "
+                         "table of labelled segments, split into repetitions), one of them")
+    if cfg.get("segments") and not cfg.get("repetition_signals"):
+        raise ValueError(f"{where}.repetition_signals: segments are split by a signal per "
+                         "label; name one")
+    try:
+        rule = RepetitionRule(**dict(cfg.get("repetition_rule") or {}))
+        rule.check()
+    except TypeError as exc:
+        raise ValueError(f"{where}.repetition_rule: {exc}") from None
+    p = dict(cfg.get("protocol") or {})
+    protocol = Protocol(tuple(p.get("templates") or ()), str(p.get("use", "first")),
+                        str(p.get("weights", "consistency")), tuple(p.get("mirror") or ()))
+    protocol.check()
+    return {"reader": r,
+            "reading": ReadOptions.from_dict(cfg.get("reading"), f"{where}.reading"),
+            "options": r.own_options(cfg.get("options"), f"{where}.options"),
+            "annotation_format": AnnotationFormat.from_dict(cfg.get("annotation_format"),
+                                                            f"{where}.annotation_format"),
+            "signals": _signals_of(cfg.get("signals"), f"{where}.signals"),
+            "repetition_signals": _signals_of(cfg.get("repetition_signals"),
+                                              f"{where}.repetition_signals"),
+            "repetition_rule": rule, "protocol": protocol,
+            "monitor": MonitorConfig.from_dict(cfg.get("monitor"), f"{where}.monitor")}
+
+
+def repetitions_of_config(cfg: Mapping, out, progress=None, say=None) -> pd.DataFrame:
+    """The repetitions inside the configured segment table, as an annotation table."""
+    c = checked(cfg)
+    takes = c["reader"].takes(cfg["path"], c["reading"], c["options"], progress)
+    fmt = c["annotation_format"]
+    table = read_table(cfg["segments"], fmt)
+    aliases = {t.id: tuple({t.id, Path(t.source).name, Path(t.source).stem}) for t in takes}
+    parts = split_by_recording(cfg["segments"], table, aliases)
+    found = []
+    for t in takes:
+        if t.id in parts:
+            n = annotations_of(cfg["segments"], parts[t.id], t.n_frames, t.frame_rate, fmt,
+                               warn=say)
+            segs = pd.DataFrame({"first": n.first, "last": n.last, "label": n.label})
+            found.append(split_segments(t, segs, c["repetition_signals"],
+                                        c["repetition_rule"], say))
+    reps = pd.concat(found, ignore_index=True)
+    atomic_write_csv(out, reps)
+    return reps
+
+
+def ingest_of_config(cfg: Mapping, annotations, out, progress=None, say=None):
+    """The configured recordings cut by `annotations` (the configured table, or the
+    repetitions found in the segments: then 0-based frames, end exclusive, as
+    `repetitions_of_config` writes them)."""
+    c = checked(cfg)
+    fmt = c["annotation_format"] if cfg.get("annotations") else AnnotationFormat()
+    own = c["options"].as_dict() if c["options"] is not None else None
+    datasets, sessions = read_annotated(c["reader"].name, cfg["path"], annotations,
+                                        c["reading"], own, fmt, c["signals"],
+                                        progress=progress, say=say)
+    write_annotated(datasets, sessions, out)
+    return datasets, sessions
+
+
+def study_of_config(cfg: Mapping, folder, out, progress=None) -> dict[str, pd.DataFrame]:
+    """`run_study` with the configured protocol and monitor; its headline too."""
+    c = checked(cfg)
+    tables = run_study(folder, out, c["protocol"], c["monitor"], progress)
+    cols = {"found_pct": "found %", "worst_action_found_pct": "worst action found %",
+            "right_action_pct": "right action %", "false_alarms_per_session":
+            "false alarms per session", "f1": "F1", "us_per_frame_median": "us per frame"}
+    head = tables["summary"][["protocol", "templates_from", *cols]].rename(columns=cols)
+    tables["headline"] = head.round(3)
+    atomic_write_csv(Path(out) / "headline.csv", tables["headline"])
     return tables

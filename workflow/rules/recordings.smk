@@ -1,0 +1,94 @@
+# The continuous study on anyone's own recordings (config recordings.enabled): whole
+# recordings of any format and an annotation table (or labelled segments, split into
+# repetitions) -> executions and sessions -> templates from named recordings, followed on
+# the other sessions; docs/own-recordings.md.
+
+
+rule recordings_repetitions:
+    output:
+        annotations=f"results/{RECORDINGS_NAME}/repetitions.csv",
+    log:
+        f"logs/{RECORDINGS_NAME}/repetitions.log",
+    conda:
+        "../envs/wooedtw.yaml"
+    resources:
+        runtime=10,
+        mem_mb=3000,
+    params:
+        recordings=config["recordings"],
+    script:
+        "../scripts/recordings_repetitions.py"
+
+
+rule recordings_ingest:
+    input:
+        annotations=recordings_annotations,
+    output:
+        recordings=directory(f"results/{RECORDINGS_NAME}/recordings"),
+    log:
+        f"logs/{RECORDINGS_NAME}/ingest.log",
+    conda:
+        "../envs/wooedtw.yaml"
+    resources:
+        runtime=20,
+        mem_mb=4000,
+    params:
+        recordings=config["recordings"],
+    script:
+        "../scripts/recordings_ingest.py"
+
+
+rule recordings_study:
+    input:
+        recordings=f"results/{RECORDINGS_NAME}/recordings",
+    output:
+        summary=f"results/{RECORDINGS_NAME}/summary.csv",
+        headline=report(
+            f"results/{RECORDINGS_NAME}/headline.csv",
+            caption="../report/headline_recordings.rst",
+            category="own recordings",
+            labels={"table": "repetitions found and false alarms (headline)"},
+        ),
+        actions=f"results/{RECORDINGS_NAME}/actions.csv",
+        sessions=f"results/{RECORDINGS_NAME}/sessions.csv",
+        events=f"results/{RECORDINGS_NAME}/events.csv",
+        unknown=f"results/{RECORDINGS_NAME}/unknown.csv",
+        timeline=report(
+            f"results/{RECORDINGS_NAME}/figures/timeline.png",
+            caption="../report/recordings_timeline.rst",
+            category="own recordings",
+            labels={"figure": "the first run's sessions: truth and detections"},
+        ),
+    log:
+        f"logs/{RECORDINGS_NAME}/study.log",
+    conda:
+        "../envs/wooedtw.yaml"
+    threads: 1
+    resources:
+        runtime=30,
+        mem_mb=4000,
+    params:
+        recordings=config["recordings"],
+        out=lambda wildcards, output: str(Path(output.summary).parent),
+    script:
+        "../scripts/recordings_study.py"
+
+
+rule publish_recordings:
+    input:
+        guard="results/.publish-guard",
+        summary=f"results/{RECORDINGS_NAME}/summary.csv",
+    output:
+        directory(f"{PUBLISH}/{RECORDINGS_NAME}"),
+    log:
+        f"logs/publish/{RECORDINGS_NAME}.log",
+    conda:
+        "../envs/wooedtw.yaml"
+    params:
+        part=published(
+            RECORDINGS_NAME,
+            folders={"figures": f"results/{RECORDINGS_NAME}/figures"},
+        ),
+        patterns={"*.csv": f"results/{RECORDINGS_NAME}"},
+    script:
+        "../scripts/publish.py"
