@@ -11,8 +11,8 @@ from hypothesis import strategies as st
 
 import wooedtw
 from wooedtw.data.annotated import executions, session_of
-from wooedtw.data.channels import Channel, lift, unlift, vector_cost
 from wooedtw.data.annotations import Annotations, read_annotations
+from wooedtw.data.channels import Channel, lift, unlift, vector_cost
 from wooedtw.data.imu import ImuRecording, ImuRepresentation, OrientationFilter
 from wooedtw.data.readers.imu_table import read_imu_table
 from wooedtw.data.readers.physio_imu import PhysioSession, read_physio_unit

@@ -312,6 +312,16 @@ def _parser() -> argparse.ArgumentParser:
     mo.add_argument("--set", dest="settings", type=_kv, action="append", default=[],
                     metavar="KEY=VALUE", help="a MonitorConfig setting (JSON value) over "
                                               "the one saved in the templates file")
+    mo.add_argument("--classifier", choices=["evidence", "on", "off"],
+                    help="what the templates file's classifier may do: rename only on "
+                         "evidence (the default), whenever it disagrees, or never")
+    mo.add_argument("--end", choices=["own", "settled"],
+                    help="where an event ends: at the repetition's own end (the default) "
+                         "or where the end was decided")
+    mo.add_argument("--format", choices=FORMATS, default=None,
+                    help="the input is a recording of this format (replayed frame by "
+                         "frame), not JSON lines")
+    _reading_args(mo)
 
     lv = sub.add_parser("live", help="the live-sessions study on a finished study's results")
     lv.add_argument("results", type=Path)
@@ -758,7 +768,13 @@ def _monitor(args) -> int:
     from .live.stream import run_stream
     from .live.templates import TemplateSet
 
-    mon = TemplateSet.load(args.templates).monitor(dict(args.settings), "--set")
+    settings = dict(args.settings)
+    for key in ("classifier", "end"):
+        if getattr(args, key):
+            settings[key] = getattr(args, key)
+    mon = TemplateSet.load(args.templates).monitor(settings, "--set")
+    if args.format is not None:
+        return _monitor_recording(args, mon)
     if args.input is None:  # bytes, so that a line that is not UTF-8 is one bad frame
         run_stream(mon, sys.stdin.buffer, strict=args.strict, source="<stdin>")
         return 0
@@ -770,6 +786,22 @@ def _monitor(args) -> int:
         raise ValueError(f"{args.input}: missing") from None
     with fh:
         run_stream(mon, fh, strict=args.strict, source=str(args.input))
+    return 0
+
+
+def _monitor_recording(args, mon) -> int:
+    """A recording of any format through the monitor, as a stream would send it."""
+    from .live.stream import replay
+
+    if args.input is None:
+        raise ValueError("--format: name the recording to replay (input)")
+    r, opts, own = _reading(args)
+    takes = r.takes(args.input, opts, own)
+    for take in takes:
+        if take.joint_names != mon.joint_names:
+            raise ValueError(f"{take.source}: its channels {list(take.joint_names)[:3]}... "
+                             f"are not the templates' {list(mon.joint_names)[:3]}...")
+        replay(mon, take.frames, take.id if len(takes) > 1 else "")
     return 0
 
 

@@ -169,19 +169,30 @@ def _seconds(path, column: str, cells: pd.Series) -> np.ndarray:
 def annotations_of(path, table: pd.DataFrame, n_frames: int, frame_rate: float,
                    fmt: AnnotationFormat | None = None, label: str | None = None,
                    types: Sequence[str] | None = None,
-                   warn: Callable[[str], None] | None = None) -> Annotations:
+                   warn: Callable[[str], None] | None = None,
+                   times: np.ndarray | None = None) -> Annotations:
     """The executions of one recording of `n_frames` frames at `frame_rate` from the rows
-    `table` (of the annotation table `path`; the row numbers in messages are its own)."""
+    `table` (of the annotation table `path`; the row numbers in messages are its own).
+    Times in seconds go by the frames' time stamps `times` where given (the first frame
+    at the first sample at or after the start, the last before the end), else by the
+    frame rate."""
     fmt = fmt or AnnotationFormat()
     if {"start", "end"} <= set(table.columns):
         first = _whole(path, "start", table["start"]) - fmt.first_frame
         last = _whole(path, "end", table["end"]) - fmt.first_frame - (
             1 if fmt.end == "exclusive" else 0)
     elif {"start_s", "end_s"} <= set(table.columns):
-        first = np.round(_seconds(path, "start_s", table["start_s"]) * frame_rate
-                         ).astype(np.int64)
-        last = np.round(_seconds(path, "end_s", table["end_s"]) * frame_rate
-                        ).astype(np.int64) - 1
+        start = _seconds(path, "start_s", table["start_s"])
+        end = _seconds(path, "end_s", table["end_s"])
+        if times is not None:
+            first = np.searchsorted(times, start - 1e-9).astype(np.int64)
+            last = np.searchsorted(times, end - 1e-9).astype(np.int64) - 1
+            beyond = end > times[-1] + 1.0 / frame_rate
+            last = np.where(beyond, len(times) - 1 + np.round(
+                (end - times[-1]) * frame_rate).astype(np.int64) - 1, last)
+        else:
+            first = np.round(start * frame_rate).astype(np.int64)
+            last = np.round(end * frame_rate).astype(np.int64) - 1
     else:
         raise ValueError(f"{path}: needs columns start and end (frames) or start_s and "
                          f"end_s (seconds); it has {list(table.columns)}")

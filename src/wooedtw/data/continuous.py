@@ -35,24 +35,39 @@ def read_annotated(fmt: str, source, annotations=None, opts=None, own: Mapping |
                    say: Callable[[str], None] | None = None
                    ) -> tuple[dict[str, Dataset], dict[str, Session]]:
     """Whole recordings of any format (`wooedtw.data.readers`) and an annotation table
-    (`wooedtw.data.annotations`; a format with its own, physio-imu, needs none) cut into
-    executions and sessions (`cut`). `label` names the action of a table without a label
+    (`wooedtw.data.annotations`; or a folder of label files, each named as its recording;
+    a format with its own, physio-imu, needs none) cut into executions and sessions
+    (`cut`). `label` names the action of a table without a label
     column; `say` hears of executions clipped at a recording's end."""
     r = reader(fmt)
     takes = r.takes(source, opts, r.own_options(own), progress)
     table_format = table_format or AnnotationFormat()
     notes: dict[str, Annotations] = {}
-    if annotations is not None:
-        table = read_table(annotations, table_format)
-        aliases = {}
+    aliases = {}
+    for t in takes:
+        p = Path(str(t.source).split(" recording ")[0])
+        names = {t.id, p.name, p.stem, p.name.split(".")[0]}
+        aliases[t.id] = tuple(n for n in names if n)
+    if annotations is not None and Path(annotations).is_dir():
+        # a folder of label files, each named as its recording (labels/p1_s1.csv)
+        files = {f.name.split(".")[0]: f for f in sorted(Path(annotations).glob("*.csv"))}
+        if not files:
+            raise ValueError(f"{annotations}: no .csv label files in the folder")
         for t in takes:
-            p = Path(str(t.source).split(" recording ")[0])
-            names = {t.id, p.name, p.stem, p.name.split(".")[0]}
-            aliases[t.id] = tuple(n for n in names if n)
+            f = next((files[n] for n in aliases[t.id] if n in files), None)
+            if f is not None:
+                notes[t.id] = annotations_of(f, read_table(f, table_format), t.n_frames,
+                                             t.frame_rate, table_format, label, warn=say,
+                                             times=t.times)
+        if not notes:
+            raise ValueError(f"{annotations}: no label file is named as a recording read "
+                             f"({', '.join(sorted(aliases)[:4])} ...)")
+    elif annotations is not None:
+        table = read_table(annotations, table_format)
         for tid, rows in split_by_recording(annotations, table, aliases).items():
             t = next(x for x in takes if x.id == tid)
             notes[tid] = annotations_of(annotations, rows, t.n_frames, t.frame_rate,
-                                        table_format, label, warn=say)
+                                        table_format, label, warn=say, times=t.times)
     else:
         for t in takes:
             got = r.annotation_rows(source, t)

@@ -28,7 +28,7 @@ Exercises Dataset's layout) and ``imu-table`` (a CSV or Parquet table: a time co
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -51,12 +51,15 @@ class ImuRecording:
     units : tuple of str
     frame_rate : float
     source : str
+    times : ndarray, shape (T,), optional
+        Each sample's time stamp in seconds, where the file has them (they may jitter).
     """
 
     samples: np.ndarray
     units: tuple[str, ...]
     frame_rate: float
     source: str = ""
+    times: np.ndarray | None = field(default=None, repr=False, compare=False)
 
     @property
     def n_frames(self) -> int:

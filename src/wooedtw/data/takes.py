@@ -73,8 +73,12 @@ class Take:
         Angle outputs in degrees (UI-PRMD's, C3D model outputs).
     angle_components : str
         The names of the three angle components (``"YXZ"``, ``"123"``).
-    raw, raw_names, raw_unit : optional
-        Other triads a "what moves" table reads (an inertial unit's acc and gyr).
+    raw : dict, optional
+        Other triads a "what moves" table reads: kind -> (values (T, N, 3), names, unit)
+        (an inertial unit's acc and gyr).
+    times : ndarray, shape (T,), optional
+        Each frame's time stamp in seconds from the first, where the file has them (they
+        may jitter): annotations in seconds go by them.
     """
 
     id: str
@@ -92,6 +96,7 @@ class Take:
     angle_names: tuple[str, ...] = ()
     angle_components: str = "123"
     raw: dict = field(default_factory=dict, repr=False)
+    times: np.ndarray | None = field(default=None, repr=False)
 
     def __post_init__(self):
         f = np.asarray(self.frames)

@@ -184,3 +184,22 @@ def run_stream(monitor, lines, out=None, strict: bool = False, source: str = "")
         out.write(json.dumps(_clean(last.as_dict())) + "\n")
         out.flush()
     return n
+
+
+def replay(monitor, frames: np.ndarray, recording: str = "", out=None) -> int:
+    """A whole recording's frames (T, K, 4; NaN where not measured) through a reset
+    monitor, written as `run_stream` writes a stream (each line with ``recording`` where
+    named), ending with the repetition in progress. Returns the number of frames."""
+    out = out or sys.stdout
+    monitor.reset()
+    extra = {"recording": recording} if recording else {}
+    for f in frames:
+        res = monitor.push(f)
+        out.write(json.dumps({**extra, **_clean(res.as_dict())}) + "\n")
+        if res.event is not None:
+            out.write(json.dumps({**extra, **_clean(res.event.as_dict())}) + "\n")
+    last = monitor.finish()
+    if last is not None:
+        out.write(json.dumps({**extra, **_clean(last.as_dict())}) + "\n")
+    out.flush()
+    return len(frames)

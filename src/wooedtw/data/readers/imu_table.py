@@ -63,17 +63,22 @@ def read_imu_table(path, frame_rate: float | None = None,
     n = len(table)
     if n < 2:
         raise ValueError(f"{path}: fewer than two samples")
+    stamps = None
+    if time_column in table:
+        t = pd.to_numeric(table[time_column], errors="coerce").to_numpy(dtype=np.float64)
+        if np.isfinite(t).all() and (np.diff(t) > 0).all():
+            stamps = t - t[0]
     if frame_rate is None:
         if time_column not in table:
             raise ValueError(f"{path}: no {time_column!r} column (or give the frame rate)")
-        t = pd.to_numeric(table[time_column], errors="coerce").to_numpy()
-        dt = np.diff(t)
-        if not np.isfinite(t).all() or (dt <= 0).any():
+        if stamps is None:
             raise ValueError(f"{path}: {time_column!r} must increase, sample by sample")
+        dt = np.diff(stamps)
         step = float(np.median(dt))
         if np.abs(dt - step).max() > 0.25 * step:
             raise ValueError(f"{path}: samples are not at a steady rate (steps "
-                             f"{dt.min():.4g}-{dt.max():.4g} s)")
+                             f"{dt.min():.4g}-{dt.max():.4g} s): give the frame rate "
+                             "(--frame-rate), and times in annotations go by the stamps")
         frame_rate = 1.0 / step
     if not (np.isfinite(frame_rate) and frame_rate > 0):
         raise ValueError(f"frame rate: must be a positive number, got {frame_rate}")
@@ -85,14 +90,15 @@ def read_imu_table(path, frame_rate: float | None = None,
                 samples[:, k, i] = values[units[u][key]].to_numpy(dtype=np.float64)
     if np.isinf(samples).any():
         raise ValueError(f"{path}: an infinite value")
-    return ImuRecording(samples, names, float(frame_rate), str(path))
+    return ImuRecording(samples, names, float(frame_rate), str(path), stamps)
 
 
 
 
 #: what one unit of each accepted unit is in the units the representation works in
-ACC_UNITS = {"m/s^2": 1.0, "g": 9.80665}
-GYR_UNITS = {"rad/s": 1.0, "deg/s": np.pi / 180.0}
+#: (``counts``: raw integers, scaled by `ImuReadOptions.acc_factor` / `gyr_factor`)
+ACC_UNITS = {"m/s^2": 1.0, "g": 9.80665, "counts": 1.0}
+GYR_UNITS = {"rad/s": 1.0, "deg/s": np.pi / 180.0, "counts": 1.0}
 
 
 @dataclass(frozen=True)
@@ -104,16 +110,22 @@ class ImuReadOptions(ImuRepresentation):
     ----------
     time_column : str
         The column of time stamps in seconds (imu-table).
-    acc_unit : {'m/s^2', 'g'}
+    acc_unit : {'m/s^2', 'g', 'counts'}
         The accelerometer columns' unit (converted to m/s^2).
-    gyr_unit : {'rad/s', 'deg/s'}
+    gyr_unit : {'rad/s', 'deg/s', 'counts'}
         The gyroscope columns' unit (converted to rad/s).
+    acc_factor, gyr_factor : float
+        What one unit of the columns is in m/s^2 or rad/s besides `acc_unit` and
+        `gyr_unit`: for raw counts of a serial log, the sensor's scale (an MPU-6050 at
+        +-2 g: 9.80665 / 16384; at +-250 deg/s: 0.0174533 / 131).
     """
 
     section = "options"
     time_column: str = "time"
     acc_unit: str = "m/s^2"
     gyr_unit: str = "rad/s"
+    acc_factor: float = 1.0
+    gyr_factor: float = 1.0
 
     def check(self) -> None:
         super().check()
@@ -123,6 +135,9 @@ class ImuReadOptions(ImuRepresentation):
             raise ValueError(f"gyr_unit: one of {', '.join(GYR_UNITS)}, got {self.gyr_unit!r}")
         if not self.time_column:
             raise ValueError("time_column: needs a name")
+        for key in ("acc_factor", "gyr_factor"):
+            if not 0 < getattr(self, key) <= 1e6:
+                raise ValueError(f"{key}: must be in (0, 1e6], got {getattr(self, key)}")
 
     def representation(self) -> ImuRepresentation:
         return ImuRepresentation(**{f.name: getattr(self, f.name)
@@ -137,7 +152,8 @@ def imu_take(raw: ImuRecording, rep: ImuRepresentation, tid: str, subject: str) 
     gyr = raw.samples[:, :, 3:6]
     return Take(tid, subject, rep.frames(raw), raw.frame_rate,
                 tuple(c.name for c in channels), tuple(channels), raw.source, None, False,
-                raw={"acc": (acc, raw.units, "m/s^2"), "gyr": (gyr, raw.units, "rad/s")})
+                raw={"acc": (acc, raw.units, "m/s^2"), "gyr": (gyr, raw.units, "rad/s")},
+                times=raw.times)
 
 
 class ImuTableReader(Reader):
@@ -154,9 +170,9 @@ class ImuTableReader(Reader):
         rate = opts.frame_rate or f.frame_rate or None
         raw = read_imu_table(f.path, rate, own.time_column)
         samples = raw.samples.copy()
-        samples[:, :, 0:3] *= ACC_UNITS[own.acc_unit]
-        samples[:, :, 3:6] *= GYR_UNITS[own.gyr_unit]
+        samples[:, :, 0:3] *= ACC_UNITS[own.acc_unit] * own.acc_factor
+        samples[:, :, 3:6] *= GYR_UNITS[own.gyr_unit] * own.gyr_factor
         raw = ImuRecording(samples, raw.units, frame_rate_of(f, opts, raw.frame_rate),
-                           raw.source)
+                           raw.source, raw.times)
         subject = subject_of(f, opts)
         return imu_take(raw, own.representation(), take_id(subject, f.relative), subject)
