@@ -300,7 +300,47 @@ CASES: list[Case] = [
     Case("monitor-unknown-vector", "a stream line naming a vector channel the templates lack",
          lambda w: _monitor_line(w, b'{"frame": [], "vectors": {"pelvis": [0, 0, 1]}}',
                                  strict=True), "'pelvis' is no vector channel"),
+    # 0.5: whole recordings and annotation tables (docs/own-recordings.md)
+    Case("annotations-blank-label", "an annotation table row with an empty label",
+         lambda w: _imu_ingest(w, "start,end,label\n0,20,raise\n30,50,\n"),
+         "row 3: label is blank"),
+    Case("annotations-unknown-recording", "an annotation row naming a recording not read",
+         lambda w: _imu_ingest(w, "recording,start,end,label\nnobody,0,20,raise\n"),
+         "recording 'nobody' names no recording read"),
+    Case("annotations-past-the-end", "an execution ending far past the recording",
+         lambda w: _imu_ingest(w, "start,end,label\n0,900,raise\n"),
+         "frames past the recording's 120"),
+    Case("ingest-manifest-no-path", "a manifest without a path column",
+         lambda w: (["ingest", "--format", "asf-amc", str(_file(
+             w, "manifest/list.csv", b"file,subject\nrec.amc,p1\n") / "list.csv"),
+                     str(w / "out-manifest"), "--annotations", str(w / "x.csv")], None),
+         "a manifest needs a 'path' column"),
+    Case("ingest-unknown-option", "an option the format does not have",
+         lambda w: (["ingest", "--format", "asf-amc", str(_acclaim(w)), str(w / "o"),
+                     "--option", "skeletn=13.asf"], None), "--option.skeletn: unknown"),
+    Case("templates-from-not-ingested", "templates-from on a folder that is no ingest's",
+         lambda w: (["templates-from", str(_file(w, "plain/readme.txt", b"x")),
+                     str(w / "t.json")], None), "neither a data set nor an ingest folder"),
+    Case("repetitions-bad-signals", "a signals file that is no mapping",
+         lambda w: (["repetitions", "--format", "asf-amc", str(_acclaim(w)),
+                     str(_file(w, "seg/s.csv", b"start,end,label\n1,2,a\n") / "s.csv"),
+                     str(w / "reps.csv"), "--signals",
+                     str(_file(w, "sig/s.yaml", b"- just a list\n") / "s.yaml")], None),
+         "expected a mapping of label -> signal"),
+    Case("monitor-format-no-input", "monitor --format without a recording to replay",
+         lambda w: (["monitor", str(w / "t.json"), "--format", "imu-table"], None),
+         "--format: name the recording"),
 ]
+
+
+def _imu_ingest(work: Path, table: str) -> Command:
+    """An IMU table of 120 samples at 25 Hz and the annotation table `table`."""
+    rec = "time," + ",".join(f"w_{t}_{a}" for t in ("acc", "gyr") for a in "xyz") + "\n"
+    rec += "".join(f"{k / 25:.2f},0,0,9.8,0,0,0\n" for k in range(120))
+    folder = _file(work, "imu/rec.csv", rec.encode())
+    ann = _file(work, "imu/ann.csv", table.encode()) / "ann.csv"
+    return (["ingest", "--format", "imu-table", str(folder / "rec.csv"),
+             str(work / "out-imu"), "--annotations", str(ann)], None)
 
 
 def _file(work: Path, rel: str, data: bytes) -> Path:

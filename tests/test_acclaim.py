@@ -1,10 +1,12 @@
 """ASF/AMC in: a small CMU-style skeleton and motions the tests write."""
 
 import numpy as np
+import pandas as pd
 import pytest
 from scipy.spatial.transform import Rotation
 
 from wooedtw.cli import main as cli
+from wooedtw.data.readers import reader
 from wooedtw.data.readers.acclaim import forward, motion, read_acclaim_folder, read_amc, read_asf
 from wooedtw.data.recording import load
 from wooedtw.data.rotations import from_wxyz
@@ -219,3 +221,70 @@ def test_an_acclaim_action_by_configuration(folder, tmp_path):
                                   "side": "either"}}, tmp_path / "ds")
     assert len(ds) == 6 and {r.subject for r in ds if r.mirrored} == {"87"}
     assert load(tmp_path / "ds").reflection == ds.reflection
+
+
+def _session_amc(sides=("r", "l", "r"), n=150) -> str:
+    """One AMC of leg raises done one after another (each `n` frames, rest between)."""
+    frames = []
+    for side in sides:
+        text = _raise(side, n)
+        frames += [line for line in text.splitlines()[3:]]
+    out, k = ["#!OML:ASF test.asf", ":FULLY-SPECIFIED", ":DEGREES"], 0
+    for line in frames:  # renumber the frames 1..N
+        if line.strip().isdigit():
+            k += 1
+            line = str(k)
+        out.append(line)
+    return "\n".join(out) + "\n"
+
+
+def test_a_whole_take_and_its_annotations_become_executions_and_a_session(tmp_path, capsys):
+    """An AMC session (raises of alternating legs, no cutting by hand) with an annotation
+    table in seconds: three executions with their sides, and the session's truth; the
+    repetitions inside one labelled segment found by each knee's height; what moves in
+    the folder without naming its format."""
+    from wooedtw.data.sessions import load_session
+
+    (tmp_path / "cmu").mkdir()
+    (tmp_path / "cmu" / "86.asf").write_text(ASF)
+    (tmp_path / "cmu" / "86_07.amc").write_text(_session_amc())
+    (tmp_path / "ann.csv").write_text("recording,start_s,end_s,label,side\n"
+                                      "86_07,0.25,1.1,raise,right\n"
+                                      "86_07,1.5,2.35,raise,left\n"
+                                      "86_07,2.75,3.6,raise,right\n")
+    (tmp_path / "sig.yaml").write_text("raise: {markers: [rtibia], axis: y, direction: rise, "
+                                       "side: either}\n")
+    out = tmp_path / "in"
+    assert cli(["ingest", "--format", "asf-amc", str(tmp_path / "cmu"), str(out),
+                "--annotations", str(tmp_path / "ann.csv"), "--signals",
+                str(tmp_path / "sig.yaml")]) == 0
+    ds = load(out / "executions" / "raise")
+    assert [r.id for r in ds] == ["86_07_000", "86_07_001", "86_07_002"]
+    assert [r.side for r in ds] == ["right", "left", "right"] and set(ds.subjects) == {"86"}
+    assert all(r.source.endswith("segments: signal") for r in ds)
+    truth = load_session(out / "sessions" / "86_07").intervals()
+    assert truth["first"].tolist() == [30, 180, 330]  # 0.25 s, 1.5 s, 2.75 s at 120 fps
+    (tmp_path / "seg.csv").write_text("recording,start,end,label\n86_07,0,450,raise\n")
+    assert cli(["repetitions", "--format", "asf-amc", str(tmp_path / "cmu"),
+                str(tmp_path / "seg.csv"), str(tmp_path / "reps.csv"), "--signals",
+                str(tmp_path / "sig.yaml")]) == 0
+    reps = pd.read_csv(tmp_path / "reps.csv")
+    assert reps.side.tolist() == ["right", "left", "right"]
+    # each raise leaves rest at frame 40 of its 150 and is back by 120: 10 % of the way
+    starts = reps.start.to_numpy() - [0, 150, 300]
+    ends = reps.end.to_numpy() - [0, 150, 300]
+    assert ((40 <= starts) & (starts <= 55)).all() and ((105 <= ends) & (ends <= 121)).all()
+    capsys.readouterr()
+    assert cli(["info", str(tmp_path / "cmu"), "--moves", "--top", "3"]) == 0
+    assert "rtibia" in capsys.readouterr().out
+
+
+def test_a_folder_with_two_subjects_finds_each_ones_skeleton(tmp_path):
+    """CMU-style names and other names: each AMC finds the ASF its name starts with."""
+    (tmp_path / "13.asf").write_text(ASF)
+    (tmp_path / "subject86.asf").write_text(ASF)
+    (tmp_path / "13_29.amc").write_text(_raise("r"))
+    (tmp_path / "subject86_walk.amc").write_text(_raise("l"))
+    takes = reader("asf-amc").takes(tmp_path)
+    assert [(t.id, t.subject) for t in takes] == [("13_29", "13"),
+                                                 ("subject86_walk", "subject86")]

@@ -195,3 +195,35 @@ def test_info_lists_what_moves_in_a_c3d_folder(folder, capsys):
     assert angles.iloc[0]["name"] in ("RHipAngles", "LHipAngles")
     assert cli(["info", str(folder), "--moves", "--top", "2"]) == 0
     assert "RANK" in capsys.readouterr().out
+
+
+def test_a_whole_trial_and_its_annotations_become_executions(tmp_path):
+    """One C3D trial of three leg raises (right, left, right) and an annotation table in
+    frames: three executions, their segments from each one's ankle height (either side),
+    and the session; the same trial's what-moves table through the one reader."""
+    from wooedtw.data.readers import what_moves
+    from wooedtw.data.sessions import load_session
+
+    rng = np.random.default_rng(5)
+    parts = [_leg_raise(left=side, rng=rng) for side in (False, True, False)]
+    pts = np.concatenate([p for p, _ in parts])
+    analog = np.concatenate([a for _, a in parts])
+    (tmp_path / "trials").mkdir()
+    _write(tmp_path / "trials" / "s9_session.c3d", pts, analog)
+    (tmp_path / "ann.csv").write_text("start,end,label\n20,200,raise\n220,400,raise\n"
+                                      "420,600,raise\n")
+    (tmp_path / "sig.yaml").write_text("raise: {markers: [RANK], axis: z, direction: rise, "
+                                       "side: either}\n")
+    out = tmp_path / "in"
+    assert cli(["ingest", "--format", "c3d", str(tmp_path / "trials"), str(out),
+                "--annotations", str(tmp_path / "ann.csv"), "--signals",
+                str(tmp_path / "sig.yaml")]) == 0
+    ds = load(out / "executions" / "raise")
+    assert len(ds) == 3 and set(ds.subjects) == {"s9"}
+    assert all(r.source.endswith("segments: signal") for r in ds)
+    truth = load_session(out / "sessions" / "s9_session").intervals()
+    assert truth["first"].tolist() == [20, 220, 420] and truth["last"].tolist() == [
+        199, 399, 599]
+    table = what_moves("c3d", tmp_path / "trials")
+    top = table[table.kind == "marker"].iloc[0]
+    assert top["name"] in ("LANK", "RANK") and top.component == "z"

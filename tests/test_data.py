@@ -316,3 +316,26 @@ def test_real_deep_squat_study_matches_its_baseline(tmp_path):
     summary.to_csv(current, index=False)
     passed, report = check(current, baseline, tolerance=0.01)
     assert passed, report
+
+
+def test_a_bvh_take_comes_in_whole_with_its_annotations(tmp_path):
+    """A BVH take of two kicks with an annotation table: two executions (the root's turn
+    about the vertical taken out of the whole take), and a session."""
+    from wooedtw.cli import main as cli
+    from wooedtw.data.readers import reader
+    from wooedtw.data.recording import load
+
+    t = np.linspace(0, np.pi, 60)
+    angles = np.zeros((200, 3, 3))
+    angles[:, 0, 2] = 35.0  # the root faces 35 degrees off (Y, ZXY order): no matter
+    for a in (20, 120):  # the thigh swings twice
+        angles[a:a + 60, 1, 1] = 70 * np.sin(t) ** 2
+    _write_bvh(tmp_path / "p02_kicks.bvh", angles)
+    (take,) = reader("bvh").takes(tmp_path)
+    assert take.id == "p02_kicks" and take.subject == "p02" and take.frame_rate == 120
+    np.testing.assert_allclose(np.abs(take.frames[:, 0, 0]), 1.0, atol=1e-9)
+    (tmp_path / "ann.csv").write_text("start,end,label\n15,85,kick\n115,185,kick\n")
+    assert cli(["ingest", "--format", "bvh", str(tmp_path), str(tmp_path / "in"),
+                "--annotations", str(tmp_path / "ann.csv")]) == 0
+    ds = load(tmp_path / "in" / "executions" / "kick")
+    assert [r.n_frames for r in ds] == [70, 70]

@@ -294,3 +294,59 @@ def test_cmu_sessions_reach_the_issues_figures_with_the_defaults(tmp_path):
     own = summary[summary.protocol == "own templates"]
     assert (own.false_alarms_per_session <= 1).all(), own
 
+
+
+def test_a_workflow_source_of_whole_recordings_gives_one_labels_executions(tmp_path):
+    """An action's source by config: whole recordings with an annotation table (here IMU
+    CSVs and their label files) -> the executions of the action's label, for folds,
+    references and CMA-ES; another format's key left at its default is no error, set it
+    is."""
+    from wooedtw.data.recording import load
+    from wooedtw.study.stages import make_dataset
+
+    write_recordings(tmp_path)
+    source = {"name": "curl", "source": "imu-table", "path": str(tmp_path / "recordings"),
+              "annotations": str(tmp_path / "labels"), "frame_rate": 24, "movement": "m01",
+              "options": {"acc_unit": "counts", "acc_factor": 0.00059855,
+                          "gyr_unit": "counts", "gyr_factor": 0.00013323}}
+    ds = make_dataset(source, tmp_path / "curl")
+    assert ds.action == "curl" and len(ds) == 20 and set(ds.subjects) == {"p1", "p2"}
+    assert len(load(tmp_path / "curl")) == 20
+    with pytest.raises(ValueError, match=r"actions.curl.movement: not an option of format "
+                                         "imu-table"):
+        make_dataset({**source, "movement": "m03"}, tmp_path / "x")
+    with pytest.raises(ValueError, match=r"actions.curl.label: 'squat' is not a label"):
+        make_dataset({**source, "label": "squat"}, tmp_path / "x")
+
+
+def test_templates_from_chooses_executions_weights_and_onset_factors(tmp_path, capsys):
+    """--use first:2 and named ids, --weights cma (CMA-ES on the other executions) and
+    uniform, --sessions (each action's onset factor chosen there), --set (saved)."""
+    from wooedtw.live.templates import TemplateSet
+
+    write_recordings(tmp_path, subjects=("p1",))
+    w = tmp_path
+    assert cli(["ingest", "--format", "imu-table", str(w / "recordings"), str(w / "in"),
+                "--annotations", str(w / "labels"), *IMU]) == 0
+    ids = pd.read_csv(w / "in" / "executions.csv")
+    first_curls = ids[(ids.label == "curl") & ids.execution.str.startswith("p1_s1")]
+    assert cli(["templates-from", str(w / "in"), str(w / "two.json"), "--recordings",
+                "p1_s1", "--use", "first:2"]) == 0
+    ts = TemplateSet.load(w / "two.json")
+    assert len(ts.templates) == 6 and [t.reference_id for t in ts.templates
+                                       if t.action == "curl"] == first_curls.execution[
+        :2].tolist()
+    assert cli(["templates-from", str(w / "in" / "executions" / "curl"), str(w / "c.json"),
+                "--use", first_curls.execution.iloc[3], "--weights", "cma",
+                "--iterations", "3", "--set", "classifier=off"]) == 0
+    ts = TemplateSet.load(w / "c.json")
+    assert [t.reference_id for t in ts.templates] == [first_curls.execution.iloc[3]]
+    assert ts.monitor_config.classifier == "off" and ts.templates[0].detector_weights is None
+    assert cli(["templates-from", str(w / "in"), str(w / "u.json"), "--recordings", "p1_s1",
+                "--weights", "uniform", "--sessions", str(w / "in" / "sessions" / "p1_s2"),
+                "--onset-grid", "0.3", "0.5"]) == 0
+    ts = TemplateSet.load(w / "u.json")
+    assert ts.onset_grid == (0.3, 0.5) and all(t.onset_factor in (0.3, 0.5)
+                                               for t in ts.templates)
+    assert all((t.weights == 1).all() for t in ts.templates)
+    assert "onset factors on 1 sessions" in capsys.readouterr().err

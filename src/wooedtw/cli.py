@@ -245,9 +245,10 @@ def _parser() -> argparse.ArgumentParser:
                       help="fold whose reference and CMA-ES weights to take (default 0)")
     made.add_argument("--all-subjects", action="store_true",
                       help="a reference and weights from every subject instead (runs CMA-ES)")
-    tp.add_argument("--recursion", choices=["plain", "plw"], default="plain",
+    tp.add_argument("--recursion", choices=["plain", "plw"], default=None,
                     help="the follower's recursion; its CMA-ES weights are the ones "
-                         "optimised for it (plain: the study's weights-cma-plain.json)")
+                         "optimised for it (plain: the study's weights-cma-plain.json; "
+                         "default plain where the study has them, else plw, the paper's)")
     tp.add_argument("--mirror", nargs="*", default=[],
                     help="actions whose mirrored execution counts too (other leg or arm)")
     tp.add_argument("--iterations", type=int, default=300,
@@ -709,6 +710,17 @@ def _templates(args) -> int:
 
     writable_parent(args.out)  # before the work (minutes with --all-subjects)
     fold = None if args.all_subjects else args.fold
+    if args.recursion is None:  # plain where the study optimised weights for it
+        from .study.layout import Results
+
+        layout = Results(args.results)
+        plain = fold is None or all(
+            Path(layout.action_files(a, [fold], variants=("plain",)).weights["plain"][fold]
+                 ).is_file() for a in args.actions)
+        args.recursion = "plain" if plain else "plw"
+        if not plain:
+            say(f"templates: no plain-recursion weights of fold {fold} (a study without "
+                "sessions): the follower uses the paper's (plw, weights-cma.json)")
     config = MonitorConfig.from_dict(dict(args.settings), "--set")
     templates, clf = templates_of_study(args.results, args.actions, fold, args.mirror,
                                         args.iterations, _turning(args), args.recursion)

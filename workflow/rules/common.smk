@@ -37,7 +37,12 @@ FIGURE_TITLES = {
     "extensions": "the extensions against oe-cma and wooe",
 }
 # actions whose segments are cut from a signal get the segment-signal figure too
-SIGNAL_ACTIONS = [a for a in ACTIONS if ACTION_CONFIG[a]["source"] in ("ui-prmd", "c3d", "asf-amc")]
+SIGNAL_ACTIONS = [
+    a
+    for a in ACTIONS
+    if ACTION_CONFIG[a]["source"] in ("ui-prmd", "c3d", "asf-amc")
+    and not ACTION_CONFIG[a].get("annotations")
+]
 # actions read from real continuous sessions: executions, templates and sessions
 PHYSIO_ACTIONS = [a for a in ACTIONS if ACTION_CONFIG[a]["source"] == "physio-imu"]
 OTHER_ACTIONS = [a for a in ACTIONS if a not in PHYSIO_ACTIONS]

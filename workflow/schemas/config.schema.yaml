@@ -35,7 +35,7 @@ properties:
           default: squat
         source:
           type: string
-          enum: [synthetic, ui-prmd, c3d, asf-amc, bvh, table, physio-imu]
+          enum: [synthetic, ui-prmd, c3d, asf-amc, bvh, table, imu-table, physio-imu]
           description: Where the recordings come from.
           default: synthetic
         synth:
@@ -198,6 +198,11 @@ properties:
           type: object
           description: "How a physio-imu source's inertial units become channels (wooedtw.data.imu.ImuRepresentation: channels per unit among orientation, acc, gyr, mag; filter; reference_unit; lowpass_hz; scales)."
           default: {}
+        annotations: {type: string, default: "", description: "Whole recordings (any format but synthetic and physio-imu) - an annotation table of their executions (wooedtw.data.annotations); the action's data set is the executions of its label (docs/own-recordings.md)."}
+        label: {type: string, default: "", description: "With annotations - the label whose executions are the action's (default - the action's name)."}
+        annotation_format: {type: object, default: {}, description: "With annotations - how the table counts (AnnotationFormat - first_frame, end, columns, max_overlap, max_past_end_s)."}
+        signals: {type: object, default: {}, description: "With annotations - per label the segment signal of its executions (default - the turn of the channel that turns most)."}
+        options: {type: object, default: {}, description: "The format's own options (wooedtw.data.readers), e.g. imu-table acc_unit, asf-amc heading."}
         correctness:
           type: string
           enum: [correct, incorrect, both]

@@ -91,8 +91,11 @@ class Follower:
         self._wide = [v.follower_reference.shape[1] > self.n_joints for v in self.variants]
         self._tmpl_of = [v.template for v in self.variants]
         self._seg_of = [v.template.segments.tolist() for v in self.variants]
+        # a better fitting variant of another template may take over, unless the classifier
+        # alone decides the action (``classifier: on``)
+        alone = classifier is not None and config.classifier == "on"
         self._rivals = [[u for u in range(len(self.variants)) if u != k and (
-            classifier is None or self.variants[u].index == self.variants[k].index)]
+            not alone or self.variants[u].index == self.variants[k].index)]
             for k in range(len(self.variants))]
         self._type_cost = config.type_cost
         self._own_end = config.end == "own"

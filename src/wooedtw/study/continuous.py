@@ -56,10 +56,12 @@ class SessionResult:
     idle: list[tuple[int, int]]
     frame_rate: float
     us_per_frame: float
+    session: str = ""  # which session: its recording id, or subject_exercise
 
 
-def run_session(monitor, ps: PhysioSession) -> SessionResult:
-    """Feed a session through a (reset) monitor, ending with the repetition in progress."""
+def run_session(monitor, ps: PhysioSession, key: str = "") -> SessionResult:
+    """Feed a session through a (reset) monitor, ending with the repetition in progress;
+    the result says which session by `key` (default ``<subject>_<exercise>``)."""
     monitor.reset()
     frames = ps.session.stream()
     t0 = time.perf_counter()
@@ -70,7 +72,8 @@ def run_session(monitor, ps: PhysioSession) -> SessionResult:
         monitor.finish()
     truth = ps.session.intervals()
     return SessionResult(ps.subject, ps.session.actions[0], truth, list(monitor.events),
-                         ps.session.idle_intervals(), ps.session.frame_rate, us)
+                         ps.session.idle_intervals(), ps.session.frame_rate, us,
+                         key or f"{ps.subject}_{ps.action}")
 
 
 def match(res: SessionResult) -> tuple[pd.DataFrame, list[int]]:

@@ -100,8 +100,8 @@ def _executions_of(datasets: Mapping[str, Dataset], recordings: Sequence[str]):
 
 
 def _run(monitor, name: str, ps: PhysioSession) -> SessionResult:
-    res = run_session(monitor, ps)
-    return replace(res, exercise=name)
+    """A session through the monitor, named by its recording (the timeline's rows)."""
+    return replace(run_session(monitor, ps, name), exercise=name)
 
 
 def figures_of(results: Sequence[SessionResult], protocol: str, templates_from: str
@@ -190,7 +190,7 @@ def run_study(folder, out, protocol: Protocol | None = None,
         for r in results:
             m, unmatched = match(r)
             per_session.append({"protocol": name, "templates_from": src,
-                                "recording": r.exercise, "executions": len(r.truth),
+                                "recording": r.session, "executions": len(r.truth),
                                 "detections": len(r.events), "found": len(m),
                                 "false_alarms": len(unmatched)})
             matched = {}
@@ -198,7 +198,7 @@ def run_study(folder, out, protocol: Protocol | None = None,
                 matched[row.repetition] = row
             for i, e in enumerate(r.events):
                 events.append({"protocol": name, "templates_from": src,
-                               "recording": r.exercise, "action": e.action, "side": e.side,
+                               "recording": r.session, "action": e.action, "side": e.side,
                                "first": e.first, "last": e.last, "detected": e.detected,
                                "reported": e.reported, "complete": e.complete,
                                "false_alarm": i in unmatched})

@@ -17,6 +17,8 @@ import pandas as pd
 
 from ..data import features as data_features
 from ..data import readers, synth
+from ..data.annotations import AnnotationFormat
+from ..data.continuous import read_annotated
 from ..data.files import atomic_write_csv, atomic_write_text
 from ..data.imu import ImuRepresentation
 from ..data.mirroring import Reflection
@@ -39,7 +41,7 @@ def say(msg: str) -> None:
 
 def _progress(label: str):
     def show(done: int, total: int) -> None:
-        if done == total or done % 10 == 0:
+        if total > 1 and (done == total or done % 10 == 0):  # one file: no counter
             say(f"{label}: {done}/{total}")
     return show
 
@@ -83,9 +85,12 @@ def make_dataset(source: Mapping, out) -> Dataset:
         spec = readers.DatasetSpec(name, segments, SegmentSignal.from_dict(
             source.get("signal"), r.default_signal), PhaseRule(**rule) if rule else None,
                                    float(source.get("min_share", 1.0)))
-        extra = {"joint_map": source.get("joint_map")} if kind == "bvh" else {}
-        ds = r.dataset(source["path"], spec, opts, own, progress=_progress("ingest"),
-                       report=say, **extra).renamed(name)
+        if source.get("annotations"):  # whole recordings: the executions of one label
+            ds = executions_of_source(r, source, opts, own, name)
+        else:
+            extra = {"joint_map": source.get("joint_map")} if kind == "bvh" else {}
+            ds = r.dataset(source["path"], spec, opts, own, progress=_progress("ingest"),
+                           report=say, **extra).renamed(name)
     if source.get("mirror_axes"):
         ds = replace(ds, reflection=Reflection.of(
             ds.joint_names, source["mirror_axes"], f"stated in actions.{name}.mirror_axes"))
@@ -102,7 +107,26 @@ def make_dataset(source: Mapping, out) -> Dataset:
 #: keys of a workflow source that are not reading options
 _SOURCE_KEYS = {"source", "name", "path", "segments", "signal", "phase_rule", "min_share",
                 "joint_map", "mirror_axes", "one_side", "features", "synth", "exercise",
-                "subjects", "min_range", "annotations", "representation"}
+                "subjects", "min_range", "annotations", "representation", "options",
+                "label", "annotation_format", "signals"}
+
+
+def executions_of_source(r, source: Mapping, opts, own, name: str) -> Dataset:
+    """A source of whole recordings with an annotation table: the executions of its label
+    ``label`` (default: the action's name), as ``wooedtw ingest --annotations`` cuts
+    them, for the per-action study (folds, references, CMA-ES)."""
+    fmt = AnnotationFormat.from_dict(source.get("annotation_format"),
+                                     f"actions.{name}.annotation_format")
+    signals = {str(k): SegmentSignal.from_dict(v)
+               for k, v in dict(source.get("signals") or {}).items()}
+    datasets, _ = read_annotated(r.name, source["path"], source["annotations"], opts,
+                                 own.as_dict() if own is not None else None, fmt, signals,
+                                 progress=_progress("read"), say=say)
+    label = source.get("label") or name
+    if label not in datasets:
+        raise ValueError(f"actions.{name}.label: {label!r} is not a label of "
+                         f"{source['annotations']} ({', '.join(datasets)})")
+    return datasets[label].renamed(name)
 
 
 def reading_options(r, source: Mapping, where: str):
@@ -113,7 +137,7 @@ def reading_options(r, source: Mapping, where: str):
     common = {f.name for f in fields(readers.ReadOptions)}
     mine = {f.name for f in fields(r.options)} if r.options is not None else set()
     given = {k: v for k, v in source.items() if k not in _SOURCE_KEYS}
-    given |= dict(source.get("representation") or {})
+    given |= dict(source.get("representation") or {}) | dict(source.get("options") or {})
     # the schema fills in every key of every format: another format's key is refused only
     # where it was set to something else than its default
     defaults = {f.name: f.default for c in readers.option_classes() for f in fields(c)}
