@@ -768,6 +768,9 @@ def _templates_from(args) -> int:
         if not all(0 < g < 10 for g in grid):
             raise ValueError(f"--onset-grid: factors must be in (0, 10), got {list(grid)}")
         templates = onset_factors_on_sessions(templates, sessions, grid, config, clf, say)
+    else:
+        say(f"templates-from: onset factors are the monitor's default {config.onset_factor:g}"
+            " (no --sessions to choose them on)")
     save_templates(templates, args.out, clf, (), config, grid,
                    {"executions": [str(p) for p in args.executions], "use": args.use,
                     "weights": args.weights})

@@ -8,7 +8,10 @@ Given the executions of each action (data sets, e.g. from ``wooedtw ingest
 - **joint weights** (`weights`): ``consistency`` (the default), ``movement``,
   ``uniform``, or weights given per action (e.g. CMA-ES weights a study optimised);
 - **mirroring**: the actions in `mirror` are also met done with the other limb;
-- the **cost scale** (`Template.cost_scale`) from the action's other executions.
+- the **cost scale** (`Template.cost_scale`) from the action's other executions;
+- a channel that **never moves** in an action's executions (its largest turn from an
+  execution's first frame under 2 degrees in all of them) gets weight 0, whatever the
+  rule, and a warning names it (CMA-ES gave such bones large weights: they cost nothing).
 
 The **consistency** rule weighs a joint by how far it moves in the template, discounted
 by how differently the action's other executions move it: ``w = e^2 / (e + 3 s)``, with
@@ -103,6 +106,32 @@ def consistency_weights(template: Template, others: Sequence[Recording]) -> np.n
     return w / w.mean()
 
 
+#: a channel whose largest turn from an execution's first frame stays under this many
+#: degrees in every execution of an action never moves in it: its weight is 0
+STILL_DEG = 2.0
+
+
+def unmoving(ds: Dataset, degrees: float = STILL_DEG) -> np.ndarray:
+    """Per channel, whether it never moves in the action's executions: its largest turn
+    (rotation angle, or a lifted vector's angle) from each execution's first frame stays
+    under `degrees` in all of them (an Acclaim skeleton's fingers, a unit left on the
+    table)."""
+    peak = np.zeros(len(ds.joint_names))
+    for r in ds:
+        q = np.asarray(r.rotations)
+        cos = np.clip(np.abs(np.einsum("tkc,kc->tk", q, q[0])), 0.0, 1.0)
+        peak = np.maximum(peak, np.degrees(2 * np.arccos(cos)).max(axis=0))
+    return peak < degrees
+
+
+def _without_still(w: np.ndarray, still: np.ndarray) -> np.ndarray:
+    """Weights with the channels that never move at 0 (all of them kept if none moves)."""
+    if still.all():
+        return w
+    w = np.where(still, 0.0, w)
+    return w / w.mean() if w.mean() > 0 else w
+
+
 def own_templates(datasets: Mapping[str, Dataset], use: str | int | Sequence[str] = "first",
                   weights: str | Mapping[str, np.ndarray] = "consistency",
                   mirror: Collection[str] = (), warn: Callable[[str], None] | None = None
@@ -142,6 +171,12 @@ def own_templates(datasets: Mapping[str, Dataset], use: str | int | Sequence[str
             raise ValueError(f"{action}: other channels than the other actions'")
         names = ds.joint_names
         k = len(ds.joint_names)
+        still = unmoving(ds)
+        if still.any() and warn is not None:
+            idle = [n for n, x in zip(ds.joint_names, still, strict=True) if x]
+            warn(f"{action}: {len(idle)} channels never move in its executions (under "
+                 f"{STILL_DEG:g} deg): weight 0 ({', '.join(idle[:6])}"
+                 f"{' ...' if len(idle) > 6 else ''})")
         for ref in chosen(ds, use):
             others = [r for r in ds if r.id != ref.id]
             if not others and warn is not None:
@@ -149,17 +184,17 @@ def own_templates(datasets: Mapping[str, Dataset], use: str | int | Sequence[str
                      "movement weights (nothing to estimate them from)")
             base = np.ones(k) if isinstance(weights, str) else np.asarray(weights[action],
                                                                           dtype=np.float64)
-            t = make_template(ds, ref.id, base, [r.id for r in others],
-                              mirror=action in mirror, action=action)
+            t = make_template(ds, ref.id, _without_still(base, still),
+                              [r.id for r in others], mirror=action in mirror, action=action)
             if weights == "uniform" or not isinstance(weights, str):
                 out.append(t)
                 continue
             (_, rr, rest, _), = t.variants()[:1]
             if weights == "consistency" and others:
-                w = consistency_weights(t, others)
+                w = _without_still(consistency_weights(t, others), still)
                 out.append(replace(t, weights=w, detector_weights=detector_weights(
                     rr, w, t.still_pose(rest))))
             else:  # movement: the follower's as the detector's own rule weighs
-                out.append(replace(t, weights=detector_weights(rr, np.ones(k),
-                                                               t.still_pose(rest))))
+                out.append(replace(t, weights=_without_still(detector_weights(
+                    rr, np.ones(k), t.still_pose(rest)), still)))
     return out
