@@ -243,7 +243,8 @@ def test_consistency_weights_keep_what_moves_alike_and_drop_what_does_not():
     assert w[0] > 3 * w[1] and w[2] == 0 and t.detector_weights is not None
     said = []
     own_templates({"move": ds.subset(["r_000"])}, warn=said.append)
-    assert said and "only execution" in said[0] and "cost scale 1.0" in said[0]
+    assert any("never move" in x and "(still)" in x for x in said)
+    assert any("only execution" in x and "cost scale 1.0" in x for x in said)
 
 
 @needs_cmu

@@ -46,7 +46,7 @@ __all__ = [
     "warp",
     "warp_indices",
 ]
-__version__ = "0.4.0"
+__version__ = "0.5.0"
 
 # The modules that lived at the top before the layers became subpackages: reachable as
 # attributes still (``from wooedtw import synth``, ``wooedtw.ingest.read_uiprmd``), loaded

@@ -313,9 +313,10 @@ def _parser() -> argparse.ArgumentParser:
     mo.add_argument("--set", dest="settings", type=_kv, action="append", default=[],
                     metavar="KEY=VALUE", help="a MonitorConfig setting (JSON value) over "
                                               "the one saved in the templates file")
-    mo.add_argument("--classifier", choices=["evidence", "on", "off"],
-                    help="what the templates file's classifier may do: rename only on "
-                         "evidence (the default), whenever it disagrees, or never")
+    mo.add_argument("--classifier", choices=["on", "evidence", "off"],
+                    help="what the templates file's classifier may do: name the action "
+                         "(the default), rename only with probability >= "
+                         "classifier_confidence, or nothing")
     mo.add_argument("--end", choices=["own", "settled"],
                     help="where an event ends: at the repetition's own end (the default) "
                          "or where the end was decided")

@@ -18,8 +18,8 @@ frame, segment and progress of every frame. While it follows:
   template's lead-in, less the lead-in's length) and whose last frame is its own end
   (``end: own``: where the estimate entered the last segment plus that segment's length
   at the repetition's tempo; with ``end: settled`` the frame the end was decided);
-- the classifier changes the action only on evidence (``classifier: evidence``: its
-  probability of the other action at least `classifier_confidence`);
+- with ``classifier: evidence`` the classifier changes the action only where its
+  probability of the other action is at least `classifier_confidence`;
 - once the estimate is nearly through (`end_progress`), the followed variant's complete
   match is watched (the **tail**): its best ratio and the frame it ended at. Where
   repetitions follow each other without rest, the monitor ends this one at that frame as
@@ -91,11 +91,11 @@ class Follower:
         self._wide = [v.follower_reference.shape[1] > self.n_joints for v in self.variants]
         self._tmpl_of = [v.template for v in self.variants]
         self._seg_of = [v.template.segments.tolist() for v in self.variants]
-        # a better fitting variant of another template may take over, unless the classifier
-        # alone decides the action (``classifier: on``)
-        alone = classifier is not None and config.classifier == "on"
+        # with a classifier, the classifier alone changes the action: a variant of another
+        # template never takes over (on UI-PRMD's sessions, where the detector cannot
+        # tell squat from sit to stand, letting them took F1 0.974 to 0.921)
         self._rivals = [[u for u in range(len(self.variants)) if u != k and (
-            not alone or self.variants[u].index == self.variants[k].index)]
+            classifier is None or self.variants[u].index == self.variants[k].index)]
             for k in range(len(self.variants))]
         self._type_cost = config.type_cost
         self._own_end = config.end == "own"

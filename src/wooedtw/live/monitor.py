@@ -52,7 +52,7 @@ __all__ = ["ASK_AT", "FrameResult", "Monitor", "MonitorConfig", "Repetition",
 #: where the rest pose comes from, where an event ends, what the classifier may do
 REST_RULES = ("stillness", "start")
 END_RULES = ("own", "settled")
-CLASSIFIER_RULES = ("evidence", "on", "off")
+CLASSIFIER_RULES = ("on", "evidence", "off")
 
 
 @dataclass(frozen=True)
@@ -120,12 +120,16 @@ class MonitorConfig(Settings):
         followed from its start; a match must also take at least ``1 / max_length`` of
         the template frames it covers in stream frames. 'settled': at the frame the end
         was decided (`settle_s` later), no match reaching back before it (before 0.5).
-    classifier : {'evidence', 'on', 'off'}
-        What the `ActionClassifier` (where the templates file has one) may do. 'evidence'
-        (the default): change the followed action only where it names another action
-        with probability at least `classifier_confidence`; 'on': wherever its most
-        probable action differs (before 0.5); 'off': never (the templates' matches alone
-        decide).
+    classifier : {'on', 'evidence', 'off'}
+        What the `ActionClassifier` (where the templates file has one) may do. 'on' (the
+        default): the classifier alone names the action, wherever its most probable
+        action differs from the followed template's; 'evidence': only where it names
+        another action with probability at least `classifier_confidence` (otherwise every
+        template's match may take over); 'off': never (the templates' matches alone
+        decide). Measured where a classifier is fit (docs/own-recordings.md): on UI-PRMD's
+        sessions F1 0.977 (on), 0.974 (evidence at 0.6), 0.971 (at 0.8), action accuracy
+        0.73 without it; on CMU mocap with one session's classifier 17 of 17 repetitions
+        and no false alarm (on), 15 and 1 (evidence at 0.8), 17 and 1 (off).
     classifier_confidence : float
         With ``classifier: evidence``, the probability at or above which the classifier
         overrides the template match.
@@ -161,7 +165,7 @@ class MonitorConfig(Settings):
     detector: str = "movement"
     type_cost: float = 0.3
     end: str = "own"
-    classifier: str = "evidence"
+    classifier: str = "on"
     classifier_confidence: float = 0.8
 
     def check(self) -> None:
@@ -206,10 +210,9 @@ class MonitorConfig(Settings):
     @classmethod
     def before_05(cls, **changes) -> MonitorConfig:
         """The monitor's rules before 0.5 (rest from the stream's start, events ending where
-        the end was decided, the classifier free to rename, frame-to-frame stillness), for
-        the studies that reproduce earlier tables."""
-        return cls(**{"rest": "start", "end": "settled", "classifier": "on",
-                      "still_lag_s": 0.0, **changes})
+        the end was decided, frame-to-frame stillness), for the studies that reproduce
+        earlier tables."""
+        return cls(**{"rest": "start", "end": "settled", "still_lag_s": 0.0, **changes})
 
 
 class Monitor:
