@@ -138,32 +138,22 @@ def read_table(path, fmt: AnnotationFormat | None = None) -> pd.DataFrame:
     return table
 
 
-def _whole(path, column: str, cells: pd.Series) -> np.ndarray:
+def _numbers(path, column: str, cells: pd.Series, whole: bool) -> np.ndarray:
+    """A column's cells as whole frame numbers (`whole`) or times in seconds; ValueError
+    naming the file, the row and the cell for one that is not."""
     out = []
     for row, text in cells.items():
         try:
             value = float(text)
         except ValueError:
             value = np.nan
-        if not (np.isfinite(value) and value == int(value) and abs(value) < 2**53):
-            raise ValueError(f"{path}: row {row + 2}: {column} {text!r} is not a whole "
-                             "frame number")
-        out.append(int(value))
-    return np.array(out, dtype=np.int64)
-
-
-def _seconds(path, column: str, cells: pd.Series) -> np.ndarray:
-    out = []
-    for row, text in cells.items():
-        try:
-            value = float(text)
-        except ValueError:
-            value = np.nan
-        if not (np.isfinite(value) and 0 <= value < 1e7):
-            raise ValueError(f"{path}: row {row + 2}: {column} {text!r} is not a time in "
-                             "seconds")
-        out.append(value)
-    return np.array(out)
+        good = (np.isfinite(value) and value == int(value) and abs(value) < 2**53) if whole \
+            else (np.isfinite(value) and 0 <= value < 1e7)
+        if not good:
+            what = "a whole frame number" if whole else "a time in seconds"
+            raise ValueError(f"{path}: row {row + 2}: {column} {text!r} is not {what}")
+        out.append(int(value) if whole else value)
+    return np.array(out, dtype=np.int64 if whole else np.float64)
 
 
 def annotations_of(path, table: pd.DataFrame, n_frames: int, frame_rate: float,
@@ -178,12 +168,12 @@ def annotations_of(path, table: pd.DataFrame, n_frames: int, frame_rate: float,
     frame rate."""
     fmt = fmt or AnnotationFormat()
     if {"start", "end"} <= set(table.columns):
-        first = _whole(path, "start", table["start"]) - fmt.first_frame
-        last = _whole(path, "end", table["end"]) - fmt.first_frame - (
+        first = _numbers(path, "start", table["start"], True) - fmt.first_frame
+        last = _numbers(path, "end", table["end"], True) - fmt.first_frame - (
             1 if fmt.end == "exclusive" else 0)
     elif {"start_s", "end_s"} <= set(table.columns):
-        start = _seconds(path, "start_s", table["start_s"])
-        end = _seconds(path, "end_s", table["end_s"])
+        start = _numbers(path, "start_s", table["start_s"], False)
+        end = _numbers(path, "end_s", table["end_s"], False)
         if times is not None:
             first = np.searchsorted(times, start - 1e-9).astype(np.int64)
             last = np.searchsorted(times, end - 1e-9).astype(np.int64) - 1

@@ -1,12 +1,7 @@
-"""The reader of the physiotherapy IMU data set at its address before 0.5: it lives in
-`wooedtw.data.readers` now (`readers.physio_imu`); every name is
-still reachable here."""
+"""The reader of the physiotherapy IMU data set at its address before 0.5; it lives in
+`wooedtw.data.readers` now (`readers.physio_imu`)."""
 
-from .readers import physio_imu as _physio_imu
+from ._moved import forwarding
+from .readers import physio_imu
 
-
-def __getattr__(name: str):
-    for module in (_physio_imu,):
-        if hasattr(module, name):
-            return getattr(module, name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+__getattr__ = forwarding(__name__, physio_imu)
