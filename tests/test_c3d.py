@@ -227,3 +227,22 @@ def test_a_whole_trial_and_its_annotations_become_executions(tmp_path):
     table = what_moves("c3d", tmp_path / "trials")
     top = table[table.kind == "marker"].iloc[0]
     assert top["name"] in ("LANK", "RANK") and top.component == "z"
+
+
+def test_the_units_option_applies_where_a_file_says_none(tmp_path, monkeypatch):
+    """`--units` (ReadOptions.units) for files without POINT:UNITS; a file's own unit
+    wins where it has one."""
+    import wooedtw.data.readers.c3d as reader_c3d
+    from wooedtw.data.readers import ReadOptions, reader
+
+    pts, an = _leg_raise(left=False)
+    (tmp_path / "f").mkdir()
+    _write(tmp_path / "f" / "a.c3d", pts, an)
+    said = reader("c3d").takes(tmp_path / "f", ReadOptions(units="cm"))[0]
+    plain = read_c3d(tmp_path / "f" / "a.c3d")
+    np.testing.assert_allclose(said.positions, plain.table(plain.markers))  # file: mm
+    own = reader_c3d._param_strings
+    monkeypatch.setattr(reader_c3d, "_param_strings",
+                        lambda r, g, n: () if n == "UNITS" else own(r, g, n))
+    cm = reader("c3d").takes(tmp_path / "f", ReadOptions(units="cm"))[0]
+    np.testing.assert_allclose(cm.positions, 10 * plain.table(plain.markers), rtol=1e-6)

@@ -38,7 +38,7 @@ def _reading_args(sp) -> None:
                     help="frames per second where the files say none (asf-amc: 120, "
                          "table), or instead of theirs (time stamps that jitter)")
     sp.add_argument("--units", default="", help="length unit of positions where a file "
-                    "does not say: mm, cm, m or in")
+                    "does not say (c3d without POINT:UNITS): mm, cm, m or in")
     sp.add_argument("--subject", default="", help="every file's subject (default: the "
                     "manifest's, the sub-folder's, the format's, or the file name up to "
                     "its first '_')")
@@ -54,8 +54,8 @@ def _reading_args(sp) -> None:
                          "vector_scale, euler; asf-amc skeleton, heading; bvh heading; "
                          "imu-table and physio-imu the representation (channels, filter, "
                          "reference_unit, lowpass_hz, acc_scale, gyr_scale, mag_scale), "
-                         "time_column, acc_unit (m/s^2, g), gyr_unit (rad/s, deg/s); "
-                         "physio-imu part")
+                         "time_column, acc_unit (m/s^2, g, counts), gyr_unit (rad/s, "
+                         "deg/s, counts), acc_factor, gyr_factor; physio-imu part")
     sp.add_argument("--movement", help="ui-prmd: the movement (m01 ... m10); as "
                     "--option movement=...")
     sp.add_argument("--sensor", choices=["vicon", "kinect"],

@@ -18,7 +18,7 @@ with it), so executions cut from takes of two ingests never collide.
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -116,6 +116,20 @@ class Take:
     @property
     def n_frames(self) -> int:
         return int(self.frames.shape[0])
+
+    def selected(self, names) -> Take:
+        """The take with only the channels `names`, in that order (ValueError naming an
+        unknown one)."""
+        unknown = [n for n in names if n not in self.joint_names]
+        if unknown:
+            raise ValueError(f"{self.source or self.id}: no channel {unknown[0]!r} (joints; "
+                             f"it has {', '.join(self.joint_names[:8])}"
+                             f"{' ...' if len(self.joint_names) > 8 else ''})")
+        idx = [self.joint_names.index(n) for n in names]
+        chans = tuple(self.channels[i] for i in idx) if self.channels else ()
+        refl = self.reflection.subset(tuple(names)) if self.reflection is not None else None
+        return replace(self, frames=self.frames[:, idx], joint_names=tuple(names),
+                       channels=chans, reflection=refl)
 
     def channel_list(self) -> tuple[Channel, ...]:
         return self.channels or rotation_channels(self.joint_names)

@@ -355,6 +355,8 @@ class AcclaimReader(Reader):
     usual_rate = 120.0
     default_signal = "root height"
 
+    selects_joints = True
+
     def take(self, f: SourceFile, opts: ReadOptions, own=None) -> Take:
         own = own or AcclaimOptions()
         asf = Path(own.skeleton) if own.skeleton else _skeleton_for(f.path, f.path.parents[

@@ -47,7 +47,8 @@ class ReadOptions(Settings):
         file's (or the format's usual one: CMU's 120 for AMC).
     units : str
         Length unit of positions where a file does not say it: mm, cm, m or in ("": the
-        format's own).
+        format's own); C3D files without POINT:UNITS (the others say theirs, or carry no
+        positions).
     subject : str
         Every file's subject ("": found as the module docstring says).
     subject_pattern : str
@@ -216,6 +217,8 @@ class Reader:
     name = ""
     summary = ""
     suffixes: tuple[str, ...] = ()
+    #: whether `take` keeps only `ReadOptions.joints` itself (else `takes` selects them)
+    selects_joints = False
     options: type | None = None
     usual_rate: float | None = None
     default_signal = "pelvis"
@@ -244,6 +247,8 @@ class Reader:
         out, seen = [], {}
         for count, f in enumerate(files, start=1):
             t = self.take(f, opts, own)
+            if opts.joints and not self.selects_joints:
+                t = t.selected(opts.joints)
             if t.id in seen:
                 raise ValueError(f"{f.path}: its recording id {t.id!r} is that of "
                                  f"{seen[t.id]} too (name the subjects, or files apart)")

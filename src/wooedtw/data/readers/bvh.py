@@ -151,6 +151,8 @@ class BvhReader(Reader):
     suffixes = (".bvh",)
     options = BvhOptions
 
+    selects_joints = True
+
     def take(self, f: SourceFile, opts: ReadOptions, own=None) -> Take:
         own = own or BvhOptions()
         q, rate, names = read_bvh(f.path, joints=opts.joints or None, root=own.heading)

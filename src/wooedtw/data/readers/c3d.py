@@ -40,7 +40,7 @@ from .base import DatasetSpec, Reader, ReadOptions, SourceFile, frame_rate_of, s
 
 #: Point groups of model outputs other than angles (C3D POINT parameters).
 _OTHER_OUTPUTS = ("FORCES", "MOMENTS", "POWERS", "SCALARS", "REACTIONS")
-_UNITS_MM = {"mm": 1.0, "cm": 10.0, "m": 1000.0}
+_UNITS_MM = {"mm": 1.0, "cm": 10.0, "m": 1000.0, "in": 25.4}
 
 
 @dataclass(frozen=True)
@@ -104,15 +104,16 @@ def _param_strings(reader, group: str, name: str) -> tuple[str, ...]:
         return ()
 
 
-def read_c3d(path: str | Path) -> C3DFile:
-    """Read one C3D file; ValueError naming the file for anything it cannot read."""
+def read_c3d(path: str | Path, units: str = "mm") -> C3DFile:
+    """Read one C3D file; ValueError naming the file for anything it cannot read. `units`
+    is the points' length unit where the file has no POINT:UNITS."""
     path = Path(path)
     try:
         with open(path, "rb") as fh, warnings.catch_warnings():
             warnings.simplefilter("ignore")  # the package warns of odd but readable headers
             reader = c3d.Reader(fh)
             labels = tuple(s.strip() for s in reader.point_labels)
-            units = (_param_strings(reader, "POINT", "UNITS") or ("mm",))[0].lower()
+            units = (_param_strings(reader, "POINT", "UNITS") or (units,))[0].lower()
             frames, analog = [], []
             for _, points, samples in reader.read_frames():
                 xyz = np.array(points[:, :3], dtype=np.float64)
@@ -135,7 +136,7 @@ def read_c3d(path: str | Path) -> C3DFile:
     if not rate > 0:
         raise ValueError(f"{path}: point rate {rate} is not positive")
     if units not in _UNITS_MM:
-        raise ValueError(f"{path}: POINT:UNITS {units!r} is not one of mm, cm, m")
+        raise ValueError(f"{path}: POINT:UNITS {units!r} is not one of mm, cm, m, in")
     points = np.stack(frames)
     angles = tuple(n for n in labels if n in angle_labels) or tuple(
         n for n in labels if n.endswith("Angles"))
@@ -305,9 +306,11 @@ class C3DReader(Reader):
     suffixes = (".c3d",)
     options = C3DOptions
 
+    selects_joints = True
+
     def take(self, f: SourceFile, opts: ReadOptions, own=None) -> Take:
         own = own or C3DOptions()
-        c = read_c3d(f.path)
+        c = read_c3d(f.path, opts.units or "mm")
         names = tuple(opts.joints) or c.angles
         if not names and not own.vectors:
             raise ValueError(f"{f.path}: no angle outputs (POINT:ANGLES or labels ending in "

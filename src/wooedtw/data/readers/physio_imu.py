@@ -344,8 +344,8 @@ class PhysioReader(Reader):
             if opts.frame_rate:
                 raw = ImuRecording(raw.samples, raw.units, opts.frame_rate, raw.source)
             subject = subject_of(f, opts)
-            out.append(imu_take(raw, own.representation(), take_id(subject, f.relative),
-                                subject))
+            t = imu_take(raw, own.representation(), take_id(subject, f.relative), subject)
+            out.append(t.selected(opts.joints) if opts.joints else t)
             if progress is not None:
                 progress(count, len(files))
         return out

@@ -99,8 +99,9 @@ class TableReader(Reader):
             names, rows = table_recordings(f.path, opts.max_gap)
             for rid, subject, q, _ in rows:
                 who = opts.subject or subject
-                out.append(Take(take_id(who, rid), who, q, frame_rate_of(f, opts, None),
-                                names, (), f"{f.path} recording {rid}"))
+                t = Take(take_id(who, rid), who, q, frame_rate_of(f, opts, None), names, (),
+                         f"{f.path} recording {rid}")
+                out.append(t.selected(opts.joints) if opts.joints else t)
             if progress is not None:
                 progress(count, len(files))
         ids = [t.id for t in out]
