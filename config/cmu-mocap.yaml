@@ -7,7 +7,7 @@
 # of the two that hold all three exercises in turn), the other sessions followed by the
 # monitor with its defaults.
 #   snakemake --cores 2 --configfile config/cmu-mocap.yaml
-publish_dir: reports/cmu-mocap
+publish_dir: reports
 actions: []
 recordings:
   enabled: true
