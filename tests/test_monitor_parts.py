@@ -160,3 +160,21 @@ def test_follower_calls_a_halt_before_the_peak_a_stall(template):
                 break
     assert outcomes == ["begun", "stalled"]
     assert fol.still_since == 40 + 36
+
+
+def test_a_stream_that_starts_without_a_person_is_followed_once_one_appears(template):
+    """Frames missing before any was seen (a camera with nobody in view yet), then a
+    repetition already under way: a follower replaying from the missing frames meets the
+    identity there, never a zero quaternion (it did: 'has a zero-length quaternion')."""
+    from dataclasses import replace
+
+    from wooedtw.live.monitor import Monitor
+
+    t = replace(template, rest_relative=False)  # compared as it comes, as IMU and pose
+    moving = t.reference[int(np.argmax(t.segments == 1)):]  # from where it leaves rest
+    frames = np.concatenate([np.full((30,) + moving.shape[1:], np.nan), moving,
+                             np.repeat(moving[-1:], 60, axis=0)])
+    mon = Monitor([t])
+    states = [mon.push(f).state for f in frames]
+    assert states[:30] == ["missing"] * 30
+    assert len(mon.events) == 1

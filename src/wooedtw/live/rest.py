@@ -34,8 +34,12 @@ class FrameBuffers:
         self.follower = np.zeros((n, 2 * n_joints, 4)) if turning is not None else self.relative
 
     def reset(self) -> None:
-        self.absolute.fill(0.0)  # a new stream: nothing of the last one is compared
+        # a new stream: nothing of the last one is compared; a frame missing before any
+        # was seen is held as the identity (a valid unit 4-vector), never as zeros
+        self.absolute.fill(0.0)
+        self.relative[:] = (1.0, 0.0, 0.0, 0.0)
         if self.turning is not None:
+            self.follower[:] = (1.0, 0.0, 0.0, 0.0)
             self.turning.reset()
 
     def put(self, t: int, absolute: np.ndarray, relative: np.ndarray) -> None:
