@@ -194,7 +194,8 @@ def test_bad_files_name_file_and_line(tmp_path, folder):
         read_asf(tmp_path / "a.asf")
     sk = read_asf(folder / "86.asf")
     (tmp_path / "b.amc").write_text(":DEGREES\n1\nroot 0 0 0 0 0 0\nrfemur 1 2\n")
-    with pytest.raises(ValueError, match=r"b.amc: line 4: expected 3 numbers, got 2"):
+    with pytest.raises(ValueError, match=r"b.amc: line 4: rfemur has 2 values, its degrees "
+                                         "of freedom are 3"):
         read_amc(tmp_path / "b.amc", sk)
     (tmp_path / "c.amc").write_text("1\nrknee 1 2 3\n")
     with pytest.raises(ValueError, match=r"c.amc: line 2: bone 'rknee' is not in 86.asf"):
@@ -288,3 +289,33 @@ def test_a_folder_with_two_subjects_finds_each_ones_skeleton(tmp_path):
     takes = reader("asf-amc").takes(tmp_path)
     assert [(t.id, t.subject) for t in takes] == [("13_29", "13"),
                                                  ("subject86_walk", "subject86")]
+
+
+@pytest.mark.parametrize("line, message", [
+    ("rtibia 0 99 99", r"line 4: rtibia has 3 values, its degrees of freedom are 1"),
+    ("rtibia nan", r"line 4: rtibia 'nan' is not 1 finite number of a pose"),
+    ("rtibia 1e400", r"line 4: rtibia '1e400' is not 1 finite number"),
+    ("rtibia true", r"line 4: rtibia expected 1 number, got 'true'"),
+    ("root 0 0 0 0 0 0", r"line 4: bone 'root' twice in one frame")])
+def test_an_amc_line_is_read_whole_or_refused(tmp_path, folder, line, message):
+    """A bone line with more values than its degrees of freedom (they were dropped), or
+    with a value that is not a finite number (NaN became 'zero norm quaternions')."""
+    sk = read_asf(folder / "86.asf")
+    (tmp_path / "x.amc").write_text(f":DEGREES\n1\nroot 0 0 0 0 0 0\n{line}\n")
+    with pytest.raises(ValueError, match=message):
+        read_amc(tmp_path / "x.amc", sk)
+
+
+@pytest.mark.parametrize("old, new, message", [
+    ("  length 0.45", "  length 0", r"length unit 0 is not positive"),
+    ("  angle deg", "  angle", r"'angle' has no value"),
+    ("  angle deg", "  angle grad", r"angle unit 'grad' is neither deg nor rad"),
+    ("    name lfemur", "    name", r"'name' has no value"),
+    ("    dof rx ry rz", "    dof r", r"degrees of freedom 'r': each once"),
+    ("XYZ", "XYQ", r"axis order 'XYQ' is not a permutation of XYZ"),
+    ("length 9", "length -9", r"bone length -9 is negative")])
+def test_a_malformed_asf_line_is_named(tmp_path, old, new, message):
+    assert old in ASF
+    (tmp_path / "m.asf").write_text(ASF.replace(old, new, 1))
+    with pytest.raises(ValueError, match=r"m.asf: line \d+: " + message):
+        read_asf(tmp_path / "m.asf")

@@ -384,7 +384,8 @@ def test_monitor_in_a_pipe_answers_while_input_arrives(stream_files):
         proc.stdin.close()
         rest = [json.loads(x) for x in proc.stdout.read().splitlines()]
         assert rest[-1]["state"] == "missing"
-        assert rest[-1]["error"] == f"line {upto + 1}: not comma-separated numbers"
+        assert rest[-1]["error"] == (f"line {upto + 1}: 'not' is not a number "
+                                      "(comma-separated numbers)")
         assert proc.wait(timeout=60) == 0
     finally:
         proc.kill()

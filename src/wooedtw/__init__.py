@@ -24,12 +24,16 @@ Monitor
     (`wooedtw.live`).
 """
 
-from .dtw.alignment import Alignment, Band, align, local_cost
-from .dtw.batch import BatchEvaluator, prefix_length
-from .dtw.labels import alignment_quality, transfer_labels, warp, warp_indices
-from .dtw.online import OnlineAligner
-from .dtw.references import MultiReferenceAligner
-from .live import Monitor
+# The public names are loaded on first use (PEP 562): ``import wooedtw`` itself imports
+# no numba, so a command line can answer Ctrl-C from its first instant with one line.
+_NAMES = {
+    "Alignment": "dtw.alignment", "Band": "dtw.alignment", "align": "dtw.alignment",
+    "local_cost": "dtw.alignment", "BatchEvaluator": "dtw.batch",
+    "prefix_length": "dtw.batch", "alignment_quality": "dtw.labels",
+    "transfer_labels": "dtw.labels", "warp": "dtw.labels", "warp_indices": "dtw.labels",
+    "OnlineAligner": "dtw.online", "MultiReferenceAligner": "dtw.references",
+    "Monitor": "live",
+}
 
 __all__ = [
     "Alignment",
@@ -62,8 +66,16 @@ _MOVED = {
 
 
 def __getattr__(name):
-    if name in _MOVED:
-        import importlib
+    import importlib
 
+    if name in _NAMES:
+        value = getattr(importlib.import_module(f".{_NAMES[name]}", __name__), name)
+        globals()[name] = value  # once loaded, an attribute like any other
+        return value
+    if name in _MOVED:
         return importlib.import_module(f".{_MOVED[name]}", __name__)
     raise AttributeError(f"module 'wooedtw' has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted(set(globals()) | set(_NAMES) | set(_MOVED))

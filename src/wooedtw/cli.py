@@ -76,11 +76,15 @@ def _reading(args):
     from .data.readers import ReadOptions, reader
 
     r = reader(args.format)
-    opts = ReadOptions.from_dict({"frame_rate": args.frame_rate, "units": args.units,
-                                  "subject": args.subject,
-                                  "subject_pattern": args.subject_pattern,
-                                  "joints": list(args.joints), "max_gap": args.max_gap},
-                                 "option")
+    try:
+        opts = ReadOptions.from_dict({"frame_rate": args.frame_rate, "units": args.units,
+                                      "subject": args.subject,
+                                      "subject_pattern": args.subject_pattern,
+                                      "joints": list(args.joints),
+                                      "max_gap": args.max_gap}, "option")
+    except ValueError as exc:  # name the command-line option, as the user wrote it
+        key, _, why = str(exc).partition(": ")
+        raise ValueError(f"--{key.split('.', 1)[-1].replace('_', '-')}: {why}") from None
     own = dict(args.option) | dict(args.representation)
     for key in ("movement", "sensor", "correctness"):
         if getattr(args, key, None):
@@ -382,10 +386,12 @@ def _turning(args) -> tuple[float, float] | None:
 
 
 def _synth(args) -> int:
+    from .data.files import writable_parent
     from .data.recording import save
     from .data.synth import SquatConfig, generate
     from .study.stages import _progress
 
+    writable_parent(args.out, folder=True)  # before the work
     cfg = SquatConfig.from_dict(dict(args.settings), "--set")
     ds = generate(cfg, progress=_progress("synth"))
     save(ds, args.out)
@@ -537,7 +543,10 @@ def _repetitions(args) -> int:
 
 
 def _folds(args) -> int:
+    from .data.files import writable_parent
     from .study.stages import make_folds
+
+    writable_parent(args.out)
 
     table = make_folds(args.dataset, args.out, args.folds, args.seed)
     print(f"wrote {args.out}: {table['fold'].value_counts().sort_index().tolist()} "
@@ -546,7 +555,10 @@ def _folds(args) -> int:
 
 
 def _reference(args) -> int:
+    from .data.files import writable_parent
     from .study.stages import choose_reference
+
+    writable_parent(args.out)
 
     rid = choose_reference(args.dataset, args.folds, args.fold, args.out, args.choice)
     print(f"fold {args.fold}: reference {rid}")
@@ -555,6 +567,9 @@ def _reference(args) -> int:
 
 def _weights(args) -> int:
     from . import study
+    from .data.files import writable_parent
+
+    writable_parent(args.out)  # before the work (minutes of CMA-ES)
 
     if args.method == "variance":
         study.variance_weights(args.dataset, args.folds, args.fold, args.out)
@@ -568,7 +583,10 @@ def _weights(args) -> int:
 
 
 def _score(args) -> int:
+    from .data.files import writable_parent
     from .study.stages import score
+
+    writable_parent(args.out)
 
     table = score(args.dataset, args.folds, args.fold, args.reference, args.variance,
                   args.cma, args.out, args.fractions, args.diagonal_weight, args.methods)
@@ -577,7 +595,10 @@ def _score(args) -> int:
 
 
 def _aggregate(args) -> int:
+    from .data.files import writable_parent
     from .study.stages import aggregate
+
+    writable_parent(args.out)
 
     table = aggregate(args.scores, args.out)
     print(table.to_string(index=False, float_format="%.3f"))
@@ -585,7 +606,10 @@ def _aggregate(args) -> int:
 
 
 def _latency(args) -> int:
+    from .data.files import writable_parent
     from .study.stages import latency
+
+    writable_parent(args.out)
 
     table = latency(args.dataset, args.folds, args.fold, args.reference, args.out,
                     args.weights, args.repeats)

@@ -7,7 +7,7 @@ from wooedtw import study
 if TYPE_CHECKING:  # injected by Snakemake at run time
     from snakemake.script import snakemake
 
-with study.log_to(snakemake.log[0]):
+with study.log_to(snakemake.log[0], snakemake.rule):
     study.aggregate(snakemake.input.scores, snakemake.output.summary,
                     snakemake.output.scores, snakemake.output.paired,
                     snakemake.output.headline)

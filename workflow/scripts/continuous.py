@@ -9,7 +9,7 @@ from wooedtw.study.layout import ActionFiles
 if TYPE_CHECKING:  # injected by Snakemake at run time
     from snakemake.script import snakemake
 
-with study.log_to(snakemake.log[0]):
+with study.log_to(snakemake.log[0], snakemake.rule):
     p = snakemake.params
     files = {a: ActionFiles.from_named(snakemake.input, a) for a in p.actions}
     run_files(files, p.out, p.monitor, p.onset_grid, p.spring_grid, p.recursion,

@@ -7,5 +7,5 @@ from wooedtw import study
 if TYPE_CHECKING:  # injected by Snakemake at run time
     from snakemake.script import snakemake
 
-with study.log_to(snakemake.log[0]):
+with study.log_to(snakemake.log[0], snakemake.rule):
     study.make_dataset(snakemake.params.source, snakemake.output.dataset)

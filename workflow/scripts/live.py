@@ -9,7 +9,7 @@ from wooedtw.study.live_sessions import run_files
 if TYPE_CHECKING:  # injected by Snakemake at run time
     from snakemake.script import snakemake
 
-with study.log_to(snakemake.log[0]):
+with study.log_to(snakemake.log[0], snakemake.rule):
     files = {a: ActionFiles.from_named(snakemake.input, a) for a in snakemake.params.actions}
     p = snakemake.params
     run_files(files, p.out, p.mirror, p.session, p.monitor, p.onset_grid, p.spring_grid,

@@ -10,7 +10,7 @@ if TYPE_CHECKING:  # injected by Snakemake at run time
     from snakemake.script import snakemake
 
 part = snakemake.params.part
-with study.log_to(snakemake.log[0]):
+with study.log_to(snakemake.log[0], snakemake.rule):
     publish.publish_files(part["files"], snakemake.output[0], part["fingerprint"],
                           part["configfiles"], part["folders"],
                           snakemake.params.get("patterns"))

@@ -10,7 +10,7 @@ from wooedtw.study import publish
 if TYPE_CHECKING:  # injected by Snakemake at run time
     from snakemake.script import snakemake
 
-with study.log_to(snakemake.log[0]):
+with study.log_to(snakemake.log[0], snakemake.rule):
     publish.check(snakemake.params.publish_dir, snakemake.params.parts,
                   snakemake.params.overwrite, snakemake.params.configfiles)
     Path(snakemake.output[0]).touch()

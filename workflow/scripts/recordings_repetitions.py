@@ -8,6 +8,6 @@ from wooedtw.study.recordings import repetitions_of_config
 if TYPE_CHECKING:  # injected by Snakemake at run time
     from snakemake.script import snakemake
 
-with study.log_to(snakemake.log[0]):
+with study.log_to(snakemake.log[0], snakemake.rule):
     repetitions_of_config(snakemake.params.recordings, snakemake.output.annotations,
                           say=study.say)

@@ -27,6 +27,7 @@ from ..dtw.alignment import align
 from ..dtw.labels import transfer_labels
 from .annotations import Annotations
 from .recording import Dataset, Recording
+from .rotations import fill_missing
 from .segmenting import PhaseRule, SegmentationError, phases_from_signal
 from .sessions import IDLE, Session
 
@@ -156,7 +157,7 @@ def turning_channel(frames_of: Sequence[np.ndarray]) -> int:
 
 def cut(takes: Sequence, notes: Mapping[str, Annotations], rule: PhaseRule | None = None,
         min_range: float = 5.0, signals: Mapping | None = None,
-        progress: Callable[[str], None] | None = None
+        progress: Callable[[str], None] | None = None, max_gap: int = 30
         ) -> tuple[dict[str, Dataset], dict[str, Session]]:
     """The executions and sessions of annotated takes (`wooedtw.data.takes.Take`), of any
     format.
@@ -174,6 +175,10 @@ def cut(takes: Sequence, notes: Mapping[str, Annotations], rule: PhaseRule | Non
         A label's segment signal from the takes' positions (e.g. a knee's height for a
         knee raise); by default the turn (degrees from the execution's first frame) of
         the channel that turns most in that label's executions.
+    max_gap : int
+        Samples not measured inside an execution are interpolated over runs up to this
+        long, held at the nearest measured one over longer runs; either way marked in
+        `Recording.missing`.
 
     Returns
     -------
@@ -196,11 +201,6 @@ def cut(takes: Sequence, notes: Mapping[str, Annotations], rule: PhaseRule | Non
             raise ValueError(f"{t.source}: its channels {list(t.joint_names)[:4]}... are not "
                              f"those of {first.source}")
     labels = sorted({lab for t in used for lab in notes[t.id].label})
-    for t in used:  # the truth may not hold a NaN where a channel was not measured
-        if not np.isfinite(t.frames).all() and not (
-                t.channels and any(c.kind != "rotation" for c in t.channels)):
-            bad = int(np.flatnonzero(~np.isfinite(t.frames).all(axis=(1, 2)))[0])
-            raise ValueError(f"{t.source}: frame {bad} has a channel not measured")
     channel = {}
     for label in labels:
         if label in signals:
@@ -240,7 +240,9 @@ def cut(takes: Sequence, notes: Mapping[str, Annotations], rule: PhaseRule | Non
             a, b, label = int(n.first[k]), int(n.last[k]), n.label[k]
             kind = n.kind[k] if n.kind else ""
             rid = f"{t.id}_{k:03d}"
-            x = np.nan_to_num(t.frames[a:b + 1])
+            # a sample not measured (an empty cell, a marker lost) is interpolated over
+            # short runs and held over long ones, and marked missing (a cost leaves it out)
+            x, held = fill_missing(t.frames[a:b + 1], max_gap)
             try:
                 seg = phases_from_signal(signal_for(t, label)(a, b), t.frame_rate, rule, rid,
                                          direction[label], signals[label].smallest_range
@@ -253,6 +255,7 @@ def cut(takes: Sequence, notes: Mapping[str, Annotations], rule: PhaseRule | Non
                             np.zeros(len(x), dtype=np.int64), t.subject, t.frame_rate,
                             f"{t.source} frames {a}-{b} segments: {how or 'pending'}",
                             execution=kind, correct=(kind == "correct") if kind else None,
+                            missing=held if held.any() else None,
                             side=n.side[k] if n.side else "")
             if how and fitted.get((label, kind)) is None:
                 fitted[(label, kind)] = rec
@@ -279,8 +282,9 @@ def cut(takes: Sequence, notes: Mapping[str, Annotations], rule: PhaseRule | Non
             done.append(rec)
             datasets_recs[label].append(rec)
         missing = ~np.isfinite(t.frames).all(axis=2)
-        sess = session_of(np.nan_to_num(t.frames), n, done, t.frame_rate, t.subject, labels)
-        if missing.any():
+        whole = fill_missing(t.frames, max_gap)[0] if missing.any() else t.frames
+        sess = session_of(whole, n, done, t.frame_rate, t.subject, labels)
+        if missing.any():  # the stream sends those samples as not measured (NaN)
             sess = replace(sess, missing=missing)
         sessions[t.id] = sess
         if progress is not None:

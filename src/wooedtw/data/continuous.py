@@ -79,7 +79,8 @@ def read_annotated(fmt: str, source, annotations=None, opts=None, own: Mapping |
             raise ValueError(f"{source}: format {fmt} comes with no annotations: give an "
                              "annotation table (--annotations)")
     notes = {k: v for k, v in notes.items() if len(v)}
-    return cut(takes, notes, rule, min_range, signals, say)
+    return cut(takes, notes, rule, min_range, signals, say,
+               (opts.max_gap if opts is not None else 30))
 
 
 def write_annotated(datasets: Mapping[str, Dataset], sessions: Mapping[str, Session],

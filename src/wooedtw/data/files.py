@@ -39,16 +39,27 @@ def folder_mode() -> int:
 
 
 def writable_parent(path: Path, folder: bool = False) -> None:
-    """Make `path`'s folder; ValueError naming the path if a file stands in its way, or
-    if `path` is a folder where a file is to be written (or the reverse, with `folder`)."""
+    """Make `path`'s folder; ValueError naming the path if it has no name (``''``, the
+    current folder), if a file stands in its way, if the folder may not be written, or if
+    `path` is a folder where a file is to be written (or the reverse, with `folder`).
+    Called before the work, so that a run does not end, after it, on its output."""
+    path = Path(path)
+    if path.name in ("", ".", ".."):
+        raise ValueError(f"{str(path) or repr('')}: no name to write to (name a "
+                         f"{'folder' if folder else 'file'} to make)")
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
     except (FileExistsError, NotADirectoryError):
         raise ValueError(f"{path}: cannot write here, a part of its folder is a file") from None
+    except PermissionError:
+        raise ValueError(f"{path}: cannot make its folder (permission denied)") from None
     if not folder and path.is_dir():
         raise ValueError(f"{path}: is a folder, expected a file name")
     if folder and path.exists() and not path.is_dir():
         raise ValueError(f"{path}: is a file, expected a folder to write")
+    if not os.access(path.parent, os.W_OK | os.X_OK):
+        raise ValueError(f"{path}: its folder {path.parent} may not be written (permission "
+                         "denied)")
 
 
 def atomic_write(path, write: Callable[[str], None], suffix: str = ".tmp") -> Path:
@@ -56,15 +67,20 @@ def atomic_write(path, write: Callable[[str], None], suffix: str = ".tmp") -> Pa
     with the user's file mode; nothing is left behind if `write` fails."""
     path = Path(path)
     writable_parent(path)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=suffix)
+    try:
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=suffix)
+    except OSError as exc:  # named by the file wanted, not the temporary one
+        raise OSError(exc.errno, exc.strerror, str(path)) from None
     os.close(fd)
     try:
         write(tmp)
         os.chmod(tmp, file_mode())
         os.replace(tmp, path)
-    except BaseException:
+    except BaseException as exc:
         if os.path.exists(tmp):
             os.unlink(tmp)
+        if isinstance(exc, OSError) and exc.errno is not None:  # a full disk, ...
+            raise OSError(exc.errno, exc.strerror, str(path)) from None
         raise
     return path
 
@@ -83,7 +99,11 @@ def temporary_folder(folder: Path) -> Path:
     """A new empty folder beside `folder`, with the user's folder mode, to fill and rename
     into place."""
     writable_parent(folder, folder=True)
-    tmp = Path(tempfile.mkdtemp(dir=folder.parent, prefix=f".{folder.name}.", suffix=".tmp"))
+    try:
+        tmp = Path(tempfile.mkdtemp(dir=folder.parent, prefix=f".{folder.name}.",
+                                    suffix=".tmp"))
+    except OSError as exc:
+        raise OSError(exc.errno, exc.strerror, str(folder)) from None
     os.chmod(tmp, folder_mode())
     return tmp
 
@@ -109,8 +129,12 @@ def folder_in_place(folder: Path) -> Iterator[Path]:
     try:
         yield tmp
         replace_folder(tmp, folder)
-    except BaseException:
+    except BaseException as exc:
         shutil.rmtree(tmp, ignore_errors=True)
+        if isinstance(exc, OSError) and exc.errno is not None and exc.filename and str(
+                exc.filename).startswith(str(tmp)):  # named by the folder wanted
+            inner = str(exc.filename)[len(str(tmp)):].lstrip("/")
+            raise OSError(exc.errno, exc.strerror, str(folder / inner)) from None
         raise
 
 

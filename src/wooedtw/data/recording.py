@@ -192,6 +192,9 @@ def validate(ds: Dataset, where: str = "dataset") -> None:
     n_seg = len(ds.segment_names)
     if k == 0:
         raise ValueError(f"{where}: no joints")
+    if len(set(ds.joint_names)) != k:
+        dup = next(j for j in ds.joint_names if list(ds.joint_names).count(j) > 1)
+        raise ValueError(f"{where}: joint {dup!r} named twice")
     if n_seg == 0:
         raise ValueError(f"{where}: no segment names")
     if ds.channels and len(ds.channels) != k:

@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 import sys
 
 import numpy as np
@@ -50,7 +51,27 @@ def _text(line, lineno: int) -> str:
     return line
 
 
+#: a number as text: what a CSV cell may hold (not Python's 1_0, which float() reads as 10)
+_NUMBER = re.compile(r"^\s*[+-]?((\d+(\.\d*)?|\.\d+)([eE][+-]?\d+)?|nan|inf|infinity)\s*$",
+                     re.IGNORECASE)
+
+
+def _plain(doc, lineno: int, what: str, depth: int = 0) -> None:
+    """Raise ValueError unless `doc` is a number, null (missing) or nested lists of them:
+    a JSON true, false or "1" is no quaternion component."""
+    if isinstance(doc, bool) or isinstance(doc, str | dict):
+        raise ValueError(f"line {lineno}: {what} holds {json.dumps(doc)[:40]}, not a number")
+    if isinstance(doc, list):
+        if depth > 3:
+            raise ValueError(f"line {lineno}: {what} is nested too deeply")
+        for x in doc:
+            _plain(x, lineno, what, depth + 1)
+    elif doc is not None and not isinstance(doc, int | float):
+        raise ValueError(f"line {lineno}: {what} is not a list of numbers")
+
+
 def _numbers(doc, lineno: int, what: str = "the frame") -> np.ndarray:
+    _plain(doc, lineno, what)
     try:
         return np.asarray(doc, dtype=np.float64).ravel()
     except OverflowError:
@@ -96,6 +117,11 @@ def parse_frame(line: str | bytes, n_joints: int, lineno: int,
     with it, and no other exception comes out whatever the line holds. `channels` (the
     templates') lets a JSON line name raw vectors (see the module docstring)."""
     text = _text(line, lineno).strip()
+    if text.startswith("\ufeff"):  # a text file saved with a byte-order mark
+        if lineno != 1:
+            raise ValueError(f"line {lineno}: starts with a byte-order mark (U+FEFF), which "
+                             "belongs only at a file's start")
+        text = text[1:].strip()
     if len(text) > MAX_LINE:
         raise ValueError(f"line {lineno}: {len(text)} characters, longer than a frame can be")
     if text.startswith(("[", "{")):
@@ -114,10 +140,15 @@ def parse_frame(line: str | bytes, n_joints: int, lineno: int,
             doc = doc.get("frame")
         values = _numbers(doc, lineno)
     else:
+        cells = text.split(",")
+        bad = next((c for c in cells if not _NUMBER.match(c)), None)
+        if bad is not None:
+            raise ValueError(f"line {lineno}: {bad.strip()[:20]!r} is not a number "
+                             "(comma-separated numbers)")
         try:
-            values = np.array([float(x) for x in text.split(",")])
-        except ValueError:
-            raise ValueError(f"line {lineno}: not comma-separated numbers") from None
+            values = np.array([float(x) for x in cells])
+        except OverflowError:  # (float() of text does not overflow; kept for safety)
+            raise ValueError(f"line {lineno}: a number too large for a float") from None
     if values.size != 4 * n_joints:
         raise ValueError(f"line {lineno}: {values.size} values, expected {4 * n_joints} "
                          f"({n_joints} joints x 4)")

@@ -12,6 +12,7 @@ person happens to hold the hands while standing cancels out of the cost.
 
 from __future__ import annotations
 
+import json
 import numbers
 from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
@@ -133,6 +134,11 @@ class Template:
             raise ValueError(f"{name}: reference has {self.reference.shape[1]} joints, "
                              f"{k} joint names")
         object.__setattr__(self, "weights", as_weights(self.weights, k, f"{name}: weights"))
+        if not self.weights.sum() > 0:
+            raise ValueError(f"{name}: weights are all zero (no joint would count)")
+        if len(set(self.joint_names)) != k:
+            dup = next(j for j in self.joint_names if list(self.joint_names).count(j) > 1)
+            raise ValueError(f"{name}: joint {dup!r} named twice")
         seg = np.asarray(self.segments)
         if seg.shape != (self.reference.shape[0],) or not np.issubdtype(seg.dtype, np.integer):
             raise ValueError(f"{name}: segments must be {self.reference.shape[0]} integers, "
@@ -141,11 +147,17 @@ class Template:
         if outside.any():
             raise ValueError(f"{name}: segment index {int(seg[outside][0])} out of range for "
                              f"{len(self.segment_names)} segment names")
-        for key in ("frame_rate", "cost_scale"):
+        if (np.diff(seg) < 0).any():
+            back = int(np.flatnonzero(np.diff(seg) < 0)[0]) + 1
+            raise ValueError(f"{name}: segments run backwards at reference frame {back} "
+                             f"({self.segment_names[seg[back - 1]]} -> "
+                             f"{self.segment_names[seg[back]]})")
+        for key, top in (("frame_rate", 100_000.0), ("cost_scale", 1e6)):
             value = getattr(self, key)
-            if not (isinstance(value, numbers.Real) and np.isfinite(value) and value > 0):
-                raise ValueError(f"{name}: {key} must be a positive finite number, got "
-                                 f"{value!r}")
+            if not (isinstance(value, numbers.Real) and np.isfinite(value)
+                    and 0 < value <= top):
+                raise ValueError(f"{name}: {key} must be a positive number up to {top:g}, "
+                                 f"got {value!r}")
         if self.rest is not None:
             object.__setattr__(self, "rest", _unit(self.rest, f"{name}: rest", 2))
             if self.rest.shape[0] != k:
@@ -273,28 +285,32 @@ class Template:
 
     @classmethod
     def from_dict(cls, d: dict, joint_names: Sequence[str], where: str) -> Template:
+        if not isinstance(d, dict):
+            raise ValueError(f"{where}: a template is not a JSON object")
+        name = f"template {d.get('action')!r}"
+        num, arr, flag = _reader(d, f"{where}: {name}")
         try:
-            ref = np.asarray(d["reference"], dtype=np.float64)
+            ref = arr("reference")
             k = len(joint_names)
             if ref.ndim != 3 or ref.shape[1:] != (k, 4):
-                raise ValueError(f"template {d.get('action')!r}: reference has shape "
-                                 f"{ref.shape}, expected (m, {k}, 4)")
-            t = cls(str(d["action"]), ref, np.asarray(d["segments"], dtype=np.int64),
-                    tuple(d["segment_names"]), tuple(joint_names),
-                    np.asarray(d["weights"], dtype=np.float64), float(d["frame_rate"]),
-                    str(d.get("reference_id", "")), bool(d["path_weighting"]),
-                    bool(d["mirror"]), float(d["cost_scale"]),
-                    np.asarray(d["rest"], dtype=np.float64),
-                    tuple(float(x) for x in d["turning"]) if d.get("turning") else None,
-                    np.asarray(d["turning_weights"], dtype=np.float64)
-                    if d.get("turning") else None,
-                    float(d["onset_factor"]) if d.get("onset_factor") is not None else None,
-                    bool(d.get("rest_relative", True)), str(d.get("execution", "")),
+                raise ValueError(f"{name}: reference has shape {ref.shape}, expected (m, "
+                                 f"{k}, 4)")
+            segments = arr("segments")
+            if not (segments == np.round(segments)).all():
+                raise ValueError(f"{name}: segments must be whole numbers")
+            turning = arr("turning") if d.get("turning") else None
+            t = cls(str(d["action"]), ref, segments.astype(np.int64),
+                    tuple(str(x) for x in d["segment_names"]), tuple(joint_names),
+                    arr("weights"), num("frame_rate"), str(d.get("reference_id", "")),
+                    flag("path_weighting"), flag("mirror"), num("cost_scale"), arr("rest"),
+                    tuple(float(x) for x in turning) if turning is not None else None,
+                    arr("turning_weights") if turning is not None else None,
+                    num("onset_factor") if d.get("onset_factor") is not None else None,
+                    flag("rest_relative", True), str(d.get("execution", "")),
                     tuple(Channel.from_dict(c, where) for c in d.get("channels") or ()),
                     Reflection.from_dict(d["mirror_axes"], joint_names, where)
                     if d.get("mirror_axes") else None,
-                    np.asarray(d["detector_weights"], dtype=np.float64)
-                    if d.get("detector_weights") is not None else None)
+                    arr("detector_weights") if d.get("detector_weights") is not None else None)
         except (KeyError, TypeError) as exc:
             raise ValueError(f"{where}: template is missing or has a bad {exc}") from None
         except ValueError as exc:  # the template's checks name it
@@ -303,6 +319,52 @@ class Template:
             raise ValueError(f"{where}: template {t.action!r}: segments or weights do not "
                              "fit the reference")
         return t
+
+
+def _reader(d: dict, where: str):
+    """Getters of a templates file's values that refuse what is not of the kind: a number
+    (not a boolean, a string or one of hundreds of digits), an array of numbers, a
+    boolean (not the string "false")."""
+    def bad(key, got):
+        return ValueError(f"{key} must be {got}, got {json.dumps(d.get(key))[:40]}")
+
+    def num(key):
+        v = d[key]
+        if isinstance(v, bool) or not isinstance(v, int | float):
+            raise bad(key, "a number")
+        try:
+            v = float(v)
+        except OverflowError:
+            raise bad(key, "a finite number") from None
+        if not np.isfinite(v):
+            raise bad(key, "a finite number")
+        return v
+
+    def arr(key):
+        v = d[key]
+
+        def plain(x, depth=0):
+            if isinstance(x, list):
+                return depth < 4 and all(plain(y, depth + 1) for y in x)
+            return not isinstance(x, bool) and isinstance(x, int | float)
+
+        if not plain(v):
+            raise bad(key, "a list of numbers")
+        try:
+            a = np.asarray(v, dtype=np.float64)
+        except (OverflowError, ValueError):
+            raise bad(key, "a regular list of finite numbers") from None
+        if not np.isfinite(a).all():
+            raise bad(key, "a list of finite numbers")
+        return a
+
+    def flag(key, default=None):
+        v = d.get(key, default) if default is not None else d[key]
+        if not isinstance(v, bool):
+            raise bad(key, "true or false")
+        return v
+
+    return num, arr, flag
 
 
 def make_template(ds: Dataset, reference_id: str, weights, training_ids: Sequence[str], *,

@@ -20,6 +20,7 @@ from ..live.classify import ActionClassifier
 from ..live.monitor import MonitorConfig
 from ..live.own import chosen
 from ..live.template import Template, make_template
+from .folds import fold_checked
 from .layout import FOLLOWER_RECURSIONS, PAPER_RECURSION, Results, read_folds
 from .live_sessions import (
     DEFAULT_GRID,
@@ -67,9 +68,7 @@ def templates_of_study(results, actions: Sequence[str], fold: int | None = 0,
                                      path_weighting=FOLLOWER_RECURSIONS[variant])
         else:
             table = read_folds(layout.folds(action), ds)
-            if fold not in set(table.fold):
-                raise ValueError(f"--fold: {action} has no fold {fold} "
-                                 f"(folds {sorted(set(table.fold))})")
+            fold_checked(table, fold, f"--fold ({action})")
             files = layout.action_files(action, [fold], variants=(
                 variant, *(("turning-plain",) if turning else ())))
             template, ids = fold_template(files, ds, table, fold, action in mirror,

@@ -50,3 +50,12 @@ def check_folds(table: pd.DataFrame, ds: Dataset, where: str = "folds") -> None:
     per_subject = table.groupby("subject")["fold"].nunique()
     if (per_subject > 1).any():
         raise ValueError(f"{where}: subject {per_subject.idxmax()} is in several folds")
+
+
+def fold_checked(table: pd.DataFrame, fold: int, where: str = "--fold") -> int:
+    """`fold` if it is one of the folds table's folds; ValueError naming `where` and the
+    folds there are."""
+    folds = sorted(int(f) for f in set(table.fold))
+    if isinstance(fold, bool) or not isinstance(fold, int | np.integer) or int(fold) not in folds:
+        raise ValueError(f"{where}: {fold!r} is not a fold (folds {', '.join(map(str, folds))})")
+    return int(fold)

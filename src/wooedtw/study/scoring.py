@@ -12,6 +12,7 @@ from ..data.recording import Dataset
 from ..dtw.alignment import Band, align
 from ..dtw.batch import BatchEvaluator
 from ..dtw.references import k_medoids
+from .folds import fold_checked
 
 #: The fractions of the input observed at which every method is scored.
 FRACTIONS: tuple[float, ...] = tuple(np.round(np.arange(1, 21) / 20, 2))
@@ -119,6 +120,7 @@ ALL_METHODS: dict[str, Method] = {**GRID, **EXTENSIONS}
 
 
 def training_ids(folds: pd.DataFrame, fold: int) -> list[str]:
+    fold = fold_checked(folds, fold)
     ids = folds.loc[folds["fold"] != fold, "recording"].tolist()
     if not ids:
         raise ValueError(f"fold {fold}: no training recordings")
@@ -126,10 +128,10 @@ def training_ids(folds: pd.DataFrame, fold: int) -> list[str]:
 
 
 def test_ids(folds: pd.DataFrame, fold: int) -> list[str]:
+    fold = fold_checked(folds, fold)
     ids = folds.loc[folds["fold"] == fold, "recording"].tolist()
     if not ids:
-        raise ValueError(f"fold {fold}: no test recordings (folds: "
-                         f"{sorted(folds['fold'].unique())})")
+        raise ValueError(f"fold {fold}: no test recordings")
     return ids
 
 

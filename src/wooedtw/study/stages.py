@@ -289,10 +289,23 @@ def aggregate(scores: Sequence, out, combined=None, paired=None,
     frames = []
     for p in scores:
         try:
-            frames.append(pd.read_csv(p))
+            t = pd.read_csv(p)
         except FileNotFoundError:
             raise ValueError(f"{p}: missing (score table)") from None
+        except IsADirectoryError:
+            raise ValueError(f"{p}: is a folder, expected a score table") from None
+        except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
+            raise ValueError(f"{p}: not a score table ({str(exc).splitlines()[0]})") from None
+        lacking = [c for c in ("method", "fraction", "fold", "quality") if c not in t.columns]
+        if lacking:
+            raise ValueError(f"{p}: not a score table of 'wooedtw score' (no column "
+                             f"{lacking[0]!r})")
+        if not all(pd.api.types.is_numeric_dtype(t[c]) for c in ("fraction", "quality")):
+            raise ValueError(f"{p}: columns fraction and quality must hold numbers")
+        frames.append(t)
     allscores = pd.concat(frames, ignore_index=True)
+    if allscores.empty:
+        raise ValueError(f"{scores[0]}: no scores (an empty table)")
     table = scoring.aggregate(allscores)
     if combined is not None:
         atomic_write_csv(combined, allscores)
@@ -391,11 +404,14 @@ class log_to:
 
     A stage stopped by bad input (ValueError, or a path the system refused) ends the
     script with its one-line reason in the log and on the console and exit code 2, not a
-    traceback: Snakemake then reports the failed rule and its log.
+    traceback: Snakemake then reports the failed rule and its log. Anything else is a bug
+    of ours: one line on the console naming the rule and where it broke, and the whole
+    traceback in the log (exit code 1).
     """
 
-    def __init__(self, path):
+    def __init__(self, path, rule: str = ""):
         self.path = Path(path)
+        self.rule = rule or self.path.parent.name
 
     def __enter__(self):
         self.path.parent.mkdir(parents=True, exist_ok=True)
@@ -405,18 +421,39 @@ class log_to:
         return self
 
     def __exit__(self, kind, exc, tb):
-        bad_input = kind is not None and issubclass(kind, ValueError | OSError)
+        if kind is None or issubclass(kind, SystemExit):
+            sys.stderr = self._old
+            self._file.close()
+            return False
+        bad_input = issubclass(kind, ValueError | OSError)
         if bad_input:
-            where = (f"{exc.filename}: " if isinstance(exc, OSError) and exc.filename
-                     else "")
-            line = f"error: {where}{(exc.strerror or exc) if isinstance(exc, OSError) else exc}"
-            print(line, file=self._file, flush=True)
-            print(line, file=self._old, flush=True)
+            line = f"error: {one_line(exc)}"
+        elif issubclass(kind, KeyboardInterrupt):
+            line = "interrupted"
+        else:
+            import traceback
+
+            traceback.print_exception(kind, exc, tb, file=self._file)
+            frame = traceback.extract_tb(tb)[-1]
+            what = " ".join(str(exc).split())[:160]
+            line = (f"error: internal error in rule {self.rule} ({kind.__name__}: {what}) at "
+                    f"{Path(frame.filename).name}:{frame.lineno}; this is a bug, the "
+                    f"traceback is in {self.path}")
+        print(line, file=self._file, flush=True)
+        print(line, file=self._old, flush=True)
         sys.stderr = self._old
         self._file.close()
-        if bad_input:
-            raise SystemExit(2) from None
-        return False
+        raise SystemExit(2 if bad_input else 130 if issubclass(kind, KeyboardInterrupt)
+                         else 1) from None
+
+
+def one_line(exc: BaseException) -> str:
+    """A ValueError's message, or an OSError's with the file it names (a full disk, a
+    folder that may not be written), on one line."""
+    if isinstance(exc, OSError):
+        where = f"{exc.filename}: " if exc.filename else ""
+        return f"{where}{exc.strerror or exc}"
+    return " ".join(str(exc).split("\n"))
 
 
 def run_in_memory(ds: Dataset, n_folds: int = 5, seed: int = 1,

@@ -71,15 +71,40 @@ def _fail(path, line, why):
     raise ValueError(f"{path}: line {line}: {why}")
 
 
-def _floats(path, line, parts, n):
+def _floats(path, line, parts, n, exact: bool = False, bone: str = ""):
+    """`n` finite numbers from `parts` (with `exact`, no more either: an AMC bone line);
+    ValueError naming the file, the line and what is wrong."""
+    what = f"{bone} " if bone else ""
+    if exact and len(parts) != n:
+        _fail(path, line, f"{what}has {len(parts)} value{'s' * (len(parts) != 1)}, its "
+                          f"degrees of freedom are {n}")
     try:
         values = [float(p) for p in parts[:n]]
     except ValueError:
-        _fail(path, line, f"expected {n} number{'s' * (n > 1)}, got "
+        _fail(path, line, f"{what}expected {n} number{'s' * (n > 1)}, got "
                           f"{' '.join(parts[:n])!r}")
     if len(values) != n:
-        _fail(path, line, f"expected {n} number{'s' * (n > 1)}, got {len(values)}")
+        _fail(path, line, f"{what}expected {n} number{'s' * (n > 1)}, got {len(values)}")
+    if not all(np.isfinite(values)) or any(abs(v) > 1e9 for v in values):
+        _fail(path, line, f"{what}{' '.join(parts[:n])!r} is not {n} finite number"
+                          f"{'s' * (n > 1)} of a pose")
     return np.array(values)
+
+
+#: the degrees of freedom an ASF bone may have, and an axis order's letters
+_DOFS = {"rx", "ry", "rz", "tx", "ty", "tz", "l"}
+
+
+def _order(path, line, text: str) -> str:
+    if len(text) != 3 or set(text.upper()) != {"X", "Y", "Z"}:
+        _fail(path, line, f"axis order {text!r} is not a permutation of XYZ")
+    return text
+
+
+def _value(path, line, parts, key: str) -> str:
+    if len(parts) < 2:
+        _fail(path, line, f"{key!r} has no value")
+    return parts[1]
 
 
 def _euler(order: str, angles, degrees: bool) -> Rotation:
@@ -108,13 +133,22 @@ def read_asf(path: str | Path) -> Skeleton:
         if section == ":units":
             if key == "length":
                 length_unit = float(_floats(path, no, parts[1:], 1)[0])
+                if not length_unit > 0:
+                    _fail(path, no, f"length unit {length_unit:g} is not positive")
             elif key == "angle":
-                degrees = parts[1].lower().startswith("deg")
+                unit = _value(path, no, parts, key).lower()
+                if not unit.startswith(("deg", "rad")):
+                    _fail(path, no, f"angle unit {parts[1]!r} is neither deg nor rad")
+                degrees = unit.startswith("deg")
         elif section == ":root":
             if key == "order":
                 root["order"] = tuple(p.lower() for p in parts[1:])
+                bad = [p for p in root["order"] if p not in _DOFS - {"l"}]
+                if bad or len(set(root["order"])) != len(root["order"]):
+                    _fail(path, no, f"root order {' '.join(parts[1:])!r} is not channels "
+                                    "among tx ty tz rx ry rz, each once")
             elif key == "axis":
-                root["axis"] = parts[1]
+                root["axis"] = _order(path, no, _value(path, no, parts, key))
             elif key in ("position", "orientation"):
                 root[key] = _floats(path, no, parts[1:], 3)
         elif section == ":bonedata":
@@ -131,17 +165,23 @@ def read_asf(path: str | Path) -> Skeleton:
             elif current is None:
                 _fail(path, no, f"{key!r} outside a bone's begin ... end")
             elif key == "name":
-                current["name"] = parts[1]
+                current["name"] = _value(path, no, parts, key)
             elif key == "direction":
                 d = _floats(path, no, parts[1:], 3)
                 current["direction"] = d / (np.linalg.norm(d) or 1.0)
             elif key == "length":
                 current["length"] = float(_floats(path, no, parts[1:], 1)[0])
+                if current["length"] < 0:
+                    _fail(path, no, f"bone length {current['length']:g} is negative")
             elif key == "axis":
                 current["axis"] = (_floats(path, no, parts[1:], 3),
-                                   parts[4] if len(parts) > 4 else "XYZ")
+                                   _order(path, no, parts[4]) if len(parts) > 4 else "XYZ")
             elif key == "dof":
                 current["dof"] = tuple(p.lower() for p in parts[1:])
+                bad = [p for p in current["dof"] if p not in _DOFS]
+                if bad or len(set(current["dof"])) != len(current["dof"]):
+                    _fail(path, no, f"degrees of freedom {' '.join(parts[1:])!r}: each "
+                                    "once, among rx ry rz tx ty tz l")
         elif section == ":hierarchy" and key not in ("begin", "end"):
             for child in parts[1:]:
                 parents[child] = parts[0]
@@ -196,7 +236,9 @@ def read_amc(path: str | Path, skeleton: Skeleton) -> dict[str, np.ndarray]:
         name = parts[0]
         if name not in width:
             _fail(path, no, f"bone {name!r} is not in {skeleton.path.name}")
-        cur[name] = _floats(path, no, parts[1:], width[name])
+        if name in cur:
+            _fail(path, no, f"bone {name!r} twice in one frame")
+        cur[name] = _floats(path, no, parts[1:], width[name], exact=True, bone=name)
     if not frames:
         raise ValueError(f"{path}: no frames")
     out = {}

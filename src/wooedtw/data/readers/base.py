@@ -70,9 +70,9 @@ class ReadOptions(Settings):
     max_gap: int = 30
 
     def check(self) -> None:
-        if not 0 <= self.frame_rate <= 100_000:
-            raise ValueError(f"frame_rate: must be a positive number up to 100000 (0: the "
-                             f"file's), got {self.frame_rate}")
+        if not (self.frame_rate == 0 or 0.1 <= self.frame_rate <= 100_000):
+            raise ValueError(f"frame_rate: must be 0.1 to 100000 frames per second (0: the "
+                             f"file's), got {self.frame_rate:g}")
         if self.units and self.units not in LENGTH_UNITS:
             raise ValueError(f"units: one of {', '.join(LENGTH_UNITS)}, got {self.units!r}")
         if not 0 <= self.max_gap <= 100_000:

@@ -46,9 +46,9 @@ def read_bvh(path: str | Path, joint_map: dict[str, str] | None = None,
         raise ValueError(f"{path}: missing") from None
     except (LookupError, ValueError, IndexError, AttributeError) as exc:
         raise ValueError(f"{path}: not a readable BVH file ({exc})") from None
-    if n == 0 or not frame_time > 0:
-        raise ValueError(f"{path}: no frames or no frame time")
-    motion = np.asarray([[float(v) for v in f] for f in doc.frames])
+    if n == 0 or not (np.isfinite(frame_time) and 1e-6 <= frame_time <= 10):
+        raise ValueError(f"{path}: no frames or no frame time (Frame Time: {frame_time})")
+    motion = _motion(path, text, doc, n, sum(len(doc.joint_channels(j)) for j in names))
     mapping = joint_map or {}
     new_names = [mapping.get(nm, nm) for nm in names]
     order = list(range(len(names))) if joints is None else []
@@ -72,6 +72,42 @@ def read_bvh(path: str | Path, joint_map: dict[str, str] | None = None,
         out[:, at] = (relative_to_first(out[:, at]) if root == "first"
                       else without_heading(out[:, at], "y"))
     return out, 1.0 / frame_time, tuple(new_names[i] for i in order)
+
+
+def _motion(path: Path, text: str, doc, declared: int, width: int) -> np.ndarray:
+    """The MOTION block's values (frames, channels), checked against the file: as many
+    frames as `Frames:` says, `width` numbers on each (the joints' channels); ValueError
+    naming the file, the line and what is wrong."""
+    lines = text.splitlines()
+    start = next((i for i, line in enumerate(lines) if line.strip().lower().startswith(
+        "frame time")), None)
+    rows = [(i + 1, line.split()) for i, line in enumerate(lines[start + 1:], start=start + 1)
+            if line.strip()] if start is not None else []
+    if len(rows) != declared:
+        raise ValueError(f"{path}: {len(rows)} frames of motion, its header says Frames: "
+                         f"{declared} (the file is cut short, or holds more)")
+    out = np.empty((declared, width))
+    for k, (no, parts) in enumerate(rows):
+        if len(parts) != width:
+            raise ValueError(f"{path}: line {no}: {len(parts)} values, its joints have "
+                             f"{width} channels")
+        try:
+            out[k] = [float(v) for v in parts]
+        except ValueError:
+            bad = next(v for v in parts if not _is_number(v))
+            raise ValueError(f"{path}: line {no}: {bad!r} is not a number") from None
+    if not np.isfinite(out).all():
+        k = int(np.flatnonzero(~np.isfinite(out).all(axis=1))[0])
+        raise ValueError(f"{path}: line {rows[k][0]}: a value that is not finite")
+    return out
+
+
+def _is_number(text: str) -> bool:
+    try:
+        float(text)
+        return True
+    except ValueError:
+        return False
 
 
 def read_segment_starts(path: str | Path, segment_names: Sequence[str], n_frames: int,

@@ -125,6 +125,7 @@ def read_c3d(path: str | Path, units: str = "mm") -> C3DFile:
             analog_labels = tuple(s.strip() for s in reader.analog_labels) \
                 if reader.analog_used else ()
             rate, analog_rate = float(reader.point_rate), float(reader.analog_rate or 0.0)
+            declared = int(reader.frame_count)
     except FileNotFoundError:
         raise ValueError(f"{path}: missing") from None
     except Exception as exc:  # noqa: BLE001  (a corrupt file: the package's parser raises
@@ -133,8 +134,11 @@ def read_c3d(path: str | Path, units: str = "mm") -> C3DFile:
                          f"{' '.join(str(exc).split())[:100]})") from None
     if not frames:
         raise ValueError(f"{path}: no frames")
-    if not rate > 0:
-        raise ValueError(f"{path}: point rate {rate} is not positive")
+    if len(frames) != declared:  # the package only warns of a file cut short
+        raise ValueError(f"{path}: {len(frames)} frames read, its header says {declared} "
+                         "(the file is cut short or damaged)")
+    if not (np.isfinite(rate) and 0 < rate <= 100_000):
+        raise ValueError(f"{path}: point rate {rate} is not a frame rate (0-100000 Hz)")
     if units not in _UNITS_MM:
         raise ValueError(f"{path}: POINT:UNITS {units!r} is not one of mm, cm, m, in")
     points = np.stack(frames)

@@ -47,10 +47,28 @@ def table_recordings(path: str | Path, max_gap: int = 30,
     missing = [c for c in need if c not in t.columns]
     if missing:
         raise ValueError(f"{path}: missing columns {missing}")
+    if t.empty:
+        raise ValueError(f"{path}: a header and no rows")
     for c in "wxyz":
         if not pd.api.types.is_numeric_dtype(t[c]):
             bad = t.loc[pd.to_numeric(t[c], errors="coerce").isna() & t[c].notna(), c]
             raise ValueError(f"{path}: column {c!r} holds non-numbers, e.g. {bad.iloc[0]!r}")
+    for col in ("frame",):
+        frame = pd.to_numeric(t[col], errors="coerce")
+        if frame.isna().any() or not (frame == frame.round()).all():
+            row = int(np.flatnonzero(frame.isna() | (frame != frame.round()))[0])
+            raise ValueError(f"{path}: row {row + 2}: frame {t[col].iloc[row]!r} is not a "
+                             "whole number")
+    blank = t["recording"].isna() | t["joint"].isna() | t["subject"].isna()
+    if blank.any():
+        raise ValueError(f"{path}: row {int(np.flatnonzero(blank)[0]) + 2}: a blank "
+                         "recording, subject or joint")
+    dup = t.duplicated(["recording", "frame", "joint"], keep="first")
+    if dup.any():
+        row = int(np.flatnonzero(dup)[0])
+        r = t.iloc[row]
+        raise ValueError(f"{path}: row {row + 2} repeats recording {r.recording!r} frame "
+                         f"{r.frame} joint {r.joint!r}")
     joint_names = tuple(dict.fromkeys(t["joint"].astype(str)))
     out = []
     for rid, g in t.groupby("recording", sort=True):
