@@ -1,7 +1,9 @@
 # wooedtw: the Weight-Optimized Open-End DTW benchmark study.
 # Per motor action: data (and, where segments come from a signal, its figure) -> folds -> per fold: reference, variance and CMA-ES weights,
 # scores of the six methods -> aggregate, latency, figures; `snakemake --report` wraps up.
-from snakemake.utils import min_version, validate
+from snakemake.utils import min_version
+
+from wooedtw.study.config import validate_schema
 
 min_version("8.0")
 
@@ -10,7 +12,7 @@ min_version("8.0")
 configfile: f"{workflow.basedir}/config/config.yaml"
 
 
-validate(config, "workflow/schemas/config.schema.yaml")
+validate_schema(config, f"{workflow.basedir}/workflow/schemas/config.schema.yaml")  # one line
 
 
 report: "workflow/report/workflow.rst"

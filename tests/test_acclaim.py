@@ -319,3 +319,15 @@ def test_a_malformed_asf_line_is_named(tmp_path, old, new, message):
     (tmp_path / "m.asf").write_text(ASF.replace(old, new, 1))
     with pytest.raises(ValueError, match=r"m.asf: line \d+: " + message):
         read_asf(tmp_path / "m.asf")
+
+
+def test_one_skeleton_for_several_peoples_files_keeps_them_apart(tmp_path):
+    """One ASF in a folder of two people's AMC files: each file's subject is its own
+    name's (before, every file became the ASF's subject: two people merged)."""
+    (tmp_path / "shared.asf").write_text(ASF)
+    (tmp_path / "ann_walk.amc").write_text(_raise("r"))
+    (tmp_path / "ben_walk.amc").write_text(_raise("l"))
+    assert [t.subject for t in reader("asf-amc").takes(tmp_path)] == ["ann", "ben"]
+    ds = read_acclaim_folder(tmp_path, "raise", list("abcde"), SegmentSignal(
+        markers=("rtibia",), axis="y", direction="rise", side="either"))
+    assert ds.subjects == ["ann", "ben"]

@@ -54,6 +54,9 @@ def _coerce(key: str, value, hint):
             value = int(value)
         if isinstance(value, bool) or not isinstance(value, int):
             raise ValueError(f"{key}: expected a whole number, got {value!r}")
+        if abs(value) > 2**53:  # a count of frames, seeds, iterations: never this large
+            raise ValueError(f"{key}: out of range, got a number of {len(str(abs(value)))} "
+                             "digits")
         return value
     if hint is float:
         if isinstance(value, bool) or not isinstance(value, int | float):

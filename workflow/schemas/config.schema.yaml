@@ -107,6 +107,7 @@ properties:
           default: [preparation, going down, is down, going up, wrap-up]
         frame_rate:
           type: number
+          maximum: 100000
           minimum: 0
           description: "Frames per second where the files say none, or to use instead of theirs (0 - the file's, or the format's usual one: ui-prmd 100, Kinect 30, asf-amc 120; table needs one)."
           default: 0
@@ -117,6 +118,7 @@ properties:
           default: YXZ
         max_gap:
           type: integer
+          maximum: 100000
           minimum: 0
           description: Longest run of missing frames that is interpolated.
           default: 30
@@ -134,7 +136,7 @@ properties:
             component: {type: string, enum: [Y, X, Z], description: "Which angle of the segment's (Y, X, Z) triple. Default Y."}
             direction: {type: string, enum: [drop, rise, auto], description: How the signal leaves rest; auto - the direction in which the median recording moves further (one for the whole data set). Default auto, drop for the pelvis preset.}
             side: {type: string, enum: [fixed, either], description: either - per recording, whichever of the signal and its left/right mirror moves further (movements done with either limb). Default fixed.}
-            min_range: {type: number, minimum: 0, description: Smallest excursion from rest that counts as movement, in the signal's units; below it a recording is refused. Default 30 mm for markers, 10 degrees for angles.}
+            min_range: {type: number, maximum: 1000000, minimum: 0, description: Smallest excursion from rest that counts as movement, in the signal's units; below it a recording is refused. Default 30 mm for markers, 10 degrees for angles.}
         min_share:
           type: number
           exclusiveMinimum: 0
@@ -181,17 +183,18 @@ properties:
               additionalProperties: false
               description: Each joint's turning over the last lag_s seconds, its angle times gain.
               properties:
-                lag_s: {type: number, exclusiveMinimum: 0, default: 0.1, description: Seconds over which a joint's turning is measured.}
-                gain: {type: number, exclusiveMinimum: 0, default: 4.0, description: Factor on the turning angle (its weight against the pose).}
+                lag_s: {type: number, maximum: 10, exclusiveMinimum: 0, default: 0.1, description: Seconds over which a joint's turning is measured.}
+                gain: {type: number, maximum: 1000, exclusiveMinimum: 0, default: 4.0, description: Factor on the turning angle (its weight against the pose).}
                 joints: {type: array, items: {type: string}, description: Joints that get a turning pseudo-joint (default - all).}
         exercise:
           type: integer
+          maximum: 8
           minimum: 1
           description: The exercise of a physio-imu source (1-8).
           default: 1
         subjects:
           type: array
-          items: {type: integer, minimum: 1}
+          items: {type: integer, maximum: 1000, minimum: 1}
           description: Subjects of a physio-imu source (default - all five).
           default: []
         representation:
@@ -216,8 +219,8 @@ properties:
           properties:
             leave: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.1, description: Share of the excursion that ends the first segment (leaving rest) and starts the last (back at rest).}
             bottom: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.9, description: Share of the excursion that starts and ends the middle segment (at the extreme).}
-            baseline_s: {type: number, exclusiveMinimum: 0, default: 0.3, description: Seconds at the start whose median is the rest value.}
-            smooth_frames: {type: integer, minimum: 1, default: 5, description: Moving-average window of the signal.}
+            baseline_s: {type: number, maximum: 60, exclusiveMinimum: 0, default: 0.3, description: Seconds at the start whose median is the rest value.}
+            smooth_frames: {type: integer, maximum: 1000, minimum: 1, default: 5, description: Moving-average window of the signal.}
   continuous:
     type: object
     additionalProperties: false
@@ -340,15 +343,15 @@ properties:
           seed: {type: integer, default: 1, description: which repetitions make a personal reference; the classifier's seed}
           feedback_sample: {type: integer, default: 6, description: incorrect test repetitions per action in the feedback plot}
           c_grid: {type: array, items: {type: number}, default: [0.01, 0.1, 1.0], description: 'logistic regressions'' C, by grouped CV on training'}
-      animate: {type: integer, minimum: 0, default: 2, description: "GIFs per action (results/<name>/animations/) of the feedback-check sample: the recording beside its reference under OE-DTW and WOOE-DTW, deviating joints in red; 0 - none."}
+      animate: {type: integer, maximum: 100, minimum: 0, default: 2, description: "GIFs per action (results/<name>/animations/) of the feedback-check sample: the recording beside its reference under OE-DTW and WOOE-DTW, deviating joints in red; 0 - none."}
   folds:
     type: object
     additionalProperties: false
     description: Subject-grouped k-fold split.
     default: {n: 5, seed: 1}
     properties:
-      n: {type: integer, minimum: 2, default: 5, description: Number of folds.}
-      seed: {type: integer, minimum: 1, default: 1, description: Seed of the subject shuffle.}
+      n: {type: integer, maximum: 100, minimum: 2, default: 5, description: Number of folds.}
+      seed: {type: integer, maximum: 2147483647, minimum: 1, default: 1, description: Seed of the subject shuffle.}
   ablation:
     type: boolean
     description: Score the whole ablation grid (weights uniform / variance / CMA-ES optimised for each recursion x recursion plain / diagonal penalty / path-length weighting / symmetric2, and WOOE-DTW with the open end by D / (n + j)) instead of the paper's six methods; adds CMA-ES runs for three more recursions.
@@ -366,23 +369,23 @@ properties:
         default: {lag_s: 0.1, gain: 4.0}
         description: The turning pseudo-joints (wooedtw.data.features.with_turning).
         properties:
-          lag_s: {type: number, exclusiveMinimum: 0, default: 0.1, description: Seconds over which a joint's turning is measured.}
-          gain: {type: number, exclusiveMinimum: 0, default: 4.0, description: Factor on the turning angle (its weight against the pose).}
+          lag_s: {type: number, maximum: 10, exclusiveMinimum: 0, default: 0.1, description: Seconds over which a joint's turning is measured.}
+          gain: {type: number, maximum: 1000, exclusiveMinimum: 0, default: 4.0, description: Factor on the turning angle (its weight against the pose).}
       pca:
         type: object
         additionalProperties: false
         default: {components: 8}
         description: The PCA pose (wooedtw.data.features.PosePCA), fit per fold on the training recordings.
         properties:
-          components: {type: integer, minimum: 1, default: 8, description: Principal components kept.}
+          components: {type: integer, maximum: 1000, minimum: 1, default: 8, description: Principal components kept.}
       band:
         type: object
         additionalProperties: false
         default: {speed: 1.5, width: 0.05}
         description: The online band (wooedtw.Band) - tempo ratio allowed either way and slack as a share of the reference; the typical length is the fold's median training length.
         properties:
-          speed: {type: number, minimum: 1, default: 1.5, description: Largest tempo ratio allowed either way.}
-          width: {type: number, minimum: 0, default: 0.05, description: Slack around the band as a share of the reference's frames.}
+          speed: {type: number, maximum: 100, minimum: 1, default: 1.5, description: Largest tempo ratio allowed either way.}
+          width: {type: number, maximum: 10, minimum: 0, default: 0.05, description: Slack around the band as a share of the reference's frames.}
   reference:
     type: string
     description: Reference per fold - 'medoid' (smallest summed offline-DTW cost to the other training recordings), 'medoid-normalised' (each pair's cost divided by its path length, so short recordings are not favoured) or a recording id.
@@ -417,18 +420,18 @@ properties:
         minItems: 1
         description: Fractions of the input observed.
         default: [0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.45, 0.5, 0.55, 0.6, 0.65, 0.7, 0.75, 0.8, 0.85, 0.9, 0.95, 1.0]
-      diagonal_weight: {type: number, exclusiveMinimum: 0, default: 2.0, description: Diagonal penalty of oe-diagonal (Dixon uses 2).}
+      diagonal_weight: {type: number, maximum: 1000, exclusiveMinimum: 0, default: 2.0, description: Diagonal penalty of oe-diagonal (Dixon uses 2).}
   latency:
     type: object
     additionalProperties: false
     description: Per-frame latency measurement.
     default: {}
     properties:
-      fold: {type: integer, minimum: 0, default: 0, description: Fold whose reference and test recordings are timed.}
-      repeats: {type: integer, minimum: 1, default: 3, description: Repeats over the test recordings.}
+      fold: {type: integer, maximum: 100, minimum: 0, default: 0, description: Fold whose reference and test recordings are timed.}
+      repeats: {type: integer, maximum: 1000, minimum: 1, default: 3, description: Repeats over the test recordings.}
       reference_lengths:
         type: array
-        items: {type: integer, minimum: 2}
+        items: {type: integer, maximum: 100000, minimum: 2}
         description: Reference lengths of the update-vs-length curve.
         default: [100, 200, 400, 600, 800, 1000]
   figures:
@@ -438,4 +441,4 @@ properties:
     default: {}
     properties:
       example_fraction: {type: number, exclusiveMinimum: 0, maximum: 1, default: 1.0, description: Fraction observed in the example alignment (Fig. 3).}
-      segment_sample: {type: integer, minimum: 1, default: 12, description: Recordings drawn in the segment-signal figure (actions whose segments come from a signal).}
+      segment_sample: {type: integer, maximum: 1000, minimum: 1, default: 12, description: Recordings drawn in the segment-signal figure (actions whose segments come from a signal).}

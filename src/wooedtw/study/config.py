@@ -9,6 +9,7 @@ wooedtw.study.config`` prints it; ``tests/test_config.py`` checks the schema fil
 
 from __future__ import annotations
 
+import re
 from collections.abc import Mapping
 
 from ..data.imu import ImuRepresentation
@@ -28,6 +29,27 @@ SECTIONS = {
     "assessment.settings": AssessmentConfig,
     "cma": CMAConfig,
 }
+
+
+def validate_schema(config: dict, schema) -> None:
+    """Snakemake's `validate` (which also fills in the defaults), with a failure as one
+    line naming the key path, not the schema's whole text."""
+    from snakemake.exceptions import WorkflowError
+    from snakemake.utils import validate
+
+    try:
+        validate(config, schema)
+    except WorkflowError as exc:
+        err = next((a for a in (*exc.args, exc.__context__, exc.__cause__)
+                    if hasattr(a, "absolute_path")), None)
+        if err is None:
+            raise
+        where = ".".join(str(k) for k in err.absolute_path) or "the config"
+        text = re.sub(r"\d{21,}", lambda m: f"<a number of {len(m.group())} digits>",
+                      " ".join(str(err.message).split()))
+        if len(text) > 200:
+            text = text[:200] + " ..."
+        raise ValueError(f"{where}: {text}") from None
 
 
 def check_config(config: Mapping) -> None:

@@ -313,6 +313,13 @@ def _skeleton_for(amc: Path, folder: Path) -> Path:
                      f"{place}; name the skeleton with the asf-amc option skeleton)")
 
 
+def _asf_subject(asf: Path, amc: Path) -> str:
+    """The subject an ASF names for an AMC: the skeleton's name where the AMC's starts
+    with it (CMU: 86.asf, 86_01.amc); else "" (one ASF for several people's files must
+    not make them one subject: the AMC's own name says who)."""
+    return asf.stem if amc.stem.startswith(asf.stem) else ""
+
+
 def read_acclaim_folder(folder: str | Path, action: str, segment_names: Sequence[str],
                         signal: SegmentSignal, *, joints: Sequence[str] = (),
                         frame_rate: float = 120.0,
@@ -353,7 +360,8 @@ def read_acclaim_folder(folder: str | Path, action: str, segment_names: Sequence
         values = [s.extract(np.zeros((len(q), 0, 3)), pos, (), sk.names) for s in sides]
         rid = path.relative_to(folder).with_suffix("").as_posix().replace("/", "_")
         held = np.zeros(q.shape[:2], dtype=bool)
-        read.append((rid, asf.stem, path, path, q, values, held, None))
+        read.append((rid, _asf_subject(asf, path) or subject_of(
+            SourceFile(path, path.name), ReadOptions()), path, path, q, values, held, None))
         if progress is not None:
             progress(count, len(files))
     recs, excluded, direction = segment_read(read, signal, sides, frame_rate, rule,
@@ -412,7 +420,7 @@ class AcclaimReader(Reader):
         q = q[:, [sk.names.index(n) for n in names]]
         if names[0] == "root" and own.heading == "free":
             q[:, 0] = without_heading(q[:, 0], "y")
-        subject = subject_of(f, opts, asf.stem)
+        subject = subject_of(f, opts, _asf_subject(asf, f.path))
         return Take(take_id(subject, f.relative), subject, q,
                     frame_rate_of(f, opts, None, self.usual_rate), names, (), str(f.path),
                     stated_reflection("acclaim", names), True, pos, sk.names)

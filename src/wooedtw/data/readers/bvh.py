@@ -42,13 +42,19 @@ def read_bvh(path: str | Path, joint_map: dict[str, str] | None = None,
         names = doc.get_joints_names()
         n = doc.nframes
         frame_time = doc.frame_time
+        channels = {j: doc.joint_channels(j) for j in names}
+        starts = {j: doc.get_joint_channels_index(j) for j in names}
     except FileNotFoundError:
         raise ValueError(f"{path}: missing") from None
-    except (LookupError, ValueError, IndexError, AttributeError) as exc:
-        raise ValueError(f"{path}: not a readable BVH file ({exc})") from None
+    except UnicodeDecodeError as exc:
+        raise ValueError(f"{path}: not text (byte {exc.start})") from None
+    except Exception as exc:  # noqa: BLE001  (the bvh package's parser raises anything
+        # from StopIteration on an empty file to IndexError on a cut hierarchy)
+        raise ValueError(f"{path}: not a readable BVH file ({type(exc).__name__}: "
+                         f"{' '.join(str(exc).split())[:80]})") from None
     if n == 0 or not (np.isfinite(frame_time) and 1e-6 <= frame_time <= 10):
         raise ValueError(f"{path}: no frames or no frame time (Frame Time: {frame_time})")
-    motion = _motion(path, text, doc, n, sum(len(doc.joint_channels(j)) for j in names))
+    motion = _motion(path, text, doc, n, sum(len(c) for c in channels.values()))
     mapping = joint_map or {}
     new_names = [mapping.get(nm, nm) for nm in names]
     order = list(range(len(names))) if joints is None else []
@@ -60,12 +66,15 @@ def read_bvh(path: str | Path, joint_map: dict[str, str] | None = None,
     out = np.empty((n, len(order), 4))
     for k, idx in enumerate(order):
         name = names[idx]
-        channels = doc.joint_channels(name)
-        rot = [c for c in channels if c.lower().endswith("rotation")]
+        chans = channels[name]
+        rot = [c for c in chans if c.lower().endswith("rotation")]
         if len(rot) != 3:
             raise ValueError(f"{path}: joint {name!r} has rotation channels {rot}, need 3")
         seq = "".join(c[0].upper() for c in rot)
-        cols = [doc.get_joint_channels_index(name) + channels.index(c) for c in rot]
+        if sorted(seq) != ["X", "Y", "Z"]:
+            raise ValueError(f"{path}: joint {name!r} has rotation channels {rot}, need "
+                             "Xrotation, Yrotation and Zrotation")
+        cols = [starts[name] + chans.index(c) for c in rot]
         out[:, k] = euler_to_wxyz(motion[:, cols], seq)
     at = order.index(0) if 0 in order else None
     if at is not None and root != "room":

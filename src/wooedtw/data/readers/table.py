@@ -40,7 +40,7 @@ def table_recordings(path: str | Path, max_gap: int = 30,
         raise ValueError(f"{path}: reading Parquet needs pyarrow (pip install "
                          "'wooedtw[parquet]')") from None
     except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
-        raise ValueError(f"{path}: unreadable table ({exc})") from None
+        raise ValueError(f"{path}: unreadable table ({' '.join(str(exc).split())})") from None
     need = ["recording", "subject", "frame", "joint", "w", "x", "y", "z"]
     if segment_names is not None and "segment" not in t.columns:
         need.append("segment")
