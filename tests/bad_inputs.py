@@ -7,10 +7,11 @@ command line (``wooedtw`` arguments) and optionally the standard input bytes. Ex
 every case: exit code 2 and one line on stderr that starts with ``error:`` and names the
 file, line or argument (`Case.names`).
 
-Run as a script, it prints the table for the wooedtw found on ``sys.path`` (point
-PYTHONPATH at another checkout's ``src`` for the "before" column)::
+Run as a script, it prints the table for the wooedtw found on ``sys.path`` (``--code
+OTHER/src`` runs the commands with another checkout's, on inputs made with this one: the
+"before" column)::
 
-    python tests/bad_inputs.py /tmp/bad-work [--only NAME ...]
+    python tests/bad_inputs.py /tmp/bad-work [--only NAME ...] [--code ../old/src]
 """
 
 from __future__ import annotations
@@ -330,13 +331,158 @@ CASES: list[Case] = [
     Case("monitor-format-no-input", "monitor --format without a recording to replay",
          lambda w: (["monitor", str(w / "t.json"), "--format", "imu-table"], None),
          "--format: name the recording"),
+    # issue 32: every reader refuses what it cannot read, every number checked
+    Case("ingest-c3d-cut", "a C3D file cut to 84 % of its bytes",
+         lambda w: (["ingest", "--format", "c3d", str(_c3d_cut(w)), str(w / "ds-c3d-cut")],
+                    None), "frames read, its header says 200"),
+    Case("reference-no-such-fold", "wooedtw reference --fold 5 of a study with folds 0, 1",
+         lambda w: (["reference", *_study(w), "--fold", "5", str(w / "ref5.json")], None),
+         "--fold: 5 is not a fold (folds 0, 1)"),
+    Case("weights-no-such-fold", "wooedtw weights --fold 9",
+         lambda w: (["weights", *_study(w), "--fold", "9", str(w / "w9.json"), "--method",
+                     "variance"], None), "--fold: 9 is not a fold"),
+    Case("amc-extra-values", "an AMC bone line with more values than the bone's dofs",
+         lambda w: (["info", str(_acclaim_with(w, "extra", "ltibia 0 99 99")), "--moves",
+                     "--format", "asf-amc"], None), "ltibia has 3 values"),
+    Case("amc-nan", "an AMC value that is NaN",
+         lambda w: (["info", str(_acclaim_with(w, "nan", "ltibia nan")), "--moves",
+                     "--format", "asf-amc"], None), "'nan' is not 1 finite number"),
+    Case("asf-length-unit-0", "an ASF whose length unit is 0",
+         lambda w: (["info", str(_acclaim_with(w, "len0", asf=("length 0.45", "length 0"))),
+                     "--moves", "--format", "asf-amc"], None), "length unit 0 is not positive"),
+    Case("asf-angle-no-value", "an ASF 'angle' line with no value",
+         lambda w: (["info", str(_acclaim_with(w, "angle", asf=("angle deg", "angle"))),
+                     "--moves", "--format", "asf-amc"], None), "'angle' has no value"),
+    Case("asf-dof-r", "an ASF bone with degree of freedom 'r'",
+         lambda w: (["info", str(_acclaim_with(w, "dof", asf=("dof rx\n", "dof r\n"))),
+                     "--moves", "--format", "asf-amc"], None), "degrees of freedom 'r'"),
+    Case("asf-axis-xyq", "an ASF axis order XYQ",
+         lambda w: (["info", str(_acclaim_with(w, "xyq", asf=("0 0 0  XYZ", "0 0 0  XYQ"))),
+                     "--moves", "--format", "asf-amc"], None), "'XYQ' is not a permutation"),
+    Case("stream-true", "a stream line with true for a quaternion component",
+         lambda w: _monitor_line(w, json.dumps([[True, 0, 0, 0]] * 19).encode(), strict=True),
+         "holds true, not a number"),
+    Case("stream-string-number", 'a stream line with "1" for a quaternion component',
+         lambda w: _monitor_line(w, json.dumps([["1", 0, 0, 0]] * 19).encode(), strict=True),
+         'holds "1", not a number'),
+    Case("stream-underscore-number", "a CSV stream line with 1_0 (Python reads it as 10)",
+         lambda w: _monitor_line(w, b"1_0," + b",".join([b"0"] * 75), strict=True),
+         "'1_0' is not a number"),
+    Case("stream-bom-inside", "a byte-order mark at the start of a stream's fourth line",
+         lambda w: _monitor_line(w, b"\xef\xbb\xbf" + _frames(w, 1)[0].encode(),
+                                 strict=True), "byte-order mark (U+FEFF)"),
+    Case("set-401-digits", "monitor --set settle_s=<a 401-digit integer>",
+         lambda w: (["monitor", str(w / "t.json"), "--set", "settle_s=1" + "0" * 400],
+                    b""), "--set.settle_s: must be finite, got a number of 401 digits"),
+    Case("templates-frame-rate-401-digits", "a templates file's frame_rate of 401 digits",
+         lambda w: (["monitor", str(_templates_with(w, "fr401", lambda t: t.update(
+             frame_rate=int("1" + "0" * 400))))], b""), "frame_rate must be a finite number"),
+    Case("templates-turning-ab", 'a templates file with turning: "ab"',
+         lambda w: (["monitor", str(_templates_with(w, "turnab", lambda t: t.update(
+             turning="ab")))], b""), "turning must be a list of numbers"),
+    Case("templates-flag-string", 'a templates file with path_weighting: "false"',
+         lambda w: (["monitor", str(_templates_with(w, "pwstr", lambda t: t.update(
+             path_weighting="false")))], b""), "path_weighting must be true or false"),
+    Case("templates-zero-weights", "a templates file whose weights are all zero",
+         lambda w: (["monitor", str(_templates_with(w, "w0", lambda t: t.update(
+             weights=[0.0] * 19)))], b""), "weights are all zero"),
+    Case("templates-segments-backwards", "a templates file whose segments run backwards",
+         lambda w: (["monitor", str(_templates_with(w, "segback", lambda t: t.update(
+             segments=t["segments"][::-1])))], b""), "segments run backwards"),
+    Case("aggregate-not-scores", "wooedtw aggregate on a folds table",
+         lambda w: (["aggregate", str(w / "results" / "squat" / "folds.csv"),
+                     str(w / "agg.csv")], None), "not a score table of 'wooedtw score'"),
+    Case("table-header-only", "a quaternion table with a header and no rows",
+         lambda w: (["ingest", "--format", "table", str(_file(
+             w, "tab/h.csv", b"recording,subject,frame,joint,w,x,y,z,segment\n") / "h.csv"),
+                     str(w / "ds-h"), "--frame-rate", "100"], None), "a header and no rows"),
+    Case("table-repeated-row", "a quaternion table with a row twice",
+         lambda w: (["ingest", "--format", "table", str(_file(
+             w, "tab/d.csv", b"recording,subject,frame,joint,w,x,y,z,segment\n"
+             b"r,s,0,j,1,0,0,0,a\nr,s,0,j,1,0,0,0,a\nr,s,1,j,1,0,0,0,b\n") / "d.csv"),
+                     str(w / "ds-d"), "--frame-rate", "100", "--segments", "a", "b"], None),
+         "row 3 repeats recording 'r' frame 0"),
+    Case("bvh-cut", "a BVH file cut short (5 frames fewer than Frames: says)",
+         lambda w: (["info", str(_bvh(w, "cut", lambda t: t[:-5])), "--moves", "--format",
+                     "bvh"], None), "15 frames of motion, its header says Frames: 20"),
+    Case("bvh-word", "a word among a BVH file's numbers",
+         lambda w: (["info", str(_bvh(w, "word", lambda t: t[:-1] + [t[-1].replace(
+             "0.000000", "abc", 1)])), "--moves", "--format", "bvh"], None),
+         "'abc' is not a number"),
+    Case("bvh-extra", "a BVH motion line with two values too many",
+         lambda w: (["info", str(_bvh(w, "extra", lambda t: t[:-1] + [t[-1] + " 1 2"])),
+                     "--moves", "--format", "bvh"], None), "14 values, its joints have 12"),
+    Case("synth-empty-out", "wooedtw synth ''", lambda w: (["synth", ""], None),
+         "no name to write to"),
+    Case("frame-rate-tiny", "--frame-rate 1e-300",
+         lambda w: (["ingest", "--format", "asf-amc", str(_acclaim_with(w, "fr", "")),
+                     str(w / "o"), "--frame-rate", "1e-300"], None),
+         "--frame-rate: must be 0.1 to 100000"),
+    Case("max-gap-negative", "--max-gap -1",
+         lambda w: (["ingest", "--format", "asf-amc", str(_acclaim_with(w, "mg", "")),
+                     str(w / "o"), "--max-gap", "-1"], None), "--max-gap: must be in [0, "),
+    Case("imu-empty-cell", "one empty accelerometer cell (a missing sample)",
+         lambda w: _imu_ingest(w, "start,end,label\n0,60,raise\n", blank=True),
+         "1 executions", expect="reported"),
 ]
 
 
-def _imu_ingest(work: Path, table: str) -> Command:
-    """An IMU table of 120 samples at 25 Hz and the annotation table `table`."""
+def _c3d_cut(work: Path) -> Path:
+    """A folder with one C3D file of 200 frames cut to 84 % of its bytes."""
+    sys.path.insert(0, str(Path(__file__).parent))
+    from test_c3d import _leg_raise, _write
+
+    folder = work / "c3d-cut"
+    folder.mkdir(parents=True, exist_ok=True)
+    pts, an = _leg_raise(left=False)
+    _write(folder / "s1_trial.c3d", pts, an)
+    data = (folder / "s1_trial.c3d").read_bytes()
+    (folder / "s1_trial.c3d").write_bytes(data[: int(len(data) * 0.84)])
+    return folder
+
+
+def _study(work: Path) -> list[str]:
+    res = work / "results" / "squat"
+    return [str(res / "dataset"), str(res / "folds.csv")]
+
+
+def _acclaim_with(work: Path, name: str, line: str = "", asf: tuple[str, str] | None = None
+                  ) -> Path:
+    """A folder with a CMU-style skeleton (one change `asf`) and a short AMC of it, with
+    `line` added to its second frame."""
+    sys.path.insert(0, str(Path(__file__).parent))
+    from test_acclaim import ASF, _raise
+
+    folder = work / f"acclaim-{name}"
+    folder.mkdir(parents=True, exist_ok=True)
+    (folder / "13.asf").write_text(ASF.replace(*asf) if asf else ASF)
+    lines = _raise("r", n=20).splitlines()
+    at = lines.index("2") + 1
+    if line:
+        lines.insert(at, line)
+    (folder / "13_01.amc").write_text("\n".join(lines) + "\n")
+    return folder
+
+
+def _bvh(work: Path, name: str, change) -> Path:
+    """A folder with one BVH file of 20 frames, its lines changed by `change`."""
+    sys.path.insert(0, str(Path(__file__).parent))
+    from test_data import _write_bvh
+
+    folder = work / f"bvh-{name}"
+    folder.mkdir(parents=True, exist_ok=True)
+    _write_bvh(folder / "p1_take.bvh", np.zeros((20, 3, 3)))
+    text = (folder / "p1_take.bvh").read_text().splitlines()
+    (folder / "p1_take.bvh").write_text("\n".join(change(text)) + "\n")
+    return folder
+
+
+def _imu_ingest(work: Path, table: str, blank: bool = False) -> Command:
+    """An IMU table of 120 samples at 25 Hz (with `blank`, one empty accelerometer cell)
+    and the annotation table `table`."""
     rec = "time," + ",".join(f"w_{t}_{a}" for t in ("acc", "gyr") for a in "xyz") + "\n"
-    rec += "".join(f"{k / 25:.2f},0,0,9.8,0,0,0\n" for k in range(120))
+    rec += "".join(f"{k / 25:.2f},{'' if blank and k == 30 else 0},0,9.8,0,0,0\n"
+                   for k in range(120))
     folder = _file(work, "imu/rec.csv", rec.encode())
     ann = _file(work, "imu/ann.csv", table.encode()) / "ann.csv"
     return (["ingest", "--format", "imu-table", str(folder / "rec.csv"),
@@ -458,6 +604,9 @@ def main(argv: list[str]) -> int:
     p.add_argument("--timeout", type=float, default=60)
     p.add_argument("--templates-v1", action="store_true",
                    help="rewrite the templates file as version 1 (for an older wooedtw)")
+    p.add_argument("--code", type=Path, default=None,
+                   help="run the commands with the wooedtw of this src folder (the inputs "
+                        "are made with this checkout's): the before column")
     args = p.parse_args(argv)
     work = build_work(args.work.resolve())
     if args.templates_v1:
@@ -467,6 +616,8 @@ def main(argv: list[str]) -> int:
         doc["version"] = 1
         (work / "t.json").write_text(json.dumps(doc))
     env = dict(os.environ)
+    if args.code is not None:
+        env["PYTHONPATH"] = str(args.code.resolve())
     print("| case | what | outcome | |")
     print("|---|---|---|---|")
     for case in CASES:

@@ -291,3 +291,44 @@ def test_direction_auto_is_reported(tmp_path):
     sig = replace(SegmentSignal.preset("pelvis"), direction="auto")
     read_uiprmd(root, UIPRMDOptions(signal=sig), report=said.append)
     assert any("direction auto chose drops" in s for s in said), said
+
+
+def test_a_rules_internal_error_is_one_line_with_the_traceback_in_its_log(tmp_path, capsys):
+    """A bug inside a rule's stage: one line on the console naming the rule, the error
+    and where it broke; the whole traceback in the rule's log; exit code 1 (bad input:
+    the one line, exit 2)."""
+    from wooedtw.study.stages import log_to
+
+    log = tmp_path / "logs" / "x.log"
+    with pytest.raises(SystemExit) as ended:
+        with log_to(log, "score"):
+            {}["missing key"]  # noqa: B018  (the bug)
+    assert ended.value.code == 1
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("error: internal error in rule score (KeyError")
+    assert "test_bad_input.py:" in err[0] and str(log) in err[0]
+    text = log.read_text()
+    assert "Traceback (most recent call last)" in text and "missing key" in text
+    with pytest.raises(SystemExit) as ended:
+        with log_to(log, "score"):
+            raise ValueError("a.csv: row 3: not a number")
+    assert ended.value.code == 2
+    assert capsys.readouterr().err.strip() == "error: a.csv: row 3: not a number"
+
+
+def test_ctrl_c_in_a_commands_first_second_is_one_line(tmp_path):
+    """`import wooedtw` loads no numba: Ctrl-C while a command still imports its kernels
+    is 'interrupted', exit 130, no traceback."""
+    import signal
+    import subprocess
+    import time
+
+    proc = subprocess.Popen([sys.executable, "-m", "wooedtw", "bench", "--quick"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, cwd=tmp_path,
+                            preexec_fn=bad_inputs.hear_ctrl_c)
+    time.sleep(0.4)  # inside the command: numba and the kernels are being loaded
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=120)
+    lines = [x for x in err.decode().splitlines() if x.strip()]
+    assert proc.returncode == 130 and lines[-1] == "interrupted", err.decode()[-500:]
+    assert not any("Traceback" in x for x in lines)

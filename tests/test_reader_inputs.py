@@ -3,6 +3,7 @@ files of each format give either a whole reading or one ValueError naming the fi
 another exception; a file that declares its length (C3D's header, BVH's Frames:) is refused
 when cut, never read short."""
 
+import os
 import sys
 from pathlib import Path
 
@@ -18,7 +19,8 @@ from test_data import _write_bvh  # noqa: E402
 
 from wooedtw.data.readers import ReadOptions, reader  # noqa: E402
 
-FAST = settings(max_examples=int(__import__("os").environ.get("READER_EXAMPLES", 40)), deadline=None,
+#: examples per test (READER_EXAMPLES=400 with HYPOTHESIS_PROFILE=explore hunts deeper)
+FAST = settings(max_examples=int(os.environ.get("READER_EXAMPLES", 40)), deadline=None,
                 suppress_health_check=[HealthCheck.function_scoped_fixture])
 
 
