@@ -141,10 +141,15 @@ class TemplateSet:
         except ValueError as exc:
             raise ValueError(f"{path}: {exc}") from None
         grid = doc.get("onset_grid")
+        if grid is not None and (not isinstance(grid, list) or not all(
+                isinstance(g, int | float) and not isinstance(g, bool) for g in grid)):
+            raise ValueError(f"{path}: onset_grid: expected a list of numbers")
         try:
             grid = None if grid is None else tuple(float(g) for g in grid)
-        except (TypeError, ValueError):
-            raise ValueError(f"{path}: onset_grid: expected a list of numbers") from None
+        except OverflowError:
+            raise ValueError(f"{path}: onset_grid: a number beyond a float") from None
+        if grid is not None and not all(0 < g < 10 for g in grid):
+            raise ValueError(f"{path}: onset_grid: factors must be in (0, 10)")
         made = doc.get("made_from") or {}
         return cls(tuple(templates), clf, assessors, cfg, grid,
                    made if isinstance(made, dict) else {})
