@@ -35,7 +35,8 @@ def take_id(subject: str, relative: str | Path) -> str:
     where the name already starts with it; characters other than letters, digits, '.',
     '_' and '-' become '_' (the id names files)."""
     stem = Path(relative).with_suffix("").as_posix().replace("/", "_")
-    while Path(stem).suffix.lower() in (".txt", ".csv", ".c3d", ".amc", ".bvh"):
+    while Path(stem).suffix.lower() in (".txt", ".csv", ".c3d", ".amc", ".bvh", ".npy",
+                                        ".npz", ".jsonl", ".ndjson", ".xz", ".gz"):
         stem = Path(stem).with_suffix("").as_posix()  # rec.csv.gz: rec
     stem = _UNSAFE.sub("_", stem).strip("_") or "take"
     subject = _UNSAFE.sub("_", str(subject)).strip("_")

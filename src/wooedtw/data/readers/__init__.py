@@ -9,6 +9,7 @@
 | ``table`` | a long table of quaternions | `table` |
 | ``imu-table`` | inertial units as a table | `imu_table` |
 | ``physio-imu`` | the Physical Therapy Exercises Dataset's layout | `physio_imu` |
+| ``landmarks`` | camera pose landmarks (MediaPipe's 33) | `landmarks` |
 
 Each takes a file, a folder or a manifest of many recordings, the common options
 (`ReadOptions`: frame rate, units, subject, joints, gaps) the same way and its own
@@ -34,6 +35,7 @@ from .base import DatasetSpec, Reader, ReadOptions, SourceFile, source_files
 from .bvh import BvhReader
 from .c3d import C3DReader
 from .imu_table import ImuTableReader
+from .landmarks import LandmarksReader
 from .physio_imu import PhysioReader
 from .table import TableReader
 from .uiprmd import UIPRMDReader
@@ -44,7 +46,7 @@ __all__ = ["READERS", "DatasetSpec", "ReadOptions", "Reader", "SourceFile", "for
 #: every reader, by its name
 READERS: dict[str, Reader] = {r.name: r for r in (
     UIPRMDReader(), C3DReader(), AcclaimReader(), BvhReader(), TableReader(),
-    ImuTableReader(), PhysioReader())}
+    ImuTableReader(), PhysioReader(), LandmarksReader())}
 
 
 def option_classes() -> list[type]:

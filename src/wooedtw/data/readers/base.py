@@ -156,6 +156,15 @@ def source_files(source, suffixes: tuple[str, ...], what: str) -> list[SourceFil
     return [SourceFile(source, source.name)]
 
 
+def unique(take: Take, f: SourceFile, seen: dict) -> Take:
+    """`take`, its id noted in `seen`; ValueError where another file gave the same id."""
+    if take.id in seen:
+        raise ValueError(f"{f.path}: its recording id {take.id!r} is that of "
+                         f"{seen[take.id]} too (name the subjects, or files apart)")
+    seen[take.id] = f.path
+    return take
+
+
 def subject_of(f: SourceFile, opts: ReadOptions, own: str = "") -> str:
     """A file's subject (the rule of the module docstring); `own` is what the format says."""
     if opts.subject:
@@ -249,11 +258,7 @@ class Reader:
             t = self.take(f, opts, own)
             if opts.joints and not self.selects_joints:
                 t = t.selected(opts.joints)
-            if t.id in seen:
-                raise ValueError(f"{f.path}: its recording id {t.id!r} is that of "
-                                 f"{seen[t.id]} too (name the subjects, or files apart)")
-            seen[t.id] = f.path
-            out.append(t)
+            out.append(unique(t, f, seen))
             if progress is not None:
                 progress(count, len(files))
         return out
