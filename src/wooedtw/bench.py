@@ -286,6 +286,51 @@ def bench_imu_monitor(templates=24, m=150, units=5, repeats=3, seed=5):
              _monitor_per_frame(Monitor(tm), stream, repeats))]
 
 
+def bench_counter(m=75, actions=9, per_action=(1, 3), reps=20, repeats=3, seed=6):
+    """`live.counter.RepetitionCounter` per frame on camera pose: 13 landmark positions
+    (2-D vector channels), templates of `m` frames (2.5 s at 30 fps), one and three per
+    action of nine actions loaded at once, on a stream of repetitions back to back."""
+    from .data.channels import lift
+    from .data.landmarks import LandmarkOptions
+    from .live.counter import cycle_template
+
+    rng = np.random.default_rng(seed)
+    chans = LandmarkOptions().channels()
+    k = len(chans)
+
+    def repetition(n):
+        t = np.linspace(0, 2 * np.pi, n)[:, None, None]
+        base = rng.uniform(-0.5, 0.5, (1, k, 3))
+        amp = rng.normal(0, 0.15, (1, k, 3))
+        x = base + amp * np.sin(t)
+        x[..., 2] = 0.0
+        return lift(x, 1.0)
+
+    rows = []
+    for n in per_action:
+        tm = [cycle_template(repetition(int(m * rng.uniform(0.8, 1.25))), f"a{i // n}",
+                             chans, 30.0) for i in range(actions * n)]
+        stream = np.concatenate([tm[0].reference for _ in range(reps)])
+        rows.append((f"counter per frame, {actions * n} landmark templates ({actions} "
+                     f"actions x {n}) of about {m} frames, {k} channels",
+                     _monitor_per_frame(_Resettable(tm), stream, repeats)))
+    return rows
+
+
+class _Resettable:
+    """A counter as the monitors' timing loop wants it (push, reset)."""
+
+    def __init__(self, templates):
+        from .live.counter import RepetitionCounter
+
+        self.templates = templates
+        self.reset = lambda: setattr(self, "counter", RepetitionCounter(templates))
+        self.reset()
+
+    def push(self, frame):
+        return self.counter.push(frame)
+
+
 def bench_fastdtw(n=600, radii=(1, 10), repeats=3, seed=4):
     """FastDTW (Salvador and Chan 2007; the `fastdtw` package, a dev dependency) against
     the exact offline kernel on one realistic pair, and its cost error. Not a method of
@@ -343,10 +388,12 @@ def run(quick: bool = False) -> list[tuple[str, float]]:
         rows += bench_online(m=200, n=200, repeats=2) + bench_batch(pairs=2, n=150, repeats=1)
         rows += bench_monitor(m=100, reps=3, repeats=1)
         rows += bench_imu_monitor(templates=6, m=60, repeats=1)
+        rows += bench_counter(reps=3, per_action=(1,), repeats=1)
         rows += bench_extensions(m=200, n=200, repeats=1)
     else:
         rows += bench_online() + bench_extensions() + bench_batch() + bench_monitor()
         rows += bench_imu_monitor()
+        rows += bench_counter()
         rows += bench_fastdtw()
     return rows
 

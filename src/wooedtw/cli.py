@@ -29,7 +29,7 @@ def _kv(text: str) -> tuple[str, object]:
 
 #: the formats of `wooedtw.data.readers.READERS` (named here so that `--help` loads none
 #: of them; tests/test_readers.py keeps the two lists equal)
-FORMATS = ("ui-prmd", "c3d", "asf-amc", "bvh", "table", "imu-table", "physio-imu")
+FORMATS = ("ui-prmd", "c3d", "asf-amc", "bvh", "table", "imu-table", "physio-imu", "landmarks")
 
 
 def _reading_args(sp) -> None:
@@ -327,6 +327,10 @@ def _parser() -> argparse.ArgumentParser:
     mo.add_argument("--format", choices=FORMATS, default=None,
                     help="the input is a recording of this format (replayed frame by "
                          "frame), not JSON lines")
+    mo.add_argument("--count", action="store_true",
+                    help="count repetitions done back to back (the repetition counter, "
+                         "wooedtw.live.counter; --set takes its settings) instead of "
+                         "finding them between rests")
     _reading_args(mo)
 
     lv = sub.add_parser("live", help="the live-sessions study on a finished study's results")
@@ -809,10 +813,19 @@ def _monitor(args) -> int:
     from .live.templates import TemplateSet
 
     settings = dict(args.settings)
-    for key in ("classifier", "end"):
-        if getattr(args, key):
-            settings[key] = getattr(args, key)
-    mon = TemplateSet.load(args.templates).monitor(settings, "--set")
+    if args.count:
+        from .live.counter import CounterConfig, CountingMonitor
+
+        for key in ("classifier", "end"):
+            if getattr(args, key):
+                raise ValueError(f"--{key}: not a setting of the counter (--count)")
+        mon = CountingMonitor(TemplateSet.load(args.templates).templates,
+                              CounterConfig.from_dict(settings, "--set"))
+    else:
+        for key in ("classifier", "end"):
+            if getattr(args, key):
+                settings[key] = getattr(args, key)
+        mon = TemplateSet.load(args.templates).monitor(settings, "--set")
     if args.format is not None:
         return _monitor_recording(args, mon)
     if args.input is None:  # bytes, so that a line that is not UTF-8 is one bad frame

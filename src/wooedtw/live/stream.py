@@ -17,10 +17,17 @@ measured, by name, next to the rotations: ``{"frame": [...], "vectors": {"root":
 z]}}``, where "frame" then holds the rotation channels only (in order) and every vector
 channel's raw 3 values are lifted by its scale; a vector channel left out of "vectors" (or
 null) is a missing joint. Without "vectors", a line holds all K channels as 4-vectors.
+
+Templates of camera pose landmarks (`wooedtw.data.landmarks`) take what a pose estimator
+writes per frame: a JSON list of the 33 MediaPipe landmarks ``[x, y, z]`` (or with a
+visibility), or ``{"landmarks": ...}`` (that list, or name -> point); ``null``, ``[]`` or
+``{"landmarks": null}`` when nobody is in view (a missing frame). Each frame is normalised
+and turned into the templates' channels as the ``landmarks`` reader does.
 """
 
 from __future__ import annotations
 
+import functools
 import json
 import math
 import re
@@ -30,6 +37,8 @@ import numpy as np
 
 from .._checks import MIN_NORM
 from ..data.channels import Channel, lift
+from ..data.landmarks import channel_values, is_landmark_channels
+from ..data.readers.landmarks import landmark_line
 
 
 class StreamError(ValueError):
@@ -111,6 +120,20 @@ def _with_vectors(doc: dict, channels, lineno: int) -> np.ndarray:
     return out
 
 
+@functools.lru_cache(maxsize=16)
+def _landmark_channels(channels: tuple) -> bool:
+    return len(channels) > 0 and is_landmark_channels(channels)
+
+
+def _landmarks(doc, channels, lineno: int) -> np.ndarray:
+    """The K x 4 values of a line of camera pose landmarks (templates of landmark
+    channels): nobody in view is a frame of missing channels."""
+    points = landmark_line(doc, f"line {lineno}")
+    if points is None:
+        return np.full((len(channels), 4), np.nan)
+    return channel_values(points[None], channels)[0]
+
+
 def parse_frame(line: str | bytes, n_joints: int, lineno: int,
                 channels: tuple[Channel, ...] = ()) -> np.ndarray:
     """One input line (text or bytes) as a (K, 4) frame; ValueError says what is wrong
@@ -131,6 +154,9 @@ def parse_frame(line: str | bytes, n_joints: int, lineno: int,
             raise ValueError(f"line {lineno}: not valid JSON ({exc.msg})") from None
         except RecursionError:
             raise ValueError(f"line {lineno}: JSON nested too deeply") from None
+        if _landmark_channels(channels) and (isinstance(doc, list) or (
+                isinstance(doc, dict) and "landmarks" in doc)):
+            return _landmarks(doc, channels, lineno)
         if isinstance(doc, dict) and "vectors" in doc:
             if len(channels) != n_joints:
                 raise ValueError(f"line {lineno}: vectors by name need the templates' "

@@ -1,0 +1,426 @@
+"""`RepetitionCounter`: count repetitions that follow each other back to back, live.
+
+The `Monitor` finds a repetition as a departure from rest and back; a person doing
+squats, push-ups or jumping jacks without a pause between them never returns to a rest
+the monitor could measure, and its yardstick (the cost of standing still) means nothing
+there. The counter instead reads the stream as a chain: repetition after repetition of
+the templates of one action, with a "something else" state (the filler) before, between
+and after them. One left-to-right dynamic-programming pass over every template frame
+(`wooedtw.live._cycle`) keeps, for every state, the cheapest way the stream so far could
+have reached it; each frame moves every path by exactly one step, so paths compare by
+their summed cost without normalising.
+
+- A template frame is held or advanced by 1 to `CounterConfig.max_tempo` frames per
+  stream frame (a repetition from as slow as the stream lets it to `max_tempo` times
+  faster than the template).
+- The first frame of a template is entered from the filler or from the last frame of any
+  template of the same action (the next repetition at once); leaving a last frame counts
+  one repetition.
+- The filler costs `CounterConfig.filler` times the templates' **motion energy** per frame
+  (their frames' mean cost against their own mean pose): what a stream costs that holds
+  any pose of the movement without moving through it. A repetition is counted only
+  where following the template is cheaper than that.
+
+Counts and intervals are those of the cheapest path and may be revised as the stream goes
+on (a repetition is only sure once the next has begun); `finish` gives the final ones.
+Several actions' templates run side by side, each action its own chain; the action is the
+one whose chain fits best against its own filler.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..data.rotations import fill_missing
+from ..settings import Settings
+from . import _cycle
+from .template import Template
+
+WEIGHT_RULES = ("movement", "template", "uniform")
+
+
+@dataclass(frozen=True)
+class CounterConfig(Settings):
+    """Settings of the repetition counter (the config section ``counter``).
+
+    Attributes
+    ----------
+    filler : float
+        Cost per frame of "no repetition", in units of the templates' motion energy (the
+        mean cost of their frames against their own mean pose). Lower counts fewer
+        repetitions, higher forces more (measured on RepCount-A, docs/camera-pose.md).
+    max_tempo : int
+        Template frames a stream frame may advance: a repetition may be up to this many
+        times faster than its template (any slower one is followed).
+    end_share : float
+        At the end of the stream, a repetition in progress counts if it has passed this
+        share of its template, and has lasted at most `max_slow` times the template (a
+        pose of the movement held still, then hurried through at the end, is none).
+    max_slow : float
+        See `end_share`.
+    min_travel : float
+        A repetition counts only where the stream moved over it at least this share of the
+        way the action's templates move (summed frame-to-frame distances): holding a pose
+        of the movement is no repetition, however cheap.
+    weights : {'movement', 'template', 'uniform'}
+        Channel weights: 'movement' (the default) each channel's largest departure in the
+        template from the template's mean pose, scaled to mean 1 with a floor of 2 % of
+        the largest (channels that carry the repetition count, not those that jitter);
+        'template' the templates' own weights; 'uniform' all 1.
+    """
+
+    section = "counter"
+    filler: float = 2.5
+    max_tempo: int = 3
+    end_share: float = 0.8
+    max_slow: float = 3.0
+    min_travel: float = 0.3
+    weights: str = "movement"
+
+    def check(self) -> None:
+        if not 0 < self.filler <= 1000:
+            raise ValueError(f"filler: must be in (0, 1000], got {self.filler}")
+        if not 1 <= self.max_tempo <= 16:
+            raise ValueError(f"max_tempo: a whole number from 1 to 16, got {self.max_tempo}")
+        if not 0 <= self.end_share <= 1:
+            raise ValueError(f"end_share: must be in [0, 1], got {self.end_share}")
+        if not 1 <= self.max_slow <= 100:
+            raise ValueError(f"max_slow: must be in [1, 100], got {self.max_slow}")
+        if not 0 <= self.min_travel <= 10:
+            raise ValueError(f"min_travel: must be in [0, 10], got {self.min_travel}")
+        if self.weights not in WEIGHT_RULES:
+            raise ValueError(f"weights: one of {', '.join(WEIGHT_RULES)}, got "
+                             f"{self.weights!r}")
+
+
+@dataclass(frozen=True)
+class CountUpdate:
+    """What the counter says after one frame.
+
+    Attributes
+    ----------
+    t : int
+        Frame index (0 = the first pushed).
+    action : str
+        The action that fits best so far.
+    count : int
+        Repetitions of `action` completed on its best path so far (may be revised).
+    phase : float or None
+        Progress through the repetition under way on that path (0 first template frame,
+        1 last), None between repetitions (the filler).
+    missing : bool
+        The frame had no usable channel (it changed no cost).
+    """
+
+    t: int
+    action: str
+    count: int
+    phase: float | None
+    missing: bool
+
+
+@dataclass(frozen=True)
+class CountResult:
+    """The counts at the end of a stream.
+
+    Attributes
+    ----------
+    action : str
+        The action whose chain fits best (`scores` lowest).
+    counts : dict of str -> int
+        Per action, the repetitions on its best path.
+    intervals : dict of str -> list of (int, int)
+        Per action, each counted repetition's first and last frame (inclusive, 0 = the
+        first pushed frame).
+    scores : dict of str -> float
+        Per action, the cost of its best path over what the filler alone would cost
+        (1: nothing fits better than "no repetition"; lower fits better).
+    n_frames : int
+    """
+
+    action: str
+    counts: dict
+    intervals: dict
+    scores: dict
+    n_frames: int = field(default=0)
+
+    @property
+    def count(self) -> int:
+        """The count of `action`."""
+        return self.counts[self.action]
+
+
+def movement_weights(ref: np.ndarray) -> np.ndarray:
+    """Per channel of frames (m, K, 4) its largest cost against the frames' mean pose,
+    scaled to mean 1, none under 2 % of the largest (`CounterConfig.weights`)."""
+    dev = _departure(ref)
+    w = dev.max(axis=0)
+    if not w.max() > 0:
+        return np.ones(ref.shape[1])
+    w = np.maximum(w, 0.02 * w.max())
+    return w / w.mean()
+
+
+def _departure(ref: np.ndarray) -> np.ndarray:
+    """Cost (m, K) of each frame's channels against the frames' mean pose."""
+    mean = ref.mean(axis=0)
+    mean /= np.maximum(np.linalg.norm(mean, axis=-1, keepdims=True), 1e-12)
+    return 1.0 - np.abs(np.einsum("mkc,kc->mk", ref, mean))
+
+
+def travel(frames: np.ndarray) -> float:
+    """How far frames (m, K, 4) move: the summed chordal distances of consecutive frames
+    (square root of their summed local costs), as the counter measures a stream."""
+    dots = np.abs(np.einsum("mkc,mkc->mk", frames[1:], frames[:-1]))
+    return float(np.sqrt(np.maximum(1.0 - dots, 0.0).sum(axis=1)).sum())
+
+
+def motion_energy(ref: np.ndarray, weights: np.ndarray) -> float:
+    """Mean weighted cost of frames (m, K, 4) against their own mean pose."""
+    return float((_departure(ref) * weights).sum(axis=1).mean())
+
+
+class RepetitionCounter:
+    """Count the repetitions of one or several actions in a stream, frame by frame.
+
+    Parameters
+    ----------
+    templates : sequence of Template
+        One or more per action (all of the same channels); a template with ``mirror``
+        also counts its mirrored execution. Frames are compared as the templates are
+        (`Template.compared`; landmark and other vector channels as they are).
+    config : CounterConfig, optional
+
+    Examples
+    --------
+    >>> counter = RepetitionCounter(templates)          # doctest: +SKIP
+    >>> for frame in stream:                            # doctest: +SKIP
+    ...     update = counter.push(frame)                # (K, 4), NaN where missing
+    >>> result = counter.finish()                       # doctest: +SKIP
+    >>> result.action, result.count, result.intervals[result.action]  # doctest: +SKIP
+    """
+
+    def __init__(self, templates: Sequence[Template], config: CounterConfig | None = None):
+        self._cycle = _cycle
+        self.config = cfg = config or CounterConfig()
+        templates = list(templates)
+        if not templates:
+            raise ValueError("templates: none given")
+        joints = templates[0].joint_names
+        for t in templates[1:]:
+            if t.joint_names != joints:
+                raise ValueError(f"templates: {t.action!r} has other channels than "
+                                 f"{templates[0].action!r}")
+        self.actions = tuple(dict.fromkeys(t.action for t in templates))
+        self.templates = templates
+        refs, wts, lengths, groups, energy, path = [], [], [], [], [], []
+        for t in templates:
+            for _, ref, _rest, w in t.variants():
+                if cfg.weights == "movement":
+                    w = movement_weights(ref)
+                elif cfg.weights == "uniform":
+                    w = np.ones(len(joints))
+                else:
+                    w = np.asarray(w, dtype=np.float64) / np.mean(w)
+                refs.append(ref)
+                wts.append(np.tile(w, (len(ref), 1)))
+                lengths.append(len(ref))
+                groups.append(self.actions.index(t.action))
+                energy.append(motion_energy(ref, w))
+                path.append(travel(ref))
+        self._rest = templates[0].rest
+        self._relative = templates[0].rest_relative
+        self.lengths = np.array(lengths, dtype=np.int64)
+        self.travel = np.array(path)
+        self.group_of = np.array(groups, dtype=np.int64)
+        n_groups = len(self.actions)
+        # the filler of an action: its templates' typical motion energy
+        of = np.array(groups)
+        self.energy = np.array([np.median(np.array(energy)[of == k]) for k in range(n_groups)])
+        self.energy = np.maximum(self.energy, 1e-6)
+        self.fill = cfg.filler * self.energy
+        self.group_travel = np.array([np.median(np.array(path)[of == k])
+                                      for k in range(n_groups)])
+        self.refs = np.ascontiguousarray(np.concatenate(refs).transpose(1, 2, 0))
+        self.wts = np.ascontiguousarray(np.concatenate(wts).T)
+        self.wsum = self.wts.sum(axis=0)
+        self.tmpl_of = np.repeat(np.arange(len(lengths)), lengths).astype(np.int64)
+        self.j_of = np.concatenate([np.arange(m) for m in lengths]).astype(np.int64)
+        ends = np.cumsum(lengths)
+        self.first_of = (ends - self.lengths).astype(np.int64)
+        self.last_of = (ends - 1).astype(np.int64)
+        n_st = int(ends[-1])
+        self._k = len(joints)
+        self.d = np.full(n_st, np.inf)
+        self.cnt = np.zeros(n_st, np.int64)
+        self.st = np.zeros(n_st, np.int64)
+        self.nd = np.full(n_st, -1, np.int64)
+        self.fd = np.zeros(n_groups)
+        self.fcnt = np.zeros(n_groups, np.int64)
+        self.fnd = np.full(n_groups, -1, np.int64)
+        self._scratch = (np.zeros(n_st), np.zeros(n_st), np.zeros(n_st, np.int64),
+                         np.zeros(n_st, np.int64), np.zeros(n_st, np.int64),
+                         np.zeros(len(lengths), np.int64))
+        self._nodes = [np.zeros(1024, np.int64) for _ in range(3)]
+        self.n_nodes = 0
+        self.t = 0
+        self.n_seen = 0
+        self._seen = np.zeros(self._k, dtype=np.bool_)
+        self._prev = np.zeros((self._k, 4))
+        self._moved = np.zeros(1)
+        self._path = 0.0
+        #: how far the stream has moved up to each frame (`_cycle.count_step`)
+        self.travelled = []
+        self._best = (np.zeros(n_groups, np.int64), np.zeros(n_groups),
+                      np.zeros(n_groups, np.int64))
+
+    def _grow(self) -> None:
+        if self.n_nodes + 2 * len(self.lengths) + 2 <= len(self._nodes[0]):
+            return
+        grown = []
+        for a in self._nodes:
+            b = np.zeros(2 * len(a), np.int64)
+            b[:len(a)] = a
+            grown.append(b)
+        self._nodes = grown
+
+    def push(self, frame: np.ndarray) -> CountUpdate:
+        """Take one frame (K, 4) of the templates' channels (a NaN or zero-length channel
+        is missing); return what the counter says now."""
+        f = np.asarray(frame, dtype=np.float64)
+        if f.shape != (self._k, 4):
+            raise ValueError(f"frame: expected shape ({self._k}, 4), got {f.shape}")
+        if self._relative:
+            f = self.templates[0].compared(self._rest, f)
+        self._grow()
+        seen = self._seen
+        ne, ns, npar = self._nodes
+        self.n_nodes = self._cycle.count_step(
+            f, seen, self._prev, self._moved, self.t, self.refs, self.wts, self.wsum, self.tmpl_of,
+            self.j_of, self.first_of, self.last_of, self.group_of, self.fill,
+            self.config.max_tempo, self.d, self.cnt, self.st, self.nd, self.fd, self.fcnt,
+            self.fnd, ne, ns, npar, self.n_nodes, *self._scratch)
+        missing = not seen.any()
+        self._path += self._moved[0]
+        self.travelled.append(self._path)
+        self.t += 1
+        self.n_seen += not missing
+        state, cost, count = self._best
+        self._cycle.groups_best(self.d, self.cnt, self.fd, self.fcnt, self.tmpl_of,
+                                self.group_of, state, cost, count)
+        g = int(np.argmin(cost / self.fill))
+        s = int(state[g])
+        phase = None if s < 0 else float(self.j_of[s] / max(1, self.lengths[self.tmpl_of[s]]
+                                                           - 1))
+        return CountUpdate(self.t - 1, self.actions[g], int(count[g]), phase, missing)
+
+    def result(self, action: str) -> tuple[int, list[tuple[int, int]], float]:
+        """(count, intervals, score) of `action`'s best path so far, a repetition in
+        progress counted once past `CounterConfig.end_share` of its template."""
+        if self.t == 0:
+            return 0, [], 1.0
+        g = self.actions.index(action)
+        best, node, extra = self.fd[g], self.fnd[g], None
+        for k in np.flatnonzero(self.group_of == g):
+            lo = self.first_of[k] + int(self.config.end_share * (self.lengths[k] - 1))
+            longest = self.config.max_slow * self.lengths[k]
+            for s in range(lo, self.last_of[k] + 1):
+                if self.d[s] < best and self.t - self.st[s] <= longest:
+                    best, node, extra = self.d[s], self.nd[s], (int(self.st[s]), self.t - 1)
+        ne, ns, npar = self._nodes
+        reps = [] if extra is None else [extra]
+        while node >= 0:
+            reps.append((int(ns[node]), int(ne[node])))
+            node = npar[node]
+        reps = [r for r in reps[::-1] if self._moved_enough(r, g)]
+        return len(reps), reps, float(best / (self.fill[g] * max(1, self.n_seen)))
+
+    def _moved_enough(self, rep: tuple[int, int], g: int) -> bool:
+        """Whether the stream moved over a repetition at least `CounterConfig.min_travel`
+        of the way its action's templates move (a pose of the movement held still and a
+        hurried end is no repetition)."""
+        s, e = rep
+        start = self.travelled[s] if s < len(self.travelled) else self._path
+        moved = self.travelled[min(e, len(self.travelled) - 1)] - start
+        return moved >= self.config.min_travel * self.group_travel[g]
+
+    def finish(self) -> CountResult:
+        """The counts, intervals and scores at the end of the stream."""
+        counts, intervals, scores = {}, {}, {}
+        for a in self.actions:
+            counts[a], intervals[a], scores[a] = self.result(a)
+        action = min(self.actions, key=scores.get)
+        return CountResult(action, counts, intervals, scores, self.t)
+
+
+def cycle_template(frames: np.ndarray, action: str, channels: Sequence,
+                   frame_rate: float, reference_id: str = "",
+                   rest_relative: bool = False) -> Template:
+    """A counter's template from one repetition's frames (m, K, 4) of vector channels
+    (landmarks, inertial triads): missing frames filled from their neighbours, one
+    segment, uniform weights (the counter weighs by `CounterConfig.weights`)."""
+    f, _ = fill_missing(np.asarray(frames, dtype=np.float64), 10**6)
+    names = tuple(c.name for c in channels)
+    if not np.isfinite(f).all() or len(f) < 2:
+        raise ValueError(f"template {reference_id or action!r}: fewer than two frames with "
+                         "the channels measured")
+    return Template(action, f, np.zeros(len(f), dtype=np.int64), ("repetition",), names,
+                    np.ones(len(names)), float(frame_rate), reference_id,
+                    rest_relative=rest_relative, channels=tuple(channels))
+
+
+@dataclass(frozen=True)
+class _Line:
+    """One output line of `CountingMonitor` (`as_dict`), with the repetition it counted."""
+
+    fields: dict
+    event: _Line | None = None
+
+    def as_dict(self) -> dict:
+        return dict(self.fields)
+
+
+class CountingMonitor:
+    """`RepetitionCounter` behind the interface of the stream runner (``wooedtw monitor
+    --count``): per frame a line ``{"t", "action", "count", "phase", "missing"}``, a line
+    ``{"event": "repetition", "action", "count", "start", "end"}`` each time the best
+    path's count rises, and at the end of input ``{"event": "counts", ...}`` with every
+    action's count, intervals and score (`CountResult`)."""
+
+    def __init__(self, templates: Sequence[Template], config: CounterConfig | None = None):
+        self.templates = list(templates)
+        self.config = config
+        self.joint_names = self.templates[0].joint_names
+        self.n_joints = len(self.joint_names)
+        self.channels = self.templates[0].channel_list()
+        self.reset()
+
+    def reset(self) -> None:
+        self.counter = RepetitionCounter(self.templates, self.config)
+        self._shown = (None, 0)
+
+    def push(self, frame: np.ndarray) -> _Line:
+        u = self.counter.push(frame)
+        line = {"t": u.t, "action": u.action, "count": u.count,
+                "phase": None if u.phase is None else round(u.phase, 4),
+                "missing": u.missing}
+        event = None
+        if u.count > 0 and (u.action, u.count) != self._shown and (
+                u.action != self._shown[0] or u.count > self._shown[1]):
+            _, reps, _ = self.counter.result(u.action)
+            done = [r for r in reps if r[1] < u.t] or reps
+            event = _Line({"event": "repetition", "action": u.action, "count": u.count,
+                           "start": done[-1][0], "end": done[-1][1]})
+        self._shown = (u.action, u.count)
+        return _Line(line, event)
+
+    def finish(self) -> _Line:
+        r = self.counter.finish()
+        return _Line({"event": "counts", "action": r.action, "count": r.count,
+                      "counts": r.counts,
+                      "intervals": {a: [list(x) for x in v] for a, v in r.intervals.items()},
+                      "scores": {a: round(s, 4) for a, s in r.scores.items()},
+                      "frames": r.n_frames})
