@@ -28,6 +28,7 @@ include: "workflow/rules/live.smk"
 include: "workflow/rules/assess.smk"
 include: "workflow/rules/continuous.smk"
 include: "workflow/rules/recordings.smk"
+include: "workflow/rules/counting.smk"
 
 
 rule all:
@@ -41,4 +42,5 @@ rule all:
         [f"results/{ASSESSED}/summary.csv"] if ASSESS else [],
         [f"results/{CONTINUOUS_NAME}/summary.csv"] if CONTINUOUS else [],
         [f"results/{RECORDINGS_NAME}/summary.csv"] if RECORDINGS else [],
+        [f"results/{COUNTING_NAME}/summary.csv"] if COUNTING else [],
         ([f"results/{ASSESSED}/animations"] if ASSESS and config["assessment"]["animate"] else []),

@@ -71,8 +71,13 @@ if CONTINUOUS and not CONTINUOUS_ACTIONS:
     raise ValueError("continuous.enabled: needs physio-imu actions")
 RECORDINGS = config["recordings"]["enabled"]
 RECORDINGS_NAME = config["recordings"]["name"]
-if not ACTIONS and not RECORDINGS:
-    raise ValueError("actions: none, and the recordings study is not enabled: nothing to run")
+COUNTING = config["counting"]["enabled"]
+COUNTING_NAME = config["counting"]["name"]
+if not ACTIONS and not RECORDINGS and not COUNTING:
+    raise ValueError(
+        "actions: none, and neither the recordings nor the counting study is enabled: "
+        "nothing to run"
+    )
 ASSESS = config["assessment"]["enabled"]
 ASSESSED = config["assessment"]["name"]
 ASSESS_ACTIONS = config["assessment"]["actions"] or ACTIONS

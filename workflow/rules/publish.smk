@@ -54,3 +54,4 @@ rule publish:
         [f"{PUBLISH}/{ASSESSED}"] if ASSESS else [],
         [f"{PUBLISH}/{CONTINUOUS_NAME}"] if CONTINUOUS else [],
         [f"{PUBLISH}/{RECORDINGS_NAME}"] if RECORDINGS else [],
+        [f"{PUBLISH}/{COUNTING_NAME}"] if COUNTING else [],

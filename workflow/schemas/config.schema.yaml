@@ -243,7 +243,7 @@ properties:
     properties:
       enabled: {type: boolean, default: false, description: Run the recordings study.}
       name: {type: string, pattern: "^[A-Za-z0-9_-]+$", default: recordings, description: "Folder of its results (results/<name>/, published to <publish_dir>/<name>/)."}
-      format: {type: string, enum: [ui-prmd, c3d, asf-amc, bvh, table, imu-table, physio-imu], default: asf-amc, description: "The recordings' format (wooedtw.data.readers)."}
+      format: {type: string, enum: [ui-prmd, c3d, asf-amc, bvh, table, imu-table, physio-imu, landmarks], default: asf-amc, description: "The recordings' format (wooedtw.data.readers)."}
       path: {type: string, default: "", description: "The recordings - a file, a folder (every file of the format below it) or a manifest CSV (path, optional subject and frame_rate)."}
       annotations: {type: string, default: "", description: "An annotation table of the executions (recording, start, end, label, optional type and side; frames or start_s / end_s seconds)."}
       segments: {type: string, default: "", description: "Instead of annotations - a table of labelled segments (bouts of an exercise), split into repetitions by repetition_signals (wooedtw.data.repetitions)."}
@@ -264,6 +264,22 @@ properties:
           weights: {type: string, enum: [consistency, movement, uniform], default: consistency, description: "Joint weights (wooedtw.live.own)."}
           mirror: {type: array, items: {type: string}, default: [], description: Actions also met done with the other limb.}
       monitor: {type: object, default: {}, description: "wooedtw.live.MonitorConfig settings of the study's monitors (default - the monitor's defaults)."}
+  counting:
+    type: object
+    additionalProperties: false
+    description: "The counting study (docs/camera-pose.md) - repetitions counted back to back in camera-pose videos by wooedtw.live.counter, templates from the other fold's videos and from each video's own first repetition, beside a PC1-peaks baseline."
+    default: {}
+    properties:
+      enabled: {type: boolean, default: false, description: Run the counting study.}
+      name: {type: string, pattern: "^[A-Za-z0-9_-]+$", default: counting, description: "Folder of its results (results/<name>/, published to <publish_dir>/<name>/)."}
+      landmarks: {type: string, default: "", description: "The videos' landmarks - a file or folder the landmarks reader takes (.npy, .npz, .npz.xz, .csv, .jsonl)."}
+      annotations: {type: string, default: "", description: "A table with columns video, action, fold (or test_cv_fold), cycle_starts, cycle_ends (frames, space-separated, inclusive)."}
+      frame_rate: {type: number, exclusiveMinimum: 0, maximum: 1000, default: 30.0, description: "The videos' frame rate where the files do not say."}
+      templates_per_action: {type: integer, minimum: 0, maximum: 100, default: 3, description: "Templates per action from the other fold, the most central first repetitions (0 - all)."}
+      filler_grid: {type: array, items: {type: number}, minItems: 1, default: [1.5, 2.0, 2.5, 3.0, 4.0], description: The filler costs tried on the other fold.}
+      iou: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.5, description: Least IoU of a detected and a true repetition to match.}
+      options: {type: object, default: {}, description: "The landmarks reader's options (representation positions or directions, dims, keep, min_visibility)."}
+      counter: {type: object, default: {}, description: "wooedtw.live.counter.CounterConfig settings (filler is chosen from filler_grid)."}
   sessions:
     type: object
     additionalProperties: false

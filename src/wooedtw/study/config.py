@@ -17,7 +17,7 @@ from ..data.segmenting import PhaseRule, SegmentSignal
 from ..data.sessions import SessionConfig
 from ..data.synth import SquatConfig
 from ..live.monitor import MonitorConfig
-from . import recordings
+from . import counting, recordings
 from .assessment import AssessmentConfig
 from .weights import CMAConfig
 
@@ -71,6 +71,8 @@ def check_config(config: Mapping) -> None:
     MonitorConfig.from_dict(config.get("continuous", {}).get("monitor"), "continuous.monitor")
     if (config.get("recordings") or {}).get("enabled"):
         recordings.checked(config["recordings"])
+    if (config.get("counting") or {}).get("enabled"):
+        counting.checked(config["counting"])
     sessions = config.get("sessions", {})
     SessionConfig.from_dict(sessions.get("session"), "sessions.session")
     MonitorConfig.from_dict(sessions.get("monitor"), "sessions.monitor")
