@@ -49,6 +49,7 @@ SLOW_TESTS = (
     "test_noise_is_refused_on_real_recordings",
     "test_workflow_commands_are_valid_dry_runs",
     "test_workflow_checks_the_signal_before_any_job",
+    "test_repcount_study_keeps_its_figures",
 )
 
 
