@@ -3,6 +3,7 @@ files of each format give either a whole reading or one ValueError naming the fi
 another exception; a file that declares its length (C3D's header, BVH's Frames:) is refused
 when cut, never read short."""
 
+import json
 import os
 import sys
 from pathlib import Path
@@ -57,7 +58,22 @@ def _make(root: Path) -> dict:
     q = ["recording,subject,frame,joint,w,x,y,z"]
     q += [f"r1,s1,{k},{j},1,0,0,0" for k in range(20) for j in ("hip", "knee")]
     (root / "q.csv").write_text("\n".join(q) + "\n")
-    return {"c3d": ("a.c3d", (root / "a.c3d").read_bytes()),
+    # camera pose landmarks: a CSV with times and a JSON-lines file, 40 frames each
+    from wooedtw.data.landmarks import MEDIAPIPE
+
+    pts = np.random.default_rng(2).uniform(0, 640, (40, 33, 3))
+    head = ["time"] + [f"{n}_{a}" for n in MEDIAPIPE for a in "xyz"]
+    lines = [",".join(head)] + [",".join([f"{k / 30:.4f}"] + [f"{x:.2f}" for x in p.ravel()])
+                                for k, p in enumerate(pts)]
+    (root / "lm.csv").write_text("\n".join(lines) + "\n")
+    (root / "lm.jsonl").write_text("".join(
+        json.dumps({"time": k / 30, "landmarks": p.round(2).tolist()}) + "\n"
+        for k, p in enumerate(pts)))
+    np.save(root / "lm.npy", pts)
+    return {"landmarks-csv": ("lm.csv", (root / "lm.csv").read_bytes()),
+            "landmarks-jsonl": ("lm.jsonl", (root / "lm.jsonl").read_bytes()),
+            "landmarks-npy": ("lm.npy", (root / "lm.npy").read_bytes()),
+            "c3d": ("a.c3d", (root / "a.c3d").read_bytes()),
             "bvh": ("a.bvh", (root / "a.bvh").read_bytes()),
             "asf-amc": ("13_01.amc", (root / "13_01.amc").read_bytes(), ASF.encode()),
             "imu-table": ("a.csv", (root / "a.csv").read_bytes()),
@@ -73,9 +89,11 @@ def _read(fmt, folder: Path, name: str, data: bytes, skeleton: bytes | None = No
     (folder / name).write_bytes(data)
     if skeleton is not None:
         (folder / "13.asf").write_bytes(skeleton)
-    opts = ReadOptions(frame_rate=25.0) if fmt == "table" else ReadOptions()
+    opts = ReadOptions(frame_rate=25.0) if fmt in ("table", "landmarks-npy") \
+        else ReadOptions()
     try:
-        return reader(fmt).takes(folder, opts)
+        return reader(fmt.split("-")[0] if fmt.startswith("landmarks") else fmt).takes(
+            folder, opts)
     except ValueError as exc:
         msg = str(exc)
         assert "\n" not in msg, msg
@@ -84,7 +102,8 @@ def _read(fmt, folder: Path, name: str, data: bytes, skeleton: bytes | None = No
         return exc
 
 
-FORMATS = ["c3d", "bvh", "asf-amc", "imu-table", "table"]
+FORMATS = ["c3d", "bvh", "asf-amc", "imu-table", "table", "landmarks-csv",
+           "landmarks-jsonl", "landmarks-npy"]
 
 
 @pytest.mark.parametrize("fmt", FORMATS)
@@ -105,7 +124,7 @@ def test_a_cut_file_is_refused_or_read_as_far_as_it_says(originals, tmp_path, fm
     if isinstance(got, ValueError):
         return
     whole = _read(fmt, tmp_path / f"{fmt}-whole", name, data, *rest)
-    if fmt in ("c3d", "bvh"):  # their headers say how long they are: never read short
+    if fmt in ("c3d", "bvh", "landmarks-npy"):  # their headers say how long: never short
         assert got[0].n_frames == whole[0].n_frames, (share, got[0].n_frames)
     else:  # text tables and AMC say no length: a cut at a line ends them there
         assert got[0].n_frames <= whole[0].n_frames

@@ -27,6 +27,8 @@ import io
 import json
 import lzma
 import re
+import tokenize
+import zipfile
 from pathlib import Path
 
 import numpy as np
@@ -36,9 +38,16 @@ from ..landmarks import MEDIAPIPE, LandmarkOptions, channel_values, normalised
 from ..takes import Take, take_id
 from .base import Reader, ReadOptions, SourceFile, frame_rate_of, subject_of, unique
 
+#: what numpy raises on a damaged .npy or .npz (its header is Python literal syntax)
+_NPY_ERRORS = (OSError, ValueError, EOFError, SyntaxError, tokenize.TokenError, MemoryError,
+               OverflowError, zipfile.BadZipFile, lzma.LZMAError)
 _COLUMN = re.compile(r"^(?P<name>[a-z_]+)_(?P<axis>x|y|z|visibility)$")
 #: no landmark coordinate of an image is beyond this (they come in image widths)
 MAX_VALUE = 1e6
+
+
+def _first_line(exc: BaseException) -> str:
+    return (str(exc).strip().splitlines() or [type(exc).__name__])[0]
 
 
 def _checked_points(path, p: np.ndarray, where: str = "") -> np.ndarray:
@@ -64,8 +73,8 @@ def _npz(path: Path):
         else:
             data = path
         return np.load(data, allow_pickle=False)
-    except (OSError, ValueError, EOFError, lzma.LZMAError) as exc:
-        raise ValueError(f"{path}: not a readable .npz ({str(exc).splitlines()[0]})") from None
+    except _NPY_ERRORS as exc:
+        raise ValueError(f"{path}: not a readable .npz ({_first_line(exc)})") from None
 
 
 def read_arrays(path) -> list[tuple[str, np.ndarray, None]]:
@@ -75,10 +84,10 @@ def read_arrays(path) -> list[tuple[str, np.ndarray, None]]:
     if path.name.lower().endswith(".npy"):
         try:
             return [("", _checked_points(path, np.load(path, allow_pickle=False)), None)]
-        except (OSError, ValueError, EOFError) as exc:
+        except _NPY_ERRORS as exc:
             if str(exc).startswith(str(path)):
                 raise
-            raise ValueError(f"{path}: not a readable .npy ({str(exc).splitlines()[0]})") \
+            raise ValueError(f"{path}: not a readable .npy ({_first_line(exc)})") \
                 from None
     z = _npz(path)
     with z:
@@ -89,8 +98,9 @@ def read_arrays(path) -> list[tuple[str, np.ndarray, None]]:
             detected = z["detected"] if "detected" in z.files else None
             offsets = z["offsets"] if "offsets" in z.files else None
             videos = z["videos"] if "videos" in z.files else None
-        except (ValueError, OSError, EOFError) as exc:
-            raise ValueError(f"{path}: an array is unreadable ({exc})") from None
+        except _NPY_ERRORS as exc:
+            raise ValueError(f"{path}: an array is unreadable "
+                             f"({_first_line(exc)})") from None
     lm = np.asarray(lm, dtype=np.float64) if np.issubdtype(np.asarray(lm).dtype, np.number) \
         else np.asarray(lm)
     if detected is not None:
@@ -127,7 +137,7 @@ def read_landmark_table(path) -> tuple[np.ndarray, np.ndarray | None]:
         raise ValueError(f"{path}: missing") from None
     except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError,
             OSError) as exc:
-        raise ValueError(f"{path}: not a table ({str(exc).splitlines()[0]})") from None
+        raise ValueError(f"{path}: not a table ({_first_line(exc)})") from None
     cols: dict[str, dict[str, str]] = {}
     for c in t.columns:
         m = _COLUMN.match(str(c).strip())
