@@ -252,15 +252,13 @@ def _monitor_per_frame(mon, stream, repeats: int) -> float:
     return float(np.median(times))
 
 
-def bench_imu_monitor(templates=24, m=150, units=5, repeats=3, seed=5):
-    """`live.Monitor` per frame with every template of the physiotherapy study loaded: 24
-    templates (8 exercises x 3 execution types) of about `m` frames, each frame 5 inertial
-    units' acc, gyr and mag triads as lifted vector channels, compared as they come (no
-    rest), on a stream of back-to-back executions."""
+def _imu_templates(rng, templates: int, m: int, units: int):
+    """`templates` IMU templates (8 exercises x 3 execution types, as the physiotherapy
+    study loads them) of about `m` frames: `units` inertial units' acc, gyr and mag triads
+    as lifted vector channels, compared as they come (no rest)."""
     from .data.channels import Channel, lift
-    from .live import Monitor, Template
+    from .live import Template
 
-    rng = np.random.default_rng(seed)
     c = 3 * units
     chans = tuple(Channel(f"u{u} {k}", "rate" if k == "gyr" else "vector", s)
                   for u in range(units) for k, s in (("acc", 19.62), ("gyr", 5.0),
@@ -280,10 +278,52 @@ def bench_imu_monitor(templates=24, m=150, units=5, repeats=3, seed=5):
                            tuple(ch.name for ch in chans), np.ones(c), 25.0,
                            rest_relative=False, channels=chans,
                            execution=("correct", "too fast", "low amplitude")[i % 3]))
+    return tm
+
+
+def bench_imu_monitor(templates=24, m=150, units=5, repeats=3, seed=5):
+    """`live.Monitor` per frame with every template of the physiotherapy study loaded: 24
+    templates (8 exercises x 3 execution types) of about `m` frames, each frame 5 inertial
+    units' acc, gyr and mag triads as lifted vector channels, compared as they come (no
+    rest), on a stream of back-to-back executions."""
+    from .live import Monitor
+
+    tm = _imu_templates(np.random.default_rng(seed), templates, m, units)
     stream = np.concatenate([tm[i % templates].reference for i in range(12)])
     return [(f"monitor per frame, {templates} templates of about {m} frames, {units} IMUs "
-             f"x acc/gyr/mag ({c} vector channels)",
+             f"x acc/gyr/mag ({3 * units} vector channels)",
              _monitor_per_frame(Monitor(tm), stream, repeats))]
+
+
+def bench_many_streams(streams=(1, 10, 100), templates=(6, 24), m=150, units=5, frames=100,
+                       seed=8):
+    """One process following many people at once (a clinic's IMU streams): `streams`
+    monitors with the same `templates` IMU templates, each fed its own stream frame by
+    frame in turn; frames per second on one core, and how many 25 Hz streams that is."""
+    from .live import Monitor
+
+    rng = np.random.default_rng(seed)
+    rows = []
+    for n_tm in templates:
+        tm = _imu_templates(rng, n_tm, m, units)
+        base = np.concatenate([tm[i % n_tm].reference for i in range(8)])
+        warm = Monitor(tm)  # every kernel compiled (detection and following) before timing
+        for f in base:
+            warm.push(f)
+        for n in streams:
+            mons = [Monitor(tm) for _ in range(n)]
+            offsets = rng.integers(0, len(base) - frames, n)
+            for mon, o in zip(mons, offsets, strict=True):  # compiled, warm
+                for f in base[o:o + 5]:
+                    mon.push(f)
+            t0 = time.perf_counter()
+            for t in range(frames):
+                for mon, o in zip(mons, offsets, strict=True):
+                    mon.push(base[o + t])
+            per_frame = (time.perf_counter() - t0) / (frames * n)
+            rows.append((f"many streams: {n} monitors x {n_tm} IMU templates, frames per "
+                         "second on one core", 1.0 / per_frame))
+    return rows
 
 
 def bench_counter(m=75, actions=9, per_action=(1, 3), reps=20, repeats=3, seed=6):
@@ -372,6 +412,8 @@ def _fmt(name: str, value: float) -> str:
         return f"{name:<66} {value:>10.3f} %"
     if name.startswith("ratio"):
         return f"{name:<66} {value:>10.0f} x"
+    if "frames per second" in name:
+        return f"{name:<66} {value:>10.0f} /s ({value / 25:.0f} streams at 25 Hz)"
     if name.startswith("machine"):
         return f"{name:<66} {value * 1e-9:>10.2f} GHz"
     if value < 1e-6:
@@ -389,11 +431,13 @@ def run(quick: bool = False) -> list[tuple[str, float]]:
         rows += bench_monitor(m=100, reps=3, repeats=1)
         rows += bench_imu_monitor(templates=6, m=60, repeats=1)
         rows += bench_counter(reps=3, per_action=(1,), repeats=1)
+        rows += bench_many_streams(streams=(2,), templates=(3,), m=40, frames=10)
         rows += bench_extensions(m=200, n=200, repeats=1)
     else:
         rows += bench_online() + bench_extensions() + bench_batch() + bench_monitor()
         rows += bench_imu_monitor()
         rows += bench_counter()
+        rows += bench_many_streams()
         rows += bench_fastdtw()
     return rows
 
