@@ -146,6 +146,20 @@ def _uiprmd_copy(work: Path, name: str, change: Callable[[Path], None] | None = 
     return root
 
 
+def _landmark_file(work: Path, name: str, text: str | None) -> Path:
+    """A landmarks file (`text`, or for None an array of 12 landmarks) in its own folder."""
+    folder = work / f"landmarks-{name.split('.')[0]}"
+    folder.mkdir(exist_ok=True)
+    path = folder / name if not name.endswith(".csv") else work / f"{folder.name}.csv"
+    if text is None:
+        import numpy as np
+
+        np.save(path, np.zeros((10, 12, 3)))
+    else:
+        path.write_text(text)
+    return path
+
+
 def _angle_cell(value: str) -> Callable[[Path], None]:
     def change(path: Path) -> None:
         rows = gzip.decompress(path.read_bytes()).decode().splitlines()
@@ -271,6 +285,23 @@ CASES: list[Case] = [
     Case("animate-fps-negative", "--fps -5",
          lambda w: (["animate", str(w / "results"), "squat", "s01_r01", str(w / "a.gif"),
                      "--fps", "-5"], None), "--fps"),
+    # camera pose landmarks (issue 31)
+    Case("landmarks-npy-shape", "a .npy of 12 landmarks, not MediaPipe's 33",
+         lambda w: (["ingest", "--format", "landmarks", str(_landmark_file(
+             w, "lm12.npy", None)), str(w / "ds-lm"), "--annotations",
+             str(_landmark_file(w, "reps.csv", "recording,start,end,label\nlm12,0,5,x\n"))],
+             None), "lm12.npy"),
+    Case("landmarks-jsonl-line", "a JSON line of 2 landmarks in a landmarks file",
+         lambda w: (["ingest", "--format", "landmarks", str(_landmark_file(
+             w, "lm.jsonl", "[1, 2]\n[1, 2]\n")), str(w / "ds-lmj"), "--annotations",
+             str(_landmark_file(w, "reps.csv", "recording,start,end,label\nlm,0,1,x\n"))],
+             None), "line 1"),
+    Case("count-set-filler", "monitor --count --set filler=-1",
+         lambda w: (["monitor", str(w / "t.json"), str(w / "frames.csv"), "--count",
+                     "--set", "filler=-1"], None), "filler"),
+    Case("count-classifier", "monitor --count --classifier off (not a counter setting)",
+         lambda w: (["monitor", str(w / "t.json"), str(w / "frames.csv"), "--count",
+                     "--classifier", "off"], None), "--classifier"),
     # wooedtw ingest
     Case("ingest-nan-cell", "a NaN angle cell in a UI-PRMD file",
          lambda w: (["ingest", "--format", "ui-prmd", str(_uiprmd_copy(
