@@ -232,6 +232,14 @@ def test_the_anchors_figures_count_as_defined():
     fig = continuous.figures([res])
     assert fig["matched"] == 2 and fig["missed_pct"] == 0
     assert fig["false_alarms"] == 1 and fig["false_alarms_pct_idle_intervals"] == 50.0
+    # (0, 9) is 0.4 s at 25 fps: left out of the >= 1 s figures; (140, 200) is hit
+    assert fig["false_alarms_pct_idle_1s"] == fig["false_alarms_pct_idle_1s_any"] == 100.0
+    graze = continuous.SessionResult("s1", "raise", truth, [*events[:1], E(100, 150),
+                                                             events[2]],
+                                     [(0, 9), (140, 200)], 25.0, 10.0)
+    fig = continuous.figures([graze])  # (100, 150): 11 of its 51 frames in (140, 200)
+    assert fig["false_alarms_pct_idle_1s"] == 0.0
+    assert fig["false_alarms_pct_idle_1s_any"] == 100.0
     assert fig["exercise_type_accuracy_pct"] == 50.0 and fig["f1"] == pytest.approx(0.8)
 
 

@@ -131,22 +131,40 @@ def miss_reasons(results: Sequence[SessionResult]) -> pd.DataFrame:
                                        "reason"])
 
 
+#: idle intervals at least this long count in the ``_1s`` false-alarm figures
+LONG_IDLE_S = 1.0
+
+
 def figures(results: Sequence[SessionResult], known: bool = True) -> dict:
     """The anchor's figures and ours over sessions (`known` False: the sessions'
-    exercise has no template, so every detection is a false alarm)."""
+    exercise has no template, so every detection is a false alarm).
+
+    False alarms per idle interval three ways: ``false_alarms_pct_idle_intervals`` every
+    idle interval, hit where at least half of an unmatched detection lies in it (the
+    figure before 0.6); ``false_alarms_pct_idle_1s`` only idle intervals of at least
+    `LONG_IDLE_S` (a session's tail of a few frames is no interval a person rests in),
+    same rule; ``false_alarms_pct_idle_1s_any`` those, hit by any overlap."""
     n_true = sum(len(r.truth) for r in results)
     n_events = sum(len(r.events) for r in results)
     matched, idle_hit, idle_n, false, idle_frames, count_err = [], 0, 0, 0, 0, []
+    long_n, long_half, long_any = 0, 0, 0
     for r in results:
         m, unmatched = match(r) if known else (pd.DataFrame(), list(range(len(r.events))))
         matched.append(m)
         false += len(unmatched)
         idle_n += len(r.idle)
         idle_frames += sum(b - a + 1 for a, b in r.idle)
-        for a, b in r.idle:  # an idle interval with an unmatched detection mostly in it
-            if any(min(r.events[i].last, b) - max(r.events[i].first, a) + 1
-                   > 0.5 * (r.events[i].last - r.events[i].first + 1) for i in unmatched):
-                idle_hit += 1
+        for a, b in r.idle:
+            inside = [min(r.events[i].last, b) - max(r.events[i].first, a) + 1
+                      for i in unmatched]
+            # an idle interval with an unmatched detection mostly in it
+            half = any(o > 0.5 * (r.events[i].last - r.events[i].first + 1)
+                       for o, i in zip(inside, unmatched, strict=True))
+            idle_hit += half
+            if (b - a + 1) / r.frame_rate >= LONG_IDLE_S:  # not a session's short tail
+                long_n += 1
+                long_half += half
+                long_any += any(o > 0 for o in inside)
         count_err.append(abs(len(r.events) - len(r.truth)))
     m = pd.concat(matched, ignore_index=True) if any(len(x) for x in matched) else \
         pd.DataFrame(columns=["exercise", "execution", "detected_action",
@@ -157,6 +175,8 @@ def figures(results: Sequence[SessionResult], known: bool = True) -> dict:
            "matched": tp,
            "missed_pct": 100 * (1 - tp / n_true) if n_true and known else np.nan,
            "false_alarms_pct_idle_intervals": 100 * idle_hit / idle_n if idle_n else np.nan,
+           "false_alarms_pct_idle_1s": 100 * long_half / long_n if long_n else np.nan,
+           "false_alarms_pct_idle_1s_any": 100 * long_any / long_n if long_n else np.nan,
            "false_alarms_per_idle_min": false / (idle_frames / rate / 60) if idle_frames
            else np.nan,
            "false_alarms": false,

@@ -63,7 +63,9 @@ def assessment_headline(summary: pd.DataFrame) -> pd.DataFrame:
 def continuous_headline(summary: pd.DataFrame) -> pd.DataFrame:
     """Per protocol and design, the anchor's figures and ours."""
     cols = {"missed_pct": "missed %", "false_alarms_pct_idle_intervals":
-            "false alarms % of idle intervals", "false_alarms_per_idle_min":
+            "false alarms % of idle intervals",
+            "false_alarms_pct_idle_1s": "false alarms % of idle intervals >= 1 s",
+            "false_alarms_pct_idle_1s_any": "same, any overlap", "false_alarms_per_idle_min":
             "false alarms per idle min", "exercise_accuracy_pct": "exercise %",
             "exercise_type_accuracy_pct": "exercise and type %", "f1": "F1",
             "count_error_per_session": "count error per session",
