@@ -33,6 +33,7 @@ from wooedtw.live.counter import (
     cycle_template,
     motion_energy,
     movement_weights,
+    period_template,
 )
 from wooedtw.live.stream import parse_frame
 
@@ -202,6 +203,18 @@ def test_mirrored_templates_count_the_other_side(rng):
         for f in np.concatenate([stream] * 4):
             counter.push(f)
         assert counter.finish().count == 4
+
+
+def test_a_template_from_the_streams_own_period_counts_it(rng):
+    ref, _ = repetition(rng, 48)
+    stream = np.concatenate([resampled(ref, int(48 * s)) for s in rng.uniform(0.9, 1.1, 8)])
+    t = period_template(stream, "x", CHANNELS, 30.0, 20, 120)
+    assert abs(t.n_frames - 48) <= 4
+    counter = RepetitionCounter([t])
+    for f in stream:
+        counter.push(f)
+    assert abs(counter.finish().count - 8) <= 1  # the cut may split the first and last
+    assert period_template(stream[:39], "x", CHANNELS, 30.0, 20, 120) is None  # < 2 x 20
 
 
 @pytest.mark.parametrize("bad", [{"filler": 0}, {"max_tempo": 0}, {"end_share": 2},

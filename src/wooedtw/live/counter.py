@@ -35,6 +35,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..data.rotations import fill_missing
+from ..dtw.alignment import align
 from ..settings import Settings
 from . import _cycle
 from .template import Template
@@ -424,3 +425,37 @@ class CountingMonitor:
                       "intervals": {a: [list(x) for x in v] for a, v in r.intervals.items()},
                       "scores": {a: round(s, 4) for a, s in r.scores.items()},
                       "frames": r.n_frames})
+
+
+def period_template(frames: np.ndarray, action: str, channels: Sequence, frame_rate: float,
+                    shortest: int, longest: int, reference_id: str = "") -> Template | None:
+    """A template cut from the stream itself, no repetition marked: the period of frames
+    (T, K, 4) by their autocorrelation between `shortest` and `longest` frames (the lag of
+    its highest value there), and of the first three periods' starts the one whose period
+    best matches the next (least DTW cost per path step). None where the frames hold
+    fewer than two such periods."""
+    f, _ = fill_missing(np.asarray(frames, dtype=np.float64), 10**6)
+    if not np.isfinite(f).all():
+        return None
+    x = f[..., 1:].reshape(len(f), -1)
+    x = x - x.mean(axis=0)
+    n = len(x)
+    spec = np.fft.rfft(x, 2 * n, axis=0)
+    ac = np.fft.irfft(spec * np.conj(spec), axis=0)[:n].sum(axis=1)
+    ac = ac / np.maximum(n - np.arange(n), 1)
+    lo, hi = max(3, int(shortest)), min(int(longest), n // 2)
+    if hi <= lo or not ac[0] > 0:
+        return None
+    period = lo + int(np.argmax(ac[lo:hi + 1]))
+    best = None
+    for a in range(0, min(n - 2 * period, 3 * period) + 1, max(1, period // 6)):
+        al = align(f[a:a + period], f[a + period:a + 2 * period], open_end=False,
+                   path_weighting=True)
+        cost = al.cost / al.length
+        if best is None or cost < best[0]:
+            best = (cost, a)
+    if best is None:
+        return None
+    a = best[1]
+    return cycle_template(f[a:a + period], action, channels, frame_rate,
+                          reference_id or f"period {a}-{a + period - 1}")

@@ -11,6 +11,10 @@ Per video the count and every repetition's interval, by two template protocols:
   chain's count).
 - ``own first``: the video's own first annotated repetition is the template and the rest
   is counted (predicted count = 1 + counted).
+- ``own period``: no repetition of the video marked and no one else's template: the
+  video's own period (`live.counter.period_template`, searched between 0.4 and 2.5 times
+  the median first-repetition length of the action's videos in the other fold) gives the
+  template, and the whole video is counted (true action).
 
 The filler cost (`CounterConfig.filler`) is chosen from `CountingConfig.filler_grid` on
 the other fold only, by least MAE (``other videos``: each video of the template fold
@@ -40,10 +44,13 @@ from ..data.landmarks import LandmarkOptions
 from ..data.readers import reader
 from ..data.readers.base import ReadOptions
 from ..dtw import align
-from ..live.counter import CounterConfig, RepetitionCounter, cycle_template
+from ..live.counter import CounterConfig, RepetitionCounter, cycle_template, period_template
 from ..settings import Settings
 
-PROTOCOLS = ("other videos", "own first")
+PROTOCOLS = ("other videos", "own first", "own period")
+#: `own period`: the period searched between these multiples of the action's typical
+#: first-repetition length in the other fold (fixed before measuring)
+PERIOD_RANGE = (0.4, 2.5)
 
 
 @dataclass(frozen=True)
@@ -266,6 +273,36 @@ def other_videos(videos: Sequence[Video], cfg: CountingConfig, counter: CounterC
     return rows
 
 
+def own_period(videos: Sequence[Video], cfg: CountingConfig, counter: CounterConfig,
+               progress=print) -> list[dict]:
+    """Protocol ``own period``, the filler chosen on the other fold's videos (by the same
+    protocol)."""
+    runs = {}
+    for v in videos:
+        other = [u for u in videos if u.fold != v.fold and u.action == v.action and u.cycles]
+        if not other:
+            continue
+        typical = float(np.median([u.cycles[0][1] - u.cycles[0][0] + 1 for u in other]))
+        t = period_template(v.frames, v.action, v.channels, v.frame_rate,
+                            int(PERIOD_RANGE[0] * typical), int(PERIOD_RANGE[1] * typical),
+                            f"{v.id}:period")
+        for g in cfg.filler_grid:
+            if t is None:
+                res, us, reps = None, float("nan"), []
+            else:
+                res, us = count(v.frames, [t], replace(counter, filler=g))
+                reps = res.intervals[v.action]
+            runs[g, v.id] = _row(v, "own period", "true", v.action, len(reps), reps,
+                                 v.cycles, us, g, cfg.iou)
+    rows = []
+    for fold in sorted({v.fold for v in videos}):
+        other = [v for v in videos if v.fold != fold and (cfg.filler_grid[0], v.id) in runs]
+        g = min(cfg.filler_grid, key=lambda g: _mae([runs[g, v.id] for v in other]))
+        progress(f"counting: own period, fold {fold}: filler {g}")
+        rows += [runs[g, v.id] for v in videos if v.fold == fold and (g, v.id) in runs]
+    return rows
+
+
 def pc_peaks(videos: Sequence[Video], cfg: CountingConfig) -> list[dict]:
     """The baseline: peaks of the first principal component of each video's channels."""
     from scipy.signal import find_peaks
@@ -314,6 +351,7 @@ def run(videos: Sequence[Video], cfg: CountingConfig, counter: CounterConfig | N
     counter = counter or CounterConfig()
     rows = own_first(videos, cfg, counter, progress)
     rows += other_videos(videos, cfg, counter, progress)
+    rows += own_period(videos, cfg, counter, progress)
     rows += pc_peaks(videos, cfg)
     return pd.DataFrame(rows)
 
