@@ -139,8 +139,9 @@ def test_kernel_matches_the_plain_recursion(rng):
     assert list(counter.fcnt) == fc
 
 
+@pytest.mark.parametrize("lead", ["walk", "still"])
 @pytest.mark.parametrize("n_reps", [1, 4, 9])
-def test_repetitions_back_to_back_are_counted_exactly(rng, n_reps):
+def test_repetitions_back_to_back_are_counted_exactly(rng, n_reps, lead):
     ref, base = repetition(rng, 60)
     tempi = rng.uniform(0.7, 1.5, n_reps)
     parts = [resampled(ref, int(60 * s)) for s in tempi]
@@ -148,10 +149,11 @@ def test_repetitions_back_to_back_are_counted_exactly(rng, n_reps):
     for p in parts:
         truth.append((t, t + len(p) - 1))
         t += len(p)
-    # before and after: someone walking into view and away, in no pose of the movement
-    # (holding the template's first pose would be the repetition's start)
-    still = repetition(rng, 40, base=base + 0.5)[0]
-    stream = np.concatenate([still, *parts, still[::-1]])
+    # before and after: someone walking into view and away, in no pose of the movement,
+    # or standing still in the movement's first pose (not part of the repetition)
+    walk = repetition(rng, 40, base=base + 0.5)[0]
+    still = walk if lead == "walk" else np.repeat(ref[:1], 40, axis=0)
+    stream = np.concatenate([still, *parts, walk[::-1]])
     stream = stream + rng.normal(0, 0.002, stream.shape)
     stream /= np.linalg.norm(stream, axis=-1, keepdims=True)
     template = cycle_template(resampled(ref, 50), "squat", CHANNELS, 30.0)

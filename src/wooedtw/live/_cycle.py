@@ -107,7 +107,9 @@ def count_step(frame, seen, prev, motion, t, refs, wts, wsum, tmpl_of, j_of, fir
         j = j_of[s]
         best = d[s]
         bc = cnt[s]
-        bs = st[s]
+        # held at a template's first frame, the repetition has not begun yet: its start
+        # is the last frame there (a pose held before moving is not part of it)
+        bs = t if j == 0 else st[s]
         bn = nd[s]
         if j == 0:
             g = group_of[k]
