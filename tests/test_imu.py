@@ -460,3 +460,30 @@ def test_population_templates_leave_out_every_subject_named_and_reuse_the_costs(
         assert not {subject[t.reference_id] for t in cached} & gone
     assert sorted(costs) == [("raise", "correct"), ("raise", "too fast")]
     assert costs["raise", "correct"][1].shape == (8, 8)  # all four subjects' executions
+
+
+def test_the_continuous_parts_combine_to_the_tables_of_one_job(tmp_path):
+    """The workflow runs the continuous study's parts as jobs side by side (own templates,
+    population, SPRING); their tables, written and read back, combine to the published
+    tables of the study run as one job, byte for byte."""
+    pub = Path(__file__).resolve().parents[1] / "reports" / "physio-imu" / "continuous"
+    tables = {n: pd.read_csv(pub / f"{n}.csv") for n in ("summary", "sessions", "matches",
+                                                         "factors")}
+
+    def part_of(t):
+        spring = t.design.str.startswith("SPRING")
+        return np.where(spring, "spring", np.where(t.protocol == "population",
+                                                   "population", "own"))
+
+    parts = []
+    for part in continuous.PARTS:
+        folder = tmp_path / part
+        continuous.write_part({n: t[part_of(t) == part].reset_index(drop=True)
+                               for n, t in tables.items()}, folder)
+        parts.append(continuous.read_part(folder))
+    continuous.combine(parts, tmp_path / "out")
+    for name in ("summary", "sessions", "matches", "factors", "headline"):
+        assert (tmp_path / "out" / f"{name}.csv").read_bytes() == \
+            (pub / f"{name}.csv").read_bytes(), name
+    with pytest.raises(ValueError, match="missing"):
+        continuous.read_part(tmp_path / "nothing")

@@ -61,6 +61,7 @@ if set(LIVE_ACTIONS) - set(ACTIONS):
     )
 CONTINUOUS = config["continuous"]["enabled"]
 CONTINUOUS_NAME = config["continuous"]["name"]
+CONTINUOUS_PARTS = ("own", "population", "spring")  # wooedtw.study.continuous.PARTS
 CONTINUOUS_ACTIONS = config["continuous"]["actions"] or PHYSIO_ACTIONS
 if CONTINUOUS and set(CONTINUOUS_ACTIONS) - set(PHYSIO_ACTIONS):
     raise ValueError(

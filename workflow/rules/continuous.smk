@@ -1,10 +1,39 @@
 # The real continuous sessions study (config continuous.enabled): the monitor on the
 # physiotherapy data set's test sessions under the anchor's protocols; docs/continuous.md.
+# Its parts (own templates at both operating points with leave one exercise out, the
+# population protocol, SPRING) are jobs that run side by side; `continuous` combines them
+# into the tables one job would write.
+
+
+rule continuous_part:
+    input:
+        unpack(continuous_inputs),
+    output:
+        part=directory(f"results/{CONTINUOUS_NAME}/parts/{{part}}"),
+    log:
+        f"logs/{CONTINUOUS_NAME}/{{part}}.log",
+    wildcard_constraints:
+        part="own|population|spring",
+    conda:
+        "../envs/wooedtw.yaml"
+    threads: 1
+    resources:
+        runtime=45,
+        mem_mb=4000,
+    params:
+        actions=CONTINUOUS_ACTIONS,
+        monitor=config["continuous"]["monitor"],
+        onset_grid=config["continuous"]["onset_grid"],
+        spring_grid=config["continuous"]["spring_grid"],
+        recursion=config["continuous"]["recursion"],
+        unknown_alarm_weight=config["continuous"]["unknown_alarm_weight"],
+    script:
+        "../scripts/continuous_part.py"
 
 
 rule continuous:
     input:
-        unpack(continuous_inputs),
+        parts=expand(f"results/{CONTINUOUS_NAME}/parts/{{part}}", part=CONTINUOUS_PARTS),
     output:
         summary=f"results/{CONTINUOUS_NAME}/summary.csv",
         headline=report(
@@ -28,16 +57,10 @@ rule continuous:
         "../envs/wooedtw.yaml"
     threads: 1
     resources:
-        runtime=60,
-        mem_mb=4000,
+        runtime=5,
+        mem_mb=2000,
     params:
-        actions=CONTINUOUS_ACTIONS,
         out=lambda wildcards, output: str(Path(output.summary).parent),
-        monitor=config["continuous"]["monitor"],
-        onset_grid=config["continuous"]["onset_grid"],
-        spring_grid=config["continuous"]["spring_grid"],
-        recursion=config["continuous"]["recursion"],
-        unknown_alarm_weight=config["continuous"]["unknown_alarm_weight"],
     script:
         "../scripts/continuous.py"
 

@@ -1,16 +1,24 @@
-"""Rule continuous: the monitor on real continuous sessions, the anchor's protocols."""
+"""Rule continuous: the continuous sessions study's tables from its parts (the jobs of
+rule continuous_part), as one job would write them, and the timeline figure."""
 
+import shutil
+from pathlib import Path
 from typing import TYPE_CHECKING
 
 from wooedtw import study
-from wooedtw.study.continuous import run_files
-from wooedtw.study.layout import ActionFiles
+from wooedtw.data.files import atomic_write
+from wooedtw.study.continuous import combine, read_part
 
 if TYPE_CHECKING:  # injected by Snakemake at run time
     from snakemake.script import snakemake
 
 with study.log_to(snakemake.log[0], snakemake.rule):
-    p = snakemake.params
-    files = {a: ActionFiles.from_named(snakemake.input, a) for a in p.actions}
-    run_files(files, p.out, p.monitor, p.onset_grid, p.spring_grid, p.recursion,
-              progress=study.say, unknown_alarms=p.unknown_alarm_weight)
+    parts = [read_part(folder) for folder in snakemake.input.parts]
+    combine(parts, snakemake.params.out)
+    own = Path(next(f for f in snakemake.input.parts if Path(f).name == "own"))
+    figures = Path(snakemake.params.out) / "figures"
+    figures.mkdir(parents=True, exist_ok=True)
+    for name in ("timeline.png", "timeline.csv"):
+        atomic_write(figures / name, lambda tmp, name=name: shutil.copyfile(own / name, tmp),
+                     Path(name).suffix)
+    study.say(f"continuous: {len(parts)} parts combined into {snakemake.params.out}")

@@ -404,41 +404,27 @@ def session_table(results: Sequence[SessionResult], protocol: str) -> pd.DataFra
     return pd.DataFrame(rows)
 
 
-def run_files(files, out, monitor_settings: Mapping | None = None,
-              grid: Sequence[float] = ONSET_GRID, spring_grid: Sequence[float] = SPRING_GRID,
-              variant: str = "plain", progress=None, unknown_alarms: float = 0.0,
-              ) -> dict[str, pd.DataFrame]:
-    """The protocols of the module docstring on the actions' files (`layout.ActionFiles`
-    with `templates` and `sessions`): tables into `out` (summary: one row per protocol
-    and design; sessions; matches; factors: the onset factors chosen per test subject;
-    headline) and the timeline figure of one subject's sessions. With `unknown_alarms` >
-    0, the own-templates and leave-one-exercise-out protocols once more, their onset
-    factors chosen with that weight of the training subjects' leave-one-exercise-out
-    detections (`loso`): a second operating point, fewer false alarms for more misses."""
-    out = Path(out)
+#: the parts of the study that run as separate jobs (`run_part`), in table order
+PARTS = ("own", "population", "spring")
+_TABLES = ("summary", "sessions", "matches", "factors")
+
+
+def run_part(files, part: str, monitor_settings: Mapping | None = None,
+             grid: Sequence[float] = ONSET_GRID, spring_grid: Sequence[float] = SPRING_GRID,
+             variant: str = "plain", progress=None, unknown_alarms: float = 0.0,
+             timeline: Path | None = None) -> dict[str, pd.DataFrame]:
+    """One part of `run_files` (`PARTS`): ``own`` the own-templates and
+    leave-one-exercise-out protocols (at both operating points with `unknown_alarms`;
+    they share their training runs), ``population``, ``spring`` the anchor's method. Its
+    summary, sessions, matches and factors tables; ``own`` also draws the timeline figure
+    into `timeline` (a folder) where given. The parts are independent, so a workflow
+    runs them side by side and `combine` gives the tables of one `run_files`."""
+    if part not in PARTS:
+        raise ValueError(f"part: one of {', '.join(PARTS)}, got {part!r}")
     cfg = MonitorConfig.from_dict(dict(monitor_settings or {}), "continuous.monitor")
     datasets = {a: load(f.dataset) for a, f in files.items()}
     templates = {a: load(f.templates) for a, f in files.items()}
     sessions = [ps for a, f in files.items() for ps in read_sessions(f.sessions, a)]
-    folds = {a: read_folds(f.folds, datasets[a]) for a, f in files.items()}
-    fold_of = {a: dict(zip(t.subject, t.fold, strict=False)) for a, t in folds.items()}
-
-    def population_weights(subject):
-        return {a: files[a].fold_weights(int(fold_of[a][subject]), variant).values
-                for a in files}
-
-    def own(subject, exercise):
-        t = own_templates(templates, subject)
-        return [x for x in t if x.action != exercise] if exercise else t
-
-    costs: dict = {}  # DTW costs between executions, for every medoid of a subset
-
-    def population(held, without=()):
-        """Templates and weights from every subject but `held` and `without`: the test
-        subject's, and for training subject s in that fold, from the three others."""
-        return population_templates(datasets, {held, *without}, population_weights(held),
-                                    costs)
-
     rows, tables, matches, factors = [], [], [], []
 
     def record(name, design, fig, res, chosen, known=True):
@@ -456,38 +442,107 @@ def run_files(files, out, monitor_settings: Mapping | None = None,
                      f" false alarms {fig['false_alarms_pct_idle_intervals']:.1f} % of idle "
                      "intervals")
 
-    memo: dict = {}  # the training runs of own templates, shared by the protocols
-    own_results = None
-    for weight in (0.0, unknown_alarms) if unknown_alarms else (0.0,):
-        design = "detect and follow" + (", factors also by unknown-exercise alarms"
-                                        if weight else "")
-        fig, res, chosen = loso(sessions, own, grid, cfg, progress=progress, memo=memo,
-                                unknown_alarms=weight)
-        record("own templates", design, fig, res, chosen)
-        if own_results is None:  # the timeline shows the factors by F1
-            own_results = res
-        fig, res, _ = loso(sessions, own, grid, cfg, known=False, progress=progress,
-                           memo=memo, unknown_alarms=weight)
-        record("leave one exercise out", design, fig, res, chosen, known=False)
-    fig, res, chosen = loso(sessions, lambda s, e: population(s), grid, cfg,
-                            progress=progress,
-                            train_templates_of=lambda held, s: population(held, (s,)))
-    record("population", "detect and follow", fig, res, chosen)
-    uniform = {a: np.ones(len(ds.joint_names)) for a, ds in templates.items()}
-    fig, res, chosen = loso(sessions, lambda s, e: own_templates(templates, s, uniform),
-                            spring_grid, cfg, SpringMonitor, progress, one_factor=True)
-    record("own templates", "SPRING only (the anchor's method)", fig, res, chosen)
-    tables_out = {"summary": pd.DataFrame(rows),
-                  "sessions": pd.concat(tables, ignore_index=True),
-                  "matches": pd.concat(matches, ignore_index=True),
-                  "factors": pd.DataFrame(factors)}
+    if part == "own":
+        def own(subject, exercise):
+            t = own_templates(templates, subject)
+            return [x for x in t if x.action != exercise] if exercise else t
+
+        memo: dict = {}  # the training runs of own templates, shared by the protocols
+        own_results = None
+        for weight in (0.0, unknown_alarms) if unknown_alarms else (0.0,):
+            design = "detect and follow" + (", factors also by unknown-exercise alarms"
+                                            if weight else "")
+            fig, res, chosen = loso(sessions, own, grid, cfg, progress=progress, memo=memo,
+                                    unknown_alarms=weight)
+            record("own templates", design, fig, res, chosen)
+            if own_results is None:  # the timeline shows the factors by F1
+                own_results = res
+            fig, res, _ = loso(sessions, own, grid, cfg, known=False, progress=progress,
+                               memo=memo, unknown_alarms=weight)
+            record("leave one exercise out", design, fig, res, chosen, known=False)
+        if timeline is not None:
+            from . import plots as fig_mod  # matplotlib: loaded when a figure is drawn
+
+            first = own_results[0].subject
+            fig_mod.detection_timeline([r for r in own_results if r.subject == first],
+                                       Path(timeline) / "timeline.png",
+                                       Path(timeline) / "timeline.csv")
+    elif part == "population":
+        folds = {a: read_folds(f.folds, datasets[a]) for a, f in files.items()}
+        fold_of = {a: dict(zip(t.subject, t.fold, strict=False)) for a, t in folds.items()}
+
+        def population_weights(subject):
+            return {a: files[a].fold_weights(int(fold_of[a][subject]), variant).values
+                    for a in files}
+
+        costs: dict = {}  # DTW costs between executions, for every medoid of a subset
+
+        def population(held, without=()):
+            """Templates and weights from every subject but `held` and `without`: the test
+            subject's, and for training subject s in that fold, from the three others."""
+            return population_templates(datasets, {held, *without},
+                                        population_weights(held), costs)
+
+        fig, res, chosen = loso(sessions, lambda s, e: population(s), grid, cfg,
+                                progress=progress,
+                                train_templates_of=lambda held, s: population(held, (s,)))
+        record("population", "detect and follow", fig, res, chosen)
+    else:
+        uniform = {a: np.ones(len(ds.joint_names)) for a, ds in templates.items()}
+        fig, res, chosen = loso(sessions, lambda s, e: own_templates(templates, s, uniform),
+                                spring_grid, cfg, SpringMonitor, progress, one_factor=True)
+        record("own templates", "SPRING only (the anchor's method)", fig, res, chosen)
+    return {"summary": pd.DataFrame(rows),
+            "sessions": pd.concat(tables, ignore_index=True),
+            "matches": pd.concat(matches, ignore_index=True) if matches else pd.DataFrame(),
+            "factors": pd.DataFrame(factors)}
+
+
+def write_part(tables: Mapping[str, pd.DataFrame], folder) -> None:
+    """A part's tables as CSV files in `folder` (read back by `combine`)."""
+    for name in _TABLES:
+        atomic_write_csv(Path(folder) / f"{name}.csv", tables[name])
+
+
+def read_part(folder) -> dict[str, pd.DataFrame]:
+    """A part's tables as `write_part` wrote them."""
+    out = {}
+    for name in _TABLES:
+        path = Path(folder) / f"{name}.csv"
+        try:
+            out[name] = pd.read_csv(path)
+        except pd.errors.EmptyDataError:  # a part without rows of that table
+            out[name] = pd.DataFrame()
+        except FileNotFoundError:
+            raise ValueError(f"{path}: missing (run the part first)") from None
+    return out
+
+
+def combine(parts: Sequence[Mapping[str, pd.DataFrame]], out) -> dict[str, pd.DataFrame]:
+    """The study's tables from its parts (in `PARTS` order): summary, sessions, matches,
+    factors and the headline, written into `out`."""
+    tables_out = {name: pd.concat([p[name] for p in parts if len(p[name])],
+                                  ignore_index=True) for name in _TABLES}
     tables_out["headline"] = headline.continuous_headline(tables_out["summary"])
     for name, table in tables_out.items():
-        atomic_write_csv(out / f"{name}.csv", table)
-    from . import plots as fig_mod  # matplotlib: loaded when a figure is drawn
-
-    first = own_results[0].subject
-    fig_mod.detection_timeline([r for r in own_results if r.subject == first],
-                               out / "figures" / "timeline.png",
-                               out / "figures" / "timeline.csv")
+        atomic_write_csv(Path(out) / f"{name}.csv", table)
     return tables_out
+
+
+def run_files(files, out, monitor_settings: Mapping | None = None,
+              grid: Sequence[float] = ONSET_GRID, spring_grid: Sequence[float] = SPRING_GRID,
+              variant: str = "plain", progress=None, unknown_alarms: float = 0.0,
+              ) -> dict[str, pd.DataFrame]:
+    """The protocols of the module docstring on the actions' files (`layout.ActionFiles`
+    with `templates` and `sessions`): tables into `out` (summary: one row per protocol
+    and design; sessions; matches; factors: the onset factors chosen per test subject;
+    headline) and the timeline figure of one subject's sessions. With `unknown_alarms` >
+    0, the own-templates and leave-one-exercise-out protocols once more, their onset
+    factors chosen with that weight of the training subjects' leave-one-exercise-out
+    detections (`loso`): a second operating point, fewer false alarms for more misses.
+    Every `PARTS` in turn (a workflow runs them as jobs side by side, `combine`)."""
+    out = Path(out)
+    parts = [run_part(files, part, monitor_settings, grid, spring_grid, variant, progress,
+                      unknown_alarms, out / "figures" if part == "own" else None)
+             for part in PARTS]
+    return combine(parts, out)
