@@ -25,14 +25,16 @@ from numba import njit
 
 
 @njit(cache=True)
-def _end_node(k, e, t, st, nd, used, node_end, node_start, node_parent, n_nodes):
-    """The node of template k's repetition ending at the previous frame (state e), made
-    the first time a path leaves it this frame; returns the number of nodes."""
-    if used[k] < 0:
+def _end_node(g, t, exit_s, st, nd, used, node_end, node_start, node_parent, n_nodes):
+    """The node of group g's best repetition ending at the previous frame (state
+    ``exit_s[g]``), made the first time a path leaves it this frame; returns the number
+    of nodes."""
+    if used[g] < 0:
+        e = exit_s[g]
         node_end[n_nodes] = t - 1
         node_start[n_nodes] = st[e]
         node_parent[n_nodes] = nd[e]
-        used[k] = n_nodes
+        used[g] = n_nodes
         n_nodes += 1
     return n_nodes
 
@@ -40,7 +42,8 @@ def _end_node(k, e, t, st, nd, used, node_end, node_start, node_parent, n_nodes)
 @njit(cache=True)
 def count_step(frame, seen, prev, motion, t, refs, wts, wsum, tmpl_of, j_of, first_of,
                last_of, group_of, fill, max_skip, d, cnt, st, nd, fd, fcnt, fnd, node_end,
-               node_start, node_parent, n_nodes, acc, d2, cnt2, st2, nd2, used):
+               node_start, node_parent, n_nodes, acc, d2, cnt2, st2, nd2, used, exit_d,
+               exit_s):
     """Advance every state by stream frame `t` (K, 4) (a channel NaN or of length zero
     not measured: ``seen[k]`` is set False); return the number of nodes.
 
@@ -53,8 +56,8 @@ def count_step(frame, seen, prev, motion, t, refs, wts, wsum, tmpl_of, j_of, fir
     summed local costs of the channels measured in both).
     `d`, `cnt`, `st`, `nd` (S,) and `fd`, `fcnt`, `fnd` (G,) are the states' accumulated
     costs, counts, repetition starts and last nodes, updated in place; `node_*` the nodes
-    (capacity at least `n_nodes` + templates); `acc`, `d2`, `cnt2`, `st2`, `nd2`, `used`
-    scratch."""
+    (capacity at least `n_nodes` + groups); `acc`, `d2`, `cnt2`, `st2`, `nd2` (S,) and
+    `used`, `exit_d`, `exit_s` (G,) scratch."""
     n_ch = refs.shape[0]
     n_st = refs.shape[2]
     n_tm = first_of.shape[0]
@@ -100,8 +103,17 @@ def count_step(frame, seen, prev, motion, t, refs, wts, wsum, tmpl_of, j_of, fir
             fcnt[g] = 0
             fnd[g] = -1
         return n_nodes
+    # each group's cheapest way out at the previous frame: the last frame of one of its
+    # templates (the first such template on a tie), the same for every state it enters
+    for g in range(n_gr):
+        used[g] = -1
+        exit_d[g] = np.inf
+        exit_s[g] = -1
     for k in range(n_tm):
-        used[k] = -1
+        g = group_of[k]
+        if d[last_of[k]] < exit_d[g]:
+            exit_d[g] = d[last_of[k]]
+            exit_s[g] = last_of[k]
     for s in range(n_st):
         k = tmpl_of[s]
         j = j_of[s]
@@ -118,17 +130,13 @@ def count_step(frame, seen, prev, motion, t, refs, wts, wsum, tmpl_of, j_of, fir
                 bc = fcnt[g]
                 bs = t
                 bn = fnd[g]
-            for k2 in range(n_tm):
-                if group_of[k2] != g:
-                    continue
-                e = last_of[k2]
-                if d[e] < best:
-                    n_nodes = _end_node(k2, e, t, st, nd, used, node_end, node_start,
-                                        node_parent, n_nodes)
-                    best = d[e]
-                    bc = cnt[e] + 1
-                    bs = t
-                    bn = used[k2]
+            if exit_d[g] < best:
+                n_nodes = _end_node(g, t, exit_s, st, nd, used, node_end, node_start,
+                                    node_parent, n_nodes)
+                best = exit_d[g]
+                bc = cnt[exit_s[g]] + 1
+                bs = t
+                bn = used[g]
         else:
             for q in range(1, max_skip + 1):
                 if j - q < 0:
@@ -146,16 +154,12 @@ def count_step(frame, seen, prev, motion, t, refs, wts, wsum, tmpl_of, j_of, fir
         best = fd[g]
         bc = fcnt[g]
         bn = fnd[g]
-        for k2 in range(n_tm):
-            if group_of[k2] != g:
-                continue
-            e = last_of[k2]
-            if d[e] < best:
-                n_nodes = _end_node(k2, e, t, st, nd, used, node_end, node_start,
-                                    node_parent, n_nodes)
-                best = d[e]
-                bc = cnt[e] + 1
-                bn = used[k2]
+        if exit_d[g] < best:
+            n_nodes = _end_node(g, t, exit_s, st, nd, used, node_end, node_start,
+                                node_parent, n_nodes)
+            best = exit_d[g]
+            bc = cnt[exit_s[g]] + 1
+            bn = used[g]
         fd[g] = best + (fill[g] if any_seen else 0.0)
         fcnt[g] = bc
         fnd[g] = bn

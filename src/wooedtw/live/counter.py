@@ -264,7 +264,8 @@ class RepetitionCounter:
         self.fnd = np.full(n_groups, -1, np.int64)
         self._scratch = (np.zeros(n_st), np.zeros(n_st), np.zeros(n_st, np.int64),
                          np.zeros(n_st, np.int64), np.zeros(n_st, np.int64),
-                         np.zeros(len(lengths), np.int64))
+                         np.zeros(n_groups, np.int64), np.zeros(n_groups),
+                         np.zeros(n_groups, np.int64))
         self._nodes = [np.zeros(1024, np.int64) for _ in range(3)]
         self.n_nodes = 0
         self.t = 0
@@ -279,7 +280,7 @@ class RepetitionCounter:
                       np.zeros(n_groups, np.int64))
 
     def _grow(self) -> None:
-        if self.n_nodes + 2 * len(self.lengths) + 2 <= len(self._nodes[0]):
+        if self.n_nodes + len(self.actions) + 2 <= len(self._nodes[0]):
             return
         grown = []
         for a in self._nodes:
