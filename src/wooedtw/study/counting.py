@@ -203,15 +203,17 @@ def _mae(rows: Sequence[dict]) -> float:
 
 
 def own_first(videos: Sequence[Video], cfg: CountingConfig, counter: CounterConfig,
-              progress=print) -> list[dict]:
-    """Protocol ``own first``, the filler chosen on the other fold."""
+              progress=print, firsts: Mapping | None = None) -> list[dict]:
+    """Protocol ``own first``, the filler chosen on the other fold (`firsts`: each
+    video's `first_template` by id, made here where not given)."""
     usable = [v for v in videos if len(v.cycles) >= 2]
+    firsts = firsts or _firsts(usable)
     runs = {}
     for g in cfg.filler_grid:
         c = replace(counter, filler=g)
         for v in usable:
             b = v.cycles[0][1]
-            res, us = count(v.frames[b + 1:], [first_template(v)], c)
+            res, us = count(v.frames[b + 1:], [firsts[v.id]], c)
             shifted = [(s + b + 1, e + b + 1) for s, e in res.intervals[v.action]]
             runs[g, v.id] = _row(v, "own first", "true", v.action, 1 + res.count,
                                  [v.cycles[0], *shifted], v.cycles, us, g, cfg.iou)
@@ -225,34 +227,42 @@ def own_first(videos: Sequence[Video], cfg: CountingConfig, counter: CounterConf
     return rows
 
 
-def _templates_of(videos: Sequence[Video], n: int) -> dict[str, list]:
+def _firsts(videos: Sequence[Video]) -> dict:
+    return {v.id: first_template(v) for v in videos if v.cycles}
+
+
+def _templates_of(videos: Sequence[Video], n: int, firsts: Mapping) -> dict[str, list]:
+    """Per action the `n` most central of the videos' first repetitions."""
     by_action = {}
     for v in videos:
         if v.cycles:
-            by_action.setdefault(v.action, []).append(first_template(v))
+            by_action.setdefault(v.action, []).append(firsts[v.id])
     return {a: central(ts, n) for a, ts in by_action.items()}
 
 
 def other_videos(videos: Sequence[Video], cfg: CountingConfig, counter: CounterConfig,
-                 progress=print) -> list[dict]:
+                 progress=print, firsts: Mapping | None = None) -> list[dict]:
     """Protocol ``other videos`` with the true and with the predicted action; the filler
     chosen by counting each video of the template fold with its fold's other videos'
-    templates."""
+    templates (`firsts` as for `own_first`)."""
+    firsts = firsts or _firsts(videos)
+    n = cfg.templates_per_action
     folds = sorted({v.fold for v in videos})
     rows = []
     for fold in folds:
         train = [v for v in videos if v.fold != fold]
         test = [v for v in videos if v.fold == fold]
+        # each training video's templates from its fold's other videos, for every filler
+        held_out = {v.id: _templates_of([u for u in train if u is not v and u.action == v.action],
+                                        n, firsts).get(v.action) for v in train}
         scores = {}
         for g in cfg.filler_grid:
             c = replace(counter, filler=g)
             runs = []
             for v in train:
-                rest = _templates_of([u for u in train if u is not v and u.action == v.action],
-                                     cfg.templates_per_action)
-                if v.action not in rest:
+                if held_out[v.id] is None:
                     continue
-                res, _ = count(v.frames, rest[v.action], c)
+                res, _ = count(v.frames, held_out[v.id], c)
                 runs.append({"predicted": res.count, "true": len(v.cycles)})
             scores[g] = _mae(runs)
         g = min(cfg.filler_grid, key=scores.get)
@@ -260,7 +270,7 @@ def other_videos(videos: Sequence[Video], cfg: CountingConfig, counter: CounterC
                  f"{'+'.join(str(f) for f in folds if f != fold)}: "
                  + ", ".join(f"{k} {s:.3f}" for k, s in scores.items()) + ")")
         c = replace(counter, filler=g)
-        templates = _templates_of(train, cfg.templates_per_action)
+        templates = _templates_of(train, n, firsts)
         everything = [t for ts in templates.values() for t in ts]
         for v in test:
             if v.action in templates:
@@ -349,8 +359,9 @@ def run(videos: Sequence[Video], cfg: CountingConfig, counter: CounterConfig | N
         progress=print) -> pd.DataFrame:
     """Every protocol's rows (one per video and protocol)."""
     counter = counter or CounterConfig()
-    rows = own_first(videos, cfg, counter, progress)
-    rows += other_videos(videos, cfg, counter, progress)
+    firsts = _firsts(videos)
+    rows = own_first(videos, cfg, counter, progress, firsts)
+    rows += other_videos(videos, cfg, counter, progress, firsts)
     rows += own_period(videos, cfg, counter, progress)
     rows += pc_peaks(videos, cfg)
     return pd.DataFrame(rows)
