@@ -28,6 +28,7 @@ landmark lines (`wooedtw.live.stream`) is turned into a templates file's channel
 
 from __future__ import annotations
 
+import functools
 import warnings
 from dataclasses import dataclass
 
@@ -145,7 +146,13 @@ def normalised(points: np.ndarray, min_visibility: float = 0.5) -> np.ndarray:
 
 def _recipe(channels) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
     """Per channel the landmark indices (from, to; from -1 for a position) and whether it
-    uses z, where every channel is made from landmarks; else None."""
+    uses z, where every channel is made from landmarks; else None (worked out once per
+    set of channels: a stream asks for every line)."""
+    return _recipe_of(tuple(channels))
+
+
+@functools.lru_cache(maxsize=32)
+def _recipe_of(channels: tuple) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
     idx = {n: i for i, n in enumerate(MEDIAPIPE)}
     src, dst, three = [], [], []
     for c in channels:

@@ -27,7 +27,6 @@ and turned into the templates' channels as the ``landmarks`` reader does.
 
 from __future__ import annotations
 
-import functools
 import json
 import math
 import re
@@ -120,11 +119,6 @@ def _with_vectors(doc: dict, channels, lineno: int) -> np.ndarray:
     return out
 
 
-@functools.lru_cache(maxsize=16)
-def _landmark_channels(channels: tuple) -> bool:
-    return len(channels) > 0 and is_landmark_channels(channels)
-
-
 def _landmarks(doc, channels, lineno: int) -> np.ndarray:
     """The K x 4 values of a line of camera pose landmarks (templates of landmark
     channels): nobody in view is a frame of missing channels."""
@@ -154,7 +148,7 @@ def parse_frame(line: str | bytes, n_joints: int, lineno: int,
             raise ValueError(f"line {lineno}: not valid JSON ({exc.msg})") from None
         except RecursionError:
             raise ValueError(f"line {lineno}: JSON nested too deeply") from None
-        if _landmark_channels(channels) and (isinstance(doc, list) or (
+        if is_landmark_channels(channels) and (isinstance(doc, list) or (
                 isinstance(doc, dict) and "landmarks" in doc)):
             return _landmarks(doc, channels, lineno)
         if isinstance(doc, dict) and "vectors" in doc:
