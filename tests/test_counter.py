@@ -436,3 +436,12 @@ def test_counting_monitor_interface(rng):
     assert mon.finish().as_dict()["count"] == 3
     mon.reset()
     assert mon.finish().as_dict()["count"] == 0
+    counter = RepetitionCounter([cycle_template(ref, "x", CHANNELS, 30.0)])
+    stream = np.concatenate([ref[:10]] + [ref] * 3)
+    runs = []
+    for _ in range(2):  # a reset counter counts a stream as a new one does
+        for f in stream:
+            counter.push(f)
+        runs.append(counter.finish())
+        counter.reset()
+    assert runs[0] == runs[1] and runs[0].count == 3

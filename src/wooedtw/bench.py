@@ -332,7 +332,7 @@ def bench_counter(m=75, actions=9, per_action=(1, 3), reps=20, repeats=3, seed=6
     action of nine actions loaded at once, on a stream of repetitions back to back."""
     from .data.channels import lift
     from .data.landmarks import LandmarkOptions
-    from .live.counter import cycle_template
+    from .live.counter import RepetitionCounter, cycle_template
 
     rng = np.random.default_rng(seed)
     chans = LandmarkOptions().channels()
@@ -353,22 +353,8 @@ def bench_counter(m=75, actions=9, per_action=(1, 3), reps=20, repeats=3, seed=6
         stream = np.concatenate([tm[0].reference for _ in range(reps)])
         rows.append((f"counter per frame, {actions * n} landmark templates ({actions} "
                      f"actions x {n}) of about {m} frames, {k} channels",
-                     _monitor_per_frame(_Resettable(tm), stream, repeats)))
+                     _monitor_per_frame(RepetitionCounter(tm), stream, repeats)))
     return rows
-
-
-class _Resettable:
-    """A counter as the monitors' timing loop wants it (push, reset)."""
-
-    def __init__(self, templates):
-        from .live.counter import RepetitionCounter
-
-        self.templates = templates
-        self.reset = lambda: setattr(self, "counter", RepetitionCounter(templates))
-        self.reset()
-
-    def push(self, frame):
-        return self.counter.push(frame)
 
 
 def bench_fastdtw(n=600, radii=(1, 10), repeats=3, seed=4):

@@ -267,17 +267,22 @@ class RepetitionCounter:
                          np.zeros(n_groups, np.int64), np.zeros(n_groups),
                          np.zeros(n_groups, np.int64))
         self._nodes = [np.zeros(1024, np.int64) for _ in range(3)]
-        self.n_nodes = 0
-        self.t = 0
-        self.n_seen = 0
         self._seen = np.zeros(self._k, dtype=np.bool_)
         self._prev = np.zeros((self._k, 4))
         self._moved = np.zeros(1)
+        self._best = (np.zeros(n_groups, np.int64), np.zeros(n_groups),
+                      np.zeros(n_groups, np.int64))
+        self.reset()
+
+    def reset(self) -> None:
+        """Start a new stream (the states themselves start at its first frame)."""
+        self.n_nodes = 0
+        self.t = 0
+        self.n_seen = 0
+        self._prev[:] = 0.0
         self._path = 0.0
         #: how far the stream has moved up to each frame (`_cycle.count_step`)
         self.travelled = []
-        self._best = (np.zeros(n_groups, np.int64), np.zeros(n_groups),
-                      np.zeros(n_groups, np.int64))
 
     def _grow(self) -> None:
         if self.n_nodes + len(self.actions) + 2 <= len(self._nodes[0]):
@@ -398,10 +403,11 @@ class CountingMonitor:
         self.joint_names = self.templates[0].joint_names
         self.n_joints = len(self.joint_names)
         self.channels = self.templates[0].channel_list()
-        self.reset()
+        self.counter = RepetitionCounter(self.templates, self.config)
+        self._shown = (None, 0)
 
     def reset(self) -> None:
-        self.counter = RepetitionCounter(self.templates, self.config)
+        self.counter.reset()
         self._shown = (None, 0)
 
     def push(self, frame: np.ndarray) -> _Line:
@@ -410,8 +416,7 @@ class CountingMonitor:
                 "phase": None if u.phase is None else round(u.phase, 4),
                 "missing": u.missing}
         event = None
-        if u.count > 0 and (u.action, u.count) != self._shown and (
-                u.action != self._shown[0] or u.count > self._shown[1]):
+        if u.count > 0 and (u.action != self._shown[0] or u.count > self._shown[1]):
             _, reps, _ = self.counter.result(u.action)
             done = [r for r in reps if r[1] < u.t] or reps
             event = _Line({"event": "repetition", "action": u.action, "count": u.count,

@@ -422,7 +422,6 @@ def run_part(files, part: str, monitor_settings: Mapping | None = None,
     if part not in PARTS:
         raise ValueError(f"part: one of {', '.join(PARTS)}, got {part!r}")
     cfg = MonitorConfig.from_dict(dict(monitor_settings or {}), "continuous.monitor")
-    datasets = {a: load(f.dataset) for a, f in files.items()}
     templates = {a: load(f.templates) for a, f in files.items()}
     sessions = [ps for a, f in files.items() for ps in read_sessions(f.sessions, a)]
     rows, tables, matches, factors = [], [], [], []
@@ -468,6 +467,7 @@ def run_part(files, part: str, monitor_settings: Mapping | None = None,
                                        Path(timeline) / "timeline.png",
                                        Path(timeline) / "timeline.csv")
     elif part == "population":
+        datasets = {a: load(f.dataset) for a, f in files.items()}
         folds = {a: read_folds(f.folds, datasets[a]) for a, f in files.items()}
         fold_of = {a: dict(zip(t.subject, t.fold, strict=False)) for a, t in folds.items()}
 
