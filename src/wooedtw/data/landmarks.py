@@ -173,6 +173,14 @@ def _recipe_of(channels: tuple) -> tuple[np.ndarray, np.ndarray, np.ndarray] | N
     return np.array(src), np.array(dst), np.array(three)
 
 
+def _checked_recipe(channels):
+    recipe = _recipe(channels)
+    if recipe is None:
+        raise ValueError("channels: not all made from landmarks (units 'frame xy', "
+                         "'direction xyz', ...)")
+    return recipe
+
+
 def is_landmark_channels(channels) -> bool:
     """Whether every channel is made from landmarks (a templates file of camera pose)."""
     return bool(channels) and _recipe(channels) is not None
@@ -183,10 +191,7 @@ def channel_values(points: np.ndarray, channels, min_visibility: float = 0.5,
     """Landmarks (T, L, 3 or 4), named `names`, as the frames (T, C, 4) of landmark
     `channels` (`LandmarkOptions.channels`; each channel's name and unit say how it is
     made); NaN where missing."""
-    recipe = _recipe(channels)
-    if recipe is None:
-        raise ValueError("channels: not all made from landmarks (units 'frame xy', "
-                         "'direction xyz', ...)")
+    recipe = _checked_recipe(channels)
     names = tuple(names)
     if names != MEDIAPIPE:
         order = {n: i for i, n in enumerate(names)}
@@ -200,7 +205,17 @@ def channel_values(points: np.ndarray, channels, min_visibility: float = 0.5,
             if n in MEDIAPIPE:
                 full[:, MEDIAPIPE.index(n)] = np.asarray(points)[:, i]
         points = full
-    p = normalised(points, min_visibility)
+    return _from_normalised(normalised(points, min_visibility), recipe)
+
+
+def normalised_channel_values(p: np.ndarray, channels) -> np.ndarray:
+    """`channel_values` of landmarks already `normalised` (T, 33, 3), in MediaPipe's
+    order."""
+    recipe = _checked_recipe(channels)
+    return _from_normalised(p, recipe)
+
+
+def _from_normalised(p: np.ndarray, recipe) -> np.ndarray:
     src, dst, three = recipe
     x = p[:, dst] - np.where(src[None, :, None] >= 0, p[:, np.maximum(src, 0)], 0.5)
     x[:, ~three, 2] = 0.0

@@ -248,6 +248,11 @@ class Reader:
         """The take of one file."""
         raise NotImplementedError
 
+    def file_takes(self, f: SourceFile, opts: ReadOptions, own) -> list[Take]:
+        """The takes of one file: its `take`, or several where a format holds many
+        recordings in one file (a package of videos' landmarks)."""
+        return [self.take(f, opts, own)]
+
     def takes(self, source, opts: ReadOptions | None = None, own=None,
               progress: Progress | None = None) -> list[Take]:
         """Every take of a source, with progress per file; take ids must be unique."""
@@ -255,10 +260,10 @@ class Reader:
         files = self.files(source)
         out, seen = [], {}
         for count, f in enumerate(files, start=1):
-            t = self.take(f, opts, own)
-            if opts.joints and not self.selects_joints:
-                t = t.selected(opts.joints)
-            out.append(unique(t, f, seen))
+            for t in self.file_takes(f, opts, own):
+                if opts.joints and not self.selects_joints:
+                    t = t.selected(opts.joints)
+                out.append(unique(t, f, seen))
             if progress is not None:
                 progress(count, len(files))
         return out

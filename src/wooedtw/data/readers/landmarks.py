@@ -34,9 +34,9 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from ..landmarks import MEDIAPIPE, LandmarkOptions, channel_values, normalised
+from ..landmarks import MEDIAPIPE, LandmarkOptions, normalised, normalised_channel_values
 from ..takes import Take, take_id
-from .base import Reader, ReadOptions, SourceFile, frame_rate_of, subject_of, unique
+from .base import Reader, ReadOptions, SourceFile, frame_rate_of, subject_of
 
 #: what numpy raises on a damaged .npy or .npz (its header is Python literal syntax)
 _NPY_ERRORS = (OSError, ValueError, EOFError, SyntaxError, tokenize.TokenError, MemoryError,
@@ -280,34 +280,25 @@ class LandmarksReader(Reader):
             return [("", *read_landmark_table(f.path))]
         return [("", *read_landmark_lines(f.path))]
 
-    def takes(self, source, opts: ReadOptions | None = None, own=None,
-              progress=None) -> list[Take]:
-        opts = opts or ReadOptions()
+    def file_takes(self, f: SourceFile, opts: ReadOptions, own=None) -> list[Take]:
         own = own or LandmarkOptions()
-        files = self.files(source)
-        out, seen = [], {}
-        for count, f in enumerate(files, start=1):
-            for video, points, times in self.videos(f):
-                rel = f"{Path(f.relative).parent / Path(video).stem}" if video else f.relative
-                rel = rel.removeprefix("./")
-                subject = subject_of(SourceFile(f.path, rel, f.subject, f.frame_rate), opts)
-                t = self._take(f, rel, subject, points, times, opts, own, video)
-                if opts.joints:
-                    t = t.selected(opts.joints)
-                out.append(unique(t, f, seen))
-            if progress is not None:
-                progress(count, len(files))
+        out = []
+        for video, points, times in self.videos(f):
+            rel = f"{Path(f.relative).parent / Path(video).stem}" if video else f.relative
+            rel = rel.removeprefix("./")
+            subject = subject_of(SourceFile(f.path, rel, f.subject, f.frame_rate), opts)
+            out.append(self._take(f, rel, subject, points, times, opts, own, video))
         return out
 
     def take(self, f: SourceFile, opts: ReadOptions, own=None) -> Take:
-        return self.takes(f.path, opts, own)[0]
+        return self.file_takes(f, opts, own)[0]
 
     def _take(self, f, rel, subject, points, times, opts, own, video) -> Take:
         where = f"{f.path}" + (f" video {video}" if video else "")
         rate = frame_rate_of(f, opts, _rate_of(times))
         channels = own.channels()
-        frames = channel_values(points, channels, own.min_visibility)
         xyz = normalised(points, own.min_visibility)
+        frames = normalised_channel_values(xyz, channels)
         return Take(take_id(subject, rel), subject, frames, rate,
                     tuple(c.name for c in channels), channels, where, None, False,
                     raw={"landmark": (xyz, MEDIAPIPE, "frame")}, times=times)
