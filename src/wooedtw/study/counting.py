@@ -33,7 +33,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field, fields, replace
 from pathlib import Path
 
 import numpy as np
@@ -393,8 +393,8 @@ def checked(cfg: Mapping) -> tuple[CountingConfig, CounterConfig, dict]:
     for key in ("landmarks", "annotations"):
         if not cfg.get(key):
             raise ValueError(f"{where}.{key}: a path is needed")
-    study = {k: cfg[k] for k in ("frame_rate", "templates_per_action", "filler_grid", "iou")
-             if k in cfg}
+    own = {f.name for f in fields(CountingConfig)}  # the section's keys that are the study's
+    study = {k: v for k, v in cfg.items() if k in own}
     c = CountingConfig.from_dict(study, where)
     counter = CounterConfig.from_dict(cfg.get("counter"), f"{where}.counter")
     options = dict(cfg.get("options") or {})
