@@ -427,6 +427,25 @@ def test_repcount_study_keeps_its_figures(tmp_path):
     assert (tmp_path / "figures" / "counting.csv").is_file()
 
 
+def test_counting_monitor_counts_what_finish_counts(rng):
+    """Repetitions the path completes but that move less than `min_travel` of the way
+    the template does (here a jittery template against the smooth movement) are none at
+    the end; the per-frame lines and events of `CountingMonitor` say so too (it raised
+    IndexError when the path's own count rose)."""
+    ref, _ = repetition(rng, 60)
+    noisy = ref + rng.normal(0, 0.03, ref.shape)
+    noisy /= np.linalg.norm(noisy, axis=-1, keepdims=True)
+    for template in (noisy, ref):
+        mon = CountingMonitor([cycle_template(template, "squat", CHANNELS, 30.0)])
+        lines = [mon.push(f) for f in np.concatenate([ref] * 4)]
+        final = mon.finish().as_dict()
+        events = [x.event.as_dict() for x in lines if x.event is not None]
+        assert [e["count"] for e in events] == list(range(1, len(events) + 1))
+        assert all([e["start"], e["end"]] in final["intervals"]["squat"] for e in events)
+        assert max(x.as_dict()["count"] for x in lines) <= final["count"]
+    assert final["count"] == 4 and len(events) >= 3  # the smooth template counts them
+
+
 def test_counting_monitor_interface(rng):
     ref, _ = repetition(rng, 40)
     mon = CountingMonitor([cycle_template(ref, "x", CHANNELS, 30.0)])

@@ -108,7 +108,8 @@ class CountUpdate:
     action : str
         The action that fits best so far.
     count : int
-        Repetitions of `action` completed on its best path so far (may be revised).
+        Repetitions of `action` completed on its best path so far (may be revised), before
+        the `CounterConfig.min_travel` test `result` and `finish` apply.
     phase : float or None
         Progress through the repetition under way on that path (0 first template frame,
         1 last), None between repetitions (the filler).
@@ -337,13 +338,28 @@ class RepetitionCounter:
             for s in range(lo, self.last_of[k] + 1):
                 if self.d[s] < best and self.t - self.st[s] <= longest:
                     best, node, extra = self.d[s], self.nd[s], (int(self.st[s]), self.t - 1)
+        reps = self._repetitions(node, g) + ([extra] if extra and self._moved_enough(
+            extra, g) else [])
+        return len(reps), reps, float(best / (self.fill[g] * max(1, self.n_seen)))
+
+    def completed(self, action: str) -> list[tuple[int, int]]:
+        """The repetitions completed on `action`'s best path now (the one `push`'s count
+        is of), each as `result` keeps them (first and last frame)."""
+        g = self.actions.index(action)
+        if self.t == 0:
+            return []
+        s = int(self._best[0][g])
+        return self._repetitions(self.fnd[g] if s < 0 else self.nd[s], g)
+
+    def _repetitions(self, node: int, g: int) -> list[tuple[int, int]]:
+        """The repetitions of the path ending at `node`, first to last, those that moved
+        enough (`_moved_enough`)."""
         ne, ns, npar = self._nodes
-        reps = [] if extra is None else [extra]
+        reps = []
         while node >= 0:
             reps.append((int(ns[node]), int(ne[node])))
             node = npar[node]
-        reps = [r for r in reps[::-1] if self._moved_enough(r, g)]
-        return len(reps), reps, float(best / (self.fill[g] * max(1, self.n_seen)))
+        return [r for r in reps[::-1] if self._moved_enough(r, g)]
 
     def _moved_enough(self, rep: tuple[int, int], g: int) -> bool:
         """Whether the stream moved over a repetition at least `CounterConfig.min_travel`
@@ -392,7 +408,8 @@ class _Line:
 
 class CountingMonitor:
     """`RepetitionCounter` behind the interface of the stream runner (``wooedtw monitor
-    --count``): per frame a line ``{"t", "action", "count", "phase", "missing"}``, a line
+    --count``): per frame a line ``{"t", "action", "count", "phase", "missing"}`` (the
+    completed repetitions of the best path as `finish` counts them), a line
     ``{"event": "repetition", "action", "count", "start", "end"}`` each time the best
     path's count rises, and at the end of input ``{"event": "counts", ...}`` with every
     action's count, intervals and score (`CountResult`)."""
@@ -404,24 +421,27 @@ class CountingMonitor:
         self.n_joints = len(self.joint_names)
         self.channels = self.templates[0].channel_list()
         self.counter = RepetitionCounter(self.templates, self.config)
-        self._shown = (None, 0)
+        self.reset()
 
     def reset(self) -> None:
         self.counter.reset()
-        self._shown = (None, 0)
+        self._shown = self._path = (None, 0)
+        self._done = []
 
     def push(self, frame: np.ndarray) -> _Line:
         u = self.counter.push(frame)
-        line = {"t": u.t, "action": u.action, "count": u.count,
+        if (u.action, u.count) != self._path:  # its completed repetitions, as kept at the
+            self._path = (u.action, u.count)   # end (`RepetitionCounter.completed`)
+            self._done = self.counter.completed(u.action)
+        count = len(self._done)
+        line = {"t": u.t, "action": u.action, "count": count,
                 "phase": None if u.phase is None else round(u.phase, 4),
                 "missing": u.missing}
         event = None
-        if u.count > 0 and (u.action != self._shown[0] or u.count > self._shown[1]):
-            _, reps, _ = self.counter.result(u.action)
-            done = [r for r in reps if r[1] < u.t] or reps
-            event = _Line({"event": "repetition", "action": u.action, "count": u.count,
-                           "start": done[-1][0], "end": done[-1][1]})
-        self._shown = (u.action, u.count)
+        if count > 0 and (u.action != self._shown[0] or count > self._shown[1]):
+            event = _Line({"event": "repetition", "action": u.action, "count": count,
+                           "start": self._done[-1][0], "end": self._done[-1][1]})
+        self._shown = (u.action, count)
         return _Line(line, event)
 
     def finish(self) -> _Line:
