@@ -35,7 +35,7 @@ needs_uiprmd = pytest.mark.skipif(not (UIPRMD / "vicon").is_dir(),
 #: tests of more than about ten seconds each (the workflow run end to end, whole real data
 #: sets, the README's workflow commands as dry runs): marked ``slow``, run by `.ci/run`
 #: after the README's test command, which leaves them out (README, "Quick start")
-SLOW_FILES = ("test_workflow.py",)
+SLOW_FILES = ("test_workflow.py", "test_monitor_events.py")
 SLOW_TESTS = (
     "test_cmu_sessions_reach_the_issues_figures_with_the_defaults",
     "test_uiprmd_incorrect_executions_are_labelled_and_refusals_reported",

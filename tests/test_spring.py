@@ -89,6 +89,27 @@ def test_several_templates_ratios_limits_and_the_choice(rng):
         assert lowest == min(best)
 
 
+def test_single_precision_templates_cost_within_rounding(rng):
+    """Templates stored in float32 (the monitor's detector): every cost within the
+    rounding of the templates of float64's, the same state where no near-tie decides, and
+    a dtype other than float32 or float64 refused."""
+    stream = smooth_motion(rng, 30, 4)
+    templates = [smooth_motion(rng, m, 4) for m in (9, 14)]
+    weights = [rng.uniform(0.2, 2.0, 4) for _ in templates]
+    exact = Spring(templates, weights, first_frames=[3, 0])
+    single = Spring(templates, weights, first_frames=[3, 0], dtype=np.float32)
+    for f in stream:
+        exact.push(f)
+        single.push(f)
+        for v, m in enumerate(exact.lengths):
+            for j in range(m):
+                assert single.cost(v, j) == pytest.approx(exact.cost(v, j), rel=1e-5,
+                                                          abs=1e-6)
+        np.testing.assert_allclose(single.best_ratio, exact.best_ratio, rtol=1e-5)
+    with pytest.raises(ValueError, match="dtype"):
+        Spring(templates, dtype=np.float16)
+
+
 def test_forget_drops_every_path_that_started_before(rng):
     """After `forget(after)` the state is that of a stream starting at after + 1."""
     stream = smooth_motion(rng, 30, 3)

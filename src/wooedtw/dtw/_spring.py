@@ -26,8 +26,29 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+#: the ratio test's looseness before the division decides (far above float64's rounding)
+SLACK = 1.0 + 1e-9
 
-@njit(cache=True)
+
+@njit(cache=True, inline="always")
+def _cell(up_d, up_r, up_s, diag_d, diag_r, diag_s, left_d, left_r, left_s, cost):
+    """One cell of the recursion: the cheapest of (t-1, j) `up`, (t-1, j-1) `diag` and
+    (t, j-1) `left` (D, A, S each; ties to the diagonal, then up), plus the local
+    `cost`; returns the cell's D, A, S and whether the left step won. Selects, not
+    branches: which predecessor wins is data-dependent and a mispredicted branch costs
+    more than the whole cell."""
+    up = up_d < diag_d
+    best_d = up_d if up else diag_d
+    best_r = up_r if up else diag_r
+    best_s = up_s if up else diag_s
+    left = left_d < best_d
+    best_d = left_d if left else best_d
+    best_r = left_r if left else best_r
+    best_s = left_s if left else best_s
+    return best_d + cost, best_r, best_s, left
+
+
+@njit(cache=True, error_model="numpy")
 def step_all(frame, t, after, onset_after, refs, wsums, offsets, still, acc, d, reach, start,
              first_j, best_j, best_cost, end_cost, seen, joint_w, factor, low):
     """Advance the SPRING states of every template variant by stream frame `t`; return
@@ -35,18 +56,26 @@ def step_all(frame, t, after, onset_after, refs, wsums, offsets, still, acc, d, 
     threshold `factor[v]` (-1 if none), and set ``low[0]`` to the lowest of all.
 
     Variant v owns columns ``offsets[v]:offsets[v + 1]`` of the weighted joint-major
-    templates `refs` (K, 4, M) and of the states `d`, `reach`, `start` (M,) (D, A, S of
-    the module docstring); `acc` (M,) is scratch. `still[j]` is what a person standing at
-    rest would cost against template frames 0..j. For each variant, `best_j[v]` /
-    `best_cost[v]` receive the template frame >= `first_j[v]` whose path (starting after
-    stream frame `onset_after`, at least `after`) has the smallest relative cost
-    ``D(t, j) / still[j]``, and that ratio (-1 / inf if none); `end_cost[v]` the relative
-    cost of the complete match ending at t (inf if it starts at or before `after`).
+    templates `refs` (K, 4, M; float64, or float32 to halve the memory swept per frame,
+    the cost still summed in float64) and of the states `d`, `reach`, `start` (M,) (D, A,
+    S of the module docstring); `acc` (M,) is scratch. `still[j]` is what a person
+    standing at rest would cost against template frames 0..j. For each variant,
+    `best_j[v]` / `best_cost[v]` receive the template frame >= `first_j[v]` whose path
+    (starting after stream frame `onset_after`, at least `after`) has the smallest
+    relative cost ``D(t, j) / still[j]``, and that ratio (-1 / inf if none);
+    `end_cost[v]` the relative cost of the complete match ending at t (inf if it starts
+    at or before `after`).
 
     Joints with ``seen[k]`` False (not measured in this frame) leave the cost; the rest
     are scaled up to the variant's full weight (`joint_w` (V, K), its joint weights), so
     costs stay comparable with the yardstick `still`. The arguments after `onset_after` are
-    the same arrays on every call (a caller can bind them once)."""
+    the same arrays on every call (a caller can bind them once).
+
+    Each variant's recursion runs in three stretches, so the cells of each do only their
+    own work (the recursion is a chain of dependent cells, bound by instructions per
+    cell): before `first_j` no path has reached the onset frame (A stays -1, no ratio
+    counts), the onset frame itself (where A is set), and after it (A carried, ratios
+    compared)."""
     k_joints = refs.shape[0]
     n = refs.shape[2]
     n_seen = 0
@@ -80,31 +109,41 @@ def step_all(frame, t, after, onset_after, refs, wsums, offsets, still, acc, d, 
         bc = np.inf
         if fj == 0 and left_s > onset_after:
             bj, bc = 0, left_d / still[a]
-        for j in range(a + 1, b):
+        for j in range(a + 1, a + fj):  # before the onset frame: A is -1 on every path
+            up_d, up_s = d[j], start[j]
+            left_d, _, left_s, _ = _cell(up_d, -1, up_s, diag_d, -1, diag_s, left_d, -1,
+                                         left_s, max(wsum - acc[j], 0.0) * scale)
+            diag_d, diag_s = up_d, up_s
+            d[j], start[j] = left_d, left_s
+        if fj > 0:  # the onset frame: a path entering it from j - 1 reaches it now
+            j = a + fj
+            up_d, up_r, up_s = d[j], reach[j], start[j]
+            left_d, left_r, left_s, left = _cell(up_d, up_r, up_s, diag_d, diag_r, diag_s,
+                                                 left_d, left_r, left_s,
+                                                 max(wsum - acc[j], 0.0) * scale)
+            left_r = t if left or up_d >= diag_d else left_r
+            diag_d, diag_r, diag_s = up_d, up_r, up_s
+            d[j], reach[j], start[j] = left_d, left_r, left_s
+            mean = left_d / still[j]
+            if left_s > onset_after and mean < bc:
+                bj, bc = fj, mean
+        for j in range(a + fj + 1, b):  # after it: A carried along the path
             up_d, up_r, up_s = d[j], reach[j], start[j]  # (t-1, j)
-            # selects, not branches: which predecessor wins is data-dependent and a
-            # mispredicted branch costs more than the whole cell
-            up = up_d < diag_d
-            best_d = up_d if up else diag_d
-            best_r = up_r if up else diag_r
-            best_s = up_s if up else diag_s
-            left = left_d < best_d
-            best_d = left_d if left else best_d
-            best_r = left_r if left else best_r
-            best_s = left_s if left else best_s
-            # a path entering template frame first_j from j - 1 reaches it now
-            enter = (j - a == fj) & (left | (up_d >= diag_d))
-            left_d = best_d + max(wsum - acc[j], 0.0) * scale
-            left_r = t if enter else best_r
-            left_s = best_s
+            left_d, left_r, left_s, _ = _cell(up_d, up_r, up_s, diag_d, diag_r, diag_s,
+                                              left_d, left_r, left_s,
+                                              max(wsum - acc[j], 0.0) * scale)
             diag_d, diag_r, diag_s = up_d, up_r, up_s
             d[j], reach[j], start[j] = left_d, left_r, left_s
             # against standing still, not per path cell: a long cheap stretch at rest
-            # must not dilute a stream frame that sprints through the movement
-            mean = left_d / still[j]
-            better = (j - a >= fj) & (left_s > onset_after) & (mean < bc)
-            bc = mean if better else bc
-            bj = (j - a) if better else bj
+            # must not dilute a stream frame that sprints through the movement. The
+            # quotient only where it can be lower: a division in every cell costs more
+            # than the rest of it, and the test (looser than the quotient's rounding by
+            # 1e-9) passes wherever the quotient would be lower, so the result is the same
+            if left_d <= bc * still[j] * SLACK and left_s > onset_after:
+                mean = left_d / still[j]
+                if mean < bc:
+                    bc = mean
+                    bj = j - a
         best_j[v] = bj
         best_cost[v] = bc
         end_cost[v] = left_d / still[b - 1] if left_s > after else np.inf

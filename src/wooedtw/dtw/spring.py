@@ -75,6 +75,13 @@ class Spring:
     max_ratios : sequence of float, optional
         Per template, the ratio at or below which `push` reports it (default inf: the best
         template always).
+    dtype : {numpy.float64, numpy.float32}, default float64
+        Precision the templates are stored in. float64 equals the plain recursion bit for
+        bit; float32 halves the memory swept per frame (the local cost about 30 % faster
+        on 24 IMU templates, ``wooedtw bench``), the costs still summed in float64 from
+        templates rounded to single precision (a relative error of about 1e-7 per
+        channel). The monitor's detector uses float32: on the published physio-imu and
+        UI-PRMD sessions its events are those of float64 (tested).
 
     Attributes
     ----------
@@ -101,7 +108,10 @@ class Spring:
 
     def __init__(self, templates: Sequence, weights: Sequence | None = None, *,
                  yardsticks: Sequence | None = None, first_frames: Sequence[int] | None = None,
-                 max_ratios: Sequence[float] | None = None):
+                 max_ratios: Sequence[float] | None = None, dtype=np.float64):
+        self.dtype = np.dtype(dtype)
+        if self.dtype not in (np.float32, np.float64):
+            raise ValueError(f"dtype: must be float32 or float64, got {self.dtype}")
         refs = [_unit(t, f"templates[{v}]") for v, t in enumerate(templates)]
         if not refs:
             raise ValueError("templates: need at least one")
@@ -137,7 +147,8 @@ class Spring:
         self.first_frames = first
         self.max_ratios = factor
         self._refs = np.ascontiguousarray(np.concatenate(
-            [reference_layout(r, w) for r, w in zip(refs, ws, strict=True)], axis=2))
+            [reference_layout(r, w) for r, w in zip(refs, ws, strict=True)], axis=2),
+            dtype=self.dtype)
         self._wsums = self.weights.sum(axis=1)
         self._sticks = np.concatenate(sticks)
         total = int(self.offsets[-1])
@@ -156,7 +167,7 @@ class Spring:
                        self._d, self._reach, self._start, self.first_frames,
                        self.best_frame, self.best_ratio, self.end_ratio, self.seen,
                        self.weights, self.max_ratios, self._low)
-        bind_kernel(self, "_step", _spring.step_all, ("spring",))
+        bind_kernel(self, "_step", _spring.step_all, ("spring", self.dtype.str))
         self.reset()
 
     def reset(self) -> None:

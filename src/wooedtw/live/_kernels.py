@@ -1,6 +1,7 @@
-"""numba kernels of the live layer: the rest-relative frame transform and the largest
-joint turn between two frames. They call nothing from other files, so numba's cache stays
-valid on its own."""
+"""numba kernels of the live layer: the rest-relative frame transform, the largest joint
+turn between two frames, and the monitor's per-frame intake made of them (one call per
+frame instead of three). They call nothing from other files, so numba's cache stays valid
+on its own."""
 
 from __future__ import annotations
 
@@ -83,3 +84,27 @@ def largest_motion(prev, frame, kind, scale, frame_rate):
         angle = np.degrees(np.arccos(cosine))
         worst = max(worst, (2.0 * angle if kind[k] == 0 else angle) * frame_rate)
     return worst
+
+
+@njit(cache=True)
+def take_frame(rest_conj, frame, out, seen, absolute, relative, t, lag, kind, scale,
+               frame_rate):
+    """The monitor's per-frame intake in one call: `relative_frame` of `frame` into `out`
+    and `seen`; unless no channel is measured, frame `t` as received (channels not
+    measured held at frame t - 1's) into ring buffer row ``t % n`` of `absolute` and its
+    rest-relative frame into the same row of `relative`, and the `largest_motion` between
+    frame ``t - lag`` and it (per second, `frame_rate` / `lag`). Returns the number of
+    channels not measured and that motion (0 where none is measured)."""
+    unseen = relative_frame(rest_conj, frame, out, seen)
+    k_joints = frame.shape[0]
+    if unseen == k_joints:
+        return unseen, 0.0
+    n = absolute.shape[0]
+    i = t % n
+    held = (t - 1) % n
+    for k in range(k_joints):
+        for c in range(4):
+            absolute[i, k, c] = frame[k, c] if seen[k] else absolute[held, k, c]
+            relative[i, k, c] = out[k, c]
+    return unseen, largest_motion(absolute[(t - lag) % n], absolute[i], kind, scale,
+                                  frame_rate / lag)

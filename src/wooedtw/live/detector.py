@@ -157,8 +157,11 @@ class Detector:
                                             == v.template.segments[0]))
                                  for v in self.variants], dtype=np.int64)
         self.weights = det_w
+        # templates in single precision: half the memory swept per frame, the same events
+        # on every published session table (tests/test_monitor_events.py)
         self.spring = Spring([v.reference for v in self.variants], det_w, yardsticks=still,
-                             first_frames=self.first_frames, max_ratios=self.onset_factors)
+                             first_frames=self.first_frames, max_ratios=self.onset_factors,
+                             dtype=np.float32)
         self.seen = self.spring.seen
 
     def reset(self) -> None:

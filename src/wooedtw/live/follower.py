@@ -165,7 +165,9 @@ class Follower:
         # a variant that fits clearly better from (about) the same start takes over (no
         # match: cost inf); not in the tail, where the detector's ratios are of matches
         # that start after it (the next repetition's)
-        if self._rivals[v] and self.tail is None:
+        if self._rivals[v] and self.tail is None and (
+                det.lowest < cfg.switch_ratio * float(det.best_ratio[v])):
+            # (no variant below that share of the followed one's ratio: none to try)
             cost = det.best_ratio.tolist()
             for u in self._rivals[v]:
                 if cost[u] < cfg.switch_ratio * cost[v]:

@@ -39,6 +39,7 @@ import numpy as np
 from ..data.channels import motion_arrays
 from ..data.rotations import rest_pose
 from ..dtw.alignment import align
+from ..dtw.online import bind_kernel
 from ..settings import Settings
 from . import _kernels
 from .detector import Detector, detector_weights, variants_of
@@ -299,6 +300,7 @@ class Monitor:
                 raise ValueError(f"templates: {t.action!r} has other channels than "
                                  f"{t0.action!r}")
         self._motion = _kernels.largest_motion
+        bind_kernel(self, "_intake", _kernels.take_frame, ("take_frame",))
         self._kinds, self._scales = motion_arrays(chans)
         self.reset()
 
@@ -319,38 +321,64 @@ class Monitor:
         """Take the next stream frame (K, 4) and say what it is."""
         t = self.n_frames
         self.n_frames = t + 1
-        f = np.asarray(frame, dtype=np.float64)
+        f = np.ascontiguousarray(frame, dtype=np.float64)  # the intake kernel's type
         if f.shape != (self.n_joints, 4):
             return self._missing(t)
         rest = self.rest
         if not rest.calibrated:
             return self._calibrate(t, f)
-        unseen = rest.relate(f)
-        if unseen == self.n_joints:
-            return self._missing(t)
-        buf = self.buffers
+        if rest.any_unset:  # a joint not measured before: the intake step by step
+            got = self._intake_first_sight(t, f)
+            if got is None:
+                return self._missing(t)
+            unseen, motion = got
+        else:
+            # rest-relative frame, buffers and the stillness test's motion in one call;
+            # joints not measured are held at their last good value, out of the cost
+            buf = self.buffers
+            unseen, motion = self._intake(rest.rest_conj, f, rest.relative_frame, rest.seen,
+                                          buf.absolute, buf.relative, t,
+                                          max(1, min(self._lag, t)), self._kinds,
+                                          self._scales, self.frame_rate)
+            if unseen == self.n_joints:
+                return self._missing(t)
+            if buf.turning is not None:
+                buf.put_turning(t, rest.relative_frame)
         lost = None
-        if unseen:  # joints not measured: held at their last good value, out of the cost
+        if unseen:
             self.incomplete += 1
-            f = np.where(rest.seen[:, None], f, buf.absolute[(t - 1) % buf.n])
             lost = [self.joint_names[k] for k in np.flatnonzero(~rest.seen)]
-        if rest.any_unset:
-            rest.first_sight(f)
-        rel = rest.relative_frame
-        # how fast any joint turned over the last `still_lag_s` (as received, held joints
-        # filled in): stillness while idle and while following
-        lag = max(1, min(self._lag, t))
-        calm = self._motion(buf.absolute[(t - lag) % buf.n], f, self._kinds, self._scales,
-                            self.frame_rate / lag) <= self.config.still_deg_s
-        following = self.follower.active is not None
-        if not following and rest.learn(f, calm):
-            self.detector.forget(t)  # the first rest found: no path spans the change
-        buf.put(t, f, rel)
-        chosen = self.detector.step(rel, t)
-        res = self._follow(t, calm, chosen) if following else self._detect(t, chosen)
+        # stillness (how fast any joint turned over the last `still_lag_s`, as received,
+        # held joints filled in) while idle and while following
+        calm = motion <= self.config.still_deg_s
+        if self.follower.active is None:
+            if rest.learn(self.buffers.absolute[t % self.buffers.n], calm):
+                self.detector.forget(t)  # the first rest found: no path spans the change
+            chosen = self.detector.step(rest.relative_frame, t)
+            res = self._detect(t, chosen)
+        else:
+            res = self._follow(t, calm, self.detector.step(rest.relative_frame, t))
         if lost:
             res.missing_joints = lost
         return res
+
+    def _intake_first_sight(self, t: int, f: np.ndarray) -> tuple[int, float] | None:
+        """The intake of `push` while some joint has never been measured (it takes the
+        first pose it is seen in as its rest before the frame is related): None if no
+        joint is measured, else the joints not measured and the motion."""
+        rest = self.rest
+        unseen = rest.relate(f)
+        if unseen == self.n_joints:
+            return None
+        buf = self.buffers
+        if unseen:
+            f = np.where(rest.seen[:, None], f, buf.absolute[(t - 1) % buf.n])
+        rest.first_sight(f)
+        lag = max(1, min(self._lag, t))
+        motion = self._motion(buf.absolute[(t - lag) % buf.n], f, self._kinds, self._scales,
+                              self.frame_rate / lag)
+        buf.put(t, f, rest.relative_frame)
+        return unseen, motion
 
     def _calibrate(self, t: int, f: np.ndarray) -> FrameResult:
         got = self.rest.calibrate(f)

@@ -50,6 +50,11 @@ class FrameBuffers:
         if self.turning is not None:
             self.follower[i] = self.turning.push(relative)
 
+    def put_turning(self, t: int, relative: np.ndarray) -> None:
+        """Frame `t`'s follower frame (pose and turning), where the absolute and relative
+        rows were written already (the monitor's intake kernel)."""
+        self.follower[t % self.n] = self.turning.push(relative)
+
     def hold(self, t: int) -> None:
         """Frame `t` is missing: every buffer keeps frame t - 1's content for it, so a
         replay never sees a hole."""
