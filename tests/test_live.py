@@ -272,6 +272,51 @@ def test_missing_frames_are_counted_not_fatal(squats, squat_template):
     assert mon.missing == 2 and mon.incomplete == 1 and out[401].state != "missing"
 
 
+def test_a_spawned_monitor_shares_the_templates_and_finds_the_same(squats, squat_template):
+    """`Monitor.spawn` (many streams in one process): the twin shares the read-only
+    arrays, keeps its own state (a stream half through on the original changes nothing
+    for it), and finds the events a monitor built anew finds, frame for frame."""
+    s = make_session({"squat": squats}, squats.subjects[0], SessionConfig(seed=2))
+    frames = s.frames.copy()
+    frames[900, 3] = np.nan  # the held-joint path too
+    original = Monitor([squat_template])
+    for f in frames[: len(frames) // 2]:
+        original.push(f)
+    twin, fresh = original.spawn(), Monitor([squat_template])
+    assert twin.detector.spring.constants()[0] is original.detector.spring.constants()[0]
+    assert twin.follower.aligners[0].constants()[0] is original.follower.aligners[0].constants()[0]
+    assert twin.buffers.relative is not original.buffers.relative
+    got = [twin.push(f) for f in frames]
+    want = [fresh.push(f) for f in frames]
+    assert [r.as_dict() for r in got] == [r.as_dict() for r in want]
+    assert [e.as_dict() for e in twin.events] == [e.as_dict() for e in fresh.events]
+    assert len(twin.events) >= 4
+
+
+def test_a_kernel_bound_before_its_first_call_binds_the_copy_of_its_owner():
+    """A deep copy of an owner whose kernel has not run yet calls the kernel with its own
+    arguments and binds its own attribute, not the original's."""
+    import copy
+
+    from numba import njit
+
+    from wooedtw.dtw.online import bind_kernel
+
+    @njit
+    def double(x):
+        return 2 * x
+
+    class Owner:
+        pass
+
+    owner = Owner()
+    bind_kernel(owner, "kernel", double)
+    twin = copy.deepcopy(owner)
+    assert twin.kernel(21) == 42
+    assert type(twin.kernel) is not type(owner.kernel)  # the twin's is the entry point
+    assert owner.kernel(2) == 4
+
+
 def test_a_joint_lost_for_the_whole_stream_leaves_the_cost(squats, squat_template):
     """A marker lost from the first frame (NaN throughout): the monitor still calibrates
     and finds the same repetitions, the joint held and out of the detector's cost."""

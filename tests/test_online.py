@@ -133,3 +133,25 @@ def test_a_new_aligner_starts_with_the_compiled_entry_points(rng):
         second.push(f)
     np.testing.assert_array_equal(second.path(),
                                   wooedtw.align(q, ref, path_weighting=True).path)
+
+
+@pytest.mark.parametrize("plw", [False, True])
+def test_a_copied_aligner_goes_on_as_the_original(rng, plw):
+    """copy.deepcopy of an aligner mid-input (a spawned monitor's followers): the copy's
+    further estimates, cost and path are the original's."""
+    import copy
+
+    ref = smooth_motion(rng, 30, 3)
+    query = smooth_motion(rng, 40, 3)
+    al = wooedtw.OnlineAligner(ref, path_weighting=plw)
+    for f in query[:15]:
+        al.push(f)
+    copies = [copy.deepcopy(al), copy.deepcopy(al)]
+    for f in query[15:]:
+        want = al.push(f)
+        assert [c.push(f) for c in copies] == [want, want]
+    for c in copies:
+        a, b = c.alignment(), al.alignment()
+        assert (a.cost, a.length, a.end) == (b.cost, b.length, b.end)
+        np.testing.assert_array_equal(a.path, b.path)
+        assert c.end_cost == al.end_cost

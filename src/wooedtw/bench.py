@@ -298,8 +298,10 @@ def bench_imu_monitor(templates=24, m=150, units=5, repeats=3, seed=5):
 def bench_many_streams(streams=(1, 10, 100), templates=(6, 24), m=150, units=5, frames=100,
                        seed=8):
     """One process following many people at once (a clinic's IMU streams): `streams`
-    monitors with the same `templates` IMU templates, each fed its own stream frame by
-    frame in turn; frames per second on one core, and how many 25 Hz streams that is."""
+    monitors with the same `templates` IMU templates (`Monitor.spawn`: the templates'
+    arrays shared), each fed its own stream frame by frame in turn; frames per second on
+    one core, and how many 25 Hz streams that is; the most streams also with monitors
+    built separately (each its own copy of the templates)."""
     from .live import Monitor
 
     rng = np.random.default_rng(seed)
@@ -310,8 +312,8 @@ def bench_many_streams(streams=(1, 10, 100), templates=(6, 24), m=150, units=5, 
         warm = Monitor(tm)  # every kernel compiled (detection and following) before timing
         for f in base:
             warm.push(f)
-        for n in streams:
-            mons = [Monitor(tm) for _ in range(n)]
+        for n, shared in [(n, True) for n in streams] + [(max(streams), False)]:
+            mons = [warm.spawn() if shared else Monitor(tm) for _ in range(n)]
             offsets = rng.integers(0, len(base) - frames, n)
             for mon, o in zip(mons, offsets, strict=True):  # compiled, warm
                 for f in base[o:o + 5]:
@@ -321,7 +323,8 @@ def bench_many_streams(streams=(1, 10, 100), templates=(6, 24), m=150, units=5, 
                 for mon, o in zip(mons, offsets, strict=True):
                     mon.push(base[o + t])
             per_frame = (time.perf_counter() - t0) / (frames * n)
-            rows.append((f"many streams: {n} monitors x {n_tm} IMU templates, frames per "
+            how = "monitors" if shared else "monitors built separately"
+            rows.append((f"many streams: {n} {how} x {n_tm} IMU templates, frames per "
                          "second on one core", 1.0 / per_frame))
     return rows
 

@@ -39,13 +39,27 @@ def bind_kernel(owner, name: str, dispatcher, key=None) -> None:
     if key is not None and key in _ENTRY_POINTS:
         setattr(owner, name, _ENTRY_POINTS[key])
         return
+    setattr(owner, name, _FirstCall(owner, name, dispatcher, key))
 
-    def first_call(*args):
-        out = dispatcher(*args)
-        setattr(owner, name, _entry_point(dispatcher, args, key))
+
+class _FirstCall:
+    """An owner's kernel attribute before its first call: the call compiles or loads the
+    kernel and puts its entry point in the attribute. A deep copy of the owner (e.g.
+    `wooedtw.live.Monitor.spawn`) gets one bound to the copy."""
+
+    __slots__ = ("owner", "name", "dispatcher", "key")
+
+    def __init__(self, owner, name: str, dispatcher, key):
+        self.owner, self.name, self.dispatcher, self.key = owner, name, dispatcher, key
+
+    def __call__(self, *args):
+        out = self.dispatcher(*args)
+        setattr(self.owner, self.name, _entry_point(self.dispatcher, args, self.key))
         return out
 
-    setattr(owner, name, first_call)
+    def __deepcopy__(self, memo):
+        return _FirstCall(memo.get(id(self.owner), self.owner), self.name, self.dispatcher,
+                          self.key)
 
 
 class OnlineAligner:
@@ -126,6 +140,17 @@ class OnlineAligner:
         self._dl = self._rows[:4].reshape(2, 2, self.n_reference)
         self._work = np.empty(4 * self.n_joints + self.n_reference, dtype=self.dtype)
         self.reset()
+
+    def __setstate__(self, state: dict) -> None:
+        # a deep copy copies `_dl` apart from `_rows`: make it a view of the copy's again
+        self.__dict__.update(state)
+        self._dl = self._rows[:4].reshape(2, 2, self.n_reference)
+
+    def constants(self) -> tuple:
+        """The arrays that never change after construction (the reference's layout, the
+        weights, the segment labels): what copies of this aligner may share."""
+        return tuple(x for x in (self._ref, self.weights, self.reference_segments)
+                     if x is not None)
 
     def reset(self, capacity: int = 256) -> None:
         """Forget all pushed frames (start a new repetition).

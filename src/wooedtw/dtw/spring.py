@@ -170,6 +170,13 @@ class Spring:
         bind_kernel(self, "_step", _spring.step_all, ("spring", self.dtype.str))
         self.reset()
 
+    def constants(self) -> tuple:
+        """The arrays that never change after construction (the templates' layout, the
+        yardsticks, weights, offsets, first frames and thresholds): what copies of this
+        state may share."""
+        return (self._refs, self._sticks, self.weights, self._wsums, self.offsets,
+                self.first_frames, self.max_ratios)
+
     def reset(self) -> None:
         """Start a new stream."""
         self.n_frames = 0

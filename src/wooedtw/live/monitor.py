@@ -32,6 +32,7 @@ counted as missing: the monitor holds its state and says so.
 
 from __future__ import annotations
 
+import copy
 from dataclasses import dataclass
 
 import numpy as np
@@ -303,6 +304,22 @@ class Monitor:
         bind_kernel(self, "_intake", _kernels.take_frame, ("take_frame",))
         self._kinds, self._scales = motion_arrays(chans)
         self.reset()
+
+    def spawn(self) -> Monitor:
+        """A monitor of the same templates, configuration, classifier and assessors for
+        another stream, in its initial state, sharing this one's read-only arrays (the
+        templates, the detector's layout of them, every follower's reference): a process
+        following many people at once keeps one copy of them in the caches (``wooedtw
+        bench``'s many-streams rows) and builds each monitor without the templates'
+        preparation. Its events are those of a monitor built anew."""
+        shared = [self.templates, self.variants, self.classifier, self.assessors,
+                  *self.templates, *self.variants, *self.detector.spring.constants(),
+                  *self.detector.weights]
+        for al in self.follower.aligners:
+            shared += al.constants()
+        twin = copy.deepcopy(self, {id(x): x for x in shared})
+        twin.reset()
+        return twin
 
     def reset(self) -> None:
         """Start a new stream (a new person or session): calibrate again."""
