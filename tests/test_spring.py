@@ -110,6 +110,59 @@ def test_single_precision_templates_cost_within_rounding(rng):
         Spring(templates, dtype=np.float16)
 
 
+@pytest.mark.parametrize("cap", [0.3, 0.9, 2.0])
+def test_pruning_keeps_every_ratio_at_or_below_its_bound(rng, cap):
+    """With `prune`, every best and complete-match ratio the bound covers, its frame, start
+    and arrival, and the chosen template (thresholds below the bound) are those of the
+    full recursion, while matches come and go, frames miss joints and paths are
+    forgotten or dropped; the ratios above it are reported at least as high. Templates
+    planted in a noisy stream, so that both sides of the bound occur."""
+    k = 4
+    templates = [smooth_motion(rng, m, k) for m in (12, 20, 7)]
+    parts = [smooth_motion(rng, 15, k)]
+    for i in range(9):
+        parts += [templates[i % 3], smooth_motion(rng, int(rng.integers(3, 15)), k)]
+    stream = np.concatenate(parts)
+    stream = stream + rng.normal(0, 0.03, stream.shape)
+    weights = [rng.uniform(0.2, 2.0, k) for _ in templates]
+    sticks = [np.cumsum(rng.uniform(0.01, 0.05, len(t))) for t in templates]
+    kw = dict(yardsticks=sticks, first_frames=[4, 0, 6], max_ratios=[cap * 0.9] * 3)
+    full = Spring(templates, weights, **kw)
+    pruned = Spring(templates, weights, prune=cap, **kw)
+    below = above = 0
+    for t, f in enumerate(stream):
+        seen = rng.random(k) > 0.1
+        for sp in (full, pruned):
+            sp.seen[:] = seen
+            if t == 60:
+                sp.forget(55)
+            if t == 100:
+                sp.drop_before(95)
+            if t == 40:
+                sp.onset_after = 35
+        chosen = full.push_checked(f), pruned.push_checked(f)
+        assert chosen[0] == chosen[1]
+        for v, m in enumerate(full.lengths):
+            if full.best_ratio[v] <= cap:
+                below += 1
+                assert pruned.best_ratio[v] == full.best_ratio[v]
+                j = int(full.best_frame[v])
+                assert pruned.best_frame[v] == j
+                assert pruned.started(v, j) == full.started(v, j)
+                assert pruned.reached(v, j) == full.reached(v, j)
+            else:
+                above += 1
+                assert pruned.best_ratio[v] >= full.best_ratio[v]
+            if full.end_ratio[v] <= cap:
+                assert pruned.end_ratio[v] == full.end_ratio[v]
+                assert pruned.started(v, m - 1) == full.started(v, m - 1)
+            else:
+                assert pruned.end_ratio[v] > cap
+    assert below > 50 and above > 50
+    with pytest.raises(ValueError, match="prune"):
+        Spring(templates, prune=0.0)
+
+
 def test_forget_drops_every_path_that_started_before(rng):
     """After `forget(after)` the state is that of a stream starting at after + 1."""
     stream = smooth_motion(rng, 30, 3)

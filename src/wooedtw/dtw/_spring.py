@@ -50,7 +50,7 @@ def _cell(up_d, up_r, up_s, diag_d, diag_r, diag_s, left_d, left_r, left_s, cost
 
 @njit(cache=True, error_model="numpy")
 def step_all(frame, t, after, onset_after, refs, wsums, offsets, still, acc, d, reach, start,
-             first_j, best_j, best_cost, end_cost, seen, joint_w, factor, low):
+             first_j, best_j, best_cost, end_cost, seen, joint_w, factor, low, limit, live):
     """Advance the SPRING states of every template variant by stream frame `t`; return
     the variant whose best relative cost is lowest among those at or below their
     threshold `factor[v]` (-1 if none), and set ``low[0]`` to the lowest of all.
@@ -75,7 +75,15 @@ def step_all(frame, t, after, onset_after, refs, wsums, offsets, still, acc, d, 
     own work (the recursion is a chain of dependent cells, bound by instructions per
     cell): before `first_j` no path has reached the onset frame (A stays -1, no ratio
     counts), the onset frame itself (where A is set), and after it (A carried, ratios
-    compared)."""
+    compared).
+
+    Pruning: a cell whose D exceeds `limit[v]` is dead (no path through it can come back
+    below the limit: D never falls along a path); the recursion of variant v runs over
+    the cells a live cell of the previous frame reaches (its first ``live[v] + 1``) and on
+    while a path running ahead within this frame stays alive, and dead cells after the
+    last live one are set to inf. Every D, A and S at or below the limit, and every ratio
+    reported that the limit's ratio bounds, are those of the full recursion; with `limit`
+    inf (no pruning) the state is the full recursion's bit for bit."""
     k_joints = refs.shape[0]
     n = refs.shape[2]
     n_seen = 0
@@ -101,6 +109,8 @@ def step_all(frame, t, after, onset_after, refs, wsums, offsets, still, acc, d, 
                     wsum -= joint_w[v, kk]
             scale = wsums[v] / wsum if wsum > 1e-12 else 0.0
         fj = first_j[v]
+        lim = limit[v]
+        e = a + min(b - a, live[v] + 1)  # the cells a live cell of the last frame reaches
         diag_d, diag_r, diag_s = d[a], reach[a], start[a]  # (t-1, first frame)
         # a path may start at every frame
         left_d, left_r, left_s = max(wsum - acc[a], 0.0) * scale, (t if fj == 0 else -1), t
@@ -109,13 +119,13 @@ def step_all(frame, t, after, onset_after, refs, wsums, offsets, still, acc, d, 
         bc = np.inf
         if fj == 0 and left_s > onset_after:
             bj, bc = 0, left_d / still[a]
-        for j in range(a + 1, a + fj):  # before the onset frame: A is -1 on every path
+        for j in range(a + 1, min(a + fj, e)):  # before the onset frame: A is -1
             up_d, up_s = d[j], start[j]
             left_d, _, left_s, _ = _cell(up_d, -1, up_s, diag_d, -1, diag_s, left_d, -1,
                                          left_s, max(wsum - acc[j], 0.0) * scale)
             diag_d, diag_s = up_d, up_s
             d[j], start[j] = left_d, left_s
-        if fj > 0:  # the onset frame: a path entering it from j - 1 reaches it now
+        if 0 < fj < e - a:  # the onset frame: a path entering it from j - 1 reaches it now
             j = a + fj
             up_d, up_r, up_s = d[j], reach[j], start[j]
             left_d, left_r, left_s, left = _cell(up_d, up_r, up_s, diag_d, diag_r, diag_s,
@@ -127,7 +137,7 @@ def step_all(frame, t, after, onset_after, refs, wsums, offsets, still, acc, d, 
             mean = left_d / still[j]
             if left_s > onset_after and mean < bc:
                 bj, bc = fj, mean
-        for j in range(a + fj + 1, b):  # after it: A carried along the path
+        for j in range(a + fj + 1, e):  # after it: A carried along the path
             up_d, up_r, up_s = d[j], reach[j], start[j]  # (t-1, j)
             left_d, left_r, left_s, _ = _cell(up_d, up_r, up_s, diag_d, diag_r, diag_s,
                                               left_d, left_r, left_s,
@@ -144,9 +154,24 @@ def step_all(frame, t, after, onset_after, refs, wsums, offsets, still, acc, d, 
                 if mean < bc:
                     bc = mean
                     bj = j - a
+        # beyond them only a path running ahead within this frame (left steps), while it
+        # is alive: every cell there was dead (inf) the frame before
+        j = e
+        while j < b and left_d <= lim:
+            left_d = left_d + max(wsum - acc[j], 0.0) * scale
+            left_r = t if j - a == fj else left_r
+            d[j], reach[j], start[j] = left_d, left_r, left_s
+            if j - a >= fj and left_s > onset_after and left_d / still[j] < bc:
+                bj, bc = j - a, left_d / still[j]
+            j += 1
+        hi = j - 1  # the last live cell; the dead ones after it are inf from now on
+        while hi >= a and d[hi] > lim:
+            d[hi] = np.inf
+            hi -= 1
+        live[v] = hi + 1 - a
         best_j[v] = bj
         best_cost[v] = bc
-        end_cost[v] = left_d / still[b - 1] if left_s > after else np.inf
+        end_cost[v] = d[b - 1] / still[b - 1] if start[b - 1] > after else np.inf
     chosen = -1
     lowest = np.inf
     for v in range(offsets.shape[0] - 1):

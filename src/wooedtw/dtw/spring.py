@@ -82,6 +82,14 @@ class Spring:
         templates rounded to single precision (a relative error of about 1e-7 per
         channel). The monitor's detector uses float32: on the published physio-imu and
         UI-PRMD sessions its events are those of float64 (tested).
+    prune : float, optional
+        Drop every path whose cost exceeds this many times its template's whole
+        yardstick (`yardsticks[v][-1]`): none of them can reach a ratio at or below `prune`
+        any more, so every ratio at or below it (`best_ratio`, `end_ratio`, the chosen
+        template where `max_ratios` are at or below it) and the starts and arrivals of
+        those matches are exactly those without pruning, while the sweep skips the dead
+        cells after each template's last live one. Ratios above it are reported as at
+        least their value, or inf. None (the default): no pruning.
 
     Attributes
     ----------
@@ -108,7 +116,8 @@ class Spring:
 
     def __init__(self, templates: Sequence, weights: Sequence | None = None, *,
                  yardsticks: Sequence | None = None, first_frames: Sequence[int] | None = None,
-                 max_ratios: Sequence[float] | None = None, dtype=np.float64):
+                 max_ratios: Sequence[float] | None = None, dtype=np.float64,
+                 prune: float | None = None):
         self.dtype = np.dtype(dtype)
         if self.dtype not in (np.float32, np.float64):
             raise ValueError(f"dtype: must be float32 or float64, got {self.dtype}")
@@ -151,6 +160,14 @@ class Spring:
             dtype=self.dtype)
         self._wsums = self.weights.sum(axis=1)
         self._sticks = np.concatenate(sticks)
+        if prune is not None and not prune > 0:
+            raise ValueError(f"prune: must be > 0 (a ratio), got {prune}")
+        self.prune = prune
+        # the cost above which a path is dead, per template, and how many of its cells
+        # are alive (all, after a reset: the first frame sweeps everything)
+        self._limit = (np.full(n_v, np.inf) if prune is None
+                       else prune * np.array([s[-1] for s in sticks]))
+        self._live = np.empty(n_v, dtype=np.int64)
         total = int(self.offsets[-1])
         self._acc = np.empty(total)
         self._d = np.empty(total)
@@ -166,7 +183,7 @@ class Spring:
         self._bound = (self._refs, self._wsums, self.offsets, self._sticks, self._acc,
                        self._d, self._reach, self._start, self.first_frames,
                        self.best_frame, self.best_ratio, self.end_ratio, self.seen,
-                       self.weights, self.max_ratios, self._low)
+                       self.weights, self.max_ratios, self._low, self._limit, self._live)
         bind_kernel(self, "_step", _spring.step_all, ("spring", self.dtype.str))
         self.reset()
 
@@ -175,7 +192,7 @@ class Spring:
         yardsticks, weights, offsets, first frames and thresholds): what copies of this
         state may share."""
         return (self._refs, self._sticks, self.weights, self._wsums, self.offsets,
-                self.first_frames, self.max_ratios)
+                self.first_frames, self.max_ratios, self._limit)
 
     def reset(self) -> None:
         """Start a new stream."""
@@ -185,6 +202,7 @@ class Spring:
         self._d.fill(np.inf)
         self._reach.fill(-1)
         self._start.fill(0)
+        self._live[:] = self.lengths
         self.best_frame.fill(-1)
         self.best_ratio.fill(np.inf)
         self.end_ratio.fill(np.inf)

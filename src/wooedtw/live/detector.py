@@ -117,6 +117,9 @@ class Detector:
         A match must take at least this share of the template frames it covers in stream
         frames (0: any; the monitor passes ``1 / max_length``, the same bound the other
         way).
+    prune : float, optional
+        SPRING drops the paths that can no longer reach this ratio (`wooedtw.dtw.Spring`'s
+        `prune`); None: none.
 
     Attributes
     ----------
@@ -132,7 +135,7 @@ class Detector:
 
     def __init__(self, variants: Sequence[Variant], onset: float, onset_factor: float,
                  weighted: bool = False, stall_share: float = 0.45,
-                 min_tempo: float = 0.0):
+                 min_tempo: float = 0.0, prune: float | None = None):
         self.variants = list(variants)
         self.min_tempo = float(min_tempo)
         det_w = [own_weights(v) if v.template.detector_weights is not None else
@@ -161,7 +164,7 @@ class Detector:
         # on every published session table (tests/test_monitor_events.py)
         self.spring = Spring([v.reference for v in self.variants], det_w, yardsticks=still,
                              first_frames=self.first_frames, max_ratios=self.onset_factors,
-                             dtype=np.float32)
+                             dtype=np.float32, prune=prune)
         self.seen = self.spring.seen
 
     def reset(self) -> None:

@@ -55,6 +55,9 @@ __all__ = ["ASK_AT", "FrameResult", "Monitor", "MonitorConfig", "Repetition",
 REST_RULES = ("stillness", "start")
 END_RULES = ("own", "settled")
 CLASSIFIER_RULES = ("on", "evidence", "off")
+#: the detector drops paths that can no longer reach this many times the largest ratio
+#: the monitor acts on (its onset factors and abort factor): far above any of them
+PRUNE_MARGIN = 2.0
 
 
 @dataclass(frozen=True)
@@ -277,7 +280,10 @@ class Monitor:
                              "stream's turning is computed once for all templates")
         self.detector = Detector(self.variants, cfg.onset, cfg.onset_factor,
                                  cfg.detector == "weighted", cfg.stall_share,
-                                 1.0 / cfg.max_length if cfg.end == "own" else 0.0)
+                                 1.0 / cfg.max_length if cfg.end == "own" else 0.0,
+                                 PRUNE_MARGIN * max(cfg.abort_factor, cfg.onset_factor,
+                                                    *(t.onset_factor or 0.0
+                                                      for t in self.templates)))
         n = int(cfg.max_length * max(v.n_frames for v in self.variants)) + int(
             cfg.calibration_s * self.frame_rate) + 8
         self.buffers = FrameBuffers(n, self.n_joints,
