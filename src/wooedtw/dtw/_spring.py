@@ -161,8 +161,9 @@ def step_all(frame, t, after, onset_after, refs, wsums, offsets, still, acc, d, 
             left_d = left_d + max(wsum - acc[j], 0.0) * scale
             left_r = t if j - a == fj else left_r
             d[j], reach[j], start[j] = left_d, left_r, left_s
-            if j - a >= fj and left_s > onset_after and left_d / still[j] < bc:
-                bj, bc = j - a, left_d / still[j]
+            mean = left_d / still[j]
+            if j - a >= fj and left_s > onset_after and mean < bc:
+                bj, bc = j - a, mean
             j += 1
         hi = j - 1  # the last live cell; the dead ones after it are inf from now on
         while hi >= a and d[hi] > lim:

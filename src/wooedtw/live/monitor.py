@@ -350,8 +350,9 @@ class Monitor:
         rest = self.rest
         if not rest.calibrated:
             return self._calibrate(t, f)
+        lag = max(1, min(self._lag, t))  # the stillness test's, in frames
         if rest.any_unset:  # a joint not measured before: the intake step by step
-            got = self._intake_first_sight(t, f)
+            got = self._intake_first_sight(t, f, lag)
             if got is None:
                 return self._missing(t)
             unseen, motion = got
@@ -360,8 +361,7 @@ class Monitor:
             # joints not measured are held at their last good value, out of the cost
             buf = self.buffers
             unseen, motion = self._intake(rest.rest_conj, f, rest.relative_frame, rest.seen,
-                                          buf.absolute, buf.relative, t,
-                                          max(1, min(self._lag, t)), self._kinds,
+                                          buf.absolute, buf.relative, t, lag, self._kinds,
                                           self._scales, self.frame_rate)
             if unseen == self.n_joints:
                 return self._missing(t)
@@ -385,7 +385,8 @@ class Monitor:
             res.missing_joints = lost
         return res
 
-    def _intake_first_sight(self, t: int, f: np.ndarray) -> tuple[int, float] | None:
+    def _intake_first_sight(self, t: int, f: np.ndarray, lag: int
+                            ) -> tuple[int, float] | None:
         """The intake of `push` while some joint has never been measured (it takes the
         first pose it is seen in as its rest before the frame is related): None if no
         joint is measured, else the joints not measured and the motion."""
@@ -397,7 +398,6 @@ class Monitor:
         if unseen:
             f = np.where(rest.seen[:, None], f, buf.absolute[(t - 1) % buf.n])
         rest.first_sight(f)
-        lag = max(1, min(self._lag, t))
         motion = self._motion(buf.absolute[(t - lag) % buf.n], f, self._kinds, self._scales,
                               self.frame_rate / lag)
         buf.put(t, f, rest.relative_frame)

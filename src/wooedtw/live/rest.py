@@ -48,11 +48,11 @@ class FrameBuffers:
         self.absolute[i] = absolute
         self.relative[i] = relative
         if self.turning is not None:
-            self.follower[i] = self.turning.push(relative)
+            self.put_turning(t, relative)
 
     def put_turning(self, t: int, relative: np.ndarray) -> None:
         """Frame `t`'s follower frame (pose and turning), where the absolute and relative
-        rows were written already (the monitor's intake kernel)."""
+        rows are written already (by `put`, or the monitor's intake kernel)."""
         self.follower[t % self.n] = self.turning.push(relative)
 
     def hold(self, t: int) -> None:
