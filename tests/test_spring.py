@@ -9,7 +9,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import wooedtw
-from wooedtw.dtw import Spring, subsequence
+from wooedtw.dtw import Spring, best_matches, subsequence
 
 
 def pushed(sp, stream):
@@ -233,3 +233,90 @@ def test_bad_input_is_refused_with_the_argument_named(rng):
         Spring([t]).push(np.ones((3, 4)))
     with pytest.raises(ValueError, match="frame: contains NaN"):
         Spring([t]).push_checked(np.full((2, 4), np.nan))
+
+
+def brute_best_matches(stream, template, n, lengths, exclude, overlap):
+    """`best_matches` by brute force: per end frame the cheapest offline DTW over every
+    start (the earliest start among equals, as SPRING keeps), ranked by cost, taken
+    greedily."""
+    m = len(template)
+    ends = []
+    for e in range(len(stream)):
+        costs = [wooedtw.align(stream[s:e + 1], template, open_end=False).cost
+                 for s in range(e + 1)]
+        s = int(np.argmin(costs))
+        ends.append((costs[s] / m, e, s))
+    taken, out = list(exclude), []
+    for _, e, s in sorted(ends, key=lambda x: (x[0], x[1])):
+        if len(out) == n:
+            break
+        if not lengths[0] <= e - s + 1 <= lengths[1]:
+            continue
+        if any(min(e, d) - max(s, c) + 1 > overlap * min(e - s + 1, d - c + 1)
+               for c, d in taken):
+            continue
+        taken.append((s, e))
+        out.append((s, e))
+    return out
+
+
+def test_best_matches_equals_brute_force(rng):
+    template = smooth_motion(rng, 6, 2)
+    stream = np.concatenate([smooth_motion(rng, 8, 2), template, smooth_motion(rng, 5, 2),
+                             template[::-1], template[::2], smooth_motion(rng, 6, 2)])
+    for exclude, overlap in (((), 0.0), (((8, 13),), 0.1), (((0, 3), (20, 25)), 0.5)):
+        got = best_matches(stream, template, 4, lengths=(3, 12), exclude=exclude,
+                           overlap=overlap)
+        want = brute_best_matches(stream, template, 4, (3, 12), exclude, overlap)
+        assert [(g.start, g.end) for g in got] == want
+        assert [g.ratio for g in got] == sorted(g.ratio for g in got)
+
+
+def test_best_matches_finds_every_planted_copy(rng):
+    """Three copies of a movement, one at half speed and one at double, among other
+    movement: all three found, the exact copy first at no cost."""
+    template = smooth_motion(rng, 16, 3)
+    slow = np.repeat(template, 2, axis=0)
+    fast = template[::2]
+    parts = [smooth_motion(rng, 30, 3), template, smooth_motion(rng, 25, 3), slow,
+             smooth_motion(rng, 25, 3), fast, smooth_motion(rng, 20, 3)]
+    starts = np.cumsum([0] + [len(p) for p in parts])
+    stream = np.concatenate(parts)
+    got = best_matches(stream, template, 3, lengths=(6, 40))
+    assert (got[0].start, got[0].end) == (starts[1], starts[2] - 1)
+    assert got[0].cost == pytest.approx(0.0, abs=1e-12)
+    spans = sorted((g.start, g.end) for g in got)
+    for (a, b), k in zip(spans, (1, 3, 5), strict=True):
+        assert abs(a - starts[k]) <= 2 and abs(b - (starts[k + 1] - 1)) <= 2
+
+
+@settings(max_examples=30, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), n=st.integers(0, 6), lo=st.integers(1, 8),
+       extra=st.integers(0, 10), overlap=st.sampled_from([0.0, 0.1, 0.5]))
+def test_best_matches_respect_their_bounds(seed, n, lo, extra, overlap):
+    rng = np.random.default_rng(seed)
+    stream = random_rotations(rng, 40, 2)
+    template = random_rotations(rng, 6, 2)
+    exclude = [(10, 15)]
+    got = best_matches(stream, template, n, lengths=(lo, lo + extra), exclude=exclude,
+                       overlap=overlap)
+    assert len(got) <= n
+    spans = [(g.start, g.end) for g in got]
+    for k, (a, b) in enumerate(spans):
+        assert lo <= b - a + 1 <= lo + extra
+        for c, d in spans[:k] + exclude:
+            assert min(b, d) - max(a, c) + 1 <= overlap * min(b - a + 1, d - c + 1)
+    assert [g.ratio for g in got] == sorted(g.ratio for g in got)
+
+
+def test_best_matches_refuses_bad_arguments(rng):
+    t = random_rotations(rng, 5, 2)
+    s = random_rotations(rng, 20, 2)
+    with pytest.raises(ValueError, match="n: a count"):
+        best_matches(s, t, -1)
+    with pytest.raises(ValueError, match="overlap: a share"):
+        best_matches(s, t, 2, overlap=1.0)
+    with pytest.raises(ValueError, match="lengths: need"):
+        best_matches(s, t, 2, lengths=(5, 2))
+    with pytest.raises(ValueError, match="stream has 2 joints"):
+        best_matches(s, random_rotations(rng, 5, 3), 2)

@@ -296,3 +296,68 @@ def subsequence(stream, template, weights=None, yardstick=None) -> SubsequenceMa
         if r < best[0]:
             best = (float(r), t, sp.started(0, m - 1), sp.cost(0, m - 1))
     return SubsequenceMatch(best[2], best[1], best[3], best[0])
+
+
+def best_matches(stream, template, n: int, weights=None, yardstick=None, *,
+                 lengths: tuple[int, int] | None = None,
+                 exclude: Sequence[tuple[int, int]] = (),
+                 overlap: float = 0.1) -> list[SubsequenceMatch]:
+    """The `n` best complete matches of `template` (m, K, 4) in `stream` (n, K, 4) that do
+    not overlap: subsequence DTW as in `subsequence`, the match ending at each stream
+    frame ranked by ratio and taken greedily, lowest first (the usual motif search).
+
+    Parameters
+    ----------
+    n : int
+        How many matches at most (fewer where no more fit).
+    lengths : (int, int), optional
+        Fewest and most stream frames a match may span (default m / 2 to 2 m: DTW alone
+        would also take a stretch much shorter or longer than the template).
+    exclude : sequence of (first, last)
+        Stream frames (inclusive) a match must not overlap, e.g. the template's own.
+    overlap : float, default 0.1
+        Share of the shorter of two spans they may share (back-to-back executions meet
+        at a frame or two) and still count as not overlapping.
+
+    Returns
+    -------
+    list of SubsequenceMatch
+        By ratio, lowest first.
+    """
+    if not (isinstance(n, (int, np.integer)) and n >= 0):
+        raise ValueError(f"n: a count >= 0, got {n!r}")
+    if not 0.0 <= overlap < 1.0:
+        raise ValueError(f"overlap: a share in [0, 1), got {overlap!r}")
+    s = _unit(stream, "stream")
+    m = as_rotations(template, "template").shape[0]
+    lo, hi = (max(1, m // 2), 2 * m) if lengths is None else lengths
+    if not 1 <= lo <= hi:
+        raise ValueError(f"lengths: need 1 <= fewest <= most, got {lengths!r}")
+    sp = Spring([template], None if weights is None else [weights],
+                yardsticks=None if yardstick is None else [yardstick], first_frames=[m - 1])
+    if s.shape[1] != sp.n_joints:
+        raise ValueError(f"stream has {s.shape[1]} joints but template has {sp.n_joints}")
+    ratio = np.full(len(s), np.inf)
+    start = np.zeros(len(s), dtype=np.int64)
+    cost = np.full(len(s), np.inf)
+    for t in range(len(s)):
+        sp.push(s[t])
+        ratio[t], start[t], cost[t] = sp.end_ratio[0], sp.started(0, m - 1), sp.cost(0, m - 1)
+    taken = [(int(a), int(b)) for a, b in exclude]
+    out: list[SubsequenceMatch] = []
+
+    def clashes(a: int, b: int) -> bool:
+        for c, d in taken:
+            shared = min(b, d) - max(a, c) + 1
+            if shared > overlap * min(b - a + 1, d - c + 1):
+                return True
+        return False
+
+    for t in np.argsort(ratio, kind="stable"):
+        if len(out) >= n or not np.isfinite(ratio[t]):
+            break
+        a, b = int(start[t]), int(t)
+        if lo <= b - a + 1 <= hi and not clashes(a, b):
+            taken.append((a, b))
+            out.append(SubsequenceMatch(a, b, float(cost[t]), float(ratio[t])))
+    return out
