@@ -303,6 +303,10 @@ CASES: list[Case] = [
          lambda w: (["monitor", str(w / "t.json"), str(w / "frames.csv"), "--count",
                      "--classifier", "off"], None), "--classifier"),
     # wooedtw ingest
+    Case("ingest-found-templates", "--found-templates without physio-imu's --exercise",
+         lambda w: (["ingest", "--format", "c3d", str(_file(w, "c3d-found/t.c3d", b"x")),
+                     str(w / "ds-found"), "--found-templates", "2"], None),
+         "--found-templates: only with --format physio-imu"),
     Case("ingest-nan-cell", "a NaN angle cell in a UI-PRMD file",
          lambda w: (["ingest", "--format", "ui-prmd", str(_uiprmd_copy(
              w, "nan", _angle_cell("nan"))), str(w / "ds-nan")], None),

@@ -147,6 +147,9 @@ def _parser() -> argparse.ArgumentParser:
     g.add_argument("--exercise", type=int, default=None,
                    help="physio-imu: one exercise (1-8) as the data set's own layout "
                         "(dataset, templates from the template sessions, sessions)")
+    g.add_argument("--found-templates", type=int, default=0, metavar="N",
+                   help="physio-imu: also N more executions per type from each template "
+                        "session, found from its annotated one (default 0)")
 
     rp = sub.add_parser("repetitions", help="the repetitions inside labelled segments (a "
                         "label per bout of an exercise), found by a signal per label: an "
@@ -414,6 +417,8 @@ def _ingest(args) -> int:
     writable_parent(args.out, folder=True)  # before the work
     if args.format == "physio-imu" and args.exercise is not None:
         return _ingest_physio(args)
+    if args.found_templates:
+        raise ValueError("--found-templates: only with --format physio-imu --exercise E")
     r, opts, own = _reading(args)
     if args.annotations is not None or args.format == "physio-imu":
         return _ingest_annotated(args, r, opts, own)
@@ -463,7 +468,7 @@ def _ingest_physio(args) -> int:
     rep = ImuRepresentation.from_dict(dict(args.representation) | dict(args.option),
                                       "--representation")
     ds, tm, sessions = physio_imu.read_exercise(args.source, args.exercise, rep,
-                                                progress=say)
+                                                progress=say, found=args.found_templates)
     physio_imu.write_exercise(ds, tm, sessions, args.out / "dataset",
                               args.out / "templates", args.out / "sessions")
     print(f"wrote {args.out}: {len(ds)} executions of {len(ds.subjects)} subjects, "

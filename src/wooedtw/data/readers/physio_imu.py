@@ -29,6 +29,7 @@ from ..annotated import executions, session_of, turn_angle
 from ..annotations import AnnotationFormat, Annotations, read_annotations, read_table
 from ..files import folder_in_place, read_text
 from ..imu import AXES, TRIADS, ImuRecording, ImuRepresentation, OrientationFilter
+from ..other_executions import other_executions
 from ..recording import Dataset, Recording, save
 from ..segmenting import PhaseRule
 from ..sessions import Session, load_session, save_session
@@ -125,6 +126,12 @@ def template_times(root, subject: int, exercise: int, n_frames: int) -> list[tup
     return out
 
 
+def is_annotated(template: Recording) -> bool:
+    """Whether a template of `read_exercise` is the template session's annotated one of
+    its type (not one found from it)."""
+    return "_found_" not in template.id
+
+
 def signal_of(orientation: np.ndarray) -> Callable[[int, int], np.ndarray]:
     """The segment signal of an execution first..last: its turn from its first frame."""
     return lambda first, last: turn_angle(orientation[first:last + 1], 0)
@@ -150,7 +157,7 @@ class PhysioSession:
 def read_exercise(root, exercise: int, rep: ImuRepresentation,
                   subjects: Sequence[int] = SUBJECTS, rule: PhaseRule | None = None,
                   min_range: float = 5.0,
-                  progress: Callable[[str], None] | None = None
+                  progress: Callable[[str], None] | None = None, found: int = 0
                   ) -> tuple[Dataset, Dataset, list[PhysioSession]]:
     """One exercise of every subject: the test sessions' executions (a data set, for the
     per-action study), the template sessions' chosen templates (one per execution type and
@@ -160,10 +167,17 @@ def read_exercise(root, exercise: int, rep: ImuRepresentation,
     that turns most in the exercise's executions (median over all of them), from a
     Madgwick filter run over the whole session; where it does not fit, a test execution
     is aligned to the subject's template of its type (or any of its templates whose
-    signal fitted)."""
+    signal fitted).
+
+    With `found` > 0, the templates also hold up to that many more executions of each
+    type from the template session (which has three of each, one annotated), found from
+    the annotated one (`wooedtw.data.other_executions`; ids ``<subject>_<action>_found_<k>``,
+    `is_annotated` tells them apart): no test data is read to find them."""
     if exercise not in EXERCISES:
         raise ValueError(f"exercise: {exercise!r} is not one of the data set's "
                          f"{EXERCISES[0]}-{EXERCISES[-1]}")
+    if not isinstance(found, (int, np.integer)) or not 0 <= found <= 10:
+        raise ValueError(f"found: a count of executions per type in 0-10, got {found!r}")
     if not subjects or set(subjects) - set(SUBJECTS):
         raise ValueError(f"subjects: {list(subjects)} are not among {list(SUBJECTS)}")
     action = action_name(exercise)
@@ -193,11 +207,22 @@ def read_exercise(root, exercise: int, rep: ImuRepresentation,
         picked = Annotations(np.array([a for _, a, _ in times]),
                              np.array([b for _, _, b in times]), (action,) * len(times),
                              tuple(k for k, _, _ in times))
-        mine = executions(rep.frames(tmpl_raw), picked, tmpl_raw.frame_rate, subj,
+        tmpl_frames = rep.frames(tmpl_raw)
+        mine = executions(tmpl_frames, picked, tmpl_raw.frame_rate, subj,
                           f"{subj}_{action}_template", signal_of(turns[s, 0][unit]), rule,
                           min_range, source=tmpl_raw.source, strict=False)
         templates += mine
         by_type = {r.execution: r for r in mine if r.source.endswith("segments: signal")}
+        if found:
+            more = other_executions(tmpl_frames, picked, found)
+
+            def anchor(label, kind, mine=mine):
+                return next(r for r in mine if r.execution == kind)
+
+            templates += executions(tmpl_frames, more, tmpl_raw.frame_rate, subj,
+                                    f"{subj}_{action}_found", signal_of(turns[s, 0][unit]),
+                                    rule, min_range, anchor,
+                                    f"{tmpl_raw.source} (found by its annotated execution)")
 
         def reference(label, kind, by_type=by_type):
             return by_type.get(kind) or next(iter(by_type.values()), None)
