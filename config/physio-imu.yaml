@@ -5,15 +5,17 @@
 #   snakemake --cores 2 --configfile config/physio-imu.yaml
 physio_path: ../shared/data/physio-imu
 publish_dir: reports/physio-imu
+# found_templates: beside each template session's annotated execution per type, the other
+# two it holds (found from that one), for the study's whole-template-session protocol
 actions:
-  - {name: e1, source: physio-imu, exercise: 1, representation: {channels: [acc, gyr, mag]}}
-  - {name: e2, source: physio-imu, exercise: 2, representation: {channels: [acc, gyr, mag]}}
-  - {name: e3, source: physio-imu, exercise: 3, representation: {channels: [acc, gyr, mag]}}
-  - {name: e4, source: physio-imu, exercise: 4, representation: {channels: [acc, gyr, mag]}}
-  - {name: e5, source: physio-imu, exercise: 5, representation: {channels: [acc, gyr, mag]}}
-  - {name: e6, source: physio-imu, exercise: 6, representation: {channels: [acc, gyr, mag]}}
-  - {name: e7, source: physio-imu, exercise: 7, representation: {channels: [acc, gyr, mag]}}
-  - {name: e8, source: physio-imu, exercise: 8, representation: {channels: [acc, gyr, mag]}}
+  - {name: e1, source: physio-imu, exercise: 1, representation: {channels: [acc, gyr, mag]}, found_templates: 2}
+  - {name: e2, source: physio-imu, exercise: 2, representation: {channels: [acc, gyr, mag]}, found_templates: 2}
+  - {name: e3, source: physio-imu, exercise: 3, representation: {channels: [acc, gyr, mag]}, found_templates: 2}
+  - {name: e4, source: physio-imu, exercise: 4, representation: {channels: [acc, gyr, mag]}, found_templates: 2}
+  - {name: e5, source: physio-imu, exercise: 5, representation: {channels: [acc, gyr, mag]}, found_templates: 2}
+  - {name: e6, source: physio-imu, exercise: 6, representation: {channels: [acc, gyr, mag]}, found_templates: 2}
+  - {name: e7, source: physio-imu, exercise: 7, representation: {channels: [acc, gyr, mag]}, found_templates: 2}
+  - {name: e8, source: physio-imu, exercise: 8, representation: {channels: [acc, gyr, mag]}, found_templates: 2}
 continuous:
   enabled: true
   # the correct executions' factor sat at the lowest of the default grid on every subject

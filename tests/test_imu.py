@@ -345,6 +345,27 @@ def test_physio_imu_exercise_reads_executions_templates_and_sessions():
     assert fig["matched"] >= 25 and fig["exercise_accuracy_pct"] == 100.0
 
 
+@pytest.mark.skipif(not PHYSIO.is_dir(), reason="../shared/data/physio-imu is absent")
+def test_physio_imu_template_session_gives_the_other_executions_of_each_type():
+    """The template session holds three executions of each type, one annotated: two
+    more of each type are found, the annotated ones stay as they were (where they sit
+    in the session: `tests/test_other_executions.py` on generated sessions)."""
+    from wooedtw.data.readers.physio_imu import is_annotated, read_exercise
+
+    rep = ImuRepresentation(channels=("acc", "gyr", "mag"))
+    _, plain, _ = read_exercise(PHYSIO, 2, rep, subjects=(1, 2))
+    _, tm, _ = read_exercise(PHYSIO, 2, rep, subjects=(1, 2), found=2)
+    anchors = [r for r in tm if is_annotated(r)]
+    assert [r.id for r in anchors] == [r.id for r in plain]
+    for s in ("s1", "s2"):
+        mine = [r for r in tm if r.subject == s]
+        found = [r for r in mine if not is_annotated(r)]
+        assert len(found) == 6
+        assert sorted(r.execution for r in found) == sorted(
+            [r.execution for r in mine if is_annotated(r)] * 2)
+    assert continuous.has_found({"e2": tm}) and not continuous.has_found({"e2": plain})
+
+
 def test_leave_one_subject_out_runs_each_training_subject_once_per_factors(monkeypatch):
     """The onset factors chosen leave one subject out: each training subject's sessions run
     once per set of factors and serve every fold that trains on them (and a second protocol
@@ -464,16 +485,18 @@ def test_population_templates_leave_out_every_subject_named_and_reuse_the_costs(
 
 def test_the_continuous_parts_combine_to_the_tables_of_one_job(tmp_path):
     """The workflow runs the continuous study's parts as jobs side by side (own templates,
-    population, SPRING); their tables, written and read back, combine to the published
-    tables of the study run as one job, byte for byte."""
+    the same with the whole template sessions, population, SPRING); their tables,
+    written and read back, combine to the published tables of the study run as one job,
+    byte for byte."""
     pub = Path(__file__).resolve().parents[1] / "reports" / "physio-imu" / "continuous"
     tables = {n: pd.read_csv(pub / f"{n}.csv") for n in ("summary", "sessions", "matches",
                                                          "factors")}
 
     def part_of(t):
         spring = t.design.str.startswith("SPRING")
-        return np.where(spring, "spring", np.where(t.protocol == "population",
-                                                   "population", "own"))
+        session = t.protocol.str.endswith("(whole template session)")
+        return np.where(spring, "spring", np.where(
+            t.protocol == "population", "population", np.where(session, "session", "own")))
 
     parts = []
     for part in continuous.PARTS:
@@ -487,3 +510,22 @@ def test_the_continuous_parts_combine_to_the_tables_of_one_job(tmp_path):
             (pub / f"{name}.csv").read_bytes(), name
     with pytest.raises(ValueError, match="missing"):
         continuous.read_part(tmp_path / "nothing")
+
+
+def test_found_templates_are_told_apart_from_the_annotated_ones():
+    """The session part needs templates found in the template sessions (`has_found`);
+    the other parts take the annotated ones only (`is_annotated`, by id)."""
+    from wooedtw.data.channels import Channel
+    from wooedtw.data.readers.physio_imu import is_annotated
+    from wooedtw.data.recording import Dataset
+
+    frames, notes, template = bump_session(n_reps=2, gap=10, rng=np.random.default_rng(7))
+    recs = (aligned_executions(frames, notes, template, "s1", "s1_raise_template")
+            + aligned_executions(frames, notes, template, "s1", "s1_raise_found"))
+    channels = (Channel("acc", "vector", 19.62), Channel("gyr", "vector", 19.62))
+    ds = Dataset("raise", ("acc", "gyr"), tuple("abcde"), tuple(recs), channels=channels,
+                 rest_relative=False)
+    assert [is_annotated(r) for r in ds] == [True, True, False, False]
+    anchors = ds.subset([r.id for r in ds if is_annotated(r)])
+    assert continuous.has_found({"raise": ds}) and not continuous.has_found({"raise": anchors})
+    assert len(continuous.own_templates({"raise": ds}, "s1")) == 4

@@ -61,8 +61,14 @@ if set(LIVE_ACTIONS) - set(ACTIONS):
     )
 CONTINUOUS = config["continuous"]["enabled"]
 CONTINUOUS_NAME = config["continuous"]["name"]
-CONTINUOUS_PARTS = ("own", "population", "spring")  # wooedtw.study.continuous.PARTS
 CONTINUOUS_ACTIONS = config["continuous"]["actions"] or PHYSIO_ACTIONS
+# wooedtw.study.continuous.PARTS; the session part where template sessions give more
+CONTINUOUS_PARTS = tuple(
+    p
+    for p in ("own", "session", "population", "spring")
+    if p != "session"
+    or any(ACTION_CONFIG[a].get("found_templates", 0) for a in CONTINUOUS_ACTIONS)
+)
 if CONTINUOUS and set(CONTINUOUS_ACTIONS) - set(PHYSIO_ACTIONS):
     raise ValueError(
         f"continuous.actions: {sorted(set(CONTINUOUS_ACTIONS) - set(PHYSIO_ACTIONS))} are not "
@@ -155,11 +161,15 @@ def live_inputs(wildcards):
 
 
 def continuous_inputs(wildcards):
-    """What the continuous sessions study reads of every physio-imu action's study."""
+    """What a part of the continuous sessions study reads of every physio-imu action's
+    study: the population part its CMA-ES weights too, the others the templates and
+    sessions alone (so they run beside CMA-ES)."""
     files = {}
+    population = wildcards.part == "population"
     for a in CONTINUOUS_ACTIONS:
-        variant = [config["continuous"]["recursion"]]
-        files.update(LAYOUT.action_files(a, FOLDS, variant, continuous=True).named())
+        variant = [config["continuous"]["recursion"]] if population else []
+        folds = FOLDS if population else []
+        files.update(LAYOUT.action_files(a, folds, variant, continuous=True).named())
     return files
 
 

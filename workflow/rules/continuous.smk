@@ -1,7 +1,8 @@
 # The real continuous sessions study (config continuous.enabled): the monitor on the
 # physiotherapy data set's test sessions under the anchor's protocols; docs/continuous.md.
 # Its parts (own templates at both operating points with leave one exercise out, the
-# population protocol, SPRING) are jobs that run side by side; `continuous` combines them
+# same with the whole template sessions where the actions find more templates in them,
+# the population protocol, SPRING) are jobs that run side by side; `continuous` combines them
 # into the tables one job would write.
 
 
@@ -29,6 +30,15 @@ rule continuous_part:
         unknown_alarm_weight=config["continuous"]["unknown_alarm_weight"],
     script:
         "../scripts/continuous_part.py"
+
+
+# the longest part, which needs no CMA-ES: first, beside the per-action study
+use rule continuous_part as continuous_session with:
+    output:
+        part=directory(f"results/{CONTINUOUS_NAME}/parts/{{part}}"),
+    wildcard_constraints:
+        part="session",
+    priority: 10
 
 
 rule continuous:

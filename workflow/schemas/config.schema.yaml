@@ -197,6 +197,12 @@ properties:
           items: {type: integer, maximum: 1000, minimum: 1}
           description: Subjects of a physio-imu source (default - all five).
           default: []
+        found_templates:
+          type: integer
+          maximum: 10
+          minimum: 0
+          description: "physio-imu - how many more executions per type to take from each template session beside the annotated one (which has three per type), found from it by subsequence DTW (wooedtw.data.other_executions); with more than 0 the continuous study also runs the own-templates protocol with them (its session part, named whole template session)."
+          default: 0
         representation:
           type: object
           description: "How a physio-imu source's inertial units become channels (wooedtw.data.imu.ImuRepresentation: channels per unit among orientation, acc, gyr, mag; filter; reference_unit; lowpass_hz; scales)."

@@ -12,7 +12,10 @@ back to back within a block of one type, idle between blocks):
   in which the subject is the test subject); the onset factors are chosen on the other
   subjects each with templates from the three that are neither they nor the test subject;
 - **leave one exercise out**: own templates without those of the session's exercise,
-  so everything detected is a false alarm.
+  so everything detected is a false alarm;
+- **own templates (whole template session)**, and leave one exercise out with them: as
+  own templates, with every execution of the template session (three per type, the two
+  not annotated found from the annotated one, `wooedtw.data.other_executions`) a template.
 
 Figures as the anchor defines them: missed executions (share of true executions with no
 detection matching it at IoU >= 0.5), false alarms (share of idle intervals in which an
@@ -33,7 +36,7 @@ import numpy as np
 import pandas as pd
 
 from ..data.files import atomic_write_csv
-from ..data.readers.physio_imu import PhysioSession, read_sessions
+from ..data.readers.physio_imu import PhysioSession, is_annotated, read_sessions
 from ..data.recording import Dataset, load
 from ..live.detector import detector_weights
 from ..live.monitor import Monitor, MonitorConfig, SpringMonitor
@@ -405,7 +408,7 @@ def session_table(results: Sequence[SessionResult], protocol: str) -> pd.DataFra
 
 
 #: the parts of the study that run as separate jobs (`run_part`), in table order
-PARTS = ("own", "population", "spring")
+PARTS = ("own", "session", "population", "spring")
 _TABLES = ("summary", "sessions", "matches", "factors")
 
 
@@ -415,7 +418,10 @@ def run_part(files, part: str, monitor_settings: Mapping | None = None,
              timeline: Path | None = None) -> dict[str, pd.DataFrame]:
     """One part of `run_files` (`PARTS`): ``own`` the own-templates and
     leave-one-exercise-out protocols (at both operating points with `unknown_alarms`;
-    they share their training runs), ``population``, ``spring`` the anchor's method. Its
+    they share their training runs), ``session`` the same with every template the
+    template sessions hold (the annotated one and those found from it: several per type;
+    named ``(whole template session)``), ``population``, ``spring`` the anchor's method
+    (the other parts take the annotated templates only). Its
     summary, sessions, matches and factors tables; ``own`` also draws the timeline figure
     into `timeline` (a folder) where given. The parts are independent, so a workflow
     runs them side by side and `combine` gives the tables of one `run_files`."""
@@ -441,7 +447,15 @@ def run_part(files, part: str, monitor_settings: Mapping | None = None,
                      f" false alarms {fig['false_alarms_pct_idle_intervals']:.1f} % of idle "
                      "intervals")
 
-    if part == "own":
+    if part == "session" and not has_found(templates):
+        raise ValueError("part session: the templates hold no executions found in the "
+                         "template sessions (the actions' found_templates is 0)")
+    if part != "session":  # the anchor's: the one annotated execution per type
+        templates = {a: tm.subset([r.id for r in tm if is_annotated(r)])
+                     for a, tm in templates.items()}
+    if part in ("own", "session"):
+        suffix = "" if part == "own" else " (whole template session)"
+
         def own(subject, exercise):
             t = own_templates(templates, subject)
             return [x for x in t if x.action != exercise] if exercise else t
@@ -453,13 +467,13 @@ def run_part(files, part: str, monitor_settings: Mapping | None = None,
                                             if weight else "")
             fig, res, chosen = loso(sessions, own, grid, cfg, progress=progress, memo=memo,
                                     unknown_alarms=weight)
-            record("own templates", design, fig, res, chosen)
+            record("own templates" + suffix, design, fig, res, chosen)
             if own_results is None:  # the timeline shows the factors by F1
                 own_results = res
             fig, res, _ = loso(sessions, own, grid, cfg, known=False, progress=progress,
                                memo=memo, unknown_alarms=weight)
-            record("leave one exercise out", design, fig, res, chosen, known=False)
-        if timeline is not None:
+            record("leave one exercise out" + suffix, design, fig, res, chosen, known=False)
+        if timeline is not None and part == "own":
             from . import plots as fig_mod  # matplotlib: loaded when a figure is drawn
 
             first = own_results[0].subject
@@ -496,6 +510,12 @@ def run_part(files, part: str, monitor_settings: Mapping | None = None,
             "sessions": pd.concat(tables, ignore_index=True),
             "matches": pd.concat(matches, ignore_index=True) if matches else pd.DataFrame(),
             "factors": pd.DataFrame(factors)}
+
+
+def has_found(templates: Mapping[str, Dataset]) -> bool:
+    """Whether the templates hold executions found in the template sessions (beside the
+    annotated ones): what the ``session`` part needs."""
+    return any(not is_annotated(r) for tm in templates.values() for r in tm)
 
 
 def write_part(tables: Mapping[str, pd.DataFrame], folder) -> None:
@@ -540,9 +560,12 @@ def run_files(files, out, monitor_settings: Mapping | None = None,
     0, the own-templates and leave-one-exercise-out protocols once more, their onset
     factors chosen with that weight of the training subjects' leave-one-exercise-out
     detections (`loso`): a second operating point, fewer false alarms for more misses.
-    Every `PARTS` in turn (a workflow runs them as jobs side by side, `combine`)."""
+    Every `PARTS` in turn (a workflow runs them as jobs side by side, `combine`), the
+    ``session`` part where the templates hold executions found in the template sessions
+    (`has_found`)."""
     out = Path(out)
+    found = has_found({a: load(f.templates) for a, f in files.items()})
     parts = [run_part(files, part, monitor_settings, grid, spring_grid, variant, progress,
                       unknown_alarms, out / "figures" if part == "own" else None)
-             for part in PARTS]
+             for part in PARTS if part != "session" or found]
     return combine(parts, out)

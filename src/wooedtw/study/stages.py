@@ -108,6 +108,7 @@ def make_dataset(source: Mapping, out) -> Dataset:
 _SOURCE_KEYS = {"source", "name", "path", "segments", "signal", "phase_rule", "min_share",
                 "joint_map", "mirror_axes", "one_side", "features", "synth", "exercise",
                 "subjects", "min_range", "annotations", "representation", "options",
+                "found_templates",
                 "label", "annotation_format", "signals"}
 
 
@@ -170,15 +171,17 @@ def one_side(ds: Dataset, name: str) -> Dataset:
 
 def make_physio(source: Mapping, dataset_out, templates_out, sessions_out) -> Dataset:
     """One exercise of the physiotherapy data set (``{"source": "physio-imu", "path": ...,
-    "exercise": 5, "representation": {...}, "min_range": 5}``): its test executions (a
-    data set), the template sessions' chosen templates and the test sessions with truth
-    (`wooedtw.data.physio_imu`)."""
+    "exercise": 5, "representation": {...}, "min_range": 5, "found_templates": 2}``): its
+    test executions (a data set), the template sessions' chosen templates (with
+    `found_templates` > 0 also that many more per type found in the template sessions)
+    and the test sessions with truth (`wooedtw.data.physio_imu`)."""
     rep = ImuRepresentation.from_dict(source.get("representation"),
                                       f"actions.{source.get('name', '?')}.representation")
     ds, tm, sessions = physio_imu.read_exercise(
         source["path"], int(source.get("exercise", 1)), rep,
         tuple(source.get("subjects") or physio_imu.SUBJECTS),
-        min_range=float(source.get("min_range", 5.0)), progress=say)
+        min_range=float(source.get("min_range", 5.0)), progress=say,
+        found=int(source.get("found_templates", 0)))
     name = source.get("name", ds.action)
     ds, tm = ds.renamed(name), tm.renamed(name)
     physio_imu.write_exercise(ds, tm, sessions, dataset_out, templates_out, sessions_out)
