@@ -67,6 +67,8 @@ def test_every_schema_key_has_a_description_and_a_default():
     ({"actions": [{"name": "sq", "source": "synthetic", "synth": {"n_subjects": 0}}]},
      "actions.sq.synth.n_subjects"),
     ({"cma": {"seed": 0}}, "cma.seed"),
+    ({"actions": [{"name": "sq", "source": "synthetic", "found_templates": 2}]},
+     "actions.sq.found_templates: only for a physio-imu"),
     ({"sessions": {"monitor": {"detektor": "x"}}}, "sessions.monitor.detektor: unknown"),
 ])
 def test_bad_settings_are_named_by_their_key_path(cfg, message):

@@ -68,6 +68,9 @@ def check_config(config: Mapping) -> None:
         if action.get("source") == "physio-imu":
             ImuRepresentation.from_dict(action.get("representation"),
                                         f"actions.{name}.representation")
+        elif action.get("found_templates"):
+            raise ValueError(f"actions.{name}.found_templates: only for a physio-imu "
+                             f"source, not {action.get('source')!r}")
     MonitorConfig.from_dict(config.get("continuous", {}).get("monitor"), "continuous.monitor")
     if (config.get("recordings") or {}).get("enabled"):
         recordings.checked(config["recordings"])
