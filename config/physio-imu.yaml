@@ -24,6 +24,9 @@ continuous:
   # by the F1 less the detections per execution on exercises without a template (1: one
   # such detection weighs about as much as a missed execution)
   unknown_alarm_weight: 1.0
+  # the whole-template-session protocol: each template's factor also by how closely the
+  # person's other executions of its type match it (its spread, to one of these powers)
+  spread_exponents: [0.0, 0.5, 1.0]
 folds:
   n: 5
   seed: 1

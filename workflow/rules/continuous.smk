@@ -28,6 +28,7 @@ rule continuous_part:
         spring_grid=config["continuous"]["spring_grid"],
         recursion=config["continuous"]["recursion"],
         unknown_alarm_weight=config["continuous"]["unknown_alarm_weight"],
+        spread_exponents=config["continuous"]["spread_exponents"],
     script:
         "../scripts/continuous_part.py"
 

@@ -40,6 +40,7 @@ from ..data.readers.physio_imu import PhysioSession, is_annotated, read_sessions
 from ..data.recording import Dataset, load
 from ..live.detector import detector_weights
 from ..live.monitor import Monitor, MonitorConfig, SpringMonitor
+from ..live.spread import sibling_ratios, spreads
 from ..live.template import Template, make_template
 from . import headline
 from .layout import read_folds
@@ -322,7 +323,8 @@ def loso(sessions: Sequence[PhysioSession],
          config: MonitorConfig | None = None, design: type = Monitor,
          progress: Callable[[str], None] | None = None, known: bool = True,
          one_factor: bool = False, train_templates_of=None, memo: dict | None = None,
-         unknown_alarms: float = 0.0) -> tuple[dict, list[SessionResult], dict]:
+         unknown_alarms: float = 0.0, spread: Mapping[str, float] | None = None,
+         exponents: Sequence[float] = ()) -> tuple[dict, list[SessionResult], dict]:
     """A protocol with its onset factors chosen leave-one-subject-out: for each subject,
     on the other subjects' sessions (each with `train_templates_of(subject, s)`, default
     their own `templates_of`), then that subject's sessions run with `templates_of`.
@@ -332,6 +334,10 @@ def loso(sessions: Sequence[PhysioSession],
     execution of the training sessions run without their own exercise's templates
     (`templates_of(s, exercise)`, the leave-one-exercise-out protocol, where every
     detection is a false alarm): factors that fire on movements no template is of lose.
+
+    With `exponents`, each template's factor is its type's times its `spread` (by
+    reference id, `wooedtw.live.spread.spreads`) to the power of one of them, chosen on
+    the training sessions too, after the types' factors (``exponent`` in the factors).
 
     Where a training subject's templates do not depend on who is held out (the default
     `train_templates_of`), a subject's sessions run once per set of factors and are reused
@@ -343,15 +349,18 @@ def loso(sessions: Sequence[PhysioSession],
     train_templates_of = train_templates_of or (lambda held, s: templates_of(s, ""))
 
     def monitor(templates, f):  # the design with each template's onset factor from f
-        return design([replace(t, onset_factor=f["" if one_factor else t.execution])
-                       for t in templates], config or MonitorConfig())
+        a = f.get("exponent", 0.0)
+        return design([replace(t, onset_factor=f["" if one_factor else t.execution] * (
+            spread[t.reference_id] ** a if a else 1.0)) for t in templates],
+            config or MonitorConfig())
 
     for s in subjects:
         train = [ps for ps in sessions if ps.subject != s]
         base = {x: train_templates_of(s, x) for x in {ps.subject for ps in train}}
         keys = [""] if one_factor else factor_keys(next(iter(base.values())))
+        names = [*keys, "exponent"] if exponents else keys
 
-        def key(factors, base=base, train=train, keys=keys, held=s):
+        def key(factors, base=base, train=train, keys=names, held=s):
             f = dict(zip(keys, factors, strict=True))
             got = []
             for x in sorted(base):
@@ -377,9 +386,20 @@ def loso(sessions: Sequence[PhysioSession],
             return (round(fig["f1"] - unknown_alarms * alarms / fig["executions"], 9),
                     -fig["false_alarms"] - alarms)
 
-        factors, _ = choose_factors(len(keys), grid, 0.5 if 0.5 in grid else grid[0], key,
-                                    per_template=not one_factor)
-        f = dict(zip(keys, factors, strict=True))
+        start = 0.5 if 0.5 in grid else grid[0]
+        if exponents:  # the types' factors at the first exponent, then the exponent
+            factors, _ = choose_factors(
+                len(keys), grid, start,
+                lambda c, score=key: score((*c, float(exponents[0]))),
+                per_template=not one_factor)
+            best = max((float(a) for a in exponents),
+                       key=lambda a, c=factors, score=key: (score((*c, a)),
+                                                            a == exponents[0]))
+            factors = (*factors, best)
+        else:
+            factors, _ = choose_factors(len(keys), grid, start, key,
+                                        per_template=not one_factor)
+        f = dict(zip(names, factors, strict=True))
         chosen[s] = f
         mine = [ps for ps in sessions if ps.subject == s]
         cache = {}
@@ -415,13 +435,16 @@ _TABLES = ("summary", "sessions", "matches", "factors")
 def run_part(files, part: str, monitor_settings: Mapping | None = None,
              grid: Sequence[float] = ONSET_GRID, spring_grid: Sequence[float] = SPRING_GRID,
              variant: str = "plain", progress=None, unknown_alarms: float = 0.0,
-             timeline: Path | None = None) -> dict[str, pd.DataFrame]:
+             timeline: Path | None = None, spread_exponents: Sequence[float] = ()
+             ) -> dict[str, pd.DataFrame]:
     """One part of `run_files` (`PARTS`): ``own`` the own-templates and
     leave-one-exercise-out protocols (at both operating points with `unknown_alarms`;
     they share their training runs), ``session`` the same with every template the
     template sessions hold (the annotated one and those found from it: several per type;
     named ``(whole template session)``), ``population``, ``spring`` the anchor's method
-    (the other parts take the annotated templates only). Its
+    (the other parts take the annotated templates only; with `spread_exponents`, the
+    session part's factors per template by their spread, `wooedtw.live.spread`, its
+    exponent chosen leave one subject out among these). Its
     summary, sessions, matches and factors tables; ``own`` also draws the timeline figure
     into `timeline` (a folder) where given. The parts are independent, so a workflow
     runs them side by side and `combine` gives the tables of one `run_files`."""
@@ -441,7 +464,8 @@ def run_part(files, part: str, monitor_settings: Mapping | None = None,
                 matches.append(m.assign(protocol=name, design=design))
         for s, f in chosen.items():
             factors.append({"protocol": name, "design": design, "subject": s,
-                            **{f"onset_factor_{k or 'all'}": v for k, v in f.items()}})
+                            **{"spread_exponent" if k == "exponent" else
+                               f"onset_factor_{k or 'all'}": v for k, v in f.items()}})
         if progress is not None:
             progress(f"{name} ({design}): F1 {fig['f1']:.3f}, missed {fig['missed_pct']:.1f} %,"
                      f" false alarms {fig['false_alarms_pct_idle_intervals']:.1f} % of idle "
@@ -460,18 +484,26 @@ def run_part(files, part: str, monitor_settings: Mapping | None = None,
             t = own_templates(templates, subject)
             return [x for x in t if x.action != exercise] if exercise else t
 
+        spread, exponents = None, ()
+        if part == "session" and spread_exponents:
+            spread, exponents = {}, tuple(float(a) for a in spread_exponents)
+            for s in sorted({ps.subject for ps in sessions}):
+                mine = own(s, "")
+                spread |= dict(zip((t.reference_id for t in mine), spreads(
+                    mine, sibling_ratios(mine, cfg.onset)), strict=True))
         memo: dict = {}  # the training runs of own templates, shared by the protocols
         own_results = None
         for weight in (0.0, unknown_alarms) if unknown_alarms else (0.0,):
             design = "detect and follow" + (", factors also by unknown-exercise alarms"
                                             if weight else "")
             fig, res, chosen = loso(sessions, own, grid, cfg, progress=progress, memo=memo,
-                                    unknown_alarms=weight)
+                                    unknown_alarms=weight, spread=spread, exponents=exponents)
             record("own templates" + suffix, design, fig, res, chosen)
             if own_results is None:  # the timeline shows the factors by F1
                 own_results = res
             fig, res, _ = loso(sessions, own, grid, cfg, known=False, progress=progress,
-                               memo=memo, unknown_alarms=weight)
+                               memo=memo, unknown_alarms=weight, spread=spread,
+                               exponents=exponents)
             record("leave one exercise out" + suffix, design, fig, res, chosen, known=False)
         if timeline is not None and part == "own":
             from . import plots as fig_mod  # matplotlib: loaded when a figure is drawn
@@ -552,7 +584,7 @@ def combine(parts: Sequence[Mapping[str, pd.DataFrame]], out) -> dict[str, pd.Da
 def run_files(files, out, monitor_settings: Mapping | None = None,
               grid: Sequence[float] = ONSET_GRID, spring_grid: Sequence[float] = SPRING_GRID,
               variant: str = "plain", progress=None, unknown_alarms: float = 0.0,
-              ) -> dict[str, pd.DataFrame]:
+              spread_exponents: Sequence[float] = ()) -> dict[str, pd.DataFrame]:
     """The protocols of the module docstring on the actions' files (`layout.ActionFiles`
     with `templates` and `sessions`): tables into `out` (summary: one row per protocol
     and design; sessions; matches; factors: the onset factors chosen per test subject;
@@ -566,6 +598,7 @@ def run_files(files, out, monitor_settings: Mapping | None = None,
     out = Path(out)
     found = has_found({a: load(f.templates) for a, f in files.items()})
     parts = [run_part(files, part, monitor_settings, grid, spring_grid, variant, progress,
-                      unknown_alarms, out / "figures" if part == "own" else None)
+                      unknown_alarms, out / "figures" if part == "own" else None,
+                      spread_exponents)
              for part in PARTS if part != "session" or found]
     return combine(parts, out)
