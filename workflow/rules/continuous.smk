@@ -14,7 +14,7 @@ rule continuous_part:
     log:
         f"logs/{CONTINUOUS_NAME}/{{part}}.log",
     wildcard_constraints:
-        part="own|population|spring",
+        part="own|session|population|spring",
     conda:
         "../envs/wooedtw.yaml"
     threads: 1
@@ -31,15 +31,6 @@ rule continuous_part:
         spread_exponents=config["continuous"]["spread_exponents"],
     script:
         "../scripts/continuous_part.py"
-
-
-# the longest part, which needs no CMA-ES: first, beside the per-action study
-use rule continuous_part as continuous_session with:
-    output:
-        part=directory(f"results/{CONTINUOUS_NAME}/parts/{{part}}"),
-    wildcard_constraints:
-        part="session",
-    priority: 10
 
 
 rule continuous:

@@ -39,9 +39,6 @@ rule folds:
         folds="results/{action}/folds.csv",
     log:
         "logs/folds/{action}.log",
-    # every action's data set and folds first: studies over all actions (the continuous
-    # study's session part) can then start beside the per-action CMA-ES
-    priority: 10
     conda:
         "../envs/wooedtw.yaml"
     resources:
@@ -63,7 +60,6 @@ rule physio_dataset:
         "logs/dataset/{action}.log",
     wildcard_constraints:
         action="|".join(PHYSIO_ACTIONS) or "(?!)",
-    priority: 10
     conda:
         "../envs/wooedtw.yaml"
     resources:
