@@ -307,6 +307,10 @@ CASES: list[Case] = [
          lambda w: (["ingest", "--format", "c3d", str(_file(w, "c3d-found/t.c3d", b"x")),
                      str(w / "ds-found"), "--found-templates", "2"], None),
          "--found-templates: only with --format physio-imu"),
+    Case("ingest-found-templates-range", "--found-templates 20 (0-10)",
+         lambda w: (["ingest", "--format", "physio-imu", str(w / "no-physio"),
+                     str(w / "ds-found2"), "--exercise", "2", "--found-templates", "20"],
+                    None), "--found-templates: a count"),
     Case("ingest-nan-cell", "a NaN angle cell in a UI-PRMD file",
          lambda w: (["ingest", "--format", "ui-prmd", str(_uiprmd_copy(
              w, "nan", _angle_cell("nan"))), str(w / "ds-nan")], None),

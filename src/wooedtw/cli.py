@@ -467,6 +467,9 @@ def _ingest_physio(args) -> int:
 
     rep = ImuRepresentation.from_dict(dict(args.representation) | dict(args.option),
                                       "--representation")
+    if not 0 <= args.found_templates <= 10:
+        raise ValueError(f"--found-templates: a count of executions per type in 0-10, got "
+                         f"{args.found_templates}")
     ds, tm, sessions = physio_imu.read_exercise(args.source, args.exercise, rep,
                                                 progress=say, found=args.found_templates)
     physio_imu.write_exercise(ds, tm, sessions, args.out / "dataset",
