@@ -63,12 +63,9 @@ CONTINUOUS = config["continuous"]["enabled"]
 CONTINUOUS_NAME = config["continuous"]["name"]
 CONTINUOUS_ACTIONS = config["continuous"]["actions"] or PHYSIO_ACTIONS
 # wooedtw.study.continuous.PARTS; the session part where template sessions give more
-CONTINUOUS_PARTS = tuple(
-    p
-    for p in ("own", "session", "population", "spring")
-    if p != "session"
-    or any(ACTION_CONFIG[a].get("found_templates", 0) for a in CONTINUOUS_ACTIONS)
-)
+CONTINUOUS_PARTS = ("own", "session", "population", "spring")
+if not any(ACTION_CONFIG[a].get("found_templates", 0) for a in CONTINUOUS_ACTIONS):
+    CONTINUOUS_PARTS = ("own", "population", "spring")
 if CONTINUOUS and set(CONTINUOUS_ACTIONS) - set(PHYSIO_ACTIONS):
     raise ValueError(
         f"continuous.actions: {sorted(set(CONTINUOUS_ACTIONS) - set(PHYSIO_ACTIONS))} are not "
