@@ -278,24 +278,35 @@ def _unit(x, name: str) -> np.ndarray:
     return q if np.abs(norm - 1.0).max() <= 1e-12 else np.ascontiguousarray(q / norm[..., None])
 
 
-def subsequence(stream, template, weights=None, yardstick=None) -> SubsequenceMatch:
-    """The best complete match of `template` (m, K, 4) anywhere in `stream` (n, K, 4):
-    subsequence DTW (steps (1,1), (1,0), (0,1), free start and end in the stream), by
-    `Spring`. Ties go to the earliest end. `yardstick` (m,) as in `Spring` (default
-    ``j + 1``: the ratio is the mean local cost per template frame)."""
+def _complete_matches(stream, template, weights, yardstick
+                      ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Per stream frame, the complete match of `template` ending there: its ratio, start
+    and cost D (inf where none), by `Spring` over the whole `stream`."""
     s = _unit(stream, "stream")
     m = as_rotations(template, "template").shape[0]
     sp = Spring([template], None if weights is None else [weights],
                 yardsticks=None if yardstick is None else [yardstick], first_frames=[m - 1])
     if s.shape[1] != sp.n_joints:
         raise ValueError(f"stream has {s.shape[1]} joints but template has {sp.n_joints}")
-    best = (np.inf, -1, -1, np.inf)
+    ratio = np.full(len(s), np.inf)
+    start = np.zeros(len(s), dtype=np.int64)
+    cost = np.full(len(s), np.inf)
     for t in range(len(s)):
         sp.push(s[t])
-        r = sp.end_ratio[0]
-        if r < best[0]:
-            best = (float(r), t, sp.started(0, m - 1), sp.cost(0, m - 1))
-    return SubsequenceMatch(best[2], best[1], best[3], best[0])
+        ratio[t], start[t], cost[t] = sp.end_ratio[0], sp.started(0, m - 1), sp.cost(0, m - 1)
+    return ratio, start, cost
+
+
+def subsequence(stream, template, weights=None, yardstick=None) -> SubsequenceMatch:
+    """The best complete match of `template` (m, K, 4) anywhere in `stream` (n, K, 4):
+    subsequence DTW (steps (1,1), (1,0), (0,1), free start and end in the stream), by
+    `Spring`. Ties go to the earliest end. `yardstick` (m,) as in `Spring` (default
+    ``j + 1``: the ratio is the mean local cost per template frame)."""
+    ratio, start, cost = _complete_matches(stream, template, weights, yardstick)
+    t = int(np.argmin(ratio)) if len(ratio) else -1  # the first of the lowest
+    if t < 0 or not ratio[t] < np.inf:
+        return SubsequenceMatch(-1, -1, np.inf, np.inf)
+    return SubsequenceMatch(int(start[t]), t, float(cost[t]), float(ratio[t]))
 
 
 def best_matches(stream, template, n: int, weights=None, yardstick=None, *,
@@ -328,21 +339,11 @@ def best_matches(stream, template, n: int, weights=None, yardstick=None, *,
         raise ValueError(f"n: a count >= 0, got {n!r}")
     if not 0.0 <= overlap < 1.0:
         raise ValueError(f"overlap: a share in [0, 1), got {overlap!r}")
-    s = _unit(stream, "stream")
     m = as_rotations(template, "template").shape[0]
     lo, hi = (max(1, m // 2), 2 * m) if lengths is None else lengths
     if not 1 <= lo <= hi:
         raise ValueError(f"lengths: need 1 <= fewest <= most, got {lengths!r}")
-    sp = Spring([template], None if weights is None else [weights],
-                yardsticks=None if yardstick is None else [yardstick], first_frames=[m - 1])
-    if s.shape[1] != sp.n_joints:
-        raise ValueError(f"stream has {s.shape[1]} joints but template has {sp.n_joints}")
-    ratio = np.full(len(s), np.inf)
-    start = np.zeros(len(s), dtype=np.int64)
-    cost = np.full(len(s), np.inf)
-    for t in range(len(s)):
-        sp.push(s[t])
-        ratio[t], start[t], cost[t] = sp.end_ratio[0], sp.started(0, m - 1), sp.cost(0, m - 1)
+    ratio, start, cost = _complete_matches(stream, template, weights, yardstick)
     taken = [(int(a), int(b)) for a, b in exclude]
     out: list[SubsequenceMatch] = []
 
