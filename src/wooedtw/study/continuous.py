@@ -40,7 +40,7 @@ from ..data.readers.physio_imu import PhysioSession, is_annotated, read_sessions
 from ..data.recording import Dataset, load
 from ..live.detector import detector_weights
 from ..live.monitor import Monitor, MonitorConfig, SpringMonitor
-from ..live.spread import sibling_ratios, spreads
+from ..live.spread import sibling_ratios, spreads, with_spread
 from ..live.template import Template, make_template
 from . import headline
 from .layout import read_folds
@@ -349,10 +349,10 @@ def loso(sessions: Sequence[PhysioSession],
     train_templates_of = train_templates_of or (lambda held, s: templates_of(s, ""))
 
     def monitor(templates, f):  # the design with each template's onset factor from f
-        a = f.get("exponent", 0.0)
-        return design([replace(t, onset_factor=f["" if one_factor else t.execution] * (
-            spread[t.reference_id] ** a if a else 1.0)) for t in templates],
-            config or MonitorConfig())
+        factors = [f["" if one_factor else t.execution] for t in templates]
+        scale = [spread[t.reference_id] if spread else 1.0 for t in templates]
+        return design(with_spread(templates, factors, scale, f.get("exponent", 0.0)),
+                      config or MonitorConfig())
 
     for s in subjects:
         train = [ps for ps in sessions if ps.subject != s]
