@@ -4,6 +4,7 @@
 from snakemake.utils import min_version
 
 from wooedtw.study.config import validate_schema
+from wooedtw.study.provenance import warn_once
 
 min_version("8.0")
 
@@ -13,6 +14,9 @@ configfile: f"{workflow.basedir}/config/config.yaml"
 
 
 validate_schema(config, f"{workflow.basedir}/workflow/schemas/config.schema.yaml")  # one line
+# the exact versions the README's install uses: installed others are said in one line
+LOCK = f"{workflow.basedir}/requirements/lock.txt"
+warn_once(LOCK)
 
 
 report: "workflow/report/workflow.rst"
@@ -29,10 +33,12 @@ include: "workflow/rules/assess.smk"
 include: "workflow/rules/continuous.smk"
 include: "workflow/rules/recordings.smk"
 include: "workflow/rules/counting.smk"
+include: "workflow/rules/provenance.smk"
 
 
 rule all:
     input:
+        expand(f"results/{{part}}/{RECORD}", part=PARTS),
         expand("results/{action}/summary.csv", action=ACTIONS),
         (expand("results/{action}/grid/summary.csv", action=ACTIONS) if ABLATION else []),
         expand("results/{action}/figures/{figure}.png", action=ACTIONS, figure=FIGURES),

@@ -232,6 +232,7 @@ def methods():
 
 
 # `snakemake --cores 1 publish` (rules/publish.smk): where parts go, and their stamps
+from wooedtw.study import provenance as _provenance
 from wooedtw.study import publish as _publish
 
 PUBLISH = config["publish_dir"]
@@ -244,10 +245,27 @@ CONFIGFILES = [
 ]
 
 
+# every folder of results/ a run writes (its actions', its enabled studies'): each gets
+# the record of what made it (rules/provenance.smk), which publish copies along
+PARTS = ACTIONS + [
+    name
+    for name, enabled in (
+        (LIVE, SESSIONS),
+        (ASSESSED, ASSESS),
+        (CONTINUOUS_NAME, CONTINUOUS),
+        (RECORDINGS_NAME, RECORDINGS),
+        (COUNTING_NAME, COUNTING),
+    )
+    if enabled
+]
+RECORD = _provenance.RECORD
+
+
 def published(name, files=None, folders=None):
     """The params of a publish rule: what to copy into part `name`, and its stamp."""
     return {
-        "files": files or {},
+        # every part carries the record of what made it (rules/provenance.smk)
+        "files": {**(files or {}), RECORD: f"results/{name}/{RECORD}"},
         "folders": folders or {},
         "fingerprint": PUBLISHED.get(name, ""),  # "" for a study this config does not run
         "configfiles": CONFIGFILES,

@@ -3,6 +3,8 @@
 # fingerprint of the configuration that made it (wooedtw.study.publish); the guard
 # refuses to replace a part another configuration made, unless publish_overwrite is set.
 rule publish_guard:
+    input:
+        records=expand(f"results/{{part}}/{RECORD}", part=PARTS),
     output:
         temp("results/.publish-guard"),
     log:
