@@ -14,7 +14,7 @@ from pathlib import Path
 #: the layers, lowest first: a module may import from its own layer's package and from
 #: lower layers only (``assess`` is the assessor's old address, a re-export of ``live``)
 LAYERS = (
-    ("_checks", "settings"),
+    ("_checks", "settings", "_messages"),
     ("dtw",),
     ("data",),
     ("live",),

@@ -15,6 +15,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from .._messages import progress as _progress
+from .._messages import say
 from ..data import features as data_features
 from ..data import readers, synth
 from ..data.annotations import AnnotationFormat
@@ -33,17 +35,6 @@ from . import folds as folds_mod
 from . import headline, scoring, tempo, timing
 from . import weights as weights_mod
 from .layout import Results, read_folds, read_json, read_reference, read_weights
-
-
-def say(msg: str) -> None:
-    print(msg, file=sys.stderr, flush=True)
-
-
-def _progress(label: str):
-    def show(done: int, total: int) -> None:
-        if total > 1 and (done == total or done % 10 == 0):  # one file: no counter
-            say(f"{label}: {done}/{total}")
-    return show
 
 
 def read_weights_values(path, ds: Dataset) -> np.ndarray:

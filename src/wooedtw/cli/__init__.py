@@ -1,0 +1,51 @@
+"""Command line: ``wooedtw <command>``.
+
+Bad input: one line on stderr, exit code 2. Ctrl-C: one line, exit code 130. Anything
+else that goes wrong is a bug of ours: one line saying so, exit code 1, and with
+``WOOEDTW_TRACEBACK=1`` in the environment the traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from . import bench, data, info, live, study, templates
+from ._common import FORMATS, TRACEBACK, run
+from .bench import _bench
+from .data import _ingest, _repetitions, _synth
+from .info import _info
+from .live import _animate, _live, _monitor
+from .study import _aggregate, _compare, _folds, _latency, _reference, _regress, _score, _weights
+from .templates import _sessions, _templates, _templates_from
+
+__all__ = ["FORMATS", "TRACEBACK", "main"]
+
+#: the groups of commands, in the order `wooedtw --help` lists them
+GROUPS = (bench, data, study, templates, live, info)
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="wooedtw", description=__doc__)
+    sub = p.add_subparsers(dest="command", required=True)
+    for group in GROUPS:
+        group.add_parsers(sub)
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = _parser().parse_args(argv)
+    # looked up here, by this module's names, so that a test can stand in for a command
+    commands = {"bench": _bench, "synth": _synth, "ingest": _ingest, "folds": _folds,
+                "info": _info, "reference": _reference, "weights": _weights, "score": _score,
+                "aggregate": _aggregate, "latency": _latency, "regress": _regress,
+                "compare": _compare,
+                "sessions": _sessions, "templates": _templates, "monitor": _monitor,
+                "templates-from": _templates_from,
+                "animate": _animate, "repetitions": _repetitions,
+                "live": _live}
+    return run(commands[args.command], args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

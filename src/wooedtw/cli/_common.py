@@ -1,0 +1,139 @@
+"""What every group of commands shares: the reading options, key=value settings, --turning,
+and the one-line handling of whatever goes wrong in a command."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+
+#: the environment variable that shows the traceback of an internal error
+TRACEBACK = "WOOEDTW_TRACEBACK"
+
+
+def _kv(text: str) -> tuple[str, object]:
+    if "=" not in text:
+        raise argparse.ArgumentTypeError(f"expected key=value, got {text!r}")
+    key, value = text.split("=", 1)
+    try:
+        return key, json.loads(value)
+    except json.JSONDecodeError:
+        return key, value
+
+
+#: the formats of `wooedtw.data.readers.READERS` (named here so that `--help` loads none
+#: of them; tests/test_own_recordings.py keeps the two lists equal)
+FORMATS = ("ui-prmd", "c3d", "asf-amc", "bvh", "table", "imu-table", "physio-imu", "landmarks")
+
+
+def _reading_args(sp) -> None:
+    """The reading options every format takes the same way, and its own."""
+    sp.add_argument("--frame-rate", type=float, default=0.0,
+                    help="frames per second where the files say none (asf-amc: 120, "
+                         "table), or instead of theirs (time stamps that jitter)")
+    sp.add_argument("--units", default="", help="length unit of positions where a file "
+                    "does not say (c3d without POINT:UNITS): mm, cm, m or in")
+    sp.add_argument("--subject", default="", help="every file's subject (default: the "
+                    "manifest's, the sub-folder's, the format's, or the file name up to "
+                    "its first '_')")
+    sp.add_argument("--subject-pattern", default=r"^([^_\-\s]+)",
+                    help="regular expression whose first group in a file's name is its "
+                         "subject")
+    sp.add_argument("--joints", nargs="+", default=[], help="channels to keep, by name, in "
+                    "this order")
+    sp.add_argument("--max-gap", type=int, default=30, help="longest gap filled (frames)")
+    sp.add_argument("--option", type=_kv, action="append", default=[], metavar="KEY=VALUE",
+                    help="an option of the format's own (JSON value): ui-prmd movement, "
+                         "sensor, correctness, euler, root_height; c3d vectors, origin, "
+                         "vector_scale, euler; asf-amc skeleton, heading; bvh heading; "
+                         "imu-table and physio-imu the representation (channels, filter, "
+                         "reference_unit, lowpass_hz, acc_scale, gyr_scale, mag_scale), "
+                         "time_column, acc_unit (m/s^2, g, counts), gyr_unit (rad/s, "
+                         "deg/s, counts), acc_factor, gyr_factor; physio-imu part")
+    sp.add_argument("--movement", help="ui-prmd: the movement (m01 ... m10); as "
+                    "--option movement=...")
+    sp.add_argument("--sensor", choices=["vicon", "kinect"],
+                    help="ui-prmd: the Vicon or the Kinect recordings")
+    sp.add_argument("--correctness", choices=["correct", "incorrect", "both"],
+                    help="ui-prmd: its correct executions, its incorrect ones, or both")
+    sp.add_argument("--vectors", nargs="+", default=[],
+                    help="c3d: markers to align on as vector channels (relative to --origin)")
+    sp.add_argument("--origin", nargs="+", default=[],
+                    help="c3d: markers whose mean each --vectors marker is taken from")
+    sp.add_argument("--representation", type=_kv, action="append", default=[],
+                    metavar="KEY=VALUE", help="imu-table, physio-imu: a representation "
+                    "setting, e.g. 'channels=[\"acc\",\"gyr\",\"mag\"]' (as --option)")
+
+
+def _reading(args):
+    """The reader, common options and own options of --format and the reading args."""
+    from ..data.readers import ReadOptions, reader
+
+    r = reader(args.format)
+    try:
+        opts = ReadOptions.from_dict({"frame_rate": args.frame_rate, "units": args.units,
+                                      "subject": args.subject,
+                                      "subject_pattern": args.subject_pattern,
+                                      "joints": list(args.joints),
+                                      "max_gap": args.max_gap}, "option")
+    except ValueError as exc:  # name the command-line option, as the user wrote it
+        key, _, why = str(exc).partition(": ")
+        raise ValueError(f"--{key.split('.', 1)[-1].replace('_', '-')}: {why}") from None
+    own = dict(args.option) | dict(args.representation)
+    for key in ("movement", "sensor", "correctness"):
+        if getattr(args, key, None):
+            own[key] = getattr(args, key)
+    for key in ("vectors", "origin"):
+        if getattr(args, key, None):
+            own[key] = list(getattr(args, key))
+    return r, opts, r.own_options(own, "--option")
+
+
+def _turning(args) -> tuple[float, float] | None:
+    """--turning LAG_S GAIN, both positive finite numbers, or None."""
+    if not args.turning:
+        return None
+    lag, gain = args.turning
+    if not all(0 < x < float("inf") for x in (lag, gain)):
+        raise ValueError(f"--turning: LAG_S and GAIN must be positive numbers, got {lag:g} "
+                         f"{gain:g}")
+    return float(lag), float(gain)
+
+
+def run(command, args) -> int:
+    """`command(args)`'s exit code; bad input, a closed pipe, a refused path, Ctrl-C and
+    a bug of ours each end in one line on stderr and their own exit code."""
+    try:
+        return command(args)
+    except ValueError as exc:  # bad input: one line, exit code 2, no traceback
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    except BrokenPipeError:  # the reader of a pipe went away: not an error of ours
+        _quiet_stdout()
+        return 0
+    except OSError as exc:  # a path the system refused (permissions, a full disk, ...)
+        where = f"{exc.filename}: " if exc.filename else ""
+        print(f"error: {where}{exc.strerror or exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("interrupted", file=sys.stderr)
+        return 130
+    except Exception as exc:  # noqa: BLE001  (the promise: never a traceback)
+        if os.environ.get(TRACEBACK):
+            raise
+        what = " ".join(str(exc).split())[:200]
+        print(f"error: internal error in 'wooedtw {args.command}' ({type(exc).__name__}: "
+              f"{what}); this is a bug, please report it with the traceback that "
+              f"{TRACEBACK}=1 wooedtw ... shows", file=sys.stderr)
+        return 1
+
+
+def _quiet_stdout() -> None:
+    """Point stdout at /dev/null, so that Python's flush at exit into the closed pipe
+    does not print a second error."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError):
+        pass

@@ -1,0 +1,15 @@
+"""``wooedtw bench``: the aligners' speed against their peers."""
+
+from __future__ import annotations
+
+
+def add_parsers(sub) -> None:
+    """bench."""
+    b = sub.add_parser("bench", help="time the online aligner and batch evaluator vs peers")
+    b.add_argument("--quick", action="store_true", help="small sizes (smoke test)")
+
+
+def _bench(args) -> int:
+    from ..bench import main
+
+    return main(quick=args.quick)

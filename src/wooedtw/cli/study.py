@@ -1,0 +1,174 @@
+"""Commands of the study's stages on one action: ``folds``, ``reference``, ``weights``,
+``score``, ``aggregate``, ``latency``; and of finished runs: ``compare``, ``regress``."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from ._common import _kv
+
+
+def _fold_args(sp) -> None:
+    """A data set, its folds CSV and the fold."""
+    sp.add_argument("dataset", type=Path)
+    sp.add_argument("folds", type=Path, help="folds CSV from 'wooedtw folds'")
+    sp.add_argument("--fold", type=int, required=True)
+
+
+def add_parsers(sub) -> None:
+    """folds, reference, weights, score, aggregate, latency, compare, regress."""
+    f = sub.add_parser("folds", help="subject-grouped k-fold split of a data set")
+    f.add_argument("dataset", type=Path)
+    f.add_argument("out", type=Path, help="CSV to write (recording, subject, fold)")
+    f.add_argument("--folds", type=int, default=5)
+    f.add_argument("--seed", type=int, default=1)
+
+    r = sub.add_parser("reference", help="choose the reference recording of a fold")
+    _fold_args(r)
+    r.add_argument("out", type=Path, help="JSON to write")
+    r.add_argument("--choice", default="medoid",
+                   help="'medoid', 'medoid-normalised' (by path length) or a recording id")
+
+    w = sub.add_parser("weights", help="joint weights of a fold: variance or CMA-ES")
+    _fold_args(w)
+    w.add_argument("out", type=Path, help="JSON to write")
+    w.add_argument("--method", required=True, choices=["variance", "cma"])
+    w.add_argument("--reference", type=Path, help="reference JSON (cma)")
+    w.add_argument("--history", type=Path, help="CSV of the fitness per iteration (cma)")
+    w.add_argument("--set", dest="settings", type=_kv, action="append", default=[],
+                   metavar="KEY=VALUE", help="a CMAConfig setting (JSON value)")
+
+    sc = sub.add_parser("score", help="quality of every method on a fold's test recordings")
+    _fold_args(sc)
+    sc.add_argument("out", type=Path, help="CSV to write")
+    sc.add_argument("--reference", type=Path, required=True)
+    sc.add_argument("--variance", type=Path, required=True, help="variance weights JSON")
+    sc.add_argument("--cma", type=Path, required=True, help="CMA-ES weights JSON")
+    sc.add_argument("--fractions", type=float, nargs="+")
+    sc.add_argument("--diagonal-weight", type=float, default=2.0)
+    sc.add_argument("--methods", nargs="+")
+
+    a = sub.add_parser("aggregate", help="mean and spread over folds of score tables")
+    a.add_argument("scores", type=Path, nargs="+")
+    a.add_argument("out", type=Path)
+
+    lt = sub.add_parser("latency", help="per-frame update and backtrace times")
+    _fold_args(lt)
+    lt.add_argument("out", type=Path, help="CSV to write")
+    lt.add_argument("--reference", type=Path, required=True)
+    lt.add_argument("--weights", type=Path, help="weights JSON (default uniform)")
+    lt.add_argument("--repeats", type=int, default=3)
+
+    cp = sub.add_parser("compare", help="two finished runs side by side, paired per "
+                                        "recording (e.g. two reference choices)")
+    cp.add_argument("run_a", type=Path, help="results folder of the first run")
+    cp.add_argument("run_b", type=Path, help="results folder of the second run")
+    cp.add_argument("actions", nargs="+", help="actions (folders under both)")
+    cp.add_argument("--labels", nargs=2, default=["a", "b"], help="names of the two runs")
+    cp.add_argument("--out", type=Path, default=None,
+                    help="folder for comparison.csv and references.csv")
+
+    rg = sub.add_parser("regress", help="fail if quality fell below a baseline summary")
+    rg.add_argument("current", type=Path, help="summary.csv of this run")
+    rg.add_argument("baseline", type=Path, help="committed baseline summary.csv")
+    rg.add_argument("--tolerance", type=float, default=0.02,
+                    help="largest allowed drop of a mean quality (default 0.02)")
+    rg.add_argument("--accept", action="store_true",
+                    help="make the current summary the new baseline instead of checking")
+
+
+def _folds(args) -> int:
+    from ..data.files import writable_parent
+    from ..study.stages import make_folds
+
+    writable_parent(args.out)
+
+    table = make_folds(args.dataset, args.out, args.folds, args.seed)
+    print(f"wrote {args.out}: {table['fold'].value_counts().sort_index().tolist()} "
+          "test recordings per fold")
+    return 0
+
+
+def _reference(args) -> int:
+    from ..data.files import writable_parent
+    from ..study.stages import choose_reference
+
+    writable_parent(args.out)
+
+    rid = choose_reference(args.dataset, args.folds, args.fold, args.out, args.choice)
+    print(f"fold {args.fold}: reference {rid}")
+    return 0
+
+
+def _weights(args) -> int:
+    from .. import study
+    from ..data.files import writable_parent
+
+    writable_parent(args.out)  # before the work (minutes of CMA-ES)
+
+    if args.method == "variance":
+        study.variance_weights(args.dataset, args.folds, args.fold, args.out)
+    else:
+        if args.reference is None:
+            raise ValueError("--reference: required for --method cma")
+        study.cma_weights(args.dataset, args.folds, args.fold, args.reference, args.out,
+                          args.history, dict(args.settings))
+    print(f"fold {args.fold}: {args.method} weights written to {args.out}")
+    return 0
+
+
+def _score(args) -> int:
+    from ..data.files import writable_parent
+    from ..study.stages import score
+
+    writable_parent(args.out)
+
+    table = score(args.dataset, args.folds, args.fold, args.reference, args.variance,
+                  args.cma, args.out, args.fractions, args.diagonal_weight, args.methods)
+    print(f"fold {args.fold}: {len(table)} scores written to {args.out}")
+    return 0
+
+
+def _aggregate(args) -> int:
+    from ..data.files import writable_parent
+    from ..study.stages import aggregate
+
+    writable_parent(args.out)
+
+    table = aggregate(args.scores, args.out)
+    print(table.to_string(index=False, float_format="%.3f"))
+    return 0
+
+
+def _latency(args) -> int:
+    from ..data.files import writable_parent
+    from ..study.stages import latency
+
+    writable_parent(args.out)
+
+    table = latency(args.dataset, args.folds, args.fold, args.reference, args.out,
+                    args.weights, args.repeats)
+    print(table.to_string(index=False, float_format="%.2f"))
+    return 0
+
+
+def _compare(args) -> int:
+    from ..study.stages import compare_runs
+
+    comparison, references = compare_runs(args.run_a, args.run_b, args.actions, args.labels,
+                                          args.out)
+    print(comparison.round(4).to_string(index=False))
+    print(references.to_string(index=False))
+    return 0
+
+
+def _regress(args) -> int:
+    from ..study.regress import accept, check
+
+    if args.accept:
+        accept(args.current, args.baseline)
+        print(f"accepted {args.current} as the new baseline {args.baseline}")
+        return 0
+    passed, report = check(args.current, args.baseline, args.tolerance)
+    print(report)
+    return 0 if passed else 1

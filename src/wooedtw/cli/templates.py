@@ -1,0 +1,188 @@
+"""Commands that make what the live monitor is given: ``sessions`` with truth to try
+it on, and templates of a finished study (``templates``) or of one's own
+executions (``templates-from``)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from .._messages import say
+from ._common import _kv, _turning
+
+
+def add_parsers(sub) -> None:
+    """sessions, templates, templates-from."""
+    ss = sub.add_parser("sessions", help="a continuous session of one subject, with truth")
+    ss.add_argument("datasets", type=Path, nargs="+", help="data set folders, one per action")
+    ss.add_argument("out", type=Path, help="folder to write (frames.csv, truth.csv, "
+                                           "repetitions.csv)")
+    ss.add_argument("--subject", required=True)
+    ss.add_argument("--set", dest="settings", type=_kv, action="append", default=[],
+                    metavar="KEY=VALUE", help="a SessionConfig setting (JSON value)")
+
+    tp = sub.add_parser("templates", help="templates of a finished study, for live use")
+    tp.add_argument("results", type=Path, help="the study's results folder (results/)")
+    tp.add_argument("actions", nargs="+", help="actions (folders under results/)")
+    tp.add_argument("out", type=Path, help="templates JSON to write")
+    made = tp.add_mutually_exclusive_group()
+    made.add_argument("--fold", type=int, default=0,
+                      help="fold whose reference and CMA-ES weights to take (default 0)")
+    made.add_argument("--all-subjects", action="store_true",
+                      help="a reference and weights from every subject instead (runs CMA-ES)")
+    tp.add_argument("--recursion", choices=["plain", "plw"], default=None,
+                    help="the follower's recursion; its CMA-ES weights are the ones "
+                         "optimised for it (plain: the study's weights-cma-plain.json; "
+                         "default plain where the study has them, else plw, the paper's)")
+    tp.add_argument("--mirror", nargs="*", default=[],
+                    help="actions whose mirrored execution counts too (other leg or arm)")
+    tp.add_argument("--iterations", type=int, default=300,
+                    help="CMA-ES iterations (--all-subjects)")
+    tp.add_argument("--turning", nargs=2, type=float, metavar=("LAG_S", "GAIN"),
+                    help="the follower also compares each joint's turning (the study's "
+                         "weights-cma-turning-plain.json; e.g. 0.1 4)")
+    tp.add_argument("--assess", action="store_true",
+                    help="also fit an assessor per action (correct / incorrect with "
+                         "feedback) on the same subjects; needs results/<action>/incorrect")
+    tp.add_argument("--choose-onset", action="store_true",
+                    help="choose each template's onset_factor from --onset-grid on "
+                         "continuous sessions of the same subjects, as the live study does "
+                         "(about a minute); otherwise the monitor's default applies")
+    tp.add_argument("--onset-grid", type=float, nargs="+", default=[0.4, 0.5, 0.6],
+                    help="onset factors tried by --choose-onset (default 0.4 0.5 0.6)")
+    tp.add_argument("--set", dest="settings", type=_kv, action="append", default=[],
+                    metavar="KEY=VALUE",
+                    help="a MonitorConfig setting of the monitor the onset factors are "
+                         "chosen for (e.g. detector=weighted)")
+
+    tf = sub.add_parser("templates-from", help="templates from one's own annotated "
+                        "executions (no study needed), for live use")
+    tf.add_argument("executions", type=Path, nargs="+", help="folders of executions: what "
+                    "'wooedtw ingest --annotations' wrote, or data set folders (one action "
+                    "each)")
+    tf.add_argument("out", type=Path, help="templates JSON to write")
+    tf.add_argument("--recordings", nargs="+", default=[], help="only the executions cut "
+                    "from these recordings (ids, as the ingest named them), e.g. one session "
+                    "for templates, the others to test on")
+    tf.add_argument("--use", default="first", help="which executions become templates: "
+                    "first (of each execution type), first:K, all, or ids (comma "
+                    "separated)")
+    tf.add_argument("--weights", default="consistency",
+                    choices=["consistency", "movement", "uniform", "variance", "cma"],
+                    help="joint weights: how far each joint moves discounted by how "
+                         "differently the other executions move it (consistency, the "
+                         "default), how far it moves, uniform, the variance rule, or CMA-ES "
+                         "on the other executions")
+    tf.add_argument("--iterations", type=int, default=300, help="CMA-ES iterations "
+                    "(--weights cma)")
+    tf.add_argument("--mirror", nargs="*", default=[],
+                    help="actions whose mirrored execution counts too (other leg or arm)")
+    tf.add_argument("--classifier", action="store_true",
+                    help="also fit an action classifier on the executions (two actions or "
+                         "more); the monitor lets it rename only on evidence")
+    tf.add_argument("--sessions", type=Path, nargs="*", default=[],
+                    help="sessions with truth to choose each action's onset factor on (the "
+                         "sessions/<recording> folders of an ingest)")
+    tf.add_argument("--onset-grid", type=float, nargs="+", default=[0.3, 0.4, 0.5, 0.6],
+                    help="onset factors tried with --sessions")
+    tf.add_argument("--set", dest="settings", type=_kv, action="append", default=[],
+                    metavar="KEY=VALUE", help="a MonitorConfig setting saved with the "
+                                              "templates")
+
+
+def _sessions(args) -> int:
+    from ..data.files import atomic_write_csv, atomic_write_text, writable_parent
+    from ..data.recording import load
+    from ..data.sessions import SessionConfig, make_session
+
+    writable_parent(args.out, folder=True)  # before the work, not after it
+    datasets = {}
+    for path in args.datasets:
+        ds = load(path)
+        datasets[ds.action if ds.action not in datasets else path.name] = ds
+    cfg = SessionConfig.from_dict(dict(args.settings), "--set")
+    sess = make_session(datasets, args.subject, cfg)
+    args.out.mkdir(parents=True, exist_ok=True)
+    flat = sess.stream().reshape(sess.n_frames, -1)  # unmeasured joints as nan
+    atomic_write_text(args.out / "frames.csv",
+                      "".join(",".join(f"{v:.7f}" for v in row) + "\n" for row in flat))
+    atomic_write_csv(args.out / "truth.csv", sess.truth_table())
+    atomic_write_csv(args.out / "repetitions.csv", sess.intervals())
+    print(f"wrote {args.out}: {sess.n_frames} frames at {sess.frame_rate:g} Hz, "
+          f"{len(sess.recordings)} repetitions of {', '.join(sess.actions)}")
+    return 0
+
+
+def _templates(args) -> int:
+    from ..data.files import writable_parent
+    from ..live.monitor import MonitorConfig
+    from ..live.templates import save_templates
+    from ..study.deploy import assessors_of_study, onset_factors_of_study, templates_of_study
+
+    writable_parent(args.out)  # before the work (minutes with --all-subjects)
+    fold = None if args.all_subjects else args.fold
+    if args.recursion is None:  # plain where the study optimised weights for it
+        from ..study.layout import Results
+
+        layout = Results(args.results)
+        plain = fold is None or all(
+            Path(layout.action_files(a, [fold], variants=("plain",)).weights["plain"][fold]
+                 ).is_file() for a in args.actions)
+        args.recursion = "plain" if plain else "plw"
+        if not plain:
+            say(f"templates: no plain-recursion weights of fold {fold} (a study without "
+                "sessions): the follower uses the paper's (plw, weights-cma.json)")
+    config = MonitorConfig.from_dict(dict(args.settings), "--set")
+    templates, clf = templates_of_study(args.results, args.actions, fold, args.mirror,
+                                        args.iterations, _turning(args), args.recursion)
+    if args.choose_onset:
+        templates, _ = onset_factors_of_study(
+            args.results, templates, clf, fold, tuple(args.onset_grid), config=config,
+            progress=say)
+    assessors = assessors_of_study(args.results, templates, fold, say) if args.assess else []
+    save_templates(templates, args.out, clf, assessors, config,
+                   tuple(args.onset_grid) if args.choose_onset else None,
+                   {"results": str(args.results), "fold": fold, "recursion": args.recursion})
+    print(f"wrote {args.out}: {', '.join(t.action for t in templates)} "
+          f"({'all subjects' if fold is None else f'fold {fold}'}"
+          f"{', with assessors' if assessors else ''})")
+    return 0
+
+
+def _templates_from(args) -> int:
+    from ..data.files import writable_parent
+    from ..data.sessions import load_session
+    from ..live.classify import ActionClassifier
+    from ..live.monitor import MonitorConfig
+    from ..live.own import own_templates
+    from ..live.templates import save_templates
+    from ..study.deploy import execution_sets, onset_factors_on_sessions, own_weights_of
+
+    writable_parent(args.out)
+    if args.iterations < 1:
+        raise ValueError(f"--iterations: must be at least 1, got {args.iterations}")
+    config = MonitorConfig.from_dict(dict(args.settings), "--set")
+    datasets = execution_sets(args.executions, args.recordings)
+    use = args.use if args.use in ("first", "all") or args.use.startswith("first:") \
+        else [u.strip() for u in args.use.split(",") if u.strip()]
+    weights = own_weights_of(datasets, use, args.weights, args.iterations, say)
+    templates = own_templates(datasets, use, weights, args.mirror, warn=say)
+    clf = None
+    if args.classifier:
+        clf = ActionClassifier.fit({a: [r.rotations for r in ds]
+                                    for a, ds in datasets.items()})
+    grid = None
+    if args.sessions:
+        sessions = [load_session(p) for p in args.sessions]
+        grid = tuple(args.onset_grid)
+        if not all(0 < g < 10 for g in grid):
+            raise ValueError(f"--onset-grid: factors must be in (0, 10), got {list(grid)}")
+        templates = onset_factors_on_sessions(templates, sessions, grid, config, clf, say)
+    else:
+        say(f"templates-from: onset factors are the monitor's default {config.onset_factor:g}"
+            " (no --sessions to choose them on)")
+    save_templates(templates, args.out, clf, (), config, grid,
+                   {"executions": [str(p) for p in args.executions], "use": args.use,
+                    "weights": args.weights})
+    print(f"wrote {args.out}: {len(templates)} templates ("
+          f"{', '.join(f'{t.action} {t.reference_id}' for t in templates)})")
+    return 0
