@@ -1,9 +1,12 @@
 # wooedtw: the Weight-Optimized Open-End DTW benchmark study.
 # Per motor action: data (and, where segments come from a signal, its figure) -> folds -> per fold: reference, variance and CMA-ES weights,
 # scores of the six methods -> aggregate, latency, figures; `snakemake --report` wraps up.
+import os
+
 from snakemake.utils import min_version
 
 from wooedtw.study.config import validate_schema
+from wooedtw.study.kernels import pinned_environment
 
 min_version("8.0")
 
@@ -13,6 +16,8 @@ configfile: f"{workflow.basedir}/config/config.yaml"
 
 
 validate_schema(config, f"{workflow.basedir}/workflow/schemas/config.schema.yaml")  # one line
+# every job's numpy on its baseline kernels: the same tables on every x86-64 CPU
+os.environ.update(pinned_environment())
 
 
 report: "workflow/report/workflow.rst"

@@ -13,6 +13,7 @@ from ..data.recording import Recording
 from ..data.rotations import from_wxyz
 from ..dtw.batch import BatchEvaluator
 from ..settings import Settings
+from . import fixed_order
 
 
 def variance_weights(recordings: Sequence[Recording]) -> np.ndarray:
@@ -100,9 +101,9 @@ def optimise_weights(pairs: Sequence, cfg: CMAConfig | None = None, *,
     returned weights are the best candidate evaluated in any generation. pycma's own
     termination criteria are switched off so that exactly `cfg.iterations` generations run
     (the fitness is piecewise constant, so "flat fitness" would otherwise stop it early).
+    pycma's products and eigendecomposition run in `fixed_order` (summed in index order,
+    cyclic Jacobi), so the search does not depend on the CPU's BLAS kernels.
     """
-    import cma
-
     cfg = cfg or CMAConfig()
     cfg.validated()
     ev = BatchEvaluator(pairs, cfg.fractions, path_weighting=path_weighting,
@@ -115,8 +116,14 @@ def optimise_weights(pairs: Sequence, cfg: CMAConfig | None = None, *,
         "seed": cfg.seed, "bounds": [0, None], "verbose": -9, "verb_log": 0,
         "verb_disp": 0, "tolfun": 0, "tolfunhist": 0, "tolx": 0, "tolfunrel": 0,
         "tolflatfitness": 10**9, "tolstagnation": 10**9, "tolconditioncov": np.inf,
+        "CMA_eigenmethod": fixed_order.eigh,
     }
-    es = cma.CMAEvolutionStrategy(x0, cfg.sigma0, opts)
+    with fixed_order.fixed_order_cma() as cma:
+        return _search(cma.CMAEvolutionStrategy(x0, cfg.sigma0, opts), ev, cfg, x0, initial,
+                       progress)
+
+
+def _search(es, ev, cfg, x0, initial, progress) -> CMAResult:
     best_w, best_f = x0.copy(), initial
     history = []
     say = progress or (lambda msg: print(msg, file=sys.stderr, flush=True))
