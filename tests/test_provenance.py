@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from wooedtw.study import provenance
+from wooedtw.study import kernels, provenance
 
 ROOT = Path(__file__).resolve().parents[1]
 LOCK = ROOT / "requirements" / "lock.txt"
@@ -29,6 +29,11 @@ def test_record_names_commit_versions_cpu_and_kernels(tmp_path):
     assert doc["cpu"]["model"] and doc["platform"]["machine"]
     # the kernels: numpy's dispatch targets in use are among those it was built with
     assert set(doc["numpy"]["dispatch_in_use"]) <= set(doc["numpy"]["dispatch"])
+    assert doc["numpy"]["pinned"] == kernels.numpy_pinned()
+    assert doc["numpy"]["NPY_DISABLE_CPU_FEATURES"] == os.environ.get(kernels.ENV)
+    assert set(doc["cpu"]) == {"model", "clock_mhz", "max_clock_mhz", "count"}
+    if Path("/proc/cpuinfo").is_file() and "cpu MHz" in Path("/proc/cpuinfo").read_text():
+        assert doc["cpu"]["clock_mhz"] > 0
     assert any(lib.get("user_api") == "blas" for lib in doc["blas"])
     assert doc["numba"]["target_cpu"] == (os.environ.get("NUMBA_CPU_NAME")
                                           or doc["numba"]["host_cpu"])
@@ -81,3 +86,11 @@ def test_the_workflow_warns_once_before_it_starts(tmp_path):
     assert said == [f"warning: numpy {metadata.version('numpy')} installed, the lock says "
                     f"0.0.1 ({lock}); tables may differ"]
     assert "provenance" in res.stdout
+
+
+def test_a_pinned_run_says_so(monkeypatch):
+    # the workflow's jobs run under pinned_environment(): the record names it
+    monkeypatch.setenv(kernels.ENV, kernels.pinned_environment({}).get(kernels.ENV, ""))
+    doc = provenance.record()
+    assert doc["numpy"]["pinned"] is True
+    assert doc["numpy"]["NPY_DISABLE_CPU_FEATURES"] == os.environ[kernels.ENV]

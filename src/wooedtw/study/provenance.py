@@ -2,9 +2,11 @@
 check of the installed versions against the lock (``requirements/lock.txt``).
 
 The record names the project's commit (and whether the work tree had changes), the
-versions of the packages whose arithmetic enters a table, Python, the platform, the CPU,
-and the kernels chosen on it: numpy's SIMD targets, the BLAS library and its kernel, numba's
-target CPU, with the environment variables that steer them. It is read, never steered:
+versions of the packages whose arithmetic enters a table, Python, the platform, the CPU
+(model and clock), and the kernels chosen on it: numpy's SIMD targets and whether they
+were pinned to its baseline (`kernels`, with the NPY_DISABLE_CPU_FEATURES it ran under),
+the BLAS library and its kernel, numba's target CPU, with the environment variables that
+steer them. It is read, never steered:
 nothing here sets a variable or picks a kernel. It is not a table: `wooedtw verify` and
 byte-for-byte comparisons of results skip it by its name (`RECORD`).
 
@@ -25,6 +27,7 @@ from importlib import metadata
 from pathlib import Path
 
 from ..data.files import atomic_write_text
+from . import kernels
 
 #: the record's file name in every results folder (not a table: never compared)
 RECORD = "provenance.json"
@@ -137,16 +140,45 @@ def git_state(repo) -> dict[str, object]:
     return {"commit": commit, "dirty": dirty}
 
 
+def _cpuinfo() -> dict[str, str]:
+    """The first processor's entries of ``/proc/cpuinfo`` (empty off Linux)."""
+    out: dict[str, str] = {}
+    try:
+        text = Path("/proc/cpuinfo").read_text()
+    except OSError:
+        return out
+    for line in text.splitlines():
+        key, _, value = line.partition(":")
+        if not key.strip() and out:  # the blank line after the first processor
+            break
+        out.setdefault(key.strip(), value.strip())
+    return out
+
+
 def cpu_model() -> str:
     """The CPU's model name (``/proc/cpuinfo`` on Linux, else what `platform` says)."""
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            key, _, value = line.partition(":")
-            if key.strip() in ("model name", "Model", "Hardware", "cpu model"):
-                return value.strip()
-    except OSError:
-        pass
+    info = _cpuinfo()
+    for key in ("model name", "Model", "Hardware", "cpu model"):
+        if info.get(key):
+            return info[key]
     return platform.processor() or platform.machine() or "unknown"
+
+
+def cpu_clock() -> dict[str, float | None]:
+    """The CPU's clock in MHz: as the kernel saw it when the record was made
+    (``/proc/cpuinfo``), and its highest (cpufreq; virtual machines often have none);
+    None where unknown. Timings scale with it; tables do not."""
+    def mhz(text):
+        try:
+            return round(float(text), 1)
+        except (TypeError, ValueError):
+            return None
+    try:
+        top = Path("/sys/devices/system/cpu/cpu0/cpufreq/cpuinfo_max_freq").read_text()
+        highest = mhz(float(top) / 1000)  # the file says kHz
+    except (OSError, ValueError):
+        highest = None
+    return {"clock_mhz": mhz(_cpuinfo().get("cpu MHz")), "max_clock_mhz": highest}
 
 
 def numpy_kernels() -> dict[str, object]:
@@ -163,7 +195,10 @@ def numpy_kernels() -> dict[str, object]:
     dispatch = list(getattr(umath, "__cpu_dispatch__", []))
     return {"baseline": list(getattr(umath, "__cpu_baseline__", [])),
             "dispatch": dispatch,
-            "dispatch_in_use": [f for f in dispatch if features.get(f)]}
+            "dispatch_in_use": [f for f in dispatch if features.get(f)],
+            # the workflow pins its jobs to the baseline (study.kernels): was this one?
+            "pinned": kernels.numpy_pinned(),
+            kernels.ENV: os.environ.get(kernels.ENV)}
 
 
 def blas() -> list[dict[str, object]]:
@@ -216,7 +251,7 @@ def record(repo=None, lock=None) -> dict[str, object]:
                    "implementation": platform.python_implementation()},
         "platform": {"system": platform.system(), "release": platform.release(),
                      "machine": platform.machine(), "platform": platform.platform()},
-        "cpu": {"model": cpu_model(), "count": os.cpu_count()},
+        "cpu": {"model": cpu_model(), **cpu_clock(), "count": os.cpu_count()},
         "numpy": numpy_kernels(),
         "blas": blas(),
         "numba": numba_target(),
