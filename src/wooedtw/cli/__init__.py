@@ -16,7 +16,17 @@ from .bench import _bench
 from .data import _ingest, _repetitions, _synth
 from .info import _info
 from .live import _animate, _live, _monitor
-from .study import _aggregate, _compare, _folds, _latency, _reference, _regress, _score, _weights
+from .study import (
+    _aggregate,
+    _compare,
+    _folds,
+    _latency,
+    _reference,
+    _regress,
+    _score,
+    _verify,
+    _weights,
+)
 from .templates import _sessions, _templates, _templates_from
 
 __all__ = ["FORMATS", "TRACEBACK", "main"]
@@ -39,7 +49,7 @@ def main(argv: list[str] | None = None) -> int:
     commands = {"bench": _bench, "synth": _synth, "ingest": _ingest, "folds": _folds,
                 "info": _info, "reference": _reference, "weights": _weights, "score": _score,
                 "aggregate": _aggregate, "latency": _latency, "regress": _regress,
-                "compare": _compare,
+                "compare": _compare, "verify": _verify,
                 "sessions": _sessions, "templates": _templates, "monitor": _monitor,
                 "templates-from": _templates_from,
                 "animate": _animate, "repetitions": _repetitions,

@@ -1,5 +1,6 @@
 """Commands of the study's stages on one action: ``folds``, ``reference``, ``weights``,
-``score``, ``aggregate``, ``latency``; and of finished runs: ``compare``, ``regress``."""
+``score``, ``aggregate``, ``latency``; and of finished runs: ``compare``, ``regress``,
+``verify``."""
 
 from __future__ import annotations
 
@@ -16,7 +17,7 @@ def _fold_args(sp) -> None:
 
 
 def add_parsers(sub) -> None:
-    """folds, reference, weights, score, aggregate, latency, compare, regress."""
+    """folds, reference, weights, score, aggregate, latency, compare, regress, verify."""
     f = sub.add_parser("folds", help="subject-grouped k-fold split of a data set")
     f.add_argument("dataset", type=Path)
     f.add_argument("out", type=Path, help="CSV to write (recording, subject, fold)")
@@ -75,6 +76,24 @@ def add_parsers(sub) -> None:
                     help="largest allowed drop of a mean quality (default 0.02)")
     rg.add_argument("--accept", action="store_true",
                     help="make the current summary the new baseline instead of checking")
+
+    vf = sub.add_parser(
+        "verify", help="a finished run's tables against published ones, cell by cell",
+        description="Compare every CSV/JSON table under REPORTS with the file of the same "
+        "path under RESULTS, cell by cell, and say per table: agree exactly, agree within "
+        "the seed spread, differ (with its first differing cell), missing from the run; "
+        "tables only in the run are listed, not compared. A cell agrees exactly when both "
+        "texts are equal or name the same number. Where a table has a column sd_seeds "
+        "(sd over CMA-ES seeds of the fold mean), a cell of mean agrees within the seed "
+        "spread when |run - published| <= 2 x sd_seeds (a column <name>_sd_seeds does "
+        "the same for <name>). Timings (latency.csv, timing.csv, microseconds per frame) "
+        "are listed, not compared; figures are skipped, the CSV behind each is compared; "
+        "published.json and provenance.json are records, not tables. Exit 0 when "
+        "everything agrees, 1 when a table differs or is missing, 2 on bad arguments.")
+    vf.add_argument("results", type=Path, help="the run's folder, e.g. results/squat")
+    vf.add_argument("reports", type=Path, help="the published folder, e.g. reports/squat")
+    vf.add_argument("--show", type=int, default=10, metavar="N",
+                    help="list the first N tables that differ (default 10)")
 
 
 def _folds(args) -> int:
@@ -172,3 +191,13 @@ def _regress(args) -> int:
     passed, report = check(args.current, args.baseline, args.tolerance)
     print(report)
     return 0 if passed else 1
+
+
+def _verify(args) -> int:
+    from ..study.verify import verify
+
+    if args.show < 0:
+        raise ValueError(f"--show: must be 0 or more, got {args.show}")
+    report = verify(args.results, args.reports)
+    print(report.text(args.show))
+    return 0 if report.agrees else 1
