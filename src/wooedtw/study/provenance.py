@@ -215,10 +215,12 @@ def blas() -> list[dict[str, object]]:
         return [{k: info.get(k) for k in ("name", "version", "detection method")}]
     keys = ("user_api", "internal_api", "prefix", "version", "architecture",
             "threading_layer", "num_threads")
-    # the library's file, with its folder: whose copy it is (numpy.libs, scipy.libs, ...)
-    return [{**{k: lib.get(k) for k in keys if k in lib},
+    # the library's file, with its folder: whose copy it is (numpy.libs, scipy.libs, ...);
+    # sorted, as threadpoolctl lists them in the order they were loaded
+    libs = [{**{k: lib.get(k) for k in keys if k in lib},
              "file": "/".join(Path(lib.get("filepath", "")).parts[-2:])}
             for lib in threadpool_info()]
+    return sorted(libs, key=lambda lib: (str(lib.get("user_api")), lib["file"]))
 
 
 def numba_target() -> dict[str, object]:
