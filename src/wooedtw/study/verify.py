@@ -123,18 +123,18 @@ class TableCheck:
         return WITHIN_SPREAD if self.within_spread else EXACT
 
     def first(self) -> str:
-        """What differs first: the columns, the rows, else the first cell."""
-        if self.missing_columns or self.extra_columns:
-            said = []
-            if self.missing_columns:
-                said.append("columns only published: " + ", ".join(self.missing_columns))
-            if self.extra_columns:
-                said.append("columns only in the run: " + ", ".join(self.extra_columns))
-            return "; ".join(said)
+        """What differs: the columns and rows only one side has, and the first cell."""
+        said = []
+        if self.missing_columns:
+            said.append("columns only published: " + ", ".join(self.missing_columns))
+        if self.extra_columns:
+            said.append("columns only in the run: " + ", ".join(self.extra_columns))
         if self.missing_rows or self.extra_rows:
-            return (f"{self.missing_rows} rows only published, {self.extra_rows} only in "
-                    f"the run")
-        return str(self.differences[0]) if self.differences else ""
+            said.append(f"{self.missing_rows} rows only published, {self.extra_rows} only "
+                        f"in the run")
+        if self.differences:
+            said.append(str(self.differences[0]))
+        return "; ".join(said)
 
 
 @dataclass
