@@ -90,8 +90,10 @@ def add_parsers(sub) -> None:
         "are listed, not compared; figures are skipped, the CSV behind each is compared; "
         "published.json and provenance.json are records, not tables. Exit 0 when "
         "everything agrees, 1 when a table differs or is missing, 2 on bad arguments.")
-    vf.add_argument("results", type=Path, help="the run's folder, e.g. results/squat")
-    vf.add_argument("reports", type=Path, help="the published folder, e.g. reports/squat")
+    vf.add_argument("results", type=Path, metavar="RESULTS",
+                    help="the run's folder, e.g. results/squat")
+    vf.add_argument("reports", type=Path, metavar="REPORTS",
+                    help="the published folder, e.g. reports/squat")
     vf.add_argument("--show", type=int, default=10, metavar="N",
                     help="list the first N tables that differ (default 10)")
 
