@@ -3,6 +3,7 @@
 import shutil
 from pathlib import Path
 
+import pandas as pd
 import pytest
 
 from wooedtw.cli import main as cli
@@ -151,3 +152,13 @@ def test_an_unreadable_table_is_named(published, tmp_path, capsys):
     assert cli(["verify", str(run), str(published)]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "summary.csv: not a readable table" in err
+
+
+def test_a_column_of_its_own_sd_over_seeds_covers_that_column():
+    from wooedtw.study.verify import compare_tables
+
+    pub = pd.DataFrame({"method": ["wooe"], "f1": ["0.90"], "f1_sd_seeds": ["0.01"],
+                        "recall": ["0.80"]}, dtype=str)
+    run = pub.assign(f1="0.915")
+    assert compare_tables(pub, run).status == WITHIN_SPREAD
+    assert compare_tables(pub, run.assign(recall="0.801")).differences[0].column == "recall"

@@ -6,8 +6,8 @@ it with the run's file of the same path, and compared cell by cell, as text: a c
 NaNs). Where the table has a column `SEED_SD` (``sd_seeds``: the standard deviation over
 CMA-ES seeds of the fold mean), a cell of ``mean`` whose numbers differ agrees *within
 the seed spread* when ``|run - published| <= SD_FACTOR * sd_seeds`` (2 sds, the published
-row's ``sd_seeds``; the run's where the published table has none); a column
-``<name>_sd_seeds`` gives column ``<name>`` the same rule. Every other difference does not
+row's ``sd_seeds``; a row without one is held to exact); a column ``<name>_sd_seeds``
+gives column ``<name>`` the same rule. Every other difference does not
 agree, nor does a column or a row only one side has. Rows are paired by the columns that
 name them (`KEY_COLUMNS`, where they tell the rows apart in both tables), else in order.
 
@@ -253,13 +253,10 @@ def _spread_of(columns) -> dict[str, str]:
     return out
 
 
-def _allowed(published_row, got_row, sd_column: str) -> float | None:
-    """`SD_FACTOR` x the row's sd over seeds (published, else the run's), or None."""
-    for row in (published_row, got_row):
-        sd = _number(row.get(sd_column))
-        if sd is not None and math.isfinite(sd):
-            return SD_FACTOR * abs(sd)
-    return None
+def _allowed(published_row, sd_column: str) -> float | None:
+    """`SD_FACTOR` x the published row's sd over seeds, or None where it has none."""
+    sd = _number(published_row.get(sd_column))
+    return SD_FACTOR * abs(sd) if sd is not None and math.isfinite(sd) else None
 
 
 def _row_name(row, keys, number: int) -> str:
@@ -321,7 +318,7 @@ def compare_tables(published: pd.DataFrame, got: pd.DataFrame, file: str = "") -
                 check.exact += 1
                 continue
             x, y = _number(a[c]), _number(b[c])
-            allowed = _allowed(a, b, spread[c]) if c in spread else None
+            allowed = _allowed(a, spread[c]) if c in spread else None
             if x is not None and y is not None and allowed is not None \
                     and abs(x - y) <= allowed:
                 check.within_spread += 1
