@@ -1,6 +1,7 @@
 """The Snakemake workflow end to end on the tiny config, in temporary folders."""
 
 import json
+import re
 import shutil
 import subprocess
 import sys
@@ -295,3 +296,69 @@ def test_publish_refuses_another_configurations_tables(tiny_run, tmp_path):
     assert res.returncode == 0, res.stderr[-2000:]
     stamp = json.loads((tmp_path / "reports" / "squat" / "published.json").read_text())
     assert stamp["configfiles"] == ["other.yaml"]
+
+
+#: committed folders by the kind of part that made them, and the folder of that kind in the
+#: tiny runs (`tiny_run`, `live_run`); a kind is told by the tables only it publishes.
+#: Not covered: the ablation grid, the continuous, recordings and counting studies (their
+#: runs need real data or the grid), and tables the tiny runs do not write (UI-PRMD's
+#: segments.csv, the live study's pose tables).
+PART_KINDS = {"action": ({"paired_tests.csv", "latency.csv"}, "tiny_run", "squat"),
+              "live": ({"timing.csv", "subjects.csv"}, "live_run", "live"),
+              "assessment": ({"feedback.csv", "within_subject.csv"}, "live_run",
+                             "assessment")}
+#: committed tables with other columns than the code writes today, until republished:
+#: latency.csv (and the latency figure's CSV) had reference_frames for reference_length;
+#: the assessment's feedback.csv had no side and motion
+STALE = {
+    *(f"{part}/{table}"
+      for part in ("squat", "ui-prmd/m01", "ui-prmd/m03", "ui-prmd/m05", "ui-prmd/m06",
+                   "ui-prmd/m07", "ui-prmd-kinect/m01k", "ui-prmd-kinect/m03k",
+                   "ui-prmd-kinect/m05k")
+      for table in ("latency.csv", "figures/latency.csv")),
+    "assessment-squat/feedback.csv", "ui-prmd/assessment/feedback.csv",
+    "ui-prmd-kinect/assessment-kinect/feedback.csv",
+}
+
+
+def committed_tables():
+    """(kind, committed table relative to reports/) for every committed table of a part
+    whose kind the tiny runs make."""
+    reports = ROOT / "reports"
+    out = []
+    for stamp in sorted(reports.rglob("published.json")):
+        part = stamp.parent
+        names = {p.name for p in part.iterdir()}
+        kind = next((k for k, (tables, _, _) in PART_KINDS.items() if tables <= names),
+                    None)
+        if kind is None or part.relative_to(reports).parts[0] == "ablation":
+            continue
+        out += [(kind, f.relative_to(reports).as_posix()) for f in sorted(part.rglob("*.csv"))]
+    return out
+
+
+@pytest.mark.parametrize("kind, table", [
+    pytest.param(k, t, marks=pytest.mark.xfail(reason="republished by the lead", strict=True))
+    if t in STALE else (k, t) for k, t in committed_tables()])
+def test_committed_tables_have_the_columns_the_code_writes(kind, table, request):
+    _, fixture, folder = PART_KINDS[kind]
+    part = Path(table).parts
+    committed = ROOT / "reports" / table
+    # the part's folder is the one holding published.json; the table's path inside it
+    top = next(i for i in range(len(part), 0, -1)
+               if (ROOT / "reports" / Path(*part[:i]) / "published.json").is_file())
+    written = request.getfixturevalue(fixture) / "results" / folder / Path(*part[top:])
+    if not written.is_file():
+        pytest.skip(f"the tiny runs do not write {Path(*part[top:])}")
+    have = list(pd.read_csv(committed, nrows=0).columns)
+    want = list(pd.read_csv(written, nrows=0).columns)
+    # columns named by an action (onset_factor_squat, "squat: balanced accuracy / ROC
+    # AUC"): the committed part's own actions stand where the tiny run's squat is
+    named = {c: re.compile(re.escape(c).replace("squat", "[A-Za-z0-9-]+") + "$")
+             for c in want if "squat" in c}
+    only_written = [c for c in want if c not in have
+                    and not (c in named and any(named[c].match(h) for h in have))]
+    only_committed = [c for c in have if c not in want
+                      and not any(p.match(c) for p in named.values())]
+    assert not only_written and not only_committed, (f"only committed: {only_committed}, "
+                                                     f"only written: {only_written}")
