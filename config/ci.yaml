@@ -15,6 +15,7 @@ reference: medoid
 cma:
   iterations: 60
   seed: 1
+  seeds: 1  # one search per fold: the baseline's
 scoring:
   fractions: [0.2, 0.4, 0.6, 0.8, 1.0]
   diagonal_weight: 2.0

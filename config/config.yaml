@@ -16,6 +16,7 @@ cma:
   sigma0: 0.02
   x0: 1.0
   seed: 1
+  seeds: 3  # searches per fold (seeds 1, 2, 3): the spread over seeds
   dtype: float32
 scoring:
   fractions: [0.05, 0.10, 0.15, 0.20, 0.25, 0.30, 0.35, 0.40, 0.45, 0.50, 0.55, 0.60, 0.65, 0.70, 0.75, 0.80, 0.85, 0.90, 0.95, 1.00]

@@ -26,6 +26,7 @@ reference: medoid
 cma:
   iterations: 300
   seed: 1
+  seeds: 1  # one search per fold (the default study measures the spread over seeds)
 scoring:
   fractions: [0.05, 0.10, 0.15, 0.20, 0.25, 0.30, 0.35, 0.40, 0.45, 0.50, 0.55, 0.60, 0.65, 0.70, 0.75, 0.80, 0.85, 0.90, 0.95, 1.00]
   diagonal_weight: 2.0

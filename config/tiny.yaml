@@ -12,6 +12,7 @@ reference: medoid
 cma:
   iterations: 4
   seed: 1
+  seeds: 2  # two searches per fold: the spread over seeds, tested
 scoring:
   fractions: [0.25, 0.5, 0.75, 1.0]
   diagonal_weight: 2.0

@@ -13,6 +13,8 @@ ACTION_CONFIG = {a["name"]: a for a in config["actions"]}
 if len(ACTION_CONFIG) != len(ACTIONS):
     raise ValueError(f"actions: names must be unique, got {ACTIONS}")
 FOLDS = list(range(config["folds"]["n"]))
+# CMA-ES searches beyond the first (its seed's weights are the fold's weights-cma.json)
+EXTRA_SEEDS = [config["cma"]["seed"] + k for k in range(1, config["cma"]["seeds"])]
 FIGURES = [
     "fig2_dtw_vs_oe",
     "fig3_example",
@@ -91,6 +93,8 @@ if set(ASSESS_ACTIONS) - set(ACTIONS):
     )
 from wooedtw.study import scoring as _scoring
 
+# the methods whose scores each further CMA-ES seed moves
+SEEDED = list(_scoring.SEEDED)
 # the grid's recursions that need CMA-ES weights of their own (the paper's are "plw")
 GRID_CMA = list(_scoring.GRID_CMA) if ABLATION else []
 if ABLATION:
@@ -115,6 +119,7 @@ if config["latency"].get("fold", 0) >= config["folds"]["n"]:
 wildcard_constraints:
     action="|".join(ACTIONS),
     fold=r"\d+",
+    seed=r"\d+",
     recursion="plain|diagonal|sym2",
     features="turning|pca",
     frecursion="plain|plw",
@@ -202,6 +207,7 @@ def assessment_inputs(wildcards):
 
 def cma_settings(wildcards):
     cma = dict(config["cma"])
+    cma.pop("seeds", None)  # a study's setting: one search runs one seed
     if not cma.get("fractions"):
         cma["fractions"] = config["scoring"]["fractions"]
     return cma
@@ -210,6 +216,19 @@ def cma_settings(wildcards):
 def per_fold(pattern):
     def files(wildcards):
         return expand(pattern, action=wildcards.action, fold=FOLDS)
+
+    return files
+
+
+def per_seed(pattern):
+    """The score tables of each further CMA-ES seed (cma.seeds), as inputs named
+    seed_<seed>."""
+
+    def files(wildcards):
+        return {
+            f"seed_{s}": expand(pattern, action=wildcards.action, fold=FOLDS, seed=s)
+            for s in EXTRA_SEEDS
+        }
 
     return files
 

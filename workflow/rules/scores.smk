@@ -27,8 +27,30 @@ rule score:
         "../scripts/score.py"
 
 
+# the methods a further CMA-ES seed moves, scored with that seed's weights
+use rule score as score_seed with:
+    input:
+        dataset="results/{action}/dataset",
+        folds="results/{action}/folds.csv",
+        reference="results/{action}/fold-{fold}/reference.json",
+        variance="results/{action}/fold-{fold}/weights-variance.json",
+        cma="results/{action}/fold-{fold}/seed-{seed}/weights-cma.json",
+    output:
+        scores="results/{action}/fold-{fold}/seed-{seed}/scores.csv",
+        grid=[],
+    log:
+        "logs/score/{action}/fold-{fold}-seed-{seed}.log",
+    params:
+        fractions=config["scoring"]["fractions"],
+        diagonal_weight=config["scoring"]["diagonal_weight"],
+        methods=SEEDED,
+        grid_cma=[],
+        extensions={},
+
+
 rule aggregate:
     input:
+        unpack(per_seed("results/{action}/fold-{fold}/seed-{seed}/scores.csv")),
         scores=per_fold("results/{action}/fold-{fold}/scores.csv"),
     output:
         summary=report(
@@ -50,6 +72,7 @@ rule aggregate:
             category="{action}",
             labels={"table": "methods ranked (headline)"},
         ),
+        seeds="results/{action}/seeds.csv",
     log:
         "logs/aggregate/{action}.log",
     conda:
@@ -57,6 +80,8 @@ rule aggregate:
     resources:
         runtime=5,
         mem_mb=1000,
+    params:
+        first_seed=config["cma"]["seed"],
     script:
         "../scripts/aggregate.py"
 

@@ -82,3 +82,15 @@ use rule optimise_weights as optimise_weights_features with:
         diagonal_weight=config["scoring"]["diagonal_weight"],
         features=lambda wildcards: wildcards.features,
         feature_settings=lambda wildcards: config["extensions"][wildcards.features],
+
+
+use rule optimise_weights as optimise_weights_seed with:
+    output:
+        weights="results/{action}/fold-{fold}/seed-{seed}/weights-cma.json",
+        history="results/{action}/fold-{fold}/seed-{seed}/cma-history.csv",
+    log:
+        "logs/optimise_weights/{action}/fold-{fold}-seed-{seed}.log",
+    params:
+        cma=lambda wildcards: {**cma_settings(wildcards), "seed": int(wildcards.seed)},
+        recursion="plw",
+        diagonal_weight=config["scoring"]["diagonal_weight"],

@@ -425,6 +425,7 @@ properties:
       sigma0: {type: number, exclusiveMinimum: 0, default: 0.02, description: Initial step size.}
       x0: {type: number, minimum: 0, default: 1.0, description: Initial weight of every joint.}
       seed: {type: integer, minimum: 1, default: 1, description: pycma seed (0 would mean 'from the clock').}
+      seeds: {type: integer, minimum: 1, maximum: 100, default: 1, description: "CMA-ES searches per fold, seeded seed, seed + 1, ...: the first gives the tables' mean and the weights every later step uses; all of them give the spread over seeds (summary.csv's sd_seeds, seeds.csv)."}
       dtype: {type: string, enum: [float32, float64], default: float32, description: Precision of the batch evaluator.}
       fractions:
         type: array

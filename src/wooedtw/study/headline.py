@@ -16,11 +16,14 @@ SHOWN = (0.2, 0.6, 1.0)
 
 def study_headline(summary: pd.DataFrame) -> pd.DataFrame:
     """Per method, best first: mean quality over the fractions (and its mean spread over
-    folds), and the quality at 20, 60 and 100 % observed, mean +- sd over folds."""
+    folds and, where the summary has it, over CMA-ES seeds), and the quality at 20, 60 and
+    100 % observed, mean +- sd over folds."""
     rows = []
     for method, g in summary.groupby("method", sort=False):
         row = {"method": method, "mean over fractions": g["mean"].mean(),
                "sd over folds": g["std"].mean()}
+        if "sd_seeds" in g:
+            row["sd over seeds"] = g["sd_seeds"].mean()
         for f in SHOWN:
             at = g[(g.fraction - f).abs() < 1e-9]
             row[f"{f:.0%} observed"] = (f"{at['mean'].iloc[0]:.3f} ± {at['std'].iloc[0]:.3f}"

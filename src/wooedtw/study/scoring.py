@@ -287,17 +287,81 @@ def score_fold(ds: Dataset, folds: pd.DataFrame, fold: int, reference: str,
     return pd.DataFrame(rows)
 
 
-def aggregate(scores: pd.DataFrame) -> pd.DataFrame:
+#: The paper's methods whose joint weights come from the CMA-ES search (whose scores
+#: depend on its seed); the others are the same for every seed.
+SEEDED: tuple[str, ...] = tuple(m.name for m in METHODS.values() if m.weights == "cma-plw")
+
+
+def _fold_mean_means(scores: pd.DataFrame) -> pd.Series:
+    fold_means = scores.groupby(["method", "fraction", "fold"])["quality"].mean()
+    return fold_means.groupby(["method", "fraction"]).mean()
+
+
+def aggregate(scores: pd.DataFrame, seeds: Mapping[int, pd.DataFrame] | None = None
+              ) -> pd.DataFrame:
     """Per (method, fraction): mean and std over folds of the fold means, the number of
-    folds, and the mean over all recordings."""
+    folds, the mean over all recordings, and the spread over CMA-ES seeds.
+
+    `scores` are the first seed's (every method); `seeds` maps each further seed to the
+    scores of the methods it moves (`SEEDED`). ``mean_seeds``, ``sd_seeds``,
+    ``min_seeds`` and ``max_seeds`` are over the seeds' means (each the mean over folds
+    of the fold means), ``n_seeds`` their number; a method that no seed moves has the
+    same mean for every seed (``sd_seeds`` 0), a moved one run with one seed no spread
+    (``sd_seeds`` NaN).
+    """
     fold_means = scores.groupby(["method", "fraction", "fold"])["quality"].mean()
     agg = fold_means.groupby(["method", "fraction"]).agg(["mean", "std", "count"])
     agg = agg.rename(columns={"count": "n"}).reset_index()
     agg["mean_recordings"] = scores.groupby(["method", "fraction"])["quality"].mean().values
+    per_seed = [agg.set_index(["method", "fraction"])["mean"]]
+    for seed, table in (seeds or {}).items():
+        moved = _fold_mean_means(table)
+        extra = set(moved.index) - set(per_seed[0].index)
+        if extra:
+            raise ValueError(f"seed {seed}: scores of {sorted(extra)[0]} that the first seed "
+                             f"has not")
+        per_seed.append(moved.combine_first(per_seed[0]).loc[per_seed[0].index])
+    wide = pd.concat(per_seed, axis=1).to_numpy()
+    agg["mean_seeds"] = wide.mean(axis=1)
+    agg["sd_seeds"] = (wide.std(axis=1, ddof=1) if wide.shape[1] > 1
+                       else np.where(agg["method"].isin(SEEDED), np.nan, 0.0))
+    agg["min_seeds"], agg["max_seeds"] = wide.min(axis=1), wide.max(axis=1)
+    agg["n_seeds"] = wide.shape[1]
     order = {n: i for i, n in enumerate(ALL_METHODS)}
     agg = agg.sort_values(["method", "fraction"], key=lambda c: c.map(order) if c.name ==
                           "method" else c)
     return agg.reset_index(drop=True)
+
+
+def seed_table(scores: pd.DataFrame, seeds: Mapping[int, pd.DataFrame] | None = None,
+               first_seed: int = 1, baseline: str = "oe") -> pd.DataFrame:
+    """Per CMA-ES seed and method it moves (`SEEDED`): the mean quality over the fractions,
+    the fractions at which the method is the best online method (strictly above every
+    other, the others as in `scores`), and the paired difference to `baseline` (mean over
+    the recordings of each one's quality averaged over the fractions).
+
+    `scores` are the first seed's (`first_seed`, every method), `seeds` the further seeds'
+    scores of the methods they move.
+    """
+    online = scores[~scores["method"].isin([m.name for m in ALL_METHODS.values()
+                                             if m.complete_only])]
+    rows = []
+    for seed, table in {first_seed: scores, **dict(seeds or {})}.items():
+        for method in [m for m in SEEDED if m in set(table["method"])]:
+            own = table[table["method"] == method]
+            means = _fold_mean_means(own).loc[method]
+            others = _fold_mean_means(online[online["method"] != method]).unstack(0)
+            others = others.reindex(means.index)
+            best = int((means.to_numpy()[:, None] > others.to_numpy()).all(axis=1).sum())
+            row = {"seed": seed, "method": method, "mean over fractions": means.mean(),
+                   "best online at fractions": best, "fractions": len(means)}
+            if baseline in set(scores["method"]):
+                base = scores[scores["method"] == baseline]
+                diff = (own.groupby("recording")["quality"].mean()
+                        - base.groupby("recording")["quality"].mean()).dropna()
+                row[f"paired difference to {baseline}"] = diff.mean()
+            rows.append(row)
+    return pd.DataFrame(rows)
 
 
 def paired_tests(scores: pd.DataFrame, comparisons: Sequence[tuple[str, str]] | None = None,

@@ -275,11 +275,7 @@ def score(dataset, folds, fold: int, reference, variance, cma, out,
     return table
 
 
-def aggregate(scores: Sequence, out, combined=None, paired=None,
-              headline_csv=None) -> pd.DataFrame:
-    """Summary over folds into `out`; optionally all scores in one table (`combined`), the
-    paired Wilcoxon tests per recording (`paired`) and the headline table (methods ranked,
-    `headline_csv`)."""
+def _score_tables(scores: Sequence) -> pd.DataFrame:
     frames = []
     for p in scores:
         try:
@@ -300,13 +296,28 @@ def aggregate(scores: Sequence, out, combined=None, paired=None,
     allscores = pd.concat(frames, ignore_index=True)
     if allscores.empty:
         raise ValueError(f"{scores[0]}: no scores (an empty table)")
-    table = scoring.aggregate(allscores)
+    return allscores
+
+
+def aggregate(scores: Sequence, out, combined=None, paired=None,
+              headline_csv=None, seed_scores: Mapping[int, Sequence] | None = None,
+              seeds_csv=None, first_seed: int = 1) -> pd.DataFrame:
+    """Summary over folds into `out`; optionally all scores in one table (`combined`), the
+    paired Wilcoxon tests per recording (`paired`), the headline table (methods ranked,
+    `headline_csv`) and, with the score tables of further CMA-ES seeds (`seed_scores`:
+    seed -> one table per fold), the spread over seeds (`seeds_csv`: per seed, see
+    `scoring.seed_table`; `first_seed` is the seed of `scores`)."""
+    allscores = _score_tables(scores)
+    seeds = {int(k): _score_tables(v) for k, v in (seed_scores or {}).items()}
+    table = scoring.aggregate(allscores, seeds)
     if combined is not None:
         atomic_write_csv(combined, allscores)
     if paired is not None:
         atomic_write_csv(paired, scoring.paired_tests(allscores))
     if headline_csv is not None:
         atomic_write_csv(headline_csv, headline.study_headline(table))
+    if seeds_csv is not None:
+        atomic_write_csv(seeds_csv, scoring.seed_table(allscores, seeds, first_seed))
     atomic_write_csv(out, table)
     return table
 

@@ -48,6 +48,8 @@ class CMAConfig(Settings):
     sigma0: float = 0.02  #: initial step size
     x0: float = 1.0  #: initial weight of every joint
     seed: int = 1  #: pycma seed (0 would mean "from the clock": refused)
+    #: searches per fold in a study, seeded seed, seed + 1, ... (one search runs one seed)
+    seeds: int = 1
     fractions: tuple[float, ...] = tuple(np.round(np.arange(1, 21) / 20, 2))  #: prefixes
     dtype: str = "float32"  #: precision of the batch evaluator
 
@@ -55,6 +57,8 @@ class CMAConfig(Settings):
         if self.seed <= 0:
             raise ValueError(f"seed: must be a positive integer (0 means 'from the clock'), "
                              f"got {self.seed}")
+        if not 1 <= self.seeds <= 100:
+            raise ValueError(f"seeds: must be in [1, 100], got {self.seeds}")
         if not 1 <= self.iterations <= 100_000:
             raise ValueError(f"iterations: must be in [1, 100000], got {self.iterations}")
         if not 2 <= self.popsize <= 1000:
