@@ -162,3 +162,14 @@ def test_a_column_of_its_own_sd_over_seeds_covers_that_column():
     run = pub.assign(f1="0.915")
     assert compare_tables(pub, run).status == WITHIN_SPREAD
     assert compare_tables(pub, run.assign(recall="0.801")).differences[0].column == "recall"
+
+
+def test_the_headline_mean_over_fractions_has_its_sd_over_seeds():
+    from wooedtw.study.verify import compare_tables
+
+    pub = pd.DataFrame({"method": ["wooe"], "mean over fractions": ["0.801"],
+                        "sd over folds": ["0.04"], "sd over seeds": ["0.005"]}, dtype=str)
+    assert compare_tables(pub, pub.assign(**{"mean over fractions": "0.81"})).status \
+        == WITHIN_SPREAD
+    assert compare_tables(pub, pub.assign(**{"mean over fractions": "0.812"})).status \
+        == DIFFERS

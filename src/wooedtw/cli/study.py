@@ -86,7 +86,8 @@ def add_parsers(sub) -> None:
         "texts are equal or name the same number. Where a table has a column sd_seeds "
         "(sd over CMA-ES seeds of the fold mean), a cell of mean agrees within the seed "
         "spread when |run - published| <= 2 x sd_seeds (a column <name>_sd_seeds does "
-        "the same for <name>). Timings (latency.csv, timing.csv, microseconds per frame) "
+        "the same for <name>, a headline's sd over seeds for its mean over fractions). "
+        "Timings (latency.csv, timing.csv, microseconds per frame) "
         "are listed, not compared; figures are skipped, the CSV behind each is compared; "
         "published.json and provenance.json are records, not tables. Exit 0 when "
         "everything agrees, 1 when a table differs or is missing, 2 on bad arguments.")

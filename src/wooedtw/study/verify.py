@@ -7,7 +7,8 @@ NaNs). Where the table has a column `SEED_SD` (``sd_seeds``: the standard deviat
 CMA-ES seeds of the fold mean), a cell of ``mean`` whose numbers differ agrees *within
 the seed spread* when ``|run - published| <= SD_FACTOR * sd_seeds`` (2 sds, the published
 row's ``sd_seeds``; a row without one is held to exact); a column ``<name>_sd_seeds``
-gives column ``<name>`` the same rule. Every other difference does not
+gives column ``<name>`` the same rule, and a headline's ``sd over seeds`` its ``mean over
+fractions`` (`SEED_SPREAD`). Every other difference does not
 agree, nor does a column or a row only one side has. Rows are paired by the columns that
 name them (`KEY_COLUMNS`, where they tell the rows apart in both tables), else in order.
 
@@ -47,8 +48,9 @@ TIMING_COLUMN = re.compile(r"(^|[ _.])(us|ms|seconds?)[ _]per[ _]frame|(^|[_.])m
                            r"^(us|ms|seconds)$", re.IGNORECASE)
 #: the column of a row's standard deviation over CMA-ES seeds (of the fold mean)
 SEED_SD = "sd_seeds"
-#: the column `SEED_SD` is the spread of
-SEED_SPREAD_OF = "mean"
+#: sd column -> the column it is the spread of: summary.csv's, and the headline's (whose
+#: "sd over seeds" is the mean of the summary's sd_seeds over fractions)
+SEED_SPREAD = {SEED_SD: "mean", "sd over seeds": "mean over fractions"}
 #: a value within this many seed sds of the published agrees within the seed spread
 SD_FACTOR = 2.0
 #: columns that name a row (to pair rows; shown with a cell that differs)
@@ -246,7 +248,7 @@ def _spread_of(columns) -> dict[str, str]:
     """Column -> the column of its sd over seeds (``mean`` -> ``sd_seeds``,
     ``<name>`` -> ``<name>_sd_seeds``)."""
     cols = set(columns)
-    out = {SEED_SPREAD_OF: SEED_SD} if SEED_SD in cols and SEED_SPREAD_OF in cols else {}
+    out = {of: sd for sd, of in SEED_SPREAD.items() if sd in cols and of in cols}
     suffix = f"_{SEED_SD}"
     out.update({c[: -len(suffix)]: c for c in cols
                 if c.endswith(suffix) and c[: -len(suffix)] in cols})
