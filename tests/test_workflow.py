@@ -308,13 +308,18 @@ PART_KINDS = {"action": ({"paired_tests.csv", "latency.csv"}, "tiny_run", "squat
               "assessment": ({"feedback.csv", "within_subject.csv"}, "live_run",
                              "assessment")}
 #: committed tables with other columns than the code writes today, until republished:
-#: latency.csv (and the latency figure's CSV) had reference_frames for reference_length;
-#: the assessment's feedback.csv had no side and motion
+#: every action's summary.csv had no spread over CMA-ES seeds (mean_seeds, sd_seeds,
+#: min_seeds, max_seeds, n_seeds); latency.csv (and the latency figure's CSV) had
+#: reference_frames for reference_length; the assessment's feedback.csv had no side and
+#: motion
+LATENCY_STALE = ("squat", "ui-prmd/m01", "ui-prmd/m03", "ui-prmd/m05", "ui-prmd/m06",
+                 "ui-prmd/m07", "ui-prmd-kinect/m01k", "ui-prmd-kinect/m03k",
+                 "ui-prmd-kinect/m05k")
 STALE = {
-    *(f"{part}/{table}"
-      for part in ("squat", "ui-prmd/m01", "ui-prmd/m03", "ui-prmd/m05", "ui-prmd/m06",
-                   "ui-prmd/m07", "ui-prmd-kinect/m01k", "ui-prmd-kinect/m03k",
-                   "ui-prmd-kinect/m05k")
+    *(f"{part}/summary.csv"
+      for part in (*LATENCY_STALE, "ui-prmd-sided/m03s", "ui-prmd-sided/m06s",
+                   "ui-prmd-sided/m07s", *(f"physio-imu/e{i}" for i in range(1, 9)))),
+    *(f"{part}/{table}" for part in LATENCY_STALE
       for table in ("latency.csv", "figures/latency.csv")),
     "assessment-squat/feedback.csv", "ui-prmd/assessment/feedback.csv",
     "ui-prmd-kinect/assessment-kinect/feedback.csv",
