@@ -58,6 +58,9 @@ def add_parsers(sub) -> None:
     g.add_argument("--found-templates", type=int, default=0, metavar="N",
                    help="physio-imu: also N more executions per type from each template "
                         "session, found from its annotated one (default 0)")
+    g.add_argument("--force", action="store_true",
+                   help="write into a folder that holds other data (other files, or "
+                        "another kind of ingest), replacing what it holds")
 
     rp = sub.add_parser("repetitions", help="the repetitions inside labelled segments (a "
                         "label per bout of an exercise), found by a signal per label: an "
@@ -94,19 +97,23 @@ def _synth(args) -> int:
 
 
 def _ingest(args) -> int:
-    from ..data.files import writable_parent
+    from ..data.files import replaceable, writable_parent
     from ..data.readers import DatasetSpec
     from ..data.recording import save
     from ..data.segmenting import SegmentSignal
     from ..data.skeleton import SQUAT_SEGMENTS
 
     writable_parent(args.out, folder=True)  # before the work
-    if args.format == "physio-imu" and args.exercise is not None:
-        return _ingest_physio(args)
+    exercise = args.format == "physio-imu" and args.exercise is not None
+    annotated = args.annotations is not None or args.format == "physio-imu"
+    kind = "exercise" if exercise else "annotated" if annotated else "dataset"
+    other = replaceable(args.out, kind, args.force, say)
+    if exercise:
+        return _ingest_physio(args, other)
     if args.found_templates:
         raise ValueError("--found-templates: only with --format physio-imu --exercise E")
     r, opts, own = _reading(args)
-    if args.annotations is not None or args.format == "physio-imu":
+    if annotated:
         return _ingest_annotated(args, r, opts, own)
     segments = tuple(args.segments) if args.segments else SQUAT_SEGMENTS
     spec = DatasetSpec(args.action or getattr(own, "movement", "") or "action", segments,
@@ -143,9 +150,12 @@ def _ingest_annotated(args, r, opts, own) -> int:
     return 0
 
 
-def _ingest_physio(args) -> int:
+def _ingest_physio(args, other: bool) -> int:
     """One exercise of the physio-imu layout: its executions, the templates of its
-    template sessions and its test sessions (OUT/dataset, OUT/templates, OUT/sessions)."""
+    template sessions and its test sessions (OUT/dataset, OUT/templates, OUT/sessions);
+    `other`: OUT holds other data, replaced as a whole (--force)."""
+    import shutil
+
     from ..data.imu import ImuRepresentation
     from ..data.readers import physio_imu
 
@@ -156,6 +166,8 @@ def _ingest_physio(args) -> int:
                          f"{args.found_templates}")
     ds, tm, sessions = physio_imu.read_exercise(args.source, args.exercise, rep,
                                                 progress=say, found=args.found_templates)
+    if other:  # the other kinds are written in place of the folder as a whole
+        shutil.rmtree(args.out)
     physio_imu.write_exercise(ds, tm, sessions, args.out / "dataset",
                               args.out / "templates", args.out / "sessions")
     print(f"wrote {args.out}: {len(ds)} executions of {len(ds.subjects)} subjects, "

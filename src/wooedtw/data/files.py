@@ -138,6 +138,45 @@ def folder_in_place(folder: Path) -> Iterator[Path]:
         raise
 
 
+#: the kinds of folder `wooedtw ingest` writes: what each holds, and the file that marks it
+OUTPUT_KINDS = {"dataset": ("a data set", "dataset.json"),
+                "annotated": ("executions and sessions", "executions.csv"),
+                "exercise": ("an exercise's data set, templates and sessions",
+                             "dataset/dataset.json")}
+
+
+def folder_holds(folder) -> str:
+    """What `folder` holds, in words: "" (missing or empty), one of `OUTPUT_KINDS`', or
+    "other files (N, e.g. NAME)"."""
+    folder = Path(folder)
+    if not folder.is_dir() or not any(folder.iterdir()):
+        return ""
+    for what, marker in OUTPUT_KINDS.values():
+        if (folder / marker).is_file():
+            return what
+    names = sorted(p.name for p in folder.iterdir())
+    return f"other files ({len(names)}, e.g. {names[0]})"
+
+
+def replaceable(folder, kind: str, force: bool = False,
+                say: Callable[[str], None] | None = None) -> bool:
+    """Check, before the work, that `kind` (a key of `OUTPUT_KINDS`) may be written into
+    `folder`: a missing or empty folder, or one holding that kind already (it is
+    replaced); one holding anything else only with `force`, said in one line through
+    `say`. ValueError naming the folder and what it holds otherwise. True if the folder
+    holds another kind (to be replaced as a whole)."""
+    wanted = OUTPUT_KINDS[kind][0]
+    held = folder_holds(folder)
+    if not held or held == wanted:
+        return False
+    if not force:
+        raise ValueError(f"{folder}: holds {held}, not {wanted}; name a new or empty "
+                         "folder, or replace what it holds with --force")
+    if say is not None:
+        say(f"replacing {folder}: {held}, with {wanted} (--force)")
+    return True
+
+
 def read_json(path, what: str) -> dict:
     """A JSON file holding an object; ValueError naming the file if it is missing, a
     folder, not text, not valid JSON or not an object."""
