@@ -1,4 +1,7 @@
 # A tiny smoke run (seconds): few synthetic recordings, few CMA-ES iterations.
+# Its own folders, so that it never overwrites a default run's results/squat/.
+results: results-tiny
+logs: logs-tiny
 actions:
   - name: squat
     source: synthetic

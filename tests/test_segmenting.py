@@ -338,10 +338,10 @@ def test_workflow_refuses_noise_before_the_study(tmp_path):
            "--directory", str(tmp_path), "--cores", "1", "--configfile", str(path)]
     res = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
     assert res.returncode != 0
-    log = (tmp_path / "logs" / "dataset" / "abduction.log").read_text()
+    log = (tmp_path / cfg["logs"] / "dataset" / "abduction.log").read_text()
     assert "abduction: 100 of 100 recordings (100%) cannot be segmented" in log
-    assert not (tmp_path / "results" / "abduction" / "dataset").exists()
-    assert not (tmp_path / "results" / "abduction" / "folds.csv").exists()
+    assert not (tmp_path / cfg["results"] / "abduction" / "dataset").exists()
+    assert not (tmp_path / cfg["results"] / "abduction" / "folds.csv").exists()
 
 
 def test_workflow_checks_the_signal_before_any_job(tmp_path):

@@ -15,6 +15,8 @@ from bad_inputs import hear_ctrl_c  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 TINY = ROOT / "config" / "tiny.yaml"
+#: tiny.yaml's own folders, beside a default run's results/ and logs/
+RESULTS, LOGS = (yaml.safe_load(TINY.read_text())[k] for k in ("results", "logs"))
 METHODS = {"dtw", "oe", "oe-diagonal", "oe-plw", "oe-plw-variance", "wooe"}
 
 
@@ -35,16 +37,26 @@ def run_tiny_with(tmp_path, **sections):
     assert res.returncode == 0, res.stderr[-3000:]
 
 
+#: a default run's files, faked (a few bytes each): the tiny run beside them leaves them be
+DEFAULT_RUN = {"results/squat/summary.csv": "method,fraction,mean\nwooe,1.0,0.9\n",
+               "results/squat/fold-0/weights-cma.json": '{"fold": 0}',
+               "logs/optimise_weights/squat/fold-0.log": "cma: iteration 300/300\n"}
+
+
 @pytest.fixture(scope="module")
 def tiny_run(tmp_path_factory):
+    """The tiny study run in a folder that already holds a (faked) default run."""
     work = tmp_path_factory.mktemp("tiny")
+    for name, text in DEFAULT_RUN.items():
+        (work / name).parent.mkdir(parents=True, exist_ok=True)
+        (work / name).write_text(text)
     res = snakemake(work)
     assert res.returncode == 0, res.stderr[-3000:]
     return work
 
 
 def test_outputs_have_the_protocol(tiny_run):
-    res = tiny_run / "results" / "squat"
+    res = tiny_run / RESULTS / "squat"
     summary = pd.read_csv(res / "summary.csv")
     assert set(summary.method) == METHODS
     fractions = yaml.safe_load(TINY.read_text())["scoring"]["fractions"]
@@ -66,6 +78,15 @@ def test_outputs_have_the_protocol(tiny_run):
     assert set(lat.measure) == {"update", "backtrace"} and (lat.median_us > 0).all()
 
 
+def test_a_tiny_run_leaves_a_default_runs_results_untouched(tiny_run):
+    assert (RESULTS, LOGS) != ("results", "logs")
+    for name, text in DEFAULT_RUN.items():
+        assert (tiny_run / name).read_text() == text, name
+    assert sorted(p.name for p in (tiny_run / "results" / "squat").iterdir()) == [
+        "fold-0", "summary.csv"]
+    assert sorted(p.name for p in (tiny_run / "logs").iterdir()) == ["optimise_weights"]
+
+
 def test_bad_config_stops_before_any_job(tmp_path):
     cfg = yaml.safe_load(TINY.read_text())
     cfg["cma"]["itrations"] = 3
@@ -74,7 +95,7 @@ def test_bad_config_stops_before_any_job(tmp_path):
     res = snakemake(tmp_path, configfile=bad)
     assert res.returncode != 0
     assert "itrations" in res.stderr + res.stdout
-    assert not (tmp_path / "results").exists()
+    assert not (tmp_path / RESULTS).exists()
     cfg["cma"].pop("itrations")
     cfg["cma"]["seed"] = 0
     bad.write_text(yaml.safe_dump(cfg))
@@ -102,20 +123,20 @@ def test_interrupted_run_resumes_with_the_same_command(tiny_run, tmp_path):
            "--directory", str(tmp_path), "--cores", "2", "--configfile", str(TINY)]
     proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                             start_new_session=True, preexec_fn=hear_ctrl_c)
-    target = tmp_path / "results" / "squat" / "fold-0" / "weights-cma.json"
+    target = tmp_path / RESULTS / "squat" / "fold-0" / "weights-cma.json"
     deadline = time.monotonic() + 300
     while not target.exists() and proc.poll() is None and time.monotonic() < deadline:
         time.sleep(0.05)
     assert proc.poll() is None, "the run finished before it could be interrupted"
     os.killpg(proc.pid, signal.SIGINT)
     proc.wait(timeout=120)
-    assert not (tmp_path / "results" / "squat" / "summary.csv").exists()
+    assert not (tmp_path / RESULTS / "squat" / "summary.csv").exists()
     res = snakemake(tmp_path)
     assert res.returncode == 0, res.stderr[-2000:]
     # the same config gives the same tables, whether the run was interrupted or not
     for table in ("scores.csv", "summary.csv", "folds.csv"):
-        a = (tiny_run / "results" / "squat" / table).read_text()
-        b = (tmp_path / "results" / "squat" / table).read_text()
+        a = (tiny_run / RESULTS / "squat" / table).read_text()
+        b = (tmp_path / RESULTS / "squat" / table).read_text()
         assert a == b, table
 
 
@@ -129,7 +150,7 @@ def test_ablation_grid_with_extensions_run(tiny_run, tmp_path):
            str(ROOT / "config" / "extensions.yaml")]
     res = subprocess.run(cmd, capture_output=True, text=True, timeout=900)
     assert res.returncode == 0, res.stderr[-3000:]
-    out = work / "results" / "squat"
+    out = work / RESULTS / "squat"
     from wooedtw.study.scoring import EXTENSIONS, GRID, METHODS
 
     # the grid keeps its own tables; the protocol's stay the six methods', the same rows
@@ -181,8 +202,8 @@ def test_sessions_study_run(live_run, tmp_path):
     """The live-sessions rule end to end on the tiny synthetic study: both designs are
     scored on every test subject, with the figures and their CSVs; the followers on pose
     and turning (`sessions.turning`), whose weights the workflow makes first."""
-    live = live_run / "results" / "live"
-    doc = yaml.safe_load((live_run / "results" / "squat" / "fold-0" /
+    live = live_run / RESULTS / "live"
+    doc = yaml.safe_load((live_run / RESULTS / "squat" / "fold-0" /
                           "weights-cma-turning-plain.json").read_text())
     assert doc["features"] == "turning" and len(doc["weights"]) == 2 * 19
     summary = pd.read_csv(live / "summary.csv")
@@ -199,7 +220,7 @@ def test_sessions_study_run(live_run, tmp_path):
     from wooedtw.live.templates import load_templates
 
     out = tmp_path / "t.json"
-    assert cli(["templates", str(live_run / "results"), "squat", str(out), "--fold", "1",
+    assert cli(["templates", str(live_run / RESULTS), "squat", str(out), "--fold", "1",
                 "--choose-onset", "--set", "detector=weighted"]) == 0
     assert load_templates(out)[0][0].onset_factor in (0.4, 0.5, 0.6)
 
@@ -211,7 +232,7 @@ def test_assessment_study_run(live_run, tmp_path):
     from wooedtw.cli import main as cli
     from wooedtw.live.templates import load_assessors, load_templates
 
-    out = live_run / "results" / "assessment"
+    out = live_run / RESULTS / "assessment"
     summary = pd.read_csv(out / "summary.csv")
     assert set(summary.method) == {"assessor", "assessor-uniform", "assessor-50%",
                                    "assessor-75%", "cost-threshold", "no-alignment",
@@ -223,9 +244,9 @@ def test_assessment_study_run(live_run, tmp_path):
         assert len(pd.read_csv(out / "figures" / f"{name}.csv")) > 0
     gifs = sorted((out / "animations").glob("*.gif"))
     assert len(gifs) == 2 and all(g.stat().st_size > 10_000 for g in gifs)
-    live = pd.read_csv(live_run / "results" / "live" / "summary.csv")
+    live = pd.read_csv(live_run / RESULTS / "live" / "summary.csv")
     assert {"correctness_accuracy", "correctness_balanced_accuracy", "judged"} <= set(live)
-    results = live_run / "results"
+    results = live_run / RESULTS
     assert cli(["templates", str(results), "squat", str(tmp_path / "t.json"), "--fold", "1",
                 "--assess"]) == 0
     templates, _ = load_templates(tmp_path / "t.json")
@@ -237,8 +258,8 @@ def test_compare_runs_pairs_recordings(tiny_run, tmp_path):
 
     from wooedtw.study.stages import compare_runs
 
-    a = tiny_run / "results"
-    b = tmp_path / "results"
+    a = tiny_run / RESULTS
+    b = tmp_path / RESULTS
     shutil.copytree(a / "squat", b / "squat")
     scores = pd.read_csv(b / "squat" / "scores.csv")
     scores.loc[scores.method == "oe", "quality"] += 0.1  # run b: oe better on every one
@@ -264,7 +285,7 @@ def test_a_refused_data_set_ends_the_run_with_its_one_line(tmp_path):
     assert res.returncode != 0
     assert "error: nosuch.csv: missing" in res.stderr
     assert "Traceback" not in res.stderr
-    log = (tmp_path / "logs" / "dataset" / "squat.log").read_text().strip().splitlines()
+    log = (tmp_path / LOGS / "dataset" / "squat.log").read_text().strip().splitlines()
     assert log[-1] == "error: nosuch.csv: missing"
 
 
@@ -274,7 +295,7 @@ def test_publish_refuses_another_configurations_tables(tiny_run, tmp_path):
     until told to with publish_overwrite."""
     import shutil
 
-    shutil.copytree(tiny_run / "results", tmp_path / "results")
+    shutil.copytree(tiny_run / RESULTS, tmp_path / RESULTS)
     res = snakemake(tmp_path, "publish")
     assert res.returncode == 0, res.stderr[-2000:]
     stamp = json.loads((tmp_path / "reports" / "squat" / "published.json").read_text())

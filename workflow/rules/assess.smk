@@ -6,38 +6,38 @@ rule assessment:
     input:
         unpack(assessment_inputs),
     output:
-        summary=f"results/{ASSESSED}/summary.csv",
+        summary=f"{RESULTS}/{ASSESSED}/summary.csv",
         headline=report(
-            f"results/{ASSESSED}/headline.csv",
+            f"{RESULTS}/{ASSESSED}/headline.csv",
             caption="../report/headline_assessment.rst",
             category="assessment",
             labels={"table": "balanced accuracy and ROC AUC (headline)"},
         ),
-        folds=f"results/{ASSESSED}/folds.csv",
-        paired=f"results/{ASSESSED}/paired_tests.csv",
-        predictions=f"results/{ASSESSED}/predictions.csv",
-        feedback=f"results/{ASSESSED}/feedback.csv",
-        sample=f"results/{ASSESSED}/figures/feedback.csv",
+        folds=f"{RESULTS}/{ASSESSED}/folds.csv",
+        paired=f"{RESULTS}/{ASSESSED}/paired_tests.csv",
+        predictions=f"{RESULTS}/{ASSESSED}/predictions.csv",
+        feedback=f"{RESULTS}/{ASSESSED}/feedback.csv",
+        sample=f"{RESULTS}/{ASSESSED}/figures/feedback.csv",
         roc=report(
-            f"results/{ASSESSED}/figures/roc.png",
+            f"{RESULTS}/{ASSESSED}/figures/roc.png",
             caption="../report/assess_roc.rst",
             category="assessment",
             labels={"figure": "ROC curves per action"},
         ),
         deviation=report(
-            f"results/{ASSESSED}/figures/deviation.png",
+            f"{RESULTS}/{ASSESSED}/figures/deviation.png",
             caption="../report/assess_deviation.rst",
             category="assessment",
             labels={"figure": "deviation profiles, correct vs incorrect"},
         ),
         check=report(
-            f"results/{ASSESSED}/figures/feedback.png",
+            f"{RESULTS}/{ASSESSED}/figures/feedback.png",
             caption="../report/assess_feedback.rst",
             category="assessment",
             labels={"figure": "feedback check on a sample"},
         ),
     log:
-        f"logs/{ASSESSED}.log",
+        f"{LOGS}/{ASSESSED}.log",
     conda:
         "../envs/wooedtw.yaml"
     threads: 1
@@ -56,13 +56,13 @@ rule assessment:
 
 rule animations:
     input:
-        sample=f"results/{ASSESSED}/figures/feedback.csv",
-        predictions=f"results/{ASSESSED}/predictions.csv",
-        feedback=f"results/{ASSESSED}/feedback.csv",
+        sample=f"{RESULTS}/{ASSESSED}/figures/feedback.csv",
+        predictions=f"{RESULTS}/{ASSESSED}/predictions.csv",
+        feedback=f"{RESULTS}/{ASSESSED}/feedback.csv",
     output:
-        directory(f"results/{ASSESSED}/animations"),
+        directory(f"{RESULTS}/{ASSESSED}/animations"),
     log:
-        f"logs/{ASSESSED}-animations.log",
+        f"{LOGS}/{ASSESSED}-animations.log",
     conda:
         "../envs/wooedtw.yaml"
     resources:
@@ -79,20 +79,20 @@ rule animations:
 
 rule publish_assessment:
     input:
-        guard="results/.publish-guard",
-        summary=f"results/{ASSESSED}/summary.csv",
-        animations=([f"results/{ASSESSED}/animations"] if config["assessment"]["animate"] else []),
+        guard=f"{RESULTS}/.publish-guard",
+        summary=f"{RESULTS}/{ASSESSED}/summary.csv",
+        animations=([f"{RESULTS}/{ASSESSED}/animations"] if config["assessment"]["animate"] else []),
     output:
         directory(f"{PUBLISH}/{ASSESSED}"),
     log:
-        f"logs/publish/{ASSESSED}.log",
+        f"{LOGS}/publish/{ASSESSED}.log",
     conda:
         "../envs/wooedtw.yaml"
     params:
         part=lambda wildcards, input: published(
             ASSESSED,
             {
-                f"{t}.csv": f"results/{ASSESSED}/{t}.csv"
+                f"{t}.csv": f"{RESULTS}/{ASSESSED}/{t}.csv"
                 for t in (
                     "summary",
                     "headline",
@@ -104,7 +104,7 @@ rule publish_assessment:
                 )
             },
             {
-                "figures": f"results/{ASSESSED}/figures",
+                "figures": f"{RESULTS}/{ASSESSED}/figures",
                 **({"animations": input.animations[0]} if input.animations else {}),
             },
         ),

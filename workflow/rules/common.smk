@@ -5,8 +5,12 @@ from pathlib import Path
 from wooedtw.study.config import check_config
 from wooedtw.study.layout import Results
 
+# the run's folders: results/ and logs/, or a config's own (config/tiny.yaml), so that
+# one config's run leaves another's untouched
+RESULTS = config["results"]
+LOGS = config["logs"]
 # the results folder's layout (every path below comes from it)
-LAYOUT = Results("results")
+LAYOUT = Results(RESULTS)
 
 ACTIONS = [a["name"] for a in config["actions"]]
 ACTION_CONFIG = {a["name"]: a for a in config["actions"]}
@@ -96,7 +100,7 @@ GRID_CMA = list(_scoring.GRID_CMA) if ABLATION else []
 if ABLATION:
     FIGURES.append("ablation")
 # where the figures and publish read the scores: the grid's own tables with the grid
-TABLES = "results/{action}/grid" if ABLATION else "results/{action}"
+TABLES = f"{RESULTS}/{{action}}/grid" if ABLATION else f"{RESULTS}/{{action}}"
 EXTENDED = config["extensions"]["enabled"]
 if EXTENDED and not ABLATION:
     raise ValueError("extensions: enabled needs ablation: true (they are rows of its grid)")
@@ -133,13 +137,13 @@ def source_of(wildcards):
 def segment_figure(wildcards):
     """The segment-signal figure of an action whose segments come from a signal."""
     if wildcards.action in SIGNAL_ACTIONS:
-        return [f"results/{wildcards.action}/figures/segments.png"]
+        return [f"{RESULTS}/{wildcards.action}/figures/segments.png"]
     return []
 
 
 def band_tempo_figure(wildcards):
     """The band-on-other-tempos figure of an action, with the extensions."""
-    return [f"results/{wildcards.action}/figures/band_tempo.png"] if EXTENDED else []
+    return [f"{RESULTS}/{wildcards.action}/figures/band_tempo.png"] if EXTENDED else []
 
 
 def live_inputs(wildcards):
@@ -175,7 +179,7 @@ def recordings_annotations(wildcards):
     repetitions found in its segments."""
     if config["recordings"]["annotations"]:
         return config["recordings"]["annotations"]
-    return f"results/{RECORDINGS_NAME}/repetitions.csv"
+    return f"{RESULTS}/{RECORDINGS_NAME}/repetitions.csv"
 
 
 def incorrect_source(wildcards):
@@ -218,7 +222,7 @@ def grid_weights(wildcards):
     """CMA-ES weights of the ablation grid's other recursions and of the extensions
     (none without ablation)."""
     return {
-        f"cma_{r}": f"results/{wildcards.action}/fold-{wildcards.fold}/weights-cma-{r}.json"
+        f"cma_{r}": f"{RESULTS}/{wildcards.action}/fold-{wildcards.fold}/weights-cma-{r}.json"
         for r in GRID_CMA + FEATURE_CMA
     }
 

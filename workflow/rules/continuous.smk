@@ -10,9 +10,9 @@ rule continuous_part:
     input:
         unpack(continuous_inputs),
     output:
-        part=directory(f"results/{CONTINUOUS_NAME}/parts/{{part}}"),
+        part=directory(f"{RESULTS}/{CONTINUOUS_NAME}/parts/{{part}}"),
     log:
-        f"logs/{CONTINUOUS_NAME}/{{part}}.log",
+        f"{LOGS}/{CONTINUOUS_NAME}/{{part}}.log",
     wildcard_constraints:
         part="own|session|population|spring",
     conda:
@@ -35,26 +35,26 @@ rule continuous_part:
 
 rule continuous:
     input:
-        parts=expand(f"results/{CONTINUOUS_NAME}/parts/{{part}}", part=CONTINUOUS_PARTS),
+        parts=expand(f"{RESULTS}/{CONTINUOUS_NAME}/parts/{{part}}", part=CONTINUOUS_PARTS),
     output:
-        summary=f"results/{CONTINUOUS_NAME}/summary.csv",
+        summary=f"{RESULTS}/{CONTINUOUS_NAME}/summary.csv",
         headline=report(
-            f"results/{CONTINUOUS_NAME}/headline.csv",
+            f"{RESULTS}/{CONTINUOUS_NAME}/headline.csv",
             caption="../report/headline_continuous.rst",
             category="continuous sessions",
             labels={"table": "the anchor's figures and ours (headline)"},
         ),
-        sessions=f"results/{CONTINUOUS_NAME}/sessions.csv",
-        matches=f"results/{CONTINUOUS_NAME}/matches.csv",
-        factors=f"results/{CONTINUOUS_NAME}/factors.csv",
+        sessions=f"{RESULTS}/{CONTINUOUS_NAME}/sessions.csv",
+        matches=f"{RESULTS}/{CONTINUOUS_NAME}/matches.csv",
+        factors=f"{RESULTS}/{CONTINUOUS_NAME}/factors.csv",
         timeline=report(
-            f"results/{CONTINUOUS_NAME}/figures/timeline.png",
+            f"{RESULTS}/{CONTINUOUS_NAME}/figures/timeline.png",
             caption="../report/continuous_timeline.rst",
             category="continuous sessions",
             labels={"figure": "one subject's sessions: truth and detections"},
         ),
     log:
-        f"logs/{CONTINUOUS_NAME}.log",
+        f"{LOGS}/{CONTINUOUS_NAME}.log",
     conda:
         "../envs/wooedtw.yaml"
     threads: 1
@@ -69,19 +69,19 @@ rule continuous:
 
 rule publish_continuous:
     input:
-        guard="results/.publish-guard",
-        summary=f"results/{CONTINUOUS_NAME}/summary.csv",
+        guard=f"{RESULTS}/.publish-guard",
+        summary=f"{RESULTS}/{CONTINUOUS_NAME}/summary.csv",
     output:
         directory(f"{PUBLISH}/{CONTINUOUS_NAME}"),
     log:
-        f"logs/publish/{CONTINUOUS_NAME}.log",
+        f"{LOGS}/publish/{CONTINUOUS_NAME}.log",
     conda:
         "../envs/wooedtw.yaml"
     params:
         part=published(
             CONTINUOUS_NAME,
-            folders={"figures": f"results/{CONTINUOUS_NAME}/figures"},
+            folders={"figures": f"{RESULTS}/{CONTINUOUS_NAME}/figures"},
         ),
-        patterns={"*.csv": f"results/{CONTINUOUS_NAME}"},
+        patterns={"*.csv": f"{RESULTS}/{CONTINUOUS_NAME}"},
     script:
         "../scripts/publish.py"

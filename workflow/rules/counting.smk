@@ -5,22 +5,22 @@
 
 rule counting_study:
     output:
-        summary=f"results/{COUNTING_NAME}/summary.csv",
-        counts=f"results/{COUNTING_NAME}/counts.csv",
+        summary=f"{RESULTS}/{COUNTING_NAME}/summary.csv",
+        counts=f"{RESULTS}/{COUNTING_NAME}/counts.csv",
         headline=report(
-            f"results/{COUNTING_NAME}/headline.csv",
+            f"{RESULTS}/{COUNTING_NAME}/headline.csv",
             caption="../report/headline_counting.rst",
             category="counting",
             labels={"table": "repetition counts (headline)"},
         ),
         figure=report(
-            f"results/{COUNTING_NAME}/figures/counting.png",
+            f"{RESULTS}/{COUNTING_NAME}/figures/counting.png",
             caption="../report/counting.rst",
             category="counting",
             labels={"figure": "counting error per action"},
         ),
     log:
-        f"logs/{COUNTING_NAME}/study.log",
+        f"{LOGS}/{COUNTING_NAME}/study.log",
     conda:
         "../envs/wooedtw.yaml"
     threads: 1
@@ -36,19 +36,19 @@ rule counting_study:
 
 rule publish_counting:
     input:
-        guard="results/.publish-guard",
-        summary=f"results/{COUNTING_NAME}/summary.csv",
+        guard=f"{RESULTS}/.publish-guard",
+        summary=f"{RESULTS}/{COUNTING_NAME}/summary.csv",
     output:
         directory(f"{PUBLISH}/{COUNTING_NAME}"),
     log:
-        f"logs/publish/{COUNTING_NAME}.log",
+        f"{LOGS}/publish/{COUNTING_NAME}.log",
     conda:
         "../envs/wooedtw.yaml"
     params:
         part=published(
             COUNTING_NAME,
-            folders={"figures": f"results/{COUNTING_NAME}/figures"},
+            folders={"figures": f"{RESULTS}/{COUNTING_NAME}/figures"},
         ),
-        patterns={"*.csv": f"results/{COUNTING_NAME}"},
+        patterns={"*.csv": f"{RESULTS}/{COUNTING_NAME}"},
     script:
         "../scripts/publish.py"

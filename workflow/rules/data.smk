@@ -1,8 +1,8 @@
 rule dataset:
     output:
-        dataset=directory("results/{action}/dataset"),
+        dataset=directory(f"{RESULTS}/{{action}}/dataset"),
     log:
-        "logs/dataset/{action}.log",
+        f"{LOGS}/dataset/{{action}}.log",
     wildcard_constraints:
         action="|".join(OTHER_ACTIONS) or "(?!)",
     conda:
@@ -18,9 +18,9 @@ rule dataset:
 
 rule incorrect_dataset:
     output:
-        dataset=directory("results/{action}/incorrect"),
+        dataset=directory(f"{RESULTS}/{{action}}/incorrect"),
     log:
-        "logs/dataset/{action}-incorrect.log",
+        f"{LOGS}/dataset/{{action}}-incorrect.log",
     conda:
         "../envs/wooedtw.yaml"
     resources:
@@ -34,11 +34,11 @@ rule incorrect_dataset:
 
 rule folds:
     input:
-        dataset="results/{action}/dataset",
+        dataset=f"{RESULTS}/{{action}}/dataset",
     output:
-        folds="results/{action}/folds.csv",
+        folds=f"{RESULTS}/{{action}}/folds.csv",
     log:
-        "logs/folds/{action}.log",
+        f"{LOGS}/folds/{{action}}.log",
     conda:
         "../envs/wooedtw.yaml"
     resources:
@@ -53,11 +53,11 @@ rule folds:
 
 rule physio_dataset:
     output:
-        dataset=directory("results/{action}/dataset"),
-        templates=directory("results/{action}/templates"),
-        sessions=directory("results/{action}/sessions"),
+        dataset=directory(f"{RESULTS}/{{action}}/dataset"),
+        templates=directory(f"{RESULTS}/{{action}}/templates"),
+        sessions=directory(f"{RESULTS}/{{action}}/sessions"),
     log:
-        "logs/dataset/{action}.log",
+        f"{LOGS}/dataset/{{action}}.log",
     wildcard_constraints:
         action="|".join(PHYSIO_ACTIONS) or "(?!)",
     conda:

@@ -1,17 +1,17 @@
 rule figures:
     input:
-        dataset="results/{action}/dataset",
-        folds="results/{action}/folds.csv",
+        dataset=f"{RESULTS}/{{action}}/dataset",
+        folds=f"{RESULTS}/{{action}}/folds.csv",
         scores=f"{TABLES}/scores.csv",
-        cma=per_fold("results/{action}/fold-{fold}/weights-cma.json"),
-        variance=per_fold("results/{action}/fold-{fold}/weights-variance.json"),
-        histories=per_fold("results/{action}/fold-{fold}/cma-history.csv"),
-        latency="results/{action}/latency.csv",
-        reference="results/{action}/fold-0/reference.json",
+        cma=per_fold(f"{RESULTS}/{{action}}/fold-{{fold}}/weights-cma.json"),
+        variance=per_fold(f"{RESULTS}/{{action}}/fold-{{fold}}/weights-variance.json"),
+        histories=per_fold(f"{RESULTS}/{{action}}/fold-{{fold}}/cma-history.csv"),
+        latency=f"{RESULTS}/{{action}}/latency.csv",
+        reference=f"{RESULTS}/{{action}}/fold-0/reference.json",
     output:
         [
             report(
-                f"results/{{action}}/figures/{name}.png",
+                f"{RESULTS}/{{action}}/figures/{name}.png",
                 caption=f"../report/{name}.rst",
                 category="{action}",
                 labels={"figure": FIGURE_TITLES[name]},
@@ -19,7 +19,7 @@ rule figures:
             for name in FIGURES
         ],
     log:
-        "logs/figures/{action}.log",
+        f"{LOGS}/figures/{{action}}.log",
     conda:
         "../envs/wooedtw.yaml"
     resources:
@@ -27,24 +27,24 @@ rule figures:
         mem_mb=2000,
     params:
         example_fraction=config["figures"]["example_fraction"],
-        outdir=lambda wildcards: f"results/{wildcards.action}/figures",
+        outdir=lambda wildcards: f"{RESULTS}/{wildcards.action}/figures",
     script:
         "../scripts/figures.py"
 
 
 rule segment_figure:
     input:
-        dataset="results/{action}/dataset",
+        dataset=f"{RESULTS}/{{action}}/dataset",
     output:
         png=report(
-            "results/{action}/figures/segments.png",
+            f"{RESULTS}/{{action}}/figures/segments.png",
             caption="../report/segments.rst",
             category="{action}",
             labels={"figure": "segments cut from the signal, a sample of recordings"},
         ),
-        csv="results/{action}/figures/segments.csv",
+        csv=f"{RESULTS}/{{action}}/figures/segments.csv",
     log:
-        "logs/segment_figure/{action}.log",
+        f"{LOGS}/segment_figure/{{action}}.log",
     wildcard_constraints:
         action="|".join(SIGNAL_ACTIONS) or "(?!)",
     conda:

@@ -6,31 +6,31 @@ rule live:
     input:
         unpack(live_inputs),
     output:
-        summary=f"results/{LIVE}/summary.csv",
+        summary=f"{RESULTS}/{LIVE}/summary.csv",
         headline=report(
-            f"results/{LIVE}/headline.csv",
+            f"{RESULTS}/{LIVE}/headline.csv",
             caption="../report/headline_live.rst",
             category="live sessions",
             labels={"table": "detection and labels (headline)"},
         ),
-        subjects=f"results/{LIVE}/subjects.csv",
-        matches=f"results/{LIVE}/matches.csv",
-        folds=f"results/{LIVE}/folds.csv",
-        timing=f"results/{LIVE}/timing.csv",
+        subjects=f"{RESULTS}/{LIVE}/subjects.csv",
+        matches=f"{RESULTS}/{LIVE}/matches.csv",
+        folds=f"{RESULTS}/{LIVE}/folds.csv",
+        timing=f"{RESULTS}/{LIVE}/timing.csv",
         timeline=report(
-            f"results/{LIVE}/figures/timeline.png",
+            f"{RESULTS}/{LIVE}/figures/timeline.png",
             caption="../report/live_timeline.rst",
             category="live sessions",
             labels={"figure": "one session: truth, ceiling, live and final labels"},
         ),
         delays=report(
-            f"results/{LIVE}/figures/delays.png",
+            f"{RESULTS}/{LIVE}/figures/delays.png",
             caption="../report/live_delays.rst",
             category="live sessions",
             labels={"figure": "onset and end delays"},
         ),
     log:
-        f"logs/{LIVE}.log",
+        f"{LOGS}/{LIVE}.log",
     conda:
         "../envs/wooedtw.yaml"
     threads: 1
@@ -58,19 +58,19 @@ rule live:
 
 rule publish_live:
     input:
-        guard="results/.publish-guard",
-        summary=f"results/{LIVE}/summary.csv",
+        guard=f"{RESULTS}/.publish-guard",
+        summary=f"{RESULTS}/{LIVE}/summary.csv",
     output:
         directory(f"{PUBLISH}/{LIVE}"),
     log:
-        f"logs/publish/{LIVE}.log",
+        f"{LOGS}/publish/{LIVE}.log",
     conda:
         "../envs/wooedtw.yaml"
     params:
         part=published(
             LIVE,
-            folders={"figures": f"results/{LIVE}/figures"},
+            folders={"figures": f"{RESULTS}/{LIVE}/figures"},
         ),
-        patterns={"*.csv": f"results/{LIVE}"},
+        patterns={"*.csv": f"{RESULTS}/{LIVE}"},
     script:
         "../scripts/publish.py"

@@ -4,9 +4,9 @@
 # refuses to replace a part another configuration made, unless publish_overwrite is set.
 rule publish_guard:
     output:
-        temp("results/.publish-guard"),
+        temp(f"{RESULTS}/.publish-guard"),
     log:
-        "logs/publish/guard.log",
+        f"{LOGS}/publish/guard.log",
     conda:
         "../envs/wooedtw.yaml"
     params:
@@ -20,17 +20,17 @@ rule publish_guard:
 
 rule publish_action:
     input:
-        guard="results/.publish-guard",
+        guard=f"{RESULTS}/.publish-guard",
         summary=f"{TABLES}/summary.csv",
-        latency="results/{action}/latency.csv",
+        latency=f"{RESULTS}/{{action}}/latency.csv",
         paired=f"{TABLES}/paired_tests.csv",
-        figures=expand("results/{{action}}/figures/{figure}.png", figure=FIGURES),
+        figures=expand(f"{RESULTS}/{{{{action}}}}/figures/{{figure}}.png", figure=FIGURES),
         segments=segment_figure,
         band_tempo=band_tempo_figure,
     output:
         directory(f"{PUBLISH}/{{action}}"),
     log:
-        "logs/publish/{action}.log",
+        f"{LOGS}/publish/{{action}}.log",
     conda:
         "../envs/wooedtw.yaml"
     params:
@@ -41,7 +41,7 @@ rule publish_action:
                 "latency.csv": input.latency,
                 "paired_tests.csv": input.paired,
             },
-            {"figures": f"results/{wildcards.action}/figures"},
+            {"figures": f"{RESULTS}/{wildcards.action}/figures"},
         ),
     script:
         "../scripts/publish.py"

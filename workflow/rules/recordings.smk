@@ -6,9 +6,9 @@
 
 rule recordings_repetitions:
     output:
-        annotations=f"results/{RECORDINGS_NAME}/repetitions.csv",
+        annotations=f"{RESULTS}/{RECORDINGS_NAME}/repetitions.csv",
     log:
-        f"logs/{RECORDINGS_NAME}/repetitions.log",
+        f"{LOGS}/{RECORDINGS_NAME}/repetitions.log",
     conda:
         "../envs/wooedtw.yaml"
     resources:
@@ -24,9 +24,9 @@ rule recordings_ingest:
     input:
         annotations=recordings_annotations,
     output:
-        recordings=directory(f"results/{RECORDINGS_NAME}/recordings"),
+        recordings=directory(f"{RESULTS}/{RECORDINGS_NAME}/recordings"),
     log:
-        f"logs/{RECORDINGS_NAME}/ingest.log",
+        f"{LOGS}/{RECORDINGS_NAME}/ingest.log",
     conda:
         "../envs/wooedtw.yaml"
     resources:
@@ -40,27 +40,27 @@ rule recordings_ingest:
 
 rule recordings_study:
     input:
-        recordings=f"results/{RECORDINGS_NAME}/recordings",
+        recordings=f"{RESULTS}/{RECORDINGS_NAME}/recordings",
     output:
-        summary=f"results/{RECORDINGS_NAME}/summary.csv",
+        summary=f"{RESULTS}/{RECORDINGS_NAME}/summary.csv",
         headline=report(
-            f"results/{RECORDINGS_NAME}/headline.csv",
+            f"{RESULTS}/{RECORDINGS_NAME}/headline.csv",
             caption="../report/headline_recordings.rst",
             category="own recordings",
             labels={"table": "repetitions found and false alarms (headline)"},
         ),
-        actions=f"results/{RECORDINGS_NAME}/actions.csv",
-        sessions=f"results/{RECORDINGS_NAME}/sessions.csv",
-        events=f"results/{RECORDINGS_NAME}/events.csv",
-        unknown=f"results/{RECORDINGS_NAME}/unknown.csv",
+        actions=f"{RESULTS}/{RECORDINGS_NAME}/actions.csv",
+        sessions=f"{RESULTS}/{RECORDINGS_NAME}/sessions.csv",
+        events=f"{RESULTS}/{RECORDINGS_NAME}/events.csv",
+        unknown=f"{RESULTS}/{RECORDINGS_NAME}/unknown.csv",
         timeline=report(
-            f"results/{RECORDINGS_NAME}/figures/timeline.png",
+            f"{RESULTS}/{RECORDINGS_NAME}/figures/timeline.png",
             caption="../report/recordings_timeline.rst",
             category="own recordings",
             labels={"figure": "the first run's sessions: truth and detections"},
         ),
     log:
-        f"logs/{RECORDINGS_NAME}/study.log",
+        f"{LOGS}/{RECORDINGS_NAME}/study.log",
     conda:
         "../envs/wooedtw.yaml"
     threads: 1
@@ -76,19 +76,19 @@ rule recordings_study:
 
 rule publish_recordings:
     input:
-        guard="results/.publish-guard",
-        summary=f"results/{RECORDINGS_NAME}/summary.csv",
+        guard=f"{RESULTS}/.publish-guard",
+        summary=f"{RESULTS}/{RECORDINGS_NAME}/summary.csv",
     output:
         directory(f"{PUBLISH}/{RECORDINGS_NAME}"),
     log:
-        f"logs/publish/{RECORDINGS_NAME}.log",
+        f"{LOGS}/publish/{RECORDINGS_NAME}.log",
     conda:
         "../envs/wooedtw.yaml"
     params:
         part=published(
             RECORDINGS_NAME,
-            folders={"figures": f"results/{RECORDINGS_NAME}/figures"},
+            folders={"figures": f"{RESULTS}/{RECORDINGS_NAME}/figures"},
         ),
-        patterns={"*.csv": f"results/{RECORDINGS_NAME}"},
+        patterns={"*.csv": f"{RESULTS}/{RECORDINGS_NAME}"},
     script:
         "../scripts/publish.py"

@@ -1,17 +1,17 @@
 rule score:
     input:
         unpack(grid_weights),
-        dataset="results/{action}/dataset",
-        folds="results/{action}/folds.csv",
-        reference="results/{action}/fold-{fold}/reference.json",
-        variance="results/{action}/fold-{fold}/weights-variance.json",
-        cma="results/{action}/fold-{fold}/weights-cma.json",
+        dataset=f"{RESULTS}/{{action}}/dataset",
+        folds=f"{RESULTS}/{{action}}/folds.csv",
+        reference=f"{RESULTS}/{{action}}/fold-{{fold}}/reference.json",
+        variance=f"{RESULTS}/{{action}}/fold-{{fold}}/weights-variance.json",
+        cma=f"{RESULTS}/{{action}}/fold-{{fold}}/weights-cma.json",
     output:
-        scores="results/{action}/fold-{fold}/scores.csv",
+        scores=f"{RESULTS}/{{action}}/fold-{{fold}}/scores.csv",
         # the grid's own table (every method), beside the protocol's six
-        grid=["results/{action}/grid/fold-{fold}/scores.csv"] if ABLATION else [],
+        grid=[f"{RESULTS}/{{action}}/grid/fold-{{fold}}/scores.csv"] if ABLATION else [],
     log:
-        "logs/score/{action}/fold-{fold}.log",
+        f"{LOGS}/score/{{action}}/fold-{{fold}}.log",
     conda:
         "../envs/wooedtw.yaml"
     resources:
@@ -29,29 +29,29 @@ rule score:
 
 rule aggregate:
     input:
-        scores=per_fold("results/{action}/fold-{fold}/scores.csv"),
+        scores=per_fold(f"{RESULTS}/{{action}}/fold-{{fold}}/scores.csv"),
     output:
         summary=report(
-            "results/{action}/summary.csv",
+            f"{RESULTS}/{{action}}/summary.csv",
             caption="../report/summary.rst",
             category="{action}",
             labels={"table": "quality per method and fraction"},
         ),
-        scores="results/{action}/scores.csv",
+        scores=f"{RESULTS}/{{action}}/scores.csv",
         paired=report(
-            "results/{action}/paired_tests.csv",
+            f"{RESULTS}/{{action}}/paired_tests.csv",
             caption="../report/paired_tests.rst",
             category="{action}",
             labels={"table": "paired tests per recording"},
         ),
         headline=report(
-            "results/{action}/headline.csv",
+            f"{RESULTS}/{{action}}/headline.csv",
             caption="../report/headline.rst",
             category="{action}",
             labels={"table": "methods ranked (headline)"},
         ),
     log:
-        "logs/aggregate/{action}.log",
+        f"{LOGS}/aggregate/{{action}}.log",
     conda:
         "../envs/wooedtw.yaml"
     resources:
@@ -63,41 +63,41 @@ rule aggregate:
 
 use rule aggregate as aggregate_grid with:
     input:
-        scores=per_fold("results/{action}/grid/fold-{fold}/scores.csv"),
+        scores=per_fold(f"{RESULTS}/{{action}}/grid/fold-{{fold}}/scores.csv"),
     output:
         summary=report(
-            "results/{action}/grid/summary.csv",
+            f"{RESULTS}/{{action}}/grid/summary.csv",
             caption="../report/summary.rst",
             category="{action}",
             labels={"table": "quality per method and fraction (the grid)"},
         ),
-        scores="results/{action}/grid/scores.csv",
+        scores=f"{RESULTS}/{{action}}/grid/scores.csv",
         paired=report(
-            "results/{action}/grid/paired_tests.csv",
+            f"{RESULTS}/{{action}}/grid/paired_tests.csv",
             caption="../report/paired_tests.rst",
             category="{action}",
             labels={"table": "paired tests per recording (the grid)"},
         ),
         headline=report(
-            "results/{action}/grid/headline.csv",
+            f"{RESULTS}/{{action}}/grid/headline.csv",
             caption="../report/headline.rst",
             category="{action}",
             labels={"table": "methods ranked (the grid)"},
         ),
     log:
-        "logs/aggregate_grid/{action}.log",
+        f"{LOGS}/aggregate_grid/{{action}}.log",
 
 
 rule latency:
     input:
-        dataset="results/{action}/dataset",
-        folds="results/{action}/folds.csv",
-        reference=f"results/{{action}}/fold-{config['latency']['fold']}/reference.json",
-        weights=f"results/{{action}}/fold-{config['latency']['fold']}/weights-cma.json",
+        dataset=f"{RESULTS}/{{action}}/dataset",
+        folds=f"{RESULTS}/{{action}}/folds.csv",
+        reference=f"{RESULTS}/{{action}}/fold-{config['latency']['fold']}/reference.json",
+        weights=f"{RESULTS}/{{action}}/fold-{config['latency']['fold']}/weights-cma.json",
     output:
-        latency="results/{action}/latency.csv",
+        latency=f"{RESULTS}/{{action}}/latency.csv",
     log:
-        "logs/latency/{action}.log",
+        f"{LOGS}/latency/{{action}}.log",
     conda:
         "../envs/wooedtw.yaml"
     resources:
@@ -113,22 +113,22 @@ rule latency:
 
 rule band_tempo:
     input:
-        dataset="results/{action}/dataset",
-        folds="results/{action}/folds.csv",
-        references=per_fold("results/{action}/fold-{fold}/reference.json"),
-        cma=per_fold("results/{action}/fold-{fold}/weights-cma.json"),
-        cma_plain=per_fold("results/{action}/fold-{fold}/weights-cma-plain.json"),
+        dataset=f"{RESULTS}/{{action}}/dataset",
+        folds=f"{RESULTS}/{{action}}/folds.csv",
+        references=per_fold(f"{RESULTS}/{{action}}/fold-{{fold}}/reference.json"),
+        cma=per_fold(f"{RESULTS}/{{action}}/fold-{{fold}}/weights-cma.json"),
+        cma_plain=per_fold(f"{RESULTS}/{{action}}/fold-{{fold}}/weights-cma-plain.json"),
     output:
-        scores="results/{action}/band_tempo.csv",
+        scores=f"{RESULTS}/{{action}}/band_tempo.csv",
         png=report(
-            "results/{action}/figures/band_tempo.png",
+            f"{RESULTS}/{{action}}/figures/band_tempo.png",
             caption="../report/band_tempo.rst",
             category="{action}",
             labels={"figure": "the online band on faster and slower inputs"},
         ),
-        csv="results/{action}/figures/band_tempo.csv",
+        csv=f"{RESULTS}/{{action}}/figures/band_tempo.csv",
     log:
-        "logs/band_tempo/{action}.log",
+        f"{LOGS}/band_tempo/{{action}}.log",
     conda:
         "../envs/wooedtw.yaml"
     resources:

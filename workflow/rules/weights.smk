@@ -1,11 +1,11 @@
 rule reference:
     input:
-        dataset="results/{action}/dataset",
-        folds="results/{action}/folds.csv",
+        dataset=f"{RESULTS}/{{action}}/dataset",
+        folds=f"{RESULTS}/{{action}}/folds.csv",
     output:
-        reference="results/{action}/fold-{fold}/reference.json",
+        reference=f"{RESULTS}/{{action}}/fold-{{fold}}/reference.json",
     log:
-        "logs/reference/{action}/fold-{fold}.log",
+        f"{LOGS}/reference/{{action}}/fold-{{fold}}.log",
     conda:
         "../envs/wooedtw.yaml"
     resources:
@@ -19,12 +19,12 @@ rule reference:
 
 rule variance_weights:
     input:
-        dataset="results/{action}/dataset",
-        folds="results/{action}/folds.csv",
+        dataset=f"{RESULTS}/{{action}}/dataset",
+        folds=f"{RESULTS}/{{action}}/folds.csv",
     output:
-        weights="results/{action}/fold-{fold}/weights-variance.json",
+        weights=f"{RESULTS}/{{action}}/fold-{{fold}}/weights-variance.json",
     log:
-        "logs/variance_weights/{action}/fold-{fold}.log",
+        f"{LOGS}/variance_weights/{{action}}/fold-{{fold}}.log",
     conda:
         "../envs/wooedtw.yaml"
     resources:
@@ -36,14 +36,14 @@ rule variance_weights:
 
 rule optimise_weights:
     input:
-        dataset="results/{action}/dataset",
-        folds="results/{action}/folds.csv",
-        reference="results/{action}/fold-{fold}/reference.json",
+        dataset=f"{RESULTS}/{{action}}/dataset",
+        folds=f"{RESULTS}/{{action}}/folds.csv",
+        reference=f"{RESULTS}/{{action}}/fold-{{fold}}/reference.json",
     output:
-        weights="results/{action}/fold-{fold}/weights-cma.json",
-        history="results/{action}/fold-{fold}/cma-history.csv",
+        weights=f"{RESULTS}/{{action}}/fold-{{fold}}/weights-cma.json",
+        history=f"{RESULTS}/{{action}}/fold-{{fold}}/cma-history.csv",
     log:
-        "logs/optimise_weights/{action}/fold-{fold}.log",
+        f"{LOGS}/optimise_weights/{{action}}/fold-{{fold}}.log",
     conda:
         "../envs/wooedtw.yaml"
     threads: 1
@@ -60,10 +60,10 @@ rule optimise_weights:
 
 use rule optimise_weights as optimise_weights_grid with:
     output:
-        weights="results/{action}/fold-{fold}/weights-cma-{recursion}.json",
-        history="results/{action}/fold-{fold}/cma-{recursion}-history.csv",
+        weights=f"{RESULTS}/{{action}}/fold-{{fold}}/weights-cma-{{recursion}}.json",
+        history=f"{RESULTS}/{{action}}/fold-{{fold}}/cma-{{recursion}}-history.csv",
     log:
-        "logs/optimise_weights/{action}/fold-{fold}-{recursion}.log",
+        f"{LOGS}/optimise_weights/{{action}}/fold-{{fold}}-{{recursion}}.log",
     params:
         cma=cma_settings,
         recursion=lambda wildcards: wildcards.recursion,
@@ -72,10 +72,10 @@ use rule optimise_weights as optimise_weights_grid with:
 
 use rule optimise_weights as optimise_weights_features with:
     output:
-        weights="results/{action}/fold-{fold}/weights-cma-{features}-{frecursion}.json",
-        history="results/{action}/fold-{fold}/cma-{features}-{frecursion}-history.csv",
+        weights=f"{RESULTS}/{{action}}/fold-{{fold}}/weights-cma-{{features}}-{{frecursion}}.json",
+        history=f"{RESULTS}/{{action}}/fold-{{fold}}/cma-{{features}}-{{frecursion}}-history.csv",
     log:
-        "logs/optimise_weights/{action}/fold-{fold}-{features}-{frecursion}.log",
+        f"{LOGS}/optimise_weights/{{action}}/fold-{{fold}}-{{features}}-{{frecursion}}.log",
     params:
         cma=cma_settings,
         recursion=lambda wildcards: wildcards.frecursion,

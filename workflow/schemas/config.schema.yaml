@@ -3,6 +3,16 @@ description: Configuration of the wooedtw benchmark study (see config/README.md)
 type: object
 additionalProperties: false
 properties:
+  results:
+    type: string
+    pattern: "^[^{}]+$"
+    description: Folder (relative to the working directory) of the run's tables and figures, results/<action>/ and results/<study>/; a config of its own data sets its own folder (config/tiny.yaml, results-tiny), so that its run leaves another config's results untouched.
+    default: results
+  logs:
+    type: string
+    pattern: "^[^{}]+$"
+    description: Folder of the rules' log files (logs/<rule>/...); a config with its own results folder sets its own logs folder too (config/tiny.yaml, logs-tiny).
+    default: logs
   publish_dir:
     type: string
     description: Folder that 'snakemake publish' copies each action's tables and figures into.
