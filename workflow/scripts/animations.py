@@ -10,4 +10,5 @@ if TYPE_CHECKING:  # injected by Snakemake at run time
 
 with study.log_to(snakemake.log[0], snakemake.rule):
     animate_sample(snakemake.params.results, snakemake.params.assessed, snakemake.output[0],
-                   snakemake.params.per_action, snakemake.params.uiprmd, progress=study.say)
+                   snakemake.params.per_action, snakemake.params.uiprmd,
+                   progress=study.say_progress)

@@ -12,4 +12,4 @@ if TYPE_CHECKING:  # injected by Snakemake at run time
 with study.log_to(snakemake.log[0], snakemake.rule):
     files = {a: ActionFiles.from_named(snakemake.input, a) for a in snakemake.params.actions}
     run_files(files, snakemake.params.out, snakemake.params.mirror, snakemake.params.settings,
-              snakemake.params.axes, progress=study.say)
+              snakemake.params.axes, progress=study.say_progress)

@@ -18,7 +18,7 @@ with study.log_to(snakemake.log[0], snakemake.rule):
     files = {a: ActionFiles.from_named(snakemake.input, a) for a in p.actions}
     with folder_in_place(Path(snakemake.output.part)) as tmp:
         tables = run_part(files, part, p.monitor, p.onset_grid, p.spring_grid, p.recursion,
-                          progress=study.say, unknown_alarms=p.unknown_alarm_weight,
+                          progress=study.say_progress, unknown_alarms=p.unknown_alarm_weight,
                           timeline=tmp if part == "own" else None,
                           spread_exponents=p.spread_exponents)
         write_part(tables, tmp)

@@ -9,4 +9,4 @@ if TYPE_CHECKING:  # injected by Snakemake at run time
     from snakemake.script import snakemake
 
 with study.log_to(snakemake.log[0], snakemake.rule):
-    study_of_config(snakemake.params.counting, snakemake.params.out, progress=study.say)
+    study_of_config(snakemake.params.counting, snakemake.params.out, progress=study.say_progress)

@@ -4,6 +4,7 @@ band on other tempos (`tempo`), and the stages as functions of files (`stages`) 
 workflow's rules and the CLI call; the stages are importable from here too
 (``from wooedtw import study; study.score(...)``)."""
 
+from .._messages import say_progress
 from .stages import (
     aggregate,
     band_tempo,
@@ -44,6 +45,7 @@ __all__ = [
     "read_weights",
     "run_in_memory",
     "say",
+    "say_progress",
     "score",
     "segment_figure",
     "variance_weights",

@@ -15,8 +15,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from .._messages import console_progress, say, say_progress
 from .._messages import progress as _progress
-from .._messages import say
 from ..data import features as data_features
 from ..data import readers, synth
 from ..data.annotations import AnnotationFormat
@@ -171,7 +171,7 @@ def make_physio(source: Mapping, dataset_out, templates_out, sessions_out) -> Da
     ds, tm, sessions = physio_imu.read_exercise(
         source["path"], int(source.get("exercise", 1)), rep,
         tuple(source.get("subjects") or physio_imu.SUBJECTS),
-        min_range=float(source.get("min_range", 5.0)), progress=say,
+        min_range=float(source.get("min_range", 5.0)), progress=say_progress,
         found=int(source.get("found_templates", 0)))
     name = source.get("name", ds.action)
     ds, tm = ds.renamed(name), tm.renamed(name)
@@ -228,8 +228,9 @@ def cma_weights(dataset, folds, fold: int, reference, out, history=None,
     cfg = weights_mod.CMAConfig.from_dict(dict(settings or {}))
     pairs = [(r.rotations, ref.rotations, r.segments, ref.segments)
              for r in train if r.id != ref.id]
-    res = weights_mod.optimise_weights(pairs, cfg, progress=lambda m: say(f"fold {fold} {m}"),
-                           **scoring.recursion_kwargs(recursion, diagonal_weight))
+    res = weights_mod.optimise_weights(
+        pairs, cfg, progress=lambda m: say_progress(f"fold {fold} {m}"),
+        **scoring.recursion_kwargs(recursion, diagonal_weight))
     if history is not None:
         atomic_write_csv(history, pd.DataFrame(res.history).assign(fold=fold))
     write_json(out, {"fold": fold, "method": "cma", "joint_names": list(ds.joint_names),
@@ -394,7 +395,9 @@ def figures(dataset, folds, scores, cma: Sequence, variance: Sequence, histories
 
 
 class log_to:
-    """Route stderr (progress lines, warnings) to a rule's log file while a stage runs.
+    """Route stderr (progress lines, warnings) to a rule's log file while a stage runs;
+    progress lines (`say_progress`) reach the console too, now and then, after the job's
+    name (the rule and its log file's name).
 
     A stage stopped by bad input (ValueError, or a path the system refused) ends the
     script with its one-line reason in the log and on the console and exit code 2, not a
@@ -412,9 +415,13 @@ class log_to:
         self._file = self.path.open("w")
         self._old = sys.stderr
         sys.stderr = self._file
+        job = self.path.stem if self.rule.startswith(self.path.parent.name) else \
+            f"{self.path.parent.name}/{self.path.stem}"
+        console_progress(self._old, f"{self.rule} {job}")
         return self
 
     def __exit__(self, kind, exc, tb):
+        console_progress(None)
         if kind is None or issubclass(kind, SystemExit):
             sys.stderr = self._old
             self._file.close()
