@@ -25,8 +25,20 @@ __all__ = ["FORMATS", "TRACEBACK", "main"]
 GROUPS = (bench, data, study, templates, live, info)
 
 
+#: the top help: what `__doc__` says, in plain words (no markup)
+DESCRIPTION = """The wooedtw commands: data sets, the study's stages, templates and the live
+monitor. Bad input: one line on stderr, exit code 2. Ctrl-C: one line, exit code 130.
+Anything else that goes wrong is a bug of ours: one line saying so, exit code 1, and with
+WOOEDTW_TRACEBACK=1 in the environment the traceback."""
+EPILOG = """example:
+  wooedtw synth data/squat && wooedtw info data/squat
+
+'wooedtw COMMAND --help' shows a command's options, their defaults and an example."""
+
+
 def _parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="wooedtw", description=__doc__)
+    p = argparse.ArgumentParser(prog="wooedtw", description=DESCRIPTION, epilog=EPILOG,
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = p.add_subparsers(dest="command", required=True)
     for group in GROUPS:
         group.add_parsers(sub)

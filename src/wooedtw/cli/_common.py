@@ -12,6 +12,29 @@ import sys
 TRACEBACK = "WOOEDTW_TRACEBACK"
 
 
+class HelpFormatter(argparse.RawDescriptionHelpFormatter):
+    """A command's help: each option's default where it has one to say (not for a flag,
+    an empty list or no value) and not said in its help already, and the epilog's
+    example as written."""
+
+    def _get_help_string(self, action) -> str:
+        text = action.help or ""
+        default = action.default
+        if (not action.option_strings or "default" in text or default is None
+                or default is False or default is argparse.SUPPRESS
+                or (isinstance(default, str | list | tuple) and not default)):
+            return text
+        shown = " ".join(map(str, default)) if isinstance(default, list | tuple) else default
+        return f"{text} (default: {str(shown).replace('%', '%%')})".lstrip()
+
+
+def command(sub, name: str, summary: str, example: str) -> argparse.ArgumentParser:
+    """A sub-command's parser: `summary` in the list of commands and atop its help,
+    `example` (one command line) below its options."""
+    return sub.add_parser(name, help=summary, description=summary,
+                          epilog=f"example:\n  {example}", formatter_class=HelpFormatter)
+
+
 def _kv(text: str) -> tuple[str, object]:
     if "=" not in text:
         raise argparse.ArgumentTypeError(f"expected key=value, got {text!r}")

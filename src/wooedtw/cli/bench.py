@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+from ._common import command
+
 
 def add_parsers(sub) -> None:
     """bench."""
-    b = sub.add_parser("bench", help="time the online aligner and batch evaluator vs peers")
+    b = command(sub, "bench", "time the online aligner and batch evaluator vs peers",
+                "wooedtw bench --quick")
     b.add_argument("--quick", action="store_true", help="small sizes (smoke test)")
 
 

@@ -5,18 +5,32 @@ from __future__ import annotations
 from pathlib import Path
 
 from .._messages import progress, say
-from ._common import FORMATS, _kv, _reading, _reading_args
+from ._common import FORMATS, _kv, _reading, _reading_args, command
+
+
+def _table_format_args(sp, table: str) -> None:
+    """How an annotation table numbers its frames and names its columns."""
+    sp.add_argument("--first-frame", type=int, default=0, choices=[0, 1],
+                    help=f"{table}: the number of a recording's first frame")
+    sp.add_argument("--end", choices=["exclusive", "inclusive"], default="exclusive",
+                    help=f"{table}: whether the end frame belongs to the execution")
+    sp.add_argument("--columns", nargs="+", default=[], metavar="OURS=THEIRS",
+                    help=f"{table}: the table's own column names, e.g. start=first_frame "
+                         "label=action")
 
 
 def add_parsers(sub) -> None:
     """synth, ingest, repetitions."""
-    s = sub.add_parser("synth", help="generate the synthetic squat data set")
+    s = command(sub, "synth", "generate the synthetic squat data set",
+                "wooedtw synth data/squat --set n_subjects=10")
     s.add_argument("out", type=Path, help="data set folder to write")
     s.add_argument("--set", dest="settings", type=_kv, action="append", default=[],
                    metavar="KEY=VALUE", help="a SquatConfig setting (JSON value)")
 
-    g = sub.add_parser("ingest", help="read real recordings: a data set of one-repetition "
-                       "files, or with --annotations executions and sessions of whole ones")
+    g = command(sub, "ingest", "read real recordings: a data set of one-repetition files, or "
+                "with --annotations executions and sessions of whole ones",
+                "wooedtw ingest --format ui-prmd ../shared/data/ui-prmd data/m01 "
+                "--movement m01")
     g.add_argument("--format", required=True, choices=FORMATS,
                    help="the files' format (docs/data.md lists what each reads)")
     g.add_argument("source", type=Path, help="a file, a folder (every file of the format "
@@ -29,13 +43,7 @@ def add_parsers(sub) -> None:
                         "label, optional type and side; frames or start_s/end_s seconds): "
                         "cut them into executions (one data set per label) and sessions "
                         "with frame truth")
-    g.add_argument("--first-frame", type=int, default=0, choices=[0, 1],
-                   help="--annotations: the number of a recording's first frame (0 or 1)")
-    g.add_argument("--end", choices=["exclusive", "inclusive"], default="exclusive",
-                   help="--annotations: whether the end frame belongs to the execution")
-    g.add_argument("--columns", nargs="+", default=[], metavar="OURS=THEIRS",
-                   help="--annotations: the table's own column names, e.g. "
-                        "start=first_frame label=action")
+    _table_format_args(g, "--annotations")
     g.add_argument("--signals", type=Path, help="--annotations: a YAML or JSON file of a "
                    "segment signal per label (e.g. KneeRaise: {markers: [lfemur], axis: y, "
                    "side: either}); default: the turn of the channel that turns most")
@@ -51,20 +59,22 @@ def add_parsers(sub) -> None:
                    help="mirror the recordings of the less common leading side (a movement "
                         "done with either limb); each recording's side goes in the manifest")
     g.add_argument("--min-share", type=float, default=1.0,
-                   help="share of recordings that must be segmented (default 1)")
+                   help="share of recordings that must be segmented")
     g.add_argument("--exercise", type=int, default=None,
                    help="physio-imu: one exercise (1-8) as the data set's own layout "
                         "(dataset, templates from the template sessions, sessions)")
     g.add_argument("--found-templates", type=int, default=0, metavar="N",
                    help="physio-imu: also N more executions per type from each template "
-                        "session, found from its annotated one (default 0)")
+                        "session, found from its annotated one")
     g.add_argument("--force", action="store_true",
                    help="write into a folder that holds other data (other files, or "
                         "another kind of ingest), replacing what it holds")
 
-    rp = sub.add_parser("repetitions", help="the repetitions inside labelled segments (a "
-                        "label per bout of an exercise), found by a signal per label: an "
-                        "annotation table for ingest --annotations")
+    rp = command(sub, "repetitions", "the repetitions inside labelled segments (a label per "
+                 "bout of an exercise), found by a signal per label: an annotation table for "
+                 "ingest --annotations",
+                 "wooedtw repetitions --format asf-amc cmu/amc cmu/segments.csv reps.csv "
+                 "--signals signals.yaml")
     rp.add_argument("--format", required=True, choices=FORMATS, help="the recordings' format")
     rp.add_argument("source", type=Path, help="the recordings (file, folder or manifest)")
     rp.add_argument("segments", type=Path, help="the segment table (recording, start, end, "
@@ -75,9 +85,7 @@ def add_parsers(sub) -> None:
                     "its signal (e.g. Squat: {preset: root height}; KneeRaise: {markers: "
                     "[lfemur], axis: y, direction: rise, side: either}); other labels are "
                     "left out")
-    rp.add_argument("--first-frame", type=int, default=0, choices=[0, 1])
-    rp.add_argument("--end", choices=["exclusive", "inclusive"], default="exclusive")
-    rp.add_argument("--columns", nargs="+", default=[], metavar="OURS=THEIRS")
+    _table_format_args(rp, "the segment table")
     rp.add_argument("--set", dest="settings", type=_kv, action="append", default=[],
                     metavar="KEY=VALUE", help="a RepetitionRule setting (height, prominence, "
                                               "min_gap_s, leave, rest)")

@@ -5,13 +5,14 @@ from __future__ import annotations
 from pathlib import Path
 
 from .._messages import progress
-from ._common import FORMATS, _reading, _reading_args
+from ._common import FORMATS, _reading, _reading_args, command
 
 
 def add_parsers(sub) -> None:
     """info."""
-    i = sub.add_parser("info", help="recordings, subjects, frames, segment shares of a data "
-                       "set; or, with --moves, what moves in recordings of any format")
+    i = command(sub, "info", "recordings, subjects, frames, segment shares of a data set; or, "
+                "with --moves, what moves in recordings of any format",
+                "wooedtw info results/squat/dataset --ranges")
     i.add_argument("dataset", type=Path, help="a data set folder, or with --moves a source "
                    "of recordings (file, folder or manifest)")
     i.add_argument("--moves", action="store_true", help="the range of every marker axis, "

@@ -7,12 +7,13 @@ import sys
 from pathlib import Path
 
 from .._messages import say
-from ._common import FORMATS, _kv, _reading, _reading_args, _turning
+from ._common import FORMATS, _kv, _reading, _reading_args, _turning, command
 
 
 def add_parsers(sub) -> None:
     """monitor, live, animate."""
-    mo = sub.add_parser("monitor", help="follow a live stream: JSON lines per frame and event")
+    mo = command(sub, "monitor", "follow a live stream: JSON lines per frame and event",
+                 "wooedtw monitor templates.json frames.csv --strict")
     mo.add_argument("templates", type=Path, help="templates JSON from 'wooedtw templates'")
     mo.add_argument("input", nargs="?", type=Path,
                     help="frames file (default: standard input), one frame per line")
@@ -37,19 +38,23 @@ def add_parsers(sub) -> None:
                          "finding them between rests")
     _reading_args(mo)
 
-    lv = sub.add_parser("live", help="the live-sessions study on a finished study's results")
-    lv.add_argument("results", type=Path)
-    lv.add_argument("actions", nargs="+")
+    lv = command(sub, "live", "the live-sessions study on a finished study's results",
+                 "wooedtw live results m01 m03 m05 --out results/live --mirror m03")
+    lv.add_argument("results", type=Path, help="the study's results folder (results/)")
+    lv.add_argument("actions", nargs="+", help="actions (folders under results/)")
     lv.add_argument("--out", type=Path, required=True, help="folder for the tables")
-    lv.add_argument("--mirror", nargs="*", default=[])
+    lv.add_argument("--mirror", nargs="*", default=[],
+                    help="actions whose mirrored execution counts too (other leg or arm)")
     lv.add_argument("--turning", nargs=2, type=float, metavar=("LAG_S", "GAIN"),
                     help="followers on pose and turning (weights-cma-turning-plain.json)")
     lv.add_argument("--recursion", choices=["plain", "plw"], default="plain",
                     help="the follower's recursion, with the CMA-ES weights optimised for "
-                         "it (default plain: weights-cma-plain.json)")
+                         "it (plain: weights-cma-plain.json)")
 
-    an = sub.add_parser("animate", help="GIF: a recording beside its reference under OE-DTW "
-                                        "and WOOE-DTW, deviating joints in red")
+    an = command(sub, "animate", "GIF: a recording beside its reference under OE-DTW and "
+                 "WOOE-DTW, deviating joints in red",
+                 "wooedtw animate results m01 m01_s02_e05_inc out.gif --uiprmd "
+                 "../shared/data/ui-prmd")
     an.add_argument("results", type=Path, help="the study's results folder (results/)")
     an.add_argument("action", help="action (folder under results/)")
     an.add_argument("recording", help="recording id (correct or incorrect)")

@@ -5,74 +5,94 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ._common import _kv
+from ._common import _kv, command
 
 
 def _fold_args(sp) -> None:
     """A data set, its folds CSV and the fold."""
-    sp.add_argument("dataset", type=Path)
+    sp.add_argument("dataset", type=Path, help="data set folder")
     sp.add_argument("folds", type=Path, help="folds CSV from 'wooedtw folds'")
-    sp.add_argument("--fold", type=int, required=True)
+    sp.add_argument("--fold", type=int, required=True, help="the fold (0 to folds - 1)")
 
 
 def add_parsers(sub) -> None:
     """folds, reference, weights, score, aggregate, latency, compare, regress."""
-    f = sub.add_parser("folds", help="subject-grouped k-fold split of a data set")
-    f.add_argument("dataset", type=Path)
+    f = command(sub, "folds", "subject-grouped k-fold split of a data set",
+                "wooedtw folds results/squat/dataset results/squat/folds.csv --folds 5")
+    f.add_argument("dataset", type=Path, help="data set folder")
     f.add_argument("out", type=Path, help="CSV to write (recording, subject, fold)")
-    f.add_argument("--folds", type=int, default=5)
-    f.add_argument("--seed", type=int, default=1)
+    f.add_argument("--folds", type=int, default=5, help="number of folds")
+    f.add_argument("--seed", type=int, default=1, help="seed of the split")
 
-    r = sub.add_parser("reference", help="choose the reference recording of a fold")
+    r = command(sub, "reference", "choose the reference recording of a fold",
+                "wooedtw reference results/squat/dataset results/squat/folds.csv --fold 0 "
+                "ref0.json")
     _fold_args(r)
     r.add_argument("out", type=Path, help="JSON to write")
     r.add_argument("--choice", default="medoid",
                    help="'medoid', 'medoid-normalised' (by path length) or a recording id")
 
-    w = sub.add_parser("weights", help="joint weights of a fold: variance or CMA-ES")
+    w = command(sub, "weights", "joint weights of a fold: variance or CMA-ES",
+                "wooedtw weights results/squat/dataset results/squat/folds.csv --fold 0 "
+                "w0.json --method cma --reference ref0.json --set iterations=50")
     _fold_args(w)
     w.add_argument("out", type=Path, help="JSON to write")
-    w.add_argument("--method", required=True, choices=["variance", "cma"])
+    w.add_argument("--method", required=True, choices=["variance", "cma"],
+                   help="the variance rule or CMA-ES on the training recordings")
     w.add_argument("--reference", type=Path, help="reference JSON (cma)")
     w.add_argument("--history", type=Path, help="CSV of the fitness per iteration (cma)")
     w.add_argument("--set", dest="settings", type=_kv, action="append", default=[],
-                   metavar="KEY=VALUE", help="a CMAConfig setting (JSON value)")
+                   metavar="KEY=VALUE", help="a CMAConfig setting (JSON value): "
+                   "iterations, popsize, parents, sigma0, x0, seed, dtype, fractions")
 
-    sc = sub.add_parser("score", help="quality of every method on a fold's test recordings")
+    sc = command(sub, "score", "quality of every method on a fold's test recordings",
+                 "wooedtw score results/squat/dataset results/squat/folds.csv --fold 0 "
+                 "s0.csv --reference ref0.json --variance wv0.json --cma w0.json")
     _fold_args(sc)
     sc.add_argument("out", type=Path, help="CSV to write")
-    sc.add_argument("--reference", type=Path, required=True)
+    sc.add_argument("--reference", type=Path, required=True, help="reference JSON")
     sc.add_argument("--variance", type=Path, required=True, help="variance weights JSON")
     sc.add_argument("--cma", type=Path, required=True, help="CMA-ES weights JSON")
-    sc.add_argument("--fractions", type=float, nargs="+")
-    sc.add_argument("--diagonal-weight", type=float, default=2.0)
-    sc.add_argument("--methods", nargs="+")
+    sc.add_argument("--fractions", type=float, nargs="+",
+                    help="shares of each test recording observed (default: the paper's "
+                         "0.05 to 1 in steps of 0.05)")
+    sc.add_argument("--diagonal-weight", type=float, default=2.0,
+                    help="weight of a diagonal step (oe-diagonal)")
+    sc.add_argument("--methods", nargs="+", help="methods to score (default: the paper's "
+                    "six: dtw oe oe-diagonal oe-plw oe-plw-variance wooe)")
 
-    a = sub.add_parser("aggregate", help="mean and spread over folds of score tables")
-    a.add_argument("scores", type=Path, nargs="+")
-    a.add_argument("out", type=Path)
+    a = command(sub, "aggregate", "mean and spread over folds of score tables",
+                "wooedtw aggregate results/squat/fold-*/scores.csv summary.csv")
+    a.add_argument("scores", type=Path, nargs="+", help="score CSVs of 'wooedtw score'")
+    a.add_argument("out", type=Path, help="summary CSV to write")
 
-    lt = sub.add_parser("latency", help="per-frame update and backtrace times")
+    lt = command(sub, "latency", "per-frame update and backtrace times",
+                 "wooedtw latency results/squat/dataset results/squat/folds.csv --fold 0 "
+                 "latency.csv --reference ref0.json --weights w0.json")
     _fold_args(lt)
     lt.add_argument("out", type=Path, help="CSV to write")
-    lt.add_argument("--reference", type=Path, required=True)
-    lt.add_argument("--weights", type=Path, help="weights JSON (default uniform)")
-    lt.add_argument("--repeats", type=int, default=3)
+    lt.add_argument("--reference", type=Path, required=True, help="reference JSON")
+    lt.add_argument("--weights", type=Path, help="weights JSON (default: uniform)")
+    lt.add_argument("--repeats", type=int, default=3, help="timed runs per recording")
 
-    cp = sub.add_parser("compare", help="two finished runs side by side, paired per "
-                                        "recording (e.g. two reference choices)")
+    cp = command(sub, "compare", "two finished runs side by side, paired per recording "
+                 "(e.g. two reference choices)",
+                 "wooedtw compare results-a results-b squat --labels medoid first --out cmp")
     cp.add_argument("run_a", type=Path, help="results folder of the first run")
     cp.add_argument("run_b", type=Path, help="results folder of the second run")
     cp.add_argument("actions", nargs="+", help="actions (folders under both)")
     cp.add_argument("--labels", nargs=2, default=["a", "b"], help="names of the two runs")
     cp.add_argument("--out", type=Path, default=None,
-                    help="folder for comparison.csv and references.csv")
+                    help="folder for comparison.csv and references.csv (default: none, "
+                         "printed only)")
 
-    rg = sub.add_parser("regress", help="fail if quality fell below a baseline summary")
+    rg = command(sub, "regress", "fail if quality fell below a baseline summary",
+                 "wooedtw regress results/squat/summary.csv tests/baselines/ci-squat.csv "
+                 "--tolerance 0.01")
     rg.add_argument("current", type=Path, help="summary.csv of this run")
     rg.add_argument("baseline", type=Path, help="committed baseline summary.csv")
     rg.add_argument("--tolerance", type=float, default=0.02,
-                    help="largest allowed drop of a mean quality (default 0.02)")
+                    help="largest allowed drop of a mean quality")
     rg.add_argument("--accept", action="store_true",
                     help="make the current summary the new baseline instead of checking")
 

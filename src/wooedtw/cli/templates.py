@@ -7,26 +7,29 @@ from __future__ import annotations
 from pathlib import Path
 
 from .._messages import say
-from ._common import _kv, _turning
+from ._common import _kv, _turning, command
 
 
 def add_parsers(sub) -> None:
     """sessions, templates, templates-from."""
-    ss = sub.add_parser("sessions", help="a continuous session of one subject, with truth")
+    ss = command(sub, "sessions", "a continuous session of one subject, with truth",
+                 "wooedtw sessions results/squat/dataset session-s02/ --subject s02")
     ss.add_argument("datasets", type=Path, nargs="+", help="data set folders, one per action")
     ss.add_argument("out", type=Path, help="folder to write (frames.csv, truth.csv, "
                                            "repetitions.csv)")
-    ss.add_argument("--subject", required=True)
+    ss.add_argument("--subject", required=True, help="the subject whose recordings the "
+                    "session strings together")
     ss.add_argument("--set", dest="settings", type=_kv, action="append", default=[],
                     metavar="KEY=VALUE", help="a SessionConfig setting (JSON value)")
 
-    tp = sub.add_parser("templates", help="templates of a finished study, for live use")
+    tp = command(sub, "templates", "templates of a finished study, for live use",
+                 "wooedtw templates results squat templates.json --fold 0 --choose-onset")
     tp.add_argument("results", type=Path, help="the study's results folder (results/)")
     tp.add_argument("actions", nargs="+", help="actions (folders under results/)")
     tp.add_argument("out", type=Path, help="templates JSON to write")
     made = tp.add_mutually_exclusive_group()
     made.add_argument("--fold", type=int, default=0,
-                      help="fold whose reference and CMA-ES weights to take (default 0)")
+                      help="fold whose reference and CMA-ES weights to take")
     made.add_argument("--all-subjects", action="store_true",
                       help="a reference and weights from every subject instead (runs CMA-ES)")
     tp.add_argument("--recursion", choices=["plain", "plw"], default=None,
@@ -48,14 +51,15 @@ def add_parsers(sub) -> None:
                          "continuous sessions of the same subjects, as the live study does "
                          "(about a minute); otherwise the monitor's default applies")
     tp.add_argument("--onset-grid", type=float, nargs="+", default=[0.4, 0.5, 0.6],
-                    help="onset factors tried by --choose-onset (default 0.4 0.5 0.6)")
+                    help="onset factors tried by --choose-onset")
     tp.add_argument("--set", dest="settings", type=_kv, action="append", default=[],
                     metavar="KEY=VALUE",
                     help="a MonitorConfig setting of the monitor the onset factors are "
                          "chosen for (e.g. detector=weighted)")
 
-    tf = sub.add_parser("templates-from", help="templates from one's own annotated "
-                        "executions (no study needed), for live use")
+    tf = command(sub, "templates-from", "templates from one's own annotated executions (no "
+                 "study needed), for live use",
+                 "wooedtw templates-from ingested templates.json --recordings p1_s1")
     tf.add_argument("executions", type=Path, nargs="+", help="folders of executions: what "
                     "'wooedtw ingest --annotations' wrote, or data set folders (one action "
                     "each)")
