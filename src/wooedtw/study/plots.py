@@ -53,8 +53,8 @@ def quality_curves(scores: pd.DataFrame, methods: Sequence[str], title: str, png
             ax.axhline(t["mean"].iloc[0], color=palette[m], ls="--", label=f"{m} (complete)")
             continue
         ax.plot(t.fraction, t["mean"], marker="o", ms=3, color=palette[m], label=m)
-        ax.fill_between(t.fraction, t["mean"] - std, t["mean"] + std, color=palette[m],
-                        alpha=0.2)
+        ax.fill_between(t.fraction, np.clip(t["mean"] - std, 0, 1),  # quality is in [0, 1]
+                        np.clip(t["mean"] + std, 0, 1), color=palette[m], alpha=0.2)
     ax.set(xlabel="fraction of the input observed", ylabel="alignment quality",
            title=title, ylim=(0, 1.02), xlim=(0, 1.02))
     ax.legend(loc="lower right", fontsize=8)
@@ -82,14 +82,34 @@ def example_alignment(cost: np.ndarray, paths: dict[str, np.ndarray], title: str
                                                       "reference_frame"]))
 
 
+#: the weights' methods as the figures name them
+WEIGHT_NAMES = {"cma": "CMA-ES (WOOE-DTW)", "variance": "variance rule"}
+
+
 def joint_weights(table: pd.DataFrame, png, csv) -> None:
-    """Weights per joint (rows: method, fold, joint, weight), CMA-ES and variance."""
+    """Weights per joint (rows: method, fold, joint, weight), CMA-ES and variance: mean
+    over folds, and sd over folds clipped at 0 (a weight is never negative)."""
     sns.set_theme(style="whitegrid")
+    joints = list(dict.fromkeys(table.joint))
+    methods = [m for m in WEIGHT_NAMES if m in set(table.method)] + sorted(
+        set(table.method) - set(WEIGHT_NAMES))
+    stats = table.groupby(["method", "joint"])["weight"].agg(["mean", "std"]).fillna(0)
     fig, ax = plt.subplots(figsize=(8, 4))
-    sns.barplot(data=table, x="joint", y="weight", hue="method", errorbar="sd", ax=ax)
-    ax.tick_params(axis="x", rotation=70)
+    width = 0.8 / len(methods)
+    x = np.arange(len(joints))
+    for k, (m, colour) in enumerate(zip(methods, sns.color_palette(n_colors=len(methods)),
+                                        strict=True)):
+        s = stats.loc[m].reindex(joints)
+        at = x - 0.4 + width * (k + 0.5)
+        ax.bar(at, s["mean"], width, color=colour, label=WEIGHT_NAMES.get(m, m))
+        ax.errorbar(at, s["mean"], yerr=[np.minimum(s["std"], s["mean"]), s["std"]],
+                    fmt="none", ecolor="#333333", elinewidth=1.5)
+    ax.set_xticks(x, joints, rotation=70)
+    ax.set_xlim(-0.6, len(joints) - 0.4)
+    top = float((stats["mean"] + stats["std"]).max())
     ax.set(title="Joint weights, each fold's vector divided by its mean (mean, sd over folds)",
-           ylabel="relative weight")
+           xlabel="joint", ylabel="relative weight", ylim=(0, 1.2 * top if top > 0 else 1))
+    ax.legend(loc="upper center", ncol=len(methods))
     _save(fig, Path(png))
     atomic_write_csv(csv, table)
 
@@ -108,12 +128,14 @@ def convergence(history: pd.DataFrame, png, csv) -> None:
 def latency(table: pd.DataFrame, png, csv) -> None:
     """Update and backtrace time vs fraction observed, and update time vs reference length."""
     sns.set_theme(style="whitegrid")
-    fig, (a, b) = plt.subplots(1, 2, figsize=(9, 3.6))
+    fig, (a, b) = plt.subplots(1, 2, figsize=(9, 3.6), layout="constrained")
     ref_len = table.loc[table.measure == "backtrace", "reference_length"].iloc[0]
     at = table[table.reference_length == ref_len]
     sns.barplot(data=at, x="fraction", y="median_us", hue="measure", ax=a)
     a.set(xlabel="fraction of the input observed", ylabel="median time (us)",
-          title=f"per frame, reference of {ref_len} frames")
+          title=f"per frame, reference of {ref_len} frames",
+          ylim=(0, 1.3 * float(at.median_us.max())))  # room for the legend above the bars
+    a.legend(loc="upper center", ncol=2, title=None)
     upd = table[(table.measure == "update") & (table.fraction == 1.0)]
     sns.lineplot(data=upd, x="reference_length", y="median_us", marker="o", ax=b)
     b.set(xlabel="reference frames", ylabel="median update time (us)",
@@ -405,8 +427,10 @@ def detection_timeline(results, png, csv) -> pd.DataFrame:
         colours = dict(zip(names, sns.color_palette("deep", len(names)).as_hex(),
                            strict=True))
     rows = []
+    # one frame axis for all rows, its numbers under the last only (no row's numbers over
+    # the next row)
     fig, axes = plt.subplots(len(results), 1, figsize=(12, 0.9 * len(results) + 1),
-                             squeeze=False)
+                             squeeze=False, sharex=True, layout="constrained")
     for ax, r in zip(axes[:, 0], results, strict=True):
         for row in r.truth.itertuples():
             ax.broken_barh([(row.first, row.last - row.first + 1)], (1, 0.8),
@@ -427,10 +451,12 @@ def detection_timeline(results, png, csv) -> pd.DataFrame:
                          "action": e.action})
         ax.set_yticks([0.4, 1.4], ["detected", "truth"])
         ax.set_ylabel(r.exercise, rotation=0, labelpad=20)
-        ax.set_xlim(0, max([x.last for x in r.truth.itertuples()] + [0]) + 50)
+    axes[0, 0].set_xlim(0, max([x.last for r in results for x in r.truth.itertuples()]
+                               + [0]) + 50)
     axes[-1, 0].set_xlabel(f"frame ({results[0].frame_rate:g} Hz)" if results else "frame")
     handles = [plt.Rectangle((0, 0), 1, 1, color=c) for k, c in colours.items() if k]
-    fig.legend(handles, [k for k in colours if k], loc="upper center", ncol=3)
+    fig.legend(handles, [k for k in colours if k], loc="outside upper center",
+               ncol=min(len(handles), 6) or 1)
     table = pd.DataFrame(rows)
     atomic_write_csv(csv, table)
     _save(fig, Path(png))
