@@ -27,8 +27,30 @@ rule score:
         "../scripts/score.py"
 
 
+# the methods a further CMA-ES seed moves, scored with that seed's weights
+use rule score as score_seed with:
+    input:
+        dataset=f"{RESULTS}/{{action}}/dataset",
+        folds=f"{RESULTS}/{{action}}/folds.csv",
+        reference=f"{RESULTS}/{{action}}/fold-{{fold}}/reference.json",
+        variance=f"{RESULTS}/{{action}}/fold-{{fold}}/weights-variance.json",
+        cma=f"{RESULTS}/{{action}}/fold-{{fold}}/seed-{{seed}}/weights-cma.json",
+    output:
+        scores=f"{RESULTS}/{{action}}/fold-{{fold}}/seed-{{seed}}/scores.csv",
+        grid=[],
+    log:
+        f"{LOGS}/score/{{action}}/fold-{{fold}}-seed-{{seed}}.log",
+    params:
+        fractions=config["scoring"]["fractions"],
+        diagonal_weight=config["scoring"]["diagonal_weight"],
+        methods=SEEDED,
+        grid_cma=[],
+        extensions={},
+
+
 rule aggregate:
     input:
+        unpack(per_seed(f"{RESULTS}/{{action}}/fold-{{fold}}/seed-{{seed}}/scores.csv")),
         scores=per_fold(f"{RESULTS}/{{action}}/fold-{{fold}}/scores.csv"),
     output:
         summary=report(
@@ -50,6 +72,7 @@ rule aggregate:
             category="{action}",
             labels={"table": "methods ranked (headline)"},
         ),
+        seeds=f"{RESULTS}/{{action}}/seeds.csv",
     log:
         f"{LOGS}/aggregate/{{action}}.log",
     conda:
@@ -57,6 +80,8 @@ rule aggregate:
     resources:
         runtime=5,
         mem_mb=1000,
+    params:
+        first_seed=config["cma"]["seed"],
     script:
         "../scripts/aggregate.py"
 
