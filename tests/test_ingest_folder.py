@@ -61,3 +61,17 @@ def test_force_says_what_it_replaces(tmp_path, capsys):
     err = capsys.readouterr().err.splitlines()
     assert f"replacing {out}: other files (1, e.g. raw.txt), with a data set (--force)" in err
     assert not (out / "raw.txt").exists() and folder_holds(out) == "a data set"
+
+
+def test_what_a_folder_holds_is_named_by_its_marker(tmp_path):
+    from wooedtw.data.files import replaceable
+
+    assert folder_holds(tmp_path / "none") == ""
+    (tmp_path / "ex" / "dataset").mkdir(parents=True)
+    (tmp_path / "ex" / "dataset" / "dataset.json").write_text("{}")
+    assert folder_holds(tmp_path / "ex") == "an exercise's data set, templates and sessions"
+    assert replaceable(tmp_path / "ex", "exercise") is False  # its own kind: rewritten
+    said = []
+    assert replaceable(tmp_path / "ex", "annotated", force=True, say=said.append) is True
+    assert said == [f"replacing {tmp_path / 'ex'}: an exercise's data set, templates and "
+                    "sessions, with executions and sessions (--force)"]
