@@ -18,6 +18,7 @@ LAYERS = (
     ("dtw",),
     ("data",),
     ("live",),
+    ("fitting",),
     ("assess", "study"),
     ("bench", "cli", "__main__", "__init__"),
 )

@@ -222,12 +222,12 @@ def test_assessor_json_round_trip_and_template_mismatch(squats):
 def test_the_monitor_judges_each_repetition_it_reports(tmp_path, squats):
     from dataclasses import replace
 
+    from wooedtw.fitting import live_metrics as metrics
     from wooedtw.live import Monitor, SessionConfig, make_session, make_template
     from wooedtw.live.assessor import fit_assessor
     from wooedtw.live.monitor import MonitorConfig
     from wooedtw.live.stream import run_stream
     from wooedtw.live.templates import load_assessors, load_templates, save_templates
-    from wooedtw.study import live_metrics as metrics
 
     ok, bad = squats
     both = replace(ok, recordings=tuple(replace(r, correct=True) for r in ok)

@@ -218,8 +218,8 @@ def _settings_classes():
     from wooedtw.data.imu import ImuRepresentation
     from wooedtw.data.sessions import SessionConfig
     from wooedtw.data.synth import SquatConfig
+    from wooedtw.fitting.weights import CMAConfig
     from wooedtw.live.monitor import MonitorConfig
-    from wooedtw.study.weights import CMAConfig
 
     return [MonitorConfig, SessionConfig, SquatConfig, CMAConfig, ImuRepresentation]
 

@@ -6,8 +6,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
-from wooedtw.study import fixed_order
-from wooedtw.study.weights import CMAConfig, optimise_weights
+from wooedtw.fitting import fixed_order
+from wooedtw.fitting.weights import CMAConfig, optimise_weights
 
 finite = st.floats(-1e3, 1e3, allow_nan=False, allow_subnormal=False)
 

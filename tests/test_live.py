@@ -19,6 +19,7 @@ from wooedtw.cli import main as cli
 from wooedtw.data import synth
 from wooedtw.data.recording import save
 from wooedtw.data.rotations import euler_to_wxyz
+from wooedtw.fitting import live_metrics as metrics
 from wooedtw.live import (
     Monitor,
     MonitorConfig,
@@ -31,7 +32,6 @@ from wooedtw.live import (
 )
 from wooedtw.live.classify import ActionClassifier
 from wooedtw.live.template import relative
-from wooedtw.study import live_metrics as metrics
 
 ROOT = Path(__file__).resolve().parents[1]
 

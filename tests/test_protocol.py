@@ -8,7 +8,8 @@ import wooedtw
 from wooedtw.cli import main as cli
 from wooedtw.data import synth
 from wooedtw.data.recording import Recording
-from wooedtw.study import scoring, weights
+from wooedtw.fitting import weights
+from wooedtw.study import scoring
 from wooedtw.study.folds import make_folds
 from wooedtw.study.timing import measure
 

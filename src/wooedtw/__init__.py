@@ -59,7 +59,7 @@ _MOVED = {
     "synth": "data.synth", "ingest": "data.ingest", "recording": "data.recording",
     "rotations": "data.rotations", "skeleton": "data.skeleton",
     "segmenting": "data.segmenting", "features": "data.features",
-    "scoring": "study.scoring", "folds": "study.folds", "weights": "study.weights",
+    "scoring": "study.scoring", "folds": "study.folds", "weights": "fitting.weights",
     "references": "dtw.references", "labels": "dtw.labels", "alignment": "dtw.alignment",
     "online": "dtw.online", "batch": "dtw.batch",
 }

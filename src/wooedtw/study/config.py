@@ -16,10 +16,10 @@ from ..data.imu import ImuRepresentation
 from ..data.segmenting import PhaseRule, SegmentSignal
 from ..data.sessions import SessionConfig
 from ..data.synth import SquatConfig
+from ..fitting.weights import CMAConfig
 from ..live.monitor import MonitorConfig
 from . import counting, recordings
 from .assessment import AssessmentConfig
-from .weights import CMAConfig
 
 #: schema path of each settings section -> its class ("*" is every action)
 SECTIONS = {

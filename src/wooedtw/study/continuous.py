@@ -38,13 +38,13 @@ import pandas as pd
 from ..data.files import atomic_write_csv
 from ..data.readers.physio_imu import PhysioSession, is_annotated, read_sessions
 from ..data.recording import Dataset, load
+from ..fitting.live_metrics import interval_iou, one_to_one
 from ..live.detector import detector_weights
 from ..live.monitor import Monitor, MonitorConfig, SpringMonitor
 from ..live.spread import sibling_ratios, spreads, with_spread
 from ..live.template import Template, make_template
 from . import headline
 from .layout import read_folds
-from .live_metrics import interval_iou, one_to_one
 from .live_sessions import choose_factors
 from .scoring import choose_reference, pairwise_costs
 

@@ -15,6 +15,7 @@ from pathlib import Path
 
 from ..data.recording import load
 from ..data.sessions import SessionConfig, make_session
+from ..fitting.weights import CMAConfig, optimise_weights, variance_weights
 from ..live.assessor import fit_assessor
 from ..live.classify import ActionClassifier
 from ..live.monitor import MonitorConfig
@@ -31,7 +32,6 @@ from .live_sessions import (
     threshold_key,
 )
 from .scoring import choose_reference, recursion_kwargs
-from .weights import CMAConfig, optimise_weights, variance_weights
 
 
 def templates_of_study(results, actions: Sequence[str], fold: int | None = 0,

@@ -6,7 +6,7 @@ synthetic squats, the variance weights and pycma's search state with them. Disab
 every dispatched kernel leaves numpy's baseline (``X86_V2`` in numpy 2.4), which every
 CPU that runs this numpy has, so the same code rounds the same everywhere. The workflow
 sets this for its jobs; BLAS and LAPACK are kept out of the tables instead (pycma's
-algebra runs in `fixed_order`), and numba kernels need nothing (no fast-math: LLVM keeps
+algebra runs in `fitting.fixed_order`), and numba kernels need nothing (no fast-math: LLVM keeps
 the order of every sum and fuses nothing the code does not ask for).
 """
 

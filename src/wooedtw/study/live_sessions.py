@@ -28,12 +28,12 @@ import pandas as pd
 from ..data.files import atomic_write_csv
 from ..data.recording import Dataset, load
 from ..data.sessions import SessionConfig, make_session
+from ..fitting import live_metrics as metrics
 from ..live.assessor import fit_assessor
 from ..live.classify import ActionClassifier
 from ..live.monitor import Monitor, MonitorConfig, SpringMonitor
 from ..live.template import Template, make_template
 from . import headline
-from . import live_metrics as metrics
 from .layout import PAPER_RECURSION, ActionFiles, read_folds
 
 DEFAULT_GRID = (0.4, 0.5, 0.6)

@@ -31,9 +31,9 @@ from ..data.sides import to_one_side
 from ..data.skeleton import SQUAT_SEGMENTS
 from ..dtw.alignment import align, local_cost
 from ..dtw.batch import prefix_length
+from ..fitting import weights as weights_mod
 from . import folds as folds_mod
 from . import headline, scoring, tempo, timing
-from . import weights as weights_mod
 from .layout import Results, read_folds, read_json, read_reference, read_weights
 
 
