@@ -163,7 +163,7 @@ def test_a_templates_own_threshold_overrides_the_configs(squats, squat_template)
 def test_thresholds_are_chosen_one_template_at_a_time():
     """`choose_factors` finds each template's best value of a separable key with
     1 + n (grid - 1) evaluations, and keeps the start on a tie."""
-    from wooedtw.study.live_sessions import choose_factors
+    from wooedtw.fitting.onsets import choose_factors
 
     target, calls = (0.4, 0.6, 0.5), []
 

@@ -151,11 +151,12 @@ def _templates(args) -> int:
 def _templates_from(args) -> int:
     from ..data.files import writable_parent
     from ..data.sessions import load_session
+    from ..fitting.onsets import onset_factors_on_sessions
+    from ..fitting.weights import own_weights_of
     from ..live.classify import ActionClassifier
     from ..live.monitor import MonitorConfig
-    from ..live.own import own_templates
+    from ..live.own import execution_sets, own_templates
     from ..live.templates import save_templates
-    from ..study.deploy import execution_sets, onset_factors_on_sessions, own_weights_of
 
     writable_parent(args.out)
     if args.iterations < 1:

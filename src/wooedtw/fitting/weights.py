@@ -1,4 +1,5 @@
-"""Joint weights: the variance baseline and the CMA-ES optimisation of WOOE-DTW."""
+"""Joint weights: the variance baseline and the CMA-ES optimisation of WOOE-DTW, and per
+action the weights of one's own executions by either rule (`own_weights_of`)."""
 
 from __future__ import annotations
 
@@ -12,6 +13,7 @@ import numpy as np
 from ..data.recording import Recording
 from ..data.rotations import from_wxyz
 from ..dtw.batch import BatchEvaluator
+from ..live.own import chosen
 from ..settings import Settings
 from . import fixed_order
 
@@ -141,3 +143,25 @@ def _search(es, ev, cfg, x0, initial, progress) -> CMAResult:
             say(f"cma: iteration {it}/{cfg.iterations} best so far {best_f:.3f} "
                 f"(uniform {initial:.3f}, sigma {es.sigma:.4f})")
     return CMAResult(weights=best_w, fitness=best_f, initial_fitness=initial, history=history)
+
+
+def own_weights_of(datasets, use, rule: str, iterations: int = 300, progress=None):
+    """Per action the joint weights of rule ``cma`` (CMA-ES on the action's other
+    executions against its first template, plain OE-DTW, the study's settings) or
+    ``variance`` (`variance_weights` of its executions); any other rule is the live
+    layer's (`wooedtw.live.own`)."""
+    if rule == "variance":
+        return {a: variance_weights(list(ds)) for a, ds in datasets.items()}
+    if rule != "cma":
+        return rule
+    out = {}
+    for a, ds in datasets.items():
+        ref = chosen(ds, use)[0]
+        pairs = [(r.rotations, ref.rotations, r.segments, ref.segments) for r in ds
+                 if r.id != ref.id]
+        if not pairs:
+            raise ValueError(f"--weights cma: {a} has one execution only (nothing to "
+                             "optimise on)")
+        res = optimise_weights(pairs, CMAConfig(iterations=iterations), progress=progress)
+        out[a] = res.weights
+    return out

@@ -32,10 +32,11 @@ from __future__ import annotations
 import re
 from collections.abc import Callable, Collection, Mapping, Sequence
 from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
 
-from ..data.recording import Dataset, Recording
+from ..data.recording import Dataset, Recording, load
 from ..data.rotations import rest_pose
 from ..dtw.alignment import align
 from .detector import detector_weights
@@ -197,4 +198,30 @@ def own_templates(datasets: Mapping[str, Dataset], use: str | int | Sequence[str
             else:  # movement: the follower's as the detector's own rule weighs
                 out.append(replace(t, weights=_without_still(detector_weights(
                     rr, np.ones(k), t.still_pose(rest)), still)))
+    return out
+
+
+def execution_sets(paths: Sequence, recordings: Sequence[str] = ()) -> dict:
+    """The executions of each action from folders: a data set folder (one action), or
+    what ``wooedtw ingest --annotations`` wrote (its ``executions/<label>`` folders); with
+    `recordings`, only the executions cut from those (by id, ``<recording>_<k>``)."""
+    out = {}
+    for p in map(Path, paths):
+        folders = ([p] if (p / "dataset.json").is_file() else
+                   sorted(q for q in (p / "executions").glob("*") if q.is_dir()))
+        if not folders:
+            raise ValueError(f"{p}: neither a data set nor an ingest folder with "
+                             "executions/<label>/")
+        for f in folders:
+            ds = load(f)
+            if recordings:
+                ds = ds.subset(r.id for r in ds if r.id.rsplit("_", 1)[0] in recordings)
+                if not len(ds):
+                    continue
+            if ds.action in out:
+                raise ValueError(f"{f}: action {ds.action!r} twice")
+            out[ds.action] = ds
+    if not out:
+        raise ValueError(f"--recordings: no execution of {list(recordings)} in "
+                         f"{', '.join(map(str, paths))}")
     return out

@@ -39,13 +39,13 @@ from ..data.files import atomic_write_csv
 from ..data.readers.physio_imu import PhysioSession, is_annotated, read_sessions
 from ..data.recording import Dataset, load
 from ..fitting.live_metrics import interval_iou, one_to_one
+from ..fitting.onsets import choose_factors
 from ..live.detector import detector_weights
 from ..live.monitor import Monitor, MonitorConfig, SpringMonitor
 from ..live.spread import sibling_ratios, spreads, with_spread
 from ..live.template import Template, make_template
 from . import headline
 from .layout import read_folds
-from .live_sessions import choose_factors
 from .scoring import choose_reference, pairwise_costs
 
 
@@ -297,7 +297,7 @@ def choose_onset_factors(train: Sequence[PhysioSession],
                          start: float = 0.5) -> tuple[dict[str, float], tuple]:
     """One onset factor per execution type, from `grid`, chosen on the `train` sessions
     (other subjects', each with their templates) one type at a time by the detection F1
-    and then the fewest false alarms (`live_sessions.choose_factors`)."""
+    and then the fewest false alarms (`fitting.onsets.choose_factors`)."""
     subjects = sorted({ps.subject for ps in train})
     base = {s: templates_of(s, "") for s in subjects}
     keys = factor_keys(next(iter(base.values())))

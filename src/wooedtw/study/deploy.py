@@ -1,5 +1,5 @@
 """What a finished study hands to an app: templates, the classifier, assessors and the
-onset factors chosen for them, for ``wooedtw templates``.
+onset factors chosen for them (`wooedtw.fitting.onsets`), for ``wooedtw templates``.
 
 A template comes either from one study fold (its reference and CMA-ES weights, trained on
 that fold's training subjects: ``fold=k``) or from every subject (``fold=None``: the
@@ -11,26 +11,18 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import replace
-from pathlib import Path
 
 from ..data.recording import load
 from ..data.sessions import SessionConfig, make_session
-from ..fitting.weights import CMAConfig, optimise_weights, variance_weights
+from ..fitting.onsets import DEFAULT_GRID, choose_factors, spread, threshold_key
+from ..fitting.weights import CMAConfig, optimise_weights
 from ..live.assessor import fit_assessor
 from ..live.classify import ActionClassifier
 from ..live.monitor import MonitorConfig
-from ..live.own import chosen
 from ..live.template import Template, make_template
 from .folds import fold_checked
 from .layout import FOLLOWER_RECURSIONS, PAPER_RECURSION, Results, read_folds
-from .live_sessions import (
-    DEFAULT_GRID,
-    check_mirror,
-    choose_factors,
-    fold_template,
-    spread,
-    threshold_key,
-)
+from .live_sessions import check_mirror, fold_template
 from .scoring import choose_reference, recursion_kwargs
 
 
@@ -143,75 +135,3 @@ def onset_factors_of_study(results, templates: Sequence[Template], classifier=No
                  f"{', '.join(f'{t.action} {f}' for t, f in zip(templates, factors, strict=True))}"
                  f" (F1 {key[0]:.3f}, label agreement {key[1]:.3f})")
     return [replace(t, onset_factor=f) for t, f in zip(templates, factors, strict=True)], key
-
-
-# --------------------------------------------------------------------------- own recordings
-
-
-def execution_sets(paths: Sequence, recordings: Sequence[str] = ()) -> dict:
-    """The executions of each action from folders: a data set folder (one action), or
-    what ``wooedtw ingest --annotations`` wrote (its ``executions/<label>`` folders); with
-    `recordings`, only the executions cut from those (by id, ``<recording>_<k>``)."""
-    out = {}
-    for p in map(Path, paths):
-        folders = ([p] if (p / "dataset.json").is_file() else
-                   sorted(q for q in (p / "executions").glob("*") if q.is_dir()))
-        if not folders:
-            raise ValueError(f"{p}: neither a data set nor an ingest folder with "
-                             "executions/<label>/")
-        for f in folders:
-            ds = load(f)
-            if recordings:
-                ds = ds.subset(r.id for r in ds if r.id.rsplit("_", 1)[0] in recordings)
-                if not len(ds):
-                    continue
-            if ds.action in out:
-                raise ValueError(f"{f}: action {ds.action!r} twice")
-            out[ds.action] = ds
-    if not out:
-        raise ValueError(f"--recordings: no execution of {list(recordings)} in "
-                         f"{', '.join(map(str, paths))}")
-    return out
-
-
-def own_weights_of(datasets, use, rule: str, iterations: int = 300, progress=None):
-    """Per action the joint weights of rule ``cma`` (CMA-ES on the action's other
-    executions against its first template, plain OE-DTW, the study's settings) or
-    ``variance`` (`variance_weights` of its executions); any other rule is the live
-    layer's (`wooedtw.live.own`)."""
-    if rule == "variance":
-        return {a: variance_weights(list(ds)) for a, ds in datasets.items()}
-    if rule != "cma":
-        return rule
-    out = {}
-    for a, ds in datasets.items():
-        ref = chosen(ds, use)[0]
-        pairs = [(r.rotations, ref.rotations, r.segments, ref.segments) for r in ds
-                 if r.id != ref.id]
-        if not pairs:
-            raise ValueError(f"--weights cma: {a} has one execution only (nothing to "
-                             "optimise on)")
-        res = optimise_weights(pairs, CMAConfig(iterations=iterations), progress=progress)
-        out[a] = res.weights
-    return out
-
-
-def onset_factors_on_sessions(templates: Sequence[Template], sessions,
-                              grid: Sequence[float], config: MonitorConfig | None = None,
-                              classifier=None, progress=None) -> list[Template]:
-    """One onset factor per action, from `grid`, chosen on a user's own sessions with
-    truth (`choose_factors` by the pooled F1, then the label agreement)."""
-    actions = list(dict.fromkeys(t.action for t in templates))
-    config = config or MonitorConfig()
-
-    def key(factors):
-        f = dict(zip(actions, factors, strict=True))
-        return threshold_key(templates, [f[t.action] for t in templates], sessions, config,
-                             classifier)
-
-    factors, best = choose_factors(len(actions), grid, config.onset_factor, key)
-    f = dict(zip(actions, factors, strict=True))
-    if progress is not None:
-        progress(f"onset factors on {len(sessions)} sessions: "
-                 f"{', '.join(f'{a} {v}' for a, v in f.items())} (F1 {best[0]:.3f})")
-    return [replace(t, onset_factor=f[t.action]) for t in templates]

@@ -29,6 +29,7 @@ from ..data.files import atomic_write_csv
 from ..data.recording import Dataset, load
 from ..data.sessions import SessionConfig, make_session
 from ..fitting import live_metrics as metrics
+from ..fitting.onsets import DEFAULT_GRID, choose_factors, spread, threshold_key
 from ..live.assessor import fit_assessor
 from ..live.classify import ActionClassifier
 from ..live.monitor import Monitor, MonitorConfig, SpringMonitor
@@ -36,7 +37,6 @@ from ..live.template import Template, make_template
 from . import headline
 from .layout import PAPER_RECURSION, ActionFiles, read_folds
 
-DEFAULT_GRID = (0.4, 0.5, 0.6)
 #: onset factors tried for plain SPRING (one for all templates), on a complete match
 SPRING_GRID = (0.2, 0.3, 0.4, 0.5, 0.6)
 
@@ -222,62 +222,6 @@ def session_study(datasets: Mapping[str, Dataset], folds: Mapping[str, pd.DataFr
         **metrics.correctness(all_matches)}])
     return {"subjects": table, "matches": all_matches, "folds": per_fold,
             "summary": summary}, monitors
-
-
-def spread(items: Sequence, n: int) -> list:
-    """At most `n` of `items`, spread evenly and deterministically over them."""
-    return list(items)[::max(1, len(items) // n)][:n]
-
-
-def threshold_key(templates: Sequence[Template], factors: Sequence[float], sessions,
-                  config: MonitorConfig | None = None, classifier=None,
-                  design: type = Monitor) -> tuple[float, float]:
-    """How well `templates` with these `onset_factor` values do on `sessions`: the pooled
-    detection F1 (rounded to 9 digits, so that equal counts tie) and the mean label
-    agreement, higher better (the key of `choose_factors`)."""
-    tmpl = [replace(t, onset_factor=f) for t, f in zip(templates, factors, strict=True)]
-    tot, agree = np.zeros(3), []
-    for sess in sessions:
-        act, seg, ev, _ = metrics.run(design(tmpl, config, classifier), sess)
-        m, _ = metrics.match(sess, ev)
-        tot += (len(m), len(ev), len(sess.recordings))
-        agree.append(metrics.agreement(sess, act, seg))
-    f1 = 2 * tot[0] / (tot[1] + tot[2]) if tot[1] + tot[2] else 0.0
-    return round(f1, 9), float(np.mean(agree)) if agree else 0.0
-
-
-def choose_factors(n: int, grid: Sequence[float], start: float,
-                   key: Callable[[tuple], tuple], per_template: bool = True,
-                   ) -> tuple[tuple[float, ...], tuple]:
-    """Each of `n` templates' `onset_factor` from `grid`, one template at a time (from all
-    at `start`, the others held): the value with the best `key` of the factors (higher is
-    better); on a tie the current value stays. One pass, 1 + n (len(grid) - 1) keys at
-    most, where the full grid would take len(grid) ** n. Without `per_template`, one value
-    of `grid` for all (on a tie, `start` if it is in the grid, else the first).
-
-    Returns
-    -------
-    factors : tuple of float
-    key : the key of those factors
-    """
-    cache = {}
-
-    def score(factors):
-        if factors not in cache:
-            cache[factors] = key(factors)
-        return cache[factors]
-
-    if not per_template:
-        uniform = max(((float(g),) * n for g in grid),
-                      key=lambda c: (score(c), c[0] == start))
-        return uniform, score(uniform)
-    current = (float(start),) * n
-    for k in range(n):
-        for g in grid:
-            trial = current[:k] + (float(g),) + current[k + 1:]
-            if score(trial) > score(current):
-                current = trial
-    return current, score(current)
 
 
 def frame_time(templates: Sequence[Template], session, repeats: int = 3) -> float:

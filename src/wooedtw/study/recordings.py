@@ -40,9 +40,8 @@ from ..data.repetitions import RepetitionRule, split_segments
 from ..data.segmenting import SegmentSignal
 from ..data.sessions import load_session
 from ..live.monitor import Monitor, MonitorConfig, SpringMonitor
-from ..live.own import WEIGHT_RULES, own_templates
+from ..live.own import WEIGHT_RULES, execution_sets, own_templates
 from .continuous import SessionResult, match, run_session
-from .deploy import execution_sets
 
 
 @dataclass(frozen=True)
