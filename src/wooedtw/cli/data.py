@@ -114,9 +114,9 @@ def _ingest(args) -> int:
                        min_share=args.min_share)
     ds = r.dataset(args.source, spec, opts, own, progress=progress("ingest"), report=say)
     if args.one_side:
-        from ..study.stages import one_side
+        from ..data.sides import to_one_side_said
 
-        ds = one_side(ds, ds.action)
+        ds = to_one_side_said(ds, ds.action)
     save(ds, args.out)
     print(f"wrote {args.out}: {len(ds)} recordings of {len(ds.subjects)} subjects")
     return 0

@@ -14,6 +14,7 @@ from dataclasses import replace
 import numpy as np
 import pandas as pd
 
+from .._messages import say
 from .mirroring import partner, side_of
 from .recording import Dataset, Recording
 from .rotations import rest_pose
@@ -66,3 +67,18 @@ def to_one_side(ds: Dataset) -> tuple[Dataset, pd.DataFrame]:
         recs.append(replace(r, rotations=rot, missing=held, side=row.side,
                             mirrored=bool(row.mirrored)))
     return replace(ds, recordings=tuple(recs), reflection=refl), table
+
+
+def to_one_side_said(ds: Dataset, name: str) -> Dataset:
+    """`to_one_side`, each recording's side said on stderr (a rule's log, the console)."""
+    ds, table = to_one_side(ds)
+    say(ds.mirror().describe())
+    flipped = table[table["mirrored"]]
+    who = flipped["subject"].value_counts().sort_index()
+    say(f"{name}: leading side from {table['pair'].iloc[0]}: {len(table) - len(flipped)} "
+        f"recordings kept as recorded, {len(flipped)} mirrored "
+        f"({', '.join(f'{s} x{n}' for s, n in who.items()) or 'none'})")
+    for row in table.itertuples():
+        say(f"{name}: {row.recording}: {row.side} side leads ({row.left_deg:.0f} / "
+            f"{row.right_deg:.0f} deg){', mirrored' if row.mirrored else ''}")
+    return ds

@@ -27,7 +27,7 @@ from ..data.mirroring import Reflection
 from ..data.readers import physio_imu
 from ..data.recording import Dataset, load, save
 from ..data.segmenting import PhaseRule, SegmentSignal
-from ..data.sides import to_one_side
+from ..data.sides import to_one_side_said
 from ..data.skeleton import SQUAT_SEGMENTS
 from ..dtw.alignment import align, local_cost
 from ..dtw.batch import prefix_length
@@ -86,7 +86,7 @@ def make_dataset(source: Mapping, out) -> Dataset:
         ds = replace(ds, reflection=Reflection.of(
             ds.joint_names, source["mirror_axes"], f"stated in actions.{name}.mirror_axes"))
     if source.get("one_side"):
-        ds = one_side(ds, name)
+        ds = to_one_side_said(ds, name)
     for key, settings in dict(source.get("features") or {}).items():
         if key != "turning":
             raise ValueError(f"features: unknown feature {key!r} (known: turning)")
@@ -143,21 +143,6 @@ def reading_options(r, source: Mapping, where: str):
                                          where)
     own = r.own_options({k: v for k, v in given.items() if k in mine}, where)
     return opts, own
-
-
-def one_side(ds: Dataset, name: str) -> Dataset:
-    """`wooedtw.data.sides.to_one_side`, each recording's side said in the log."""
-    ds, table = to_one_side(ds)
-    say(ds.mirror().describe())
-    flipped = table[table["mirrored"]]
-    who = flipped["subject"].value_counts().sort_index()
-    say(f"{name}: leading side from {table['pair'].iloc[0]}: {len(table) - len(flipped)} "
-        f"recordings kept as recorded, {len(flipped)} mirrored "
-        f"({', '.join(f'{s} x{n}' for s, n in who.items()) or 'none'})")
-    for row in table.itertuples():
-        say(f"{name}: {row.recording}: {row.side} side leads ({row.left_deg:.0f} / "
-            f"{row.right_deg:.0f} deg){', mirrored' if row.mirrored else ''}")
-    return ds
 
 
 def make_physio(source: Mapping, dataset_out, templates_out, sessions_out) -> Dataset:
