@@ -22,6 +22,10 @@ LAYERS = (
     ("assess", "study"),
     ("bench", "cli", "__main__", "__init__"),
 )
+#: what an app runs, from recordings to a monitor, and the commands of it (``sessions``,
+#: ``templates-from``, ``monitor``, ``ingest``): none of it may reach a study module,
+#: directly or through what it imports (`reached`)
+LIVE_ROUTE = ("cli.templates", "cli.live", "cli.data", "live", "fitting")
 #: modules that may import inside functions: the command line loads each command's code
 #: only when it runs (``wooedtw --help`` stays fast)
 LAZY_OK = {"cli", "bench", "__init__"}
@@ -154,6 +158,22 @@ def lazy(edges) -> list[tuple[str, str]]:
                    if inside and a.split(".")[0] not in LAZY_OK and b not in PLOTTING})
 
 
+def reached(edges, starts) -> set[str]:
+    """Every module that the modules `starts` (or a module under one of them) import,
+    directly or through others, at module level or inside functions."""
+    graph: dict[str, set[str]] = {}
+    for a, b, _ in edges:
+        graph.setdefault(a, set()).add(b)
+    todo = [m for m in graph if any(m == s or m.startswith(f"{s}.") for s in starts)]
+    seen = set(todo)
+    while todo:
+        for b in graph.get(todo.pop(), ()):
+            if b not in seen:
+                seen.add(b)
+                todo.append(b)
+    return seen
+
+
 def report(root: Path) -> str:
     edges = imports(root)
     mods = modules(root)
@@ -166,6 +186,8 @@ def report(root: Path) -> str:
     lines.append(f"cycles counting imports inside functions: {cycles(edges) or 'none'}")
     lines.append(f"upward arrows: {upward(edges) or 'none'}")
     lines.append(f"imports inside functions: {lazy(edges) or 'none'}")
+    study = sorted(m for m in reached(edges, LIVE_ROUTE) if m.split(".")[0] == "study")
+    lines.append(f"study modules the live route reaches: {study or 'none'}")
     sizes = sorted(((len(p.read_text().splitlines()), m) for m, p in mods.items()), reverse=True)
     lines.append("largest: " + ", ".join(f"{m} {n}" for n, m in sizes[:6]))
     return "\n".join(lines)

@@ -22,11 +22,18 @@ def test_no_package_import_inside_a_function():
     assert layers.lazy(EDGES) == []
 
 
-@pytest.mark.parametrize("layer", ["dtw", "data", "live"])
+@pytest.mark.parametrize("layer", ["dtw", "data", "live", "fitting"])
 def test_app_layers_import_no_study(layer):
     bad = {(a, b) for a, b, _ in EDGES if a.split(".")[0] == layer
            and b.split(".")[0] in ("study", "assess", "cli", "bench")}
     assert bad == set()
+
+
+def test_the_live_route_reaches_no_study_module():
+    """``templates-from``, ``monitor``, ``ingest`` and what they call (`layers.LIVE_ROUTE`)
+    run without the study package, not even through a module they import."""
+    reached = layers.reached(EDGES, layers.LIVE_ROUTE)
+    assert sorted(m for m in reached if m.split(".")[0] == "study") == []
 
 
 def test_the_checker_sees_a_cycle_and_an_upward_arrow(tmp_path):
@@ -43,3 +50,4 @@ def test_the_checker_sees_a_cycle_and_an_upward_arrow(tmp_path):
     assert layers.cycles(edges) == [["dtw.a", "study.b"]]
     assert layers.upward(edges) == [("dtw.a", "study.b")]
     assert layers.lazy(edges) == [("study.b", "dtw.a")]
+    assert layers.reached(edges, ["dtw"]) == {"study.b", "dtw.a"}

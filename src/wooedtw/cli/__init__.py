@@ -10,19 +10,20 @@ from __future__ import annotations
 import argparse
 import sys
 
-from . import bench, data, info, live, study, templates
+from . import bench, data, info, live, results, study, templates
 from ._common import FORMATS, TRACEBACK, run
 from .bench import _bench
 from .data import _ingest, _repetitions, _synth
 from .info import _info
-from .live import _animate, _live, _monitor
+from .live import _monitor
+from .results import _animate, _live, _templates
 from .study import _aggregate, _compare, _folds, _latency, _reference, _regress, _score, _weights
-from .templates import _sessions, _templates, _templates_from
+from .templates import _sessions, _templates_from
 
 __all__ = ["FORMATS", "TRACEBACK", "main"]
 
 #: the groups of commands, in the order `wooedtw --help` lists them
-GROUPS = (bench, data, study, templates, live, info)
+GROUPS = (bench, data, study, results, templates, live, info)
 
 
 def _parser() -> argparse.ArgumentParser:

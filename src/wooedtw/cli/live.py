@@ -1,17 +1,15 @@
-"""Commands that run the live monitor: ``monitor`` (a stream or a recording), ``live``
-(the live-sessions study) and ``animate`` (a recording beside its reference)."""
+"""The command that runs the live monitor: ``monitor`` (a stream or a recording)."""
 
 from __future__ import annotations
 
 import sys
 from pathlib import Path
 
-from .._messages import say
-from ._common import FORMATS, _kv, _reading, _reading_args, _turning
+from ._common import FORMATS, _kv, _reading, _reading_args
 
 
 def add_parsers(sub) -> None:
-    """monitor, live, animate."""
+    """monitor."""
     mo = sub.add_parser("monitor", help="follow a live stream: JSON lines per frame and event")
     mo.add_argument("templates", type=Path, help="templates JSON from 'wooedtw templates'")
     mo.add_argument("input", nargs="?", type=Path,
@@ -36,32 +34,6 @@ def add_parsers(sub) -> None:
                          "wooedtw.live.counter; --set takes its settings) instead of "
                          "finding them between rests")
     _reading_args(mo)
-
-    lv = sub.add_parser("live", help="the live-sessions study on a finished study's results")
-    lv.add_argument("results", type=Path)
-    lv.add_argument("actions", nargs="+")
-    lv.add_argument("--out", type=Path, required=True, help="folder for the tables")
-    lv.add_argument("--mirror", nargs="*", default=[])
-    lv.add_argument("--turning", nargs=2, type=float, metavar=("LAG_S", "GAIN"),
-                    help="followers on pose and turning (weights-cma-turning-plain.json)")
-    lv.add_argument("--recursion", choices=["plain", "plw"], default="plain",
-                    help="the follower's recursion, with the CMA-ES weights optimised for "
-                         "it (default plain: weights-cma-plain.json)")
-
-    an = sub.add_parser("animate", help="GIF: a recording beside its reference under OE-DTW "
-                                        "and WOOE-DTW, deviating joints in red")
-    an.add_argument("results", type=Path, help="the study's results folder (results/)")
-    an.add_argument("action", help="action (folder under results/)")
-    an.add_argument("recording", help="recording id (correct or incorrect)")
-    an.add_argument("out", type=Path, help="GIF to write")
-    an.add_argument("--uiprmd", type=Path, default=None,
-                    help="UI-PRMD folder (marker positions for the stick figures)")
-    an.add_argument("--deviation", type=float, default=20.0,
-                    help="degrees from the matched reference frame that turn a joint red")
-    an.add_argument("--fps", type=float, default=20.0, help="frames per second of the GIF")
-    an.add_argument("--view", default="auto", help="side, front, both, or auto: from the "
-                    "plane the repetition moves in")
-    an.add_argument("--caption", default="", help="a line under the panels (a verdict)")
 
 
 def _monitor(args) -> int:
@@ -111,30 +83,4 @@ def _monitor_recording(args, mon) -> int:
             raise ValueError(f"{take.source}: its channels {list(take.joint_names)[:3]}... "
                              f"are not the templates' {list(mon.joint_names)[:3]}...")
         replay(mon, take.frames, take.id if len(takes) > 1 else "")
-    return 0
-
-
-def _live(args) -> int:
-    from ..study.layout import Results
-    from ..study.live_sessions import run_files
-
-    layout = Results(args.results)
-    turning = _turning(args)
-    variants = {args.recursion} | ({"turning-plain"} if turning else set())
-    files = {a: layout.action_files(a, variants=sorted(variants)) for a in args.actions}
-    tables = run_files(files, args.out, args.mirror, progress=say,
-                       turning=turning, recursion=args.recursion)
-    print(tables["summary"].T.to_string(header=False))
-    return 0
-
-
-def _animate(args) -> int:
-    from ..data.files import writable_parent
-    from ..study.animate import animate_recording
-
-    writable_parent(args.out)
-    out = animate_recording(args.results, args.action, args.recording, args.out, args.uiprmd,
-                            args.caption, deviation_deg=args.deviation, fps=args.fps,
-                            view=args.view)
-    print(f"wrote {out}")
     return 0

@@ -1,17 +1,16 @@
 """Commands that make what the live monitor is given: ``sessions`` with truth to try
-it on, and templates of a finished study (``templates``) or of one's own
-executions (``templates-from``)."""
+it on, and templates of one's own executions (``templates-from``)."""
 
 from __future__ import annotations
 
 from pathlib import Path
 
 from .._messages import say
-from ._common import _kv, _turning
+from ._common import _kv
 
 
 def add_parsers(sub) -> None:
-    """sessions, templates, templates-from."""
+    """sessions, templates-from."""
     ss = sub.add_parser("sessions", help="a continuous session of one subject, with truth")
     ss.add_argument("datasets", type=Path, nargs="+", help="data set folders, one per action")
     ss.add_argument("out", type=Path, help="folder to write (frames.csv, truth.csv, "
@@ -19,40 +18,6 @@ def add_parsers(sub) -> None:
     ss.add_argument("--subject", required=True)
     ss.add_argument("--set", dest="settings", type=_kv, action="append", default=[],
                     metavar="KEY=VALUE", help="a SessionConfig setting (JSON value)")
-
-    tp = sub.add_parser("templates", help="templates of a finished study, for live use")
-    tp.add_argument("results", type=Path, help="the study's results folder (results/)")
-    tp.add_argument("actions", nargs="+", help="actions (folders under results/)")
-    tp.add_argument("out", type=Path, help="templates JSON to write")
-    made = tp.add_mutually_exclusive_group()
-    made.add_argument("--fold", type=int, default=0,
-                      help="fold whose reference and CMA-ES weights to take (default 0)")
-    made.add_argument("--all-subjects", action="store_true",
-                      help="a reference and weights from every subject instead (runs CMA-ES)")
-    tp.add_argument("--recursion", choices=["plain", "plw"], default=None,
-                    help="the follower's recursion; its CMA-ES weights are the ones "
-                         "optimised for it (plain: the study's weights-cma-plain.json; "
-                         "default plain where the study has them, else plw, the paper's)")
-    tp.add_argument("--mirror", nargs="*", default=[],
-                    help="actions whose mirrored execution counts too (other leg or arm)")
-    tp.add_argument("--iterations", type=int, default=300,
-                    help="CMA-ES iterations (--all-subjects)")
-    tp.add_argument("--turning", nargs=2, type=float, metavar=("LAG_S", "GAIN"),
-                    help="the follower also compares each joint's turning (the study's "
-                         "weights-cma-turning-plain.json; e.g. 0.1 4)")
-    tp.add_argument("--assess", action="store_true",
-                    help="also fit an assessor per action (correct / incorrect with "
-                         "feedback) on the same subjects; needs results/<action>/incorrect")
-    tp.add_argument("--choose-onset", action="store_true",
-                    help="choose each template's onset_factor from --onset-grid on "
-                         "continuous sessions of the same subjects, as the live study does "
-                         "(about a minute); otherwise the monitor's default applies")
-    tp.add_argument("--onset-grid", type=float, nargs="+", default=[0.4, 0.5, 0.6],
-                    help="onset factors tried by --choose-onset (default 0.4 0.5 0.6)")
-    tp.add_argument("--set", dest="settings", type=_kv, action="append", default=[],
-                    metavar="KEY=VALUE",
-                    help="a MonitorConfig setting of the monitor the onset factors are "
-                         "chosen for (e.g. detector=weighted)")
 
     tf = sub.add_parser("templates-from", help="templates from one's own annotated "
                         "executions (no study needed), for live use")
@@ -109,42 +74,6 @@ def _sessions(args) -> int:
     atomic_write_csv(args.out / "repetitions.csv", sess.intervals())
     print(f"wrote {args.out}: {sess.n_frames} frames at {sess.frame_rate:g} Hz, "
           f"{len(sess.recordings)} repetitions of {', '.join(sess.actions)}")
-    return 0
-
-
-def _templates(args) -> int:
-    from ..data.files import writable_parent
-    from ..live.monitor import MonitorConfig
-    from ..live.templates import save_templates
-    from ..study.deploy import assessors_of_study, onset_factors_of_study, templates_of_study
-
-    writable_parent(args.out)  # before the work (minutes with --all-subjects)
-    fold = None if args.all_subjects else args.fold
-    if args.recursion is None:  # plain where the study optimised weights for it
-        from ..study.layout import Results
-
-        layout = Results(args.results)
-        plain = fold is None or all(
-            Path(layout.action_files(a, [fold], variants=("plain",)).weights["plain"][fold]
-                 ).is_file() for a in args.actions)
-        args.recursion = "plain" if plain else "plw"
-        if not plain:
-            say(f"templates: no plain-recursion weights of fold {fold} (a study without "
-                "sessions): the follower uses the paper's (plw, weights-cma.json)")
-    config = MonitorConfig.from_dict(dict(args.settings), "--set")
-    templates, clf = templates_of_study(args.results, args.actions, fold, args.mirror,
-                                        args.iterations, _turning(args), args.recursion)
-    if args.choose_onset:
-        templates, _ = onset_factors_of_study(
-            args.results, templates, clf, fold, tuple(args.onset_grid), config=config,
-            progress=say)
-    assessors = assessors_of_study(args.results, templates, fold, say) if args.assess else []
-    save_templates(templates, args.out, clf, assessors, config,
-                   tuple(args.onset_grid) if args.choose_onset else None,
-                   {"results": str(args.results), "fold": fold, "recursion": args.recursion})
-    print(f"wrote {args.out}: {', '.join(t.action for t in templates)} "
-          f"({'all subjects' if fold is None else f'fold {fold}'}"
-          f"{', with assessors' if assessors else ''})")
     return 0
 
 

@@ -1,5 +1,5 @@
-"""The benchmark study: folds, the methods and their scores (`scoring`), joint weights
-(`weights`: variance, CMA-ES), latency, figures, the quality regression (`regress`), the
+"""The benchmark study: folds, the methods and their scores (`scoring`), joint weights of
+each fold (fit by `wooedtw.fitting.weights`: variance, CMA-ES), latency, figures, the quality regression (`regress`), the
 band on other tempos (`tempo`), and the stages as functions of files (`stages`) that the
 workflow's rules and the CLI call; the stages are importable from here too
 (``from wooedtw import study; study.score(...)``)."""
