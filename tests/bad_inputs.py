@@ -53,21 +53,21 @@ def build_work(work: Path) -> Path:
     from wooedtw.data.recording import save
     from wooedtw.live.template import make_template
     from wooedtw.live.templates import save_templates
-    from wooedtw.study import stages
+    from wooedtw.study import training
 
     work.mkdir(parents=True, exist_ok=True)
     res = work / "results" / "squat"
     ds = synth.generate(synth.SquatConfig(n_subjects=4, n_recordings=8, seed=3))
     ds = ds.renamed("squat")
     save(ds, res / "dataset")
-    stages.make_folds(res / "dataset", res / "folds.csv", 2, 1)
+    training.make_folds(res / "dataset", res / "folds.csv", 2, 1)
     for k in (0, 1):
         fold = res / f"fold-{k}"
-        stages.choose_reference(res / "dataset", res / "folds.csv", k, fold / "reference.json")
-        stages.variance_weights(res / "dataset", res / "folds.csv", k,
-                                fold / "weights-variance.json")
+        training.choose_reference(res / "dataset", res / "folds.csv", k, fold / "reference.json")
+        training.variance_weights(res / "dataset", res / "folds.csv", k,
+                                  fold / "weights-variance.json")
         for name, recursion in (("weights-cma.json", "plw"), ("weights-cma-plain.json", "plain")):
-            stages.write_json(fold / name, {
+            training.write_json(fold / name, {
                 "fold": k, "method": "cma", "joint_names": list(ds.joint_names),
                 "weights": [1.0] * len(ds.joint_names), "recursion": recursion})
     train = [r.id for r in ds if r.subject != ds.subjects[0]]

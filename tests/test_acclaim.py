@@ -214,7 +214,7 @@ def test_the_cli_ingests_an_acclaim_folder(folder, tmp_path):
 
 
 def test_an_acclaim_action_by_configuration(folder, tmp_path):
-    from wooedtw.study.stages import make_dataset
+    from wooedtw.study.sources import make_dataset
 
     ds = make_dataset({"name": "raise", "source": "asf-amc", "path": str(folder),
                        "segments": list("abcde"), "one_side": True,

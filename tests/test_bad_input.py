@@ -297,7 +297,7 @@ def test_a_rules_internal_error_is_one_line_with_the_traceback_in_its_log(tmp_pa
     """A bug inside a rule's stage: one line on the console naming the rule, the error
     and where it broke; the whole traceback in the rule's log; exit code 1 (bad input:
     the one line, exit 2)."""
-    from wooedtw.study.stages import log_to
+    from wooedtw.study.rule_log import log_to
 
     log = tmp_path / "logs" / "x.log"
     with pytest.raises(SystemExit) as ended:

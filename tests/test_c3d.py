@@ -170,7 +170,7 @@ def test_a_cut_or_mutated_file_is_refused_with_its_name_or_read(tmp_path_factory
 
 def test_a_c3d_action_by_configuration(folder, tmp_path):
     from wooedtw.study.config import check_config
-    from wooedtw.study.stages import make_dataset
+    from wooedtw.study.sources import make_dataset
 
     action = {"name": "raise", "source": "c3d", "path": str(folder), "one_side": True,
               "segments": ["standing", "raising", "raised", "lowering", "standing again"],

@@ -306,7 +306,7 @@ def test_real_deep_squat_study_matches_its_baseline(tmp_path):
     3 fractions) against its committed baseline: a change that degrades real-data
     alignment fails here. Renew on purpose with ``wooedtw regress --accept``."""
     from wooedtw.study.regress import check
-    from wooedtw.study.stages import run_in_memory
+    from wooedtw.study.runs import run_in_memory
 
     baseline = Path(__file__).parent / "baselines" / "uiprmd-m01-reduced.csv"
     ds = ingest.read_uiprmd(UIPRMD)

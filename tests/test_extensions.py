@@ -52,7 +52,7 @@ def test_choose_references_k1_is_the_fold_medoid(tmp_path):
     # the reference stage writes both from one cost matrix
     from wooedtw.data.recording import save
     from wooedtw.study.folds import make_folds
-    from wooedtw.study.stages import choose_reference as stage
+    from wooedtw.study.training import choose_reference as stage
 
     save(ds, tmp_path / "ds")
     make_folds(ds, 2, 1).to_csv(tmp_path / "folds.csv", index=False)

@@ -303,7 +303,7 @@ def test_a_workflow_source_of_whole_recordings_gives_one_labels_executions(tmp_p
     references and CMA-ES; another format's key left at its default is no error, set it
     is."""
     from wooedtw.data.recording import load
-    from wooedtw.study.stages import make_dataset
+    from wooedtw.study.sources import make_dataset
 
     write_recordings(tmp_path)
     source = {"name": "curl", "source": "imu-table", "path": str(tmp_path / "recordings"),

@@ -235,7 +235,7 @@ def test_assessment_study_run(live_run, tmp_path):
 def test_compare_runs_pairs_recordings(tiny_run, tmp_path):
     import shutil
 
-    from wooedtw.study.stages import compare_runs
+    from wooedtw.study.runs import compare_runs
 
     a = tiny_run / "results"
     b = tmp_path / "results"

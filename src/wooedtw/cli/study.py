@@ -79,7 +79,7 @@ def add_parsers(sub) -> None:
 
 def _folds(args) -> int:
     from ..data.files import writable_parent
-    from ..study.stages import make_folds
+    from ..study.training import make_folds
 
     writable_parent(args.out)
 
@@ -91,7 +91,7 @@ def _folds(args) -> int:
 
 def _reference(args) -> int:
     from ..data.files import writable_parent
-    from ..study.stages import choose_reference
+    from ..study.training import choose_reference
 
     writable_parent(args.out)
 
@@ -119,7 +119,7 @@ def _weights(args) -> int:
 
 def _score(args) -> int:
     from ..data.files import writable_parent
-    from ..study.stages import score
+    from ..study.measures import score
 
     writable_parent(args.out)
 
@@ -131,7 +131,7 @@ def _score(args) -> int:
 
 def _aggregate(args) -> int:
     from ..data.files import writable_parent
-    from ..study.stages import aggregate
+    from ..study.measures import aggregate
 
     writable_parent(args.out)
 
@@ -142,7 +142,7 @@ def _aggregate(args) -> int:
 
 def _latency(args) -> int:
     from ..data.files import writable_parent
-    from ..study.stages import latency
+    from ..study.measures import latency
 
     writable_parent(args.out)
 
@@ -153,7 +153,7 @@ def _latency(args) -> int:
 
 
 def _compare(args) -> int:
-    from ..study.stages import compare_runs
+    from ..study.runs import compare_runs
 
     comparison, references = compare_runs(args.run_a, args.run_b, args.actions, args.labels,
                                           args.out)

@@ -11,8 +11,11 @@ import numpy as np
 import pandas as pd
 from scipy.spatial.transform import Slerp
 
-from ..data.recording import Dataset, Recording
+from .._messages import say
+from ..data.files import atomic_write_csv
+from ..data.recording import Dataset, Recording, load
 from ..data.rotations import from_wxyz, to_wxyz
+from .layout import read_folds, read_reference, read_weights
 from .scoring import FRACTIONS, score_fold, test_ids
 
 #: tempo factors of the band study: 2 = twice as fast (half the frames)
@@ -60,3 +63,26 @@ def tempo_scores(ds: Dataset, folds: pd.DataFrame, fold: int, reference: str,
                            band=band)
         out.append(table.assign(tempo=float(f)))
     return pd.concat(out, ignore_index=True)
+
+
+def band_tempo(dataset, folds, references: Sequence, cma: Sequence, cma_plain: Sequence,
+               out, png, figure_csv, band: Mapping | None = None,
+               factors: Sequence[float] | None = None,
+               fractions: Sequence[float] | None = None) -> pd.DataFrame:
+    """The online band on inputs at other tempos (`tempo_scores`), every fold: the
+    scores into `out`, the figure (quality by tempo, with and without band) into `png`
+    with its numbers in `figure_csv`."""
+    from . import plots as fig  # matplotlib: loaded when a figure is drawn
+
+    ds = load(dataset)
+    table = read_folds(folds, ds)
+    parts = []
+    for k, (ref, w, wp) in enumerate(zip(references, cma, cma_plain, strict=True)):
+        say(f"band tempo: fold {k + 1}/{len(cma)}")
+        weights = {"cma": read_weights(w, ds).values, "cma-plain": read_weights(wp, ds).values}
+        parts.append(tempo_scores(ds, table, k, read_reference(ref, ds),
+                                  weights, band, factors or FACTORS, fractions=fractions))
+    scores = pd.concat(parts, ignore_index=True)
+    atomic_write_csv(out, scores)
+    fig.band_tempo(scores, png, figure_csv)
+    return scores
