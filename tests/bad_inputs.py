@@ -52,7 +52,7 @@ def build_work(work: Path) -> Path:
     from wooedtw.data import synth
     from wooedtw.data.recording import save
     from wooedtw.live.template import make_template
-    from wooedtw.live.templates import save_templates
+    from wooedtw.live.templates_file import save_templates
     from wooedtw.study import training
 
     work.mkdir(parents=True, exist_ok=True)

@@ -1,10 +1,10 @@
 """Why the own-templates protocol misses what it misses, on a finished physio-imu run.
 
 ``python tests/continuous_misses.py RUN_FOLDER [correct low-amplitude too-fast]`` reruns
-the own-templates protocol of `wooedtw.study.continuous` over every test session of the
+the own-templates protocol of `wooedtw.study.physio_sessions` over every test session of the
 run (``snakemake --configfile config/physio-imu.yaml`` in RUN_FOLDER) with one set of
 onset factors for every subject (default 0.2 0.5 0.5, the most common leave-one-subject-
-out choice), and prints its figures, every miss by reason (`continuous.miss_reasons`),
+out choice), and prints its figures, every miss by reason (`physio_sessions.miss_reasons`),
 the confusion of execution types, and how many undetected executions lie inside a
 repetition the monitor followed but abandoned without an event (and where its estimate
 was then): the cause docs/continuous.md describes. About 20 s.
@@ -21,7 +21,7 @@ from wooedtw.data.readers.physio_imu import read_sessions
 from wooedtw.data.recording import load
 from wooedtw.live import follower
 from wooedtw.live.monitor import Monitor, MonitorConfig
-from wooedtw.study import continuous
+from wooedtw.study import physio_sessions
 from wooedtw.study.layout import Results
 
 KINDS = ("correct", "low amplitude", "too fast")
@@ -48,11 +48,11 @@ def run(root: Path, factors: dict[str, float]):
     try:
         results = []
         for s in sorted({ps.subject for ps in sessions}):
-            mon = Monitor(continuous.with_factors(continuous.own_templates(templates, s),
+            mon = Monitor(physio_sessions.with_factors(physio_sessions.own_templates(templates, s),
                                                   factors), MonitorConfig())
             for ps in (p for p in sessions if p.subject == s):
                 where["at"] = (s, ps.session.actions[0])
-                results.append(continuous.run_session(mon, ps))
+                results.append(physio_sessions.run_session(mon, ps))
     finally:
         follower.Follower.step = step
     return results, pd.DataFrame(abandoned, columns=["subject", "exercise", "first", "last",
@@ -63,14 +63,14 @@ def main(argv: list[str]) -> int:
     root = Path(argv[0])
     factors = dict(zip(KINDS, map(float, argv[1:4] or (0.2, 0.5, 0.5)), strict=True))
     results, abandoned = run(root, factors)
-    fig = continuous.figures(results)
+    fig = physio_sessions.figures(results)
     print(f"onset factors {factors}")
     for k in ("detections", "matched", "missed_pct", "false_alarms_pct_idle_intervals",
               "false_alarms", "exercise_accuracy_pct", "exercise_type_accuracy_pct", "f1"):
         print(f"  {k}: {fig[k]:.3f}" if isinstance(fig[k], float) else f"  {k}: {fig[k]}")
-    reasons = continuous.miss_reasons(results)
+    reasons = physio_sessions.miss_reasons(results)
     print(pd.crosstab(reasons.execution, reasons.reason, margins=True))
-    matched = pd.concat([continuous.match(r)[0] for r in results])
+    matched = pd.concat([physio_sessions.match(r)[0] for r in results])
     print(pd.crosstab(matched.execution, matched.detected_execution, margins=True))
     inside = 0
     missed = reasons[reasons.reason == "not detected"]

@@ -15,7 +15,7 @@ import pandas as pd
 from wooedtw.data.imu import ImuRepresentation
 from wooedtw.data.readers.physio_imu import EXERCISES, action_name, read_exercise
 from wooedtw.live.monitor import Monitor, MonitorConfig
-from wooedtw.study.continuous import own_templates, with_factors
+from wooedtw.study.physio_sessions import own_templates, with_factors
 
 #: two subjects, every exercise (s1 and s3: the most and fewest false alarms at the
 #: published operating point), at the onset factors most subjects got there

@@ -227,7 +227,7 @@ def test_the_monitor_judges_each_repetition_it_reports(tmp_path, squats):
     from wooedtw.live.assessor import fit_assessor
     from wooedtw.live.monitor import MonitorConfig
     from wooedtw.live.stream import run_stream
-    from wooedtw.live.templates import load_assessors, load_templates, save_templates
+    from wooedtw.live.templates_file import load_assessors, load_templates, save_templates
 
     ok, bad = squats
     both = replace(ok, recordings=tuple(replace(r, correct=True) for r in ok)

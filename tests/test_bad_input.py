@@ -86,7 +86,7 @@ def test_an_internal_error_is_one_line_saying_it_is_a_bug(monkeypatch, capsys, t
 
 @pytest.fixture(scope="module")
 def monitor(work):
-    from wooedtw.live.templates import TemplateSet
+    from wooedtw.live.templates_file import TemplateSet
 
     return TemplateSet.load(work / "t.json")
 
@@ -159,7 +159,7 @@ FIELDS = ["frame_rate", "cost_scale", "segments", "weights", "reference", "rest"
 @given(field=st.sampled_from(FIELDS), value=_json_values())
 def test_a_mutated_templates_file_is_refused_with_its_name_or_runs(work, field, value,
                                                                    tmp_path_factory):
-    from wooedtw.live.templates import TemplateSet
+    from wooedtw.live.templates_file import TemplateSet
 
     doc = json.loads((work / "t.json").read_text())
     doc["templates"][0][field] = value

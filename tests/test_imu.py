@@ -10,14 +10,14 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import wooedtw
-from wooedtw.data.annotated import executions, session_of
 from wooedtw.data.annotations import Annotations, read_annotations
 from wooedtw.data.channels import Channel, lift, unlift, vector_cost
+from wooedtw.data.cutting import executions, session_of
 from wooedtw.data.imu import ImuRecording, ImuRepresentation, OrientationFilter
 from wooedtw.data.readers.imu_table import read_imu_table
 from wooedtw.data.readers.physio_imu import PhysioSession, read_physio_unit
 from wooedtw.live import Monitor, MonitorConfig, Template
-from wooedtw.study import continuous
+from wooedtw.study import physio_sessions
 
 PHYSIO = Path(__file__).resolve().parents[2] / "shared" / "data" / "physio-imu"
 
@@ -193,7 +193,7 @@ def test_monitor_without_rest_splits_back_to_back_repetitions():
     got = [(e.first, e.last) for e in mon.events]
     assert len(got) == 4, got
     for (a, b), (ta, tb) in zip(got, zip(notes.first, notes.last, strict=True), strict=True):
-        assert continuous.interval_iou(a, b, ta, tb) >= 0.7
+        assert physio_sessions.interval_iou(a, b, ta, tb) >= 0.7
 
 
 def test_the_repetition_in_progress_is_reported_when_the_stream_ends():
@@ -227,17 +227,17 @@ def test_the_anchors_figures_count_as_defined():
             self.action, self.execution = act, ex
 
     events = [E(12, 70), E(150, 190), E(81, 135, ex="too fast")]
-    res = continuous.SessionResult("s1", "raise", truth, events, [(0, 9), (140, 200)], 25.0,
+    res = physio_sessions.SessionResult("s1", "raise", truth, events, [(0, 9), (140, 200)], 25.0,
                                    10.0)
-    fig = continuous.figures([res])
+    fig = physio_sessions.figures([res])
     assert fig["matched"] == 2 and fig["missed_pct"] == 0
     assert fig["false_alarms"] == 1 and fig["false_alarms_pct_idle_intervals"] == 50.0
     # (0, 9) is 0.4 s at 25 fps: left out of the >= 1 s figures; (140, 200) is hit
     assert fig["false_alarms_pct_idle_1s"] == fig["false_alarms_pct_idle_1s_any"] == 100.0
-    graze = continuous.SessionResult("s1", "raise", truth, [*events[:1], E(100, 150),
+    graze = physio_sessions.SessionResult("s1", "raise", truth, [*events[:1], E(100, 150),
                                                              events[2]],
                                      [(0, 9), (140, 200)], 25.0, 10.0)
-    fig = continuous.figures([graze])  # (100, 150): 11 of its 51 frames in (140, 200)
+    fig = physio_sessions.figures([graze])  # (100, 150): 11 of its 51 frames in (140, 200)
     assert fig["false_alarms_pct_idle_1s"] == 0.0
     assert fig["false_alarms_pct_idle_1s_any"] == 100.0
     assert fig["exercise_type_accuracy_pct"] == 50.0 and fig["f1"] == pytest.approx(0.8)
@@ -340,8 +340,8 @@ def test_physio_imu_exercise_reads_executions_templates_and_sessions():
     assert s.intervals()["first"].tolist() == sorted(ann.start.tolist())
     assert len(ds.channels) == 10 and not ds.rest_relative
     # the own-template monitor finds most of the session's executions, live
-    mon = Monitor(continuous.own_templates({"e1": tm}, "s1"), MonitorConfig())
-    fig = continuous.figures([continuous.run_session(mon, sessions[0])])
+    mon = Monitor(physio_sessions.own_templates({"e1": tm}, "s1"), MonitorConfig())
+    fig = physio_sessions.figures([physio_sessions.run_session(mon, sessions[0])])
     assert fig["matched"] >= 25 and fig["exercise_accuracy_pct"] == 100.0
 
 
@@ -363,7 +363,7 @@ def test_physio_imu_template_session_gives_the_other_executions_of_each_type():
         assert len(found) == 6
         assert sorted(r.execution for r in found) == sorted(
             [r.execution for r in mine if is_annotated(r)] * 2)
-    assert continuous.has_found({"e2": tm}) and not continuous.has_found({"e2": plain})
+    assert physio_sessions.has_found({"e2": tm}) and not physio_sessions.has_found({"e2": plain})
 
 
 def test_leave_one_subject_out_runs_each_training_subject_once_per_factors(monkeypatch):
@@ -377,23 +377,23 @@ def test_leave_one_subject_out_runs_each_training_subject_once_per_factors(monke
         sessions.append(physio_session(frames, notes, template, s, "raise"))
         templates[s] = [template]
     runs = []
-    run_session = continuous.run_session
+    run_session = physio_sessions.run_session
 
     def counted(monitor, ps):
         runs.append(ps.subject)
         return run_session(monitor, ps)
 
-    monkeypatch.setattr(continuous, "run_session", counted)
+    monkeypatch.setattr(physio_sessions, "run_session", counted)
 
     def own(subject, exercise):
         return templates[subject]
 
     grid = (0.3, 0.5)
-    plain = continuous.loso(sessions, own, grid, train_templates_of=lambda held, s: own(s, ""))
+    plain = physio_sessions.loso(sessions, own, grid, train_templates_of=lambda held, s: own(s, ""))
     n_plain = len(runs)
     runs.clear()
     memo = {}
-    fig, res, chosen = continuous.loso(sessions, own, grid, memo=memo)
+    fig, res, chosen = physio_sessions.loso(sessions, own, grid, memo=memo)
     assert fig == {**plain[0], "us_per_frame_median": fig["us_per_frame_median"]}
     assert chosen == plain[2]
     assert [(e.first, e.last) for r in res for e in r.events] == [
@@ -402,7 +402,7 @@ def test_leave_one_subject_out_runs_each_training_subject_once_per_factors(monke
     # plus each held-out subject's own run
     assert n_plain == 3 * 2 * 2 + 3 and len(runs) == 3 * 2 + 3, (n_plain, len(runs))
     runs.clear()
-    continuous.loso(sessions, own, grid, known=False, memo=memo)
+    physio_sessions.loso(sessions, own, grid, known=False, memo=memo)
     assert len(runs) == 3  # the second protocol trained on the same runs: only the tests
 
 
@@ -436,12 +436,12 @@ def test_onset_factors_can_weigh_the_alarms_on_exercises_without_a_template():
     picked = {}
     for weight in (0.0, 1.0):
         memo = {}
-        _, _, chosen = continuous.loso(sessions, own, grid, memo=memo, unknown_alarms=weight)
+        _, _, chosen = physio_sessions.loso(sessions, own, grid, memo=memo, unknown_alarms=weight)
         for held, f in chosen.items():
             score = {}
             for g in grid:
                 train = [x for x in ("s1", "s2", "s3") if x != held]
-                fig = continuous.figures([r for x in train
+                fig = physio_sessions.figures([r for x in train
                                           for r in memo[(x, "Monitor", ("correct",), (g,), "")]])
                 alarms = sum(len(r.events) for x in train for r in memo.get(
                     (x, "Monitor", ("correct",), (g,), "unknown"), []))
@@ -473,8 +473,8 @@ def test_population_templates_leave_out_every_subject_named_and_reuse_the_costs(
     subject = {r.id: r.subject for r in ds}
     costs = {}
     for left in ("s1", {"s1", "s2"}, {"s3", "s4"}, ()):
-        plain = continuous.population_templates({"raise": ds}, left)
-        cached = continuous.population_templates({"raise": ds}, left, costs=costs)
+        plain = physio_sessions.population_templates({"raise": ds}, left)
+        cached = physio_sessions.population_templates({"raise": ds}, left, costs=costs)
         assert [t.reference_id for t in plain] == [t.reference_id for t in cached]
         assert [t.execution for t in cached] == ["correct", "too fast"]
         gone = {left} if isinstance(left, str) else set(left)
@@ -499,17 +499,17 @@ def test_the_continuous_parts_combine_to_the_tables_of_one_job(tmp_path):
             t.protocol == "population", "population", np.where(session, "session", "own")))
 
     parts = []
-    for part in continuous.PARTS:
+    for part in physio_sessions.PARTS:
         folder = tmp_path / part
-        continuous.write_part({n: t[part_of(t) == part].reset_index(drop=True)
+        physio_sessions.write_part({n: t[part_of(t) == part].reset_index(drop=True)
                                for n, t in tables.items()}, folder)
-        parts.append(continuous.read_part(folder))
-    continuous.combine(parts, tmp_path / "out")
+        parts.append(physio_sessions.read_part(folder))
+    physio_sessions.combine(parts, tmp_path / "out")
     for name in ("summary", "sessions", "matches", "factors", "headline"):
         assert (tmp_path / "out" / f"{name}.csv").read_bytes() == \
             (pub / f"{name}.csv").read_bytes(), name
     with pytest.raises(ValueError, match="missing"):
-        continuous.read_part(tmp_path / "nothing")
+        physio_sessions.read_part(tmp_path / "nothing")
 
 
 def test_found_templates_are_told_apart_from_the_annotated_ones():
@@ -527,5 +527,6 @@ def test_found_templates_are_told_apart_from_the_annotated_ones():
                  rest_relative=False)
     assert [is_annotated(r) for r in ds] == [True, True, False, False]
     anchors = ds.subset([r.id for r in ds if is_annotated(r)])
-    assert continuous.has_found({"raise": ds}) and not continuous.has_found({"raise": anchors})
-    assert len(continuous.own_templates({"raise": ds}, "s1")) == 4
+    assert physio_sessions.has_found({"raise": ds})
+    assert not physio_sessions.has_found({"raise": anchors})
+    assert len(physio_sessions.own_templates({"raise": ds}, "s1")) == 4

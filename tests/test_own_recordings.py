@@ -323,7 +323,7 @@ def test_a_workflow_source_of_whole_recordings_gives_one_labels_executions(tmp_p
 def test_templates_from_chooses_executions_weights_and_onset_factors(tmp_path, capsys):
     """--use first:2 and named ids, --weights cma (CMA-ES on the other executions) and
     uniform, --sessions (each action's onset factor chosen there), --set (saved)."""
-    from wooedtw.live.templates import TemplateSet
+    from wooedtw.live.templates_file import TemplateSet
 
     write_recordings(tmp_path, subjects=("p1",))
     w = tmp_path

@@ -11,7 +11,7 @@ from test_imu import bump_session, physio_session
 from wooedtw.data.channels import Channel, lift
 from wooedtw.live import MonitorConfig, Template
 from wooedtw.live.spread import BOUNDS, best_ratio, sibling_ratios, spreads, with_spread
-from wooedtw.study import continuous
+from wooedtw.study import physio_sessions
 
 CHANNELS = (Channel("acc", "vector", 19.62), Channel("gyr", "vector", 19.62))
 
@@ -80,11 +80,11 @@ def test_the_spread_exponent_is_chosen_on_the_training_subjects():
         return templates[subject]
 
     grid = (0.3, 0.5)
-    plain = continuous.loso(sessions, own, grid)
-    zero = continuous.loso(sessions, own, grid, spread=spread, exponents=(0.0,))
+    plain = physio_sessions.loso(sessions, own, grid)
+    zero = physio_sessions.loso(sessions, own, grid, spread=spread, exponents=(0.0,))
     assert zero[0] == {**plain[0], "us_per_frame_median": zero[0]["us_per_frame_median"]}
     assert zero[2] == {s: {**f, "exponent": 0.0} for s, f in plain[2].items()}
-    fig, _, chosen = continuous.loso(sessions, own, grid, spread=spread,
+    fig, _, chosen = physio_sessions.loso(sessions, own, grid, spread=spread,
                                      exponents=(0.0, 1.0))
     assert all(f["exponent"] in (0.0, 1.0) for f in chosen.values())
     assert fig["executions"] == plain[0]["executions"]

@@ -11,7 +11,7 @@ from wooedtw.data import synth
 from wooedtw.data.channels import Channel, lift, rotation_channels
 from wooedtw.live.stream import parse_frame, run_stream
 from wooedtw.live.template import make_template
-from wooedtw.live.templates import TemplateSet
+from wooedtw.live.templates_file import TemplateSet
 
 
 @pytest.fixture(scope="module")

@@ -196,7 +196,7 @@ def test_sessions_study_run(live_run, tmp_path):
     assert len(pd.read_csv(live / "figures" / "timeline.csv")) > 1000
     # templates for an app, each with its threshold chosen on the training subjects' sessions
     from wooedtw.cli import main as cli
-    from wooedtw.live.templates import load_templates
+    from wooedtw.live.templates_file import load_templates
 
     out = tmp_path / "t.json"
     assert cli(["templates", str(live_run / "results"), "squat", str(out), "--fold", "1",
@@ -209,7 +209,7 @@ def test_assessment_study_run(live_run, tmp_path):
     the generator): every method scored, figures with their CSVs, sessions judged by the
     monitor, and `wooedtw templates --assess` on the finished study."""
     from wooedtw.cli import main as cli
-    from wooedtw.live.templates import load_assessors, load_templates
+    from wooedtw.live.templates_file import load_assessors, load_templates
 
     out = live_run / "results" / "assessment"
     summary = pd.read_csv(out / "summary.csv")

@@ -62,7 +62,7 @@ if set(LIVE_ACTIONS) - set(ACTIONS):
 CONTINUOUS = config["continuous"]["enabled"]
 CONTINUOUS_NAME = config["continuous"]["name"]
 CONTINUOUS_ACTIONS = config["continuous"]["actions"] or PHYSIO_ACTIONS
-# wooedtw.study.continuous.PARTS; the session part where template sessions give more
+# wooedtw.study.physio_sessions.PARTS; the session part where template sessions give more
 CONTINUOUS_PARTS = ("own", "session", "population", "spring")
 if not any(ACTION_CONFIG[a].get("found_templates", 0) for a in CONTINUOUS_ACTIONS):
     CONTINUOUS_PARTS = ("own", "population", "spring")

@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING
 
 from wooedtw import study
 from wooedtw.data.files import atomic_write
-from wooedtw.study.continuous import combine, read_part
+from wooedtw.study.physio_sessions import combine, read_part
 
 if TYPE_CHECKING:  # injected by Snakemake at run time
     from snakemake.script import snakemake

@@ -6,8 +6,8 @@ from typing import TYPE_CHECKING
 
 from wooedtw import study
 from wooedtw.data.files import folder_in_place
-from wooedtw.study.continuous import run_part, write_part
 from wooedtw.study.layout import ActionFiles
+from wooedtw.study.physio_sessions import run_part, write_part
 
 if TYPE_CHECKING:  # injected by Snakemake at run time
     from snakemake.script import snakemake

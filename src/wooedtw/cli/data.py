@@ -125,8 +125,8 @@ def _ingest(args) -> int:
 def _ingest_annotated(args, r, opts, own) -> int:
     """Whole recordings and an annotation table: executions and sessions."""
 
+    from ..data.annotated_takes import read_annotated, write_annotated
     from ..data.annotations import AnnotationFormat
-    from ..data.continuous import read_annotated, write_annotated
 
     fmt = AnnotationFormat.from_dict({"first_frame": args.first_frame, "end": args.end,
                                       "columns": list(args.columns)}, "--annotations")

@@ -38,7 +38,7 @@ def add_parsers(sub) -> None:
 
 def _monitor(args) -> int:
     from ..live.stream import run_stream
-    from ..live.templates import TemplateSet
+    from ..live.templates_file import TemplateSet
 
     settings = dict(args.settings)
     if args.count:

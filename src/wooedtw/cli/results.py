@@ -76,7 +76,7 @@ def add_parsers(sub) -> None:
 def _templates(args) -> int:
     from ..data.files import writable_parent
     from ..live.monitor import MonitorConfig
-    from ..live.templates import save_templates
+    from ..live.templates_file import save_templates
     from ..study.deploy import assessors_of_study, onset_factors_of_study, templates_of_study
 
     writable_parent(args.out)  # before the work (minutes with --all-subjects)

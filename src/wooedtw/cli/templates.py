@@ -85,7 +85,7 @@ def _templates_from(args) -> int:
     from ..live.classify import ActionClassifier
     from ..live.monitor import MonitorConfig
     from ..live.own import execution_sets, own_templates
-    from ..live.templates import save_templates
+    from ..live.templates_file import save_templates
 
     writable_parent(args.out)
     if args.iterations < 1:

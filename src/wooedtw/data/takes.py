@@ -6,7 +6,7 @@ which), at one frame rate, with what a segment signal or a "what moves" table ca
 beside them (marker or bone positions in mm, angle outputs in degrees, an inertial unit's
 raw triads). Every reader of `wooedtw.data.readers` gives takes; an annotation table
 (`wooedtw.data.annotations`) says where in them the executions are, and
-`wooedtw.data.annotated.cut` makes of the two the executions (a `Dataset` per label)
+`wooedtw.data.cutting.cut` makes of the two the executions (a `Dataset` per label)
 and the sessions with frame truth (`wooedtw.data.sessions.Session`). A format whose
 files hold one repetition each (UI-PRMD, a folder of C3D trials) gives one take per file.
 

@@ -14,7 +14,7 @@ from .classify import ActionClassifier
 from .monitor import FrameResult, Monitor, MonitorConfig, Repetition
 from .repetition_features import FeatureMaker, align_repetition, feature_names, free_features
 from .template import Template, make_template
-from .templates import TemplateSet, load_assessors, load_templates, save_templates
+from .templates_file import TemplateSet, load_assessors, load_templates, save_templates
 
 __all__ = ["ActionClassifier", "Assessor", "Deviation", "FeatureMaker", "FrameResult",
            "LinearModel", "Monitor", "MonitorConfig", "Repetition", "Session",

@@ -1,6 +1,6 @@
 """The continuous study on anyone's own recordings: any format, any annotation table.
 
-The recordings come in by `wooedtw.data.continuous` (executions per label, sessions with
+The recordings come in by `wooedtw.data.annotated_takes` (executions per label, sessions with
 frame truth; ``wooedtw ingest --annotations`` or the workflow's ``continuous.source``).
 Templates come from named recordings (`Protocol.templates`), as a user makes them with
 ``wooedtw templates-from`` (`wooedtw.live.own`), and every other session of the same
@@ -30,8 +30,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from ..data.annotated_takes import read_annotated, write_annotated
 from ..data.annotations import AnnotationFormat, annotations_of, read_table, split_by_recording
-from ..data.continuous import read_annotated, write_annotated
 from ..data.files import atomic_write_csv
 from ..data.readers import ReadOptions, reader
 from ..data.readers.physio_imu import PhysioSession
@@ -41,7 +41,7 @@ from ..data.segmenting import SegmentSignal
 from ..data.sessions import load_session
 from ..live.monitor import Monitor, MonitorConfig, SpringMonitor
 from ..live.own import WEIGHT_RULES, execution_sets, own_templates
-from .continuous import SessionResult, match, run_session
+from .physio_sessions import SessionResult, match, run_session
 
 
 @dataclass(frozen=True)
@@ -74,7 +74,7 @@ class Protocol:
 
 
 def load_recordings(folder) -> tuple[dict[str, Dataset], dict[str, PhysioSession]]:
-    """What `wooedtw.data.continuous.write_annotated` wrote: executions per label and the
+    """What `wooedtw.data.annotated_takes.write_annotated` wrote: executions per label and the
     sessions by recording id."""
     folder = Path(folder)
     datasets = execution_sets([folder])

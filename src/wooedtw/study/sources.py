@@ -13,8 +13,8 @@ from .._messages import progress as _progress
 from .._messages import say
 from ..data import features as data_features
 from ..data import readers, synth
+from ..data.annotated_takes import read_annotated
 from ..data.annotations import AnnotationFormat
-from ..data.continuous import read_annotated
 from ..data.imu import ImuRepresentation
 from ..data.mirroring import Reflection
 from ..data.readers import physio_imu

@@ -11,7 +11,7 @@ type 0 correct, 1 too fast, 2 low amplitude).
 Segments: the signal is the turn of the unit that turns most in the exercise (its
 orientation by a Madgwick filter, accelerometer and gyroscope, angle from the execution's
 first frame), cut by the event rule; an execution whose signal does not fit is aligned to
-its template (`wooedtw.data.annotated`).
+its template (`wooedtw.data.cutting`).
 """
 
 from __future__ import annotations
@@ -25,8 +25,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from ..annotated import executions, session_of, turn_angle
 from ..annotations import AnnotationFormat, Annotations, read_annotations, read_table
+from ..cutting import executions, session_of, turn_angle
 from ..files import folder_in_place, read_text
 from ..imu import AXES, TRIADS, ImuRecording, ImuRepresentation, OrientationFilter
 from ..other_executions import other_executions

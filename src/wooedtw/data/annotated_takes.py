@@ -1,7 +1,7 @@
 """Continuous recordings in, for every format: whole recordings (takes, from any reader
 of `wooedtw.data.readers`) and an annotation table (`wooedtw.data.annotations`) become the
 executions of each label (data sets, for templates, folds and CMA-ES) and the sessions
-with frame truth (`wooedtw.data.annotated.cut`), in one folder (`write_annotated`):
+with frame truth (`wooedtw.data.cutting.cut`), in one folder (`write_annotated`):
 what ``wooedtw ingest --annotations`` and a workflow source with ``annotations`` do."""
 
 from __future__ import annotations
@@ -12,7 +12,6 @@ from pathlib import Path
 
 import pandas as pd
 
-from .annotated import cut
 from .annotations import (
     AnnotationFormat,
     Annotations,
@@ -20,6 +19,7 @@ from .annotations import (
     read_table,
     split_by_recording,
 )
+from .cutting import cut
 from .files import folder_in_place
 from .readers import reader
 from .recording import Dataset, save
