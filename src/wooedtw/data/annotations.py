@@ -31,6 +31,7 @@ import numpy as np
 import pandas as pd
 
 from ..settings import Settings
+from .files import read_csv
 
 
 @dataclass(frozen=True)
@@ -115,15 +116,7 @@ def read_table(path, fmt: AnnotationFormat | None = None) -> pd.DataFrame:
     """The annotation table as text cells, its columns renamed by `fmt`; ValueError
     naming the file if it cannot be read as a CSV table with a header."""
     path = Path(path)
-    try:
-        table = pd.read_csv(path, dtype=str, keep_default_na=False)
-    except FileNotFoundError:
-        raise ValueError(f"{path}: missing (annotations)") from None
-    except IsADirectoryError:
-        raise ValueError(f"{path}: is a folder, expected an annotation table") from None
-    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
-        raise ValueError(f"{path}: not an annotation table ({str(exc).splitlines()[0]})"
-                         ) from None
+    table = read_csv(path, "annotation table", dtype=str, keep_default_na=False)
     table.columns = [str(c).strip() for c in table.columns]
     if fmt is not None and fmt.columns:
         renames = fmt.renames()

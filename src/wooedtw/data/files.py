@@ -158,6 +158,21 @@ def read_json(path, what: str) -> dict:
     return doc
 
 
+def read_csv(path, what: str, **options) -> pd.DataFrame:
+    """A CSV table (`pandas.read_csv` with `options`); ValueError naming the file and
+    `what` it should be (``"folds table"``) if it is missing, a folder, not text or not a
+    table."""
+    kind = f"{'an' if what[:1] in 'aeiou' else 'a'} {what}"
+    try:
+        return pd.read_csv(path, **options)
+    except FileNotFoundError:
+        raise ValueError(f"{path}: missing ({what})") from None
+    except IsADirectoryError:
+        raise ValueError(f"{path}: is a folder, expected {kind}") from None
+    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
+        raise ValueError(f"{path}: not {kind} ({str(exc).splitlines()[0]})") from None
+
+
 def read_lines(path) -> list[str]:
     """The lines of a text file; ValueError naming the file if it is missing or cannot be
     read as text."""

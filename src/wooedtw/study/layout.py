@@ -33,7 +33,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from ..data.files import read_json
+from ..data.files import read_csv, read_json
 from ..data.recording import Dataset
 from .folds import check_folds
 
@@ -270,14 +270,7 @@ def read_weights(path, ds: Dataset | None = None) -> FoldWeights:
 
 def read_folds(path, ds: Dataset | None = None) -> pd.DataFrame:
     """A folds table (recording, subject, fold); with `ds`, checked against it."""
-    try:
-        table = pd.read_csv(path, dtype={"recording": str, "subject": str})
-    except FileNotFoundError:
-        raise ValueError(f"{path}: missing (folds table)") from None
-    except IsADirectoryError:
-        raise ValueError(f"{path}: is a folder, expected a folds table") from None
-    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
-        raise ValueError(f"{path}: not a folds table ({str(exc).splitlines()[0]})") from None
+    table = read_csv(path, "folds table", dtype={"recording": str, "subject": str})
     missing = {"recording", "subject", "fold"} - set(table.columns)
     if missing:
         raise ValueError(f"{path}: not a folds table (no column {sorted(missing)[0]!r})")

@@ -10,7 +10,7 @@ from collections.abc import Mapping, Sequence
 import pandas as pd
 
 from ..data import features as data_features
-from ..data.files import atomic_write_csv
+from ..data.files import atomic_write_csv, read_csv
 from ..data.recording import load
 from . import headline, scoring, timing
 from .layout import read_folds, read_json, read_reference, read_weights
@@ -58,14 +58,7 @@ def aggregate(scores: Sequence, out, combined=None, paired=None,
     `headline_csv`)."""
     frames = []
     for p in scores:
-        try:
-            t = pd.read_csv(p)
-        except FileNotFoundError:
-            raise ValueError(f"{p}: missing (score table)") from None
-        except IsADirectoryError:
-            raise ValueError(f"{p}: is a folder, expected a score table") from None
-        except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as exc:
-            raise ValueError(f"{p}: not a score table ({str(exc).splitlines()[0]})") from None
+        t = read_csv(p, "score table")
         lacking = [c for c in ("method", "fraction", "fold", "quality") if c not in t.columns]
         if lacking:
             raise ValueError(f"{p}: not a score table of 'wooedtw score' (no column "
