@@ -4,6 +4,7 @@ from pathlib import Path
 
 from wooedtw.study.config import check_config
 from wooedtw.study.layout import Results
+from wooedtw.study import physio_sessions as _physio
 
 # the results folder's layout (every path below comes from it)
 LAYOUT = Results("results")
@@ -62,10 +63,11 @@ if set(LIVE_ACTIONS) - set(ACTIONS):
 CONTINUOUS = config["continuous"]["enabled"]
 CONTINUOUS_NAME = config["continuous"]["name"]
 CONTINUOUS_ACTIONS = config["continuous"]["actions"] or PHYSIO_ACTIONS
-# wooedtw.study.physio_sessions.PARTS; the session part where template sessions give more
-CONTINUOUS_PARTS = ("own", "session", "population", "spring")
+# the continuous study's parts, a job each; the session part where template sessions
+# give more templates
+CONTINUOUS_PARTS = _physio.PARTS
 if not any(ACTION_CONFIG[a].get("found_templates", 0) for a in CONTINUOUS_ACTIONS):
-    CONTINUOUS_PARTS = ("own", "population", "spring")
+    CONTINUOUS_PARTS = tuple(p for p in _physio.PARTS if p != "session")
 if CONTINUOUS and set(CONTINUOUS_ACTIONS) - set(PHYSIO_ACTIONS):
     raise ValueError(
         f"continuous.actions: {sorted(set(CONTINUOUS_ACTIONS) - set(PHYSIO_ACTIONS))} are not "
