@@ -12,14 +12,14 @@ import sys
 from pathlib import Path
 
 #: the layers, lowest first: a module may import from its own layer's package and from
-#: lower layers only (``assess`` is the assessor's old address, a re-export of ``live``)
+#: lower layers only
 LAYERS = (
     ("_checks", "settings", "_messages"),
     ("dtw",),
     ("data",),
     ("live",),
     ("fitting",),
-    ("assess", "study"),
+    ("study",),
     ("bench", "cli", "__main__", "__init__"),
 )
 #: what an app runs, from recordings to a monitor, and the commands of it (``sessions``,
@@ -111,7 +111,7 @@ def upward(edges) -> list[tuple[str, str]]:
         la, lb = layer_of(a), layer_of(b)
         if la == lb == len(LAYERS) - 1:  # the entry points may call each other
             continue
-        if lb > la or (lb == la and not (a.split(".")[0] == "assess" and b.startswith("live"))):
+        if lb >= la:
             bad.append((a, b))
     return sorted(set(bad))
 

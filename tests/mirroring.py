@@ -16,8 +16,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from wooedtw.data.ingest import UIPRMDOptions, read_uiprmd
 from wooedtw.data.mirroring import Reflection
+from wooedtw.data.readers.uiprmd import UIPRMDOptions, read_uiprmd
 from wooedtw.live.template import rest_pose
 
 LEFT = {"s02", "s07", "s10"}

@@ -9,10 +9,10 @@ import pytest
 from scipy.spatial.transform import Rotation
 from sklearn.metrics import balanced_accuracy_score, confusion_matrix, roc_auc_score
 
-from wooedtw.assess import Assessor, FeatureMaker, LinearModel, align_repetition
 from wooedtw.data import synth
 from wooedtw.data.rotations import from_wxyz, to_wxyz
 from wooedtw.data.skeleton import SQUAT_SKELETON
+from wooedtw.live import Assessor, FeatureMaker, LinearModel, align_repetition
 from wooedtw.live.repetition_features import free_features, rotvec_deg
 from wooedtw.live.template import Template
 from wooedtw.study.assessment import (

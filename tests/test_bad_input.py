@@ -284,7 +284,8 @@ def test_a_recording_that_starts_mid_movement_says_so():
 def test_direction_auto_is_reported(tmp_path):
     from dataclasses import replace
 
-    from wooedtw.data.ingest import SegmentSignal, UIPRMDOptions, read_uiprmd
+    from wooedtw.data.readers.uiprmd import UIPRMDOptions, read_uiprmd
+    from wooedtw.data.segmenting import SegmentSignal
 
     root = bad_inputs._uiprmd_copy(tmp_path, "auto")
     said = []

@@ -5,7 +5,8 @@ import numpy as np
 import pytest
 from conftest import UIPRMD, needs_uiprmd
 
-from wooedtw.data import ingest, recording, synth
+from wooedtw.data import recording, synth
+from wooedtw.data.readers import uiprmd
 from wooedtw.data.rotations import angle_deg, fill_missing
 
 
@@ -78,16 +79,16 @@ def test_correct_labels_and_missing_masks_survive_save_and_load(tmp_path):
 @needs_uiprmd
 def test_uiprmd_incorrect_executions_are_labelled_and_refusals_reported():
     heard = []
-    opt = ingest.UIPRMDOptions(movement="m01", correctness="incorrect", min_share=0.95)
-    ds = ingest.read_uiprmd(UIPRMD, opt, report=heard.append)
+    opt = uiprmd.UIPRMDOptions(movement="m01", correctness="incorrect", min_share=0.95)
+    ds = uiprmd.read_uiprmd(UIPRMD, opt, report=heard.append)
     assert len(ds) == 99 and all(r.correct is False for r in ds)
     assert all(r.id.endswith("_inc") for r in ds)
     assert ds.excluded[0][0] == "m01_s07_e04_inc" and "no return" in ds.excluded[0][1]
     assert any("m01_s07_e04_inc" in h for h in heard)
     with pytest.raises(ValueError, match=r"m01: 1 of 100 recordings \(1%\) cannot be"):
-        ingest.read_uiprmd(UIPRMD, ingest.UIPRMDOptions(movement="m01",
+        uiprmd.read_uiprmd(UIPRMD, uiprmd.UIPRMDOptions(movement="m01",
                                                         correctness="incorrect"))
-    both = ingest.read_uiprmd(UIPRMD, ingest.UIPRMDOptions(
+    both = uiprmd.read_uiprmd(UIPRMD, uiprmd.UIPRMDOptions(
         movement="m05", correctness="both"))
     assert [r.correct for r in both].count(True) == 100
     assert [r.correct for r in both].count(False) == 100
@@ -95,12 +96,12 @@ def test_uiprmd_incorrect_executions_are_labelled_and_refusals_reported():
 
 @needs_uiprmd
 def test_uiprmd_zero_filled_triples_are_missing_not_angles():
-    ds = ingest.read_uiprmd(UIPRMD, ingest.UIPRMDOptions(movement="m03"))
+    ds = uiprmd.read_uiprmd(UIPRMD, uiprmd.UIPRMDOptions(movement="m03"))
     r = ds["m03_s01_e05"]  # 'Left foot' is zero-filled throughout in subject 1's lunges
     k = ds.joint_names.index("Left foot")
     assert r.missing is not None and r.missing[:, k].all()
     assert r.missing[:, [j for j in range(len(ds.joint_names)) if j != k]].sum() == 0
-    inc = ingest.read_uiprmd(UIPRMD, ingest.UIPRMDOptions(
+    inc = uiprmd.read_uiprmd(UIPRMD, uiprmd.UIPRMDOptions(
         movement="m03", correctness="incorrect", min_share=0.95))
     legs = [ds.joint_names.index(n) for n in ("Left femur", "Right tibia")]
     assert inc["m03_s10_e01_inc"].missing[:, legs].all()
@@ -110,8 +111,8 @@ def test_uiprmd_zero_filled_triples_are_missing_not_angles():
 
 @needs_uiprmd
 def test_uiprmd_kinect_is_a_sensor_of_the_same_source():
-    ds = ingest.read_uiprmd(UIPRMD, ingest.UIPRMDOptions(movement="m01", sensor="kinect"))
-    assert len(ds) == 100 and ds.joint_names == ingest.KINECT_18
+    ds = uiprmd.read_uiprmd(UIPRMD, uiprmd.UIPRMDOptions(movement="m01", sensor="kinect"))
+    assert len(ds) == 100 and ds.joint_names == uiprmd.KINECT_18
     r = ds.recordings[0]
     assert r.frame_rate == 30.0 and 40 <= r.n_frames <= 140
     assert r.signal_label == "Spine base y (mm)"
@@ -120,10 +121,10 @@ def test_uiprmd_kinect_is_a_sensor_of_the_same_source():
     # the constant triples (neck, head tip, feet) are left out; the knees flex
     knee = ds.joint_names.index("Left knee")
     assert np.median([angle_deg(x.rotations[:, knee]).max() for x in ds]) > 60
-    vicon = ingest.read_uiprmd(UIPRMD)
+    vicon = uiprmd.read_uiprmd(UIPRMD)
     assert {x.id for x in vicon} == {x.id for x in ds}  # the same repetitions
     with pytest.raises(ValueError, match="sensor: must be one of vicon, kinect"):
-        ingest.read_uiprmd(UIPRMD, ingest.UIPRMDOptions(sensor="xbox"))
+        uiprmd.read_uiprmd(UIPRMD, uiprmd.UIPRMDOptions(sensor="xbox"))
     with pytest.raises(ValueError, match="unknown UI-PRMD Kinect joint names"):
-        ingest.read_uiprmd(UIPRMD, ingest.UIPRMDOptions(sensor="kinect",
+        uiprmd.read_uiprmd(UIPRMD, uiprmd.UIPRMDOptions(sensor="kinect",
                                                         joints=("Pelvis",)))

@@ -10,7 +10,9 @@ from scipy.spatial.transform import Rotation
 
 import wooedtw
 from wooedtw.cli import main as cli
-from wooedtw.data import ingest, synth
+from wooedtw.data import synth
+from wooedtw.data.readers import bvh, uiprmd
+from wooedtw.data.readers import table as table_reader
 from wooedtw.data.recording import Dataset, Recording, load, save, segments_from_starts
 from wooedtw.data.rotations import fill_gaps, to_wxyz
 from wooedtw.study.folds import check_folds, make_folds
@@ -169,7 +171,7 @@ def _write_bvh(path, rotations_deg, order="ZXY", frame_time=1 / 120):
 def test_bvh_reads_known_rotations(tmp_path, rng):
     angles = rng.uniform(-60, 60, size=(20, 3, 3))
     _write_bvh(tmp_path / "p01_rep1.bvh", angles)
-    q, rate, names = ingest.read_bvh(tmp_path / "p01_rep1.bvh",
+    q, rate, names = bvh.read_bvh(tmp_path / "p01_rep1.bvh",
                                      joint_map={"Hips": "hips", "Thigh": "thigh",
                                                 "Shin": "shin"})
     assert names == ("hips", "thigh", "shin") and rate == pytest.approx(120)
@@ -180,19 +182,19 @@ def test_bvh_reads_known_rotations(tmp_path, rng):
     np.testing.assert_allclose(np.abs(np.einsum("tkc,tkc->tk", q, expect)), 1, atol=1e-6)
     pd.DataFrame({"segment": ["a", "b", "c"], "start": [0, 5, 12]}).to_csv(
         tmp_path / "p01_rep1.segments.csv", index=False)
-    ds = ingest.read_bvh_folder(tmp_path, "kick", ["a", "b", "c"])
+    ds = bvh.read_bvh_folder(tmp_path, "kick", ["a", "b", "c"])
     assert ds.recordings[0].subject == "p01"
     np.testing.assert_array_equal(np.bincount(ds.recordings[0].segments), [5, 7, 8])
     pd.DataFrame({"segment": ["a", "b", "c"], "start": [0, 12, 5]}).to_csv(
         tmp_path / "p01_rep1.segments.csv", index=False)
     with pytest.raises(ValueError, match="segments.csv: segment starts out of order"):
-        ingest.read_bvh_folder(tmp_path, "kick", ["a", "b", "c"])
+        bvh.read_bvh_folder(tmp_path, "kick", ["a", "b", "c"])
     pd.DataFrame({"segment": ["a", "b", "c"], "start": [0, 5, 40]}).to_csv(
         tmp_path / "p01_rep1.segments.csv", index=False)
     with pytest.raises(ValueError, match="segment start 40 is past the end"):
-        ingest.read_bvh_folder(tmp_path, "kick", ["a", "b", "c"])
+        bvh.read_bvh_folder(tmp_path, "kick", ["a", "b", "c"])
     with pytest.raises(ValueError, match="no joint 'knee'"):
-        ingest.read_bvh(tmp_path / "p01_rep1.bvh", joints=["knee"])
+        bvh.read_bvh(tmp_path / "p01_rep1.bvh", joints=["knee"])
 
 
 def test_table_roundtrip(tmp_path, small):
@@ -207,21 +209,21 @@ def test_table_roundtrip(tmp_path, small):
                                         "y", "z", "segment"])
     table.loc[5 * 19 + 2, ["w", "x", "y", "z"]] = np.nan  # a one-frame gap
     table.to_csv(tmp_path / "q.csv", index=False)
-    ds = ingest.read_table(tmp_path / "q.csv", "squat", sub.segment_names, 120.0)
+    ds = table_reader.read_table(tmp_path / "q.csv", "squat", sub.segment_names, 120.0)
     for a, b in zip(sub, ds, strict=True):
         np.testing.assert_array_equal(a.segments, b.segments)
         assert np.abs(np.einsum("tkc,tkc->tk", a.rotations, b.rotations)).min() > 0.999
     table.loc[0, "segment"] = "jumping"
     table.to_csv(tmp_path / "bad.csv", index=False)
     with pytest.raises(ValueError, match=r"unknown segments \['jumping'\]"):
-        ingest.read_table(tmp_path / "bad.csv", "squat", sub.segment_names, 120.0)
+        table_reader.read_table(tmp_path / "bad.csv", "squat", sub.segment_names, 120.0)
 
 
 @needs_uiprmd
 def test_uiprmd_deep_squats():
-    ds = ingest.read_uiprmd(UIPRMD)
+    ds = uiprmd.read_uiprmd(UIPRMD)
     assert len(ds) == 100 and len(ds.subjects) == 10
-    assert ds.joint_names == ingest.UIPRMD_19
+    assert ds.joint_names == uiprmd.UIPRMD_19
     for r in ds:
         assert (np.diff(r.segments) >= 0).all() and set(r.segments) == set(range(5))
     # knee flexion: the tibia triples turn far more than the pelvis
@@ -234,9 +236,9 @@ def test_uiprmd_deep_squats():
 @needs_uiprmd
 @pytest.mark.parametrize("movement", ["m03", "m05"])
 def test_uiprmd_other_movements(movement):
-    ds = ingest.read_uiprmd(UIPRMD, ingest.UIPRMDOptions(movement=movement))
+    ds = uiprmd.read_uiprmd(UIPRMD, uiprmd.UIPRMDOptions(movement=movement))
     assert len(ds) >= 80 and len(ds.subjects) >= 9
-    assert ds.action == ingest.UIPRMD_ACTIONS[movement]
+    assert ds.action == uiprmd.UIPRMD_ACTIONS[movement]
 
 
 def _broken_copy(tmp_path, edit):
@@ -265,7 +267,7 @@ def _broken_copy(tmp_path, edit):
 def test_uiprmd_errors_name_the_file(tmp_path, edit, message, capsys):
     folder, target = _broken_copy(tmp_path, edit)
     with pytest.raises(ValueError, match=message) as info:
-        ingest.read_uiprmd(folder)
+        uiprmd.read_uiprmd(folder)
     assert target.name in str(info.value)
     code = cli(["ingest", "--format", "ui-prmd", str(folder), str(tmp_path / "out")])
     err = capsys.readouterr().err.strip().splitlines()
@@ -276,7 +278,7 @@ def test_uiprmd_errors_name_the_file(tmp_path, edit, message, capsys):
 @needs_uiprmd
 def test_uiprmd_unknown_joint():
     with pytest.raises(ValueError, match=r"joints: unknown UI-PRMD segment names \['Tail'\]"):
-        ingest.read_uiprmd(UIPRMD, ingest.UIPRMDOptions(joints=("Pelvis", "Tail")))
+        uiprmd.read_uiprmd(UIPRMD, uiprmd.UIPRMDOptions(joints=("Pelvis", "Tail")))
 
 
 def test_cli_commands(tmp_path, capsys):
@@ -309,7 +311,7 @@ def test_real_deep_squat_study_matches_its_baseline(tmp_path):
     from wooedtw.study.runs import run_in_memory
 
     baseline = Path(__file__).parent / "baselines" / "uiprmd-m01-reduced.csv"
-    ds = ingest.read_uiprmd(UIPRMD)
+    ds = uiprmd.read_uiprmd(UIPRMD)
     _, summary = run_in_memory(ds, n_folds=3, seed=1, cma={"iterations": 20, "seed": 1},
                                fractions=[0.2, 0.6, 1.0])
     current = tmp_path / "summary.csv"

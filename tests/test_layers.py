@@ -25,7 +25,7 @@ def test_no_package_import_inside_a_function():
 @pytest.mark.parametrize("layer", ["dtw", "data", "live", "fitting"])
 def test_app_layers_import_no_study(layer):
     bad = {(a, b) for a, b, _ in EDGES if a.split(".")[0] == layer
-           and b.split(".")[0] in ("study", "assess", "cli", "bench")}
+           and b.split(".")[0] in ("study", "cli", "bench")}
     assert bad == set()
 
 

@@ -10,7 +10,6 @@ from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
 from wooedtw.data import synth
-from wooedtw.data.ingest import UIPRMD_19, UIPRMDOptions, read_uiprmd
 from wooedtw.data.mirroring import (
     AXES,
     SIGNS,
@@ -20,6 +19,7 @@ from wooedtw.data.mirroring import (
     partner,
     stated_reflection,
 )
+from wooedtw.data.readers.uiprmd import UIPRMD_19, UIPRMDOptions, read_uiprmd
 from wooedtw.data.recording import load, save
 from wooedtw.data.rotations import euler_to_wxyz, from_wxyz, to_wxyz
 from wooedtw.data.sides import lead_sides, to_one_side
@@ -250,9 +250,9 @@ def test_uiprmd_motion_words_follow_the_markers(movement, joint, motion):
     left and right head markers, arm abduction from shoulder to elbow in the frontal
     plane, thigh flexion from hip to knee in the sagittal plane) follows the rotation
     component that `motion_words` gives that name."""
-    from wooedtw.data.ingest import PLUGIN_GAIT_MARKERS as M
-    from wooedtw.data.ingest import SegmentSignal
     from wooedtw.data.mirroring import motion_words
+    from wooedtw.data.segmenting import PLUGIN_GAIT_MARKERS as M
+    from wooedtw.data.segmenting import SegmentSignal
     from wooedtw.live.repetition_features import AXES_UIPRMD
     from wooedtw.live.template import relative
     from wooedtw.study.animate import uiprmd_positions

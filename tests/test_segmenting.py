@@ -14,7 +14,8 @@ import yaml
 from conftest import UIPRMD, needs_uiprmd
 
 from wooedtw.cli import main as cli
-from wooedtw.data import ingest, synth
+from wooedtw.data import synth
+from wooedtw.data.readers import uiprmd
 from wooedtw.data.recording import load, save
 from wooedtw.data.segmenting import (
     PLUGIN_GAIT_MARKERS,
@@ -118,7 +119,7 @@ def test_signal_config_presets_and_errors():
             SegmentSignal.from_dict(bad)
     with pytest.raises(ValueError, match="unknown marker 'LBAK'"):  # RBAK has no mirror
         SegmentSignal.from_dict({"markers": ["RBAK"], "side": "either"}).check_names(
-            PLUGIN_GAIT_MARKERS, ingest.UIPRMD_SEGMENTS)
+            PLUGIN_GAIT_MARKERS, uiprmd.UIPRMD_SEGMENTS)
 
 
 def test_signal_extraction():
@@ -135,11 +136,11 @@ def test_signal_extraction():
     d = SegmentSignal(distance=("LASI", "RASI")).extract(ang, pos)
     np.testing.assert_allclose(d[7], np.linalg.norm(pos[7, lasi] - pos[7, rasi]))
     assert np.isnan(d[5])
-    k = ingest.UIPRMD_SEGMENTS.index("Right shoulder")
+    k = uiprmd.UIPRMD_SEGMENTS.index("Right shoulder")
     ang[:, k, 1] = np.concatenate([np.linspace(150, 179, 20), np.linspace(-179, -150, 20)])
     ang[10, k] = 0  # a zero-filled triple is missing, the Euler wrap-around is unwrapped
     a = SegmentSignal(angle="Right shoulder", component="X").extract(
-        ang, pos, ingest.UIPRMD_SEGMENTS)
+        ang, pos, uiprmd.UIPRMD_SEGMENTS)
     assert np.isnan(a[10]) and np.nanmax(np.abs(np.diff(a))) < 5 and a[-1] == pytest.approx(210)
 
 
@@ -181,9 +182,9 @@ def _leg_raises(n_subjects=4, rng=None):
 @pytest.mark.parametrize("original", [False, True], ids=["lower-case", "as-published"])
 def test_reader_either_side_auto_direction_and_layouts(tmp_path, original):
     _write_uiprmd(tmp_path, _leg_raises(), original)
-    opt = ingest.UIPRMDOptions(movement="m06", signal=SegmentSignal.from_dict(
+    opt = uiprmd.UIPRMDOptions(movement="m06", signal=SegmentSignal.from_dict(
         {"markers": ["RANK"], "side": "either"}))
-    ds = ingest.read_uiprmd(tmp_path, opt)
+    ds = uiprmd.read_uiprmd(tmp_path, opt)
     assert len(ds) == 8 and ds.signal == "RANK z or its mirror, rises"
     for r in ds:
         side = "RANK" if int(r.subject[1:]) % 2 == 0 else "LANK"
@@ -192,7 +193,7 @@ def test_reader_either_side_auto_direction_and_layouts(tmp_path, original):
         assert abs(found[1] - 54) <= 1 and abs(found[2] - 94) <= 1  # as bump() has them
     # the pelvis only sways: refused, in one line naming action, recording, range, share
     with pytest.raises(ValueError) as info:
-        ingest.read_uiprmd(tmp_path, ingest.UIPRMDOptions(movement="m06", name="raise"))
+        uiprmd.read_uiprmd(tmp_path, uiprmd.UIPRMDOptions(movement="m06", name="raise"))
     msg = str(info.value)
     assert "\n" not in msg and msg.startswith("raise: 8 of 8 recordings (100%)")
     assert "m06_s01_e01: drops only" in msg and "mm" in msg and "min_share" in msg
@@ -205,9 +206,9 @@ def test_reader_leaves_out_a_few_when_allowed_and_says_so(tmp_path):
     _write_uiprmd(tmp_path, files, original=False)
     sig = SegmentSignal.from_dict({"markers": ["RANK"], "side": "either"})
     with pytest.raises(ValueError, match=r"m06: 1 of 8 recordings \(12%\).*m06_s02_e02"):
-        ingest.read_uiprmd(tmp_path, ingest.UIPRMDOptions(movement="m06", signal=sig))
+        uiprmd.read_uiprmd(tmp_path, uiprmd.UIPRMDOptions(movement="m06", signal=sig))
     said = []
-    ds = ingest.read_uiprmd(tmp_path, ingest.UIPRMDOptions(movement="m06", signal=sig,
+    ds = uiprmd.read_uiprmd(tmp_path, uiprmd.UIPRMDOptions(movement="m06", signal=sig,
                                                            min_share=0.85), report=said.append)
     assert len(ds) == 7 and [e[0] for e in ds.excluded] == ["m06_s02_e02"]
     assert said[0] == "m06: segment signal RANK z: direction auto chose rises"
@@ -221,7 +222,7 @@ def test_reader_leaves_out_a_few_when_allowed_and_says_so(tmp_path):
 
 def test_reader_names_a_missing_layout(tmp_path):
     with pytest.raises(ValueError, match="no UI-PRMD vicon angles folder.*Segmented Movements"):
-        ingest.read_uiprmd(tmp_path)
+        uiprmd.read_uiprmd(tmp_path)
 
 
 # ---------------------------------------------------------------------------------------
@@ -235,7 +236,7 @@ def test_pelvis_preset_keeps_the_labels_of_m01_m03_m05():
     base = pd.read_csv(ROOT / "tests" / "baselines" / "uiprmd-segment-starts.csv")
     rows = []
     for movement in ("m01", "m03", "m05"):
-        for r in ingest.read_uiprmd(UIPRMD, ingest.UIPRMDOptions(movement=movement)):
+        for r in uiprmd.read_uiprmd(UIPRMD, uiprmd.UIPRMDOptions(movement=movement)):
             rows.append((r.id, r.n_frames, *starts(r.segments)))
     pd.testing.assert_frame_equal(pd.DataFrame(rows, columns=base.columns), base)
 
@@ -244,7 +245,7 @@ def test_pelvis_preset_keeps_the_labels_of_m01_m03_m05():
 def test_noise_is_refused_on_real_recordings(tmp_path, capsys):
     """Shoulder abduction (m07) keeps the pelvis still: the pelvis rule must refuse it."""
     with pytest.raises(ValueError) as info:
-        ingest.read_uiprmd(UIPRMD, ingest.UIPRMDOptions(movement="m07"))
+        uiprmd.read_uiprmd(UIPRMD, uiprmd.UIPRMDOptions(movement="m07"))
     msg = str(info.value)
     assert msg.startswith("m07: 100 of 100 recordings (100%) cannot be segmented by mean of "
                           "LASI, RASI, LPSI, RPSI z (drop), e.g. m07_s01_e01: drops only")
@@ -264,7 +265,7 @@ def test_noise_is_refused_on_real_recordings(tmp_path, capsys):
               "side": "either"}, "shoulder X angle")],
 )
 def test_limb_movements_are_segmented_on_the_moving_side(movement, signal, moving):
-    ds = ingest.read_uiprmd(UIPRMD, ingest.UIPRMDOptions(
+    ds = uiprmd.read_uiprmd(UIPRMD, uiprmd.UIPRMDOptions(
         movement=movement, signal=SegmentSignal.from_dict(signal)))
     assert len(ds) == 100 and not ds.excluded
     left = {r.subject for r in ds if r.signal_label.startswith("L")}
@@ -289,10 +290,10 @@ def test_the_data_sets_own_layout_reads_the_same(tmp_path):
         (lower / kind).mkdir(parents=True)
         for p in sorted((src / kind).glob("m06_s0[12]_e0[1-3]_*")):
             shutil.copy(p, lower / kind / p.name)
-    opt = ingest.UIPRMDOptions(movement="m06", signal=SegmentSignal.from_dict(
+    opt = uiprmd.UIPRMDOptions(movement="m06", signal=SegmentSignal.from_dict(
         {"markers": ["RANK"], "side": "either"}))
     for root in (tmp_path, tmp_path / "Segmented Movements"):
-        a, b = ingest.read_uiprmd(root, opt), ingest.read_uiprmd(tmp_path / "lower", opt)
+        a, b = uiprmd.read_uiprmd(root, opt), uiprmd.read_uiprmd(tmp_path / "lower", opt)
         assert len(a) == len(b) == 6
         for x, y in zip(a, b, strict=True):
             assert x.id == y.id
@@ -362,7 +363,7 @@ def test_info_lists_what_moves_per_side(tmp_path, capsys):
     """The made-up leg raises move the ankles' heights (about 850 mm) and nothing else
     much: `wooedtw info FOLDER --movement` lists them first, with their sides."""
     _write_uiprmd(tmp_path, _leg_raises(), False)
-    table = ingest.what_moves(tmp_path, "m06")
+    table = uiprmd.what_moves(tmp_path, "m06")
     markers = table[table.kind == "marker"]
     top = markers.head(2)
     assert set(top.name) == {"RANK", "LANK"} and set(top.component) == {"z"}
@@ -380,9 +381,9 @@ def test_the_root_height_comes_as_a_vector_channel(tmp_path):
     from wooedtw.data.channels import unlift
 
     _write_uiprmd(tmp_path, _leg_raises(), False)
-    opt = ingest.UIPRMDOptions(movement="m06", root_height=True, signal=SegmentSignal(
+    opt = uiprmd.UIPRMDOptions(movement="m06", root_height=True, signal=SegmentSignal(
         markers=("RANK",), direction="rise", side="either"))
-    ds = ingest.read_uiprmd(tmp_path, opt)
+    ds = uiprmd.read_uiprmd(tmp_path, opt)
     assert ds.joint_names[-1] == "root height" and len(ds.joint_names) == 20
     assert ds.channels[-1].kind == "vector" and ds.channels[0].kind == "rotation"
     h = unlift(ds.recordings[0].rotations[:, -1], 1000.0)

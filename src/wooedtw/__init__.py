@@ -53,10 +53,10 @@ __all__ = [
 __version__ = "0.5.0"
 
 # The modules that lived at the top before the layers became subpackages: reachable as
-# attributes still (``from wooedtw import synth``, ``wooedtw.ingest.read_uiprmd``), loaded
+# attributes still (``from wooedtw import synth``, ``wooedtw.scoring.METHODS``), loaded
 # on first use; new code imports them from their layer.
 _MOVED = {
-    "synth": "data.synth", "ingest": "data.ingest", "recording": "data.recording",
+    "synth": "data.synth", "recording": "data.recording",
     "rotations": "data.rotations", "skeleton": "data.skeleton",
     "segmenting": "data.segmenting", "features": "data.features",
     "scoring": "study.scoring", "folds": "study.folds", "weights": "fitting.weights",

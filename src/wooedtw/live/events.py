@@ -41,7 +41,7 @@ class Repetition:
         it to (the path's last cell in that frame): the repetition's labels as known once
         it has ended, which an app can keep for the session's record.
     verdict : dict, optional
-        With an assessor for the action (`wooedtw.assess`): ``correct``,
+        With an assessor for the action (`wooedtw.live.Assessor`): ``correct``,
         ``p_incorrect``, ``feedback`` (joint, segment, axis, degrees, z and a line of text
         for each deviation that stands out) and ``mirrored``.
     """

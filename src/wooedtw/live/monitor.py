@@ -230,7 +230,7 @@ class Monitor:
     config : MonitorConfig, optional
     classifier : ActionClassifier, optional
         Tells the actions apart (from detection on, and at the end of a repetition).
-    assessors : mapping of action -> wooedtw.assess.Assessor, optional
+    assessors : mapping of action -> wooedtw.live.Assessor, optional
         Judge each repetition when it ends (`Repetition.verdict`); 4-6 ms once per
         repetition (on the frame it ends), not per frame.
 

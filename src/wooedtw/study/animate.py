@@ -23,7 +23,7 @@ import numpy as np
 import pandas as pd
 
 from ..data.files import atomic_write
-from ..data.ingest import (
+from ..data.readers.uiprmd import (
     UIPRMD_SEGMENTS,
     _child,
     _position_file,

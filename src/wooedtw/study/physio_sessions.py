@@ -1,5 +1,5 @@
 """Real continuous sessions with annotated executions: the monitor against the anchor's
-protocols and figures (the physiotherapy data set, `wooedtw.data.physio_imu`).
+protocols and figures (the physiotherapy data set, `wooedtw.data.readers.physio_imu`).
 
 Protocols, each over every subject's test sessions (one exercise per session, executions
 back to back within a block of one type, idle between blocks):

@@ -125,7 +125,7 @@ def make_physio(source: Mapping, dataset_out, templates_out, sessions_out) -> Da
     "exercise": 5, "representation": {...}, "min_range": 5, "found_templates": 2}``): its
     test executions (a data set), the template sessions' chosen templates (with
     `found_templates` > 0 also that many more per type found in the template sessions)
-    and the test sessions with truth (`wooedtw.data.physio_imu`)."""
+    and the test sessions with truth (`wooedtw.data.readers.physio_imu`)."""
     rep = ImuRepresentation.from_dict(source.get("representation"),
                                       f"actions.{source.get('name', '?')}.representation")
     ds, tm, sessions = physio_imu.read_exercise(

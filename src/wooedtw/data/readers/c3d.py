@@ -4,7 +4,7 @@ A C3D file holds 3-D points at one rate (marker positions and, from a processed 
 model outputs such as Plug-in Gait's ``LHipAngles``) and analog channels at another
 (force plates, EMG). `read_c3d` gives one file's points (missing samples NaN), which of
 them are angles, and its analog channels; `read_c3d_folder` makes a data set of one
-movement from a folder of them, as `wooedtw.data.ingest.read_uiprmd` does from UI-PRMD's
+movement from a folder of them, as `wooedtw.data.readers.uiprmd.read_uiprmd` does from UI-PRMD's
 text files: joints from the angle outputs (Euler angles in degrees, `euler` order; the
 first joint relative to its first frame), optionally marker positions as vector channels,
 and segments from a `SegmentSignal` on the markers or angles.
