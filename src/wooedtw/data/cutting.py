@@ -136,15 +136,6 @@ def session_of(frames: np.ndarray, notes: Annotations, repetitions: Sequence[Rec
                    executions=tuple(r.execution for r in repetitions))
 
 
-def relabel(recordings: Sequence[Recording], reference: Recording,
-            weights: np.ndarray | None = None) -> list[Recording]:
-    """The recordings with their segments from the alignment to `reference` (for a set
-    whose signal fits none of them)."""
-    return [replace(r, segments=segments_by_alignment(r.rotations, reference, weights),
-                    source=r.source.replace("segments: signal", "segments: alignment"))
-            for r in recordings]
-
-
 # --------------------------------------------------------------------------- any format
 
 

@@ -49,21 +49,6 @@ def _dot_and_norms(prev, frame, k):
 
 
 @njit(cache=True)
-def largest_turn(prev, frame):
-    """Largest rotation angle (degrees) of any joint between two frames (K, 4), sign
-    invariant; the frames need not be normalised (a zero quaternion, a buffer not filled
-    yet, counts as no turn)."""
-    worst = 0.0
-    for k in range(frame.shape[0]):
-        dot, nn = _dot_and_norms(prev, frame, k)
-        if not nn > 0.0:  # a frame not seen yet (the stream's first) turns nothing
-            continue
-        cosine = min(abs(dot) / np.sqrt(nn), 1.0)
-        worst = max(worst, 2.0 * np.degrees(np.arccos(cosine)))
-    return worst
-
-
-@njit(cache=True)
 def largest_motion(prev, frame, kind, scale, frame_rate):
     """How fast the fastest channel moves between two frames (C, 4), in degrees per
     second: a rotation's turn (sign invariant), a lifted vector's angle, and an angular

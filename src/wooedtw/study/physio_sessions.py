@@ -258,29 +258,6 @@ def population_templates(datasets: Mapping[str, Dataset], subject: str | Collect
     return out
 
 
-def run_protocol(sessions: Sequence[PhysioSession],
-                 templates_of: Callable[[str, str], list[Template]],
-                 config: MonitorConfig | None = None, design: type = Monitor,
-                 progress: Callable[[str], None] | None = None,
-                 known: bool = True) -> tuple[dict, list[SessionResult]]:
-    """Every session through a monitor of `templates_of(subject, exercise)`."""
-    cache: dict = {}
-    results = []
-    for ps in sessions:
-        key = (ps.subject, ps.session.actions[0] if not known else "")
-        if key not in cache:
-            cache[key] = design(templates_of(*key), config or MonitorConfig())
-        results.append(run_session(cache[key], ps))
-        if progress is not None:
-            progress(f"{ps.subject} {ps.session.actions[0]}: {len(results[-1].events)} "
-                     f"events for {len(results[-1].truth)} executions")
-    return figures(results, known), results
-
-
-def with_factor(templates: Sequence[Template], factor: float) -> list[Template]:
-    return [replace(t, onset_factor=factor) for t in templates]
-
-
 def factor_keys(templates: Sequence[Template]) -> list[str]:
     """The groups that share an onset factor: one per execution type ("" if none)."""
     return sorted({t.execution for t in templates})
@@ -289,28 +266,6 @@ def factor_keys(templates: Sequence[Template]) -> list[str]:
 def with_factors(templates: Sequence[Template], factors: Mapping[str, float]) -> list[Template]:
     """The templates with the onset factor of their execution type."""
     return [replace(t, onset_factor=factors[t.execution]) for t in templates]
-
-
-def choose_onset_factors(train: Sequence[PhysioSession],
-                         templates_of: Callable[[str, str], list[Template]],
-                         grid: Sequence[float], config: MonitorConfig | None = None,
-                         start: float = 0.5) -> tuple[dict[str, float], tuple]:
-    """One onset factor per execution type, from `grid`, chosen on the `train` sessions
-    (other subjects', each with their templates) one type at a time by the detection F1
-    and then the fewest false alarms (`fitting.onsets.choose_factors`)."""
-    subjects = sorted({ps.subject for ps in train})
-    base = {s: templates_of(s, "") for s in subjects}
-    keys = factor_keys(next(iter(base.values())))
-
-    def key(factors):
-        f = dict(zip(keys, factors, strict=True))
-        cache = {s: Monitor(with_factors(base[s], f), config or MonitorConfig())
-                 for s in subjects}
-        fig = figures([run_session(cache[ps.subject], ps) for ps in train])
-        return round(fig["f1"], 9), -fig["false_alarms"]
-
-    chosen, best = choose_factors(len(keys), grid, start, key)
-    return dict(zip(keys, chosen, strict=True)), best
 
 
 #: onset factors tried per execution type, and for plain SPRING (one for all)

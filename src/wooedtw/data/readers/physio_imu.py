@@ -274,42 +274,6 @@ def read_sessions(folder, action: str) -> list[PhysioSession]:
     return out
 
 
-def annotated_imu(raw: ImuRecording, notes: Annotations, rep: ImuRepresentation,
-                  subject: str, rule: PhaseRule | None = None, min_range: float = 5.0
-                  ) -> tuple[Dataset, Session]:
-    """Any annotated inertial recording (e.g. `read_imu_table` and `read_annotations`):
-    its executions (segments from the turn of the unit that turns most, else aligned to
-    an execution of the same label and type whose signal fitted) and its session."""
-    rule = rule or PhaseRule(baseline_s=0.12)
-    turns = [orientation_of(raw, u) for u in range(len(raw.units))]
-    excursion = [np.median([turn_angle(q[a:b + 1], 0).max()
-                            for a, b in zip(notes.first, notes.last, strict=True)])
-                 for q in turns]
-    unit = int(np.argmax(excursion))
-    frames = rep.frames(raw)
-    labels = sorted(set(notes.label))
-    first = executions(frames, notes, raw.frame_rate, subject, subject, signal_of(turns[unit]),
-                       rule, min_range, strict=False, source=raw.source)
-    by_label = {}
-    for r, label in zip(first, notes.label, strict=True):
-        if r.source.endswith("segments: signal"):
-            by_label.setdefault((label, r.execution), r)
-            by_label.setdefault((label, ""), r)
-
-    def reference(label, kind):
-        return by_label.get((label, kind)) or by_label.get((label, ""))
-
-    reps = executions(frames, notes, raw.frame_rate, subject, subject, signal_of(turns[unit]),
-                      rule, min_range, reference, raw.source, strict=False)
-    channels = rep.channel_list(raw.units)
-    names = tuple(c.name for c in channels)
-    label = f"turn of {raw.units[unit]} (deg)"
-    action = labels[0] if len(labels) == 1 else "+".join(labels)
-    ds = Dataset(action, names, SEGMENTS, tuple(reps), label, channels=tuple(channels),
-                 rest_relative=False)
-    return ds, session_of(frames, notes, reps, raw.frame_rate, subject, labels)
-
-
 @dataclass(frozen=True)
 class PhysioReadOptions(ImuReadOptions):
     """The physio-imu reader's own options: the representation, and which part of each

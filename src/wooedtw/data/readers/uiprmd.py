@@ -27,7 +27,6 @@ from ..segmenting import (
     PLUGIN_GAIT_MARKERS,
     PhaseRule,
     SegmentSignal,
-    phases_from_signal,
     segment_read,
 )
 from ..skeleton import SQUAT_SEGMENTS
@@ -88,12 +87,6 @@ UIPRMD_ACTIONS = {"m01": "deep squat", "m02": "hurdle step", "m03": "inline lung
                   "m09": "standing shoulder internal-external rotation",
                   "m10": "standing shoulder scaption"}
 _NAME = re.compile(r"^(m\d\d)_(s\d\d)_(e\d\d)_angles(_inc)?\.txt(\.gz)?$")
-
-
-def phases_from_height(height: np.ndarray, frame_rate: float, rule: PhaseRule,
-                       where: str) -> np.ndarray:
-    """Five segment indices per frame from a dropping height (the pelvis rule)."""
-    return phases_from_signal(height, frame_rate, rule, where, "drop")
 
 
 def _read_table(path: Path, columns: int) -> np.ndarray:
