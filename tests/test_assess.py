@@ -9,10 +9,10 @@ import pytest
 from scipy.spatial.transform import Rotation
 from sklearn.metrics import balanced_accuracy_score, confusion_matrix, roc_auc_score
 
-from wooedtw.assess import Assessor, FeatureMaker, LinearModel, align_repetition
 from wooedtw.data import synth
 from wooedtw.data.rotations import from_wxyz, to_wxyz
 from wooedtw.data.skeleton import SQUAT_SKELETON
+from wooedtw.live import Assessor, FeatureMaker, LinearModel, align_repetition
 from wooedtw.live.repetition_features import free_features, rotvec_deg
 from wooedtw.live.template import Template
 from wooedtw.study.assessment import (
@@ -222,12 +222,12 @@ def test_assessor_json_round_trip_and_template_mismatch(squats):
 def test_the_monitor_judges_each_repetition_it_reports(tmp_path, squats):
     from dataclasses import replace
 
+    from wooedtw.fitting import live_metrics as metrics
     from wooedtw.live import Monitor, SessionConfig, make_session, make_template
     from wooedtw.live.assessor import fit_assessor
     from wooedtw.live.monitor import MonitorConfig
     from wooedtw.live.stream import run_stream
-    from wooedtw.live.templates import load_assessors, load_templates, save_templates
-    from wooedtw.study import live_metrics as metrics
+    from wooedtw.live.templates_file import load_assessors, load_templates, save_templates
 
     ok, bad = squats
     both = replace(ok, recordings=tuple(replace(r, correct=True) for r in ok)

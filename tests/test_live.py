@@ -19,6 +19,7 @@ from wooedtw.cli import main as cli
 from wooedtw.data import synth
 from wooedtw.data.recording import save
 from wooedtw.data.rotations import euler_to_wxyz
+from wooedtw.fitting import live_metrics as metrics
 from wooedtw.live import (
     Monitor,
     MonitorConfig,
@@ -31,7 +32,6 @@ from wooedtw.live import (
 )
 from wooedtw.live.classify import ActionClassifier
 from wooedtw.live.template import relative
-from wooedtw.study import live_metrics as metrics
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -163,7 +163,7 @@ def test_a_templates_own_threshold_overrides_the_configs(squats, squat_template)
 def test_thresholds_are_chosen_one_template_at_a_time():
     """`choose_factors` finds each template's best value of a separable key with
     1 + n (grid - 1) evaluations, and keeps the start on a tie."""
-    from wooedtw.study.live_sessions import choose_factors
+    from wooedtw.fitting.onsets import choose_factors
 
     target, calls = (0.4, 0.6, 0.5), []
 

@@ -129,9 +129,9 @@ def _ingest(args) -> int:
                        min_share=args.min_share)
     ds = r.dataset(args.source, spec, opts, own, progress=progress("ingest"), report=say)
     if args.one_side:
-        from ..study.stages import one_side
+        from ..data.sides import to_one_side_said
 
-        ds = one_side(ds, ds.action)
+        ds = to_one_side_said(ds, ds.action)
     save(ds, args.out)
     print(f"wrote {args.out}: {len(ds)} recordings of {len(ds.subjects)} subjects")
     return 0
@@ -140,8 +140,8 @@ def _ingest(args) -> int:
 def _ingest_annotated(args, r, opts, own) -> int:
     """Whole recordings and an annotation table: executions and sessions."""
 
+    from ..data.annotated_takes import read_annotated, write_annotated
     from ..data.annotations import AnnotationFormat
-    from ..data.continuous import read_annotated, write_annotated
 
     fmt = AnnotationFormat.from_dict({"first_frame": args.first_frame, "end": args.end,
                                       "columns": list(args.columns)}, "--annotations")
