@@ -41,45 +41,45 @@ properties:
         synth:
           type: object
           additionalProperties: false
-          description: "Settings of the synthetic squat generator (wooedtw.data.synth.SquatConfig; generated from it)."
+          description: "Settings of the synthetic squat generator (wooedtw.data.synth.SquatConfig; generated from it). Durations are seconds at tempo 1, angles degrees; a [low, high] pair is the range of a uniform draw (per subject or per repetition)."
           default: {}
           properties:
-            n_subjects: {type: integer, default: 49, description: subjects}
-            n_recordings: {type: integer, default: 95, description: recordings; every subject has at least one}
+            n_subjects: {type: integer, default: 49, description: number of subjects}
+            n_recordings: {type: integer, default: 95, description: number of recordings; every subject has at least one}
             frame_rate: {type: number, default: 120.0, description: frames per second}
             seed: {type: integer, default: 20260517, description: seeds every random choice}
-            preparation_s: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [0.4, 1.0], description: standing before the descent}
-            down_s: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [0.9, 1.4], description: descent}
-            bottom_s: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [0.1, 0.6], description: hold at the bottom}
-            up_s: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [0.8, 1.3], description: ascent}
-            wrapup_s: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [0.3, 0.8], description: standing after the ascent}
-            tempo: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [0.75, 1.35], description: subject factor on all durations}
-            rep_jitter: {type: number, default: 0.12, description: relative sd of each duration per repetition}
-            depth: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [0.7, 1.0], description: subject's share of the full squat depth}
-            depth_jitter: {type: number, default: 0.04, description: relative sd of depth per repetition}
-            knee_deg: {type: number, default: 145.0, description: knee flexion at full depth}
-            hip_deg: {type: number, default: 125.0, description: hip flexion (thigh vs pelvis) at full depth}
-            pelvis_tilt_deg: {type: number, default: 35.0, description: forward tilt of the pelvis at full depth}
-            ankle_deg: {type: number, default: 30.0, description: ankle dorsiflexion at full depth}
-            spine_deg: {type: number, default: 18.0, description: spine and chest flexion at full depth (each)}
-            lean: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [0.7, 1.3], description: subject factor on trunk lean}
-            stance_deg: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [4.0, 18.0], description: hip abduction (stance width)}
-            toe_out_deg: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [0.0, 20.0], description: hip external rotation}
-            pause_probability: {type: number, default: 0.5, description: chance of a pause in each of descent and ascent}
-            pause_s: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [0.15, 0.6], description: pause length}
-            head_deg: {type: number, default: 30.0, description: amplitude of head motion unrelated to the squat}
-            hand_deg: {type: number, default: 70.0, description: amplitude of hand (wrist) motion unrelated to the squat}
-            sway_deg: {type: number, default: 1.5, description: postural sway of every joint}
-            noise_deg: {type: number, default: 0.7, description: sensor noise (sd of a random rotation per joint and frame)}
-            sign_flip_probability: {type: number, default: 0.3, description: chance that a joint's stream flips sign in places}
-            gap_probability: {type: number, default: 0.25, description: chance of an occlusion gap in a recording}
-            gap_frames: {type: array, items: {type: integer}, minItems: 2, maxItems: 2, default: [3, 12], description: gap length}
-            max_gap: {type: integer, default: 30, description: longest gap that is filled}
-            incorrect_reps: {type: integer, default: 2, description: incorrect repetitions per subject (correctness incorrect)}
+            preparation_s: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [0.4, 1.0], description: seconds standing before the descent}
+            down_s: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [0.9, 1.4], description: seconds of the descent}
+            bottom_s: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [0.1, 0.6], description: seconds held at the bottom}
+            up_s: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [0.8, 1.3], description: seconds of the ascent}
+            wrapup_s: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [0.3, 0.8], description: seconds standing after the ascent}
+            tempo: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [0.75, 1.35], description: 'a subject''s factor on every duration'}
+            rep_jitter: {type: number, default: 0.12, description: relative sd of each duration from one repetition to the next}
+            depth: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [0.7, 1.0], description: 'a subject''s share of the full squat depth'}
+            depth_jitter: {type: number, default: 0.04, description: relative sd of the depth from one repetition to the next}
+            knee_deg: {type: number, default: 145.0, description: degrees of knee flexion at full depth}
+            hip_deg: {type: number, default: 125.0, description: degrees of hip flexion (thigh against pelvis) at full depth}
+            pelvis_tilt_deg: {type: number, default: 35.0, description: degrees of forward tilt of the pelvis at full depth}
+            ankle_deg: {type: number, default: 30.0, description: degrees of ankle dorsiflexion at full depth}
+            spine_deg: {type: number, default: 18.0, description: degrees of spine flexion and of chest flexion at full depth (each)}
+            lean: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [0.7, 1.3], description: 'a subject''s factor on the trunk''s lean'}
+            stance_deg: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [4.0, 18.0], description: 'hip abduction, degrees (stance width)'}
+            toe_out_deg: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [0.0, 20.0], description: 'hip external rotation, degrees (toes out)'}
+            pause_probability: {type: number, default: 0.5, description: 'chance of a pause in the descent, and again in the ascent'}
+            pause_s: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [0.15, 0.6], description: seconds a pause lasts}
+            head_deg: {type: number, default: 30.0, description: degrees of head motion unrelated to the squat (amplitude)}
+            hand_deg: {type: number, default: 70.0, description: degrees of hand (wrist) motion unrelated to the squat (amplitude)}
+            sway_deg: {type: number, default: 1.5, description: degrees of postural sway of every joint (amplitude)}
+            noise_deg: {type: number, default: 0.7, description: 'sensor noise, degrees (sd of a rotation per joint, frame)'}
+            sign_flip_probability: {type: number, default: 0.3, description: 'chance a joint''s quaternions flip sign in places'}
+            gap_probability: {type: number, default: 0.25, description: chance of an occlusion gap (missing frames) in a recording}
+            gap_frames: {type: array, items: {type: integer}, minItems: 2, maxItems: 2, default: [3, 12], description: frames an occlusion gap lasts}
+            max_gap: {type: integer, default: 30, description: longest gap (frames) that is filled by interpolation}
+            incorrect_reps: {type: integer, default: 2, description: incorrect repetitions per subject (correctness incorrect or both)}
             shallow_share: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [0.35, 0.6], description: 'too shallow: share of own depth'}
-            valgus_deg: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [15.0, 30.0], description: 'knees cave in: thigh adduction at depth'}
-            heel_lift_deg: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [20.0, 35.0], description: 'heels lift: plantarflexion at depth'}
-            trunk_forward_deg: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [20.0, 35.0], description: trunk falls forward at depth}
+            valgus_deg: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [15.0, 30.0], description: 'knees cave in: thigh adduction, deg'}
+            heel_lift_deg: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [20.0, 35.0], description: 'heels lift: plantarflexion, deg'}
+            trunk_forward_deg: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [20.0, 35.0], description: 'trunk falls forward: degrees at depth'}
         path:
           type: string
           description: Data folder (ui-prmd, c3d, asf-amc, bvh) or table file (table).
@@ -319,7 +319,7 @@ properties:
         description: "The monitor's settings (wooedtw.live.MonitorConfig; generated from it); each template's onset_factor is chosen from onset_grid on training subjects."
         default: {}
         properties:
-          rest: {type: string, default: stillness, description: 'Where the person''s rest pose comes from. ''stillness'' (the default): only from `still_s` seconds held still (the stillness test below), at any time outside a repetition, renewed at each; until one is found the stream is compared relative to the templates'' own rest pose (their mean), so a stream that starts mid-exercise, or never stands still, is compared as it comes. ''start'': the first `calibration_s` seconds are taken as rest, whatever they hold (before 0.5).'}
+          rest: {type: string, default: stillness, description: 'Where the person''s rest pose comes from. ''stillness'' (the default): only from `still_s` seconds held still (the stillness test below), at any time outside a repetition, renewed at each; until one is found the stream is compared relative to the templates'' own rest pose (their mean), so a stream that starts mid-exercise, or never stands still, is compared as it comes. ''start'': the first `calibration_s` seconds are taken as rest, whatever they hold (before_05''s rule).'}
           calibration_s: {type: number, default: 1.0, description: 'With ``rest: start``: seconds at the start of the stream taken as the rest pose.'}
           onset: {type: number, default: 0.3, description: 'How far a match must reach into the template before the repetition counts as begun: the first template frame whose distance from the template''s rest pose is this share of its largest (the movement is under way).'}
           onset_factor: {type: number, default: 0.5, description: 'Largest relative cost of that match: its accumulated cost over what a person standing still at rest would cost against the same template frames (0 a perfect match, 1 no better than not moving); a template''s own `Template.onset_factor` takes precedence.'}
@@ -334,8 +334,8 @@ properties:
           still_deg_s: {type: number, default: 30.0, description: 'While no repetition is followed, every `still_s` seconds in which no joint turns faster than `still_deg_s` degrees per second make the mean pose of those seconds the new rest pose (people change how they stand between exercises).'}
           still_lag_s: {type: number, default: 0.1, description: 'The stillness test''s speeds are each joint''s turn over this many seconds (at least one frame), not from one frame to the next: a frame-to-frame turn grows with the frame rate for the same jitter (at 120 fps on 31 bones of a motion capture the quietest quarter second of a session still had a joint at 78-149 deg/s frame to frame, 32-78 over 0.1 s), so one `still_deg_s` holds at 25 and at 120 fps.'}
           detector: {type: string, default: movement, description: 'Joint weights of the detector: how far each joint moves in the template (''movement''), or that times the template''s own (CMA-ES) weights (''weighted''), for data whose templates carry large non-functional motion (the synthetic squats'' head and hands); on UI-PRMD ''movement'' detects better (docs/live.md).'}
-          type_cost: {type: number, default: 0.3, description: 'Where an action''s templates show execution types (correct, too fast, ...), a repetition gets the type of the template with the least ``|log(n / m)| + type_cost * log(c)``: n and m the repetition''s and the template''s frames (the tempo, which DTW is blind to), c the DTW cost of the repetition against it (the shape and amplitude); 0 names it by duration alone. The default was chosen on the physiotherapy sessions (docs/continuous.md).'}
-          end: {type: string, default: own, description: 'Where a repetition''s event ends. ''own'' (the default): at the repetition''s own end (where the estimate entered the template''s last segment plus that segment''s length at the repetition''s tempo), and matches that began after it are kept, so the next repetition (the other leg''s raise, begun while this one settled) is followed from its start; a match must also take at least ``1 / max_length`` of the template frames it covers in stream frames. ''settled'': at the frame the end was decided (`settle_s` later), no match reaching back before it (before 0.5).'}
+          type_cost: {type: number, default: 0.3, description: 'Where an action''s templates show execution types (correct, too fast, ...), a repetition gets the type of the template with the least ``|log(n / m)| + type_cost * log(c)``: n and m the repetition''s and the template''s frames (the tempo, which DTW is blind to), c the DTW cost of the repetition against it (the shape and amplitude); 0 names it by duration alone. The default is the one chosen on the physiotherapy sessions (docs/continuous.md).'}
+          end: {type: string, default: own, description: 'Where a repetition''s event ends. ''own'' (the default): at the repetition''s own end (where the estimate entered the template''s last segment plus that segment''s length at the repetition''s tempo), and matches that began after it are kept, so the next repetition (the other leg''s raise, begun while this one settled) is followed from its start; a match must also take at least ``1 / max_length`` of the template frames it covers in stream frames. ''settled'': at the frame the end was decided (`settle_s` later), no match reaching back before it (before_05''s rule).'}
           classifier: {type: string, default: 'on', description: 'What the `ActionClassifier` (where the templates file has one) may do. ''on'' (the default): the classifier alone names the action, wherever its most probable action differs from the followed template''s; ''evidence'': only where it names another action with probability at least `classifier_confidence` (otherwise every template''s match may take over); ''off'': never (the templates'' matches alone decide). Measured where a classifier is fit (docs/own-recordings.md): on UI-PRMD''s sessions F1 0.977 (on), 0.974 (evidence at 0.6), 0.971 (at 0.8), action accuracy 0.73 without it; on CMU mocap with one session''s classifier 17 of 17 repetitions and no false alarm (on), 15 and 1 (evidence at 0.8), 17 and 1 (off).'}
           classifier_confidence: {type: number, default: 0.8, description: 'With ``classifier: evidence``, the probability at or above which the classifier overrides the template match.'}
       recursion: {type: string, enum: [plain, plw], default: plain, description: "The follower's recursion - plain OE-DTW or path-length weighting - each with the CMA-ES weights optimised for it (weights-cma-plain.json, weights-cma.json)."}

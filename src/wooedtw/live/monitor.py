@@ -72,7 +72,7 @@ class MonitorConfig(Settings):
         repetition, renewed at each; until one is found the stream is compared relative
         to the templates' own rest pose (their mean), so a stream that starts
         mid-exercise, or never stands still, is compared as it comes. 'start': the first
-        `calibration_s` seconds are taken as rest, whatever they hold (before 0.5).
+        `calibration_s` seconds are taken as rest, whatever they hold (before_05's rule).
     calibration_s : float
         With ``rest: start``: seconds at the start of the stream taken as the rest pose.
     onset : float
@@ -124,7 +124,7 @@ class MonitorConfig(Settings):
         the next repetition (the other leg's raise, begun while this one settled) is
         followed from its start; a match must also take at least ``1 / max_length`` of
         the template frames it covers in stream frames. 'settled': at the frame the end
-        was decided (`settle_s` later), no match reaching back before it (before 0.5).
+        was decided (`settle_s` later), no match reaching back before it (before_05's rule).
     classifier : {'on', 'evidence', 'off'}
         What the `ActionClassifier` (where the templates file has one) may do. 'on' (the
         default): the classifier alone names the action, wherever its most probable
@@ -148,8 +148,8 @@ class MonitorConfig(Settings):
         repetition gets the type of the template with the least ``|log(n / m)| +
         type_cost * log(c)``: n and m the repetition's and the template's frames (the
         tempo, which DTW is blind to), c the DTW cost of the repetition against it (the
-        shape and amplitude); 0 names it by duration alone. The default was chosen on the
-        physiotherapy sessions (docs/continuous.md).
+        shape and amplitude); 0 names it by duration alone. The default is the one chosen on
+        the physiotherapy sessions (docs/continuous.md).
     """
 
     section = "sessions.monitor"
