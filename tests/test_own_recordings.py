@@ -1,13 +1,9 @@
 """Anyone's own recordings by commands and config: readers behind one interface,
 annotation tables, the continuous route for every format, templates from one's own
-executions, the monitor at the end of its input, the walk of docs/own-recordings.md on
-files a user would bring, and the CMU sessions' figures."""
+executions, the monitor at the end of its input (the walk of docs/own-recordings.md and
+the CMU sessions' figures: tests/test_docs.py)."""
 
 import json
-import re
-import shlex
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -15,17 +11,16 @@ import pandas as pd
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from own_imu import write_recordings
 
 from wooedtw.cli import FORMATS
 from wooedtw.cli import main as cli
 from wooedtw.data.annotations import AnnotationFormat, annotations_of, read_table
 from wooedtw.data.readers import READERS, ReadOptions, reader, source_files
 from wooedtw.data.readers.base import subject_of
+from wooedtw.data.synth_imu import write_recordings
 from wooedtw.data.takes import take_id
 
 ROOT = Path(__file__).resolve().parents[1]
-DOC = (ROOT / "docs" / "own-recordings.md").read_text()
 CMU = ROOT.parent / "shared" / "data" / "cmu-mocap6-s13"
 needs_cmu = pytest.mark.skipif(not (CMU / "amc").is_dir(),
                                reason=f"CMU mocap6 data not found at {CMU}")
@@ -150,56 +145,6 @@ def test_labels_in_seconds_go_by_the_time_stamps(tmp_path):
     assert (n.first[0], n.last[0]) == (40, 59)
 
 
-#: the code blocks of the doc's walk: (language, text)
-WALK = re.findall(r"^```(\w*)\n(.*?)^```", DOC.split("## The walk", 1)[1].split("\n## ", 1)[0],
-                  flags=re.M | re.S)
-
-
-def _walk_commands() -> list[list[str]]:
-    (block,) = [text for lang, text in WALK if not lang and text.startswith("wooedtw")]
-    return [shlex.split(line) for line in block.splitlines() if line.strip()]
-
-
-def test_the_walk_of_own_recordings_runs_as_written(tmp_path, monkeypatch, capsys):
-    """docs/own-recordings.md's walk, its commands as written, on a folder a user would
-    bring (tests/own_imu.py: two 6-axis units in raw counts, jittery 24 Hz stamps,
-    sessions starting mid-exercise, a label file per session)."""
-    write_recordings(tmp_path)
-    monkeypatch.chdir(tmp_path)
-    commands = _walk_commands()
-    assert [w[:2] for w in commands[:4]] == [["wooedtw", "info"], ["wooedtw", "ingest"],
-                                            ["wooedtw", "templates-from"],
-                                            ["wooedtw", "monitor"]]
-    outs = []
-    for words in commands[:4]:
-        assert cli(words[1:]) == 0, words
-        outs.append(capsys.readouterr())
-    assert "acc" in outs[0].out and "gyr" in outs[0].out  # what moves: the raw triads
-    assert "60 executions" in outs[1].out
-    lines = [json.loads(x) for x in outs[3].out.splitlines()]
-    events = [x for x in lines if x.get("event") == "repetition"]
-    labels = pd.read_csv("labels/p1_s2.csv")
-    assert abs(len(events) - len(labels)) <= 2  # the session starts mid-exercise
-    found = {e["action"] for e in events}
-    assert found == set(labels.label)
-    # the study, with the doc's config
-    (config,) = [text for lang, text in WALK if lang == "yaml"]
-    (tmp_path / "my-imu.yaml").write_text(config)
-    snake = commands[4]
-    assert snake[0] == "snakemake"
-    at = snake.index("--snakefile")
-    args = snake[1:at] + snake[at + 2:]
-    res = subprocess.run([sys.executable, "-m", "snakemake", "--snakefile",
-                          str(ROOT / "Snakefile"), *args], capture_output=True, text=True,
-                         timeout=900, cwd=tmp_path)
-    assert res.returncode == 0, res.stderr[-3000:]
-    summary = pd.read_csv(tmp_path / "results" / "my-imu" / "summary.csv")
-    own = summary[summary.protocol == "own templates"]
-    assert len(own) == 2  # each subject's first session, tested on its second
-    assert (own.found_pct >= 90).all() and (own.false_alarms_per_session <= 1).all()
-    assert (tmp_path / "results" / "my-imu" / "figures" / "timeline.png").is_file()
-
-
 def test_the_monitor_reports_the_repetition_in_progress_at_the_end(tmp_path, capsys):
     """`wooedtw monitor` on a stream cut in the middle of a repetition: its last line is
     that repetition, complete false (the API's finish())."""
@@ -268,33 +213,6 @@ def test_cmu_repetitions_inside_the_labelled_segments(tmp_path, capsys):
     assert (knees.groupby("recording").side.apply(lambda s: (s.values[1:] == s.values[:-1])
                                                   .sum()).to_dict()
             == {"13_29": 0, "13_30": 0, "13_31": 1})
-
-
-@needs_cmu
-def test_cmu_sessions_reach_the_issues_figures_with_the_defaults(tmp_path):
-    """config/cmu-mocap.yaml's study: templates from one session, the others followed
-    with the monitor's defaults: every repetition of each exercise found, at most one
-    false alarm per session, both ways."""
-    import yaml
-
-    cfg = yaml.safe_load((ROOT / "config" / "cmu-mocap.yaml").read_text())
-    cfg["recordings"]["path"] = str(CMU / "amc")
-    cfg["recordings"]["segments"] = str(CMU / "labels" / "segments.csv")
-    (tmp_path / "cmu.yaml").write_text(yaml.safe_dump(cfg))
-    res = subprocess.run([sys.executable, "-m", "snakemake", "--snakefile",
-                          str(ROOT / "Snakefile"), "--cores", "2", "--configfile",
-                          str(tmp_path / "cmu.yaml"), "-q"],
-                         capture_output=True, text=True, timeout=900, cwd=tmp_path)
-    assert res.returncode == 0, res.stderr[-3000:]
-    out = tmp_path / "results" / "cmu-mocap"
-    actions = pd.read_csv(out / "actions.csv")
-    own = actions[actions.protocol == "own templates"]
-    assert set(own.templates_from.astype(str)) == {"13_29", "13_30"}
-    assert (own.found_pct >= 90).all(), own
-    summary = pd.read_csv(out / "summary.csv")
-    own = summary[summary.protocol == "own templates"]
-    assert (own.false_alarms_per_session <= 1).all(), own
-
 
 
 def test_a_workflow_source_of_whole_recordings_gives_one_labels_executions(tmp_path):

@@ -13,7 +13,7 @@ import sys
 from . import bench, data, info, live, study, templates
 from ._common import FORMATS, TRACEBACK, run
 from .bench import _bench
-from .data import _ingest, _repetitions, _synth
+from .data import _ingest, _repetitions, _synth, _synth_imu
 from .info import _info
 from .live import _animate, _live, _monitor
 from .study import _aggregate, _compare, _folds, _latency, _reference, _regress, _score, _weights
@@ -42,7 +42,7 @@ def main(argv: list[str] | None = None) -> int:
                 "compare": _compare,
                 "sessions": _sessions, "templates": _templates, "monitor": _monitor,
                 "templates-from": _templates_from,
-                "animate": _animate, "repetitions": _repetitions,
+                "animate": _animate, "repetitions": _repetitions, "synth-imu": _synth_imu,
                 "live": _live}
     return run(commands[args.command], args)
 

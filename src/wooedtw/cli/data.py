@@ -1,4 +1,4 @@
-"""Commands that make data sets: ``synth``, ``ingest``, ``repetitions``."""
+"""Commands that make data sets: ``synth``, ``synth-imu``, ``ingest``, ``repetitions``."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ from ._common import FORMATS, _kv, _reading, _reading_args
 
 
 def add_parsers(sub) -> None:
-    """synth, ingest, repetitions."""
+    """synth, ingest, repetitions, synth-imu."""
     s = sub.add_parser("synth", help="generate the synthetic squat data set")
     s.add_argument("out", type=Path, help="data set folder to write")
     s.add_argument("--set", dest="settings", type=_kv, action="append", default=[],
@@ -79,6 +79,13 @@ def add_parsers(sub) -> None:
                     metavar="KEY=VALUE", help="a RepetitionRule setting (height, prominence, "
                                               "min_gap_s, leave, rest)")
 
+    si = sub.add_parser("synth-imu", help="write a folder of IMU recordings as a user brings "
+                        "them (raw counts, jittery stamps, a label file per session), for "
+                        "docs/own-recordings.md's walk")
+    si.add_argument("out", type=Path, help="folder to write: out/recordings/ and out/labels/")
+    si.add_argument("--seed", type=int, default=7, help="seeds every random choice "
+                    "(default 7)")
+
 
 def _synth(args) -> int:
     from ..data.files import writable_parent
@@ -90,6 +97,17 @@ def _synth(args) -> int:
     ds = generate(cfg, progress=progress("synth"))
     save(ds, args.out)
     print(f"wrote {args.out}: {len(ds)} recordings of {len(ds.subjects)} subjects")
+    return 0
+
+
+def _synth_imu(args) -> int:
+    from ..data.files import writable_parent
+    from ..data.synth_imu import write_recordings
+
+    writable_parent(args.out, folder=True)
+    write_recordings(args.out, seed=args.seed)
+    print(f"wrote {args.out / 'recordings'} and {args.out / 'labels'}: 4 sessions of "
+          "subjects p1, p2, 3 exercises")
     return 0
 
 

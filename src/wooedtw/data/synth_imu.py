@@ -1,9 +1,13 @@
-"""A folder of someone's own inertial recordings, as a user brings them: per session a CSV
-of two 6-axis units (wrist, upper arm; no magnetometer) in raw integer counts of a serial
-log (+-2 g at 16384 per g, +-250 deg/s at 131 per deg/s), about 24 Hz with jittery time
-stamps, sessions that start mid-exercise; per session a label file of start_s, end_s and
-label. Three arm exercises of the same arm, five executions each back to back, idle
-between. Written by `write_recordings` for docs/own-recordings.md's walk (its test)."""
+"""Synthetic inertial recordings as a user brings them, for docs/own-recordings.md's walk.
+
+``wooedtw synth-imu FOLDER`` (`write_recordings`) writes
+``FOLDER/recordings/<subject>_<session>.csv`` and ``FOLDER/labels/<same>.csv``: per session
+a CSV of two 6-axis units (wrist, upper arm; no magnetometer) in raw integer counts of a
+serial log (+-2 g at 16384 per g, +-250 deg/s at 131 per deg/s), about 24 Hz with jittery
+time stamps, sessions that start mid-exercise; per session a label file of start_s, end_s
+and label. Three arm exercises of the same arm (curl, lateral raise, press), five
+executions each back to back, idle between; subjects p1 and p2, sessions s1 and s2.
+"""
 
 from __future__ import annotations
 
@@ -11,6 +15,8 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+
+from .files import atomic_write_csv, folder_in_place
 
 RATE = 24.0
 ACC_COUNTS = 16384 / 9.80665  # per m/s^2
@@ -102,11 +108,26 @@ def session(rng, tempo: float, amplitude: float, order: list[str]):
 
 
 def write_recordings(folder, subjects=("p1", "p2"), sessions=("s1", "s2"), seed=7) -> Path:
-    """``folder/recordings/<subject>_<session>.csv`` and ``folder/labels/<same>.csv``."""
+    """Write ``folder/recordings/<subject>_<session>.csv`` and ``folder/labels/<same>.csv``.
+
+    Parameters
+    ----------
+    folder : path
+        Where the two folders go (made if missing; each replaced as a whole).
+    subjects, sessions : sequence of str
+        Subject and session names; a file per pair.
+    seed : int
+        Seeds every random choice.
+
+    Returns
+    -------
+    Path
+        `folder`.
+    """
     folder = Path(folder)
-    (folder / "recordings").mkdir(parents=True, exist_ok=True)
-    (folder / "labels").mkdir(parents=True, exist_ok=True)
+    folder.mkdir(parents=True, exist_ok=True)
     rng = np.random.default_rng(seed)
+    tables = {}
     for subject in subjects:
         tempo, amplitude = rng.uniform(0.85, 1.15), rng.uniform(0.85, 1.1)
         for name in sessions:
@@ -120,7 +141,11 @@ def write_recordings(folder, subjects=("p1", "p2"), sessions=("s1", "s2"), seed=
                     cols[f"{unit}_gyr_{axis}"] = np.round(x[:, u, 3 + k] * GYR_COUNTS).astype(
                         int)
             stem = f"{subject}_{name}"
-            pd.DataFrame(cols).to_csv(folder / "recordings" / f"{stem}.csv", index=False)
-            pd.DataFrame(labels, columns=["start_s", "end_s", "label"]).to_csv(
-                folder / "labels" / f"{stem}.csv", index=False)
+            tables[stem] = (pd.DataFrame(cols),
+                            pd.DataFrame(labels, columns=["start_s", "end_s", "label"]))
+    for part, k in (("recordings", 0), ("labels", 1)):
+        with folder_in_place(folder / part) as tmp:
+            for stem, frames in tables.items():
+                atomic_write_csv(tmp / f"{stem}.csv", frames[k])
     return folder
+
