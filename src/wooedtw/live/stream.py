@@ -182,8 +182,12 @@ def parse_frame(line: str | bytes, n_joints: int, lineno: int,
 
 def _unusable(frame: np.ndarray, lineno: int, joint_names) -> str | None:
     """Why a parsed frame has a joint without a rotation (--strict stops there)."""
-    if not np.isfinite(frame).all():
-        return f"line {lineno}: NaN or infinite value"
+    lost = ~np.isfinite(frame).all(axis=1)
+    if lost.any():
+        # name the joint: a lost joint is valid input without --strict (held at its last
+        # value), so the reader needs to know which one the line lacks
+        return (f"line {lineno}: NaN or infinite value of {joint_names[int(np.argmax(lost))]}"
+                " (a lost joint; without --strict it is held at its last good value)")
     short = np.sqrt(np.einsum("kc,kc->k", frame, frame)) < MIN_NORM
     if short.any():
         return f"line {lineno}: zero-length quaternion of {joint_names[int(np.argmax(short))]}"
