@@ -15,7 +15,7 @@ from pathlib import Path
 
 import pandas as pd
 import pytest
-from docs_blocks import DOCS, MARK, MODES, ROOT, SHELL, Block, blocks, commands, console, dry
+from docs_blocks import DOCS, FENCE, MARK, MODES, ROOT, SHELL, Block, blocks, commands, console, dry
 
 SHARED = ROOT.parent / "shared"
 #: what a clone holds that the pages use (results, .snakemake stay the test's own)
@@ -49,6 +49,30 @@ def test_no_page_leans_on_the_clones_folder_name_or_a_test_helper():
                 assert "../wooedtw" not in b.text, b.where
                 assert "tests/own_imu" not in b.text, b.where
                 assert "/tmp/" not in b.text, f"{b.where}: a fixed /tmp path"
+
+
+# ---- the pages say what the project is, and list what it holds ------------------------
+
+#: words of a page that tell the project's history instead of what it does
+HISTORY = re.compile(
+    r"\bissue\s+\d+|\bnow\b|\bno\s+longer\b|\(was\b|\bused\s+to\s+be\b"
+    r"|\b(fourth|fifth|sixth|seventh|eighth|ninth|this|last|that|previous|earlier)"
+    r"\s+(session|stop)\b|\b(update|status)\s+\(\d{4}", re.I)
+#: pages another branch rewrites; their history lines go with that rewrite
+ELSEWHERE = {"bad-input.md"}
+
+
+def _prose(page: str) -> str:
+    """A page without its fenced blocks (what a program prints may say anything)."""
+    return FENCE.sub(lambda m: "\n" * m.group(0).count("\n"), (DOCS / page).read_text())
+
+
+@pytest.mark.parametrize("page", [p for p in PAGES if p not in ELSEWHERE])
+def test_a_page_says_what_the_project_does_not_its_history(page):
+    text = _prose(page)
+    hits = [f"docs/{page}:{text.count(chr(10), 0, m.start()) + 1}: {m.group(0)!r}"
+            for m in HISTORY.finditer(text)]
+    assert not hits, "history belongs in CHANGELOG.md:\n" + "\n".join(hits)
 
 
 @pytest.fixture
