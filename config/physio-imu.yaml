@@ -1,7 +1,7 @@
 # Real continuous sessions from wearable sensors (docs/continuous.md): the Physical Therapy
 # Exercises Dataset (5 subjects, 8 exercises, 5 Xsens units at 25 Hz, every execution
 # annotated). The per-action study on each exercise's executions (5 subject-grouped folds:
-# one subject each), then the continuous sessions study under the anchor's protocols.
+# one subject each), then the continuous sessions study under MTMM-DTW's protocols.
 #   snakemake --cores 2 --configfile config/physio-imu.yaml
 physio_path: ../shared/data/physio-imu
 publish_dir: reports/physio-imu

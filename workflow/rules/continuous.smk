@@ -1,5 +1,5 @@
 # The real continuous sessions study (config continuous.enabled): the monitor on the
-# physiotherapy data set's test sessions under the anchor's protocols; docs/continuous.md.
+# physiotherapy data set's test sessions under MTMM-DTW's protocols; docs/continuous.md.
 # Its parts (own templates at both operating points with leave one exercise out, the
 # same with the whole template sessions where the actions find more templates in them,
 # the population protocol, SPRING) are jobs that run side by side; `continuous` combines them
@@ -42,7 +42,7 @@ rule continuous:
             f"results/{CONTINUOUS_NAME}/headline.csv",
             caption="../report/headline_continuous.rst",
             category="continuous sessions",
-            labels={"table": "the anchor's figures and ours (headline)"},
+            labels={"table": "MTMM-DTW's figures and ours (headline)"},
         ),
         sessions=f"results/{CONTINUOUS_NAME}/sessions.csv",
         matches=f"results/{CONTINUOUS_NAME}/matches.csv",

@@ -230,7 +230,7 @@ properties:
   continuous:
     type: object
     additionalProperties: false
-    description: The real continuous sessions study (docs/continuous.md) on top of the per-action study of physio-imu actions - the anchor's protocol (each subject's own templates), the population protocol (templates and weights from the other subjects) and leave one exercise out, with plain SPRING beside.
+    description: The real continuous sessions study (docs/continuous.md) on top of the per-action study of physio-imu actions - MTMM-DTW's protocol (each subject's own templates), the population protocol (templates and weights from the other subjects) and leave one exercise out, with plain SPRING beside.
     default: {}
     properties:
       enabled: {type: boolean, default: false, description: Run the continuous sessions study.}

@@ -2,15 +2,16 @@
 session of three executions per execution type, one of each annotated (physio-imu's
 layout), gives the other two of each type, found from the annotated one alone.
 
-The rule: every annotated execution (an *anchor*) is matched over the whole recording by
-subsequence DTW (`wooedtw.dtw.best_matches`: the best non-overlapping matches, half to
-twice the anchor's length, none on an anchor). Each match is then named by the type
-rule the monitor names a repetition with (`MonitorConfig.type_cost`): of the anchors of
-its label, the one with the least ``|log(n / m)| + type_cost * log(c)`` (n, m the match's
-and the anchor's frames, c the DTW cost per path step between them), since DTW alone
-cannot tell a too-fast execution from a correct one. A match named after another anchor
-than the one that found it is dropped (that anchor finds it too); the rest are taken by
-that score, lowest first, without overlap, up to `per_kind` per anchor.
+The rule: every annotated execution is matched over the whole recording by subsequence
+DTW (`wooedtw.dtw.best_matches`: the best non-overlapping matches, half to twice the
+annotated execution's length, none on an annotated one). Each match is then named by the
+type rule the monitor names a repetition with (`MonitorConfig.type_cost`): of the
+annotated executions of its label, the one with the least ``|log(n / m)| + type_cost *
+log(c)`` (n, m the match's and the annotated execution's frames, c the DTW cost per path
+step between them), since DTW alone cannot tell a too-fast execution from a correct one. A
+match named after another annotated execution than the one that found it is dropped (that
+one finds it too); the rest are taken by that score, lowest first, without overlap, up to
+`per_kind` per annotated execution.
 """
 
 from __future__ import annotations
@@ -47,9 +48,9 @@ def other_executions(frames: np.ndarray, notes: Annotations, per_kind: int = 2,
     frames : ndarray, shape (T, C, 4)
         The whole recording's channels (unit quaternions, lifted vectors).
     notes : Annotations
-        The anchors: each execution annotated, with its label and type.
+        The annotated executions, each with its label and type.
     per_kind : int, default 2
-        How many more executions to find per anchor (fewer where no more fit).
+        How many more executions to find per annotated one (fewer where no more fit).
     weights : ndarray, shape (C,), optional
         Channel weights of the cost (uniform by default).
     type_cost : float, default 0.3
@@ -58,8 +59,8 @@ def other_executions(frames: np.ndarray, notes: Annotations, per_kind: int = 2,
     Returns
     -------
     Annotations
-        The executions found, in time order, each with its anchor's label and type (none
-        of the anchors).
+        The executions found, in time order, each with the label and type of the
+        annotated execution that found it (none of the annotated ones).
     """
     x = np.asarray(frames, dtype=np.float64)
     if x.ndim != 3 or x.shape[2] != 4:

@@ -1,10 +1,10 @@
-"""Real continuous sessions with annotated executions: the monitor against the anchor's
+"""Real continuous sessions with annotated executions: the monitor against MTMM-DTW's
 protocols and figures (the physiotherapy data set, `wooedtw.data.physio_imu`).
 
 Protocols, each over every subject's test sessions (one exercise per session, executions
 back to back within a block of one type, idle between blocks):
 
-- **own templates** (the anchor's, MTMM-DTW 2014): per subject, one template per
+- **own templates** (MTMM-DTW's, 2014): per subject, one template per
   exercise and execution type from that subject's own template session (24 templates),
   all loaded at once, run over that subject's test sessions;
 - **population**: templates and weights from the other subjects only (per exercise and
@@ -17,7 +17,7 @@ back to back within a block of one type, idle between blocks):
   own templates, with every execution of the template session (three per type, the two
   not annotated found from the annotated one, `wooedtw.data.other_executions`) a template.
 
-Figures as the anchor defines them: missed executions (share of true executions with no
+Figures as MTMM-DTW defines them: missed executions (share of true executions with no
 detection matching it at IoU >= 0.5), false alarms (share of idle intervals in which an
 unmatched detection lies, and unmatched detections per idle minute), exercise
 classification (matched detections of the right exercise) and exercise plus execution
@@ -140,7 +140,7 @@ LONG_IDLE_S = 1.0
 
 
 def figures(results: Sequence[SessionResult], known: bool = True) -> dict:
-    """The anchor's figures and ours over sessions (`known` False: the sessions'
+    """MTMM-DTW's figures and ours over sessions (`known` False: the sessions'
     exercise has no template, so every detection is a false alarm).
 
     False alarms per idle interval three ways: ``false_alarms_pct_idle_intervals`` every
@@ -441,7 +441,7 @@ def run_part(files, part: str, monitor_settings: Mapping | None = None,
     leave-one-exercise-out protocols (at both operating points with `unknown_alarms`;
     they share their training runs), ``session`` the same with every template the
     template sessions hold (the annotated one and those found from it: several per type;
-    named ``(whole template session)``), ``population``, ``spring`` the anchor's method
+    named ``(whole template session)``), ``population``, ``spring`` MTMM-DTW's method
     (the other parts take the annotated templates only; with `spread_exponents`, the
     session part's factors per template by their spread, `wooedtw.live.spread`, its
     exponent chosen leave one subject out among these). Its
@@ -474,7 +474,7 @@ def run_part(files, part: str, monitor_settings: Mapping | None = None,
     if part == "session" and not has_found(templates):
         raise ValueError("part session: the templates hold no executions found in the "
                          "template sessions (the actions' found_templates is 0)")
-    if part != "session":  # the anchor's: the one annotated execution per type
+    if part != "session":  # MTMM-DTW's: the one annotated execution per type
         templates = {a: tm.subset([r.id for r in tm if is_annotated(r)])
                      for a, tm in templates.items()}
     if part in ("own", "session"):

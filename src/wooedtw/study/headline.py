@@ -61,7 +61,7 @@ def assessment_headline(summary: pd.DataFrame) -> pd.DataFrame:
 
 
 def continuous_headline(summary: pd.DataFrame) -> pd.DataFrame:
-    """Per protocol and design, the anchor's figures and ours."""
+    """Per protocol and design, MTMM-DTW's figures and ours."""
     cols = {"missed_pct": "missed %", "false_alarms_pct_idle_intervals":
             "false alarms % of idle intervals",
             "false_alarms_pct_idle_1s": "false alarms % of idle intervals >= 1 s",
