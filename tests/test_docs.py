@@ -75,6 +75,40 @@ def test_a_page_says_what_the_project_does_not_its_history(page):
     assert not hits, "history belongs in CHANGELOG.md:\n" + "\n".join(hits)
 
 
+def test_the_index_lists_every_page():
+    index = (DOCS / "README.md").read_text()
+    listed = set(re.findall(r"\]\(([\w-]+\.md)\)", index))
+    assert set(PAGES) - {"README.md"} <= listed, sorted(set(PAGES) - listed - {"README.md"})
+    assert listed <= set(PAGES), sorted(listed - set(PAGES))
+
+
+def _module_table() -> dict[str, set[str]]:
+    """architecture.md's table: folder (``dtw/``; ``layer 0`` for the package's own
+    files) -> the module files its row names."""
+    text = (DOCS / "architecture.md").read_text()
+    rows = re.findall(r"^\| (`[\w/]+/`|layer 0) \| (.*) \|$", text, flags=re.M)
+    return {folder.strip("`") if folder != "layer 0" else "":
+            set(re.findall(r"`(\w+\.py)`", cells)) for folder, cells in rows}
+
+
+def test_the_architecture_table_lists_every_module():
+    table = _module_table()
+    src = ROOT / "src" / "wooedtw"
+    tree: dict[str, set[str]] = {}
+    for f in src.rglob("*.py"):
+        if f.name in ("__init__.py", "__main__.py") or "__pycache__" in f.parts:
+            continue
+        folder = f.parent.relative_to(src).as_posix()
+        tree.setdefault(f"{folder}/" if folder != "." else "", set()).add(f.name)
+    missing = {d: sorted(names - table.get(d, set())) for d, names in tree.items()}
+    missing = {d or "layer 0": m for d, m in missing.items() if m}
+    stale = {d or "layer 0": sorted(names - tree.get(d, set()) - {"__init__.py"})
+             for d, names in table.items()}
+    stale = {d: s for d, s in stale.items() if s}
+    assert not missing, f"docs/architecture.md's table misses modules: {missing}"
+    assert not stale, f"docs/architecture.md's table names modules that are gone: {stale}"
+
+
 @pytest.fixture
 def clone(tmp_path):
     """A clone's root in a folder named otherwise, the shared data beside it."""
