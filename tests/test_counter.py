@@ -377,8 +377,9 @@ def test_bad_landmark_files_are_one_line_exit_2(tmp_path, capsys, name, content,
 
 
 def test_a_new_user_counts_by_commands_alone(tmp_path, rng, capsys):
-    """The walk of docs/camera-pose.md: landmark files and a repetition table -> ingest ->
-    templates-from one person -> monitor --count on another's stream of landmark lines."""
+    """docs/camera-pose.md's route on synthetic files: landmark files and a repetition
+    table -> ingest -> templates-from one person -> monitor --count on another's stream
+    of landmark lines."""
     truth = write_videos(tmp_path / "videos", rng)
     assert main(["ingest", "--format", "landmarks", str(tmp_path / "videos"),
                  str(tmp_path / "data"), "--annotations", str(tmp_path / "reps.csv"),

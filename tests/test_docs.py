@@ -218,7 +218,8 @@ def _live(root: Path, done):
     lines = [json.loads(x) for x in (root / "s02-monitor.jsonl").read_text().splitlines()]
     truth = pd.read_csv(root / "s02" / "repetitions.csv")
     events = [x for x in lines if x.get("event") == "repetition"]
-    assert len(events) >= 0.8 * len(truth), (len(events), len(truth))
+    # the page: 21 events for the session's 20 repetitions and one false alarm
+    assert (len(truth), len(events)) == (20, 21)
 
 
 def _camera_pose(root: Path, done):
