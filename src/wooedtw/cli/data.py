@@ -1,4 +1,4 @@
-"""Commands that make data sets: ``synth``, ``ingest``, ``repetitions``."""
+"""Commands that make data sets: ``synth``, ``synth-imu``, ``ingest``, ``repetitions``."""
 
 from __future__ import annotations
 
@@ -20,7 +20,7 @@ def _table_format_args(sp, table: str) -> None:
 
 
 def add_parsers(sub) -> None:
-    """synth, ingest, repetitions."""
+    """synth, ingest, repetitions, synth-imu."""
     s = command(sub, "synth", "generate the synthetic squat data set",
                 "wooedtw synth data/squat --set n_subjects=10")
     s.add_argument("out", type=Path, help="data set folder to write")
@@ -90,6 +90,12 @@ def add_parsers(sub) -> None:
                     metavar="KEY=VALUE", help="a RepetitionRule setting (height, prominence, "
                                               "min_gap_s, leave, rest)")
 
+    si = command(sub, "synth-imu", "write a folder of IMU recordings as a user brings them "
+                 "(raw counts, jittery stamps, a label file per session), for "
+                 "docs/own-recordings.md's walk", "wooedtw synth-imu my-imu --seed 7")
+    si.add_argument("out", type=Path, help="folder to write: out/recordings/ and out/labels/")
+    si.add_argument("--seed", type=int, default=7, help="seeds every random choice")
+
 
 def _synth(args) -> int:
     from ..data.files import writable_parent
@@ -101,6 +107,17 @@ def _synth(args) -> int:
     ds = generate(cfg, progress=progress("synth"))
     save(ds, args.out)
     print(f"wrote {args.out}: {len(ds)} recordings of {len(ds.subjects)} subjects")
+    return 0
+
+
+def _synth_imu(args) -> int:
+    from ..data.files import writable_parent
+    from ..data.synth_imu import write_recordings
+
+    writable_parent(args.out, folder=True)
+    write_recordings(args.out, seed=args.seed)
+    print(f"wrote {args.out / 'recordings'} and {args.out / 'labels'}: 4 sessions of "
+          "subjects p1, p2, 3 exercises")
     return 0
 
 
