@@ -86,7 +86,7 @@ def test_an_internal_error_is_one_line_saying_it_is_a_bug(monkeypatch, capsys, t
 
 @pytest.fixture(scope="module")
 def monitor(work):
-    from wooedtw.live.templates import TemplateSet
+    from wooedtw.live.templates_file import TemplateSet
 
     return TemplateSet.load(work / "t.json")
 
@@ -159,7 +159,7 @@ FIELDS = ["frame_rate", "cost_scale", "segments", "weights", "reference", "rest"
 @given(field=st.sampled_from(FIELDS), value=_json_values())
 def test_a_mutated_templates_file_is_refused_with_its_name_or_runs(work, field, value,
                                                                    tmp_path_factory):
-    from wooedtw.live.templates import TemplateSet
+    from wooedtw.live.templates_file import TemplateSet
 
     doc = json.loads((work / "t.json").read_text())
     doc["templates"][0][field] = value
@@ -218,8 +218,8 @@ def _settings_classes():
     from wooedtw.data.imu import ImuRepresentation
     from wooedtw.data.sessions import SessionConfig
     from wooedtw.data.synth import SquatConfig
+    from wooedtw.fitting.weights import CMAConfig
     from wooedtw.live.monitor import MonitorConfig
-    from wooedtw.study.weights import CMAConfig
 
     return [MonitorConfig, SessionConfig, SquatConfig, CMAConfig, ImuRepresentation]
 
@@ -284,7 +284,8 @@ def test_a_recording_that_starts_mid_movement_says_so():
 def test_direction_auto_is_reported(tmp_path):
     from dataclasses import replace
 
-    from wooedtw.data.ingest import SegmentSignal, UIPRMDOptions, read_uiprmd
+    from wooedtw.data.readers.uiprmd import UIPRMDOptions, read_uiprmd
+    from wooedtw.data.segmenting import SegmentSignal
 
     root = bad_inputs._uiprmd_copy(tmp_path, "auto")
     said = []
@@ -297,7 +298,7 @@ def test_a_rules_internal_error_is_one_line_with_the_traceback_in_its_log(tmp_pa
     """A bug inside a rule's stage: one line on the console naming the rule, the error
     and where it broke; the whole traceback in the rule's log; exit code 1 (bad input:
     the one line, exit 2)."""
-    from wooedtw.study.stages import log_to
+    from wooedtw.study.rule_log import log_to
 
     log = tmp_path / "logs" / "x.log"
     with pytest.raises(SystemExit) as ended:

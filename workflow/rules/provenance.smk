@@ -2,9 +2,9 @@
 # the part's tables (wooedtw.study.provenance); a record, not a table (verify skips it).
 rule provenance:
     output:
-        record=f"results/{{part}}/{RECORD}",
+        record=f"{RESULTS}/{{part}}/{RECORD}",
     log:
-        "logs/provenance/{part}.log",
+        f"{LOGS}/provenance/{{part}}.log",
     wildcard_constraints:
         part="|".join(PARTS) or "(?!)",
     conda:

@@ -10,12 +10,13 @@ from __future__ import annotations
 import argparse
 import sys
 
-from . import bench, data, info, live, study, templates
+from . import bench, data, info, live, results, study, templates
 from ._common import FORMATS, TRACEBACK, run
 from .bench import _bench
-from .data import _ingest, _repetitions, _synth
+from .data import _ingest, _repetitions, _synth, _synth_imu
 from .info import _info
-from .live import _animate, _live, _monitor
+from .live import _monitor
+from .results import _animate, _live, _templates
 from .study import (
     _aggregate,
     _compare,
@@ -27,16 +28,28 @@ from .study import (
     _verify,
     _weights,
 )
-from .templates import _sessions, _templates, _templates_from
+from .templates import _sessions, _templates_from
 
 __all__ = ["FORMATS", "TRACEBACK", "main"]
 
 #: the groups of commands, in the order `wooedtw --help` lists them
-GROUPS = (bench, data, study, templates, live, info)
+GROUPS = (bench, data, study, results, templates, live, info)
+
+
+#: the top help: what `__doc__` says, in plain words (no markup)
+DESCRIPTION = """The wooedtw commands: data sets, the study's stages, templates and the live
+monitor. Bad input: one line on stderr, exit code 2. Ctrl-C: one line, exit code 130.
+Anything else that goes wrong is a bug of ours: one line saying so, exit code 1, and with
+WOOEDTW_TRACEBACK=1 in the environment the traceback."""
+EPILOG = """example:
+  wooedtw synth data/squat && wooedtw info data/squat
+
+'wooedtw COMMAND --help' shows a command's options, their defaults and an example."""
 
 
 def _parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="wooedtw", description=__doc__)
+    p = argparse.ArgumentParser(prog="wooedtw", description=DESCRIPTION, epilog=EPILOG,
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = p.add_subparsers(dest="command", required=True)
     for group in GROUPS:
         group.add_parsers(sub)
@@ -52,7 +65,7 @@ def main(argv: list[str] | None = None) -> int:
                 "compare": _compare, "verify": _verify,
                 "sessions": _sessions, "templates": _templates, "monitor": _monitor,
                 "templates-from": _templates_from,
-                "animate": _animate, "repetitions": _repetitions,
+                "animate": _animate, "repetitions": _repetitions, "synth-imu": _synth_imu,
                 "live": _live}
     return run(commands[args.command], args)
 
