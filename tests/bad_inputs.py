@@ -466,17 +466,416 @@ CASES: list[Case] = [
 ]
 
 
-def _c3d_cut(work: Path) -> Path:
+# issue 43: the new paths (landmarks, labels, tables and options, stream lines) ----------
+
+CASES += [
+    # label names are folder names, one to one
+    Case("label-slash-space", "labels 'a/b' and 'a b' (both would be the folder a_b)",
+         lambda w: _lm_ingest(w, "slash", labels=("a/b", "a b")),
+         "labels 'a b' and 'a/b' would both be the folder executions/a_b"),
+    Case("label-case", "labels 'Squat' and 'squat' (one folder where case is ignored)",
+         lambda w: _lm_ingest(w, "case", labels=("Squat", "squat")), "would both be the folder"),
+    Case("label-dot", "a label '.' (the executions folder itself)",
+         lambda w: _lm_ingest(w, "dot", labels=(".", ".")), "label '.': no letter or digit"),
+    Case("label-dotdot", "a label '..'",
+         lambda w: _lm_ingest(w, "dotdot", labels=("..", "..")),
+         "label '..': no letter or digit"),
+    Case("label-nul", "a NUL byte in a label",
+         lambda w: _lm_ingest(w, "nul", labels=("sq\x00uat", "sq\x00uat")),
+         "holds the control character U+0000"),
+    Case("label-japanese", "two labels in Japanese (kept apart, by their own letters)",
+         lambda w: _lm_ingest(w, "ja", labels=("スクワット", "ランジ")),
+         "スクワット 3, ランジ 3", "reported"),
+    # landmark files read whole or refused
+    Case("landmarks-npy-complex", "a landmarks .npy of complex numbers",
+         lambda w: _lm_file(w, "complex.npy", _pts().astype(np.complex128) * (1 + 1j)),
+         "complex.npy: landmarks are complex numbers"),
+    Case("landmarks-jsonl-infinity", "Infinity in a landmarks .jsonl",
+         lambda w: _lm_file(w, "inf.jsonl", _jsonl(_pts(), {3: "Infinity"})),
+         "inf.jsonl: line 4: landmark nose holds a value that is infinite"),
+    Case("landmarks-visibility-5", "a visibility of 5.0 (MediaPipe's is in [0, 1])",
+         lambda w: _lm_file(w, "vis5.npy", _with_visibility(_pts(), 5.0)),
+         "vis5.npy: frame 0: nose has visibility 5"),
+    Case("landmarks-visibility-negative", "a visibility of -1 in a .jsonl line",
+         lambda w: _lm_file(w, "visneg.jsonl", _jsonl(_with_visibility(_pts(), -1.0))),
+         "visneg.jsonl: line 1: landmark nose has visibility -1"),
+    Case("landmarks-csv-no-kept-column", "a landmarks CSV without the columns of a kept "
+         "landmark (nose)", lambda w: _lm_file(w, "nonose.csv", _csv(_pts(), drop="nose")),
+         "no columns of the kept landmark nose"),
+    Case("landmarks-nobody-nan", "a recording in which every frame is NaN",
+         lambda w: _lm_file(w, "nan.npy", np.full((60, 33, 3), np.nan)),
+         "nan.npy: nobody in view in any of its 60 frames"),
+    Case("landmarks-nobody-zeros", "a recording in which every frame is zeros",
+         lambda w: _lm_file(w, "zeros.npy", np.zeros((60, 33, 3))), "nobody in view"),
+    Case("landmarks-nobody-visibility-0", "a recording in which every visibility is 0",
+         lambda w: _lm_file(w, "vis0.npy", _with_visibility(_pts(), 0.0, every=True)),
+         "vis0.npy: nobody in view"),
+    Case("landmarks-nobody-null-lines", "a .jsonl in which every line is null",
+         lambda w: _lm_file(w, "null.jsonl", "null\n" * 60), "null.jsonl: nobody in view"),
+    Case("landmarks-csv-milliseconds", "a CSV whose time is in milliseconds (0.03 fps as "
+         "seconds)", lambda w: _lm_file(w, "ms.csv", _csv(_pts(), time_scale=1000.0)),
+         "ms.csv: 'time' steps by 33.3333 per frame"),
+    Case("landmarks-jsonl-milliseconds", "a .jsonl whose time is in milliseconds",
+         lambda w: _lm_file(w, "ms.jsonl", _jsonl(_pts(), time_scale=1000.0)),
+         "(milliseconds: divide by 1000)"),
+    Case("landmarks-jsonl-401-digits", "an integer of 401 digits in a landmarks .jsonl",
+         lambda w: _lm_file(w, "big.jsonl", _jsonl(_pts(), {2: "1" + "0" * 400})),
+         "big.jsonl: line 3: landmark nose holds a number too large for a float"),
+    Case("landmarks-symlink-loop", "a symbolic link that loops in a landmarks folder",
+         lambda w: _lm_folder(w, "loop", lambda f: os.symlink("x.npy", f / "x.npy")),
+         "x.npy: a symbolic link that loops"),
+    Case("landmarks-fifo-in-folder", "a FIFO in a landmarks folder",
+         lambda w: _lm_folder(w, "fifo", lambda f: os.mkfifo(f / "y.npy")),
+         "y.npy: not a regular file (a FIFO"),
+    Case("landmarks-npy-fifo", "a FIFO given as the .npy source (a valid input: read it)",
+         lambda w: _lm_fifo(w), "3 executions of squat", "reported"),
+    Case("landmarks-csv-repeated-column", "a landmarks CSV with a column twice",
+         lambda w: _lm_file(w, "twice.csv", _csv(_pts(), twice="nose_x")),
+         "column 'nose_x' twice"),
+    # stream lines of landmark templates
+    Case("stream-null-strict", "a stream line null (nobody in view) under --strict",
+         lambda w: _lm_stream(w, b"null"), '"frame": 3', "reported"),
+    Case("stream-empty-list-strict", "a stream line [] under --strict",
+         lambda w: _lm_stream(w, b"[]"), '"frame": 3', "reported"),
+    Case("stream-landmarks-null-strict", 'a stream line {"landmarks": null} under --strict',
+         lambda w: _lm_stream(w, b'{"landmarks": null}'), '"frame": 3', "reported"),
+    Case("stream-bom-first-comment", "a UTF-8 byte-order mark before a first line that is "
+         "a comment, under --strict",
+         lambda w: (["monitor", str(w / "t.json"), "--strict"],
+                    b"\xef\xbb\xbf# frames of s01\n" + "\n".join(_frames(w, 3)).encode()
+                    + b"\n"), '"frame": 2', "reported"),
+    Case("stream-landmarks-401-digits", "a 401-digit integer on a landmark stream line",
+         lambda w: _lm_stream(w, _lm_line(w, "1" + "0" * 400)), "<stdin>: line 4: landmark"),
+    Case("stream-landmarks-401-digits-lenient", "the same, not --strict",
+         lambda w: _lm_stream(w, _lm_line(w, "1" + "0" * 400), strict=False),
+         '"error": "line 4: landmark nose holds a number too large', "reported"),
+    Case("count-landmarks-401-digits", "the same to monitor --count",
+         lambda w: _lm_stream(w, _lm_line(w, "1" + "0" * 400), count=True),
+         "line 4: landmark nose holds a number too large"),
+    # tables
+    Case("annotations-frames-seconds-disagree", "an annotation row whose frames and seconds "
+         "are 3 s apart", lambda w: _imu_ingest(
+             w, "start,end,start_s,end_s,label\n0,20,0,0.8,raise\n30,50,4.2,5,raise\n"),
+         "row 3: start 30 and start_s 4.2 disagree by 3 s"),
+    Case("annotations-label-file-for-no-recording", "a folder of label files, one named for "
+         "no recording", lambda w: _imu_labels(w), "p9_s9.csv: a label file named for no "
+         "recording"),
+    Case("annotations-one-frame", "an execution of one frame",
+         lambda w: _imu_ingest(w, "start,end,label\n0,20,raise\n30,31,raise\n"),
+         "row 3: an execution of one frame (frame 30)"),
+    Case("annotations-nul-in-table", "a NUL byte in an annotation table's label",
+         lambda w: _imu_ingest(w, "start,end,label\n0,20,ra\x00ise\n"),
+         "row 2: label 'ra\\x00ise' holds the control character U+0000"),
+    Case("templates-from-recordings-unknown", "templates-from --recordings p0_squats p9_s9 "
+         "(the second names nothing)",
+         lambda w: (["templates-from", str(_lm_ready(w) / "data"), str(w / "t-rec.json"),
+                     "--recordings", "p0_squats", "p9_s9"], None),
+         "--recordings: 'p9_s9' names no recording"),
+    Case("templates-from-sessions-other-channels", "templates-from --sessions of an ingest "
+         "with other channels",
+         lambda w: (["templates-from", str(_lm_ready(w) / "data"), str(w / "t-oc.json"),
+                     "--recordings", "p0_squats", "--sessions",
+                     str(_lm_ready(w, "directions") / "data" / "sessions" / "p1_squats")],
+                    None), "p1_squats: a session of 14 channels, the templates have 13"),
+    Case("templates-segment-names-string", "a templates file whose segment_names is a string",
+         lambda w: (["monitor", str(_templates_with(w, "segnames", lambda t: t.update(
+             segment_names="abcde")))], b""), "segment_names must be a list of names"),
+    Case("info-segments-backwards", "wooedtw info on a data set whose segments run backwards",
+         lambda w: (["info", str(_backwards(w))], None), "segments run backwards at frame"),
+    Case("c3d-cut-100-bytes", "a C3D file missing its last 100 bytes",
+         lambda w: (["ingest", "--format", "c3d", str(_c3d_cut(w, "100", cut=100)),
+                     str(w / "ds-c3d-100")], None), "not whole 512-byte blocks"),
+    Case("physio-annotations-header-only", "a physio-imu annotation file of a header only",
+         lambda w: (["ingest", "--format", "physio-imu", str(_physio(w)),
+                     str(w / "ds-physio-h")], None), "a header and no rows"),
+    # options a format never reads, and settings
+    Case("physio-frame-rate", "ingest --format physio-imu --exercise 2 --frame-rate 50",
+         lambda w: (["ingest", "--format", "physio-imu", str(w / "no-physio"),
+                     str(w / "ds-p1"), "--exercise", "2", "--frame-rate", "50"], None),
+         "--frame-rate: ingest --format physio-imu --exercise never reads it"),
+    Case("physio-subject", "ingest --format physio-imu --exercise 2 --subject s1",
+         lambda w: (["ingest", "--format", "physio-imu", str(w / "no-physio"),
+                     str(w / "ds-p2"), "--exercise", "2", "--subject", "s1"], None),
+         "--subject: ingest --format physio-imu --exercise never reads it"),
+    Case("physio-annotations", "ingest --format physio-imu --exercise 2 --annotations t.csv",
+         lambda w: (["ingest", "--format", "physio-imu", str(w / "no-physio"),
+                     str(w / "ds-p3"), "--exercise", "2", "--annotations",
+                     str(w / "t.csv")], None),
+         "--annotations: ingest --format physio-imu --exercise never reads it"),
+    Case("physio-max-gap-negative", "ingest --format physio-imu --exercise 2 --max-gap -1",
+         lambda w: (["ingest", "--format", "physio-imu", str(w / "no-physio"),
+                     str(w / "ds-p4"), "--exercise", "2", "--max-gap", "-1"], None),
+         "--max-gap: must be in [0, 100000]"),
+    Case("units-not-read", "ingest --format landmarks --units cm (no lengths to scale)",
+         lambda w: (["ingest", "--format", "landmarks", str(_lm_ready(w) / "videos"),
+                     str(w / "ds-units"), "--units", "cm"], None),
+         "--units: format landmarks never reads it"),
+    Case("count-option-without-format", "monitor --count --option dims=3 on a stream (no "
+         "recording to read with it)",
+         lambda w: (["monitor", str(_lm_ready(w) / "t.json"), "--count", "--option",
+                     "dims=3"], b""), "--option: only with --format"),
+    Case("count-dims-3-on-2d", "monitor --count --format landmarks --option dims=3 on 2-D "
+         "templates", lambda w: (["monitor", str(_lm_ready(w) / "t.json"),
+                                  str(_lm_ready(w) / "videos" / "p1_squats.npy"), "--count",
+                                  "--format", "landmarks", "--frame-rate", "30",
+                                  "--option", "dims=3"], None),
+         "channel nose is frame xyz, the templates' frame xy"),
+    Case("repetitions-set-height-true", "repetitions --set height=true",
+         lambda w: _repetitions(w, "height=true"), "--set.height: expected a number"),
+    Case("repetitions-set-height-abc", "repetitions --set height=abc",
+         lambda w: _repetitions(w, "height=abc"), "--set.height: expected a number"),
+    Case("repetitions-set-rest-list", "repetitions --set rest=[0.2]",
+         lambda w: _repetitions(w, "rest=[0.2]"), "--set.rest: expected a number"),
+    Case("repetitions-set-unknown", "repetitions --set nosuch=1",
+         lambda w: _repetitions(w, "nosuch=1"), "--set.nosuch: unknown setting (known: "),
+    Case("templates-from-onset-grid-alone", "templates-from --onset-grid without --sessions",
+         lambda w: (["templates-from", str(_lm_ready(w) / "data"), str(w / "t-og.json"),
+                     "--onset-grid", "0.3", "0.5"], None),
+         "--onset-grid: only with --sessions"),
+    # messages
+    Case("representation-other-format", "an IMU setting (--representation) given to the "
+         "landmarks format", lambda w: (["ingest", "--format", "landmarks",
+                                         str(_lm_ready(w) / "videos"), str(w / "ds-rep"),
+                                         "--representation", 'channels=["acc"]'], None),
+         "--representation: only with --format imu-table or physio-imu"),
+    Case("argparse-unknown-format", "ingest --format nosuch (one line, not the usage)",
+         lambda w: (["ingest", "--format", "nosuch", str(w), str(w / "o")], None),
+         "--format: invalid choice: 'nosuch'"),
+    Case("argparse-set-without-equals", "monitor --set settle_s (no '=')",
+         lambda w: (["monitor", str(w / "t.json"), "--set", "settle_s"], b""),
+         "--set: expected key=value, got 'settle_s'"),
+    Case("argparse-found-templates-word", "ingest --found-templates two",
+         lambda w: (["ingest", "--format", "physio-imu", str(w), str(w / "o"), "--exercise",
+                     "2", "--found-templates", "two"], None),
+         "--found-templates: invalid int value: 'two'"),
+]
+
+
+def _pts(seed: int = 0, n_reps: int = 2) -> np.ndarray:
+    """Landmarks (T, 33, 3) of someone squatting (`tests/test_counter.squat_points`)."""
+    sys.path.insert(0, str(Path(__file__).parent))
+    from test_counter import squat_points
+
+    return squat_points(np.random.default_rng(seed), n_reps)[0]
+
+
+def _with_visibility(pts: np.ndarray, value: float, every: bool = False) -> np.ndarray:
+    vis = np.ones(pts.shape[:2] + (1,))
+    if every:
+        vis[:] = value
+    else:
+        vis[0, 0] = value
+    return np.concatenate([pts, vis], axis=-1)
+
+
+def _jsonl(pts: np.ndarray, raw: dict | None = None, time_scale: float | None = None) -> str:
+    """A line per frame; `raw` puts a text (a JSON number as written) for frame k's nose x."""
+    lines = []
+    for k, p in enumerate(pts):
+        doc = {"landmarks": p.round(2).tolist()}
+        if time_scale:
+            doc["time"] = k / 30 * time_scale
+        text = json.dumps(doc)
+        if raw and k in raw:
+            text = text.replace(f"[[{float(p[0, 0].round(2))!r}", f"[[{raw[k]}", 1)
+        lines.append(text)
+    return "\n".join(lines) + "\n"
+
+
+def _csv(pts: np.ndarray, drop: str = "", twice: str = "", time_scale: float = 1.0) -> str:
+    from wooedtw.data.landmarks import MEDIAPIPE
+
+    head = ["time"] + [f"{n}_{a}" for n in MEDIAPIPE if n != drop for a in "xyz"]
+    keep = [k for k, n in enumerate(MEDIAPIPE) if n != drop]
+    rows = [[f"{k / 30 * time_scale:.4f}"] + [f"{x:.2f}" for x in p[keep].ravel()]
+            for k, p in enumerate(pts)]
+    if twice:
+        at = head.index(twice)
+        head.append(twice)
+        rows = [r + [r[at]] for r in rows]
+    return "\n".join(",".join(r) for r in [head, *rows]) + "\n"
+
+
+def _lm_file(work: Path, name: str, data) -> Command:
+    """`ingest --format landmarks` of one file (an array, or text) with a table of two
+    executions."""
+    folder = work / f"lmx-{name.replace('.', '-')}"
+    folder.mkdir(parents=True, exist_ok=True)
+    path = folder / name
+    if isinstance(data, np.ndarray):
+        np.save(path, data)
+    else:
+        path.write_text(data)
+    (folder / "reps.csv").write_text(f"recording,start,end,label\n{path.stem},0,20,x\n")
+    return (["ingest", "--format", "landmarks", str(path), str(folder / "out"),
+             "--annotations", str(folder / "reps.csv"), "--frame-rate", "30"], None)
+
+
+def _lm_folder(work: Path, name: str, add: Callable[[Path], None]) -> Command:
+    """A folder of one good landmarks file, and what `add` puts beside it."""
+    folder = work / f"lmd-{name}"
+    if folder.exists():
+        import shutil
+
+        shutil.rmtree(folder)
+    (folder / "videos").mkdir(parents=True)
+    np.save(folder / "videos" / "p0_a.npy", _pts())
+    add(folder / "videos")
+    (folder / "reps.csv").write_text("recording,start,end,label\np0_a,0,20,x\n")
+    return (["ingest", "--format", "landmarks", str(folder / "videos"), str(folder / "out"),
+             "--annotations", str(folder / "reps.csv"), "--frame-rate", "30"], None)
+
+
+def _lm_fifo(work: Path) -> Command:
+    """A FIFO named .npy, written by a thread as the reader reads it."""
+    import io
+    import threading
+
+    folder = work / "lm-fifo"
+    if folder.exists():
+        import shutil
+
+        shutil.rmtree(folder)
+    folder.mkdir(parents=True)
+    pts, reps = _squats(0)
+    buf = io.BytesIO()
+    np.save(buf, pts)
+    os.mkfifo(folder / "p0_pipe.npy")
+
+    def write():
+        try:
+            with open(folder / "p0_pipe.npy", "wb") as fh:
+                fh.write(buf.getvalue())
+        except OSError:
+            pass
+    threading.Thread(target=write, daemon=True).start()
+    (folder / "reps.csv").write_text("recording,start,end,label\n" + "".join(
+        f"p0_pipe,{a},{b},squat\n" for a, b in reps))
+    return (["ingest", "--format", "landmarks", str(folder / "p0_pipe.npy"),
+             str(folder / "out"), "--annotations", str(folder / "reps.csv"),
+             "--frame-rate", "30"], None)
+
+
+def _squats(seed: int, n_reps: int = 3):
+    sys.path.insert(0, str(Path(__file__).parent))
+    from test_counter import squat_points
+
+    return squat_points(np.random.default_rng(seed), n_reps)
+
+
+def _lm_ready(work: Path, representation: str = "positions") -> Path:
+    """Landmark videos of two people squatting 3 times, their ingest (`representation`)
+    and templates of the first (made once)."""
+    import contextlib
+    import io
+
+    from wooedtw.cli import main as cli
+
+    root = work / f"lm-{representation}"
+    if (root / "ready").exists():
+        return root
+    (root / "videos").mkdir(parents=True, exist_ok=True)
+    rows = []
+    for i in range(2):
+        pts, reps = _squats(i)
+        np.save(root / "videos" / f"p{i}_squats.npy", pts)
+        rows += [f"p{i}_squats,{a},{b},squat\n" for a, b in reps]
+    (root / "reps.csv").write_text("recording,start,end,label\n" + "".join(rows))
+    with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
+        assert cli(["ingest", "--format", "landmarks", str(root / "videos"),
+                    str(root / "data"), "--annotations", str(root / "reps.csv"),
+                    "--frame-rate", "30", "--option",
+                    f"representation={representation}"]) == 0
+        assert cli(["templates-from", str(root / "data"), str(root / "t.json"),
+                    "--recordings", "p0_squats"]) == 0
+    (root / "ready").write_text("")
+    return root
+
+
+def _lm_ingest(work: Path, name: str, labels: tuple[str, str]) -> Command:
+    """The landmark videos ingested with a table labelling each person's squats."""
+    root = _lm_ready(work)
+    rows = []
+    for i, label in enumerate(labels):
+        _, reps = _squats(i)
+        rows += [f"p{i}_squats,{a},{b},{label}\n" for a, b in reps]
+    table = root / f"reps-{name}.csv"
+    table.write_bytes(("recording,start,end,label\n" + "".join(rows)).encode())
+    return (["ingest", "--format", "landmarks", str(root / "videos"),
+             str(work / f"lm-out-{name}"), "--annotations", str(table),
+             "--frame-rate", "30"], None)
+
+
+def _lm_line(work: Path, nose_x: str) -> bytes:
+    pts = _pts(1)[0].round(2).tolist()
+    return json.dumps(pts).replace(f"[[{pts[0][0]!r}", f"[[{nose_x}", 1).encode()
+
+
+def _lm_stream(work: Path, line: bytes, strict: bool = True, count: bool = False
+               ) -> Command:
+    """Three landmark lines, then `line`, to the landmark templates' monitor."""
+    pts = _pts(1)[:3].round(2)
+    body = "".join(json.dumps(p.tolist()) + "\n" for p in pts).encode() + line + b"\n"
+    return (["monitor", str(_lm_ready(work) / "t.json"), *(["--strict"] if strict else []),
+             *(["--count"] if count else [])], body)
+
+
+def _imu_labels(work: Path) -> Command:
+    """The IMU recording with a folder of label files: its own, and one for no recording."""
+    argv, _ = _imu_ingest(work, "start,end,label\n0,60,raise\n")
+    folder = _file(work, "imu-labels/rec.csv", b"start,end,label\n0,60,raise\n")
+    (folder / "p9_s9.csv").write_text("start,end,label\n0,20,raise\n")
+    return argv[:-1] + [str(folder)], None
+
+
+def _repetitions(work: Path, setting: str) -> Command:
+    return (["repetitions", "--format", "asf-amc", str(_acclaim(work)),
+             str(_file(work, "seg/s.csv", b"start,end,label\n1,2,a\n") / "s.csv"),
+             str(work / "reps.csv"), "--set", setting], None)
+
+
+def _backwards(work: Path) -> Path:
+    """The data set with one recording's segments reversed."""
+    def change(action: Path) -> None:
+        path = _first_npz(action)
+        with np.load(path) as z:
+            arrays = {k: z[k] for k in z.files}
+        arrays["segments"] = arrays["segments"][::-1].copy()
+        np.savez(path, **arrays)
+    return _results_with(work, "back", change) / "squat" / "dataset"
+
+
+def _physio(work: Path) -> Path:
+    """One subject's exercise 2 of the physio-imu layout, its annotation file a header
+    only."""
+    import shutil
+
+    src = PHYSIO / "s1" / "e2"
+    root = work / "physio-h"
+    if not root.exists():
+        shutil.copytree(src, root / "s1" / "e2")
+    (root / "annotations").mkdir(exist_ok=True)
+    (root / "annotations" / "annotations_s1_e2_annotations.csv").write_text(
+        "start,end,type\n")
+    return root
+
+
+#: the Physical Therapy Exercises Dataset, read in place (one exercise copied)
+PHYSIO = UIPRMD.parent / "physio-imu"
+
+
+def _c3d_cut(work: Path, name: str = "", cut: int | None = None) -> Path:
     """A folder with one C3D file of 200 frames cut to 84 % of its bytes."""
     sys.path.insert(0, str(Path(__file__).parent))
     from test_c3d import _leg_raise, _write
 
-    folder = work / "c3d-cut"
+    folder = work / f"c3d-cut{name}"
     folder.mkdir(parents=True, exist_ok=True)
     pts, an = _leg_raise(left=False)
     _write(folder / "s1_trial.c3d", pts, an)
     data = (folder / "s1_trial.c3d").read_bytes()
-    (folder / "s1_trial.c3d").write_bytes(data[: int(len(data) * 0.84)])
+    end = int(len(data) * 0.84) if cut is None else len(data) - cut
+    (folder / "s1_trial.c3d").write_bytes(data[:end])
     return folder
 
 

@@ -306,9 +306,7 @@ def test_stream_lines_of_landmarks_become_the_templates_channels(rng):
                 {"landmarks": dict(zip(MEDIAPIPE, pts[0].tolist(), strict=True))}):
         got = parse_frame(json.dumps(doc), K, 1, CHANNELS)
         np.testing.assert_allclose(got, want, atol=1e-12)
-    for nobody in ("null", "[]", '{"landmarks": null}'):
-        if nobody == "null":
-            continue  # a bare null is no JSON list or object: a bad line, not a frame
+    for nobody in ("null", "[]", '{"landmarks": null}'):  # nobody in view: as the docs say
         assert np.isnan(parse_frame(nobody, K, 1, CHANNELS)).all()
 
 

@@ -522,11 +522,7 @@ def _repetitions(args) -> int:
 
     writable_parent(args.out)
     signals = _signals(args.signals)
-    try:
-        rule = RepetitionRule(**dict(args.settings))
-    except TypeError as exc:
-        raise ValueError(f"--set: {exc}") from None
-    rule.check()
+    rule = RepetitionRule.from_dict(dict(args.settings), "--set")
     fmt = AnnotationFormat.from_dict({"first_frame": args.first_frame, "end": args.end,
                                       "columns": list(args.columns)}, "--segments")
     r, opts, own = _reading(args)

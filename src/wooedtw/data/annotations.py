@@ -14,11 +14,15 @@ columns, by name (any order, other columns ignored):
 - ``type``: the execution type (``correct``, ``too fast``, ...; codes 0, 1, ... with
   `types`); ``side``: the side that led (``left`` / ``right``), kept as the execution's.
 
-What is refused, in one line naming the file and row: a missing or blank label, a start
-or end that is not a whole number (seconds: not a number), an execution that ends before
-it starts or lies past the recording's end, executions overlapping by more than
-`max_overlap` frames. An execution that runs past the end by a little is clipped to the
-end, with a warning saying by how much.
+A table may give both frames and seconds; they must then agree (within `AGREE_S` or two
+frames).
+
+What is refused, in one line naming the file and row: a missing or blank label, a label
+holding a control character (a NUL byte, a line break), a start or end that is not a
+whole number (seconds: not a number), frames and seconds that disagree, an execution that
+ends before it starts, lies past the recording's end or is one frame long, executions
+overlapping by more than `max_overlap` frames. An execution that runs past the end by a
+little is clipped to the end, with a warning saying by how much.
 """
 
 from __future__ import annotations
@@ -31,6 +35,9 @@ import numpy as np
 import pandas as pd
 
 from ..settings import Settings
+
+#: how far a row's frames and seconds may disagree (a hand-made table rounds its seconds)
+AGREE_S = 0.1
 
 
 @dataclass(frozen=True)
@@ -135,6 +142,8 @@ def read_table(path, fmt: AnnotationFormat | None = None) -> pd.DataFrame:
     if len(set(table.columns)) != len(table.columns):
         dup = next(c for c in table.columns if list(table.columns).count(c) > 1)
         raise ValueError(f"{path}: column {dup!r} twice")
+    if table.empty:  # an annotation table says where executions are: it has one or more
+        raise ValueError(f"{path}: a header and no rows (no executions)")
     return table
 
 
@@ -167,11 +176,10 @@ def annotations_of(path, table: pd.DataFrame, n_frames: int, frame_rate: float,
     at the first sample at or after the start, the last before the end), else by the
     frame rate."""
     fmt = fmt or AnnotationFormat()
-    if {"start", "end"} <= set(table.columns):
-        first = _numbers(path, "start", table["start"], True) - fmt.first_frame
-        last = _numbers(path, "end", table["end"], True) - fmt.first_frame - (
-            1 if fmt.end == "exclusive" else 0)
-    elif {"start_s", "end_s"} <= set(table.columns):
+    rows = table.index.to_numpy()
+    frames = {"start", "end"} <= set(table.columns)
+    seconds = {"start_s", "end_s"} <= set(table.columns)
+    if seconds:
         start = _numbers(path, "start_s", table["start_s"], False)
         end = _numbers(path, "end_s", table["end_s"], False)
         if times is not None:
@@ -183,10 +191,25 @@ def annotations_of(path, table: pd.DataFrame, n_frames: int, frame_rate: float,
         else:
             first = np.round(start * frame_rate).astype(np.int64)
             last = np.round(end * frame_rate).astype(np.int64) - 1
-    else:
+    if frames:
+        by_s = (first, last) if seconds else None
+        first = _numbers(path, "start", table["start"], True) - fmt.first_frame
+        last = _numbers(path, "end", table["end"], True) - fmt.first_frame - (
+            1 if fmt.end == "exclusive" else 0)
+        if by_s is not None:  # both said: they must say the same
+            tol = max(2, AGREE_S * frame_rate)
+            for col, f, g in (("start", first, by_s[0]), ("end", last, by_s[1])):
+                off = np.flatnonzero(np.abs(f - g) > tol)
+                if off.size:
+                    k = off[0]
+                    raise ValueError(
+                        f"{path}: row {rows[k] + 2}: {col} {table[col].iloc[k]} and "
+                        f"{col}_s {table[col + '_s'].iloc[k]} disagree by "
+                        f"{abs(int(f[k] - g[k])) / frame_rate:.3g} s (frame {f[k]} against "
+                        f"{g[k]} at {frame_rate:g} frames per second)")
+    if not (frames or seconds):
         raise ValueError(f"{path}: needs columns start and end (frames) or start_s and "
                          f"end_s (seconds); it has {list(table.columns)}")
-    rows = table.index.to_numpy()
     bad = np.flatnonzero((last < first) | (first < 0))
     if bad.size:
         raise ValueError(f"{path}: row {rows[bad[0]] + 2} ends before it starts (or starts "
@@ -207,11 +230,22 @@ def annotations_of(path, table: pd.DataFrame, n_frames: int, frame_rate: float,
             warn(f"{path}: {n} execution{'s' * (n > 1)} ran past the recording's "
                  f"{n_frames} frames (by up to {int(over.max())} frames), clipped to its end")
         last = np.minimum(last, n_frames - 1)
+    short = np.flatnonzero(last == first)
+    if short.size:
+        k = short[0]
+        raise ValueError(f"{path}: row {rows[k] + 2}: an execution of one frame (frame "
+                         f"{first[k]}); an execution has two frames or more")
     if "label" in table.columns:
         labels = [str(x).strip() for x in table["label"]]
         blank = [i for i, x in enumerate(labels) if not x]
         if blank:
             raise ValueError(f"{path}: row {rows[blank[0]] + 2}: label is blank")
+        odd = [i for i, x in enumerate(labels) if any(ord(c) < 32 or ord(c) == 127
+                                                       for c in x)]
+        if odd:
+            c = next(c for c in labels[odd[0]] if ord(c) < 32 or ord(c) == 127)
+            raise ValueError(f"{path}: row {rows[odd[0]] + 2}: label {labels[odd[0]]!r} "
+                             f"holds the control character U+{ord(c):04X}")
     elif label:
         labels = [label] * len(table)
     else:

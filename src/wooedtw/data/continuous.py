@@ -2,11 +2,18 @@
 of `wooedtw.data.readers`) and an annotation table (`wooedtw.data.annotations`) become the
 executions of each label (data sets, for templates, folds and CMA-ES) and the sessions
 with frame truth (`wooedtw.data.annotated.cut`), in one folder (`write_annotated`):
-what ``wooedtw ingest --annotations`` and a workflow source with ``annotations`` do."""
+what ``wooedtw ingest --annotations`` and a workflow source with ``annotations`` do.
+
+Each label is the folder ``executions/<name>`` (`label_folders`): letters and digits of
+any script, '.', '_' and '-' kept, any other run of characters one '_'. Two labels that
+would share a folder (``a/b`` and ``a b``; ``Squat`` and ``squat``, which a file system
+that ignores case cannot keep apart), and a label that names no folder of its own (``.``,
+``..``, only punctuation, a control character), are refused before any work."""
 
 from __future__ import annotations
 
 import re
+import unicodedata
 from collections.abc import Callable, Mapping
 from pathlib import Path
 
@@ -40,8 +47,13 @@ def read_annotated(fmt: str, source, annotations=None, opts=None, own: Mapping |
     (`cut`). `label` names the action of a table without a label
     column; `say` hears of executions clipped at a recording's end."""
     r = reader(fmt)
-    takes = r.takes(source, opts, r.own_options(own), progress)
     table_format = table_format or AnnotationFormat()
+    table = None
+    if annotations is not None and not Path(annotations).is_dir():
+        table = read_table(annotations, table_format)  # its labels before the work
+        if "label" in table.columns:
+            label_folders({str(x).strip() for x in table["label"] if str(x).strip()})
+    takes = r.takes(source, opts, r.own_options(own), progress)
     notes: dict[str, Annotations] = {}
     aliases = {}
     for t in takes:
@@ -59,11 +71,13 @@ def read_annotated(fmt: str, source, annotations=None, opts=None, own: Mapping |
                 notes[t.id] = annotations_of(f, read_table(f, table_format), t.n_frames,
                                              t.frame_rate, table_format, label, warn=say,
                                              times=t.times)
-        if not notes:
-            raise ValueError(f"{annotations}: no label file is named as a recording read "
-                             f"({', '.join(sorted(aliases)[:4])} ...)")
+        named = {n for t in takes for n in aliases[t.id]}
+        stray = [f for n, f in files.items() if n not in named]
+        if stray:
+            raise ValueError(f"{stray[0]}: a label file named for no recording read "
+                             f"({', '.join(sorted(aliases)[:4])}"
+                             f"{' ...' if len(aliases) > 4 else ''})")
     elif annotations is not None:
-        table = read_table(annotations, table_format)
         for tid, rows in split_by_recording(annotations, table, aliases).items():
             t = next(x for x in takes if x.id == tid)
             notes[tid] = annotations_of(annotations, rows, t.n_frames, t.frame_rate,
@@ -79,6 +93,7 @@ def read_annotated(fmt: str, source, annotations=None, opts=None, own: Mapping |
             raise ValueError(f"{source}: format {fmt} comes with no annotations: give an "
                              "annotation table (--annotations)")
     notes = {k: v for k, v in notes.items() if len(v)}
+    label_folders({x for v in notes.values() for x in v.label})  # before the work
     return cut(takes, notes, rule, min_range, signals, say,
                (opts.max_gap if opts is not None else 30))
 
@@ -92,8 +107,9 @@ def write_annotated(datasets: Mapping[str, Dataset], sessions: Mapping[str, Sess
     out = Path(out)
     with folder_in_place(out) as tmp:
         rows = []
+        folders = label_folders(datasets)
         for label, ds in datasets.items():
-            save(ds, tmp / "executions" / _safe(label))
+            save(ds, tmp / "executions" / folders[label])
             for r in ds:
                 rows.append({"execution": r.id, "label": label, "subject": r.subject,
                              "frames": r.n_frames, "type": r.execution, "side": r.side,
@@ -104,6 +120,31 @@ def write_annotated(datasets: Mapping[str, Dataset], sessions: Mapping[str, Sess
     return out
 
 
-def _safe(label: str) -> str:
-    """A label as a folder name (letters, digits, '.', '_', '-')."""
-    return re.sub(r"[^A-Za-z0-9._-]+", "_", label).strip("_") or "label"
+#: a folder name's longest, in bytes (most file systems: 255)
+MAX_NAME = 200
+
+
+def label_folders(labels) -> dict[str, str]:
+    """Each label's folder name under ``executions/``, one to one (see the module
+    docstring); ValueError naming the label(s) otherwise."""
+    out: dict[str, str] = {}
+    seen: dict[str, str] = {}
+    for label in sorted(labels):
+        bad = next((c for c in label if unicodedata.category(c) in ("Cc", "Cs")), None)
+        if bad is not None:
+            raise ValueError(f"label {label!r}: holds the control character U+{ord(bad):04X} "
+                             "(no folder name)")
+        name = re.sub(r"[^\w.-]+", "_", unicodedata.normalize("NFC", label)).strip("_")
+        if name in ("", ".", "..") or not any(c.isalnum() for c in name):
+            raise ValueError(f"label {label!r}: no letter or digit to name its folder "
+                             "executions/<label> (rename it)")
+        if len(name.encode()) > MAX_NAME:
+            raise ValueError(f"label {label[:40]!r}...: longer than a folder name can be "
+                             f"({len(name.encode())} bytes, at most {MAX_NAME})")
+        other = seen.get(name.casefold())
+        if other is not None:
+            raise ValueError(f"labels {other!r} and {label!r} would both be the folder "
+                             f"executions/{out[other]} (rename one)")
+        seen[name.casefold()] = label
+        out[label] = name
+    return out

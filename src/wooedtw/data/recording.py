@@ -219,6 +219,11 @@ def validate(ds: Dataset, where: str = "dataset") -> None:
             raise ValueError(f"{name}: {seg.shape} segment labels for {rot.shape[0]} frames")
         if seg.size and (seg.min() < 0 or seg.max() >= n_seg):
             raise ValueError(f"{name}: segment index outside 0..{n_seg - 1}")
+        back = np.flatnonzero(np.diff(seg) < 0)
+        if back.size:  # segments are phases in order: never back to an earlier one
+            raise ValueError(f"{name}: segments run backwards at frame {back[0] + 1} "
+                             f"({ds.segment_names[seg[back[0]]]} -> "
+                             f"{ds.segment_names[seg[back[0] + 1]]})")
         if not r.frame_rate > 0:
             raise ValueError(f"{name}: frame rate must be positive, got {r.frame_rate}")
         if r.missing is not None and np.shape(r.missing) != rot.shape[:2]:
@@ -273,6 +278,10 @@ def load(folder: str | os.PathLike) -> Dataset:
     for key in ("action", "joint_names", "segment_names"):
         if key not in meta:
             raise ValueError(f"{meta_path}: missing key {key!r}")
+    for key in ("joint_names", "segment_names"):
+        if not (isinstance(meta[key], list) and all(isinstance(x, str) for x in meta[key])):
+            raise ValueError(f"{meta_path}: {key} must be a list of names, got "
+                             f"{json.dumps(meta[key])[:40]}")
     man_path = folder / "manifest.csv"
     try:
         man = pd.read_csv(man_path, dtype={"recording": str, "subject": str, "source": str,

@@ -25,13 +25,14 @@ import numpy as np
 import pandas as pd
 from scipy.signal import find_peaks
 
+from ..settings import Settings
 from .mirroring import side_of
 from .segmenting import SegmentSignal
 from .takes import Take
 
 
 @dataclass(frozen=True)
-class RepetitionRule:
+class RepetitionRule(Settings):
     """The rule of the module docstring (every field is a config key).
 
     Attributes
@@ -49,6 +50,7 @@ class RepetitionRule:
         segment's edge, and left out.
     """
 
+    section = "repetition_rule"
     height: float = 0.5
     prominence: float = 0.3
     min_gap_s: float = 0.3
@@ -57,10 +59,12 @@ class RepetitionRule:
 
     def check(self) -> None:
         if not 0 < self.leave < self.rest < self.height <= 1:
-            raise ValueError("repetition rule: need 0 < leave < rest < height <= 1, got "
+            raise ValueError("leave: need 0 < leave < rest < height <= 1, got "
                              f"{self.leave}, {self.rest}, {self.height}")
-        if not 0 < self.prominence <= 1 or not 0 < self.min_gap_s <= 60:
-            raise ValueError("repetition rule: prominence in (0, 1], min_gap_s in (0, 60]")
+        if not 0 < self.prominence <= 1:
+            raise ValueError(f"prominence: must be in (0, 1], got {self.prominence}")
+        if not 0 < self.min_gap_s <= 60:
+            raise ValueError(f"min_gap_s: must be in (0, 60] s, got {self.min_gap_s}")
 
 
 def excursions(signal: np.ndarray, frame_rate: float, rule: RepetitionRule,

@@ -21,8 +21,13 @@ null) is a missing joint. Without "vectors", a line holds all K channels as 4-ve
 Templates of camera pose landmarks (`wooedtw.data.landmarks`) take what a pose estimator
 writes per frame: a JSON list of the 33 MediaPipe landmarks ``[x, y, z]`` (or with a
 visibility), or ``{"landmarks": ...}`` (that list, or name -> point); ``null``, ``[]`` or
-``{"landmarks": null}`` when nobody is in view (a missing frame). Each frame is normalised
-and turned into the templates' channels as the ``landmarks`` reader does.
+``{"landmarks": null}`` when nobody is in view (a missing frame, also under `strict`: it
+is what a pose estimator says, not a bad line; so is a landmark it did not find). Each
+frame is normalised and turned into the templates' channels as the ``landmarks`` reader
+does.
+
+A UTF-8 byte-order mark opening the first line (a file saved by an editor that writes one)
+is skipped, before a comment too; anywhere else it is a bad line.
 """
 
 from __future__ import annotations
@@ -141,6 +146,9 @@ def parse_frame(line: str | bytes, n_joints: int, lineno: int,
         text = text[1:].strip()
     if len(text) > MAX_LINE:
         raise ValueError(f"line {lineno}: {len(text)} characters, longer than a frame can be")
+    landmarks = is_landmark_channels(channels)
+    if landmarks and text == "null":  # nobody in view
+        return np.full((len(channels), 4), np.nan)
     if text.startswith(("[", "{")):
         try:
             doc = json.loads(text)
@@ -148,7 +156,7 @@ def parse_frame(line: str | bytes, n_joints: int, lineno: int,
             raise ValueError(f"line {lineno}: not valid JSON ({exc.msg})") from None
         except RecursionError:
             raise ValueError(f"line {lineno}: JSON nested too deeply") from None
-        if is_landmark_channels(channels) and (isinstance(doc, list) or (
+        if landmarks and (isinstance(doc, list) or (
                 isinstance(doc, dict) and "landmarks" in doc)):
             return _landmarks(doc, channels, lineno)
         if isinstance(doc, dict) and "vectors" in doc:
@@ -201,9 +209,14 @@ def run_stream(monitor, lines, out=None, strict: bool = False, source: str = "")
     `StreamError` naming `source` (a file name) and the line."""
     out = out or sys.stdout
     where = f"{source}: " if source else ""
+    # a landmark frame's NaN is nobody (or a landmark) not in view: no bad line
+    landmarks = is_landmark_channels(getattr(monitor, "channels", ()))
     n = 0
     for lineno, line in enumerate(lines, start=1):
-        comment = b"#" if isinstance(line, bytes | bytearray) else "#"
+        binary = isinstance(line, bytes | bytearray)
+        if lineno == 1:  # a file's byte-order mark, before a comment too
+            line = line.removeprefix(b"\xef\xbb\xbf" if binary else "\ufeff")
+        comment = b"#" if binary else "#"
         if not line.strip() or line.lstrip().startswith(comment):
             continue
         try:
@@ -219,7 +232,8 @@ def run_stream(monitor, lines, out=None, strict: bool = False, source: str = "")
             out.flush()
             n += 1
             continue
-        why = _unusable(frame, lineno, monitor.joint_names) if strict else None
+        why = _unusable(frame, lineno, monitor.joint_names) if strict and not landmarks \
+            else None
         if why:
             raise StreamError(f"{where}{why}")
         res = monitor.push(frame)

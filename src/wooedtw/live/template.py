@@ -295,6 +295,11 @@ class Template:
             if ref.ndim != 3 or ref.shape[1:] != (k, 4):
                 raise ValueError(f"{name}: reference has shape {ref.shape}, expected (m, "
                                  f"{k}, 4)")
+            names = d.get("segment_names")
+            if not (isinstance(names, list) and names
+                    and all(isinstance(x, str) for x in names)):
+                raise ValueError(f"{name}: segment_names must be a list of names, got "
+                                 f"{json.dumps(names)[:40]}")
             segments = arr("segments")
             if not (segments == np.round(segments)).all():
                 raise ValueError(f"{name}: segments must be whole numbers")

@@ -153,6 +153,7 @@ def execution_sets(paths: Sequence, recordings: Sequence[str] = ()) -> dict:
     what ``wooedtw ingest --annotations`` wrote (its ``executions/<label>`` folders); with
     `recordings`, only the executions cut from those (by id, ``<recording>_<k>``)."""
     out = {}
+    found: set[str] = set()
     for p in map(Path, paths):
         folders = ([p] if (p / "dataset.json").is_file() else
                    sorted(q for q in (p / "executions").glob("*") if q.is_dir()))
@@ -162,16 +163,39 @@ def execution_sets(paths: Sequence, recordings: Sequence[str] = ()) -> dict:
         for f in folders:
             ds = load(f)
             if recordings:
+                found |= {r.id.rsplit("_", 1)[0] for r in ds}
                 ds = ds.subset(r.id for r in ds if r.id.rsplit("_", 1)[0] in recordings)
                 if not len(ds):
                     continue
             if ds.action in out:
                 raise ValueError(f"{f}: action {ds.action!r} twice")
             out[ds.action] = ds
+    unknown = [r for r in recordings if r not in found]
+    if unknown:  # every one named must name some: a typo would drop it in silence
+        known = sorted(found)
+        raise ValueError(f"--recordings: {unknown[0]!r} names no recording of the executions "
+                         f"in {', '.join(map(str, paths))} ({', '.join(known[:6])}"
+                         f"{' ...' if len(known) > 6 else ''})")
     if not out:
         raise ValueError(f"--recordings: no execution of {list(recordings)} in "
                          f"{', '.join(map(str, paths))}")
     return out
+
+
+def sessions_fit(templates: Sequence[Template], sessions, names: Sequence) -> None:
+    """ValueError naming the session (`names`: its folder) whose frames are not the
+    templates' channels or whose actions are none of the templates' (an ingest of other
+    channels or of other actions: every factor would score F1 0)."""
+    k = len(templates[0].joint_names)
+    actions = {t.action for t in templates}
+    for s, name in zip(sessions, names, strict=True):
+        if s.frames.shape[1] != k:
+            raise ValueError(f"{name}: a session of {s.frames.shape[1]} channels, the "
+                             f"templates have {k} ({', '.join(templates[0].joint_names[:3])}"
+                             " ...): not of the same ingest")
+        if not actions & set(s.actions):
+            raise ValueError(f"{name}: its actions ({', '.join(s.actions)}) are none of the "
+                             f"templates' ({', '.join(sorted(actions))})")
 
 
 def own_weights_of(datasets, use, rule: str, iterations: int = 300, progress=None):

@@ -286,11 +286,8 @@ def checked(cfg: Mapping) -> dict:
     if cfg.get("segments") and not cfg.get("repetition_signals"):
         raise ValueError(f"{where}.repetition_signals: segments are split by a signal per "
                          "label; name one")
-    try:
-        rule = RepetitionRule(**dict(cfg.get("repetition_rule") or {}))
-        rule.check()
-    except TypeError as exc:
-        raise ValueError(f"{where}.repetition_rule: {exc}") from None
+    rule = RepetitionRule.from_dict(cfg.get("repetition_rule") or {},
+                                    f"{where}.repetition_rule")
     p = dict(cfg.get("protocol") or {})
     protocol = Protocol(tuple(p.get("templates") or ()), str(p.get("use", "first")),
                         str(p.get("weights", "consistency")), tuple(p.get("mirror") or ()))

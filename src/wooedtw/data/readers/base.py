@@ -86,6 +86,18 @@ class ReadOptions(Settings):
         if len(set(self.joints)) != len(self.joints):
             raise ValueError(f"joints: each once, got {list(self.joints)}")
 
+    def given(self) -> list[str]:
+        """The options set to other than their default (what a reader must read)."""
+        default = ReadOptions()
+        return [f for f in self.__dataclass_fields__ if getattr(self, f) != getattr(default, f)]
+
+    def refuse_unread(self, unread, why: str) -> None:
+        """ValueError naming the first option of `unread` that is set: it would be taken
+        and never used (`why`: the format, and what it goes by instead)."""
+        for key in self.given():
+            if key in unread:
+                raise ValueError(f"{key}: {why} never reads it")
+
 
 @dataclass(frozen=True)
 class SourceFile:
@@ -134,12 +146,20 @@ def source_files(source, suffixes: tuple[str, ...], what: str) -> list[SourceFil
     of them, or a manifest (a CSV with a 'path' column)."""
     source = Path(source)
     if source.is_dir():
-        found = sorted(p for p in source.rglob("*") if p.is_file() and any(
-            p.name.lower().endswith(s) for s in suffixes))
+        found = sorted(p for p in source.rglob("*") if any(
+            p.name.lower().endswith(s) for s in suffixes) and not p.is_dir())
+        for p in found:  # named, not skipped: a file of the format that cannot be read
+            if p.is_symlink() and not p.exists():
+                raise ValueError(f"{p}: a symbolic link that loops or points nowhere")
+            if not p.is_file():
+                raise ValueError(f"{p}: not a regular file (a FIFO, socket or device); give "
+                                 "it alone as the source to read it")
         if not found:
             raise ValueError(f"{source}: no {what} files ({', '.join(suffixes)}) below it")
         return [SourceFile(p, p.relative_to(source).as_posix()) for p in found]
     if not source.exists():
+        if source.is_symlink():
+            raise ValueError(f"{source}: a symbolic link that loops or points nowhere")
         raise ValueError(f"{source}: missing")
     if source.suffix.lower() == ".csv" and ".csv" not in suffixes:
         return read_manifest(source)
@@ -219,6 +239,8 @@ class Reader:
         Its own options besides `ReadOptions` (a source's ``options`` mapping).
     usual_rate : float, optional
         The frame rate of files that carry none.
+    unread : tuple of str
+        The `ReadOptions` the format never reads (refused when set, never ignored).
     default_signal : str
         The `SegmentSignal` preset a data set's segments come from where none is named.
     """
@@ -231,6 +253,12 @@ class Reader:
     options: type | None = None
     usual_rate: float | None = None
     default_signal = "pelvis"
+    #: only C3D files may lack their length unit
+    unread: tuple[str, ...] = ("units",)
+
+    def check_options(self, opts: ReadOptions) -> None:
+        """ValueError naming an option set that this format never reads."""
+        opts.refuse_unread(self.unread, f"format {self.name}")
 
     def own_options(self, values: Mapping | None, where: str = "options"):
         """The format's own options from a mapping (ValueError naming a bad key)."""
@@ -257,6 +285,7 @@ class Reader:
               progress: Progress | None = None) -> list[Take]:
         """Every take of a source, with progress per file; take ids must be unique."""
         opts = opts or ReadOptions()
+        self.check_options(opts)
         files = self.files(source)
         out, seen = [], {}
         for count, f in enumerate(files, start=1):

@@ -137,6 +137,10 @@ def read_c3d(path: str | Path, units: str = "mm") -> C3DFile:
     if len(frames) != declared:  # the package only warns of a file cut short
         raise ValueError(f"{path}: {len(frames)} frames read, its header says {declared} "
                          "(the file is cut short or damaged)")
+    size = path.stat().st_size
+    if size % 512:  # a C3D file is whole 512-byte blocks: the last one's end is lost
+        raise ValueError(f"{path}: {size} bytes, not whole 512-byte blocks (the file is cut "
+                         "short or damaged)")
     if not (np.isfinite(rate) and 0 < rate <= 100_000):
         raise ValueError(f"{path}: point rate {rate} is not a frame rate (0-100000 Hz)")
     if units not in _UNITS_MM:
@@ -308,6 +312,7 @@ class C3DReader(Reader):
     name = "c3d"
     summary = "C3D files of optical motion capture (markers, angle outputs), read with c3d"
     suffixes = (".c3d",)
+    unread = ()
     options = C3DOptions
 
     selects_joints = True

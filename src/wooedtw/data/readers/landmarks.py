@@ -18,11 +18,20 @@ Files (each one video unless said):
   points, optionally ``"time"``; ``null``, ``[]`` or ``{"landmarks": null}`` when nobody is in
   view (what an app writes per camera frame, and what ``wooedtw monitor`` reads).
 
-Files carry no frame rate unless they have times: give it (``--frame-rate``).
+Files carry no frame rate unless they have times: give it (``--frame-rate``). Times are
+seconds: steps that make fewer than 1 or more than 1000 frames per second (milliseconds
+taken for seconds) are refused.
+
+Refused, in one line naming the file (and the frame or line): values that are not real
+numbers (complex, text), an infinite value, a visibility outside [0, 1] (MediaPipe's is a
+probability), a CSV without the columns of a landmark kept, a column twice, and a
+recording in which nobody is in view in any frame (every frame NaN, zeros or below
+``min_visibility``).
 """
 
 from __future__ import annotations
 
+import csv
 import io
 import json
 import lzma
@@ -44,6 +53,8 @@ _NPY_ERRORS = (OSError, ValueError, EOFError, SyntaxError, tokenize.TokenError, 
 _COLUMN = re.compile(r"^(?P<name>[a-z_]+)_(?P<axis>x|y|z|visibility)$")
 #: no landmark coordinate of an image is beyond this (they come in image widths)
 MAX_VALUE = 1e6
+#: the frame rates a camera's times can give (fewer: times in milliseconds, not seconds)
+RATES = (1.0, 1000.0)
 
 
 def _first_line(exc: BaseException) -> str:
@@ -52,6 +63,8 @@ def _first_line(exc: BaseException) -> str:
 
 def _checked_points(path, p: np.ndarray, where: str = "") -> np.ndarray:
     p = np.asarray(p)
+    if np.iscomplexobj(p):
+        raise ValueError(f"{path}: {where}landmarks are complex numbers, not real ones")
     if p.dtype == object or not np.issubdtype(p.dtype, np.number):
         raise ValueError(f"{path}: {where}landmarks are not numbers")
     p = p.astype(np.float64)
@@ -62,7 +75,38 @@ def _checked_points(path, p: np.ndarray, where: str = "") -> np.ndarray:
         raise ValueError(f"{path}: {where}fewer than two frames")
     if np.isinf(p).any() or (np.abs(p[np.isfinite(p)]) > MAX_VALUE).any():
         raise ValueError(f"{path}: {where}a landmark value is infinite or beyond {MAX_VALUE:g}")
+    if p.shape[2] == 4:
+        v = p[..., 3]
+        with np.errstate(invalid="ignore"):
+            odd = np.argwhere(np.isfinite(v) & ((v < 0) | (v > 1)))
+        if len(odd):
+            t, k = odd[0]
+            raise ValueError(f"{path}: {where}frame {t}: {MEDIAPIPE[k]} has visibility "
+                             f"{v[t, k]:g}, expected 0 to 1 (MediaPipe's)")
     return p
+
+
+def _checked_times(path, times: np.ndarray, what: str) -> np.ndarray:
+    """Times in seconds from 0; ValueError naming the file where they do not increase or
+    give no frame rate a camera has (`RATES`)."""
+    if not (np.isfinite(times).all() and (np.diff(times) > 0).all()):
+        raise ValueError(f"{path}: 'time' must be numbers increasing {what} by {what}")
+    step = float(np.median(np.diff(times)))
+    if not RATES[0] <= 1.0 / step <= RATES[1]:
+        raise ValueError(f"{path}: 'time' steps by {step:g} per frame, {1.0 / step:.3g} frames "
+                         f"per second: 'time' is in seconds (milliseconds: divide by 1000), "
+                         f"a camera's {RATES[0]:g} to {RATES[1]:g} frames per second")
+    return times - times[0]
+
+
+def _bytes(path: Path) -> bytes:
+    """A file's bytes, read once (a FIFO can be read only once)."""
+    try:
+        return path.read_bytes()
+    except FileNotFoundError:
+        raise ValueError(f"{path}: missing") from None
+    except IsADirectoryError:
+        raise ValueError(f"{path}: is a folder, expected a landmarks file") from None
 
 
 def _npz(path: Path):
@@ -70,8 +114,8 @@ def _npz(path: Path):
         if path.name.lower().endswith(".xz"):
             with lzma.open(path) as fh:
                 data = io.BytesIO(fh.read())
-        else:
-            data = path
+        else:  # numpy seeks: a FIFO's bytes are read first
+            data = path if path.is_file() else io.BytesIO(_bytes(path))
         return np.load(data, allow_pickle=False)
     except _NPY_ERRORS as exc:
         raise ValueError(f"{path}: not a readable .npz ({_first_line(exc)})") from None
@@ -82,8 +126,9 @@ def read_arrays(path) -> list[tuple[str, np.ndarray, None]]:
     where nobody is in view, times None); name "" for a file of one video."""
     path = Path(path)
     if path.name.lower().endswith(".npy"):
-        try:
-            return [("", _checked_points(path, np.load(path, allow_pickle=False)), None)]
+        try:  # numpy seeks: a FIFO's bytes are read first
+            data = path if path.is_file() else io.BytesIO(_bytes(path))
+            return [("", _checked_points(path, np.load(data, allow_pickle=False)), None)]
         except _NPY_ERRORS as exc:
             if str(exc).startswith(str(path)):
                 raise
@@ -127,17 +172,23 @@ def read_arrays(path) -> list[tuple[str, np.ndarray, None]]:
             for n, a, b in zip(names, offsets[:-1], offsets[1:], strict=True)]
 
 
-def read_landmark_table(path) -> tuple[np.ndarray, np.ndarray | None]:
+def read_landmark_table(path, needed=()) -> tuple[np.ndarray, np.ndarray | None]:
     """A ``.csv`` of landmarks (see the module docstring): (T, 33, 4) with visibility 1
-    where the table has none, NaN where a value is missing, and the times or None."""
+    where the table has none, NaN where a value is missing, and the times or None;
+    `needed` landmarks (the ones kept) must have their columns."""
     path = Path(path)
+    data = _bytes(path)
     try:
-        t = pd.read_csv(path)
-    except FileNotFoundError:
-        raise ValueError(f"{path}: missing") from None
+        t = pd.read_csv(io.BytesIO(data))
+        head = next(csv.reader(io.StringIO(data.split(b"\n", 1)[0].decode("utf-8-sig"))),
+                    [])
     except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError,
             OSError) as exc:
         raise ValueError(f"{path}: not a table ({_first_line(exc)})") from None
+    head = [c.strip() for c in head]
+    twice = next((c for c in head if head.count(c) > 1), None)
+    if twice is not None:  # (pandas would call the second one 'nose_x.1')
+        raise ValueError(f"{path}: column {twice!r} twice")
     cols: dict[str, dict[str, str]] = {}
     for c in t.columns:
         m = _COLUMN.match(str(c).strip())
@@ -152,6 +203,10 @@ def read_landmark_table(path) -> tuple[np.ndarray, np.ndarray | None]:
         absent = [a for a in "xyz" if a not in axes]
         if absent:
             raise ValueError(f"{path}: landmark {name} has no column {name}_{absent[0]}")
+    lost = [n for n in needed if n not in cols]
+    if lost:
+        raise ValueError(f"{path}: no columns of the kept landmark {lost[0]} ({lost[0]}_x, "
+                         f"{lost[0]}_y, ...; keep: {', '.join(needed)})")
     if len(t) < 2:
         raise ValueError(f"{path}: fewer than two frames")
     try:
@@ -169,10 +224,8 @@ def read_landmark_table(path) -> tuple[np.ndarray, np.ndarray | None]:
     _checked_points(path, p)
     times = None
     if "time" in t.columns:
-        times = pd.to_numeric(t["time"], errors="coerce").to_numpy(dtype=np.float64)
-        if not (np.isfinite(times).all() and (np.diff(times) > 0).all()):
-            raise ValueError(f"{path}: 'time' must be numbers increasing row by row")
-        times = times - times[0]
+        times = _checked_times(path, pd.to_numeric(t["time"], errors="coerce").to_numpy(
+            dtype=np.float64), "row")
     return p, times
 
 
@@ -208,10 +261,17 @@ def landmark_line(doc, where: str) -> np.ndarray | None:
                            or x is None for x in v)):
             raise ValueError(f"{where}: landmark {MEDIAPIPE[k]} is not [x, y, z] or "
                              "[x, y, z, visibility] of numbers")
-        vals = np.array([np.nan if x is None else float(x) for x in v])
-        if (np.abs(vals[np.isfinite(vals)]) > MAX_VALUE).any():
-            raise ValueError(f"{where}: landmark {MEDIAPIPE[k]} holds a value beyond "
-                             f"{MAX_VALUE:g}")
+        try:
+            vals = np.array([np.nan if x is None else float(x) for x in v])
+        except OverflowError:  # a JSON integer of 400 digits
+            raise ValueError(f"{where}: landmark {MEDIAPIPE[k]} holds a number too large "
+                             "for a float") from None
+        if np.isinf(vals).any() or (np.abs(vals[np.isfinite(vals)]) > MAX_VALUE).any():
+            raise ValueError(f"{where}: landmark {MEDIAPIPE[k]} holds a value that is "
+                             f"infinite or beyond {MAX_VALUE:g}")
+        if len(vals) == 4 and np.isfinite(vals[3]) and not 0 <= vals[3] <= 1:
+            raise ValueError(f"{where}: landmark {MEDIAPIPE[k]} has visibility "
+                             f"{vals[3]:g}, expected 0 to 1 (MediaPipe's)")
         out[k, :len(vals)] = vals
     return out
 
@@ -221,9 +281,7 @@ def read_landmark_lines(path) -> tuple[np.ndarray, np.ndarray | None]:
     times or None."""
     path = Path(path)
     try:
-        text = path.read_bytes().decode("utf-8-sig")
-    except FileNotFoundError:
-        raise ValueError(f"{path}: missing") from None
+        text = _bytes(path).decode("utf-8-sig")
     except UnicodeDecodeError as exc:
         raise ValueError(f"{path}: not UTF-8 text (byte {exc.start + 1})") from None
     frames, times = [], []
@@ -240,19 +298,25 @@ def read_landmark_lines(path) -> tuple[np.ndarray, np.ndarray | None]:
         frames.append(np.full((len(MEDIAPIPE), 4), np.nan) if p is None else p)
         t = doc.get("time") if isinstance(doc, dict) else None
         if t is not None and (isinstance(t, bool) or not isinstance(t, int | float)):
-            raise ValueError(f"{where}: time {t!r} is not a number")
+            raise ValueError(f"{where}: time {str(t)[:20]!r} is not a number")
+        if t is not None and abs(t) > 1e7:
+            raise ValueError(f"{where}: time {str(t)[:20]} is beyond 1e7 s")
         times.append(t)
     if len(frames) < 2:
         raise ValueError(f"{path}: fewer than two frames")
     stamps = None
     if all(t is not None for t in times):
-        stamps = np.array(times, dtype=np.float64)
-        if not (np.isfinite(stamps).all() and (np.diff(stamps) > 0).all()):
-            raise ValueError(f"{path}: 'time' must increase line by line")
-        stamps = stamps - stamps[0]
+        stamps = _checked_times(path, np.array(times, dtype=np.float64), "line")
     elif any(t is not None for t in times):
         raise ValueError(f"{path}: 'time' on some lines only")
     return np.stack(frames), stamps
+
+
+def _needed(own: LandmarkOptions) -> tuple[str, ...]:
+    """The landmarks the channels are made from."""
+    if own.representation == "positions":
+        return own.kept()
+    return tuple(n for n in own.kept() if any(n in b for b in own.bones()))
 
 
 def _rate_of(times: np.ndarray | None) -> float | None:
@@ -270,20 +334,21 @@ class LandmarksReader(Reader):
     suffixes = (".npy", ".npz", ".npz.xz", ".csv", ".jsonl", ".ndjson")
     options = LandmarkOptions
 
-    def videos(self, f: SourceFile) -> list[tuple[str, np.ndarray, np.ndarray | None]]:
+    def videos(self, f: SourceFile, own: LandmarkOptions | None = None
+               ) -> list[tuple[str, np.ndarray, np.ndarray | None]]:
         name = f.path.name.lower()
         if name.endswith((".npy", ".npz", ".npz.xz")):
             if not f.path.exists():
                 raise ValueError(f"{f.path}: missing")
             return read_arrays(f.path)
         if name.endswith(".csv"):
-            return [("", *read_landmark_table(f.path))]
+            return [("", *read_landmark_table(f.path, _needed(own or LandmarkOptions())))]
         return [("", *read_landmark_lines(f.path))]
 
     def file_takes(self, f: SourceFile, opts: ReadOptions, own=None) -> list[Take]:
         own = own or LandmarkOptions()
         out = []
-        for video, points, times in self.videos(f):
+        for video, points, times in self.videos(f, own):
             rel = f"{Path(f.relative).parent / Path(video).stem}" if video else f.relative
             rel = rel.removeprefix("./")
             subject = subject_of(SourceFile(f.path, rel, f.subject, f.frame_rate), opts)
@@ -299,6 +364,10 @@ class LandmarksReader(Reader):
         channels = own.channels()
         xyz = normalised(points, own.min_visibility)
         frames = normalised_channel_values(xyz, channels)
+        if not np.isfinite(frames).any():
+            raise ValueError(f"{where}: nobody in view in any of its {len(frames)} frames "
+                             "(each frame NaN, zeros, or its kept landmarks' visibility under "
+                             f"min_visibility {own.min_visibility:g})")
         return Take(take_id(subject, rel), subject, frames, rate,
                     tuple(c.name for c in channels), channels, where, None, False,
                     raw={"landmark": (xyz, MEDIAPIPE, "frame")}, times=times)

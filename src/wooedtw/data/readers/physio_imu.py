@@ -361,6 +361,7 @@ class PhysioReader(Reader):
 
     def takes(self, source, opts: ReadOptions | None = None, own=None, progress=None):
         opts, own = opts or ReadOptions(), own or PhysioReadOptions()
+        self.check_options(opts)
         files = self.files(source, own)
         out = []
         for count, f in enumerate(files, start=1):

@@ -111,6 +111,7 @@ class TableReader(Reader):
 
     def takes(self, source, opts: ReadOptions | None = None, own=None, progress=None):
         opts = opts or ReadOptions()
+        self.check_options(opts)
         out = []
         files = self.files(source)
         for count, f in enumerate(files, start=1):

@@ -493,6 +493,7 @@ class UIPRMDReader(Reader):
 
     def takes(self, source, opts: ReadOptions | None = None, own=None, progress=None):
         opts, own = opts or ReadOptions(), own or UIPRMDReadOptions()
+        self.check_options(opts)
         opt = own.full(opts)
         angle_names, marker_names, _, _, to_mm = SENSORS[opt.sensor]
         unknown = [j for j in opt.joints if j not in angle_names]
