@@ -25,8 +25,17 @@ __all__ = ["FORMATS", "TRACEBACK", "main"]
 GROUPS = (bench, data, study, templates, live, info)
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse's parser, whose refusal of a command line is one line like every other
+    bad input's (argparse's own prints the usage block before it)."""
+
+    def error(self, message: str):
+        message = " ".join(message.removeprefix("argument ").split())
+        self.exit(2, f"error: {message} ('{self.prog} --help' shows the usage)\n")
+
+
 def _parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="wooedtw", description=__doc__)
+    p = _Parser(prog="wooedtw", description=__doc__)
     sub = p.add_subparsers(dest="command", required=True)
     for group in GROUPS:
         group.add_parsers(sub)

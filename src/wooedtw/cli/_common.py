@@ -104,8 +104,11 @@ def _turning(args) -> tuple[float, float] | None:
 def run(command, args) -> int:
     """`command(args)`'s exit code; bad input, a closed pipe, a refused path, Ctrl-C and
     a bug of ours each end in one line on stderr and their own exit code."""
+    stdout, sys.stdout = sys.stdout, _NamedStdout(sys.stdout)
     try:
-        return command(args)
+        code = command(args)
+        sys.stdout.flush()  # here, not at exit: a full disk behind '>' is one line too
+        return code
     except ValueError as exc:  # bad input: one line, exit code 2, no traceback
         print(f"error: {exc}", file=sys.stderr)
         return 2
@@ -127,6 +130,35 @@ def run(command, args) -> int:
               f"{what}); this is a bug, please report it with the traceback that "
               f"{TRACEBACK}=1 wooedtw ... shows", file=sys.stderr)
         return 1
+    finally:
+        sys.stdout = stdout
+
+
+class _NamedStdout:
+    """Standard output whose write errors name it (``<stdout>``: a full disk or a device
+    behind a redirection), so that the one line says where; all else as the stream."""
+
+    def __init__(self, stream):
+        self._stream = stream
+
+    def _named(self, call, *a):
+        try:
+            return call(*a)
+        except BrokenPipeError:  # the reader went away: `run` ends quietly
+            raise
+        except OSError as exc:
+            if exc.filename is not None or exc.errno is None:
+                raise
+            raise OSError(exc.errno, exc.strerror, "<stdout>") from None
+
+    def write(self, text: str) -> int:
+        return self._named(self._stream.write, text)
+
+    def flush(self) -> None:
+        self._named(self._stream.flush)
+
+    def __getattr__(self, name):
+        return getattr(self._stream, name)
 
 
 def _quiet_stdout() -> None:

@@ -135,6 +135,9 @@ def folder_in_place(folder: Path) -> Iterator[Path]:
                 exc.filename).startswith(str(tmp)):  # named by the folder wanted
             inner = str(exc.filename)[len(str(tmp)):].lstrip("/")
             raise OSError(exc.errno, exc.strerror, str(folder / inner)) from None
+        if isinstance(exc, OSError) and exc.errno is not None and not exc.filename:
+            # a write that names no file (a full disk in the middle of a .npz)
+            raise OSError(exc.errno, exc.strerror, str(folder)) from None
         raise
 
 
