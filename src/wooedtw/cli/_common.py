@@ -29,6 +29,7 @@ FORMATS = ("ui-prmd", "c3d", "asf-amc", "bvh", "table", "imu-table", "physio-imu
 
 def _reading_args(sp) -> None:
     """The reading options every format takes the same way, and its own."""
+    first = len(sp._actions)
     sp.add_argument("--frame-rate", type=float, default=0.0,
                     help="frames per second where the files say none (asf-amc: 120, "
                          "table), or instead of theirs (time stamps that jitter)")
@@ -64,22 +65,52 @@ def _reading_args(sp) -> None:
     sp.add_argument("--representation", type=_kv, action="append", default=[],
                     metavar="KEY=VALUE", help="imu-table, physio-imu: a representation "
                     "setting, e.g. 'channels=[\"acc\",\"gyr\",\"mag\"]' (as --option)")
+    # each option's flag and default, so that a command that reads no files can refuse them
+    sp.set_defaults(reading_flags=tuple((a.dest, a.option_strings[0], a.default)
+                                        for a in sp._actions[first:]))
 
 
-def _reading(args):
-    """The reader, common options and own options of --format and the reading args."""
-    from ..data.readers import ReadOptions, reader
+def _refuse_reading(args, why: str) -> None:
+    """ValueError naming the first reading option given (one of `_reading_args`, set to
+    other than its default) to a command that reads no files with it (`why`)."""
+    for dest, flag, default in args.reading_flags:
+        if getattr(args, dest) != default:
+            raise ValueError(f"{flag}: {why}")
 
-    r = reader(args.format)
+
+#: the formats that read --representation
+IMU_FORMATS = ("imu-table", "physio-imu")
+
+
+def _read_options(args, unread=None, why: str = ""):
+    """The `ReadOptions` of the reading args, checked where they enter: a bad value, or
+    one set that is in `unread` (what `why` never reads), named as the command-line
+    option the user wrote."""
+    from ..data.readers import ReadOptions
+
     try:
         opts = ReadOptions.from_dict({"frame_rate": args.frame_rate, "units": args.units,
                                       "subject": args.subject,
                                       "subject_pattern": args.subject_pattern,
                                       "joints": list(args.joints),
                                       "max_gap": args.max_gap}, "option")
+        if unread is not None:
+            opts.refuse_unread(unread, why)
     except ValueError as exc:  # name the command-line option, as the user wrote it
         key, _, why = str(exc).partition(": ")
         raise ValueError(f"--{key.split('.', 1)[-1].replace('_', '-')}: {why}") from None
+    return opts
+
+
+def _reading(args):
+    """The reader, common options and own options of --format and the reading args."""
+    from ..data.readers import reader
+
+    r = reader(args.format)
+    opts = _read_options(args, r.unread, f"format {r.name}")
+    if args.representation and args.format not in IMU_FORMATS:
+        raise ValueError(f"--representation: only with --format {' or '.join(IMU_FORMATS)} "
+                         f"(format {args.format} reads no IMU)")
     own = dict(args.option) | dict(args.representation)
     for key in ("movement", "sensor", "correctness"):
         if getattr(args, key, None):

@@ -5,7 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from .._messages import progress, say
-from ._common import FORMATS, _kv, _reading, _reading_args
+from ._common import FORMATS, _kv, _read_options, _reading, _reading_args
 
 
 def add_parsers(sub) -> None:
@@ -147,8 +147,20 @@ def _ingest_physio(args) -> int:
     """One exercise of the physio-imu layout: its executions, the templates of its
     template sessions and its test sessions (OUT/dataset, OUT/templates, OUT/sessions)."""
     from ..data.imu import ImuRepresentation
-    from ..data.readers import physio_imu
+    from ..data.readers import ReadOptions, physio_imu
 
+    what = "ingest --format physio-imu --exercise"
+    _read_options(args, ReadOptions.__dataclass_fields__, what)  # its layout says them all
+    for option, given in (("--annotations", args.annotations is not None),
+                          ("--label", args.label is not None),
+                          ("--signals", args.signals is not None),
+                          ("--action", args.action is not None),
+                          ("--segments", args.segments is not None),
+                          ("--signal", bool(args.signal)),
+                          ("--one-side", args.one_side)):
+        if given:
+            raise ValueError(f"{option}: {what} never reads it (the layout's own annotation "
+                             "files say the executions)")
     rep = ImuRepresentation.from_dict(dict(args.representation) | dict(args.option),
                                       "--representation")
     if not 0 <= args.found_templates <= 10:

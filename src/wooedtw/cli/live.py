@@ -7,7 +7,7 @@ import sys
 from pathlib import Path
 
 from .._messages import say
-from ._common import FORMATS, _kv, _reading, _reading_args, _turning
+from ._common import FORMATS, _kv, _reading, _reading_args, _refuse_reading, _turning
 
 
 def add_parsers(sub) -> None:
@@ -68,6 +68,9 @@ def _monitor(args) -> int:
     from ..live.stream import run_stream
     from ..live.templates import TemplateSet
 
+    if args.format is None:
+        _refuse_reading(args, "only with --format (a recording to read with it; a stream's "
+                              "lines are the templates' channels as they are)")
     settings = dict(args.settings)
     if args.count:
         from ..live.counter import CounterConfig, CountingMonitor
@@ -100,6 +103,7 @@ def _monitor(args) -> int:
 
 def _monitor_recording(args, mon) -> int:
     """A recording of any format through the monitor, as a stream would send it."""
+    from ..data.channels import channels_differ
     from ..live.stream import replay
 
     if args.input is None:
@@ -110,6 +114,11 @@ def _monitor_recording(args, mon) -> int:
         if take.joint_names != mon.joint_names:
             raise ValueError(f"{take.source}: its channels {list(take.joint_names)[:3]}... "
                              f"are not the templates' {list(mon.joint_names)[:3]}...")
+        why = channels_differ(take.channels, mon.channels) if take.channels else None
+        if why is not None:  # same names, read otherwise (--option dims=3 for 2-D ones)
+            raise ValueError(f"{take.source}: {why}: not read as the templates' recordings "
+                             "were (--option, --representation)")
+    for take in takes:
         replay(mon, take.frames, take.id if len(takes) > 1 else "")
     return 0
 

@@ -82,11 +82,15 @@ def add_parsers(sub) -> None:
     tf.add_argument("--sessions", type=Path, nargs="*", default=[],
                     help="sessions with truth to choose each action's onset factor on (the "
                          "sessions/<recording> folders of an ingest)")
-    tf.add_argument("--onset-grid", type=float, nargs="+", default=[0.3, 0.4, 0.5, 0.6],
+    tf.add_argument("--onset-grid", type=float, nargs="+", default=None,
                     help="onset factors tried with --sessions")
     tf.add_argument("--set", dest="settings", type=_kv, action="append", default=[],
                     metavar="KEY=VALUE", help="a MonitorConfig setting saved with the "
                                               "templates")
+
+
+#: the onset factors templates-from --sessions tries where --onset-grid names none
+ONSET_GRID = (0.3, 0.4, 0.5, 0.6)
 
 
 def _sessions(args) -> int:
@@ -155,12 +159,24 @@ def _templates_from(args) -> int:
     from ..live.monitor import MonitorConfig
     from ..live.own import own_templates
     from ..live.templates import save_templates
-    from ..study.deploy import execution_sets, onset_factors_on_sessions, own_weights_of
+    from ..study.deploy import (
+        execution_sets,
+        onset_factors_on_sessions,
+        own_weights_of,
+        sessions_fit,
+    )
 
     writable_parent(args.out)
     if args.iterations < 1:
         raise ValueError(f"--iterations: must be at least 1, got {args.iterations}")
     config = MonitorConfig.from_dict(dict(args.settings), "--set")
+    if args.onset_grid is not None and not args.sessions:
+        raise ValueError("--onset-grid: only with --sessions (the sessions to choose the "
+                         "onset factors on)")
+    grid = tuple(args.onset_grid or ONSET_GRID)
+    if not all(0 < g < 10 for g in grid):
+        raise ValueError(f"--onset-grid: factors must be in (0, 10), got {list(grid)}")
+    sessions = [load_session(p) for p in args.sessions]  # before the work
     datasets = execution_sets(args.executions, args.recordings)
     use = args.use if args.use in ("first", "all") or args.use.startswith("first:") \
         else [u.strip() for u in args.use.split(",") if u.strip()]
@@ -170,14 +186,11 @@ def _templates_from(args) -> int:
     if args.classifier:
         clf = ActionClassifier.fit({a: [r.rotations for r in ds]
                                     for a, ds in datasets.items()})
-    grid = None
-    if args.sessions:
-        sessions = [load_session(p) for p in args.sessions]
-        grid = tuple(args.onset_grid)
-        if not all(0 < g < 10 for g in grid):
-            raise ValueError(f"--onset-grid: factors must be in (0, 10), got {list(grid)}")
+    if sessions:
+        sessions_fit(templates, sessions, args.sessions)
         templates = onset_factors_on_sessions(templates, sessions, grid, config, clf, say)
     else:
+        grid = None
         say(f"templates-from: onset factors are the monitor's default {config.onset_factor:g}"
             " (no --sessions to choose them on)")
     save_templates(templates, args.out, clf, (), config, grid,

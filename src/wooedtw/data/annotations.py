@@ -165,6 +165,22 @@ def _numbers(path, column: str, cells: pd.Series, whole: bool) -> np.ndarray:
     return np.array(out, dtype=np.int64 if whole else np.float64)
 
 
+def table_labels(path, table: pd.DataFrame) -> list[str]:
+    """The labels of the rows `table` (of the annotation table `path`), stripped;
+    ValueError naming the row of a blank one or one holding a control character."""
+    rows = table.index.to_numpy()
+    labels = [str(x).strip() for x in table["label"]]
+    blank = [i for i, x in enumerate(labels) if not x]
+    if blank:
+        raise ValueError(f"{path}: row {rows[blank[0]] + 2}: label is blank")
+    odd = [i for i, x in enumerate(labels) if any(ord(c) < 32 or ord(c) == 127 for c in x)]
+    if odd:
+        c = next(c for c in labels[odd[0]] if ord(c) < 32 or ord(c) == 127)
+        raise ValueError(f"{path}: row {rows[odd[0]] + 2}: label {labels[odd[0]]!r} "
+                         f"holds the control character U+{ord(c):04X}")
+    return labels
+
+
 def annotations_of(path, table: pd.DataFrame, n_frames: int, frame_rate: float,
                    fmt: AnnotationFormat | None = None, label: str | None = None,
                    types: Sequence[str] | None = None,
@@ -236,16 +252,7 @@ def annotations_of(path, table: pd.DataFrame, n_frames: int, frame_rate: float,
         raise ValueError(f"{path}: row {rows[k] + 2}: an execution of one frame (frame "
                          f"{first[k]}); an execution has two frames or more")
     if "label" in table.columns:
-        labels = [str(x).strip() for x in table["label"]]
-        blank = [i for i, x in enumerate(labels) if not x]
-        if blank:
-            raise ValueError(f"{path}: row {rows[blank[0]] + 2}: label is blank")
-        odd = [i for i, x in enumerate(labels) if any(ord(c) < 32 or ord(c) == 127
-                                                       for c in x)]
-        if odd:
-            c = next(c for c in labels[odd[0]] if ord(c) < 32 or ord(c) == 127)
-            raise ValueError(f"{path}: row {rows[odd[0]] + 2}: label {labels[odd[0]]!r} "
-                             f"holds the control character U+{ord(c):04X}")
+        labels = table_labels(path, table)
     elif label:
         labels = [label] * len(table)
     else:

@@ -73,6 +73,37 @@ class Channel:
             raise ValueError(f"{where}: missing or bad {exc}") from None
 
 
+def channels_differ(given: Sequence[Channel], wanted: Sequence[Channel]) -> str | None:
+    """How a recording's channels are not a templates file's.
+
+    A recording read with other options (``dims=3`` for 2-D templates) is no input for
+    them, though its channels have the same names.
+
+    Parameters
+    ----------
+    given : sequence of Channel
+        The recording's channels.
+    wanted : sequence of Channel
+        The templates' channels.
+
+    Returns
+    -------
+    str or None
+        The first difference in count, name, kind, unit or scale (``"channel nose is
+        frame xyz, the templates' frame xy"``), or None where they are the same.
+    """
+    if len(given) != len(wanted):
+        return f"{len(given)} channels, the templates' {len(wanted)}"
+    for g, w in zip(given, wanted, strict=True):
+        if g.name != w.name:
+            return f"channel {g.name!r} where the templates have {w.name!r}"
+        for what in ("kind", "unit", "scale"):
+            a, b = getattr(g, what), getattr(w, what)
+            if a != b and not (what == "scale" and np.isclose(a, b)):
+                return f"channel {g.name} is {a or 'none'}, the templates' {b or 'none'}"
+    return None
+
+
 def rotation_channels(names: Sequence[str]) -> tuple[Channel, ...]:
     return tuple(Channel(n) for n in names)
 

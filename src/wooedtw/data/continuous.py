@@ -26,6 +26,7 @@ from .annotations import (
     annotations_of,
     read_table,
     split_by_recording,
+    table_labels,
 )
 from .files import folder_in_place
 from .readers import reader
@@ -52,7 +53,12 @@ def read_annotated(fmt: str, source, annotations=None, opts=None, own: Mapping |
     if annotations is not None and not Path(annotations).is_dir():
         table = read_table(annotations, table_format)  # its labels before the work
         if "label" in table.columns:
-            label_folders({str(x).strip() for x in table["label"] if str(x).strip()})
+            try:
+                label_folders(set(table_labels(annotations, table)))
+            except ValueError as exc:
+                msg = str(exc)
+                raise ValueError(msg if msg.startswith(str(annotations))
+                                 else f"{annotations}: {msg}") from None
     takes = r.takes(source, opts, r.own_options(own), progress)
     notes: dict[str, Annotations] = {}
     aliases = {}
