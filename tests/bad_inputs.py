@@ -1,6 +1,8 @@
-"""The bad inputs of issue 24, as a user or a capture program really produces them: one
-place that builds each one, so the regression tests (``tests/test_bad_input.py``) and the
-before/after table of ``docs/bad-input.md`` try exactly the same inputs.
+"""The bad inputs a user or a capture program really produces: one place that builds each
+one, so the regression tests (``tests/test_bad_input.py``: `CASES`, the readers, stream
+and templates; ``tests/test_bad_input_paths.py``: `PATH_CASES`, landmark files, labels,
+tables, options, stream lines of landmarks and full disks) and the tables of
+``docs/bad-input.md`` try exactly the same inputs.
 
 A case is a name, what it tries, and a function of the work folder that returns the
 command line (``wooedtw`` arguments) and optionally the standard input bytes. Expected of
@@ -41,6 +43,8 @@ class Case:
     #: "refused": exit 2 and one line; "reported": it runs (exit 0) and says `names` on
     #: stderr or in its output (a bad frame marked missing, a bad cell treated as missing)
     expect: str = "refused"
+    #: where standard output goes: "" a pipe, or a device path (/dev/full: a full disk)
+    stdout: str = ""
 
 
 def build_work(work: Path) -> Path:
@@ -466,9 +470,9 @@ CASES: list[Case] = [
 ]
 
 
-# issue 43: the new paths (landmarks, labels, tables and options, stream lines) ----------
+# own recordings and camera pose: landmarks, labels, tables, options, stream lines -----
 
-CASES += [
+PATH_CASES: list[Case] = [
     # label names are folder names, one to one
     Case("label-slash-space", "labels 'a/b' and 'a b' (both would be the folder a_b)",
          lambda w: _lm_ingest(w, "slash", labels=("a/b", "a b")),
@@ -544,6 +548,10 @@ CASES += [
          lambda w: (["monitor", str(w / "t.json"), "--strict"],
                     b"\xef\xbb\xbf# frames of s01\n" + "\n".join(_frames(w, 3)).encode()
                     + b"\n"), '"frame": 2', "reported"),
+    Case("stream-bom-first-line", "a UTF-8 byte-order mark before a first frame line, "
+         "under --strict", lambda w: (["monitor", str(w / "t.json"), "--strict"],
+                                      b"\xef\xbb\xbf" + "\n".join(_frames(w, 3)).encode()
+                                      + b"\n"), '"frame": 2', "reported"),
     Case("stream-landmarks-401-digits", "a 401-digit integer on a landmark stream line",
          lambda w: _lm_stream(w, _lm_line(w, "1" + "0" * 400)), "<stdin>: line 4: landmark"),
     Case("stream-landmarks-401-digits-lenient", "the same, not --strict",
@@ -552,6 +560,15 @@ CASES += [
     Case("count-landmarks-401-digits", "the same to monitor --count",
          lambda w: _lm_stream(w, _lm_line(w, "1" + "0" * 400), count=True),
          "line 4: landmark nose holds a number too large"),
+    Case("count-landmarks-401-digits-lenient", "the same to monitor --count, not --strict",
+         lambda w: _lm_stream(w, _lm_line(w, "1" + "0" * 400), strict=False, count=True),
+         '"error": "line 4: landmark nose holds a number too large', "reported"),
+    Case("monitor-jsonl-401-digits", "a landmarks .jsonl with a 401-digit integer replayed "
+         "(monitor --format landmarks)", lambda w: _lm_replay(w, False),
+         "big.jsonl: line 3: landmark nose holds a number too large for a float"),
+    Case("count-jsonl-401-digits", "the same to monitor --count --format landmarks",
+         lambda w: _lm_replay(w, True),
+         "big.jsonl: line 3: landmark nose holds a number too large for a float"),
     # tables
     Case("annotations-frames-seconds-disagree", "an annotation row whose frames and seconds "
          "are 3 s apart", lambda w: _imu_ingest(
@@ -648,7 +665,33 @@ CASES += [
          lambda w: (["ingest", "--format", "physio-imu", str(w), str(w / "o"), "--exercise",
                      "2", "--found-templates", "two"], None),
          "--found-templates: invalid int value: 'two'"),
+    Case("argparse-unknown-command", "wooedtw nosuch (one line, not the usage)",
+         lambda w: (["nosuch"], None), "command: invalid choice: 'nosuch'"),
+    # a full disk (standard output to /dev/full; a file's own write names the file)
+    Case("full-disk-stdout-monitor", "monitor's answers to a full disk (> /dev/full)",
+         lambda w: (["monitor", str(w / "t.json"), str(w / "frames.csv")], None),
+         "<stdout>: No space left on device", stdout="/dev/full"),
+    Case("full-disk-stdout-info", "wooedtw info to a full disk (> /dev/full)",
+         lambda w: (["info", str(w / "results" / "squat" / "dataset")], None),
+         "<stdout>: No space left on device", stdout="/dev/full"),
+    Case("full-disk-stdout-count", "monitor --count --format landmarks to a full disk",
+         lambda w: (["monitor", str(_lm_ready(w) / "t.json"),
+                     str(_lm_ready(w) / "videos" / "p1_squats.npy"), "--count", "--format",
+                     "landmarks", "--frame-rate", "30"], None),
+         "<stdout>: No space left on device", stdout="/dev/full"),
 ]
+
+#: every case
+ALL_CASES = CASES + PATH_CASES
+
+
+def _lm_replay(work: Path, count: bool) -> Command:
+    """A landmarks .jsonl whose third line holds a 401-digit integer, replayed."""
+    path = work / "lm-big" / "big.jsonl"
+    path.parent.mkdir(exist_ok=True)
+    path.write_text(_jsonl(_pts(), {2: "1" + "0" * 400}))
+    return (["monitor", str(_lm_ready(work) / "t.json"), str(path), "--format", "landmarks",
+             "--frame-rate", "30", *(["--count"] if count else [])], None)
 
 
 def _pts(seed: int = 0, n_reps: int = 2) -> np.ndarray:
@@ -831,7 +874,9 @@ def _imu_labels(work: Path) -> Command:
 def _repetitions(work: Path, setting: str) -> Command:
     return (["repetitions", "--format", "asf-amc", str(_acclaim(work)),
              str(_file(work, "seg/s.csv", b"start,end,label\n1,2,a\n") / "s.csv"),
-             str(work / "reps.csv"), "--set", setting], None)
+             str(work / "reps.csv"), "--signals",
+             str(_file(work, "sig/rule.yaml", b"a: {preset: root height}\n") / "rule.yaml"),
+             "--set", setting], None)
 
 
 def _backwards(work: Path) -> Path:
@@ -992,17 +1037,22 @@ class Outcome:
 def run_case(case: Case, work: Path, timeout: float = 60.0, env=None) -> Outcome:
     argv, stdin = case.make(work)
     t0 = time.monotonic()
-    proc = subprocess.Popen([sys.executable, "-m", "wooedtw", *argv], stdin=subprocess.PIPE,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env,
-                            cwd=work)
+    sink = open(case.stdout, "wb") if case.stdout else subprocess.PIPE  # noqa: SIM115
     try:
-        out, err = proc.communicate(stdin or b"", timeout=timeout)
-        return Outcome(proc.returncode, err.decode(errors="replace"), time.monotonic() - t0,
-                       out.decode(errors="replace"))
-    except subprocess.TimeoutExpired:
-        proc.kill()
-        _, err = proc.communicate()
-        return Outcome(None, err.decode(errors="replace"), time.monotonic() - t0)
+        proc = subprocess.Popen([sys.executable, "-m", "wooedtw", *argv],
+                                stdin=subprocess.PIPE, stdout=sink, stderr=subprocess.PIPE,
+                                env=env, cwd=work)
+        try:
+            out, err = proc.communicate(stdin or b"", timeout=timeout)
+            return Outcome(proc.returncode, err.decode(errors="replace"),
+                           time.monotonic() - t0, (out or b"").decode(errors="replace"))
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            _, err = proc.communicate()
+            return Outcome(None, err.decode(errors="replace"), time.monotonic() - t0)
+    finally:
+        if case.stdout:
+            sink.close()
 
 
 def hear_ctrl_c() -> None:
@@ -1058,7 +1108,7 @@ def main(argv: list[str]) -> int:
         env["PYTHONPATH"] = str(args.code.resolve())
     print("| case | what | outcome | |")
     print("|---|---|---|---|")
-    for case in CASES:
+    for case in ALL_CASES:
         if args.only and case.name not in args.only:
             continue
         out = run_case(case, work, args.timeout, env)
