@@ -167,6 +167,35 @@ def test_a_generated_landmarks_array_is_read_whole_or_refused(spec, tmp_path_fac
         _whole(got)
 
 
+@GENERATED
+@given(suffix=st.sampled_from([".npy", ".csv", ".jsonl"]), data=st.one_of(
+    st.binary(max_size=400), st.text(max_size=400).map(str.encode)), head=st.booleans())
+def test_any_bytes_as_a_landmarks_file_are_read_whole_or_refused(suffix, data, head,
+                                                                 tmp_path_factory):
+    """Arbitrary bytes named .npy, .csv or .jsonl (after a valid beginning, with `head`):
+    a reading of landmarks, or one ValueError naming the file."""
+    import io
+
+    path = tmp_path_factory.mktemp("lmbytes") / f"a{suffix}"
+    start = b""
+    if head:
+        pts = np.random.default_rng(1).uniform(0, 640, (3, 33, 3)).round(2)
+        if suffix == ".npy":
+            buf = io.BytesIO()
+            np.save(buf, pts)
+            start = buf.getvalue()[:80]
+        elif suffix == ".jsonl":
+            start = "".join(json.dumps(p.tolist()) + "\n" for p in pts).encode()
+        else:
+            from wooedtw.data.landmarks import MEDIAPIPE
+
+            start = (",".join(f"{n}_{a}" for n in MEDIAPIPE for a in "xyz") + "\n").encode()
+    path.write_bytes(start + data)
+    got = _read_landmarks(path)
+    if not isinstance(got, ValueError):
+        _whole(got)
+
+
 def _landmark_doc():
     number = st.one_of(st.floats(), st.integers(-10**400, 10**400), st.none(),
                        st.sampled_from([0.5, 1.0, 5.0, -1.0, 320.0]))
