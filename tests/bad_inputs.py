@@ -357,7 +357,9 @@ CASES: list[Case] = [
     Case("ingest-manifest-no-path", "a manifest without a path column",
          lambda w: (["ingest", "--format", "asf-amc", str(_file(
              w, "manifest/list.csv", b"file,subject\nrec.amc,p1\n") / "list.csv"),
-                     str(w / "out-manifest"), "--annotations", str(w / "x.csv")], None),
+                     str(w / "out-manifest"), "--annotations", str(_file(
+                         w, "manifest/reps.csv", b"start,end,label\n0,5,a\n") / "reps.csv")],
+                    None),
          "a manifest needs a 'path' column"),
     Case("ingest-unknown-option", "an option the format does not have",
          lambda w: (["ingest", "--format", "asf-amc", str(_acclaim(w)), str(w / "o"),
