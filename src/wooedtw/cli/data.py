@@ -159,8 +159,8 @@ def _ingest_physio(args) -> int:
                           ("--signal", bool(args.signal)),
                           ("--one-side", args.one_side)):
         if given:
-            raise ValueError(f"{option}: {what} never reads it (the layout's own annotation "
-                             "files say the executions)")
+            raise ValueError(f"{option}: {what} never reads it (the layout's own files say "
+                             "the exercise's executions, actions and segments)")
     rep = ImuRepresentation.from_dict(dict(args.representation) | dict(args.option),
                                       "--representation")
     if not 0 <= args.found_templates <= 10:
