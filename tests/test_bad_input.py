@@ -123,7 +123,9 @@ def test_any_input_lines_are_frames_missing_frames_or_one_stream_error(monitor, 
     mon = monitor.monitor()
     out = io.StringIO()
     payload = [ln.replace(b"\n", b" ").replace(b"\r", b" ") + b"\n" for ln in lines]
-    counted = sum(1 for ln in payload if ln.strip() and not ln.lstrip().startswith(b"#"))
+    # a byte-order mark opens the stream (the first line): what follows it is the line
+    text = [payload[0].removeprefix(b"\xef\xbb\xbf"), *payload[1:]]
+    counted = sum(1 for ln in text if ln.strip() and not ln.lstrip().startswith(b"#"))
     try:
         n = run_stream(mon, payload, out, strict=strict, source="gen")
     except StreamError as exc:
