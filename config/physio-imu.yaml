@@ -1,7 +1,7 @@
 # Real continuous sessions from wearable sensors (docs/continuous.md): the Physical Therapy
 # Exercises Dataset (5 subjects, 8 exercises, 5 Xsens units at 25 Hz, every execution
 # annotated). The per-action study on each exercise's executions (5 subject-grouped folds:
-# one subject each), then the continuous sessions study under the anchor's protocols.
+# one subject each), then the continuous sessions study under MTMM-DTW's protocols.
 #   snakemake --cores 2 --configfile config/physio-imu.yaml
 physio_path: ../shared/data/physio-imu
 publish_dir: reports/physio-imu
@@ -34,6 +34,7 @@ reference: medoid
 cma:
   iterations: 100
   seed: 1
+  seeds: 1  # one search per fold (the default study measures the spread over seeds)
 scoring:
   fractions: [0.05, 0.10, 0.15, 0.20, 0.25, 0.30, 0.35, 0.40, 0.45, 0.50, 0.55, 0.60, 0.65, 0.70, 0.75, 0.80, 0.85, 0.90, 0.95, 1.00]
   diagonal_weight: 2.0

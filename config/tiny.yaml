@@ -1,4 +1,7 @@
 # A tiny smoke run (seconds): few synthetic recordings, few CMA-ES iterations.
+# Its own folders, so that it never overwrites a default run's results/squat/.
+results: results-tiny
+logs: logs-tiny
 actions:
   - name: squat
     source: synthetic
@@ -12,6 +15,7 @@ reference: medoid
 cma:
   iterations: 4
   seed: 1
+  seeds: 2  # two searches per fold: the spread over seeds, tested
 scoring:
   fractions: [0.25, 0.5, 0.75, 1.0]
   diagonal_weight: 2.0

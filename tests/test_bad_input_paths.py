@@ -260,8 +260,8 @@ def test_a_generated_annotation_table_is_executions_or_one_line(data, tmp_path_f
     labels that name folders apart; or one ValueError naming the file."""
     import csv
 
+    from wooedtw.data.annotated_takes import label_folders
     from wooedtw.data.annotations import annotations_of, read_table
-    from wooedtw.data.continuous import label_folders
 
     columns = data.draw(st.one_of(
         st.sampled_from([["start", "end", "label"], ["start_s", "end_s", "label"],
@@ -304,7 +304,7 @@ def test_a_generated_annotation_table_is_executions_or_one_line(data, tmp_path_f
 
 @pytest.fixture(scope="module")
 def landmark_monitor(work):
-    from wooedtw.live.templates import TemplateSet
+    from wooedtw.live.templates_file import TemplateSet
 
     return TemplateSet.load(bad_inputs._lm_ready(work) / "t.json")
 

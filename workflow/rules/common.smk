@@ -4,15 +4,22 @@ from pathlib import Path
 
 from wooedtw.study.config import check_config
 from wooedtw.study.layout import Results
+from wooedtw.study import physio_sessions as _physio
 
+# the run's folders: results/ and logs/, or a config's own (config/tiny.yaml), so that
+# one config's run leaves another's untouched
+RESULTS = config["results"]
+LOGS = config["logs"]
 # the results folder's layout (every path below comes from it)
-LAYOUT = Results("results")
+LAYOUT = Results(RESULTS)
 
 ACTIONS = [a["name"] for a in config["actions"]]
 ACTION_CONFIG = {a["name"]: a for a in config["actions"]}
 if len(ACTION_CONFIG) != len(ACTIONS):
     raise ValueError(f"actions: names must be unique, got {ACTIONS}")
 FOLDS = list(range(config["folds"]["n"]))
+# CMA-ES searches beyond the first (its seed's weights are the fold's weights-cma.json)
+EXTRA_SEEDS = [config["cma"]["seed"] + k for k in range(1, config["cma"]["seeds"])]
 FIGURES = [
     "fig2_dtw_vs_oe",
     "fig3_example",
@@ -62,10 +69,11 @@ if set(LIVE_ACTIONS) - set(ACTIONS):
 CONTINUOUS = config["continuous"]["enabled"]
 CONTINUOUS_NAME = config["continuous"]["name"]
 CONTINUOUS_ACTIONS = config["continuous"]["actions"] or PHYSIO_ACTIONS
-# wooedtw.study.continuous.PARTS; the session part where template sessions give more
-CONTINUOUS_PARTS = ("own", "session", "population", "spring")
+# the continuous study's parts, a job each; the session part where template sessions
+# give more templates
+CONTINUOUS_PARTS = _physio.PARTS
 if not any(ACTION_CONFIG[a].get("found_templates", 0) for a in CONTINUOUS_ACTIONS):
-    CONTINUOUS_PARTS = ("own", "population", "spring")
+    CONTINUOUS_PARTS = tuple(p for p in _physio.PARTS if p != "session")
 if CONTINUOUS and set(CONTINUOUS_ACTIONS) - set(PHYSIO_ACTIONS):
     raise ValueError(
         f"continuous.actions: {sorted(set(CONTINUOUS_ACTIONS) - set(PHYSIO_ACTIONS))} are not "
@@ -91,12 +99,14 @@ if set(ASSESS_ACTIONS) - set(ACTIONS):
     )
 from wooedtw.study import scoring as _scoring
 
+# the methods whose scores each further CMA-ES seed moves
+SEEDED = list(_scoring.SEEDED)
 # the grid's recursions that need CMA-ES weights of their own (the paper's are "plw")
 GRID_CMA = list(_scoring.GRID_CMA) if ABLATION else []
 if ABLATION:
     FIGURES.append("ablation")
 # where the figures and publish read the scores: the grid's own tables with the grid
-TABLES = "results/{action}/grid" if ABLATION else "results/{action}"
+TABLES = f"{RESULTS}/{{action}}/grid" if ABLATION else f"{RESULTS}/{{action}}"
 EXTENDED = config["extensions"]["enabled"]
 if EXTENDED and not ABLATION:
     raise ValueError("extensions: enabled needs ablation: true (they are rows of its grid)")
@@ -115,6 +125,7 @@ if config["latency"].get("fold", 0) >= config["folds"]["n"]:
 wildcard_constraints:
     action="|".join(ACTIONS),
     fold=r"\d+",
+    seed=r"\d+",
     recursion="plain|diagonal|sym2",
     features="turning|pca",
     frecursion="plain|plw",
@@ -133,13 +144,13 @@ def source_of(wildcards):
 def segment_figure(wildcards):
     """The segment-signal figure of an action whose segments come from a signal."""
     if wildcards.action in SIGNAL_ACTIONS:
-        return [f"results/{wildcards.action}/figures/segments.png"]
+        return [f"{RESULTS}/{wildcards.action}/figures/segments.png"]
     return []
 
 
 def band_tempo_figure(wildcards):
     """The band-on-other-tempos figure of an action, with the extensions."""
-    return [f"results/{wildcards.action}/figures/band_tempo.png"] if EXTENDED else []
+    return [f"{RESULTS}/{wildcards.action}/figures/band_tempo.png"] if EXTENDED else []
 
 
 def live_inputs(wildcards):
@@ -175,7 +186,7 @@ def recordings_annotations(wildcards):
     repetitions found in its segments."""
     if config["recordings"]["annotations"]:
         return config["recordings"]["annotations"]
-    return f"results/{RECORDINGS_NAME}/repetitions.csv"
+    return f"{RESULTS}/{RECORDINGS_NAME}/repetitions.csv"
 
 
 def incorrect_source(wildcards):
@@ -202,6 +213,7 @@ def assessment_inputs(wildcards):
 
 def cma_settings(wildcards):
     cma = dict(config["cma"])
+    cma.pop("seeds", None)  # a study's setting: one search runs one seed
     if not cma.get("fractions"):
         cma["fractions"] = config["scoring"]["fractions"]
     return cma
@@ -214,11 +226,24 @@ def per_fold(pattern):
     return files
 
 
+def per_seed(pattern):
+    """The score tables of each further CMA-ES seed (cma.seeds), as inputs named
+    seed_<seed>."""
+
+    def files(wildcards):
+        return {
+            f"seed_{s}": expand(pattern, action=wildcards.action, fold=FOLDS, seed=s)
+            for s in EXTRA_SEEDS
+        }
+
+    return files
+
+
 def grid_weights(wildcards):
     """CMA-ES weights of the ablation grid's other recursions and of the extensions
     (none without ablation)."""
     return {
-        f"cma_{r}": f"results/{wildcards.action}/fold-{wildcards.fold}/weights-cma-{r}.json"
+        f"cma_{r}": f"{RESULTS}/{wildcards.action}/fold-{wildcards.fold}/weights-cma-{r}.json"
         for r in GRID_CMA + FEATURE_CMA
     }
 

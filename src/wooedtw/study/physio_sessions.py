@@ -1,10 +1,10 @@
-"""Real continuous sessions with annotated executions: the monitor against the anchor's
-protocols and figures (the physiotherapy data set, `wooedtw.data.physio_imu`).
+"""Real continuous sessions with annotated executions: the monitor against MTMM-DTW's
+protocols and figures (the physiotherapy data set, `wooedtw.data.readers.physio_imu`).
 
 Protocols, each over every subject's test sessions (one exercise per session, executions
 back to back within a block of one type, idle between blocks):
 
-- **own templates** (the anchor's, MTMM-DTW 2014): per subject, one template per
+- **own templates** (MTMM-DTW's, 2014): per subject, one template per
   exercise and execution type from that subject's own template session (24 templates),
   all loaded at once, run over that subject's test sessions;
 - **population**: templates and weights from the other subjects only (per exercise and
@@ -17,7 +17,7 @@ back to back within a block of one type, idle between blocks):
   own templates, with every execution of the template session (three per type, the two
   not annotated found from the annotated one, `wooedtw.data.other_executions`) a template.
 
-Figures as the anchor defines them: missed executions (share of true executions with no
+Figures as MTMM-DTW defines them: missed executions (share of true executions with no
 detection matching it at IoU >= 0.5), false alarms (share of idle intervals in which an
 unmatched detection lies, and unmatched detections per idle minute), exercise
 classification (matched detections of the right exercise) and exercise plus execution
@@ -38,14 +38,14 @@ import pandas as pd
 from ..data.files import atomic_write_csv
 from ..data.readers.physio_imu import PhysioSession, is_annotated, read_sessions
 from ..data.recording import Dataset, load
+from ..fitting.live_metrics import interval_iou, one_to_one
+from ..fitting.onsets import choose_factors
 from ..live.detector import detector_weights
 from ..live.monitor import Monitor, MonitorConfig, SpringMonitor
 from ..live.spread import sibling_ratios, spreads, with_spread
 from ..live.template import Template, make_template
 from . import headline
 from .layout import read_folds
-from .live_metrics import interval_iou, one_to_one
-from .live_sessions import choose_factors
 from .scoring import choose_reference, pairwise_costs
 
 
@@ -140,7 +140,7 @@ LONG_IDLE_S = 1.0
 
 
 def figures(results: Sequence[SessionResult], known: bool = True) -> dict:
-    """The anchor's figures and ours over sessions (`known` False: the sessions'
+    """MTMM-DTW's figures and ours over sessions (`known` False: the sessions'
     exercise has no template, so every detection is a false alarm).
 
     False alarms per idle interval three ways: ``false_alarms_pct_idle_intervals`` every
@@ -258,29 +258,6 @@ def population_templates(datasets: Mapping[str, Dataset], subject: str | Collect
     return out
 
 
-def run_protocol(sessions: Sequence[PhysioSession],
-                 templates_of: Callable[[str, str], list[Template]],
-                 config: MonitorConfig | None = None, design: type = Monitor,
-                 progress: Callable[[str], None] | None = None,
-                 known: bool = True) -> tuple[dict, list[SessionResult]]:
-    """Every session through a monitor of `templates_of(subject, exercise)`."""
-    cache: dict = {}
-    results = []
-    for ps in sessions:
-        key = (ps.subject, ps.session.actions[0] if not known else "")
-        if key not in cache:
-            cache[key] = design(templates_of(*key), config or MonitorConfig())
-        results.append(run_session(cache[key], ps))
-        if progress is not None:
-            progress(f"{ps.subject} {ps.session.actions[0]}: {len(results[-1].events)} "
-                     f"events for {len(results[-1].truth)} executions")
-    return figures(results, known), results
-
-
-def with_factor(templates: Sequence[Template], factor: float) -> list[Template]:
-    return [replace(t, onset_factor=factor) for t in templates]
-
-
 def factor_keys(templates: Sequence[Template]) -> list[str]:
     """The groups that share an onset factor: one per execution type ("" if none)."""
     return sorted({t.execution for t in templates})
@@ -289,28 +266,6 @@ def factor_keys(templates: Sequence[Template]) -> list[str]:
 def with_factors(templates: Sequence[Template], factors: Mapping[str, float]) -> list[Template]:
     """The templates with the onset factor of their execution type."""
     return [replace(t, onset_factor=factors[t.execution]) for t in templates]
-
-
-def choose_onset_factors(train: Sequence[PhysioSession],
-                         templates_of: Callable[[str, str], list[Template]],
-                         grid: Sequence[float], config: MonitorConfig | None = None,
-                         start: float = 0.5) -> tuple[dict[str, float], tuple]:
-    """One onset factor per execution type, from `grid`, chosen on the `train` sessions
-    (other subjects', each with their templates) one type at a time by the detection F1
-    and then the fewest false alarms (`live_sessions.choose_factors`)."""
-    subjects = sorted({ps.subject for ps in train})
-    base = {s: templates_of(s, "") for s in subjects}
-    keys = factor_keys(next(iter(base.values())))
-
-    def key(factors):
-        f = dict(zip(keys, factors, strict=True))
-        cache = {s: Monitor(with_factors(base[s], f), config or MonitorConfig())
-                 for s in subjects}
-        fig = figures([run_session(cache[ps.subject], ps) for ps in train])
-        return round(fig["f1"], 9), -fig["false_alarms"]
-
-    chosen, best = choose_factors(len(keys), grid, start, key)
-    return dict(zip(keys, chosen, strict=True)), best
 
 
 #: onset factors tried per execution type, and for plain SPRING (one for all)
@@ -441,7 +396,7 @@ def run_part(files, part: str, monitor_settings: Mapping | None = None,
     leave-one-exercise-out protocols (at both operating points with `unknown_alarms`;
     they share their training runs), ``session`` the same with every template the
     template sessions hold (the annotated one and those found from it: several per type;
-    named ``(whole template session)``), ``population``, ``spring`` the anchor's method
+    named ``(whole template session)``), ``population``, ``spring`` MTMM-DTW's method
     (the other parts take the annotated templates only; with `spread_exponents`, the
     session part's factors per template by their spread, `wooedtw.live.spread`, its
     exponent chosen leave one subject out among these). Its
@@ -474,7 +429,7 @@ def run_part(files, part: str, monitor_settings: Mapping | None = None,
     if part == "session" and not has_found(templates):
         raise ValueError("part session: the templates hold no executions found in the "
                          "template sessions (the actions' found_templates is 0)")
-    if part != "session":  # the anchor's: the one annotated execution per type
+    if part != "session":  # MTMM-DTW's: the one annotated execution per type
         templates = {a: tm.subset([r.id for r in tm if is_annotated(r)])
                      for a, tm in templates.items()}
     if part in ("own", "session"):
