@@ -77,6 +77,22 @@ def choose_factors(n: int, grid: Sequence[float], start: float,
     return current, score(current)
 
 
+def sessions_fit(templates: Sequence[Template], sessions, names: Sequence) -> None:
+    """ValueError naming the session (`names`: its folder) whose frames are not the
+    templates' channels or whose actions are none of the templates' (an ingest of other
+    channels or of other actions: every factor would score F1 0)."""
+    k = len(templates[0].joint_names)
+    actions = {t.action for t in templates}
+    for s, name in zip(sessions, names, strict=True):
+        if s.frames.shape[1] != k:
+            raise ValueError(f"{name}: a session of {s.frames.shape[1]} channels, the "
+                             f"templates have {k} ({', '.join(templates[0].joint_names[:3])}"
+                             " ...): not of the same ingest")
+        if not actions & set(s.actions):
+            raise ValueError(f"{name}: its actions ({', '.join(s.actions)}) are none of the "
+                             f"templates' ({', '.join(sorted(actions))})")
+
+
 def onset_factors_on_sessions(templates: Sequence[Template], sessions,
                               grid: Sequence[float], config: MonitorConfig | None = None,
                               classifier=None, progress=None) -> list[Template]:
