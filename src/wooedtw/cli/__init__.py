@@ -47,9 +47,18 @@ EPILOG = """example:
 'wooedtw COMMAND --help' shows a command's options, their defaults and an example."""
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse's parser, whose refusal of a command line is one line like every other
+    bad input's (argparse's own prints the usage block before it)."""
+
+    def error(self, message: str):
+        message = " ".join(message.removeprefix("argument ").split())
+        self.exit(2, f"error: {message} ('{self.prog} --help' shows the usage)\n")
+
+
 def _parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="wooedtw", description=DESCRIPTION, epilog=EPILOG,
-                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p = _Parser(prog="wooedtw", description=DESCRIPTION, epilog=EPILOG,
+                formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = p.add_subparsers(dest="command", required=True)
     for group in GROUPS:
         group.add_parsers(sub)

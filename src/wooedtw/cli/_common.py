@@ -52,6 +52,7 @@ FORMATS = ("ui-prmd", "c3d", "asf-amc", "bvh", "table", "imu-table", "physio-imu
 
 def _reading_args(sp) -> None:
     """The reading options every format takes the same way, and its own."""
+    first = len(sp._actions)
     sp.add_argument("--frame-rate", type=float, default=0.0,
                     help="frames per second where the files say none (asf-amc: 120, "
                          "table), or instead of theirs (time stamps that jitter)")
@@ -87,22 +88,52 @@ def _reading_args(sp) -> None:
     sp.add_argument("--representation", type=_kv, action="append", default=[],
                     metavar="KEY=VALUE", help="imu-table, physio-imu: a representation "
                     "setting, e.g. 'channels=[\"acc\",\"gyr\",\"mag\"]' (as --option)")
+    # each option's flag and default, so that a command that reads no files can refuse them
+    sp.set_defaults(reading_flags=tuple((a.dest, a.option_strings[0], a.default)
+                                        for a in sp._actions[first:]))
 
 
-def _reading(args):
-    """The reader, common options and own options of --format and the reading args."""
-    from ..data.readers import ReadOptions, reader
+def _refuse_reading(args, why: str) -> None:
+    """ValueError naming the first reading option given (one of `_reading_args`, set to
+    other than its default) to a command that reads no files with it (`why`)."""
+    for dest, flag, default in args.reading_flags:
+        if getattr(args, dest) != default:
+            raise ValueError(f"{flag}: {why}")
 
-    r = reader(args.format)
+
+#: the formats that read --representation
+IMU_FORMATS = ("imu-table", "physio-imu")
+
+
+def _read_options(args, unread=None, why: str = ""):
+    """The `ReadOptions` of the reading args, checked where they enter: a bad value, or
+    one set that is in `unread` (what `why` never reads), named as the command-line
+    option the user wrote."""
+    from ..data.readers import ReadOptions
+
     try:
         opts = ReadOptions.from_dict({"frame_rate": args.frame_rate, "units": args.units,
                                       "subject": args.subject,
                                       "subject_pattern": args.subject_pattern,
                                       "joints": list(args.joints),
                                       "max_gap": args.max_gap}, "option")
+        if unread is not None:
+            opts.refuse_unread(unread, why)
     except ValueError as exc:  # name the command-line option, as the user wrote it
         key, _, why = str(exc).partition(": ")
         raise ValueError(f"--{key.split('.', 1)[-1].replace('_', '-')}: {why}") from None
+    return opts
+
+
+def _reading(args):
+    """The reader, common options and own options of --format and the reading args."""
+    from ..data.readers import reader
+
+    r = reader(args.format)
+    opts = _read_options(args, r.unread, f"format {r.name}")
+    if args.representation and args.format not in IMU_FORMATS:
+        raise ValueError(f"--representation: only with --format {' or '.join(IMU_FORMATS)} "
+                         f"(format {args.format} reads no IMU)")
     own = dict(args.option) | dict(args.representation)
     for key in ("movement", "sensor", "correctness"):
         if getattr(args, key, None):
@@ -127,8 +158,11 @@ def _turning(args) -> tuple[float, float] | None:
 def run(command, args) -> int:
     """`command(args)`'s exit code; bad input, a closed pipe, a refused path, Ctrl-C and
     a bug of ours each end in one line on stderr and their own exit code."""
+    stdout, sys.stdout = sys.stdout, _NamedStdout(sys.stdout)
     try:
-        return command(args)
+        code = command(args)
+        sys.stdout.flush()  # here, not at exit: a full disk behind '>' is one line too
+        return code
     except ValueError as exc:  # bad input: one line, exit code 2, no traceback
         print(f"error: {exc}", file=sys.stderr)
         return 2
@@ -150,6 +184,35 @@ def run(command, args) -> int:
               f"{what}); this is a bug, please report it with the traceback that "
               f"{TRACEBACK}=1 wooedtw ... shows", file=sys.stderr)
         return 1
+    finally:
+        sys.stdout = stdout
+
+
+class _NamedStdout:
+    """Standard output whose write errors name it (``<stdout>``: a full disk or a device
+    behind a redirection), so that the one line says where; all else as the stream."""
+
+    def __init__(self, stream):
+        self._stream = stream
+
+    def _named(self, call, *a):
+        try:
+            return call(*a)
+        except BrokenPipeError:  # the reader went away: `run` ends quietly
+            raise
+        except OSError as exc:
+            if exc.filename is not None or exc.errno is None:
+                raise
+            raise OSError(exc.errno, exc.strerror, "<stdout>") from None
+
+    def write(self, text: str) -> int:
+        return self._named(self._stream.write, text)
+
+    def flush(self) -> None:
+        self._named(self._stream.flush)
+
+    def __getattr__(self, name):
+        return getattr(self._stream, name)
 
 
 def _quiet_stdout() -> None:

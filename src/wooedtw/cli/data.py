@@ -5,7 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from .._messages import progress, say
-from ._common import FORMATS, _kv, _reading, _reading_args, command
+from ._common import FORMATS, _kv, _read_options, _reading, _reading_args, command
 
 
 def _table_format_args(sp, table: str) -> None:
@@ -182,8 +182,20 @@ def _ingest_physio(args, other: bool) -> int:
     import shutil
 
     from ..data.imu import ImuRepresentation
-    from ..data.readers import physio_imu
+    from ..data.readers import ReadOptions, physio_imu
 
+    what = "ingest --format physio-imu --exercise"
+    _read_options(args, ReadOptions.__dataclass_fields__, what)  # its layout says them all
+    for option, given in (("--annotations", args.annotations is not None),
+                          ("--label", args.label is not None),
+                          ("--signals", args.signals is not None),
+                          ("--action", args.action is not None),
+                          ("--segments", args.segments is not None),
+                          ("--signal", bool(args.signal)),
+                          ("--one-side", args.one_side)):
+        if given:
+            raise ValueError(f"{option}: {what} never reads it (the layout's own files say "
+                             "the exercise's executions, actions and segments)")
     rep = ImuRepresentation.from_dict(dict(args.representation) | dict(args.option),
                                       "--representation")
     if not 0 <= args.found_templates <= 10:
@@ -242,11 +254,7 @@ def _repetitions(args) -> int:
 
     writable_parent(args.out)
     signals = _signals(args.signals)
-    try:
-        rule = RepetitionRule(**dict(args.settings))
-    except TypeError as exc:
-        raise ValueError(f"--set: {exc}") from None
-    rule.check()
+    rule = RepetitionRule.from_dict(dict(args.settings), "--set")
     fmt = AnnotationFormat.from_dict({"first_frame": args.first_frame, "end": args.end,
                                       "columns": list(args.columns)}, "--segments")
     r, opts, own = _reading(args)
