@@ -7,6 +7,7 @@ from snakemake.utils import min_version
 
 from wooedtw.study.config import validate_schema
 from wooedtw.study.kernels import pinned_environment
+from wooedtw.study.provenance import warn_once
 
 min_version("8.0")
 
@@ -16,6 +17,9 @@ configfile: f"{workflow.basedir}/config/config.yaml"
 
 
 validate_schema(config, f"{workflow.basedir}/workflow/schemas/config.schema.yaml")  # one line
+# the exact versions the README's install uses: installed others are said in one line
+LOCK = f"{workflow.basedir}/requirements/lock.txt"
+warn_once(LOCK)
 # every job's numpy on its baseline kernels: the same tables on every x86-64 CPU
 os.environ.update(pinned_environment())
 
@@ -34,10 +38,12 @@ include: "workflow/rules/assess.smk"
 include: "workflow/rules/continuous.smk"
 include: "workflow/rules/recordings.smk"
 include: "workflow/rules/counting.smk"
+include: "workflow/rules/provenance.smk"
 
 
 rule all:
     input:
+        expand(f"{RESULTS}/{{part}}/{RECORD}", part=PARTS),
         expand(f"{RESULTS}/{{action}}/summary.csv", action=ACTIONS),
         (expand(f"{RESULTS}/{{action}}/grid/summary.csv", action=ACTIONS) if ABLATION else []),
         expand(f"{RESULTS}/{{action}}/figures/{{figure}}.png", action=ACTIONS, figure=FIGURES),

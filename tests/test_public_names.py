@@ -16,7 +16,6 @@ ON_PURPOSE = {
     "data.landmarks.landmark_frames": "landmark positions as the aligner's frames (tests)",
     "data.landmarks.mirror_image": "a landmark recording as its mirror image (tests)",
     "data.synth.generate_raw": "the synthetic squats before their gaps are filled (tests)",
-    "study.kernels.numpy_pinned": "whether a process runs numpy's baseline kernels (tests)",
     "study.physio_sessions.miss_reasons": "every miss by reason: tests/continuous_misses.py, "
                                           "docs/continuous.md",
     "study.physio_sessions.with_factors": "templates with factors by type: "

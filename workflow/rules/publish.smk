@@ -3,6 +3,8 @@
 # fingerprint of the configuration that made it (wooedtw.study.publish); the guard
 # refuses to replace a part another configuration made, unless publish_overwrite is set.
 rule publish_guard:
+    input:
+        records=expand(f"{RESULTS}/{{part}}/{RECORD}", part=PARTS),
     output:
         temp(f"{RESULTS}/.publish-guard"),
     log:

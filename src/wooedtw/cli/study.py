@@ -1,8 +1,10 @@
 """Commands of the study's stages on one action: ``folds``, ``reference``, ``weights``,
-``score``, ``aggregate``, ``latency``; and of finished runs: ``compare``, ``regress``."""
+``score``, ``aggregate``, ``latency``; and of finished runs: ``compare``, ``regress``,
+``verify``."""
 
 from __future__ import annotations
 
+import textwrap
 from pathlib import Path
 
 from ._common import _kv, command
@@ -15,8 +17,23 @@ def _fold_args(sp) -> None:
     sp.add_argument("--fold", type=int, required=True, help="the fold (0 to folds - 1)")
 
 
+#: `wooedtw verify --help`: the rules it compares by (study.verify has them in full)
+VERIFY_RULES = (
+    "Compare every CSV/JSON table under REPORTS with the file of the same path under "
+    "RESULTS, cell by cell, and say per table: agree exactly, agree within the seed spread, "
+    "differ (with its first differing cell), missing from the run; tables only in the run "
+    "are listed, not compared. A cell agrees exactly when both texts are equal or name the "
+    "same number. Where a table has a column sd_seeds (sd over CMA-ES seeds of the fold "
+    "mean), a cell of mean agrees within the seed spread when |run - published| <= 2 x "
+    "sd_seeds (a column <name>_sd_seeds does the same for <name>, a headline's sd over "
+    "seeds for its mean over fractions). Timings (latency.csv, timing.csv, microseconds "
+    "per frame) are listed, not compared; figures are skipped, the CSV behind each is "
+    "compared; published.json and provenance.json are records, not tables. Exit 0 when "
+    "everything agrees, 1 when a table differs or is missing, 2 on bad arguments.")
+
+
 def add_parsers(sub) -> None:
-    """folds, reference, weights, score, aggregate, latency, compare, regress."""
+    """folds, reference, weights, score, aggregate, latency, compare, regress, verify."""
     f = command(sub, "folds", "subject-grouped k-fold split of a data set",
                 "wooedtw folds results/squat/dataset results/squat/folds.csv --folds 5")
     f.add_argument("dataset", type=Path, help="data set folder")
@@ -95,6 +112,16 @@ def add_parsers(sub) -> None:
                     help="largest allowed drop of a mean quality")
     rg.add_argument("--accept", action="store_true",
                     help="make the current summary the new baseline instead of checking")
+
+    vf = command(sub, "verify", "a finished run's tables against published ones, cell by "
+                 "cell", "wooedtw verify results/squat reports/squat")
+    vf.description = textwrap.fill(VERIFY_RULES, 88)  # the formatter keeps it as given
+    vf.add_argument("results", type=Path, metavar="RESULTS",
+                    help="the run's folder, e.g. results/squat")
+    vf.add_argument("reports", type=Path, metavar="REPORTS",
+                    help="the published folder, e.g. reports/squat")
+    vf.add_argument("--show", type=int, default=10, metavar="N",
+                    help="list the first N tables that differ (default 10)")
 
 
 def _folds(args) -> int:
@@ -192,3 +219,13 @@ def _regress(args) -> int:
     passed, report = check(args.current, args.baseline, args.tolerance)
     print(report)
     return 0 if passed else 1
+
+
+def _verify(args) -> int:
+    from ..study.verify import verify
+
+    if args.show < 0:
+        raise ValueError(f"--show: must be 0 or more, got {args.show}")
+    report = verify(args.results, args.reports)
+    print(report.text(args.show))
+    return 0 if report.agrees else 1
