@@ -170,3 +170,22 @@ def test_every_reading_option_takes_a_number_of_its_kind_or_names_the_key(value)
                 cls.from_dict({key: value})
             except ValueError as exc:
                 assert str(exc).startswith(f"{cls.section}.{key}"), exc
+
+
+def test_a_video_of_an_archive_with_nobody_in_view_comes_in_but_not_an_archive_of_only_such(
+        tmp_path):
+    from wooedtw.data.readers import ReadOptions, reader
+
+    rng = np.random.default_rng(5)
+    seen = rng.uniform(0.2, 0.8, size=(40, 33, 3))
+    empty = np.full((30, 33, 3), np.nan)
+    path = tmp_path / "videos.npz"
+    np.savez(path, landmarks=np.concatenate([seen, empty]), offsets=np.array([0, 40, 70]),
+             videos=np.array(["a.mp4", "b.mp4"]))
+    takes = reader("landmarks").takes(path, ReadOptions(frame_rate=30.0))
+    assert [t.id.split("/")[-1] for t in takes] == ["a", "b"]
+    assert np.isfinite(takes[0].frames).all() and np.isnan(takes[1].frames).all()
+    np.savez(path, landmarks=np.concatenate([empty, empty]), offsets=np.array([0, 30, 60]),
+             videos=np.array(["a.mp4", "b.mp4"]))
+    with pytest.raises(ValueError, match="nobody in view in any frame of its 2 videos"):
+        reader("landmarks").takes(path, ReadOptions(frame_rate=30.0))

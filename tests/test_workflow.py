@@ -328,12 +328,12 @@ PART_KINDS = {"action": ({"paired_tests.csv", "latency.csv"}, "tiny_run", "squat
               "live": ({"timing.csv", "subjects.csv"}, "live_run", "live"),
               "assessment": ({"feedback.csv", "within_subject.csv"}, "live_run",
                              "assessment")}
-#: committed tables with other columns than the code writes today, until republished:
-#: every action's summary.csv had no spread over CMA-ES seeds (mean_seeds, sd_seeds,
-#: min_seeds, max_seeds, n_seeds); latency.csv (and the latency figure's CSV) had
-#: reference_frames for reference_length; the assessment's feedback.csv had no side and
-#: motion
-LATENCY_STALE = ("squat", "ui-prmd/m01", "ui-prmd/m03", "ui-prmd/m05", "ui-prmd/m06",
+#: committed tables with other columns than the code writes today, until republished
+#: (the default study's squat is): the other actions' summary.csv has no spread over
+#: CMA-ES seeds (mean_seeds, sd_seeds, min_seeds, max_seeds, n_seeds); their latency.csv
+#: (and the latency figure's CSV) has reference_frames for reference_length; the
+#: assessment's feedback.csv has no side and motion
+LATENCY_STALE = ("ui-prmd/m01", "ui-prmd/m03", "ui-prmd/m05", "ui-prmd/m06",
                  "ui-prmd/m07", "ui-prmd-kinect/m01k", "ui-prmd-kinect/m03k",
                  "ui-prmd-kinect/m05k")
 STALE = {

@@ -348,23 +348,31 @@ class LandmarksReader(Reader):
     def file_takes(self, f: SourceFile, opts: ReadOptions, own=None) -> list[Take]:
         own = own or LandmarkOptions()
         out = []
-        for video, points, times in self.videos(f, own):
+        videos = self.videos(f, own)
+        for video, points, times in videos:
             rel = f"{Path(f.relative).parent / Path(video).stem}" if video else f.relative
             rel = rel.removeprefix("./")
             subject = subject_of(SourceFile(f.path, rel, f.subject, f.frame_rate), opts)
-            out.append(self._take(f, rel, subject, points, times, opts, own, video))
+            # one video of an archive may have nobody in view (its count is then 0); a
+            # recording of its own, or an archive of nothing else, says nothing
+            out.append(self._take(f, rel, subject, points, times, opts, own, video,
+                                  refuse_empty=len(videos) == 1))
+        if len(out) > 1 and not any(np.isfinite(t.frames).any() for t in out):
+            raise ValueError(f"{f.path}: nobody in view in any frame of its {len(out)} "
+                             f"videos")
         return out
 
     def take(self, f: SourceFile, opts: ReadOptions, own=None) -> Take:
         return self.file_takes(f, opts, own)[0]
 
-    def _take(self, f, rel, subject, points, times, opts, own, video) -> Take:
+    def _take(self, f, rel, subject, points, times, opts, own, video,
+              refuse_empty: bool = True) -> Take:
         where = f"{f.path}" + (f" video {video}" if video else "")
         rate = frame_rate_of(f, opts, _rate_of(times))
         channels = own.channels()
         xyz = normalised(points, own.min_visibility)
         frames = normalised_channel_values(xyz, channels)
-        if not np.isfinite(frames).any():
+        if refuse_empty and not np.isfinite(frames).any():
             raise ValueError(f"{where}: nobody in view in any of its {len(frames)} frames "
                              "(each frame NaN, zeros, or its kept landmarks' visibility under "
                              f"min_visibility {own.min_visibility:g})")
