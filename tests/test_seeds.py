@@ -61,3 +61,12 @@ def test_the_headline_states_the_spread_over_seeds():
     head = study_headline(scoring.aggregate(FIRST, {2: second})).set_index("method")
     assert head.loc["oe", "sd over seeds"] == 0
     assert head.loc["wooe", "sd over seeds"] > 0
+
+
+def test_a_method_with_cma_weights_no_further_seed_scored_has_no_spread():
+    first = scores({"oe": lambda fo, r, f: 0.70, "oe-cma": lambda fo, r, f: 0.75,
+                    "wooe": lambda fo, r, f: 0.80})
+    agg = scoring.aggregate(first, {2: scores({"wooe": lambda fo, r, f: 0.7})})
+    cma = agg[agg.method == "oe-cma"]
+    assert cma["sd_seeds"].isna().all() and (cma["n_seeds"] == 1).all()
+    assert (agg.loc[agg.method == "oe", "sd_seeds"] == 0).all()

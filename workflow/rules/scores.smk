@@ -88,6 +88,7 @@ rule aggregate:
 
 use rule aggregate as aggregate_grid with:
     input:
+        unpack(per_seed(f"{RESULTS}/{{action}}/fold-{{fold}}/seed-{{seed}}/scores.csv")),
         scores=per_fold(f"{RESULTS}/{{action}}/grid/fold-{{fold}}/scores.csv"),
     output:
         summary=report(

@@ -327,6 +327,14 @@ def aggregate(scores: pd.DataFrame, seeds: Mapping[int, pd.DataFrame] | None = N
                        else np.where(agg["method"].isin(SEEDED), np.nan, 0.0))
     agg["min_seeds"], agg["max_seeds"] = wide.min(axis=1), wide.max(axis=1)
     agg["n_seeds"] = wide.shape[1]
+    # a method with CMA-ES weights that no further seed scored has one seed's value only
+    rerun = set().union(*(set(t["method"]) for t in (seeds or {}).values()))
+    alone = agg["method"].map(lambda m: m in ALL_METHODS and m not in rerun
+                              and ALL_METHODS[m].weights.startswith("cma"))
+    agg.loc[alone, "sd_seeds"] = np.nan
+    agg.loc[alone, "n_seeds"] = 1
+    for col in ("mean_seeds", "min_seeds", "max_seeds"):
+        agg.loc[alone, col] = agg.loc[alone, "mean"]
     order = {n: i for i, n in enumerate(ALL_METHODS)}
     agg = agg.sort_values(["method", "fraction"], key=lambda c: c.map(order) if c.name ==
                           "method" else c)
