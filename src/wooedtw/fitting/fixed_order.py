@@ -146,20 +146,21 @@ def cond(c, p=None):
     return np.inf if w.min() == 0 else w.max() / w.min()
 
 
-class _Linalg(types.ModuleType):
+class _Forward(types.ModuleType):
+    """A module of its own attributes and, for every other name, `target`'s."""
+
+    def __init__(self, name: str, target: types.ModuleType, **own):
+        super().__init__(name)
+        self._target = target
+        self.__dict__.update(own)
+
     def __getattr__(self, name):
-        return getattr(np.linalg, name)
+        return getattr(self._target, name)
 
 
-class _Numpy(types.ModuleType):
-    def __getattr__(self, name):
-        return getattr(np, name)
-
-
-_LINALG = _Linalg("numpy.linalg (fixed order)")
-_LINALG.eigh, _LINALG.eigvalsh, _LINALG.norm, _LINALG.cond = eigh, eigvalsh, norm, cond
-_NUMPY = _Numpy("numpy (fixed order)")
-_NUMPY.dot, _NUMPY.linalg = dot, _LINALG
+_LINALG = _Forward("numpy.linalg (fixed order)", np.linalg, eigh=eigh, eigvalsh=eigvalsh,
+                   norm=norm, cond=cond)
+_NUMPY = _Forward("numpy (fixed order)", np, dot=dot, linalg=_LINALG)
 _LOCK = threading.RLock()
 
 

@@ -31,13 +31,16 @@ def pinned_environment(environ: dict | None = None) -> dict[str, str]:
 
     Features already disabled in `environ` (default ``os.environ``) stay disabled.
     """
-    environ = os.environ if environ is None else environ
-    have = environ.get(ENV, "").replace(",", " ").split()
+    have = _disabled(os.environ if environ is None else environ)
     features = have + [f for f in dispatched() if f not in have]
     return {ENV: " ".join(features)} if features else {}
 
 
 def numpy_pinned() -> bool:
     """Whether this process's numpy runs on its baseline kernels only."""
-    have = set(os.environ.get(ENV, "").replace(",", " ").split())
-    return set(dispatched()) <= have
+    return set(dispatched()) <= set(_disabled(os.environ))
+
+
+def _disabled(environ) -> list[str]:
+    # numpy reads the variable's features separated by spaces or commas
+    return environ.get(ENV, "").replace(",", " ").split()

@@ -305,9 +305,9 @@ def aggregate(scores: pd.DataFrame, seeds: Mapping[int, pd.DataFrame] | None = N
     `scores` are the first seed's (every method); `seeds` maps each further seed to the
     scores of the methods it moves (`SEEDED`). ``mean_seeds``, ``sd_seeds``,
     ``min_seeds`` and ``max_seeds`` are over the seeds' means (each the mean over folds
-    of the fold means), ``n_seeds`` their number; a method that no seed moves has the
-    same mean for every seed (``sd_seeds`` 0), a moved one run with one seed no spread
-    (``sd_seeds`` NaN).
+    of the fold means), ``n_seeds`` their number; a method without CMA-ES weights has the
+    same mean for every seed (``sd_seeds`` 0), one with CMA-ES weights that no further
+    seed scored has one seed's mean only (``n_seeds`` 1, ``sd_seeds`` NaN).
     """
     fold_means = scores.groupby(["method", "fraction", "fold"])["quality"].mean()
     agg = fold_means.groupby(["method", "fraction"]).agg(["mean", "std", "count"])
@@ -323,8 +323,7 @@ def aggregate(scores: pd.DataFrame, seeds: Mapping[int, pd.DataFrame] | None = N
         per_seed.append(moved.combine_first(per_seed[0]).loc[per_seed[0].index])
     wide = pd.concat(per_seed, axis=1).to_numpy()
     agg["mean_seeds"] = wide.mean(axis=1)
-    agg["sd_seeds"] = (wide.std(axis=1, ddof=1) if wide.shape[1] > 1
-                       else np.where(agg["method"].isin(SEEDED), np.nan, 0.0))
+    agg["sd_seeds"] = wide.std(axis=1, ddof=1) if wide.shape[1] > 1 else 0.0
     agg["min_seeds"], agg["max_seeds"] = wide.min(axis=1), wide.max(axis=1)
     agg["n_seeds"] = wide.shape[1]
     # a method with CMA-ES weights that no further seed scored has one seed's value only
@@ -353,20 +352,20 @@ def seed_table(scores: pd.DataFrame, seeds: Mapping[int, pd.DataFrame] | None = 
     """
     online = scores[~scores["method"].isin([m.name for m in ALL_METHODS.values()
                                              if m.complete_only])]
+    online_means = _fold_mean_means(online).unstack(0)  # fraction x method
+    base = (scores[scores["method"] == baseline].groupby("recording")["quality"].mean()
+            if baseline in set(scores["method"]) else None)
     rows = []
     for seed, table in {first_seed: scores, **dict(seeds or {})}.items():
         for method in [m for m in SEEDED if m in set(table["method"])]:
             own = table[table["method"] == method]
             means = _fold_mean_means(own).loc[method]
-            others = _fold_mean_means(online[online["method"] != method]).unstack(0)
-            others = others.reindex(means.index)
+            others = online_means.drop(columns=method, errors="ignore").reindex(means.index)
             best = int((means.to_numpy()[:, None] > others.to_numpy()).all(axis=1).sum())
             row = {"seed": seed, "method": method, "mean over fractions": means.mean(),
                    "best online at fractions": best, "fractions": len(means)}
-            if baseline in set(scores["method"]):
-                base = scores[scores["method"] == baseline]
-                diff = (own.groupby("recording")["quality"].mean()
-                        - base.groupby("recording")["quality"].mean()).dropna()
+            if base is not None:
+                diff = (own.groupby("recording")["quality"].mean() - base).dropna()
                 row[f"paired difference to {baseline}"] = diff.mean()
             rows.append(row)
     return pd.DataFrame(rows)
