@@ -8,6 +8,7 @@ the ratios compare like with like on the same machine at the same moment.
 from __future__ import annotations
 
 import time
+from dataclasses import replace
 
 import numpy as np
 from numba import njit
@@ -232,10 +233,15 @@ def bench_monitor(m=250, k=19, reps=6, repeats=3, seed=3):
     stream = np.concatenate([rest] + [np.concatenate([templates[i % 3].reference, rest])
                                       for i in range(reps)])
 
+    # the same templates with own costs: each repetition is judged at its end
+    # (`wooedtw.live.open_set`; the costs' values do not change the work)
+    judging = [replace(t, own_costs=(0.1, 0.12)) for t in templates]
     return [(f"monitor per frame, 1 template of {m} frames (mean over a stream)",
              _monitor_per_frame(Monitor(templates[:1]), stream, repeats)),
             (f"monitor per frame, 3 templates of {m} frames, one mirrored",
-             _monitor_per_frame(Monitor(templates), stream, repeats))]
+             _monitor_per_frame(Monitor(templates), stream, repeats)),
+            (f"monitor per frame, 3 templates of {m} frames, one mirrored, judging each "
+             "repetition (open set)", _monitor_per_frame(Monitor(judging), stream, repeats))]
 
 
 def _monitor_per_frame(mon, stream, repeats: int) -> float:
@@ -290,9 +296,12 @@ def bench_imu_monitor(templates=24, m=150, units=5, repeats=3, seed=5):
 
     tm = _imu_templates(np.random.default_rng(seed), templates, m, units)
     stream = np.concatenate([tm[i % templates].reference for i in range(12)])
-    return [(f"monitor per frame, {templates} templates of about {m} frames, {units} IMUs "
-             f"x acc/gyr/mag ({3 * units} vector channels)",
-             _monitor_per_frame(Monitor(tm), stream, repeats))]
+    judging = [replace(t, own_costs=(0.1, 0.12)) for t in tm]
+    name = (f"monitor per frame, {templates} templates of about {m} frames, {units} IMUs "
+            f"x acc/gyr/mag ({3 * units} vector channels)")
+    return [(name, _monitor_per_frame(Monitor(tm), stream, repeats)),
+            (f"{name}, judging each repetition (open set)",
+             _monitor_per_frame(Monitor(judging), stream, repeats))]
 
 
 def bench_many_streams(streams=(1, 10, 100), templates=(6, 24), m=150, units=5, frames=100,

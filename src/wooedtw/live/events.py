@@ -32,6 +32,13 @@ class Repetition:
     complete : bool
         False for the repetition in progress when the stream ended (`Monitor.finish`)
         that had not got near its template's end.
+    body_ratio : float
+        Its whole-body cost over its template's yardstick (`wooedtw.live.open_set`: about
+        1 or less for the action's own executions); NaN where the template has no
+        `Template.own_costs`.
+    rejected : bool
+        Its body ratio is above `MonitorConfig.reject_factor`: a movement that is not
+        the template's action, which the monitor does not count (`Monitor.rejected`).
     duration_s, tempo : float
         Length in seconds, and that length over the reference's.
     segment_frames : dict
@@ -63,16 +70,20 @@ class Repetition:
     match_ratio: float = float("nan")
     execution: str = ""
     complete: bool = True
+    body_ratio: float = float("nan")
+    rejected: bool = False
 
     def as_dict(self) -> dict:
-        return {"event": "repetition", **{k: _plain(v) for k, v in self.__dict__.items()}}
+        return {"event": "rejected" if self.rejected else "repetition",
+                **{k: _plain(v) for k, v in self.__dict__.items()}}
 
 
 @dataclass
 class FrameResult:
     """What the monitor says of one frame: `state` is 'calibrating', 'idle', 'active' or
     'missing'; while active, the action, side, matching reference frame, its segment and
-    the progress through the reference; `event` is set on the frame a repetition ends;
+    the progress through the reference; `event` is set on the frame a repetition ends,
+    `rejected` instead where it was not its template's action (`Repetition.rejected`);
     `missing_joints` names the joints not measured in this frame (held at their last good
     value and left out of the detector's cost)."""
 
@@ -85,10 +96,11 @@ class FrameResult:
     progress: float | None = None
     event: Repetition | None = None
     missing_joints: list | None = None
+    rejected: Repetition | None = None
 
     def as_dict(self) -> dict:
         return {k: _plain(v) for k, v in self.__dict__.items()
-                if k != "event" and v is not None}
+                if k not in ("event", "rejected") and v is not None}
 
 
 def _plain(v):

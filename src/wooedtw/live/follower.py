@@ -37,6 +37,7 @@ from ..dtw.alignment import align
 from ..dtw.online import OnlineAligner
 from .detector import Detector, Variant
 from .events import FrameResult, Repetition, frame_matches
+from .open_set import repetition_cost, yardstick
 from .rest import FrameBuffers
 
 #: shares of the template (by the estimate or the time followed) at which the classifier
@@ -102,12 +103,15 @@ class Follower:
         # the probability at which the classifier may rename (0: whenever it disagrees)
         self._confidence = (config.classifier_confidence if config.classifier == "evidence"
                             else 0.0)
+        # per variant, its template's yardstick of whole-body cost (NaN: rejects nothing)
+        self._yardstick = [yardstick(v.template.own_costs) for v in self.variants]
         self._stall_n = config.stall_s * frame_rate
         self._settle_n = config.settle_s * frame_rate
         self.active = None
         self.outcome = None
         self.still_since = -1
         self.match_ratio = float("nan")
+        self.judged = -1  # the variant of the last event
         self.tail = None
         self._tail_stale = 0
 
@@ -344,10 +348,26 @@ class Follower:
                         n / tmpl.n_frames, spent, tmpl.reference_id,
                         frame_matches(path).tolist(), match_ratio=float(self.match_ratio),
                         execution=self.execution_of(v, first, t))
+        self.judge(ev, v)
+        self.judged = v  # the variant the event is of (judged again by `Monitor.finish`)
         if tmpl.action in self.assessors:  # the frames as received, not rest-relative
             ev.verdict = self.assessors[tmpl.action].assess(
                 self.buffers.recent(first, t)).as_dict()
         return ev
+
+    def judge(self, ev: Repetition, v: int, open_end: bool = False) -> None:
+        """Set `ev`'s body ratio and whether it is rejected (`wooedtw.live.open_set`): its
+        frames as received, relative to its own first frames, against variant `v` (with
+        `open_end`, against the template's best prefix: a repetition cut short)."""
+        scale = self._yardstick[v]
+        if not scale > 0:  # NaN (no own costs) or an own cost of 0: nothing to judge by
+            return
+        cost = repetition_cost(self._tmpl_of[v], self.buffers.recent(ev.first, ev.last),
+                               self.variants[v].reference, int(self.detector.lead_in[v]),
+                               open_end)
+        ev.body_ratio = cost / scale
+        factor = self.config.reject_factor
+        ev.rejected = bool(factor > 0 and ev.body_ratio > factor)
 
     def _mean_cost(self, v: int, path: np.ndarray) -> float:
         """Mean local cost of the follower of variant `v` over alignment cells `path`

@@ -138,6 +138,13 @@ class MonitorConfig(Settings):
     classifier_confidence : float
         With ``classifier: evidence``, the probability at or above which the classifier
         overrides the template match.
+    reject_factor : float
+        A repetition whose whole-body cost (every channel weighted alike) is more than
+        this many times its template's yardstick, the spread of the action's own
+        executions in the template recordings (`wooedtw.live.open_set`), is not that
+        action: it is no event (`Monitor.rejected` keeps it, `FrameResult.rejected` says
+        so on the frame it ends); 0 rejects nothing, nor does a template without
+        `Template.own_costs`. The default is measured in docs/open-set.md.
     detector : {'movement', 'weighted'}
         Joint weights of the detector: how far each joint moves in the template
         ('movement'), or that times the template's own (CMA-ES) weights ('weighted'), for
@@ -172,6 +179,7 @@ class MonitorConfig(Settings):
     end: str = "own"
     classifier: str = "on"
     classifier_confidence: float = 0.8
+    reject_factor: float = 3.0
 
     def check(self) -> None:
         if not 0 < self.calibration_s <= 60:
@@ -208,6 +216,9 @@ class MonitorConfig(Settings):
                                  f"{', '.join(allowed)}")
         if not 0 <= self.still_lag_s <= 2:
             raise ValueError(f"still_lag_s: must be in [0, 2] s, got {self.still_lag_s}")
+        if not 0 <= self.reject_factor <= 100:
+            raise ValueError(f"reject_factor: must be in [0, 100] (0: off), got "
+                             f"{self.reject_factor}")
         if not 0 <= self.classifier_confidence <= 1:
             raise ValueError(f"classifier_confidence: must be in [0, 1], got "
                              f"{self.classifier_confidence}")
@@ -337,6 +348,7 @@ class Monitor:
         self.buffers.reset()
         self.follower.stop()
         self.events: list[Repetition] = []
+        self.rejected: list[Repetition] = []  # followed, not its template's action
 
     # -- per frame ------------------------------------------------------------------------
 
@@ -442,22 +454,20 @@ class Monitor:
             # the next repetition began after the best end of this one: end it there and
             # follow the next (repetitions back to back, without rest between them)
             ev = fol.end_at(tail[0], t)
-            self.events.append(ev)
             start = det.onset_start(chosen)
             fol.stop()
             self.rest.interrupt()
             det.drop_before(tail[0])
             first = max(tail[0] + 1, start, t - self.buffers.n + 1)
             fol.begin(chosen, first, t, t, float(det.spring.best_ratio[chosen]))
-            res = fol.result(t, fol.aligners[chosen].end)
-            res.event = ev
-            return res
+            return self._emit(fol.result(t, fol.aligners[chosen].end), ev)
         res = fol.step(t, calm)
         outcome = fol.outcome
         if outcome is not None:
+            last = res.event.last if outcome == "ended" else None
             if outcome == "ended":
-                self.events.append(res.event)
-            self._stop(t, res.event.last if outcome == "ended" else None)
+                self._emit(res, res.event)
+            self._stop(t, last)
             if outcome == "stalled":  # a new stance, not a repetition: stand there now
                 buf = self.buffers
                 self.rest.rest_from(buf.absolute[np.arange(fol.still_since, t + 1) % buf.n])
@@ -467,8 +477,8 @@ class Monitor:
 
     def finish(self) -> Repetition | None:
         """The stream has ended: the repetition in progress, if any, is reported (its
-        event's `complete` False if it had not got near its template's end) and the
-        monitor is idle."""
+        event's `complete` False if it had not got near its template's end; None where it
+        is rejected, which `rejected` keeps) and the monitor is idle."""
         fol = self.follower
         if fol.active is None or self.n_frames == 0:
             return None
@@ -477,9 +487,23 @@ class Monitor:
         j = fol.aligners[v].end
         ev = fol.end_at(t, t)
         ev.complete = bool(j >= self.config.end_progress * (self.variants[v].n_frames - 1))
-        self.events.append(ev)
+        if not ev.complete:  # judged against the part of the template it got through
+            fol.judge(ev, fol.judged, open_end=True)
+        self._emit(None, ev)
         self._stop(t)
-        return ev
+        return None if ev.rejected else ev
+
+    def _emit(self, res: FrameResult | None, ev: Repetition) -> FrameResult | None:
+        """A repetition has ended (on frame result `res`): an event, or, where it is not
+        its template's action (`Repetition.rejected`), kept in `rejected` and said on
+        the frame as `FrameResult.rejected`."""
+        if ev.rejected:
+            self.rejected.append(ev)
+        else:
+            self.events.append(ev)
+        if res is not None:
+            res.event, res.rejected = (None, ev) if ev.rejected else (ev, None)
+        return res
 
     def _stop(self, t: int, last: int | None = None) -> None:
         """The follower stops at frame `t`; a repetition that ended at frame `last`
@@ -500,9 +524,9 @@ class SpringMonitor(Monitor):
 
     def push(self, frame) -> FrameResult:
         res = super().push(frame)
-        return res if res.state in ("missing", "calibrating") else FrameResult(res.frame,
-                                                                              "idle",
-                                                                              event=res.event)
+        if res.state in ("missing", "calibrating"):
+            return res
+        return FrameResult(res.frame, "idle", event=res.event, rejected=res.rejected)
 
     def reset(self) -> None:
         super().reset()
@@ -533,6 +557,6 @@ class SpringMonitor(Monitor):
                         float(mean / tmpl.cost_scale), n / self.frame_rate, n / tmpl.n_frames,
                         {}, tmpl.reference_id, match_ratio=float(ratio),
                         execution=tmpl.execution)
-        self.events.append(ev)
+        self.follower.judge(ev, v)
         self.detector.forget(last)
-        return FrameResult(t, "idle", event=ev)
+        return self._emit(FrameResult(t, "idle"), ev)

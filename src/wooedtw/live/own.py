@@ -8,7 +8,9 @@ Given the executions of each action (data sets, e.g. from ``wooedtw ingest
 - **joint weights** (`weights`): ``consistency`` (the default), ``movement``,
   ``uniform``, or weights given per action (e.g. CMA-ES weights a study optimised);
 - **mirroring**: the actions in `mirror` are also met done with the other limb;
-- the **cost scale** (`Template.cost_scale`) from the action's other executions;
+- the **cost scale** (`Template.cost_scale`) from the action's other executions, and
+  their whole-body costs (`Template.own_costs`), by which the monitor rejects movement
+  that is not the action (`wooedtw.live.open_set`);
 - a channel that **never moves** in an action's executions (its largest turn from an
   execution's first frame under 2 degrees in all of them) gets weight 0, whatever the
   rule, and a warning names it (CMA-ES gave such bones large weights: they cost nothing).
@@ -40,6 +42,7 @@ from ..data.recording import Dataset, Recording, load
 from ..data.rotations import rest_pose
 from ..dtw.alignment import align
 from .detector import detector_weights
+from .open_set import own_costs
 from .template import Template, make_template
 
 #: `own_templates`' weight rules
@@ -187,6 +190,7 @@ def own_templates(datasets: Mapping[str, Dataset], use: str | int | Sequence[str
                                                                           dtype=np.float64)
             t = make_template(ds, ref.id, _without_still(base, still),
                               [r.id for r in others], mirror=action in mirror, action=action)
+            t = replace(t, own_costs=own_costs(t, others))
             if weights == "uniform" or not isinstance(weights, str):
                 out.append(t)
                 continue

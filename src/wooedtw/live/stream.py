@@ -242,8 +242,9 @@ def run_stream(monitor, lines, out=None, strict: bool = False, source: str = "")
             raise StreamError(f"{where}{why}")
         res = monitor.push(frame)
         out.write(json.dumps(_clean(res.as_dict())) + "\n")
-        if res.event is not None:
-            out.write(json.dumps(_clean(res.event.as_dict())) + "\n")
+        for ev in (res.event, getattr(res, "rejected", None)):  # (a line "rejected")
+            if ev is not None:
+                out.write(json.dumps(_clean(ev.as_dict())) + "\n")
         out.flush()
         n += 1
     # the input has ended: the repetition in progress is reported (its "complete" false
@@ -265,8 +266,9 @@ def replay(monitor, frames: np.ndarray, recording: str = "", out=None) -> int:
     for f in frames:
         res = monitor.push(f)
         out.write(json.dumps({**extra, **_clean(res.as_dict())}) + "\n")
-        if res.event is not None:
-            out.write(json.dumps({**extra, **_clean(res.event.as_dict())}) + "\n")
+        for ev in (res.event, getattr(res, "rejected", None)):
+            if ev is not None:
+                out.write(json.dumps({**extra, **_clean(ev.as_dict())}) + "\n")
     last = monitor.finish()
     if last is not None:
         out.write(json.dumps({**extra, **_clean(last.as_dict())}) + "\n")

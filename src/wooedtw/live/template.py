@@ -103,6 +103,11 @@ class Template:
         joints), where it was made with them (`wooedtw.live.own`: how far each joint
         moves, discounted by how differently the template's other executions move it);
         None: the detector's own rule (`MonitorConfig.detector`).
+    own_costs : tuple of float
+        The whole-body cost (`wooedtw.live.open_set.own_cost`) of each of the action's
+        other executions in the template recordings against this template: the spread
+        of its own executions, by which the monitor rejects a repetition that is not of
+        this action (`MonitorConfig.reject_factor`); empty: it rejects nothing.
     """
 
     action: str
@@ -125,6 +130,7 @@ class Template:
     channels: tuple = ()
     reflection: Reflection | None = None
     detector_weights: np.ndarray | None = field(default=None, repr=False)
+    own_costs: tuple[float, ...] = ()
 
     def __post_init__(self):
         k = len(self.joint_names)
@@ -185,6 +191,14 @@ class Template:
             if not dw.sum() > 0:
                 raise ValueError(f"{name}: detector_weights are all zero")
             object.__setattr__(self, "detector_weights", dw)
+        try:
+            costs = np.asarray(self.own_costs, dtype=np.float64).ravel()
+        except (TypeError, ValueError):
+            costs = np.array([np.nan])
+        if not (np.isfinite(costs).all() and (costs >= 0).all()):
+            raise ValueError(f"{name}: own_costs must be finite numbers >= 0, got "
+                             f"{list(self.own_costs)[:4]}")
+        object.__setattr__(self, "own_costs", tuple(float(c) for c in costs))
         if self.reflection is not None and self.reflection.joint_names != self.joint_names:
             raise ValueError(f"{name}: the reflection's joints are not the template's")
         if self.rest is None:
@@ -275,6 +289,8 @@ class Template:
             extra["mirror_axes"] = self.reflection.as_dict()
         if self.detector_weights is not None:
             extra["detector_weights"] = self.detector_weights.tolist()
+        if self.own_costs:
+            extra["own_costs"] = list(self.own_costs)
         return {**extra, "action": self.action, "reference_id": self.reference_id,
                 "segment_names": list(self.segment_names),
                 "frame_rate": self.frame_rate, "path_weighting": self.path_weighting,
@@ -315,7 +331,8 @@ class Template:
                     tuple(Channel.from_dict(c, where) for c in d.get("channels") or ()),
                     Reflection.from_dict(d["mirror_axes"], joint_names, where)
                     if d.get("mirror_axes") else None,
-                    arr("detector_weights") if d.get("detector_weights") is not None else None)
+                    arr("detector_weights") if d.get("detector_weights") is not None else None,
+                    tuple(arr("own_costs").ravel()) if d.get("own_costs") else ())
         except (KeyError, TypeError) as exc:
             raise ValueError(f"{where}: template is missing or has a bad {exc}") from None
         except ValueError as exc:  # the template's checks name it

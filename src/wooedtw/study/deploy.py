@@ -19,6 +19,7 @@ from ..fitting.weights import CMAConfig, optimise_weights
 from ..live.assessor import fit_assessor
 from ..live.classify import ActionClassifier
 from ..live.monitor import MonitorConfig
+from ..live.open_set import own_costs
 from ..live.template import Template, make_template
 from .folds import fold_checked
 from .layout import FOLLOWER_RECURSIONS, PAPER_RECURSION, Results, read_folds
@@ -65,7 +66,10 @@ def templates_of_study(results, actions: Sequence[str], fold: int | None = 0,
                 variant, *(("turning-plain",) if turning else ())))
             template, ids = fold_template(files, ds, table, fold, action in mirror,
                                           variant, turning=turning)
-        templates.append(template)
+        # the training executions' whole-body costs: the monitor rejects what is not this
+        # action by their spread (`wooedtw.live.open_set`)
+        templates.append(replace(template, own_costs=own_costs(template,
+                                                               [ds[i] for i in ids])))
         train_reps[action] = [ds[i].rotations for i in ids]
     clf = ActionClassifier.fit(train_reps) if len(actions) > 1 else None
     return templates, clf

@@ -42,6 +42,7 @@ from ..fitting.live_metrics import interval_iou, one_to_one
 from ..fitting.onsets import choose_factors
 from ..live.detector import detector_weights
 from ..live.monitor import Monitor, MonitorConfig, SpringMonitor
+from ..live.open_set import own_costs
 from ..live.spread import sibling_ratios, spreads, with_spread
 from ..live.template import Template, make_template
 from . import headline
@@ -206,14 +207,19 @@ def movement_weights(t: Template) -> np.ndarray:
 
 
 def own_templates(templates: Mapping[str, Dataset], subject: str,
-                  weights: Mapping[str, np.ndarray] | str | None = "movement"
-                  ) -> list[Template]:
+                  weights: Mapping[str, np.ndarray] | str | None = "movement",
+                  executions: Mapping[str, Dataset] | None = None) -> list[Template]:
     """The subject's own templates: every exercise's template-session executions of that
     subject (one per execution type), with joint weights per exercise, or by how far each
-    channel moves in the template (``"movement"``)."""
+    channel moves in the template (``"movement"``); each with the whole-body costs of
+    the subject's other executions of its exercise in `executions` (default
+    `templates`: the template sessions), by which the monitor rejects what is not that
+    exercise (`wooedtw.live.open_set`)."""
+    executions = templates if executions is None else executions
     out = []
     for action, tm in templates.items():
         k = len(tm.joint_names)
+        mine = [r for r in executions[action] if r.subject == subject]
         for r in tm:
             if r.subject != subject:
                 continue
@@ -223,7 +229,7 @@ def own_templates(templates: Mapping[str, Dataset], subject: str,
                     t = replace(t, weights=movement_weights(t))
             else:
                 t = make_template(tm, r.id, weights[action], [], action=action)
-            out.append(t)
+            out.append(replace(t, own_costs=own_costs(t, mine)))
     return out
 
 
@@ -382,6 +388,10 @@ def session_table(results: Sequence[SessionResult], protocol: str) -> pd.DataFra
     return pd.DataFrame(rows)
 
 
+#: the design of the own part whose monitor rejects movement no template is of
+#: (`MonitorConfig.reject_factor`, `wooedtw.live.open_set`)
+REJECTING = "detect and follow, rejecting movement no template is of"
+
 #: the parts of the study that run as separate jobs (`run_part`), in table order
 PARTS = ("own", "session", "population", "spring")
 _TABLES = ("summary", "sessions", "matches", "factors")
@@ -429,6 +439,7 @@ def run_part(files, part: str, monitor_settings: Mapping | None = None,
     if part == "session" and not has_found(templates):
         raise ValueError("part session: the templates hold no executions found in the "
                          "template sessions (the actions' found_templates is 0)")
+    sessions_held = templates  # every template-session execution: the own costs' source
     if part != "session":  # MTMM-DTW's: the one annotated execution per type
         templates = {a: tm.subset([r.id for r in tm if is_annotated(r)])
                      for a, tm in templates.items()}
@@ -436,7 +447,7 @@ def run_part(files, part: str, monitor_settings: Mapping | None = None,
         suffix = "" if part == "own" else " (whole template session)"
 
         def own(subject, exercise):
-            t = own_templates(templates, subject)
+            t = own_templates(templates, subject, executions=sessions_held)
             return [x for x in t if x.action != exercise] if exercise else t
 
         spread, exponents = None, ()
@@ -446,17 +457,24 @@ def run_part(files, part: str, monitor_settings: Mapping | None = None,
                 mine = own(s, "")
                 spread |= dict(zip((t.reference_id for t in mine), spreads(
                     mine, sibling_ratios(mine, cfg.onset)), strict=True))
-        memo: dict = {}  # the training runs of own templates, shared by the protocols
+        # the anchor's comparison without rejection (every repetition followed counts),
+        # then, in the own part, the monitor as configured, rejecting what no template is of
+        plain = replace(cfg, reject_factor=0.0)
+        designs = [(weight, plain, "detect and follow" + (
+            ", factors also by unknown-exercise alarms" if weight else ""))
+            for weight in ((0.0, unknown_alarms) if unknown_alarms else (0.0,))]
+        if part == "own" and cfg.reject_factor > 0:
+            designs.append((0.0, cfg, REJECTING))
+        memos: dict = {}  # the training runs of own templates, shared by the protocols
         own_results = None
-        for weight in (0.0, unknown_alarms) if unknown_alarms else (0.0,):
-            design = "detect and follow" + (", factors also by unknown-exercise alarms"
-                                            if weight else "")
-            fig, res, chosen = loso(sessions, own, grid, cfg, progress=progress, memo=memo,
+        for weight, mcfg, design in designs:
+            memo = memos.setdefault(mcfg.reject_factor, {})
+            fig, res, chosen = loso(sessions, own, grid, mcfg, progress=progress, memo=memo,
                                     unknown_alarms=weight, spread=spread, exponents=exponents)
             record("own templates" + suffix, design, fig, res, chosen)
             if own_results is None:  # the timeline shows the factors by F1
                 own_results = res
-            fig, res, _ = loso(sessions, own, grid, cfg, known=False, progress=progress,
+            fig, res, _ = loso(sessions, own, grid, mcfg, known=False, progress=progress,
                                memo=memo, unknown_alarms=weight, spread=spread,
                                exponents=exponents)
             record("leave one exercise out" + suffix, design, fig, res, chosen, known=False)
@@ -484,14 +502,16 @@ def run_part(files, part: str, monitor_settings: Mapping | None = None,
             return population_templates(datasets, {held, *without},
                                         population_weights(held), costs)
 
-        fig, res, chosen = loso(sessions, lambda s, e: population(s), grid, cfg,
+        fig, res, chosen = loso(sessions, lambda s, e: population(s), grid,
+                                replace(cfg, reject_factor=0.0),
                                 progress=progress,
                                 train_templates_of=lambda held, s: population(held, (s,)))
         record("population", "detect and follow", fig, res, chosen)
     else:
         uniform = {a: np.ones(len(ds.joint_names)) for a, ds in templates.items()}
         fig, res, chosen = loso(sessions, lambda s, e: own_templates(templates, s, uniform),
-                                spring_grid, cfg, SpringMonitor, progress, one_factor=True)
+                                spring_grid, replace(cfg, reject_factor=0.0), SpringMonitor,
+                                progress, one_factor=True)
         record("own templates", "SPRING only (the anchor's method)", fig, res, chosen)
     return {"summary": pd.DataFrame(rows),
             "sessions": pd.concat(tables, ignore_index=True),
