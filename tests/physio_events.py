@@ -40,7 +40,10 @@ def physio_events(root, subjects=SUBJECTS, factors=FACTORS) -> pd.DataFrame:
         for ps in (p for p in sessions if p.subject == f"s{s}"):
             exercise = ps.session.actions[0]
             for without in ("", exercise):
-                mon = Monitor([t for t in base if t.action != without], MonitorConfig())
+                # every repetition followed (rejection off): the detector's and follower's
+                # events, which rejection only takes away from (tests/test_open_set.py)
+                mon = Monitor([t for t in base if t.action != without],
+                              MonitorConfig(reject_factor=0.0))
                 for frame in ps.session.stream():
                     mon.push(frame)
                 mon.finish()

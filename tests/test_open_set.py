@@ -4,8 +4,10 @@ template's own executions (`wooedtw.live.open_set`)."""
 import io
 import json
 from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
+import pandas as pd
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -178,3 +180,47 @@ def test_body_cost_is_the_uniform_dtw_cost(template):
 def test_reject_factor_is_checked():
     with pytest.raises(ValueError, match="reject_factor"):
         MonitorConfig(reject_factor=-1).validated()
+
+
+PHYSIO = Path(__file__).resolve().parents[2] / "shared" / "data" / "physio-imu"
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(not PHYSIO.is_dir(), reason="../shared/data/physio-imu is absent")
+def test_the_levers_monitor_rule_is_the_monitors_own_on_real_sessions():
+    """`open_set_levers` judges the events of one run afterwards; its row of the monitor's
+    rule at factor c is what a monitor with `reject_factor` c gives (two subjects, three
+    exercises of the physiotherapy sessions, both protocols)."""
+    from wooedtw.data.imu import ImuRepresentation
+    from wooedtw.data.readers.physio_imu import action_name, is_annotated, read_exercise
+    from wooedtw.study import open_set_levers, physio_sessions
+
+    rep = ImuRepresentation(channels=("acc", "gyr", "mag"))
+    full, sessions = {}, []
+    for e in (1, 2, 7):
+        _, tm, ss = read_exercise(PHYSIO, e, rep, subjects=(1, 2), found=2)
+        full[action_name(e)] = tm
+        sessions += ss
+    annotated = {a: tm.subset([r.id for r in tm if is_annotated(r)]) for a, tm in full.items()}
+    factors = pd.DataFrame([{"subject": s, "onset_factor_correct": 0.5,
+                             "onset_factor_too fast": 0.3, "onset_factor_low amplitude": 0.3}
+                            for s in ("s1", "s2")])
+    events, calib, results = open_set_levers.features(annotated, full, sessions, factors)
+    table = open_set_levers.lever_table(events, calib, results)
+    row = table[(table.lever == "own spread, whole body") & (table.parameter == 3.0)].iloc[0]
+    got = {True: [], False: []}
+    for s in ("s1", "s2"):
+        mine = [replace(t, onset_factor={"correct": 0.5}.get(t.execution, 0.3))
+                for t in physio_sessions.own_templates(annotated, s, executions=full)]
+        for ps in (p for p in sessions if p.subject == s):
+            for known in (True, False):
+                use = mine if known else [t for t in mine if t.action != ps.action]
+                mon = Monitor(use, MonitorConfig(reject_factor=3.0))
+                got[known].append(physio_sessions.run_session(mon, ps))
+    own = physio_sessions.figures(got[True])
+    loeo = physio_sessions.figures(got[False], known=False)
+    assert row.missed_pct == pytest.approx(own["missed_pct"])
+    assert row.f1 == pytest.approx(own["f1"])
+    assert row.leave_one_out_false_alarms == loeo["false_alarms"]
+    none = table[table.lever == "none"].iloc[0]
+    assert none.leave_one_out_false_alarms > row.leave_one_out_false_alarms

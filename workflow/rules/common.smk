@@ -172,8 +172,13 @@ def continuous_inputs(wildcards):
     """What a part of the continuous sessions study reads of every physio-imu action's
     study: the population part its CMA-ES weights too, the others the templates and
     sessions alone (so they run beside CMA-ES)."""
+    return continuous_files(wildcards.part)
+
+
+def continuous_files(part):
+    """`continuous_inputs` of part `part` (the levers read the own part's)."""
     files = {}
-    population = wildcards.part == "population"
+    population = part == "population"
     for a in CONTINUOUS_ACTIONS:
         variant = [config["continuous"]["recursion"]] if population else []
         folds = FOLDS if population else []

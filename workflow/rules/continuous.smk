@@ -3,7 +3,8 @@
 # Its parts (own templates at both operating points with leave one exercise out, the
 # same with the whole template sessions where the actions find more templates in them,
 # the population protocol, SPRING) are jobs that run side by side; `continuous` combines them
-# into the tables one job would write.
+# into the tables one job would write; `continuous_levers` measures each lever against
+# movement no template is of on the own part's events (docs/open-set.md).
 
 
 rule continuous_part:
@@ -33,9 +34,31 @@ rule continuous_part:
         "../scripts/continuous_part.py"
 
 
+rule continuous_levers:
+    input:
+        unpack(lambda wildcards: continuous_files("own")),
+        own=f"{RESULTS}/{CONTINUOUS_NAME}/parts/own",
+    output:
+        levers=f"{RESULTS}/{CONTINUOUS_NAME}/levers.csv",
+    log:
+        f"{LOGS}/{CONTINUOUS_NAME}/levers.log",
+    conda:
+        "../envs/wooedtw.yaml"
+    threads: 1
+    resources:
+        runtime=20,
+        mem_mb=3000,
+    params:
+        actions=CONTINUOUS_ACTIONS,
+        monitor=config["continuous"]["monitor"],
+    script:
+        "../scripts/continuous_levers.py"
+
+
 rule continuous:
     input:
         parts=expand(f"{RESULTS}/{CONTINUOUS_NAME}/parts/{{part}}", part=CONTINUOUS_PARTS),
+        levers=f"{RESULTS}/{CONTINUOUS_NAME}/levers.csv",
     output:
         summary=f"{RESULTS}/{CONTINUOUS_NAME}/summary.csv",
         headline=report(
