@@ -72,6 +72,7 @@ def continuous_headline(summary: pd.DataFrame) -> pd.DataFrame:
             "false alarms per idle min", "exercise_accuracy_pct": "exercise %",
             "exercise_type_accuracy_pct": "exercise and type %", "f1": "F1",
             "count_error_per_session": "count error per session",
+            "false_alarms_per_execution": "false detections per execution",
             "us_per_frame_median": "us per frame"}
     table = summary[["protocol", "design", *cols]].rename(columns=cols)
     return table.round(3)
