@@ -1,7 +1,7 @@
 """`Monitor`: find, follow and tell apart repetitions in a continuous stream, live.
 
-Detect with SPRING, follow with the paper's aligner, in three parts a reader can take one
-at a time:
+Detect with SPRING, follow with the paper's aligner, judge at the end, in four parts a
+reader can take one at a time:
 
 1. **Rest** (`rest.RestTracker`): every `still_s` seconds held still outside a
    repetition (each joint's turn over `still_lag_s` under `still_deg_s`) are the person at
@@ -23,6 +23,9 @@ at a time:
    change of stance; the repetition ends when the estimate has settled in the last
    segment (`settle_s`), with one `Repetition` event, whatever the number of templates,
    that ends at the repetition's own end (``end: own``), so the next one may have begun.
+4. **Judge** (`open_set`): a repetition whose whole body moves unlike the template's own
+   executions (its whole-body cost over the template's yardstick above `reject_factor`)
+   is not that action: it is kept in `Monitor.rejected`, not counted as an event.
 
 A joint with a NaN or zero-length quaternion (occlusion, a lost marker) is held at its last
 good value and left out of the detector's cost for that frame, and the frame says so

@@ -42,7 +42,7 @@ from ..data.recording import Dataset, Recording, load
 from ..data.rotations import rest_pose
 from ..dtw.alignment import align
 from .detector import detector_weights
-from .open_set import own_costs
+from .open_set import MIN_OWN, own_costs
 from .template import Template, make_template
 
 #: `own_templates`' weight rules
@@ -186,6 +186,10 @@ def own_templates(datasets: Mapping[str, Dataset], use: str | int | Sequence[str
             if not others and warn is not None:
                 warn(f"{action}: {ref.id} is its only execution: cost scale 1.0 and "
                      "movement weights (nothing to estimate them from)")
+            if len(others) < MIN_OWN and warn is not None:
+                warn(f"{action}: {len(others)} execution(s) besides {ref.id}: too few for "
+                     "the spread that rejects movement no template is of (it needs "
+                     f"{MIN_OWN}); its template counts whatever it follows")
             base = np.ones(k) if isinstance(weights, str) else np.asarray(weights[action],
                                                                           dtype=np.float64)
             t = make_template(ds, ref.id, _without_still(base, still),
