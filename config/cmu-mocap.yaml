@@ -27,6 +27,7 @@ recordings:
     Squat: {preset: root height}
     KneeRaise: {markers: [lfemur], axis: y, direction: rise, side: either}
     JumpJack: {markers: [lhand, rhand], axis: y, direction: rise}
+  body_parts: {Squat: legs, KneeRaise: legs, JumpJack: arms}
   protocol:
     templates: ["13_29", "13_30"]  # quoted: YAML reads 13_29 as the number 1329
     mirror: [KneeRaise]

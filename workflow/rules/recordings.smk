@@ -7,6 +7,7 @@
 rule recordings_repetitions:
     output:
         annotations=f"{RESULTS}/{RECORDINGS_NAME}/repetitions.csv",
+        segments=f"{RESULTS}/{RECORDINGS_NAME}/segments.csv",
     log:
         f"{LOGS}/{RECORDINGS_NAME}/repetitions.log",
     conda:
@@ -41,6 +42,12 @@ rule recordings_ingest:
 rule recordings_study:
     input:
         recordings=f"{RESULTS}/{RECORDINGS_NAME}/recordings",
+        # the labelled segments, where the config gives them: movements without templates
+        segments=(
+            [f"{RESULTS}/{RECORDINGS_NAME}/segments.csv"]
+            if config["recordings"]["segments"]
+            else []
+        ),
     output:
         summary=f"{RESULTS}/{RECORDINGS_NAME}/summary.csv",
         headline=report(
@@ -53,6 +60,7 @@ rule recordings_study:
         sessions=f"{RESULTS}/{RECORDINGS_NAME}/sessions.csv",
         events=f"{RESULTS}/{RECORDINGS_NAME}/events.csv",
         unknown=f"{RESULTS}/{RECORDINGS_NAME}/unknown.csv",
+        unknown_movements=f"{RESULTS}/{RECORDINGS_NAME}/unknown_movements.csv",
         timeline=report(
             f"{RESULTS}/{RECORDINGS_NAME}/figures/timeline.png",
             caption="../report/recordings_timeline.rst",

@@ -280,6 +280,7 @@ properties:
           use: {type: string, default: first, description: "Which of their executions become templates - first (of each type), first:K, all."}
           weights: {type: string, enum: [consistency, movement, uniform], default: consistency, description: "Joint weights (wooedtw.live.own)."}
           mirror: {type: array, items: {type: string}, default: [], description: Actions also met done with the other limb.}
+      body_parts: {type: object, additionalProperties: {type: string, minLength: 1}, default: {}, description: "The body part each label moves (e.g. {Squat: legs, KneeRaise: legs, JumpJack: arms}) - leave one exercise out once more with only the templates of the other exercises moving the same part (the confusable ones); labels without a part are left out of it."}
       monitor: {type: object, default: {}, description: "wooedtw.live.MonitorConfig settings of the study's monitors (default - the monitor's defaults)."}
   counting:
     type: object

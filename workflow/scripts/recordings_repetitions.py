@@ -10,4 +10,4 @@ if TYPE_CHECKING:  # injected by Snakemake at run time
 
 with study.log_to(snakemake.log[0], snakemake.rule):
     repetitions_of_config(snakemake.params.recordings, snakemake.output.annotations,
-                          say=study.say)
+                          say=study.say, segments_out=snakemake.output.segments)

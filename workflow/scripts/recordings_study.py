@@ -10,4 +10,6 @@ if TYPE_CHECKING:  # injected by Snakemake at run time
 
 with study.log_to(snakemake.log[0], snakemake.rule):
     study_of_config(snakemake.params.recordings, snakemake.input.recordings,
-                    snakemake.params.out, progress=study.say_progress)
+                    snakemake.params.out, progress=study.say_progress,
+                    segments=snakemake.input.segments[0] if snakemake.input.segments
+                    else None)

@@ -41,7 +41,16 @@ from ..data.segmenting import SegmentSignal
 from ..data.sessions import load_session
 from ..live.monitor import Monitor, MonitorConfig, SpringMonitor
 from ..live.own import WEIGHT_RULES, execution_sets, own_templates
-from .physio_sessions import SessionResult, match, run_session
+from .open_set import (
+    SEGMENT_COLUMNS,
+    check_segments,
+    left_out_figures,
+    pooled_figures,
+    restricted,
+    segment_of,
+    unknown_movements,
+)
+from .physio_sessions import SessionResult, figures, match, run_session
 
 
 @dataclass(frozen=True)
@@ -139,33 +148,74 @@ def figures_of(results: Sequence[SessionResult], protocol: str, templates_from: 
            "worst_action_found_pct": min((r["found_pct"] for r in rows), default=np.nan),
            "us_per_frame_median": float(np.median([r.us_per_frame for r in results]))
            if results else np.nan}
+    # MTMM-DTW's figures as the physiotherapy study gives them (the shared ones agree)
+    fig |= {k: v for k, v in figures(results).items() if k not in fig}
+    if not any((r.truth.execution != "").any() for r in results):
+        fig["exercise_type_accuracy_pct"] = np.nan  # the source names no execution types
     return fig, pd.DataFrame(rows)
 
 
-def _unknown_alarms(results: Sequence[SessionResult], left_out: str) -> tuple[int, int]:
-    """Detections overlapping executions of the action left out, and those executions."""
-    hits, n = 0, 0
-    for r in results:
-        mine = r.truth[r.truth.action == left_out]
-        n += len(mine)
-        for e in r.events:
-            if any(min(e.last, x.last) >= max(e.first, x.first) for x in mine.itertuples()):
-                hits += 1
-    return hits, n
+#: the leave-one-out protocols: every other action's templates, or those of the actions
+#: moving the same body part (`run_study`'s `body_parts`)
+LEAVE_ONE_OUT = "leave one exercise out"
+SAME_PART = "leave one exercise out, same body part"
+_UNKNOWN_COLUMNS = ["protocol", "templates_from", "left_out", "sessions", "executions",
+                    "detections", "detections_per_execution", "false_alarms",
+                    "false_alarms_per_execution"]
+_MOVEMENT_COLUMNS = ["protocol", "templates_from", "movement", "sessions", "minutes",
+                     "false_alarms", "false_alarms_per_session", "false_alarms_per_min",
+                     "fired"]
 
 
 def run_study(folder, out, protocol: Protocol | None = None,
               monitor: MonitorConfig | None = None,
-              progress: Callable[[str], None] | None = None) -> dict[str, pd.DataFrame]:
-    """The protocols of the module docstring on ingested recordings (`load_recordings`):
-    tables into `out` (summary: one row per protocol and template recording; actions:
-    per action; sessions; events: every detection with its match; unknown: leave one
-    exercise out) and the timeline figure of the first run's sessions."""
+              progress: Callable[[str], None] | None = None,
+              body_parts: Mapping[str, str] | None = None,
+              segments: pd.DataFrame | None = None) -> dict[str, pd.DataFrame]:
+    """The protocols of the module docstring on ingested recordings (`load_recordings`).
+
+    Parameters
+    ----------
+    folder : path
+        What `wooedtw.data.annotated_takes.write_annotated` wrote.
+    out : path
+        Where the tables go: summary (one row per protocol and template recording, the
+        physiotherapy study's figures among them), actions (per action), sessions,
+        events (every detection with its match, and the labelled movement it lies in),
+        unknown (leave one exercise out per action left out, and pooled as ``all``),
+        unknown_movements (false alarms on labelled movements no template is of), and
+        the timeline figure of the first run's sessions.
+    protocol : Protocol, optional
+    monitor : MonitorConfig, optional
+        The settings of every monitor of the study (default: the monitor's defaults).
+    progress : callable, optional
+        Hears a line per run.
+    body_parts : mapping of str to str, optional
+        The body part each action moves (labels with executions): leave one exercise
+        out once more (`SAME_PART`) with the templates of the other actions moving the
+        same part only, the confusable ones.
+    segments : DataFrame, optional
+        Labelled segments of the sessions (`wooedtw.study.open_set.SEGMENT_COLUMNS`):
+        false alarms lying in those of labels no template is of are counted apart
+        (`wooedtw.study.open_set.unknown_movements`).
+
+    Returns
+    -------
+    dict of str to DataFrame
+        The tables by name, as written.
+    """
     protocol = protocol or Protocol()
     protocol.check()
     monitor = monitor or MonitorConfig()
     out = Path(out)
     datasets, sessions = load_recordings(folder)
+    body_parts = {str(a): str(p) for a, p in dict(body_parts or {}).items()}
+    stray = sorted(set(body_parts) - set(datasets))
+    if stray:
+        raise ValueError(f"recordings.body_parts.{stray[0]}: not a label with executions "
+                         f"({', '.join(sorted(datasets))})")
+    if segments is not None:
+        segments = check_segments(segments, "segments")
     by_subject: dict[str, list[str]] = {}
     for rid, ps in sessions.items():
         by_subject.setdefault(ps.subject, []).append(rid)
@@ -174,16 +224,27 @@ def run_study(folder, out, protocol: Protocol | None = None,
     if unknown:
         raise ValueError(f"continuous.protocol.templates: {unknown[0]!r} is not a recording "
                          f"({', '.join(sessions)})")
-    summary, actions, per_session, events, alarms = [], [], [], [], []
+    summary, actions, per_session, events, alarms, movements = [], [], [], [], [], []
     first_results = None
 
-    def make(recordings, weights=None):
+    def make(recordings, weights=None, only=None):
         sets = _executions_of(datasets, recordings)
+        if only is not None:  # the others' executions enter no template, weight or scale
+            sets = {a: ds for a, ds in sets.items() if a in only}
         return own_templates(sets, protocol.use, weights or protocol.weights,
                              [a for a in protocol.mirror if a in sets], warn=progress)
 
-    def record(name, src, results):
+    def record(name, src, results, known):
         fig, table = figures_of(results, name, src)
+        if segments is not None:
+            moves = unknown_movements(results, segments, known)
+            movements.append(moves.assign(protocol=name, templates_from=src))
+            every = moves.iloc[-1]
+            fig |= {"unknown_movement_min": every.minutes,
+                    "unknown_movement_false_alarms": every.false_alarms,
+                    "unknown_movement_false_alarms_per_session":
+                        every.false_alarms_per_session,
+                    "unknown_movement_false_alarms_per_min": every.false_alarms_per_min}
         summary.append(fig)
         actions.append(table)
         for r in results:
@@ -192,20 +253,56 @@ def run_study(folder, out, protocol: Protocol | None = None,
                                 "recording": r.session, "executions": len(r.truth),
                                 "detections": len(r.events), "found": len(m),
                                 "false_alarms": len(unmatched)})
-            matched = {}
-            for row in m.itertuples():
-                matched[row.repetition] = row
+            mine = segments[segments.recording == r.session] if segments is not None \
+                else None
             for i, e in enumerate(r.events):
                 events.append({"protocol": name, "templates_from": src,
                                "recording": r.session, "action": e.action, "side": e.side,
                                "first": e.first, "last": e.last, "detected": e.detected,
                                "reported": e.reported, "complete": e.complete,
-                               "false_alarm": i in unmatched})
+                               "false_alarm": i in unmatched,
+                               "movement": segment_of(e, mine) if mine is not None else ""})
         if progress is not None:
             progress(f"{name} (templates from {src}): found {fig['found']} of "
                      f"{fig['executions']} ({fig['found_pct']:.1f} %), "
                      f"{fig['false_alarms']} false alarms in {fig['sessions']} sessions")
         return results
+
+    def leave_out(name, src, tests, partners):
+        """Each action's runs with the templates of `partners[action]` only, over the
+        test sessions holding it; a row per action and the pooled one."""
+        runs = []
+        for left_out, keep in partners.items():
+            holding = [rid for rid in tests
+                       if left_out in sessions[rid].session.intervals().action.tolist()]
+            if not keep or not holding:
+                continue
+            mon = Monitor(make([src], only=keep), monitor)
+            res = [_run(mon, rid, sessions[rid]) for rid in holding]
+            runs.append((left_out, keep, res))
+            alarms.append({"protocol": name, "templates_from": src, "left_out": left_out,
+                           **left_out_figures(res, left_out, keep)})
+        if not runs:
+            return
+        pooled = pooled_figures(runs)
+        alarms.append({"protocol": name, "templates_from": src, "left_out": "all",
+                       "sessions": pooled["sessions"],
+                       "executions": pooled["left_out_executions"],
+                       "detections": pooled["left_out_detections"],
+                       "detections_per_execution":
+                           pooled["left_out_detections_per_execution"],
+                       "false_alarms": pooled["false_alarms"],
+                       "false_alarms_per_execution": pooled["false_alarms_per_execution"]})
+        # the figures of the executions of the actions kept, which have their templates
+        fig, _ = figures_of([restricted(r, kept) for _, kept, res in runs for r in res],
+                            name, src)
+        fig |= {k: pooled[k] for k in ("false_alarms_per_execution", "left_out_executions",
+                                       "left_out_detections",
+                                       "left_out_detections_per_execution")}
+        summary.append(fig)
+        if progress is not None:
+            progress(f"{name} (templates from {src}): {pooled['false_alarms']} false alarms, "
+                     f"{pooled['false_alarms_per_execution']:.3f} per execution left out")
 
     for src in sources:
         subject = sessions[src].subject
@@ -213,42 +310,40 @@ def run_study(folder, out, protocol: Protocol | None = None,
         if not tests:
             continue
         templates = make([src])
+        known = sorted({t.action for t in templates})
         mon = Monitor(templates, monitor)
-        res = record("own templates", src, [_run(mon, rid, sessions[rid]) for rid in tests])
+        res = record("own templates", src, [_run(mon, rid, sessions[rid]) for rid in tests],
+                     known)
         first_results = first_results or res
         uniform = make([src], "uniform")
         spring = SpringMonitor([replace(t, detector_weights=None) for t in uniform], monitor)
         record("own templates, SPRING only", src,
-               [_run(spring, rid, sessions[rid]) for rid in tests])
-        for left_out in sorted({t.action for t in templates}):
-            rest = [t for t in templates if t.action != left_out]
-            holding = [rid for rid in tests
-                       if left_out in sessions[rid].session.intervals().action.tolist()]
-            if not rest or not holding:
-                continue
-            mon = Monitor(rest, monitor)
-            hits, n = _unknown_alarms([_run(mon, rid, sessions[rid]) for rid in holding],
-                                      left_out)
-            alarms.append({"templates_from": src, "left_out": left_out, "executions": n,
-                           "detections": hits,
-                           "detections_per_execution": hits / n if n else np.nan})
+               [_run(spring, rid, sessions[rid]) for rid in tests], known)
+        leave_out(LEAVE_ONE_OUT, src, tests,
+                  {a: [b for b in known if b != a] for a in known})
+        leave_out(SAME_PART, src, tests,
+                  {a: [b for b in known if b != a and body_parts.get(b) == body_parts[a]]
+                   for a in known if a in body_parts})
     if len(by_subject) > 1:  # population: the other subjects' template recordings
         for subject, ids in by_subject.items():
             others = [s for s in sources if sessions[s].subject != subject]
             if not others:
                 continue
-            mon = Monitor(make(others), monitor)
+            templates = make(others)
+            mon = Monitor(templates, monitor)
             record("population", "+".join(others),
-                   [_run(mon, rid, sessions[rid]) for rid in ids])
+                   [_run(mon, rid, sessions[rid]) for rid in ids],
+                   {t.action for t in templates})
     if not summary:
         raise ValueError(f"{folder}: no subject has a recording besides its template "
                          "recording to test on")
     tables = {"summary": pd.DataFrame(summary), "actions": pd.concat(actions,
                                                                       ignore_index=True),
               "sessions": pd.DataFrame(per_session), "events": pd.DataFrame(events),
-              "unknown": pd.DataFrame(alarms, columns=["templates_from", "left_out",
-                                                       "executions", "detections",
-                                                       "detections_per_execution"])}
+              "unknown": pd.DataFrame(alarms, columns=_UNKNOWN_COLUMNS),
+              "unknown_movements": (pd.concat(movements, ignore_index=True)
+                                    [_MOVEMENT_COLUMNS] if movements
+                                    else pd.DataFrame(columns=_MOVEMENT_COLUMNS))}
     for name, table in tables.items():
         atomic_write_csv(out / f"{name}.csv", table)
     from . import plots  # matplotlib: loaded when a figure is drawn
@@ -274,7 +369,7 @@ def _signals_of(doc: Mapping | None, where: str) -> dict:
 def checked(cfg: Mapping) -> dict:
     """The ``recordings`` section built once (a bad value named by its key path): the
     reader, reading options, own options, annotation format, signals, repetition rule,
-    protocol and monitor settings."""
+    protocol, body parts and monitor settings."""
     where = "recordings"
     r = reader(cfg.get("format", ""))
     if not cfg.get("path"):
@@ -291,6 +386,11 @@ def checked(cfg: Mapping) -> dict:
     protocol = Protocol(tuple(p.get("templates") or ()), str(p.get("use", "first")),
                         str(p.get("weights", "consistency")), tuple(p.get("mirror") or ()))
     protocol.check()
+    parts = cfg.get("body_parts") or {}
+    if not isinstance(parts, Mapping) or not all(isinstance(v, str) and v
+                                                 for v in parts.values()):
+        raise ValueError(f"{where}.body_parts: a body part (a name) per label, e.g. "
+                         "{Squat: legs, JumpJack: arms}")
     return {"reader": r,
             "reading": ReadOptions.from_dict(cfg.get("reading"), f"{where}.reading"),
             "options": r.own_options(cfg.get("options"), f"{where}.options"),
@@ -300,18 +400,23 @@ def checked(cfg: Mapping) -> dict:
             "repetition_signals": _signals_of(cfg.get("repetition_signals"),
                                               f"{where}.repetition_signals"),
             "repetition_rule": rule, "protocol": protocol,
+            "body_parts": {str(k): v for k, v in parts.items()},
             "monitor": MonitorConfig.from_dict(cfg.get("monitor"), f"{where}.monitor")}
 
 
-def repetitions_of_config(cfg: Mapping, out, progress=None, say=None) -> pd.DataFrame:
-    """The repetitions inside the configured segment table, as an annotation table."""
+def repetitions_of_config(cfg: Mapping, out, progress=None, say=None,
+                          segments_out=None) -> pd.DataFrame:
+    """The repetitions inside the configured segment table, as an annotation table; with
+    `segments_out`, every labelled segment there too, in the recordings' frames
+    (`wooedtw.study.open_set.SEGMENT_COLUMNS`: recording id, label, 0-based first and
+    last frame), for `run_study`'s false alarms on movements without templates."""
     c = checked(cfg)
     takes = c["reader"].takes(cfg["path"], c["reading"], c["options"], progress)
     fmt = c["annotation_format"]
     table = read_table(cfg["segments"], fmt)
     aliases = {t.id: tuple({t.id, Path(t.source).name, Path(t.source).stem}) for t in takes}
     parts = split_by_recording(cfg["segments"], table, aliases)
-    found = []
+    found, every = [], []
     for t in takes:
         if t.id in parts:
             n = annotations_of(cfg["segments"], parts[t.id], t.n_frames, t.frame_rate, fmt,
@@ -319,8 +424,12 @@ def repetitions_of_config(cfg: Mapping, out, progress=None, say=None) -> pd.Data
             segs = pd.DataFrame({"first": n.first, "last": n.last, "label": n.label})
             found.append(split_segments(t, segs, c["repetition_signals"],
                                         c["repetition_rule"], say))
+            every.append(segs.assign(recording=t.id))
     reps = pd.concat(found, ignore_index=True)
     atomic_write_csv(out, reps)
+    if segments_out is not None:
+        atomic_write_csv(segments_out, pd.concat(every, ignore_index=True)
+                         [list(SEGMENT_COLUMNS)])
     return reps
 
 
@@ -338,13 +447,36 @@ def ingest_of_config(cfg: Mapping, annotations, out, progress=None, say=None):
     return datasets, sessions
 
 
-def study_of_config(cfg: Mapping, folder, out, progress=None) -> dict[str, pd.DataFrame]:
-    """`run_study` with the configured protocol and monitor; its headline too."""
+def study_of_config(cfg: Mapping, folder, out, progress=None, segments=None
+                    ) -> dict[str, pd.DataFrame]:
+    """`run_study` with the configured protocol, body parts and monitor, and the labelled
+    `segments` where given (a table as `repetitions_of_config` writes it); its headline
+    too."""
     c = checked(cfg)
-    tables = run_study(folder, out, c["protocol"], c["monitor"], progress)
+    seg = None
+    if segments is not None:
+        try:
+            seg = pd.read_csv(segments, keep_default_na=False)
+        except FileNotFoundError:
+            raise ValueError(f"{segments}: missing (the segments of the recordings)") from None
+        seg = check_segments(seg, str(segments))
+    tables = run_study(folder, out, c["protocol"], c["monitor"], progress, c["body_parts"],
+                       seg)
+    # the physiotherapy study's names (`headline.continuous_headline`) where it has them
     cols = {"found_pct": "found %", "worst_action_found_pct": "worst action found %",
             "right_action_pct": "right action %", "false_alarms_per_session":
-            "false alarms per session", "f1": "F1", "us_per_frame_median": "us per frame"}
+            "false alarms per session", "f1": "F1", "us_per_frame_median": "us per frame",
+            "missed_pct": "missed %",
+            "false_alarms_pct_idle_1s": "false alarms % of idle intervals >= 1 s",
+            "false_alarms_pct_idle_1s_any": "same, any overlap",
+            "false_alarms_per_idle_min": "false alarms per idle min",
+            "exercise_accuracy_pct": "exercise %",
+            "exercise_type_accuracy_pct": "exercise and type %",
+            "count_error_per_session": "count error per session",
+            "false_alarms_per_execution": "false alarms per execution left out",
+            "unknown_movement_false_alarms_per_session":
+                "false alarms on unknown movement per session"}
+    cols = {k: v for k, v in cols.items() if k in tables["summary"].columns}
     head = tables["summary"][["protocol", "templates_from", *cols]].rename(columns=cols)
     tables["headline"] = head.round(3)
     atomic_write_csv(Path(out) / "headline.csv", tables["headline"])
