@@ -188,6 +188,11 @@ def test_the_study_writes_the_figures_and_nothing_left_out_enters(ingested, tmp_
         pytest.approx(pooled.loc[recordings.LEAVE_ONE_OUT, "false_alarms_per_execution"])
     events = tables["events"]
     assert set(events.movement) <= {"", "wave"}
+    loo = events[events.protocol == recordings.LEAVE_ONE_OUT]
+    assert loo.groupby("left_out").false_alarm.sum().reindex(mine.left_out, fill_value=0
+                                                             ).tolist() == \
+        mine.false_alarms.tolist()
+    assert (events[events.protocol == "own templates"].left_out == "").all()
     for name in ("summary", "unknown", "unknown_movements", "events"):
         assert (tmp_path / f"{name}.csv").is_file()
     with pytest.raises(ValueError, match=r"recordings.body_parts.squat: not a label"):

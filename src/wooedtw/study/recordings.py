@@ -8,9 +8,15 @@ subject is followed by the monitor with its defaults:
 
 - **own templates**: per template recording, the templates of its executions
   (`Protocol.use`, `weights`, `mirror`), run on the same subject's other sessions;
-- **leave one exercise out**: the same without one action's templates, over the sessions
-  that hold that action: every detection overlapping one of its executions is a false
-  alarm (a movement no template is of);
+- **leave one exercise out**: per action, the templates of every other action only
+  (made from their executions alone: nothing of the action left out enters a template,
+  weight or cost scale), over the sessions that hold that action; a false alarm is a
+  detection matching no execution of the actions kept, counted per execution of the
+  action left out (MTMM-DTW's figure: in its sessions of one exercise, every
+  detection), and the detections overlapping its executions apart
+  (`wooedtw.study.open_set`);
+- **leave one exercise out, same body part** (`run_study`'s `body_parts`): the same with
+  the templates of the actions moving the same body part only, the confusable ones;
 - **population** (where there are several subjects): the templates of the other subjects'
   template recordings;
 - **SPRING only**: the same templates with uniform weights in a plain multi-template
@@ -18,7 +24,13 @@ subject is followed by the monitor with its defaults:
 
 Figures per protocol and per action: repetitions found (true executions matched one to
 one by a detection of IoU >= 0.5, of any action) and of the right action, detections,
-false alarms (detections matching no execution) per session, F1, time per frame.
+false alarms (detections matching no execution) per session, F1, time per frame; and
+the physiotherapy study's (`wooedtw.study.physio_sessions.figures`): missed executions,
+false alarms per idle interval (every frame outside a true execution is idle, movements
+no template is of included) and per idle minute, exercise and exercise plus type
+classification, count error per session, onset and end delays. Where labelled segments
+are given, the false alarms lying in segments of labels no template is of, per session
+and per minute of such movement, with the templates that fired.
 """
 
 from __future__ import annotations
@@ -181,7 +193,8 @@ def run_study(folder, out, protocol: Protocol | None = None,
     out : path
         Where the tables go: summary (one row per protocol and template recording, the
         physiotherapy study's figures among them), actions (per action), sessions,
-        events (every detection with its match, and the labelled movement it lies in),
+        events (every detection with its match, the labelled movement it lies in and,
+        in the leave-one-out runs, the action left out),
         unknown (leave one exercise out per action left out, and pooled as ``all``),
         unknown_movements (false alarms on labelled movements no template is of), and
         the timeline figure of the first run's sessions.
@@ -234,6 +247,17 @@ def run_study(folder, out, protocol: Protocol | None = None,
         return own_templates(sets, protocol.use, weights or protocol.weights,
                              [a for a in protocol.mirror if a in sets], warn=progress)
 
+    def detections(name, src, r, unmatched, left_out=""):
+        """The rows of events.csv: every detection of a run's session."""
+        mine = segments[segments.recording == r.session] if segments is not None else None
+        for i, e in enumerate(r.events):
+            events.append({"protocol": name, "templates_from": src, "recording": r.session,
+                           "action": e.action, "side": e.side, "first": e.first,
+                           "last": e.last, "detected": e.detected, "reported": e.reported,
+                           "complete": e.complete, "false_alarm": i in unmatched,
+                           "movement": segment_of(e, mine) if mine is not None else "",
+                           "left_out": left_out})
+
     def record(name, src, results, known):
         fig, table = figures_of(results, name, src)
         if segments is not None:
@@ -253,15 +277,7 @@ def run_study(folder, out, protocol: Protocol | None = None,
                                 "recording": r.session, "executions": len(r.truth),
                                 "detections": len(r.events), "found": len(m),
                                 "false_alarms": len(unmatched)})
-            mine = segments[segments.recording == r.session] if segments is not None \
-                else None
-            for i, e in enumerate(r.events):
-                events.append({"protocol": name, "templates_from": src,
-                               "recording": r.session, "action": e.action, "side": e.side,
-                               "first": e.first, "last": e.last, "detected": e.detected,
-                               "reported": e.reported, "complete": e.complete,
-                               "false_alarm": i in unmatched,
-                               "movement": segment_of(e, mine) if mine is not None else ""})
+            detections(name, src, r, unmatched)
         if progress is not None:
             progress(f"{name} (templates from {src}): found {fig['found']} of "
                      f"{fig['executions']} ({fig['found_pct']:.1f} %), "
@@ -280,6 +296,8 @@ def run_study(folder, out, protocol: Protocol | None = None,
             mon = Monitor(make([src], only=keep), monitor)
             res = [_run(mon, rid, sessions[rid]) for rid in holding]
             runs.append((left_out, keep, res))
+            for r in res:
+                detections(name, src, r, match(restricted(r, keep))[1], left_out)
             alarms.append({"protocol": name, "templates_from": src, "left_out": left_out,
                            **left_out_figures(res, left_out, keep)})
         if not runs:
