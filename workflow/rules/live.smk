@@ -17,6 +17,7 @@ rule live:
         matches=f"{RESULTS}/{LIVE}/matches.csv",
         folds=f"{RESULTS}/{LIVE}/folds.csv",
         timing=f"{RESULTS}/{LIVE}/timing.csv",
+        protocols=f"{RESULTS}/{LIVE}/protocols.csv",
         timeline=report(
             f"{RESULTS}/{LIVE}/figures/timeline.png",
             caption="../report/live_timeline.rst",
@@ -47,6 +48,7 @@ rule live:
         spring_grid=config["sessions"]["spring_grid"],
         recursion=config["sessions"]["recursion"],
         assess=config["sessions"]["assess"],
+        leave_one_out=config["sessions"]["leave_one_out"],
         turning=(
             [config["extensions"]["turning"]["lag_s"], config["extensions"]["turning"]["gain"]]
             if config["sessions"]["turning"]

@@ -308,6 +308,7 @@ properties:
       name: {type: string, pattern: "^[A-Za-z0-9_-]+$", default: live, description: "Folder of its results (results/<name>/, published to <publish_dir>/<name>/)."}
       actions: {type: array, items: {type: string}, default: [], description: Actions strung into the sessions (default - all).}
       mirror: {type: array, items: {type: string}, default: [], description: Actions whose mirrored execution (other leg or arm) the monitor also recognises.}
+      leave_one_out: {type: boolean, default: false, description: "Also per action, the test subjects' sessions followed by a monitor of the other actions only (their templates, classifier and onset factors; nothing of the one left out) - protocols.csv's leave one movement out row and unknown.csv, false alarms per repetition left out. Runs the study about once more per action."}
       session:
         type: object
         additionalProperties: false

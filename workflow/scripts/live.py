@@ -13,4 +13,5 @@ with study.log_to(snakemake.log[0], snakemake.rule):
     files = {a: ActionFiles.from_named(snakemake.input, a) for a in snakemake.params.actions}
     p = snakemake.params
     run_files(files, p.out, p.mirror, p.session, p.monitor, p.onset_grid, p.spring_grid,
-              study.say_progress, p.assess, tuple(p.turning) if p.turning else None, p.recursion)
+              study.say_progress, p.assess, tuple(p.turning) if p.turning else None, p.recursion,
+              p.leave_one_out)

@@ -34,8 +34,9 @@ from ..live.assessor import fit_assessor
 from ..live.classify import ActionClassifier
 from ..live.monitor import Monitor, MonitorConfig, SpringMonitor
 from ..live.template import Template, make_template
-from . import headline
+from . import headline, open_set
 from .layout import PAPER_RECURSION, ActionFiles, read_folds
+from .physio_sessions import SessionResult
 
 #: onset factors tried for plain SPRING (one for all templates), on a complete match
 SPRING_GRID = (0.2, 0.3, 0.4, 0.5, 0.6)
@@ -115,10 +116,13 @@ def session_study(datasets: Mapping[str, Dataset], folds: Mapping[str, pd.DataFr
                   progress: Callable[[str], None] | None = None,
                   design: type = Monitor, max_train: int = 10,
                   assessors: Mapping | None = None,
-                  per_template: bool = True,
+                  per_template: bool = True, leave_one_out: bool = False,
                   ) -> tuple[dict[str, pd.DataFrame], dict[str, Monitor]]:
     """Run the protocol of the module docstring (with `per_template` False, one
-    `onset_factor` for all templates, as `choose_factors`).
+    `onset_factor` for all templates, as `choose_factors`); with `leave_one_out`, once
+    more per action: each test subject holding it and another action followed by a
+    monitor of the other actions only (their templates, classifier and onset factors
+    chosen on training sessions of those actions: nothing of the one left out enters).
 
     Returns
     -------
@@ -126,7 +130,12 @@ def session_study(datasets: Mapping[str, Dataset], folds: Mapping[str, pd.DataFr
         ``subjects`` (one row per test subject: every figure, the monitor's and the
         ceiling's label agreement, us per frame, each template's chosen
         ``onset_factor_<action>``), ``matches`` (one row per matched repetition, with
-        delays), ``folds`` (means per fold) and ``summary`` (pooled and mean figures).
+        delays), ``folds`` (means per fold), ``summary`` (pooled and mean figures) and
+        ``protocols`` (the physiotherapy study's figures,
+        `wooedtw.study.open_set.study_figures`: a row ``population``, its templates being
+        the training subjects'; with `leave_one_out` one ``leave one movement out``,
+        its false alarms per execution left out); with `leave_one_out` also
+        ``unknown``, per action left out and pooled (`open_set.left_out_figures`).
     monitors : dict of subject -> Monitor
         Each test subject's monitor: its templates with the chosen onset factors, its
         classifier and assessors.
@@ -144,9 +153,10 @@ def session_study(datasets: Mapping[str, Dataset], folds: Mapping[str, pd.DataFr
             sessions[s, have] = make_session({a: datasets[a] for a in have}, s, session_cfg)
         return sessions[s, have]
 
-    rows, matches, monitors = [], [], {}
-    for s in subjects:
-        mine = _subject_templates(s, actions, folds, templates)
+    def monitor_of(s, wanted):
+        """Subject s's monitor of the actions in `wanted` (templates, classifier and
+        onset factors from those actions alone), its templates and training F1."""
+        mine = _subject_templates(s, wanted, folds, templates)
         held = _held_out(s, folds)
         train_subjects = [x for x in subjects if x not in held]
         train_subjects = spread(train_subjects, max_train)  # onset factors from these
@@ -159,15 +169,19 @@ def session_study(datasets: Mapping[str, Dataset], folds: Mapping[str, pd.DataFr
             len(mine), grid, monitor_cfg.onset_factor,
             lambda f, mine=mine, clf=clf, train=train: threshold_key(
                 mine, f, train, monitor_cfg, clf, design), per_template)
-        best_f1 = best[0]
-        sess = session_of(s, actions)
         judges = {t.action: assessors[t.action, _fold_of(s, folds[t.action])]
                   for t in mine if assessors and (t.action, _fold_of(s, folds[t.action]))
                   in assessors}
         mine = [replace(t, onset_factor=f) for t, f in zip(mine, chosen, strict=True)]
-        mon = design(mine, monitor_cfg, clf, judges)
+        return design(mine, monitor_cfg, clf, judges), mine, best[0]
+
+    rows, matches, monitors, results = [], [], {}, []
+    for s in subjects:
+        mon, mine, best_f1 = monitor_of(s, actions)
+        sess = session_of(s, actions)
         monitors[s] = mon
         action, segment, events, us = metrics.run(mon, sess)
+        results.append(_result(s, sess, events, us))
         row = metrics.score(sess, action, segment, events)
         ca, cs = metrics.ceiling(mine, sess)
         fa, fs = metrics.final_labels(mine, sess, events)
@@ -220,8 +234,41 @@ def session_study(datasets: Mapping[str, Dataset], folds: Mapping[str, pd.DataFr
         "ceiling_agreement_final": float(table.ceiling_agreement_final.mean()),
         "us_per_frame_median": float(table.us_per_frame.median()),
         **metrics.correctness(all_matches)}])
-    return {"subjects": table, "matches": all_matches, "folds": per_fold,
-            "summary": summary}, monitors
+    out = {"subjects": table, "matches": all_matches, "folds": per_fold, "summary": summary,
+           "protocols": pd.DataFrame([{"protocol": "population",
+                                     **open_set.study_figures(results)}])}
+    if leave_one_out:
+        runs, rows = [], []
+        for a in actions:
+            kept = [b for b in actions if b != a]
+            res = []
+            for s in subjects:
+                if s not in set(folds[a].subject) or not _subject_templates(s, kept, folds,
+                                                                            templates):
+                    continue
+                mon, _, _ = monitor_of(s, kept)
+                sess = session_of(s, actions)
+                _, _, events, us = metrics.run(mon, sess)
+                res.append(_result(s, sess, events, us))
+            if res:
+                runs.append((a, kept, res))
+                rows.append({"left_out": a, **open_set.left_out_figures(res, a, kept)})
+                if progress is not None:
+                    progress(f"sessions: {a} left out, {rows[-1]['false_alarms']} false "
+                             f"alarms on {rows[-1]['executions']} of its repetitions")
+        if runs:
+            pooled = open_set.pooled_figures(runs)
+            rows.append({"left_out": "all", **open_set.pooled_row(pooled)})
+            out["protocols"] = pd.concat([out["protocols"], pd.DataFrame(
+                [{"protocol": "leave one movement out", **pooled}])], ignore_index=True)
+        out["unknown"] = pd.DataFrame(rows, columns=["left_out", *open_set.LEFT_OUT_COLUMNS])
+    return out, monitors
+
+
+def _result(subject: str, sess, events, us: float) -> SessionResult:
+    """A test subject's session as the physiotherapy study scores it."""
+    return SessionResult(subject, "", sess.intervals(), list(events), sess.idle_intervals(),
+                         sess.frame_rate, us, subject)
 
 
 def frame_time(templates: Sequence[Template], session, repeats: int = 3) -> float:
@@ -272,7 +319,8 @@ def run_files(files: Mapping[str, ActionFiles], out, mirror: Sequence[str] = (),
               monitor_settings: Mapping | None = None, grid=DEFAULT_GRID,
               spring_grid=SPRING_GRID, progress=None, assess: bool = False,
               turning: tuple[float, float] | None = None,
-              recursion: str = "plain") -> dict[str, pd.DataFrame]:
+              recursion: str = "plain", leave_one_out: bool = False
+              ) -> dict[str, pd.DataFrame]:
     """`session_study` on the finished per-action studies `files` (by action; the
     `layout.ActionFiles` a rule declared, or ``Results(root).action_files``); tables into
     `out` (subjects.csv, matches.csv, folds.csv, summary.csv, timing.csv) and figures into
@@ -281,7 +329,10 @@ def run_files(files: Mapping[str, ActionFiles], out, mirror: Sequence[str] = (),
     action's `ActionFiles.incorrect`) and the monitor judges each one (`with_incorrect`).
     The follower runs `recursion` ("plain" or "plw") with the CMA-ES weights optimised
     for it; with `turning` = ``(lag_s, gain)`` it (and the true-start ceiling) compares
-    pose and turning with each fold's "turning-plain" weights."""
+    pose and turning with each fold's "turning-plain" weights. protocols.csv gives both
+    designs in the physiotherapy study's figures; with `leave_one_out`, the monitor once
+    more per action without it (`session_study`): a row of protocols.csv, and
+    unknown.csv."""
     out = Path(out)
     actions = list(files)
     check_mirror(mirror, actions)
@@ -294,7 +345,7 @@ def run_files(files: Mapping[str, ActionFiles], out, mirror: Sequence[str] = (),
     scfg = SessionConfig.from_dict(dict(session_settings or {}))
     mcfg = MonitorConfig.from_dict(dict(monitor_settings or {}))
     tables, monitors = session_study(datasets, folds, tmpl, scfg, mcfg, grid, progress,
-                                     assessors=assessors)
+                                     assessors=assessors, leave_one_out=leave_one_out)
     # plain SPRING with one threshold for all templates: per template, its training F1
     # picks lenient onset factors that fire on other actions (test F1 0.42 against 0.69)
     spring, _ = session_study(datasets, folds, tmpl, scfg, mcfg, spring_grid, progress,
@@ -303,6 +354,10 @@ def run_files(files: Mapping[str, ActionFiles], out, mirror: Sequence[str] = (),
                                    spring["summary"].assign(design="SPRING only")],
                                   ignore_index=True)
     tables["spring_subjects"] = spring["subjects"]
+    tables["protocols"] = pd.concat(
+        [tables["protocols"].assign(design="detect and follow"),
+         spring["protocols"].assign(design="SPRING only")], ignore_index=True)
+    tables["protocols"].insert(1, "design", tables["protocols"].pop("design"))
     subject = tables["subjects"].subject.iloc[0]
     sess = make_session({a: datasets[a] for a in actions
                          if subject in set(folds[a].subject)}, subject, scfg)

@@ -21,7 +21,7 @@ Two kinds of such movement:
 from __future__ import annotations
 
 from collections import Counter
-from collections.abc import Collection, Sequence
+from collections.abc import Collection, Mapping, Sequence
 from dataclasses import replace
 
 import numpy as np
@@ -31,6 +31,16 @@ from .physio_sessions import SessionResult, figures, match
 
 #: the columns of `segments` tables: 0-based frames of the session, last inclusive
 SEGMENT_COLUMNS = ("recording", "label", "first", "last")
+
+
+def study_figures(results: Sequence[SessionResult]) -> dict:
+    """`physio_sessions.figures` of every session's truth, the exercise-and-type figure
+    NaN where the sessions name no execution types (it would repeat the exercise
+    figure)."""
+    fig = figures(results)
+    if not any((r.truth.execution != "").any() for r in results):
+        fig["exercise_type_accuracy_pct"] = np.nan
+    return fig
 
 
 def restricted(result: SessionResult, actions: Collection[str]) -> SessionResult:
@@ -70,7 +80,7 @@ def pooled_figures(runs: Sequence[tuple[str, Collection[str], Sequence[SessionRe
     actions kept (`restricted`), ``false_alarms_per_execution`` per execution of the
     actions left out, and `left_out_figures` pooled (``left_out_executions``,
     ``left_out_detections``, ``left_out_detections_per_execution``)."""
-    fig = figures([restricted(r, kept) for _, kept, res in runs for r in res])
+    fig = study_figures([restricted(r, kept) for _, kept, res in runs for r in res])
     parts = [left_out_figures(res, a, kept) for a, kept, res in runs]
     n = sum(p["executions"] for p in parts)
     hits = sum(p["detections"] for p in parts)
@@ -78,6 +88,21 @@ def pooled_figures(runs: Sequence[tuple[str, Collection[str], Sequence[SessionRe
     fig |= {"left_out_executions": n, "left_out_detections": hits,
             "left_out_detections_per_execution": hits / n if n else np.nan}
     return fig
+
+
+#: the columns `left_out_figures` gives (and `pooled_row`), after the action left out
+LEFT_OUT_COLUMNS = ("sessions", "executions", "detections", "detections_per_execution",
+                    "false_alarms", "false_alarms_per_execution")
+
+
+def pooled_row(pooled: Mapping) -> dict:
+    """`pooled_figures` as a row of `left_out_figures` (`LEFT_OUT_COLUMNS`): of the
+    executions left out, the detections on them, the false alarms."""
+    return {"sessions": pooled["sessions"], "executions": pooled["left_out_executions"],
+            "detections": pooled["left_out_detections"],
+            "detections_per_execution": pooled["left_out_detections_per_execution"],
+            "false_alarms": pooled["false_alarms"],
+            "false_alarms_per_execution": pooled["false_alarms_per_execution"]}
 
 
 def segment_of(event, segments: pd.DataFrame) -> str:

@@ -54,15 +54,18 @@ from ..data.sessions import load_session
 from ..live.monitor import Monitor, MonitorConfig, SpringMonitor
 from ..live.own import WEIGHT_RULES, execution_sets, own_templates
 from .open_set import (
+    LEFT_OUT_COLUMNS,
     SEGMENT_COLUMNS,
     check_segments,
     left_out_figures,
     pooled_figures,
+    pooled_row,
     restricted,
     segment_of,
+    study_figures,
     unknown_movements,
 )
-from .physio_sessions import SessionResult, figures, match, run_session
+from .physio_sessions import SessionResult, match, run_session
 
 
 @dataclass(frozen=True)
@@ -161,9 +164,7 @@ def figures_of(results: Sequence[SessionResult], protocol: str, templates_from: 
            "us_per_frame_median": float(np.median([r.us_per_frame for r in results]))
            if results else np.nan}
     # MTMM-DTW's figures as the physiotherapy study gives them (the shared ones agree)
-    fig |= {k: v for k, v in figures(results).items() if k not in fig}
-    if not any((r.truth.execution != "").any() for r in results):
-        fig["exercise_type_accuracy_pct"] = np.nan  # the source names no execution types
+    fig |= {k: v for k, v in study_figures(results).items() if k not in fig}
     return fig, pd.DataFrame(rows)
 
 
@@ -171,9 +172,7 @@ def figures_of(results: Sequence[SessionResult], protocol: str, templates_from: 
 #: moving the same body part (`run_study`'s `body_parts`)
 LEAVE_ONE_OUT = "leave one exercise out"
 SAME_PART = "leave one exercise out, same body part"
-_UNKNOWN_COLUMNS = ["protocol", "templates_from", "left_out", "sessions", "executions",
-                    "detections", "detections_per_execution", "false_alarms",
-                    "false_alarms_per_execution"]
+_UNKNOWN_COLUMNS = ["protocol", "templates_from", "left_out", *LEFT_OUT_COLUMNS]
 _MOVEMENT_COLUMNS = ["protocol", "templates_from", "movement", "sessions", "minutes",
                      "false_alarms", "false_alarms_per_session", "false_alarms_per_min",
                      "fired"]
@@ -304,13 +303,7 @@ def run_study(folder, out, protocol: Protocol | None = None,
             return
         pooled = pooled_figures(runs)
         alarms.append({"protocol": name, "templates_from": src, "left_out": "all",
-                       "sessions": pooled["sessions"],
-                       "executions": pooled["left_out_executions"],
-                       "detections": pooled["left_out_detections"],
-                       "detections_per_execution":
-                           pooled["left_out_detections_per_execution"],
-                       "false_alarms": pooled["false_alarms"],
-                       "false_alarms_per_execution": pooled["false_alarms_per_execution"]})
+                       **pooled_row(pooled)})
         # the figures of the executions of the actions kept, which have their templates
         fig, _ = figures_of([restricted(r, kept) for _, kept, res in runs for r in res],
                             name, src)
