@@ -280,6 +280,7 @@ properties:
           use: {type: string, default: first, description: "Which of their executions become templates - first (of each type), first:K, all."}
           weights: {type: string, enum: [consistency, movement, uniform], default: consistency, description: "Joint weights (wooedtw.live.own)."}
           mirror: {type: array, items: {type: string}, default: [], description: Actions also met done with the other limb.}
+      body_parts: {type: object, additionalProperties: {type: string, minLength: 1}, default: {}, description: "The body part each label moves (e.g. {Squat: legs, KneeRaise: legs, JumpJack: arms}) - leave one exercise out once more with only the templates of the other exercises moving the same part (the confusable ones); labels without a part are left out of it."}
       monitor: {type: object, default: {}, description: "wooedtw.live.MonitorConfig settings of the study's monitors (default - the monitor's defaults)."}
   counting:
     type: object
@@ -307,6 +308,7 @@ properties:
       name: {type: string, pattern: "^[A-Za-z0-9_-]+$", default: live, description: "Folder of its results (results/<name>/, published to <publish_dir>/<name>/)."}
       actions: {type: array, items: {type: string}, default: [], description: Actions strung into the sessions (default - all).}
       mirror: {type: array, items: {type: string}, default: [], description: Actions whose mirrored execution (other leg or arm) the monitor also recognises.}
+      leave_one_out: {type: boolean, default: false, description: "Also per action, the test subjects' sessions followed by a monitor of the other actions only (their templates, classifier and onset factors; nothing of the one left out) - protocols.csv's leave one movement out row and unknown.csv, false alarms per repetition left out. Runs the study about once more per action."}
       session:
         type: object
         additionalProperties: false
