@@ -27,6 +27,7 @@ from wooedtw.data.readers import reader
 from wooedtw.data.readers.base import ReadOptions
 from wooedtw.data.readers.landmarks import landmark_line
 from wooedtw.live.counter import (
+    NO_ACTION,
     CounterConfig,
     CountingMonitor,
     RepetitionCounter,
@@ -161,7 +162,13 @@ def test_repetitions_back_to_back_are_counted_exactly(rng, n_reps, lead):
     for f in stream:
         counter.push(f)
     res = counter.finish()
-    assert res.count == n_reps
+    if n_reps < CounterConfig().min_repeats:  # a lone repetition is no pattern yet
+        assert res.count == 0 and res.action == NO_ACTION
+        counter = RepetitionCounter([template], CounterConfig(min_repeats=1))
+        for f in stream:
+            counter.push(f)
+        res = counter.finish()
+    assert res.count == n_reps and res.action == "squat"
     for (s, e), (ts, te) in zip(res.intervals["squat"], truth, strict=True):
         inter = min(e, te + 40) - max(s, ts + 40) + 1
         assert inter / ((e - s + 1) + (te - ts + 1) - inter) >= 0.7
@@ -219,8 +226,53 @@ def test_a_template_from_the_streams_own_period_counts_it(rng):
     assert period_template(stream[:39], "x", CHANNELS, 30.0, 20, 120) is None  # < 2 x 20
 
 
+def test_repetition_costs_add_up_to_the_path(rng):
+    """Each counted repetition's cost (the kernel's nodes) and the filler's frames make
+    up the best path's whole cost."""
+    ref, base = repetition(rng, 40)
+    walk = repetition(rng, 30, base=base + 0.5)[0]
+    stream = np.concatenate([walk, *(resampled(ref, n) for n in (35, 50, 44)), walk[::-1]])
+    template = cycle_template(ref, "x", CHANNELS, 30.0)
+    counter = RepetitionCounter([template], CounterConfig().without_rejection())
+    for f in stream:
+        counter.push(f)
+    reps = counter._path_of(counter.fnd[0])
+    assert len(reps) == 3
+    in_reps = sum(e - s + 1 for s, e, _ in reps)
+    total = sum(c for *_, c in reps) + counter.fill[0] * (len(stream) - in_reps)
+    np.testing.assert_allclose(counter.fd[0], total, rtol=1e-9)
+
+
+def count_of(stream, templates, config):
+    counter = RepetitionCounter(templates, config)
+    for f in stream:
+        counter.push(f)
+    return counter.finish()
+
+
+def test_movement_unlike_the_template_is_not_counted(rng):
+    """Another movement under a generous filler (the template's, on other channels), or
+    the template's movement with the whole body shaking, fits the chain but is no
+    evidence: counted 0, action "none"."""
+    ref, _ = repetition(rng, 40)
+    template = cycle_template(ref, "x", CHANNELS, 30.0)
+    other = np.concatenate([np.roll(ref, 1, axis=1)] * 5)
+    generous = CounterConfig(filler=20.0, max_travel=0.0, min_repeats=1)  # max_cost alone
+    assert count_of(other, [template], generous.without_rejection()).count >= 1
+    res = count_of(other, [template], generous)
+    assert (res.count, res.action) == (0, NO_ACTION)
+    shaking = np.concatenate([ref] * 5) + rng.normal(0, 0.05, (200, K, 4)) * [0, 1, 1, 0]
+    shaking /= np.linalg.norm(shaking, axis=-1, keepdims=True)
+    assert count_of(shaking, [template], CounterConfig().without_rejection()).count >= 4
+    assert count_of(shaking, [template], CounterConfig()).count == 0
+    # the same repetitions as they are count under every rejection
+    assert count_of(np.concatenate([ref] * 5), [template], CounterConfig()).count == 5
+
+
 @pytest.mark.parametrize("bad", [{"filler": 0}, {"max_tempo": 0}, {"end_share": 2},
-                                 {"weights": "heavy"}, {"filler": float("nan")}])
+                                 {"weights": "heavy"}, {"filler": float("nan")},
+                                 {"max_cost": -1}, {"max_travel": 0.1},
+                                 {"min_repeats": 0}])
 def test_counter_settings_are_checked(bad):
     with pytest.raises(ValueError, match=next(iter(bad))):
         CounterConfig.from_dict(bad, "counter")
@@ -417,11 +469,20 @@ def test_repcount_study_keeps_its_figures(tmp_path):
     cfg = {"landmarks": str(REPCOUNT / "test_poses_f16.npz.xz"),
            "annotations": str(REPCOUNT / "repcount_a_annotations.csv")}
     tables = study_of_config(cfg, tmp_path, progress=lambda s: None)
-    head = tables["headline"].set_index(["protocol", "action_given"])
-    assert head.loc[("own first", "true"), "MAE"] <= 0.25
-    assert head.loc[("own first", "true"), "OBO"] >= 0.6
-    assert head.loc[("own first", "true"), "F1"] >= 0.8
+    head = tables["headline"].set_index(["protocol", "action_given", "rejection"])
+    for rejection in ("on", "off"):
+        assert head.loc[("own first", "true", rejection), "MAE"] <= 0.235
+        assert head.loc[("own first", "true", rejection), "OBO"] >= 0.6
+        assert head.loc[("own first", "true", rejection), "F1"] >= 0.8
     assert len(tables["counts"].video.unique()) == 102
+    # movement it was not shown: the rejection keeps stretches with no repetition at 0
+    # and names most videos of an action without templates "none"
+    quiet = tables["no_repetition"].set_index(["rejection", "part"])
+    assert quiet.loc[("on", "all"), "counted_0"] >= 0.9 > quiet.loc[("off", "all"), "counted_0"]
+    assert quiet.loc[("on", "all"), "stretches"] == 64
+    unseen = tables["leave_one_action_out"].set_index(["rejection", "action"])
+    assert unseen.loc[("on", "all"), "per_true_repetition"] <= 0.21
+    assert unseen.loc[("on", "all"), "named_none"] >= 0.5
     assert (tmp_path / "figures" / "counting.png").stat().st_size > 0
     assert (tmp_path / "figures" / "counting.csv").is_file()
 
@@ -439,10 +500,13 @@ def test_counting_monitor_counts_what_finish_counts(rng):
         lines = [mon.push(f) for f in np.concatenate([ref] * 4)]
         final = mon.finish().as_dict()
         events = [x.event.as_dict() for x in lines if x.event is not None]
-        assert [e["count"] for e in events] == list(range(1, len(events) + 1))
+        # the count rises by one repetition at a time, once `min_repeats` have counted
+        first = events[0]["count"] if events else 1
+        assert 1 <= first <= CounterConfig().min_repeats
+        assert [e["count"] for e in events] == list(range(first, first + len(events)))
         assert all([e["start"], e["end"]] in final["intervals"]["squat"] for e in events)
         assert max(x.as_dict()["count"] for x in lines) <= final["count"]
-    assert final["count"] == 4 and len(events) >= 3  # the smooth template counts them
+    assert final["count"] == 4 and len(events) >= 2  # the smooth template counts them
 
 
 def test_counting_monitor_interface(rng):

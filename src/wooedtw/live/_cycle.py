@@ -12,8 +12,10 @@ frame hold the same number of local costs and compare without normalising:
 for the templates k' of k's group g; M the weighted local cost of the frame against the
 template frame, f_g the filler's cost per frame. Leaving a template's last frame (to the
 next repetition's first, or to the filler) completes a repetition: the path's count rises by
-one and a node (end frame, start frame, previous node) records it, so the repetitions of the
-best path are read back at any time from its last node.
+one and a node (end frame, start frame, previous node, the repetition's summed local cost,
+its template) records it, so the repetitions of the best path are read back at any time
+from its last node. Each state also carries its path's cost where its repetition began
+(``sc``), so a repetition's own cost is the cost at its end less that.
 
 The kernels here call nothing from other files, so numba's cache stays valid on its own.
 """
@@ -25,7 +27,8 @@ from numba import njit
 
 
 @njit(cache=True)
-def _end_node(g, t, exit_s, st, nd, used, node_end, node_start, node_parent, n_nodes):
+def _end_node(g, t, exit_s, st, nd, sc, d, tmpl_of, used, node_end, node_start, node_parent,
+              node_cost, node_tmpl, n_nodes):
     """The node of group g's best repetition ending at the previous frame (state
     ``exit_s[g]``), made the first time a path leaves it this frame; returns the number
     of nodes."""
@@ -34,6 +37,8 @@ def _end_node(g, t, exit_s, st, nd, used, node_end, node_start, node_parent, n_n
         node_end[n_nodes] = t - 1
         node_start[n_nodes] = st[e]
         node_parent[n_nodes] = nd[e]
+        node_cost[n_nodes] = d[e] - sc[e]
+        node_tmpl[n_nodes] = tmpl_of[e]
         used[g] = n_nodes
         n_nodes += 1
     return n_nodes
@@ -41,9 +46,9 @@ def _end_node(g, t, exit_s, st, nd, used, node_end, node_start, node_parent, n_n
 
 @njit(cache=True)
 def count_step(frame, seen, prev, motion, t, refs, wts, wsum, tmpl_of, j_of, first_of,
-               last_of, group_of, fill, max_skip, d, cnt, st, nd, fd, fcnt, fnd, node_end,
-               node_start, node_parent, n_nodes, acc, d2, cnt2, st2, nd2, used, exit_d,
-               exit_s):
+               last_of, group_of, fill, max_skip, d, cnt, st, nd, sc, fd, fcnt, fnd, node_end,
+               node_start, node_parent, node_cost, node_tmpl, n_nodes, acc, d2, cnt2, st2,
+               nd2, sc2, used, exit_d, exit_s):
     """Advance every state by stream frame `t` (K, 4) (a channel NaN or of length zero
     not measured: ``seen[k]`` is set False); return the number of nodes.
 
@@ -54,10 +59,11 @@ def count_step(frame, seen, prev, motion, t, refs, wts, wsum, tmpl_of, j_of, fir
     `prev` (K, 4) holds each channel's last measured value (updated here) and
     ``motion[0]`` gets how far the stream moved since (chordal, the square root of the
     summed local costs of the channels measured in both).
-    `d`, `cnt`, `st`, `nd` (S,) and `fd`, `fcnt`, `fnd` (G,) are the states' accumulated
-    costs, counts, repetition starts and last nodes, updated in place; `node_*` the nodes
-    (capacity at least `n_nodes` + groups); `acc`, `d2`, `cnt2`, `st2`, `nd2` (S,) and
-    `used`, `exit_d`, `exit_s` (G,) scratch."""
+    `d`, `cnt`, `st`, `nd`, `sc` (S,) and `fd`, `fcnt`, `fnd` (G,) are the states'
+    accumulated costs, counts, repetition starts, last nodes and costs at the repetition's
+    start, updated in place; `node_*` the nodes (capacity at least `n_nodes` + groups);
+    `acc`, `d2`, `cnt2`, `st2`, `nd2`, `sc2` (S,) and `used`, `exit_d`, `exit_s` (G,)
+    scratch."""
     n_ch = refs.shape[0]
     n_st = refs.shape[2]
     n_tm = first_of.shape[0]
@@ -96,6 +102,7 @@ def count_step(frame, seen, prev, motion, t, refs, wts, wsum, tmpl_of, j_of, fir
             cnt[s] = 0
             st[s] = 0
             nd[s] = -1
+            sc[s] = 0.0
         for k in range(n_tm):
             d[first_of[k]] = acc[first_of[k]]
         for g in range(n_gr):
@@ -123,6 +130,7 @@ def count_step(frame, seen, prev, motion, t, refs, wts, wsum, tmpl_of, j_of, fir
         # is the last frame there (a pose held before moving is not part of it)
         bs = t if j == 0 else st[s]
         bn = nd[s]
+        bsc = sc[s]
         if j == 0:
             g = group_of[k]
             if fd[g] < best:
@@ -131,12 +139,13 @@ def count_step(frame, seen, prev, motion, t, refs, wts, wsum, tmpl_of, j_of, fir
                 bs = t
                 bn = fnd[g]
             if exit_d[g] < best:
-                n_nodes = _end_node(g, t, exit_s, st, nd, used, node_end, node_start,
-                                    node_parent, n_nodes)
+                n_nodes = _end_node(g, t, exit_s, st, nd, sc, d, tmpl_of, used, node_end,
+                                    node_start, node_parent, node_cost, node_tmpl, n_nodes)
                 best = exit_d[g]
                 bc = cnt[exit_s[g]] + 1
                 bs = t
                 bn = used[g]
+            bsc = best
         else:
             for q in range(1, max_skip + 1):
                 if j - q < 0:
@@ -146,17 +155,19 @@ def count_step(frame, seen, prev, motion, t, refs, wts, wsum, tmpl_of, j_of, fir
                     bc = cnt[s - q]
                     bs = st[s - q]
                     bn = nd[s - q]
+                    bsc = sc[s - q]
         d2[s] = best + acc[s]
         cnt2[s] = bc
         st2[s] = bs
         nd2[s] = bn
+        sc2[s] = bsc
     for g in range(n_gr):
         best = fd[g]
         bc = fcnt[g]
         bn = fnd[g]
         if exit_d[g] < best:
-            n_nodes = _end_node(g, t, exit_s, st, nd, used, node_end, node_start,
-                                node_parent, n_nodes)
+            n_nodes = _end_node(g, t, exit_s, st, nd, sc, d, tmpl_of, used, node_end,
+                                node_start, node_parent, node_cost, node_tmpl, n_nodes)
             best = exit_d[g]
             bc = cnt[exit_s[g]] + 1
             bn = used[g]
@@ -168,6 +179,7 @@ def count_step(frame, seen, prev, motion, t, refs, wts, wsum, tmpl_of, j_of, fir
         cnt[s] = cnt2[s]
         st[s] = st2[s]
         nd[s] = nd2[s]
+        sc[s] = sc2[s]
     return n_nodes
 
 

@@ -25,12 +25,24 @@ Counts and intervals are those of the cheapest path and may be revised as the st
 on (a repetition is only sure once the next has begun); `finish` gives the final ones.
 Several actions' templates run side by side, each action its own chain; the action is the
 one whose chain fits best against its own filler.
+
+The cheapest path is not yet evidence: a warm-up, a walk into view or another exercise
+still finds a repetition or two cheaper than the filler. A repetition on it counts only
+where it moved like the template (`CounterConfig.min_travel` to `max_travel` times the
+way the templates move, every landmark unweighted: a body moving far more than the
+template's is doing something else) and fitted no worse than the templates' own mean pose
+fits them (`CounterConfig.max_cost`, in units of their motion energy), and an action's
+count starts only once `CounterConfig.min_repeats` such repetitions are on its path. An
+action with none left is no action: the result's action is ``"none"`` (`NO_ACTION`),
+counted 0, where the best-fitting chain holds no counted repetition. Every threshold is in units
+of the templates' own material (their motion energy, their way), the same for every
+stream.
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -41,6 +53,8 @@ from . import _cycle
 from .template import Template
 
 WEIGHT_RULES = ("movement", "template", "uniform")
+#: the action of a stream whose best-fitting chain holds no counted repetition
+NO_ACTION = "none"
 
 
 @dataclass(frozen=True)
@@ -71,6 +85,16 @@ class CounterConfig(Settings):
         template from the template's mean pose, scaled to mean 1 with a floor of 2 % of
         the largest (channels that carry the repetition count, not those that jitter);
         'template' the templates' own weights; 'uniform' all 1.
+    max_cost : float
+        A repetition counts only where its mean cost per frame is at most this many times
+        its action's motion energy (1: no worse than the templates' mean pose fits the
+        templates); 0: no limit.
+    max_travel : float
+        A repetition counts only where the stream moved over it at most this many times
+        the way its action's templates move (every landmark, unweighted); 0: no limit.
+    min_repeats : int
+        An action's count starts only once this many repetitions count on its path (then
+        all of them count); 1: from the first.
     """
 
     section = "counter"
@@ -80,6 +104,14 @@ class CounterConfig(Settings):
     max_slow: float = 3.0
     min_travel: float = 0.3
     weights: str = "movement"
+    max_cost: float = 2.0
+    max_travel: float = 2.5
+    min_repeats: int = 2
+
+    def without_rejection(self) -> CounterConfig:
+        """These settings with every repetition of the best path counted that moved
+        `min_travel` (no `max_cost`, `max_travel`, `min_repeats`)."""
+        return replace(self, max_cost=0.0, max_travel=0.0, min_repeats=1)
 
     def check(self) -> None:
         if not 0 < self.filler <= 1000:
@@ -95,6 +127,15 @@ class CounterConfig(Settings):
         if self.weights not in WEIGHT_RULES:
             raise ValueError(f"weights: one of {', '.join(WEIGHT_RULES)}, got "
                              f"{self.weights!r}")
+        if not 0 <= self.max_cost <= 1000:
+            raise ValueError(f"max_cost: must be in [0, 1000] (0: no limit), got "
+                             f"{self.max_cost}")
+        if not (self.max_travel == 0 or self.min_travel <= self.max_travel <= 1000):
+            raise ValueError(f"max_travel: 0 (no limit) or from min_travel "
+                             f"({self.min_travel}) to 1000, got {self.max_travel}")
+        if not 1 <= self.min_repeats <= 100:
+            raise ValueError(f"min_repeats: a whole number from 1 to 100, got "
+                             f"{self.min_repeats}")
 
 
 @dataclass(frozen=True)
@@ -131,9 +172,10 @@ class CountResult:
     Attributes
     ----------
     action : str
-        The action whose chain fits best (`scores` lowest).
+        The action whose chain fits best (`scores` lowest); `NO_ACTION` where that
+        chain holds no counted repetition.
     counts : dict of str -> int
-        Per action, the repetitions on its best path.
+        Per action, the repetitions counted on its best path.
     intervals : dict of str -> list of (int, int)
         Per action, each counted repetition's first and last frame (inclusive, 0 = the
         first pushed frame).
@@ -151,8 +193,8 @@ class CountResult:
 
     @property
     def count(self) -> int:
-        """The count of `action`."""
-        return self.counts[self.action]
+        """The count of `action` (0 for `NO_ACTION`)."""
+        return self.counts.get(self.action, 0)
 
 
 def movement_weights(ref: np.ndarray) -> np.ndarray:
@@ -260,14 +302,16 @@ class RepetitionCounter:
         self.cnt = np.zeros(n_st, np.int64)
         self.st = np.zeros(n_st, np.int64)
         self.nd = np.full(n_st, -1, np.int64)
+        self.sc = np.zeros(n_st)
         self.fd = np.zeros(n_groups)
         self.fcnt = np.zeros(n_groups, np.int64)
         self.fnd = np.full(n_groups, -1, np.int64)
         self._scratch = (np.zeros(n_st), np.zeros(n_st), np.zeros(n_st, np.int64),
-                         np.zeros(n_st, np.int64), np.zeros(n_st, np.int64),
+                         np.zeros(n_st, np.int64), np.zeros(n_st, np.int64), np.zeros(n_st),
                          np.zeros(n_groups, np.int64), np.zeros(n_groups),
                          np.zeros(n_groups, np.int64))
-        self._nodes = [np.zeros(1024, np.int64) for _ in range(3)]
+        # per node (a completed repetition): end, start, parent, template, summed cost
+        self._nodes = [np.zeros(1024, np.int64) for _ in range(4)] + [np.zeros(1024)]
         self._seen = np.zeros(self._k, dtype=np.bool_)
         self._prev = np.zeros((self._k, 4))
         self._moved = np.zeros(1)
@@ -290,7 +334,7 @@ class RepetitionCounter:
             return
         grown = []
         for a in self._nodes:
-            b = np.zeros(2 * len(a), np.int64)
+            b = np.zeros(2 * len(a), a.dtype)
             b[:len(a)] = a
             grown.append(b)
         self._nodes = grown
@@ -305,12 +349,12 @@ class RepetitionCounter:
             f = self.templates[0].compared(self._rest, f)
         self._grow()
         seen = self._seen
-        ne, ns, npar = self._nodes
+        ne, ns, npar, ntm, ncost = self._nodes
         self.n_nodes = self._cycle.count_step(
             f, seen, self._prev, self._moved, self.t, self.refs, self.wts, self.wsum, self.tmpl_of,
             self.j_of, self.first_of, self.last_of, self.group_of, self.fill,
-            self.config.max_tempo, self.d, self.cnt, self.st, self.nd, self.fd, self.fcnt,
-            self.fnd, ne, ns, npar, self.n_nodes, *self._scratch)
+            self.config.max_tempo, self.d, self.cnt, self.st, self.nd, self.sc, self.fd,
+            self.fcnt, self.fnd, ne, ns, npar, ncost, ntm, self.n_nodes, *self._scratch)
         missing = not seen.any()
         self._path += self._moved[0]
         self.travelled.append(self._path)
@@ -327,7 +371,8 @@ class RepetitionCounter:
 
     def result(self, action: str) -> tuple[int, list[tuple[int, int]], float]:
         """(count, intervals, score) of `action`'s best path so far, a repetition in
-        progress counted once past `CounterConfig.end_share` of its template."""
+        progress counted once past `CounterConfig.end_share` of its template; only the
+        repetitions that count (`_counted`)."""
         if self.t == 0:
             return 0, [], 1.0
         g = self.actions.index(action)
@@ -337,9 +382,9 @@ class RepetitionCounter:
             longest = self.config.max_slow * self.lengths[k]
             for s in range(lo, self.last_of[k] + 1):
                 if self.d[s] < best and self.t - self.st[s] <= longest:
-                    best, node, extra = self.d[s], self.nd[s], (int(self.st[s]), self.t - 1)
-        reps = self._repetitions(node, g) + ([extra] if extra and self._moved_enough(
-            extra, g) else [])
+                    best, node = self.d[s], self.nd[s]
+                    extra = (int(self.st[s]), self.t - 1, float(self.d[s] - self.sc[s]))
+        reps = self._counted(self._path_of(node) + ([extra] if extra else []), g)
         return len(reps), reps, float(best / (self.fill[g] * max(1, self.n_seen)))
 
     def completed(self, action: str) -> list[tuple[int, int]]:
@@ -349,26 +394,36 @@ class RepetitionCounter:
         if self.t == 0:
             return []
         s = int(self._best[0][g])
-        return self._repetitions(self.fnd[g] if s < 0 else self.nd[s], g)
+        return self._counted(self._path_of(self.fnd[g] if s < 0 else self.nd[s]), g)
 
-    def _repetitions(self, node: int, g: int) -> list[tuple[int, int]]:
-        """The repetitions of the path ending at `node`, first to last, those that moved
-        enough (`_moved_enough`)."""
-        ne, ns, npar = self._nodes
+    def _path_of(self, node: int) -> list[tuple[int, int, float]]:
+        """The repetitions (first frame, last frame, summed cost) of the path ending at
+        `node`, first to last."""
+        ne, ns, npar, _, cost = self._nodes
         reps = []
         while node >= 0:
-            reps.append((int(ns[node]), int(ne[node])))
+            reps.append((int(ns[node]), int(ne[node]), float(cost[node])))
             node = npar[node]
-        return [r for r in reps[::-1] if self._moved_enough(r, g)]
+        return reps[::-1]
 
-    def _moved_enough(self, rep: tuple[int, int], g: int) -> bool:
-        """Whether the stream moved over a repetition at least `CounterConfig.min_travel`
-        of the way its action's templates move (a pose of the movement held still and a
-        hurried end is no repetition)."""
-        s, e = rep
+    def _counted(self, reps: list[tuple[int, int, float]], g: int) -> list[tuple[int, int]]:
+        """The repetitions of a path that count for group `g` (`_evidence`), none until
+        `CounterConfig.min_repeats` do."""
+        kept = [(s, e) for s, e, c in reps if self._evidence(s, e, c, g)]
+        return kept if len(kept) >= self.config.min_repeats else []
+
+    def _evidence(self, s: int, e: int, cost: float, g: int) -> bool:
+        """Whether the repetition from frame s to e, of summed cost `cost`, moved like the
+        templates (`CounterConfig.min_travel`, `max_travel`: a pose of the movement held
+        still and a hurried end is none, nor a body moving far more than the templates)
+        and fitted them (`CounterConfig.max_cost`)."""
+        cfg = self.config
         start = self.travelled[s] if s < len(self.travelled) else self._path
         moved = self.travelled[min(e, len(self.travelled) - 1)] - start
-        return moved >= self.config.min_travel * self.group_travel[g]
+        way = self.group_travel[g]
+        if moved < cfg.min_travel * way or 0 < cfg.max_travel * way < moved:
+            return False
+        return not cfg.max_cost or cost <= cfg.max_cost * self.energy[g] * (e - s + 1)
 
     def finish(self) -> CountResult:
         """The counts, intervals and scores at the end of the stream."""
@@ -376,6 +431,8 @@ class RepetitionCounter:
         for a in self.actions:
             counts[a], intervals[a], scores[a] = self.result(a)
         action = min(self.actions, key=scores.get)
+        if not counts[action]:  # the chain that fits best holds no evidence
+            action = NO_ACTION
         return CountResult(action, counts, intervals, scores, self.t)
 
 
@@ -409,7 +466,8 @@ class _Line:
 class CountingMonitor:
     """`RepetitionCounter` behind the interface of the stream runner (``wooedtw monitor
     --count``): per frame a line ``{"t", "action", "count", "phase", "missing"}`` (the
-    completed repetitions of the best path as `finish` counts them), a line
+    completed repetitions of the best path as `finish` counts them; action `NO_ACTION`
+    while none counts), a line
     ``{"event": "repetition", "action", "count", "start", "end"}`` each time the best
     path's count rises, and at the end of input ``{"event": "counts", ...}`` with every
     action's count, intervals and score (`CountResult`)."""
@@ -434,7 +492,7 @@ class CountingMonitor:
             self._path = (u.action, u.count)   # end (`RepetitionCounter.completed`)
             self._done = self.counter.completed(u.action)
         count = len(self._done)
-        line = {"t": u.t, "action": u.action, "count": count,
+        line = {"t": u.t, "action": u.action if count else NO_ACTION, "count": count,
                 "phase": None if u.phase is None else round(u.phase, 4),
                 "missing": u.missing}
         event = None

@@ -23,6 +23,22 @@ videos by their own first repetition). A baseline counts peaks of the first prin
 component of the landmark channels (at least half the action's typical template length
 apart, prominence a quarter of the component's range) in the same run.
 
+Every protocol runs with the counter's rejection as configured (`CounterConfig`:
+``max_cost``, ``max_travel``, ``min_repeats``; column ``rejection`` "on") and, where that
+rejects anything, without it ("off", `CounterConfig.without_rejection`). ``own first``
+counts the stream after the template's own repetition, which is the pattern's first
+repeat: there the counter's ``min_repeats`` is one less. Two measurements of movement
+the counter was not shown:
+
+- **no repetition** (`no_repetition`): each video's stretches before its first and after
+  its last annotated repetition, each counted as a stream of its own with the video's
+  first repetition as template (the ``own first`` filler of its fold), where at least as
+  long as that template; all should count 0.
+- **leave one action out** (`leave_one_action_out`): each video counted with the
+  templates of every other action (as ``other videos`` picks them, from the other fold),
+  none of its own action, at the counter's own filler; all should count 0 and name the
+  action ``"none"``.
+
 Figures as the field defines them: MAE = mean |predicted - true| / true, OBO = share of
 videos with |predicted - true| <= 1; a video with a true count of 0 would be scored by
 |predicted| alone in MAE (denominator 1; RepCount-A's test videos have none); detection
@@ -44,7 +60,13 @@ from ..data.landmarks import LandmarkOptions
 from ..data.readers import reader
 from ..data.readers.base import ReadOptions
 from ..dtw import align
-from ..live.counter import CounterConfig, RepetitionCounter, cycle_template, period_template
+from ..live.counter import (
+    NO_ACTION,
+    CounterConfig,
+    RepetitionCounter,
+    cycle_template,
+    period_template,
+)
 from ..settings import Settings
 
 PROTOCOLS = ("other videos", "own first", "own period")
@@ -208,6 +230,8 @@ def own_first(videos: Sequence[Video], cfg: CountingConfig, counter: CounterConf
     video's `first_template` by id, made here where not given)."""
     usable = [v for v in videos if len(v.cycles) >= 2]
     firsts = firsts or _firsts(usable)
+    # the template's own repetition, just before the stream, is the pattern's first repeat
+    counter = replace(counter, min_repeats=max(1, counter.min_repeats - 1))
     runs = {}
     for g in cfg.filler_grid:
         c = replace(counter, filler=g)
@@ -279,7 +303,7 @@ def other_videos(videos: Sequence[Video], cfg: CountingConfig, counter: CounterC
                                  res.intervals[v.action], v.cycles, us, g, cfg.iou))
             res, us = count(v.frames, everything, c)
             rows.append(_row(v, "other videos", "predicted", res.action, res.count,
-                             res.intervals[res.action], v.cycles, us, g, cfg.iou))
+                             res.intervals.get(res.action, []), v.cycles, us, g, cfg.iou))
     return rows
 
 
@@ -337,17 +361,18 @@ def pc_peaks(videos: Sequence[Video], cfg: CountingConfig) -> list[dict]:
 
 
 def summary(rows: pd.DataFrame) -> pd.DataFrame:
-    """MAE, OBO, F1, action accuracy and time per protocol, action given and action (and
-    'all')."""
+    """MAE, OBO, F1, action accuracy and time per protocol, action given, rejection and
+    action (and 'all')."""
     t = rows.assign(err=rows.predicted - rows.true)
     t = t.assign(ae=t.err.abs() / t.true.clip(lower=1), obo=t.err.abs() <= 1,
                  right_action=t.predicted_action == t.action)
     out = []
-    for (p, g), part in t.groupby(["protocol", "action_given"], sort=False):
+    for (p, g, rej), part in t.groupby(["protocol", "action_given", "rejection"],
+                                       sort=False):
         for action, sub in [*part.groupby("action"), ("all", part)]:
             denom = sub.n_intervals.sum() + sub.n_true_intervals.sum()
             has = sub.n_intervals.sum() > 0
-            out.append({"protocol": p, "action_given": g, "action": action,
+            out.append({"protocol": p, "action_given": g, "rejection": rej, "action": action,
                         "videos": len(sub), "MAE": sub.ae.mean(), "OBO": sub.obo.mean(),
                         "F1": 2 * sub.matched.sum() / denom if has else np.nan,
                         "bias": sub.err.mean(), "action_accuracy": sub.right_action.mean(),
@@ -355,26 +380,111 @@ def summary(rows: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(out)
 
 
+def _variants(counter: CounterConfig) -> list[tuple[str, CounterConfig]]:
+    """(rejection, settings): as configured, and without rejection where that differs."""
+    off = counter.without_rejection()
+    return [("on", counter), ("off", off)] if off != counter else [("off", counter)]
+
+
 def run(videos: Sequence[Video], cfg: CountingConfig, counter: CounterConfig | None = None,
         progress=print) -> pd.DataFrame:
-    """Every protocol's rows (one per video and protocol)."""
+    """Every protocol's rows (one per video, protocol and rejection)."""
     counter = counter or CounterConfig()
     firsts = _firsts(videos)
-    rows = own_first(videos, cfg, counter, progress, firsts)
-    rows += other_videos(videos, cfg, counter, progress, firsts)
-    rows += own_period(videos, cfg, counter, progress)
-    rows += pc_peaks(videos, cfg)
+    parts = {}
+    for label, c in _variants(counter):
+        progress(f"counting: rejection {label}")
+        parts["own first", label] = own_first(videos, cfg, c, progress, firsts)
+        parts["other videos", label] = other_videos(videos, cfg, c, progress, firsts)
+        parts["own period", label] = own_period(videos, cfg, c, progress)
+    rows = [{**r, "rejection": label} for p in ("own first", "other videos", "own period")
+            for (q, label), part in parts.items() if q == p for r in part]
+    rows += [{**r, "rejection": "-"} for r in pc_peaks(videos, cfg)]
     return pd.DataFrame(rows)
 
 
+def no_repetition(videos: Sequence[Video], fillers: Mapping, counter: CounterConfig,
+                  firsts: Mapping | None = None) -> pd.DataFrame:
+    """Per stretch with no repetition (before the first and after the last annotated
+    one, at least as long as the video's first repetition, its template) the count,
+    with the filler `fillers` gives the video (its ``own first`` filler)."""
+    firsts = firsts or _firsts(videos)
+    rows = []
+    for v in videos:
+        if v.id not in fillers or v.id not in firsts:
+            continue
+        t = firsts[v.id]
+        for part, frames in (("before", v.frames[:v.cycles[0][0]]),
+                             ("after", v.frames[v.cycles[-1][1] + 1:])):
+            if len(frames) >= t.n_frames:
+                res, us = count(frames, [t], replace(counter, filler=fillers[v.id]))
+                rows.append({"video": v.id, "action": v.action, "part": part,
+                             "frames": len(frames), "template_frames": t.n_frames,
+                             "count": res.count, "us_per_frame": us})
+    return pd.DataFrame(rows, columns=["video", "action", "part", "frames",
+                                       "template_frames", "count", "us_per_frame"])
+
+
+def leave_one_action_out(videos: Sequence[Video], cfg: CountingConfig,
+                         counter: CounterConfig, firsts: Mapping | None = None
+                         ) -> pd.DataFrame:
+    """Per video its count with the templates of every action but its own (the
+    `CountingConfig.templates_per_action` most central first repetitions of each in the
+    other fold), at the counter's own filler: nothing of the video's action enters."""
+    firsts = firsts or _firsts(videos)
+    rows = []
+    for fold in sorted({v.fold for v in videos}):
+        train = [v for v in videos if v.fold != fold]
+        for v in videos:
+            if v.fold != fold:
+                continue
+            templates = _templates_of([u for u in train if u.action != v.action],
+                                      cfg.templates_per_action, firsts)
+            res, us = count(v.frames, [t for ts in templates.values() for t in ts], counter)
+            rows.append({"video": v.id, "action": v.action, "fold": v.fold,
+                         "predicted_action": res.action, "true": len(v.cycles),
+                         "predicted": res.count, "us_per_frame": us})
+    return pd.DataFrame(rows)
+
+
+def _with_all(table: pd.DataFrame, by: str) -> list:
+    """((rejection, key), rows) per rejection and `by`, then per rejection with key 'all'."""
+    return [*table.groupby(["rejection", by], sort=False),
+            *(((label, "all"), sub) for label, sub in table.groupby("rejection", sort=False))]
+
+
+def unseen_summary(stretches: pd.DataFrame, unseen: pd.DataFrame) -> tuple[pd.DataFrame,
+                                                                          pd.DataFrame]:
+    """no_repetition.csv (per rejection and part: stretches, share counted 0, mean
+    count) and leave_one_action_out.csv (per rejection and left-out action: counted per
+    true repetition, share named "none")."""
+    a = []
+    for (label, part), sub in _with_all(stretches, "part"):
+        a.append({"rejection": label, "part": part, "stretches": len(sub),
+                  "videos": sub.video.nunique(), "counted_0": (sub["count"] == 0).mean(),
+                  "mean_count": sub["count"].mean(), "frames": sub.frames.sum(),
+                  "us_per_frame": sub.us_per_frame.median()})
+    b = []
+    for (label, action), sub in _with_all(unseen, "action"):
+        b.append({"rejection": label, "action": action, "videos": len(sub),
+                  "true": sub.true.sum(), "counted": sub.predicted.sum(),
+                  "per_true_repetition": sub.predicted.sum() / max(1, sub.true.sum()),
+                  "named_none": (sub.predicted_action == NO_ACTION).mean(),
+                  "us_per_frame": sub.us_per_frame.median()})
+    return pd.DataFrame(a), pd.DataFrame(b)
+
+
 def figure(table: pd.DataFrame, path: Path) -> None:
-    """MAE per action and protocol (the summary's numbers), a seaborn bar chart."""
+    """MAE per action and protocol (the summary's numbers; with the rejection as
+    configured), a seaborn bar chart."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     import seaborn as sns
 
+    if (table.rejection == "on").any():
+        table = table[table.rejection != "off"]
     t = table.assign(method=table.protocol + " (" + table.action_given + " action)")
     fig, ax = plt.subplots(figsize=(10, 4.5))
     sns.barplot(t, x="action", y="MAE", hue="method", ax=ax)
@@ -403,16 +513,32 @@ def checked(cfg: Mapping) -> tuple[CountingConfig, CounterConfig, dict]:
 
 
 def study_of_config(cfg: Mapping, out, progress=print) -> dict[str, pd.DataFrame]:
-    """The study of a ``counting`` config section: counts.csv (per video and protocol),
-    summary.csv (per protocol and action), headline.csv and figures/counting.png (with
-    its CSV) in `out`."""
+    """The study of a ``counting`` config section: counts.csv (per video, protocol and
+    rejection), summary.csv (per protocol, rejection and action), headline.csv,
+    figures/counting.png (with its CSV), and the movement not shown: stretches.csv and
+    no_repetition.csv (`no_repetition`), unseen_actions.csv and leave_one_action_out.csv
+    (`leave_one_action_out`) in `out`."""
     c, counter, options = checked(cfg)
     videos = read_videos(cfg["landmarks"], cfg["annotations"], c, options, progress)
     rows = run(videos, c, counter, progress)
     table = summary(rows)
+    stretches, unseen = [], []
+    firsts = _firsts(videos)
+    for label, settings in _variants(counter):
+        own = rows[(rows.protocol == "own first") & (rows.rejection == label)]
+        fillers = dict(zip(own.video, own.filler, strict=True))
+        stretches.append(no_repetition(videos, fillers, settings, firsts)
+                         .assign(rejection=label))
+        unseen.append(leave_one_action_out(videos, c, settings, firsts).assign(rejection=label))
+    stretches, unseen = pd.concat(stretches), pd.concat(unseen)
+    quiet, left_out = unseen_summary(stretches, unseen)
     out = Path(out)
     (out / "figures").mkdir(parents=True, exist_ok=True)
     atomic_write_csv(out / "counts.csv", rows)
+    atomic_write_csv(out / "stretches.csv", stretches.round(4))
+    atomic_write_csv(out / "unseen_actions.csv", unseen.round(4))
+    atomic_write_csv(out / "no_repetition.csv", quiet.round(4))
+    atomic_write_csv(out / "leave_one_action_out.csv", left_out.round(4))
     atomic_write_csv(out / "summary.csv", table.round(4))
     head = table[table.action == "all"].drop(columns="action").round(3)
     atomic_write_csv(out / "headline.csv", head)
@@ -420,6 +546,15 @@ def study_of_config(cfg: Mapping, out, progress=print) -> dict[str, pd.DataFrame
     atomic_write_csv(out / "figures" / "counting.csv", shown.round(4))
     atomic_write(out / "figures" / "counting.png", lambda p: figure(shown, p), ".png")
     for _, r in head.iterrows():
-        progress(f"counting: {r.protocol} ({r.action_given} action): MAE {r.MAE:.3f}, OBO "
-                 f"{r.OBO:.3f}, F1 {r.F1:.3f}, action {r.action_accuracy:.3f}")
-    return {"counts": rows, "summary": table, "headline": head}
+        progress(f"counting: {r.protocol} ({r.action_given} action, rejection "
+                 f"{r.rejection}): MAE {r.MAE:.3f}, OBO {r.OBO:.3f}, F1 {r.F1:.3f}, action "
+                 f"{r.action_accuracy:.3f}")
+    for _, r in quiet[quiet.part == "all"].iterrows():
+        progress(f"counting: no repetition (rejection {r.rejection}): {r.counted_0:.3f} of "
+                 f"{r.stretches} stretches counted 0, mean count {r.mean_count:.2f}")
+    for _, r in left_out[left_out.action == "all"].iterrows():
+        progress(f"counting: leave one action out (rejection {r.rejection}): "
+                 f"{r.per_true_repetition:.3f} counted per true repetition, "
+                 f"{r.named_none:.3f} named none")
+    return {"counts": rows, "summary": table, "headline": head, "no_repetition": quiet,
+            "leave_one_action_out": left_out, "stretches": stretches, "unseen": unseen}
