@@ -238,8 +238,8 @@ def test_repetition_costs_add_up_to_the_path(rng):
         counter.push(f)
     reps = counter._path_of(counter.fnd[0])
     assert len(reps) == 3
-    in_reps = sum(e - s + 1 for s, e, _ in reps)
-    total = sum(c for *_, c in reps) + counter.fill[0] * (len(stream) - in_reps)
+    in_reps = sum(e - s + 1 for s, e, *_ in reps)
+    total = sum(c for _, _, c, _ in reps) + counter.fill[0] * (len(stream) - in_reps)
     np.testing.assert_allclose(counter.fd[0], total, rtol=1e-9)
 
 
@@ -269,10 +269,26 @@ def test_movement_unlike_the_template_is_not_counted(rng):
     assert count_of(np.concatenate([ref] * 5), [template], CounterConfig()).count == 5
 
 
+def test_negatives_reject_what_another_action_matches_as_well(rng):
+    """`negatives`: where another action's template fits an action's template as well
+    as the stream does (here: the same movement under two names), nothing counts; an
+    action with no look-alike loaded counts as without them."""
+    ref, _ = repetition(rng, 40)
+    stream = np.concatenate([ref] * 5) + rng.normal(0, 0.005, (200, K, 4))
+    stream /= np.linalg.norm(stream, axis=-1, keepdims=True)
+    twins = [cycle_template(ref, a, CHANNELS, 30.0) for a in ("a", "b")]
+    other = cycle_template(repetition(rng, 50)[0], "c", CHANNELS, 30.0)
+    on = CounterConfig(negatives=1.0)
+    assert count_of(stream, twins, CounterConfig()).count == 5
+    res = count_of(stream, twins, on)
+    assert (res.count, res.action) == (0, NO_ACTION)
+    assert count_of(stream, [twins[0], other], on).counts["a"] == 5
+
+
 @pytest.mark.parametrize("bad", [{"filler": 0}, {"max_tempo": 0}, {"end_share": 2},
                                  {"weights": "heavy"}, {"filler": float("nan")},
                                  {"max_cost": -1}, {"max_travel": 0.1},
-                                 {"min_repeats": 0}])
+                                 {"min_repeats": 0}, {"negatives": -0.5}])
 def test_counter_settings_are_checked(bad):
     with pytest.raises(ValueError, match=next(iter(bad))):
         CounterConfig.from_dict(bad, "counter")

@@ -95,6 +95,11 @@ class CounterConfig(Settings):
     min_repeats : int
         An action's count starts only once this many repetitions count on its path (then
         all of them count); 1: from the first.
+    negatives : float
+        Where other actions' templates are loaded: a repetition counts only where its
+        mean cost per frame is at most this share of the least cost (per DTW step) at
+        which another action's template fits its template (a movement that another
+        action's template would match as well is no evidence); 0: off.
     """
 
     section = "counter"
@@ -107,11 +112,12 @@ class CounterConfig(Settings):
     max_cost: float = 2.0
     max_travel: float = 2.5
     min_repeats: int = 2
+    negatives: float = 0.0
 
     def without_rejection(self) -> CounterConfig:
         """These settings with every repetition of the best path counted that moved
         `min_travel` (no `max_cost`, `max_travel`, `min_repeats`)."""
-        return replace(self, max_cost=0.0, max_travel=0.0, min_repeats=1)
+        return replace(self, max_cost=0.0, max_travel=0.0, min_repeats=1, negatives=0.0)
 
     def check(self) -> None:
         if not 0 < self.filler <= 1000:
@@ -133,6 +139,8 @@ class CounterConfig(Settings):
         if not (self.max_travel == 0 or self.min_travel <= self.max_travel <= 1000):
             raise ValueError(f"max_travel: 0 (no limit) or from min_travel "
                              f"({self.min_travel}) to 1000, got {self.max_travel}")
+        if not 0 <= self.negatives <= 100:
+            raise ValueError(f"negatives: must be in [0, 100] (0: off), got {self.negatives}")
         if not 1 <= self.min_repeats <= 100:
             raise ValueError(f"min_repeats: a whole number from 1 to 100, got "
                              f"{self.min_repeats}")
@@ -275,6 +283,7 @@ class RepetitionCounter:
                 groups.append(self.actions.index(t.action))
                 energy.append(motion_energy(ref, w))
                 path.append(travel(ref))
+        self.negative_cost = self._negatives(refs, wts, groups)
         self._rest = templates[0].rest
         self._relative = templates[0].rest_relative
         self.lengths = np.array(lengths, dtype=np.int64)
@@ -318,6 +327,20 @@ class RepetitionCounter:
         self._best = (np.zeros(n_groups, np.int64), np.zeros(n_groups),
                       np.zeros(n_groups, np.int64))
         self.reset()
+
+    def _negatives(self, refs, wts, groups) -> np.ndarray:
+        """Per template the least DTW cost per step at which another action's template
+        fits it, under its weights (inf where no other action is loaded or
+        `CounterConfig.negatives` is off)."""
+        out = np.full(len(refs), np.inf)
+        if not self.config.negatives:
+            return out
+        for k, (ref, w) in enumerate(zip(refs, wts, strict=True)):
+            for i, other in enumerate(refs):
+                if groups[i] != groups[k]:
+                    a = align(other, ref, w[0], open_end=False)
+                    out[k] = min(out[k], a.cost / a.length)
+        return out
 
     def reset(self) -> None:
         """Start a new stream (the states themselves start at its first frame)."""
@@ -383,7 +406,7 @@ class RepetitionCounter:
             for s in range(lo, self.last_of[k] + 1):
                 if self.d[s] < best and self.t - self.st[s] <= longest:
                     best, node = self.d[s], self.nd[s]
-                    extra = (int(self.st[s]), self.t - 1, float(self.d[s] - self.sc[s]))
+                    extra = (int(self.st[s]), self.t - 1, float(self.d[s] - self.sc[s]), k)
         reps = self._counted(self._path_of(node) + ([extra] if extra else []), g)
         return len(reps), reps, float(best / (self.fill[g] * max(1, self.n_seen)))
 
@@ -396,34 +419,39 @@ class RepetitionCounter:
         s = int(self._best[0][g])
         return self._counted(self._path_of(self.fnd[g] if s < 0 else self.nd[s]), g)
 
-    def _path_of(self, node: int) -> list[tuple[int, int, float]]:
-        """The repetitions (first frame, last frame, summed cost) of the path ending at
-        `node`, first to last."""
-        ne, ns, npar, _, cost = self._nodes
+    def _path_of(self, node: int) -> list[tuple[int, int, float, int]]:
+        """The repetitions (first frame, last frame, summed cost, template) of the path
+        ending at `node`, first to last."""
+        ne, ns, npar, tmpl, cost = self._nodes
         reps = []
         while node >= 0:
-            reps.append((int(ns[node]), int(ne[node]), float(cost[node])))
+            reps.append((int(ns[node]), int(ne[node]), float(cost[node]), int(tmpl[node])))
             node = npar[node]
         return reps[::-1]
 
-    def _counted(self, reps: list[tuple[int, int, float]], g: int) -> list[tuple[int, int]]:
+    def _counted(self, reps: list[tuple[int, int, float, int]], g: int
+                 ) -> list[tuple[int, int]]:
         """The repetitions of a path that count for group `g` (`_evidence`), none until
         `CounterConfig.min_repeats` do."""
-        kept = [(s, e) for s, e, c in reps if self._evidence(s, e, c, g)]
+        kept = [(s, e) for s, e, c, k in reps if self._evidence(s, e, c, k, g)]
         return kept if len(kept) >= self.config.min_repeats else []
 
-    def _evidence(self, s: int, e: int, cost: float, g: int) -> bool:
-        """Whether the repetition from frame s to e, of summed cost `cost`, moved like the
-        templates (`CounterConfig.min_travel`, `max_travel`: a pose of the movement held
-        still and a hurried end is none, nor a body moving far more than the templates)
-        and fitted them (`CounterConfig.max_cost`)."""
+    def _evidence(self, s: int, e: int, cost: float, k: int, g: int) -> bool:
+        """Whether the repetition from frame s to e, of summed cost `cost` against
+        template `k`, moved like the templates (`CounterConfig.min_travel`,
+        `max_travel`: a pose of the movement held still and a hurried end is none, nor a
+        body moving far more than the templates) and fitted them
+        (`CounterConfig.max_cost`, `negatives`)."""
         cfg = self.config
         start = self.travelled[s] if s < len(self.travelled) else self._path
         moved = self.travelled[min(e, len(self.travelled) - 1)] - start
         way = self.group_travel[g]
         if moved < cfg.min_travel * way or 0 < cfg.max_travel * way < moved:
             return False
-        return not cfg.max_cost or cost <= cfg.max_cost * self.energy[g] * (e - s + 1)
+        per_frame = cost / (e - s + 1)
+        if cfg.negatives and per_frame > cfg.negatives * self.negative_cost[k]:
+            return False
+        return not cfg.max_cost or per_frame <= cfg.max_cost * self.energy[g]
 
     def finish(self) -> CountResult:
         """The counts, intervals and scores at the end of the stream."""
