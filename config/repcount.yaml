@@ -2,6 +2,9 @@
 # with every repetition marked (../shared/data/repcount-pose). Repetitions back to back,
 # counted by the repetition counter with templates from the other fold's videos
 # (test_cv_fold) and from each video's own first repetition; a PC1-peaks baseline beside.
+# Every protocol with the counter's rejection (its defaults) and without it (rejection off:
+# the counter before it); counter: {max_cost: 0, max_travel: 0, min_repeats: 1} runs only
+# the latter.
 #   snakemake --cores 2 --configfile config/repcount.yaml
 publish_dir: reports
 actions: []

@@ -284,7 +284,7 @@ properties:
   counting:
     type: object
     additionalProperties: false
-    description: "The counting study (docs/camera-pose.md) - repetitions counted back to back in camera-pose videos by wooedtw.live.counter, templates from the other fold's videos and from each video's own first repetition, beside a PC1-peaks baseline."
+    description: "The counting study (docs/camera-pose.md) - repetitions counted back to back in camera-pose videos by wooedtw.live.counter, templates from the other fold's videos and from each video's own first repetition, beside a PC1-peaks baseline; and movement the counter was not shown - stretches with no repetition, and each video counted with every other action's templates (leave one action out)."
     default: {}
     properties:
       enabled: {type: boolean, default: false, description: Run the counting study.}
@@ -296,7 +296,7 @@ properties:
       filler_grid: {type: array, items: {type: number}, minItems: 1, default: [1.5, 2.0, 2.5, 3.0, 4.0], description: The filler costs tried on the other fold.}
       iou: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.5, description: Least IoU of a detected and a true repetition to match.}
       options: {type: object, default: {}, description: "The landmarks reader's options (representation positions or directions, dims, keep, min_visibility)."}
-      counter: {type: object, default: {}, description: "wooedtw.live.counter.CounterConfig settings (filler is chosen from filler_grid)."}
+      counter: {type: object, default: {}, description: "wooedtw.live.counter.CounterConfig settings (filler is chosen from filler_grid); where they reject (max_cost, max_travel, min_repeats, negatives) every protocol also runs without the rejection (column rejection off)."}
   sessions:
     type: object
     additionalProperties: false
