@@ -269,6 +269,15 @@ def test_movement_unlike_the_template_is_not_counted(rng):
     assert count_of(np.concatenate([ref] * 5), [template], CounterConfig()).count == 5
 
 
+def test_a_repetition_longer_than_max_length_templates_is_none(rng):
+    ref, _ = repetition(rng, 30)
+    template = cycle_template(ref, "x", CHANNELS, 30.0)
+    for slow, counted in ((3.5, 3), (5.0, 0)):  # default max_length 4
+        stream = np.concatenate([resampled(ref, int(30 * slow))] * 3)
+        assert count_of(stream, [template], CounterConfig().without_rejection()).count == 3
+        assert count_of(stream, [template], CounterConfig()).count == counted
+
+
 def test_negatives_reject_what_another_action_matches_as_well(rng):
     """`negatives`: where another action's template fits an action's template as well
     as the stream does (here: the same movement under two names), nothing counts; an
@@ -288,7 +297,8 @@ def test_negatives_reject_what_another_action_matches_as_well(rng):
 @pytest.mark.parametrize("bad", [{"filler": 0}, {"max_tempo": 0}, {"end_share": 2},
                                  {"weights": "heavy"}, {"filler": float("nan")},
                                  {"max_cost": -1}, {"max_travel": 0.1},
-                                 {"min_repeats": 0}, {"negatives": -0.5}])
+                                 {"min_repeats": 0}, {"negatives": -0.5},
+                                 {"max_length": 0.5}])
 def test_counter_settings_are_checked(bad):
     with pytest.raises(ValueError, match=next(iter(bad))):
         CounterConfig.from_dict(bad, "counter")

@@ -30,13 +30,12 @@ The cheapest path is not yet evidence: a warm-up, a walk into view or another ex
 still finds a repetition or two cheaper than the filler. A repetition on it counts only
 where it moved like the template (`CounterConfig.min_travel` to `max_travel` times the
 way the templates move, every landmark unweighted: a body moving far more than the
-template's is doing something else) and fitted no worse than the templates' own mean pose
-fits them (`CounterConfig.max_cost`, in units of their motion energy), and an action's
-count starts only once `CounterConfig.min_repeats` such repetitions are on its path. An
-action with none left is no action: the result's action is ``"none"`` (`NO_ACTION`),
-counted 0, where the best-fitting chain holds no counted repetition. Every threshold is in units
-of the templates' own material (their motion energy, their way), the same for every
-stream.
+template's is doing something else), lasted at most `max_length` times its template, and
+fitted it (at most `max_cost` times the templates' motion energy per frame; 1 is how well
+their own mean pose fits them); an action's count starts only once `min_repeats` such
+repetitions are on its path. Where the best-fitting chain holds none, the result's action
+is ``"none"`` (`NO_ACTION`), counted 0. Every threshold is in units of the templates' own
+material (their motion energy, their way, their length), the same for every stream.
 """
 
 from __future__ import annotations
@@ -95,6 +94,10 @@ class CounterConfig(Settings):
     min_repeats : int
         An action's count starts only once this many repetitions count on its path (then
         all of them count); 1: from the first.
+    max_length : float
+        A repetition counts only where it lasted at most this many times its template
+        (a chain that crawls through the template is following something else); 0: no
+        limit.
     negatives : float
         Where other actions' templates are loaded: a repetition counts only where its
         mean cost per frame is at most this share of the least cost (per DTW step) at
@@ -112,12 +115,14 @@ class CounterConfig(Settings):
     max_cost: float = 2.0
     max_travel: float = 2.5
     min_repeats: int = 2
+    max_length: float = 4.0
     negatives: float = 0.0
 
     def without_rejection(self) -> CounterConfig:
         """These settings with every repetition of the best path counted that moved
         `min_travel` (no `max_cost`, `max_travel`, `min_repeats`)."""
-        return replace(self, max_cost=0.0, max_travel=0.0, min_repeats=1, negatives=0.0)
+        return replace(self, max_cost=0.0, max_travel=0.0, min_repeats=1, max_length=0.0,
+                       negatives=0.0)
 
     def check(self) -> None:
         if not 0 < self.filler <= 1000:
@@ -139,6 +144,8 @@ class CounterConfig(Settings):
         if not (self.max_travel == 0 or self.min_travel <= self.max_travel <= 1000):
             raise ValueError(f"max_travel: 0 (no limit) or from min_travel "
                              f"({self.min_travel}) to 1000, got {self.max_travel}")
+        if not (self.max_length == 0 or 1 <= self.max_length <= 100):
+            raise ValueError(f"max_length: 0 (no limit) or in [1, 100], got {self.max_length}")
         if not 0 <= self.negatives <= 100:
             raise ValueError(f"negatives: must be in [0, 100] (0: off), got {self.negatives}")
         if not 1 <= self.min_repeats <= 100:
@@ -449,6 +456,8 @@ class RepetitionCounter:
         if moved < cfg.min_travel * way or 0 < cfg.max_travel * way < moved:
             return False
         per_frame = cost / (e - s + 1)
+        if 0 < cfg.max_length * self.lengths[k] < e - s + 1:
+            return False
         if cfg.negatives and per_frame > cfg.negatives * self.negative_cost[k]:
             return False
         return not cfg.max_cost or per_frame <= cfg.max_cost * self.energy[g]
