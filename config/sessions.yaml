@@ -19,6 +19,9 @@ actions:
 sessions:
   enabled: true
   mirror: [m03]
+  # per movement, the sessions followed by a monitor of the other movements only: what it
+  # does with a movement it has no template of (docs/open-set.md)
+  leave_one_out: true
 folds:
   n: 5
   seed: 1

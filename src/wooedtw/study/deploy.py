@@ -59,6 +59,9 @@ def templates_of_study(results, actions: Sequence[str], fold: int | None = 0,
             template = make_template(ds, ref, weights, ids[::2], mirror=action in mirror,
                                      action=action,
                                      path_weighting=FOLLOWER_RECURSIONS[variant])
+            # every execution's whole-body cost: the monitor rejects what is not this
+            # action by their spread (`wooedtw.live.open_set`; a fold's template has them)
+            template = replace(template, own_costs=own_costs(template, list(ds)))
         else:
             table = read_folds(layout.folds(action), ds)
             fold_checked(table, fold, f"--fold ({action})")
@@ -66,10 +69,7 @@ def templates_of_study(results, actions: Sequence[str], fold: int | None = 0,
                 variant, *(("turning-plain",) if turning else ())))
             template, ids = fold_template(files, ds, table, fold, action in mirror,
                                           variant, turning=turning)
-        # the training executions' whole-body costs: the monitor rejects what is not this
-        # action by their spread (`wooedtw.live.open_set`)
-        templates.append(replace(template, own_costs=own_costs(template,
-                                                               [ds[i] for i in ids])))
+        templates.append(template)
         train_reps[action] = [ds[i].rotations for i in ids]
     clf = ActionClassifier.fit(train_reps) if len(actions) > 1 else None
     return templates, clf

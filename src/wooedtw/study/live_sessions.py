@@ -33,6 +33,7 @@ from ..fitting.onsets import DEFAULT_GRID, choose_factors, spread, threshold_key
 from ..live.assessor import fit_assessor
 from ..live.classify import ActionClassifier
 from ..live.monitor import Monitor, MonitorConfig, SpringMonitor
+from ..live.open_set import own_costs
 from ..live.template import Template, make_template
 from . import headline
 from . import open_set_figures as open_set
@@ -59,14 +60,16 @@ def fold_template(files: ActionFiles, ds: Dataset, table: pd.DataFrame, fold: in
     (trained on the fold's training subjects), following with the recursion those weights
     were optimised for unless `path_weighting` says otherwise; with `turning` =
     ``(lag_s, gain)`` a follower on pose and turning with the fold's "turning-plain"
-    weights. Returns the template and those training recordings."""
+    weights. Returns the template and those training recordings; the template carries
+    their whole-body costs (`wooedtw.live.open_set`: what the monitor rejects by)."""
     w = files.fold_weights(fold, variant, ds)
     train = table[table.fold != fold].recording.tolist()
     tw = None if turning is None else files.fold_weights(fold, "turning-plain").values
-    return make_template(ds, files.reference_id(fold, ds), w.values, train[::2], mirror=mirror,
-                         path_weighting=w.path_weighting if path_weighting is None
-                         else path_weighting, action=files.action, turning=turning,
-                         turning_weights=tw), train
+    t = make_template(ds, files.reference_id(fold, ds), w.values, train[::2], mirror=mirror,
+                      path_weighting=w.path_weighting if path_weighting is None
+                      else path_weighting, action=files.action, turning=turning,
+                      turning_weights=tw)
+    return replace(t, own_costs=own_costs(t, [ds[i] for i in train])), train
 
 
 def study_templates(files: Mapping[str, ActionFiles], datasets: Mapping[str, Dataset],
