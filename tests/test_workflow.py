@@ -329,17 +329,17 @@ PART_KINDS = {"action": ({"paired_tests.csv", "latency.csv"}, "tiny_run", "squat
               "assessment": ({"feedback.csv", "within_subject.csv"}, "live_run",
                              "assessment")}
 #: committed tables with other columns than the code writes today, until republished
-#: (the default study's squat is): the other actions' summary.csv has no spread over
-#: CMA-ES seeds (mean_seeds, sd_seeds, min_seeds, max_seeds, n_seeds); their latency.csv
-#: (and the latency figure's CSV) has reference_frames for reference_length; the
-#: assessment's feedback.csv has no side and motion
-LATENCY_STALE = ("ui-prmd/m01", "ui-prmd/m03", "ui-prmd/m05", "ui-prmd/m06",
-                 "ui-prmd/m07", "ui-prmd-kinect/m01k", "ui-prmd-kinect/m03k",
+#: (the default study's squat, UI-PRMD's m01, m03 and m05 and physio-imu's are): the
+#: other actions' summary.csv has no spread over CMA-ES seeds (mean_seeds, sd_seeds,
+#: min_seeds, max_seeds, n_seeds); their latency.csv (and the latency figure's CSV) has
+#: reference_frames for reference_length; the assessment's feedback.csv has no side and
+#: motion
+LATENCY_STALE = ("ui-prmd/m06", "ui-prmd/m07", "ui-prmd-kinect/m01k", "ui-prmd-kinect/m03k",
                  "ui-prmd-kinect/m05k")
 STALE = {
     *(f"{part}/summary.csv"
       for part in (*LATENCY_STALE, "ui-prmd-sided/m03s", "ui-prmd-sided/m06s",
-                   "ui-prmd-sided/m07s", *(f"physio-imu/e{i}" for i in range(1, 9)))),
+                   "ui-prmd-sided/m07s")),
     *(f"{part}/{table}" for part in LATENCY_STALE
       for table in ("latency.csv", "figures/latency.csv")),
     "assessment-squat/feedback.csv", "ui-prmd/assessment/feedback.csv",
