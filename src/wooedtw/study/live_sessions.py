@@ -239,8 +239,10 @@ def session_study(datasets: Mapping[str, Dataset], folds: Mapping[str, pd.DataFr
         "us_per_frame_median": float(table.us_per_frame.median()),
         **metrics.correctness(all_matches)}])
     out = {"subjects": table, "matches": all_matches, "folds": per_fold, "summary": summary,
+           # the leave-one-out columns in every run, empty without it: one table's columns
            "protocols": pd.DataFrame([{"protocol": "population",
-                                     **open_set.study_figures(results)}])}
+                                       **open_set.study_figures(results),
+                                       **dict.fromkeys(open_set.POOLED_COLUMNS, np.nan)}])}
     if leave_one_out:
         runs, rows = [], []
         for a in actions:

@@ -73,6 +73,11 @@ def left_out_figures(results: Sequence[SessionResult], left_out: str,
             "false_alarms": false, "false_alarms_per_execution": false / n if n else np.nan}
 
 
+#: what `pooled_figures` adds to the figures: the detections on the executions left out
+POOLED_COLUMNS = ("left_out_executions", "left_out_detections",
+                  "left_out_detections_per_execution")
+
+
 def pooled_figures(runs: Sequence[tuple[str, Collection[str], Sequence[SessionResult]]]
                    ) -> dict:
     """MTMM-DTW's figures (`physio_sessions.figures`) over leave-one-out runs, each
