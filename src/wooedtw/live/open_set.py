@@ -55,12 +55,17 @@ def repetition_cost(template: Template, frames: np.ndarray, reference: np.ndarra
     return body_cost(template.compared(rest, frames), reference, open_end)
 
 
+def own_rest(rotations: np.ndarray, segments: np.ndarray) -> np.ndarray:
+    """An execution's own rest pose: the mean of the frames of its first segment."""
+    seg = np.asarray(segments)
+    return rest_pose(np.asarray(rotations)[seg == seg[0]])
+
+
 def own_cost(template: Template, rotations: np.ndarray, segments: np.ndarray) -> float:
     """`body_cost` of one execution (its rotations and segments, relative to its own
     rest, the frames of its first segment) against the template, on the template's
     better side (either, where it is mirrored)."""
-    seg = np.asarray(segments)
-    rest = rest_pose(np.asarray(rotations)[seg == seg[0]])
+    rest = own_rest(rotations, segments)
     ref = template.variants()[0][1]
     sides = [template.compared(rest, rotations)]
     if template.mirror:  # done with the other limb: mirrored, it is the template's side

@@ -38,10 +38,9 @@ import pandas as pd
 
 from ..data.readers.physio_imu import PhysioSession, is_annotated, read_sessions
 from ..data.recording import Dataset, load
-from ..data.rotations import rest_pose
 from ..dtw.alignment import align
 from ..live.monitor import Monitor, MonitorConfig
-from ..live.open_set import yardstick
+from ..live.open_set import body_cost, own_rest, yardstick
 from ..live.template import Template
 from .physio_sessions import REJECTING, figures, own_templates, run_session
 
@@ -56,18 +55,14 @@ LEVERS = (
 )
 
 
+def _weighted(frames: np.ndarray, t: Template) -> float:
+    """The template-weighted DTW cost of frames against the template."""
+    return align(frames, t.variants()[0][1], t.weights, open_end=False).normalized_cost
+
+
 def _costs(frames: np.ndarray, t: Template) -> tuple[float, float]:
-    """Template-weighted and whole-body DTW cost of frames against the template."""
-    ref = t.variants()[0][1]
-    return (align(frames, ref, t.weights, open_end=False).normalized_cost,
-            align(frames, ref, np.ones(ref.shape[1]), open_end=False).normalized_cost)
-
-
-def _compared(t: Template, rotations: np.ndarray, segments) -> np.ndarray:
-    """An execution as the template compares it (relative to its own rest where it
-    compares rest-relative frames)."""
-    seg = np.asarray(segments)
-    return t.compared(rest_pose(np.asarray(rotations)[seg == seg[0]]), rotations)
+    """Template-weighted and whole-body (`open_set.body_cost`) cost against the template."""
+    return _weighted(frames, t), body_cost(frames, t.variants()[0][1])
 
 
 def features(templates: Mapping[str, Dataset], executions: Mapping[str, Dataset],
@@ -89,7 +84,8 @@ def features(templates: Mapping[str, Dataset], executions: Mapping[str, Dataset]
             for a, ds in executions.items():
                 for r in ds:
                     if r.subject == s and r.id != t.reference_id:
-                        cw, cu = _costs(_compared(t, r.rotations, r.segments), t)
+                        own = t.compared(own_rest(r.rotations, r.segments), r.rotations)
+                        cw, cu = _costs(own, t)
                         calib.append({"ref": t.reference_id, "action": a,
                                       "execution": r.execution, "t_action": t.action,
                                       "t_execution": t.execution, "cw": cw, "cu": cu})
@@ -103,7 +99,7 @@ def features(templates: Mapping[str, Dataset], executions: Mapping[str, Dataset]
                     t = by_ref[e.reference_id]
                     x = frames[e.first:e.last + 1]
                     cw, cu = _costs(x, t)
-                    other = min((_costs(x, o)[0] for o in use if o.action != t.action),
+                    other = min((_weighted(x, o) for o in use if o.action != t.action),
                                 default=np.nan)
                     events.append({"subject": s, "exercise": ps.action, "known": known,
                                    "i": i, "ref": t.reference_id, "cw": cw, "cu": cu,
